@@ -231,15 +231,14 @@ Written by `tracktransition reproduce` into `docs/data/reproduce/` ({note}); eac
 one case and quantity, ours beside the dissertation's (`studies/reference.py` cites the
 line of each number). Quantities the dissertation gives no number for show '-'.
 
-§6.8 minimum length: the final state of the ideal transition is a linear settlement
-ramp of depth dH over L on the ballasted side of `ideal-transition` (Fig. 6-41 is
-lost), one run of P from the ballastless side (Modules I and II), and L is the root of
-DF(L) = 25 % by Brent's method. Our lengths are far shorter than Table 6-10: in our
-model the rail bends over the settled sleepers, so the wheel meets a smooth change of
-gradient, and even a kink of the rail itself (the ramp as a rail irregularity, tried
-while building this) needs only about 8 m for 10 mm at 300 km/h. What in the
-dissertation's model makes a 10 mm ramp over 42 m raise the wheel force by 25 % is not
-known (its Fig. 6-41 and 6-42 are lost).
+§6.8 minimum length: the final state of the ideal transition is a linear ramp of depth
+dH over L on the ballasted side of `ideal-transition` (Fig. 6-41 is lost), one run of P
+from the ballastless side (Modules I and II), and L is the root of DF(L) = 25 % by
+Brent's method. The ramp lies once in the ballast (the rail rests on the settled
+sleepers and rounds the ramp's kinks) and once in the rail's top (`[rail ramp]`: the
+wheel meets the kinks sharp). Both give lengths far shorter than Table 6-10; the
+section "Table 6-10 as a velocity criterion" below shows what the dissertation's
+numbers imply.
 """
 
 
@@ -341,6 +340,103 @@ def reproduce_tables(folder: Path) -> list[str]:
     return lines
 
 
+KINK = """\
+### Table 6-10 as a velocity criterion
+
+A linear ramp of depth dH over L has a kink at each end, where a wheel at speed V
+changes its vertical velocity by dv = V dH / L. Table 6-10 follows that one number:
+its twelve lengths put the limit DF = 25 % at dv = {theirs_mean:.4f} m/s on average
+(from {theirs_min:.4f} to {theirs_max:.4f}), whatever the speed and the depth. Our
+lengths with the rail ramp follow one number too (from {rail_min:.3f} to {rail_max:.3f}
+m/s, the same trends in speed and depth), but a {ratio:.1f} times larger velocity change.
+
+A velocity change dv drives a force dF = Z dv, Z the impedance the wheel meets. 25 % of
+the static wheel load Q = {q:.1f} kN at the dissertation's dv means Z = {z_theirs:.3g} N s/m;
+at ours (rail ramp) Z = {z_ours:.3g} N s/m. Closed forms with the model's parameters:
+
+- the wheel's mass (m = {mw:.0f} kg per wheel) on the Hertz spring linearised at Q
+  (k_H = 1.5 Q^(1/3) / G = {kh:.3g} N/m, eq. 38) against a rigid rail:
+  Z = sqrt(k_H m) = {z_rigid:.3g} N s/m, which puts 25 % at dv = {dv_rigid:.4f} m/s;
+- Jenkins' P1 force at a dipped joint (the rail's effective mass M_e = {me:.0f} kg, the
+  rail over 1/beta = {lb:.2f} m, beta = (k / 8 EI)^(1/3) from the ballasted track's
+  static stiffness k = {kt:.0f} kN/mm):
+  Z = sqrt(k_H M_e m / (M_e + m)) = {z_p1:.3g} N s/m, which puts it at dv = {dv_p1:.4f} m/s.
+
+The dissertation's numbers match the wheel striking a rigid rail (within
+{dev_rigid:.0f} %); ours match the wheel striking a rail of the rail's own mass (within
+{dev_p1:.0f} %), as the classical P1 theory has it. What made the rail rigid at the kink in
+the dissertation's model is not known; none of its tabulated parameters explains it.
+With the ramp in the ballast our lengths are shorter still, because the rail rounds the
+kinks ('<= 0.6': the limit holds already at the search's lower bound of one seat
+spacing). Effective rail mass M_e as the rail over 1/beta is our reading of Jenkins'
+fitted value.
+
+| speed [km/h] | dH [mm] | L, Table 6-10 [m] | dv there [m/s] | L ours, rail ramp [m] | dv there [m/s] | L ours, ballast ramp [m] |
+|---|---|---|---|---|---|---|
+"""
+
+
+def kink_criterion(folder: Path) -> list[str]:
+    """Table 6-10 and our minimum lengths as the vertical velocity change at a kink."""
+    import json
+    import re
+
+    import numpy as np
+
+    from tracktransition.io.files import load_design, load_vehicle
+    from tracktransition.studies.reference import TABLE_6_10_MIN_LENGTH_M
+    from tracktransition.static.stiffness import track_stiffness
+    from tracktransition.track.assembly import build_track
+    from tracktransition.track.layout import KIND_BALLASTED
+    from tracktransition.vehicle.contact import hertz_constant
+
+    f = folder / "minimum-length.json"
+    if not f.exists():
+        return []
+    ours = {}
+    for r in json.loads(f.read_text())["rows"]:
+        m = re.match(r"P-(\d+)-S-\S+ \[dH=(\d+) mm\]( \[rail ramp\])?", r["case"])
+        if m and r["quantity"] == "minimum_length_m" and r["ours"] is not None:
+            ours[(int(m[1]), int(m[2]), "rail" if m[3] else "ballast")] = r["ours"]
+    rows, dv_t, dv_r = [], [], []
+    for (sp, dh), lt in sorted(TABLE_6_10_MIN_LENGTH_M.items(), reverse=True):
+        v = sp / 3.6
+        lr, lb = ours.get((sp, dh, "rail")), ours.get((sp, dh, "ballast"))
+        dv_t.append(v * dh * 1e-3 / lt)
+        if lr:
+            dv_r.append(v * dh * 1e-3 / lr)
+        lb_text = "<= 0.6" if lb is not None and lb <= 0.6 + 1e-9 else _fmt(lb)
+        rows.append(f"| {sp} | {dh} | {lt:g} | {dv_t[-1]:.4f} | {_fmt(lr)} | "
+                    f"{f'{v * dh * 1e-3 / lr:.4f}' if lr else '-'} | {lb_text} |")
+    if not dv_r:
+        return []
+    design, veh = load_design("ideal-transition"), load_vehicle("P")
+    q = (veh.car_body_mass + 2 * veh.bogie_mass + 4 * veh.wheelset_mass) * design.gravity / 8
+    mw = veh.wheelset_mass / 2
+    g = hertz_constant(veh.wheel_radius)
+    kh = 1.5 * q ** (1 / 3) / g
+    rail = design.rail
+    # the ballasted track's characteristic wavenumber from its static stiffness (Module
+    # I) as for a beam on an elastic bed: k = 8 EI beta^3
+    system = build_track(design)
+    lay = system.layout
+    seat = np.flatnonzero(lay.in_design & (lay.kind == KIND_BALLASTED))
+    k_track = float(track_stiffness(system, q, seats=seat[len(seat) // 2:][:1]).stiffness[0])
+    beta = (k_track / (8 * rail.youngs_modulus * rail.second_moment)) ** (1 / 3)
+    me = rail.mass_per_length / beta
+    z_rigid = np.sqrt(kh * mw)
+    z_p1 = np.sqrt(kh * me * mw / (me + mw))
+    dF = 0.25 * q
+    tm, rm = float(np.mean(dv_t)), float(np.mean(dv_r))
+    head = KINK.format(
+        theirs_mean=tm, theirs_min=min(dv_t), theirs_max=max(dv_t), rail_min=min(dv_r),
+        rail_max=max(dv_r), ratio=rm / tm, q=q / 1e3, z_theirs=dF / tm, z_ours=dF / rm, mw=mw,
+        kh=kh, z_rigid=z_rigid, dv_rigid=dF / z_rigid, me=me, lb=1 / beta, kt=k_track / 1e6, z_p1=z_p1,
+        dv_p1=dF / z_p1, dev_rigid=100 * abs(dF / z_rigid - tm) / tm,
+        dev_p1=100 * abs(dF / z_p1 - rm) / rm)
+    return [head.rstrip("\n")] + rows + [""]
+
+
 def _fmt(x) -> str:
     if x is None or (isinstance(x, float) and math.isnan(x)):
         return "-"
@@ -408,6 +504,7 @@ def main() -> None:
     c6, note = chapter6_checks(Path("docs/data/chapter6.json"))
     text += [LONGTERM.format(data_note=note), ""] + table(law_checks()) + table(c6)
     text += reproduce_tables(Path("docs/data/reproduce"))
+    text += kink_criterion(Path("docs/data/reproduce"))
     text += geometry_rows() + calibration_rows()
     f2 = implied_usp_factor("L123_U", 124, 1.30e-3)
     f1 = implied_usp_factor("L123_U", 153, 1.44e-3)

@@ -83,18 +83,29 @@ def study_figures(path: Path) -> list[tuple[bytes, str]]:
                 plt.close(fig)
         if "minimum_length_m" in ds:
             fig, ax = plt.subplots(figsize=(7, 4))
+            from .studies.reference import TABLE_6_10_MIN_LENGTH_M
+
             sp = ds["speed_kmh"].values
             dh = ds["settlement_difference_mm"].values
-            for h in np.unique(dh):
-                m = dh == h
-                o = np.argsort(sp[m])
-                ax.plot(sp[m][o], ds["minimum_length_m"].values[m][o], "o-",
-                        label=f"dH = {h:g} mm")
+            ramp = ds["ramp"].values if "ramp" in ds.coords else np.full(sp.shape, "ballast")
+            for j, h in enumerate(np.unique(dh)):
+                for r, style in (("ballast", "o-"), ("rail", "s:")):
+                    m = (dh == h) & (ramp == r)
+                    if not m.any():
+                        continue
+                    o = np.argsort(sp[m])
+                    ax.plot(sp[m][o], ds["minimum_length_m"].values[m][o], style,
+                            color=f"C{j}", label=f"dH = {h:g} mm, ramp in the {r}")
+                ref = sorted((s_, v) for (s_, h_), v in TABLE_6_10_MIN_LENGTH_M.items()
+                             if h_ == round(h))
+                if ref:
+                    ax.plot(*zip(*ref), "x--", color=f"C{j}", alpha=0.6,
+                            label=f"dH = {h:g} mm, dissertation (Table 6-10)")
             o = np.argsort(sp)
             ax.plot(sp[o], ds["din_en_16432_2_m"].values[o], "k--", label="DIN EN 16432-2: 0.5 V")
             ax.set(xlabel="speed [km/h]", ylabel="minimum length [m]")
             ax.grid(alpha=0.3)
-            ax.legend()
+            ax.legend(fontsize=7)
             fig.tight_layout()
             out.append((_png(fig), "minimum transition length (Table 6-10, Fig. 6-43)"))
             plt.close(fig)

@@ -5,7 +5,8 @@ import pytest
 
 from tracktransition.io.files import load_design, load_vehicle
 from tracktransition.studies.minimum_length import (
-    din_en_16432_2_length, dynamic_factor_for_length, minimum_length, ramp_settlement,
+    din_en_16432_2_length, dynamic_factor_for_length, minimum_length, ramp_profile,
+    ramp_settlement,
 )
 from tracktransition.track.layout import KIND_BALLASTED, resolve_layout
 
@@ -36,3 +37,30 @@ def test_minimum_length_is_the_root_of_the_dynamic_factor():
     assert df[near] == pytest.approx(25.0, abs=1.0)
     assert dynamic_factor_for_length(d, v, 300 / 3.6, 15e-3, 0.5 * m.length) > 25.0
     assert dynamic_factor_for_length(d, v, 300 / 3.6, 15e-3, 2.0 * m.length) < 25.0
+
+
+def test_rail_ramp_has_the_settlement_ramp_at_the_seats_and_sharp_kinks():
+    lay = resolve_layout(load_design("ideal-transition"))
+    x, eta = ramp_profile(lay, 10e-3, 30.0)
+    s = ramp_settlement(lay, 10e-3, 30.0)
+    ballasted = lay.kind == KIND_BALLASTED
+    assert np.allclose(np.interp(lay.x[ballasted], x, eta), s[ballasted], atol=1e-12)
+    assert np.allclose(np.interp(lay.x[~ballasted], x, eta), 0.0)
+    # the gradient jumps from 0 to dH/L within one sample: the kink is not rounded
+    g = np.diff(eta) / np.diff(x)
+    assert abs(g).max() == pytest.approx(10e-3 / 30.0, rel=1e-9)
+    assert x[0] <= lay.x[0] - 50 and x[-1] >= lay.x[-1] + 50
+
+
+def test_a_kink_in_the_rail_loads_the_wheel_more_than_settled_sleepers():
+    # the rail bending over settled sleepers rounds the kink that a rail ramp keeps
+    d, v = load_design("ideal-transition"), load_vehicle("P")
+    on_ballast = dynamic_factor_for_length(d, v, 300 / 3.6, 10e-3, 6.0)
+    in_rail = dynamic_factor_for_length(d, v, 300 / 3.6, 10e-3, 6.0, ramp="rail")
+    assert in_rail > 1.5 * on_ballast
+
+
+def test_unknown_ramp_is_refused_by_name():
+    d, v = load_design("ideal-transition"), load_vehicle("P")
+    with pytest.raises(ValueError, match="ramp: must be one of ballast, rail"):
+        dynamic_factor_for_length(d, v, 300 / 3.6, 10e-3, 6.0, ramp="sleeper")

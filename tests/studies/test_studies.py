@@ -26,6 +26,16 @@ def test_product_of_lists_and_parameters():
     assert d["sections"][0]["pad"]["stiffness"].startswith("70")
 
 
+def test_minimum_length_cases_per_ramp_and_depth():
+    st = {"name": "m", "kind": "minimum-length", "designs": ["ideal-transition"],
+          "speeds": [300], "settlement_differences": ["5 mm", "10 mm"],
+          "ramps": ["ballast", "rail"]}
+    cases = expand(st)
+    assert [dict(c.extra)["ramp"] for c in cases] == ["ballast", "ballast", "rail", "rail"]
+    assert cases[2].name.endswith("[dH=5 mm] [rail ramp]")
+    assert len({c.key for c in cases}) == 4
+
+
 def test_subsection_length_moves_the_components():
     c = expand(load_study("transition-length"))[0]       # x = 3 m
     d = tomllib.loads(c.design_toml)
@@ -44,6 +54,8 @@ def test_subsection_length_moves_the_components():
     ({"speeds": []}, "speeds: empty"),
     ({"kind": "forever"}, "kind: must be one of"),
     ({"directions": ["N"]}, "directions: 'N'"),
+    ({"kind": "minimum-length", "ramps": ["sleeper"]}, "ramps: 'sleeper' is not one of"),
+    ({"kind": "minimum-length", "ramps": []}, "ramps: expected a non-empty list"),
 ])
 def test_bad_studies_name_the_field(change, words):
     with pytest.raises(StudyError, match=words):

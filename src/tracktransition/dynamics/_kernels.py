@@ -443,7 +443,6 @@ def newmark_run(i0, i1, dt, speed, sgn, xlead0, offsets, G,
     uv0 = np.empty(nv)
     w0 = np.empty(nw)
     uvn = np.empty(nv)
-    nq = f_r.shape[0]
     for i in range(i0, i1):
         t1 = (i + 1) * dt
         for j in range(nw):

@@ -87,7 +87,7 @@ def _minimum_length_csv(records: list[dict], out: Path | None) -> str:
     from ..io.results import atomic_write_text
 
     lines = ["speed_kmh,settlement_difference_mm,minimum_length_m,dissertation_m,"
-             "din_en_16432_2_m"]
+             "din_en_16432_2_m,ramp"]
     for r in records:
         s = r.get("summary") or {}
         sp = int(round(r["speed_kmh"]))
@@ -95,7 +95,7 @@ def _minimum_length_csv(records: list[dict], out: Path | None) -> str:
         th = ref.TABLE_6_10_MIN_LENGTH_M.get((sp, int(round(dh)))) if dh is not None else None
         lines.append(",".join(_fmt(x) if x is not None else "" for x in (
             float(sp), dh, s.get("minimum_length_m"), None if th is None else float(th),
-            s.get("din_en_16432_2_m"))))
+            s.get("din_en_16432_2_m"), r.get("ramp", "ballast"))))
     if out is not None:
         atomic_write_text(Path(out) / "minimum_length.csv", "\n".join(lines) + "\n")
     return "minimum_length.csv written beside this file."

@@ -4,6 +4,10 @@ The final state of the transition is a settlement pattern on the ballasted side:
 at the ballastless track, growing to the settlement difference dH over the length L
 (Fig. 6-41 is lost; the shape used is ``linear``, the constant-gradient ramp of Lei &
 Mao (2004) that the dissertation cites, or ``cosine``, a half-cosine ramp without kinks).
+Where the ramp lies is a choice too: ``ballast`` settles the ballast under the sleepers,
+so that the rail, with its bending stiffness, comes to rest on them (Module I) and
+rounds the ramp's kinks; ``rail`` puts the ramp into the rail's top as a contact
+irregularity, so that the wheel meets the kinks as sharp as the ramp has them.
 One train run from the ballastless side (Modules I and II) gives the dynamic factor;
 the minimum length is the L at which it equals the limit (1.25: 25 %), found by Brent's
 method on L, not read from a plot.
@@ -15,8 +19,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["ramp_settlement", "dynamic_factor_for_length", "minimum_length", "MinimumLength",
-           "din_en_16432_2_length"]
+__all__ = ["ramp_settlement", "ramp_profile", "dynamic_factor_for_length", "minimum_length",
+           "MinimumLength", "din_en_16432_2_length", "RAMPS"]
+
+#: where the ramp lies: under the sleepers (ballast settlement) or in the rail's top
+RAMPS = ("ballast", "rail")
 
 
 def din_en_16432_2_length(speed: float) -> float:
@@ -26,10 +33,12 @@ def din_en_16432_2_length(speed: float) -> float:
     return din_minimum_transition_length(speed)
 
 
-def ramp_settlement(layout, depth: float, length: float, shape: str = "linear") -> np.ndarray:
-    """Settlement per seat [m]: 0 at the ballastless track, ``depth`` beyond ``length``."""
+def _ramp(layout, depth: float, length: float, shape: str):
+    """``f(x)``, the ramp's depth [m] at positions x; the ballasted seats; the kinks [m]."""
     from ..track.layout import KIND_BALLASTED
 
+    if shape not in ("linear", "cosine"):
+        raise ValueError(f"shape: must be 'linear' or 'cosine', not '{shape}'")
     ballasted = layout.kind == KIND_BALLASTED
     d = np.flatnonzero(layout.in_design)
     slab = d[~ballasted[d]]
@@ -37,30 +46,59 @@ def ramp_settlement(layout, depth: float, length: float, shape: str = "linear") 
         raise ValueError("design: the ideal transition needs ballasted and ballastless track")
     # the interface: midway between the last ballasted and the first ballastless seat
     if layout.x[slab[0]] > layout.x[d[ballasted[d]][0]]:
-        x0 = 0.5 * (layout.x[slab[0]] + layout.x[slab[0] - 1])
-        dist = x0 - layout.x
+        x0, sign = 0.5 * (layout.x[slab[0]] + layout.x[slab[0] - 1]), -1.0
     else:
-        x0 = 0.5 * (layout.x[slab[-1]] + layout.x[slab[-1] + 1])
-        dist = layout.x - x0
-    t = np.clip(dist / length, 0.0, 1.0)
-    if shape == "linear":
-        f = t
-    elif shape == "cosine":
-        f = 0.5 * (1.0 - np.cos(np.pi * t))
-    else:
-        raise ValueError(f"shape: must be 'linear' or 'cosine', not '{shape}'")
-    return np.where(ballasted, depth * f, 0.0)
+        x0, sign = 0.5 * (layout.x[slab[-1]] + layout.x[slab[-1] + 1]), 1.0
+
+    def f(x):
+        t = np.clip(sign * (np.asarray(x, dtype=float) - x0) / length, 0.0, 1.0)
+        return depth * (t if shape == "linear" else 0.5 * (1.0 - np.cos(np.pi * t)))
+
+    return f, ballasted, np.array([x0, x0 + sign * length])
+
+
+def ramp_settlement(layout, depth: float, length: float, shape: str = "linear") -> np.ndarray:
+    """Settlement per seat [m]: 0 at the ballastless track, ``depth`` beyond ``length``."""
+    f, ballasted, _ = _ramp(layout, depth, length, shape)
+    return np.where(ballasted, f(layout.x), 0.0)
+
+
+def ramp_profile(layout, depth: float, length: float, shape: str = "linear",
+                 dx: float = 0.05, pad: float = 100.0) -> tuple[np.ndarray, np.ndarray]:
+    """The same ramp as a rail irregularity (x [m], eta [m], downwards positive).
+
+    Sampled every ``dx`` with a sample on each kink, so that the kinks stay sharp;
+    it reaches ``pad`` beyond the outermost seats, for the vehicle's overhang.
+    """
+    f, _, kinks = _ramp(layout, depth, length, shape)
+    x = np.union1d(np.arange(layout.x[0] - pad, layout.x[-1] + pad + dx, dx), kinks)
+    return x, f(x)
 
 
 def dynamic_factor_for_length(design, vehicle, speed: float, depth: float, length: float,
-                              shape: str = "linear", options=None, cache=None) -> float:
+                              shape: str = "linear", options=None, cache=None,
+                              ramp: str = "ballast") -> float:
     """Dynamic factor [%] of one run from the ballastless side over the ramp."""
+    from dataclasses import replace
+
     from ..dynamics.run import PassOptions, PassScenario, run_pass
     from ..track.layout import resolve_layout
 
-    s = ramp_settlement(resolve_layout(design), depth, length, shape)
-    r = run_pass(PassScenario(design, vehicle, speed, "S", settlement=s),
-                 options or PassOptions(), cache=cache)
+    options = options or PassOptions()
+    layout = resolve_layout(design)
+    if ramp == "ballast":
+        sc = PassScenario(design, vehicle, speed, "S",
+                          settlement=ramp_settlement(layout, depth, length, shape))
+    elif ramp == "rail":
+        if options.irregularity is not None:
+            raise ValueError("ramp: 'rail' puts the ramp into the rail irregularity, "
+                             "which the pass options already set")
+        x, eta = ramp_profile(layout, depth, length, shape)
+        sc = PassScenario(design, vehicle, speed, "S")
+        options = replace(options, irregularity=(x, eta))
+    else:
+        raise ValueError(f"ramp: must be one of {', '.join(RAMPS)}, not '{ramp}'")
+    r = run_pass(sc, options, cache=cache)
     return float(r.summary()["dynamic_factor_percent"])
 
 
@@ -76,7 +114,7 @@ class MinimumLength:
 
 def minimum_length(design, vehicle, speed: float, depth: float, limit_percent: float = 25.0,
                    shape: str = "linear", bounds: tuple[float, float] = (0.6, 90.0),
-                   xtol: float = 0.25, options=None) -> MinimumLength:
+                   xtol: float = 0.25, options=None, ramp: str = "ballast") -> MinimumLength:
     """The L at which the dynamic factor falls to ``limit_percent`` (Brent on L)."""
     from scipy.optimize import brentq
 
@@ -85,7 +123,7 @@ def minimum_length(design, vehicle, speed: float, depth: float, limit_percent: f
 
     def excess(length):
         df = dynamic_factor_for_length(design, vehicle, speed, depth, length, shape, options,
-                                       cache)
+                                       cache, ramp)
         out.evaluations.append((float(length), df))
         return df - limit_percent
 

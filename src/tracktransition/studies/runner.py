@@ -76,8 +76,9 @@ def _compute(case: Case) -> dict:
 
         ex = dict(case.extra)
         m = minimum_length(design, vehicle, case.speed, ex["depth"], ex["limit_percent"],
-                           ex["shape"], options=popt)
-        return {"summary": {"minimum_length_m": m.length,
+                           ex["shape"], options=popt, ramp=ex.get("ramp", "ballast"))
+        return {"ramp": ex.get("ramp", "ballast"),
+                "summary": {"minimum_length_m": m.length,
                             "settlement_difference_mm": ex["depth"] * 1e3,
                             "limit_percent": ex["limit_percent"],
                             "din_en_16432_2_m": din_en_16432_2_length(case.speed),
@@ -208,6 +209,8 @@ def gather(records: list[dict], out: Path, study: dict | None = None):
               "direction": ("case", [r["direction"] for r in records])}
     for p in pnames:
         coords[p] = ("case", [r.get("params", {}).get(p, "") for r in records])
+    if any("ramp" in r for r in records):  # minimum-length: where the ramp lies
+        coords["ramp"] = ("case", [r.get("ramp", "") for r in records])
     data = {}
     for c in cols:
         data[c] = ("case", np.array([np.nan if (r.get("summary") or {}).get(c) is None

@@ -172,7 +172,7 @@ def expand(study: dict) -> list[Case]:
 
     known = {"name", "description", "kind", "designs", "vehicles", "speeds", "directions",
              "traffic", "parameters", "settlement", "pass", "reference",
-             "settlement_differences", "limit_percent", "shape"}
+             "settlement_differences", "limit_percent", "shape", "ramps"}
     extra = set(study) - known
     if extra:
         raise StudyError(f"study: unknown field(s) {', '.join(sorted(extra))}; known: "
@@ -227,7 +227,7 @@ def expand(study: dict) -> list[Case]:
         except (InputError, KeyError) as exc:
             raise StudyError(f"vehicles: {exc.args[0] if exc.args else exc}") from None
 
-    depths = [None]
+    ramp_cases = [None]  # minimum-length: (depth [m], ramp) pairs
     if kind == "minimum-length":
         from ..units import to_si
 
@@ -244,10 +244,19 @@ def expand(study: dict) -> list[Case]:
         shape = study.get("shape", "linear")
         if shape not in ("linear", "cosine"):
             raise StudyError(f"shape: must be 'linear' or 'cosine', not '{shape}'")
+        from .minimum_length import RAMPS
+
+        ramps = study.get("ramps", ["ballast"])
+        if not isinstance(ramps, list) or not ramps:
+            raise StudyError("ramps: expected a non-empty list")
+        for r in ramps:
+            if r not in RAMPS:
+                raise StudyError(f"ramps: '{r}' is not one of {', '.join(RAMPS)}")
+        ramp_cases = [(dh, r) for r in ramps for dh in depths]
     cases = []
     pnames = list(params)
-    for dn, vn, sp, di, depth, *pv in itertools.product(
-            lists["designs"], lists["vehicles"], lists["speeds"], lists["directions"], depths,
+    for dn, vn, sp, di, ramp_case, *pv in itertools.product(
+            lists["designs"], lists["vehicles"], lists["speeds"], lists["directions"], ramp_cases,
             *[params[p] for p in pnames]):
         ddict, vdict = designs[dn], vehicles[vn]
         sopt, popt = dict(fixed_s), dict(fixed_p)
@@ -282,9 +291,11 @@ def expand(study: dict) -> list[Case]:
         speed = _parsed(speed_from, sp, "speeds")
         name = f"{vn}-{speed * 3.6:.0f}-{di}-{dn}" + (f" [{label}]" if label else "")
         extra = ()
-        if depth is not None:
-            name += f" [dH={depth * 1e3:g} mm]"
-            extra = (("depth", depth), ("limit_percent", limit), ("shape", shape))
+        if ramp_case is not None:
+            depth, ramp = ramp_case
+            name += f" [dH={depth * 1e3:g} mm]" + ("" if ramp == "ballast" else f" [{ramp} ramp]")
+            extra = (("depth", depth), ("limit_percent", limit), ("shape", shape),
+                     ("ramp", ramp))
         cases.append(Case(name=name, kind=kind, design=dn, design_toml=design_to_toml(design),
                           vehicle=vn, vehicle_toml=json.dumps(vdict, sort_keys=True, default=str),
                           speed=speed, direction=di, traffic=traffic,
