@@ -385,10 +385,7 @@ def kink_criterion(folder: Path) -> list[str]:
 
     from tracktransition.io.files import load_design, load_vehicle
     from tracktransition.studies.reference import TABLE_6_10_MIN_LENGTH_M
-    from tracktransition.static.stiffness import track_stiffness
-    from tracktransition.track.assembly import build_track
-    from tracktransition.track.layout import KIND_BALLASTED
-    from tracktransition.vehicle.contact import hertz_constant
+    from tracktransition.dynamics.impact import kink_impedance
 
     f = folder / "minimum-length.json"
     if not f.exists():
@@ -410,22 +407,10 @@ def kink_criterion(folder: Path) -> list[str]:
                     f"{f'{v * dh * 1e-3 / lr:.4f}' if lr else '-'} | {lb_text} |")
     if not dv_r:
         return []
-    design, veh = load_design("ideal-transition"), load_vehicle("P")
-    q = (veh.car_body_mass + 2 * veh.bogie_mass + 4 * veh.wheelset_mass) * design.gravity / 8
-    mw = veh.wheelset_mass / 2
-    g = hertz_constant(veh.wheel_radius)
-    kh = 1.5 * q ** (1 / 3) / g
-    rail = design.rail
-    # the ballasted track's characteristic wavenumber from its static stiffness (Module
-    # I) as for a beam on an elastic bed: k = 8 EI beta^3
-    system = build_track(design)
-    lay = system.layout
-    seat = np.flatnonzero(lay.in_design & (lay.kind == KIND_BALLASTED))
-    k_track = float(track_stiffness(system, q, seats=seat[len(seat) // 2:][:1]).stiffness[0])
-    beta = (k_track / (8 * rail.youngs_modulus * rail.second_moment)) ** (1 / 3)
-    me = rail.mass_per_length / beta
-    z_rigid = np.sqrt(kh * mw)
-    z_p1 = np.sqrt(kh * me * mw / (me + mw))
+    z = kink_impedance(load_design("ideal-transition"), load_vehicle("P"))
+    q, mw, kh, k_track, beta, me = (z.wheel_load, z.wheel_mass, z.hertz_stiffness,
+                                    z.track_stiffness, z.beta, z.rail_mass)
+    z_rigid, z_p1 = z.rigid_rail, z.p1
     dF = 0.25 * q
     tm, rm = float(np.mean(dv_t)), float(np.mean(dv_r))
     head = KINK.format(

@@ -1,11 +1,7 @@
-"""A kink in the rail's top against the classical P1 force (Jenkins et al. 1974).
+"""A kink in the rail's top against the classical P1 force (``dynamics.impact``).
 
-A wheel at speed V over a kink of angle alpha changes its vertical velocity by
-dv = alpha V; the force rises by dF = Z dv, where Z = sqrt(k_H M_e m / (M_e + m)) for a
-wheel of mass m on the linearised Hertz spring k_H against the rail's effective mass
-M_e (the rail over 1/beta, beta the track's characteristic wavenumber). This is what
-§6.8's minimum lengths rest on (docs/validation.md, "Table 6-10 as a velocity
-criterion").
+This is what §6.8's minimum lengths rest on (docs/validation.md, "Table 6-10 as a
+velocity criterion").
 """
 
 import tomllib
@@ -13,11 +9,10 @@ import tomllib
 import numpy as np
 import pytest
 
+from tracktransition.dynamics.impact import kink_impedance
 from tracktransition.dynamics.run import PassOptions, PassScenario, run_pass
 from tracktransition.io.files import design_from_dict, load_vehicle
-from tracktransition.static.stiffness import track_stiffness
 from tracktransition.track.assembly import build_track
-from tracktransition.vehicle.contact import hertz_constant
 
 UNIFORM = tomllib.loads("""
 name = "uniform"
@@ -64,19 +59,9 @@ def test_force_at_a_kink_grows_with_the_velocity_change_alone(track):
 
 
 def test_force_at_a_kink_is_the_p1_force(track):
-    d, system, _ = track
-    veh = load_vehicle("P")
-    q = (veh.car_body_mass + 2 * veh.bogie_mass + 4 * veh.wheelset_mass) * d.gravity / 8
-    k_h = 1.5 * q ** (1 / 3) / hertz_constant(veh.wheel_radius)
-    lay = system.layout
-    mid = np.flatnonzero(lay.in_design)[lay.in_design.sum() // 2]
-    k = float(track_stiffness(system, q, seats=[mid]).stiffness[0])
-    ei = d.rail.youngs_modulus * d.rail.second_moment
-    beta = (k / (8 * ei)) ** (1 / 3)
-    m_e, m = d.rail.mass_per_length / beta, veh.wheelset_mass / 2
-    z = np.sqrt(k_h * m_e * m / (m_e + m))
+    z = kink_impedance(track[0], load_vehicle("P"))      # at the middle seat
     speed, alpha = 300 / 3.6, 1e-3
     df = _max_force(track, speed, alpha) - _max_force(track, speed, 0.0)
-    assert df == pytest.approx(z * alpha * speed, rel=0.20)
+    assert df == pytest.approx(z.p1 * alpha * speed, rel=0.20)
     # far from a wheel striking a rigid rail, which would give about five times more
-    assert df < 0.4 * np.sqrt(k_h * m) * alpha * speed
+    assert df < 0.4 * z.rigid_rail * alpha * speed
