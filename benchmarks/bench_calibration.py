@@ -9,11 +9,12 @@ Run: python benchmarks/bench_calibration.py
 from __future__ import annotations
 
 import time
+from types import SimpleNamespace
 
 import numpy as np
 
 from tracktransition.calibration import calibrate, calibrated_design
-from tracktransition.io.files import load_design
+from tracktransition.inputs import load_design
 from tracktransition.static import track_stiffness
 from tracktransition.track.assembly import build_track
 from tracktransition.track.layout import resolve_layout
@@ -23,7 +24,7 @@ def main() -> None:
     design = load_design("standard")
     lay = resolve_layout(design)
     seats = lay.number[lay.in_design]
-    ballasted = lay.in_design & (lay.kind == 0)
+    ballasted = lay.in_design & lay.has_ballast
     factor = 1.0 + 0.3 * np.sin(lay.x / 8.0)
     truth = calibrated_design(design, _fake(lay, seats, factor))
     res = track_stiffness(build_track(truth), 95e3)
@@ -43,10 +44,8 @@ def main() -> None:
 
 def _fake(lay, seats, factor):
     """A result-like object carrying the true moduli, for calibrated_design."""
-    from types import SimpleNamespace
-
     idx = lay.seat_indices(seats)
-    return SimpleNamespace(seats=seats, x=lay.x[idx], calibrated=lay.kind[idx] == 0,
+    return SimpleNamespace(seats=seats, x=lay.x[idx], calibrated=lay.has_ballast[idx],
                            bedding_modulus=(lay.support_bedding * factor)[idx],
                            method="synthetic truth")
 

@@ -11,8 +11,8 @@ from __future__ import annotations
 import argparse
 import time
 
-import tracktransition.settlement.longterm as lt
-from tracktransition.io.files import load_design, load_vehicle
+import tracktransition.longterm.loop as lt
+from tracktransition.inputs import load_design, load_vehicle
 
 
 def main() -> None:
@@ -21,7 +21,7 @@ def main() -> None:
     ap.add_argument("--traffic", type=float, default=4.1e6)
     args = ap.parse_args()
     d, v = load_design("benchmark"), load_vehicle("P")
-    lt.run_longterm(d, v, 300 / 3.6, "S", lt.SettlementOptions(traffic_axles=2e3))  # warm-up
+    lt.run_longterm(d, v, 300 / 3.6, "S", lt.LongTermOptions(traffic_axles=2e3))  # warm-up
 
     spent = {"pass": 0.0}
     real = lt.run_pass
@@ -35,12 +35,12 @@ def main() -> None:
 
     lt.run_pass = timed
     t0 = time.perf_counter()
-    res = lt.run_longterm(d, v, 300 / 3.6, "S", lt.SettlementOptions(
+    res = lt.run_longterm(d, v, 300 / 3.6, "S", lt.LongTermOptions(
         traffic_axles=args.traffic, reevaluation=args.rule))
     wall = time.perf_counter() - t0
     lt.run_pass = real
     n = res.reevaluations
-    s = res.summary()
+    s = res.summary().to_dict()
     print(f"benchmark P-300-S, {res.traffic[-1]:.3g} axle loads, rule '{args.rule}': "
           f"{wall:.1f} s wall, {n} re-evaluations ({n + 1} train runs)")
     print(f"  {wall / (n + 1):.3f} s per train run and re-evaluation: train run "

@@ -9,8 +9,10 @@ from __future__ import annotations
 
 import time
 
-from tracktransition.dynamics.run import PassOptions, PassScenario, run_pass
-from tracktransition.io.files import load_design, load_vehicle
+from tracktransition.dynamics.run import run_pass
+from tracktransition.dynamics.setup import PassOptions, PassScenario
+from tracktransition.track.assembly import ModelOptions, build_track
+from tracktransition.inputs import load_design, load_vehicle
 
 
 def main(repeat: int = 5) -> None:
@@ -23,8 +25,6 @@ def main(repeat: int = 5) -> None:
         t = time.perf_counter()
         r = run_pass(sc, PassOptions())
         best = min(best, time.perf_counter() - t)
-    from tracktransition.track.assembly import ModelOptions, build_track
-
     n_dof = build_track(sc.design, ModelOptions()).n_dof + 10
     steps = len(r.time)
     print(f"first pass (with compilation or cache load): {first:.2f} s")

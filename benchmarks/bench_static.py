@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import time
 
-from tracktransition.io.files import load_design
+from tracktransition.inputs import load_design
 from tracktransition.static import track_stiffness
 from tracktransition.track.assembly import build_track
 

@@ -7,15 +7,33 @@ Never edit the output by hand; change the checks in tracktransition.validation.
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import platform
+import re
+from dataclasses import replace
 from datetime import date
 from itertools import groupby
 from pathlib import Path
 
+import numpy as np
+
 from tracktransition import __version__
+from tracktransition.calibration import calibrate, moving_load_deflection
+from tracktransition.dynamics.impact import kink_impedance
+from tracktransition.dynamics.run import run_pass
+from tracktransition.dynamics.setup import PassOptions, PassScenario
+from tracktransition.evaluation.quality import chord_transfer, chord_versine
+from tracktransition.evaluation.wheel_rail import pass_summary
+from tracktransition.geometry.irregularity import generate
+from tracktransition.inputs import load_design, load_vehicle
+from tracktransition.settlement.laws import LoadHistogram, VarandasParameters
+from tracktransition.studies.reference import TABLE_6_10_MIN_LENGTH_M
+from tracktransition.track.assembly import ModelOptions, build_track
+from tracktransition.track.components import SubgradeSupport
+from tracktransition.track.layout import resolve_layout
 from tracktransition.validation import (
-    convergence_study, dynamic_checks, gaps_as_settlement_variant, implied_usp_factor,
+    Check, convergence_study, dynamic_checks, gaps_as_settlement_variant, implied_usp_factor,
     noted_deviations, static_checks,
 )
 
@@ -125,11 +143,7 @@ settlements by about 1.6 times.
 
 
 def law_checks():
-    import numpy as np
 
-    from tracktransition.evaluation.quality import chord_transfer, chord_versine
-    from tracktransition.settlement.laws import LoadHistogram, VarandasParameters
-    from tracktransition.validation import Check
 
     out = []
     g = "Varandas law (§4.2)"
@@ -157,13 +171,8 @@ def law_checks():
 
 
 def chapter6_checks(path):
-    import json
 
-    import numpy as np
 
-    from tracktransition.io.files import load_design
-    from tracktransition.track.layout import KIND_BALLASTED, resolve_layout
-    from tracktransition.validation import Check
 
     if not path.exists():
         return [], "not computed: run scripts/run_chapter6.py"
@@ -182,7 +191,7 @@ def chapter6_checks(path):
             out.append(Check(g, key.replace("_", " "), "", s[key], theirs, None))
         if "settlement_final" in d:
             lay = resolve_layout(load_design(d["design"]))
-            ballasted = lay.kind[lay.in_design] == KIND_BALLASTED
+            ballasted = lay.has_ballast[lay.in_design]
             st = np.asarray(d["settlement_final"])[ballasted] * 1e3
             out.append(Check(g, "settlement of the open track (median of the ballasted "
                              "seats)", "mm", float(np.median(st)), float("nan"), None,
@@ -255,12 +264,7 @@ the force grows with the amplitude, as §5.6 expects on real geometry.
 
 
 def geometry_rows() -> list[str]:
-    import numpy as np
 
-    from tracktransition.dynamics.run import PassOptions, PassScenario, run_pass
-    from tracktransition.geometry.irregularity import generate
-    from tracktransition.io.files import load_design, load_vehicle
-    from tracktransition.track.layout import resolve_layout
 
     d, v = load_design("standard"), load_vehicle("P")
     lay = resolve_layout(d)
@@ -271,24 +275,17 @@ def geometry_rows() -> list[str]:
         r = run_pass(PassScenario(d, v, 300 / 3.6, "B"),
                      PassOptions(irregularity=(x + x0, scale * eta)))
         lines.append(f"| {scale:g} | {1e3 * scale * float(np.std(eta)):.2f} | "
-                     f"{r.summary()['dynamic_factor_percent']:.2f} |")
+                     f"{pass_summary(r).dynamic_factor_percent:.2f} |")
     return lines + [""]
 
 
 def calibration_rows() -> list[str]:
-    import numpy as np
 
-    from tracktransition.calibration import calibrate, moving_load_deflection
-    from tracktransition.io.files import load_design
-    from tracktransition.track.assembly import ModelOptions, build_track
-    from tracktransition.track.layout import resolve_layout
 
     d = load_design("standard")
     lay = resolve_layout(d)
     seats = lay.number[lay.in_design]
     patch = (seats >= 30) & (seats <= 40)
-    from tracktransition.model.design import SubgradeSupport
-    from dataclasses import replace
 
     xs = lay.x[lay.in_design]
     comp = SubgradeSupport(name="soft patch", start=float(xs[29] - 0.3),
@@ -320,7 +317,6 @@ def calibration_rows() -> list[str]:
 
 
 def reproduce_tables(folder: Path) -> list[str]:
-    import json
 
     files = sorted(folder.glob("*.json")) if folder.exists() else []
     if not files:
@@ -378,14 +374,8 @@ fitted value.
 
 def kink_criterion(folder: Path) -> list[str]:
     """Table 6-10 and our minimum lengths as the vertical velocity change at a kink."""
-    import json
-    import re
 
-    import numpy as np
 
-    from tracktransition.io.files import load_design, load_vehicle
-    from tracktransition.studies.reference import TABLE_6_10_MIN_LENGTH_M
-    from tracktransition.dynamics.impact import kink_impedance
 
     f = folder / "minimum-length.json"
     if not f.exists():

@@ -13,8 +13,9 @@ import time
 from pathlib import Path
 
 from tracktransition import __version__
-from tracktransition.io.files import load_design, load_vehicle
-from tracktransition.settlement.longterm import SettlementOptions, run_longterm
+from tracktransition.inputs import load_design, load_vehicle
+from tracktransition.longterm import LongTermOptions, run_longterm
+from tracktransition.settlement import VarandasLaw
 
 CASES = {  # name: (design, N0, traffic [axle loads], re-evaluation rule)
     "benchmark N0=1e6": ("benchmark", 1e6, 4.1e6, "settlement"),
@@ -41,10 +42,10 @@ def main() -> None:
             continue
         t = time.perf_counter()
         res = run_longterm(load_design(design), vehicle, 300 / 3.6, "S",
-                           SettlementOptions(n0=n0, traffic_axles=traffic,
-                                                             reevaluation=rule))
+                           LongTermOptions(traffic_axles=traffic, reevaluation=rule),
+                           law=VarandasLaw(n0=n0))
         wall = time.perf_counter() - t
-        data[name] = {"summary": res.summary(), "wall_s": wall, "version": __version__,
+        data[name] = {"summary": res.summary().to_dict(), "wall_s": wall, "version": __version__,
                       "traffic": res.traffic, "max_sr": res.max_sr,
                       "max_settlement": res.max_settlement,
                       "design": design, "rule": rule, "seat_number": [int(x) for x in res.seat_number],

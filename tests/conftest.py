@@ -1,6 +1,6 @@
 import pytest
 
-from tracktransition.io.files import load_design
+from tracktransition.inputs import load_design
 from tracktransition.track.assembly import build_track
 
 

@@ -15,7 +15,8 @@ def test_dissertation_number(check):
 
 
 def test_standard_design_meets_din_en_16432_2(standard_system):
-    from tracktransition.static import section_summary, track_stiffness
+    from tracktransition.evaluation.static import static_summary
+    from tracktransition.static import track_stiffness
 
-    s = section_summary(standard_system, track_stiffness(standard_system))
-    assert s.din_ok and s.max_adjacent_difference < 0.5e-3
+    s = static_summary("standard", standard_system, track_stiffness(standard_system))
+    assert s.din_en_16432_2_met and s.max_adjacent_deflection_difference_mm < 0.5

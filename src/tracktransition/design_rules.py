@@ -7,40 +7,16 @@ from dataclasses import dataclass, replace
 import numpy as np
 from scipy.optimize import brentq
 
-from .model.design import BallastedSection, Design, Pad
+from .evaluation.limits import din_minimum_transition_length
+from .model.design import Design, Pad
+from .static.equilibrium import loaded_equilibrium, self_weight_equilibrium
+from .track.assembly import ModelOptions, build_track
+from .track.components import hbl_bedding_modulus
+from .track.sections import BallastedSection
 
 __all__ = ["din_minimum_transition_length", "hbl_bedding_modulus", "eq17_target_deflections",
            "uniform_track", "point_load_deflection", "pad_stiffness_for_deflection",
            "PadDesign", "design_pads", "pad_deflection_curves", "DISSERTATION_END_DEFLECTIONS"]
-
-
-def din_minimum_transition_length(speed: float) -> float:
-    """Minimal length of a transition section L = 0.5 V [m], eq. (1), DIN EN 16432-2.
-
-    Parameters
-    ----------
-    speed : maximal line speed V [m/s]
-    """
-    if not speed > 0:
-        raise ValueError("speed: must be positive")
-    return 0.5 * speed
-
-
-def hbl_bedding_modulus(e1: float, e2: float, h1: float) -> float:
-    """Equivalent bedding modulus of a bound layer on the subgrade [N/m^3], eq. (14).
-
-    Parameters
-    ----------
-    e1 : modulus of the bound layer (HBL) [Pa]
-    e2 : modulus of the frost-protection layer and subgrade [Pa]
-    h1 : thickness of the bound layer [m]
-
-    Notes
-    -----
-    Eq. (14): k = E2 / (0.9 h1 (E1/E2)^(1/3)), multi-layer theory (Freudenstein 2020a);
-    10000 / 100 N/mm^2 and 150 mm give 0.16 N/mm^3.
-    """
-    return e2 / (0.9 * h1 * (e1 / e2) ** (1.0 / 3.0))
 
 
 # --- rail-seat stiffness design, §6.5.2 -------------------------------------------------
@@ -94,9 +70,6 @@ def point_load_deflection(pad_stiffness: float, bedding_modulus: float,
     Self-weight first, then the point load over the seat in the middle of the track;
     the deflection is the difference (eq. 15).
     """
-    from .static.equilibrium import loaded_equilibrium, self_weight_equilibrium
-    from .track.assembly import ModelOptions, build_track
-
     system = build_track(uniform_track(pad_stiffness, bedding_modulus, template),
                          ModelOptions(elements_per_bay=1))
     lay = system.layout

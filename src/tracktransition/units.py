@@ -14,7 +14,11 @@ from typing import Annotated, Any
 
 from pydantic import BeforeValidator, PlainSerializer
 
-__all__ = ["Quantity", "QuantitySpec", "to_si", "format_quantity", "quantity_spec"]
+__all__ = ["Quantity", "QuantitySpec", "to_si", "format_quantity", "quantity_spec",
+           "speed_from", "traffic_axles_from", "AXLE_LOAD_TONNES"]
+
+#: Axle load that converts axle loads to gross tonnes (§6.1.2) [t].
+AXLE_LOAD_TONNES = 19.5
 
 
 @lru_cache(maxsize=1)
@@ -81,11 +85,28 @@ def speed_from(value: Any) -> float:
         v = float(value) / 3.6 if not isinstance(value, bool) else None
     except (TypeError, ValueError):
         v = None
+    if v is None and isinstance(value, str) and value.strip().endswith("km/h"):
+        # "300 km/h" is exactly the bare 300: both divided by 3.6
+        v = to_si(value.strip()[:-4] + " m/s", "m/s") / 3.6
     if v is None:
         v = to_si(value, "m/s")
     if not v > 0:
         raise ValueError("must be positive")
     return v
+
+
+def traffic_axles_from(value) -> float:
+    """Traffic [axle loads]: a bare number is axle loads, else a mass ('80 MGT') at
+    :data:`AXLE_LOAD_TONNES` per axle. ValueError when it is not positive."""
+    try:
+        n = float(value) if not isinstance(value, bool) else None
+    except (TypeError, ValueError):
+        n = None
+    if n is None:
+        n = to_si(value, "kg") / (AXLE_LOAD_TONNES * 1e3)
+    if not n > 0:
+        raise ValueError("must be positive")
+    return n
 
 
 def format_quantity(value: float, spec: QuantitySpec) -> str:

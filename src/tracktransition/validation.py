@@ -8,10 +8,22 @@ writes them into ``docs/validation.md``; the tests assert the same tolerances.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 
 import numpy as np
+from scipy.optimize import brentq
+
+from .design_rules import hbl_bedding_modulus, pad_stiffness_for_deflection, point_load_deflection
+from .dynamics.run import run_pass
+from .dynamics.setup import PassOptions, PassScenario
+from .evaluation.wheel_rail import pass_summary
+from .inputs import load_design, load_vehicle
+from .static.stiffness import track_stiffness
+from .track.assembly import build_track
+from .track.ballast import zhai_ballast_mass, zhai_ballast_mass_as_printed
+from .track.components import AuxiliaryRail, UnderSleeperPad
+from .track.layout import resolve_layout
 
 __all__ = ["Check", "static_checks", "noted_deviations", "implied_usp_factor",
            "dynamic_checks", "convergence_study", "algorithm_agreement",
@@ -50,10 +62,6 @@ class Check:
 
 @lru_cache(maxsize=None)
 def _stiffness(design_name: str):
-    from .io.files import load_design
-    from .static.stiffness import track_stiffness
-    from .track.assembly import build_track
-
     system = build_track(load_design(design_name))
     return system, track_stiffness(system)
 
@@ -106,8 +114,6 @@ def _table_6_5() -> list[Check]:
 
 
 def _table_6_6() -> list[Check]:
-    from .design_rules import pad_stiffness_for_deflection, point_load_deflection
-
     g = "Table 6-6 (point load on uniform track, §6.5.2)"
     rows = (("subsection 3", 48e6, 1.0e8, 1.16), ("subsection 2", 38e6, 1.0e8, 1.30),
             ("subsection 1", 28e6, 1.6e8, 1.44))
@@ -124,8 +130,6 @@ def _table_6_6() -> list[Check]:
 
 
 def _eq14() -> list[Check]:
-    from .design_rules import hbl_bedding_modulus
-
     k = hbl_bedding_modulus(1.0e10, 1.0e8, 0.15)
     return [Check("eq. (14) HBL bedding modulus", "E1 = 10000, E2 = 100 N/mm^2, h1 = 150 mm",
                   "N/mm^3", k / 1e9, 0.16, 0.01)]
@@ -138,8 +142,6 @@ def static_checks() -> list[Check]:
 
 def noted_deviations() -> list[Check]:
     """Numbers shown for what they reveal, not asserted (tolerance None)."""
-    from .track.ballast import zhai_ballast_mass, zhai_ballast_mass_as_printed
-
     a = math.radians(35.0)
     prism = 0.6 * (1.04 + 2 * 0.35 * math.tan(a)) * 0.35 * 1800.0
     out = [Check("eq. (30) ballast vibrating mass (Appendix 3-3 track)",
@@ -166,15 +168,6 @@ def implied_usp_factor(design_name: str, seat: int, aim: float) -> float:
     Shows how far the USP model of the dissertation must have differed from
     bedding modulus x half-sleeper area for its Table 6-8 pads to meet their aim.
     """
-    from dataclasses import replace
-
-    from scipy.optimize import brentq
-
-    from .io.files import load_design
-    from .model.design import UnderSleeperPad
-    from .static.stiffness import track_stiffness
-    from .track.assembly import build_track
-
     design = load_design(design_name)
 
     def deflection(f):
@@ -193,12 +186,6 @@ def implied_usp_factor(design_name: str, seat: int, aim: float) -> float:
 def _pass(design_name: str, vehicle: str, kmh: float, direction: str, algorithm: str = "newmark",
           dt: float | None = None, ne: int = 1, monitor: tuple | None = None,
           without_aux: bool = False, rest: float = 1e-3, modes: float | None = None):
-    from dataclasses import replace
-
-    from .dynamics.run import PassOptions, PassScenario, run_pass
-    from .io.files import load_design, load_vehicle
-    from .model.design import AuxiliaryRail
-
     d = load_design(design_name)
     if without_aux:
         d = replace(d, components=[c for c in d.components if not isinstance(c, AuxiliaryRail)])
@@ -209,7 +196,7 @@ def _pass(design_name: str, vehicle: str, kmh: float, direction: str, algorithm:
 
 
 def _df(r) -> float:
-    return r.summary()["dynamic_factor_percent"]
+    return pass_summary(r).dynamic_factor_percent
 
 
 def algorithm_agreement(design_name: str = "step-20-200", modal: bool = False) -> float:
@@ -266,10 +253,10 @@ def dynamic_checks() -> list[Check]:
         r = _pass("standard", "P", kmh, "B")
         out.append(Check(g, f"P-{kmh:.0f}-B-S dynamic factor", "%", _df(r), ref, 0.6, mode="abs"))
     r = _pass("standard", "P", 300.0, "B")
-    out.append(Check(g, "P-300-B-S smallest force", "kN", r.summary()["min_wrc_force_kN"], 93.1,
+    out.append(Check(g, "P-300-B-S smallest force", "kN", pass_summary(r).min_wrc_force_kN, 93.1,
                      None))
     out.append(Check(g, "P-300-B-S dynamic loss factor", "%",
-                     r.summary()["dynamic_loss_factor_percent"], 2.6, 0.6, mode="abs"))
+                     pass_summary(r).dynamic_loss_factor_percent, 2.6, 0.6, mode="abs"))
     gr = _pass("standard", "G", 160.0, "B")
     out.append(Check(g, "G-160-B-S dynamic factor (below 1.5 %)", "%", _df(gr), 1.5, 0.0,
                      mode="below"))
@@ -294,12 +281,6 @@ def gaps_as_settlement_variant() -> list[Check]:
     The hanging sleepers then sag and close part of each gap under self-weight.
     Shown beside the default reading (the gaps open under self-weight, eq. 2).
     """
-    from dataclasses import replace
-
-    from .dynamics.run import PassOptions, PassScenario, run_pass
-    from .io.files import load_design, load_vehicle
-    from .track.layout import resolve_layout
-
     d = load_design("gaps-25-27")
     lay = resolve_layout(d)
     settlement = lay.initial_gap.copy()

@@ -24,7 +24,8 @@ import pytest
 from tracktransition.calibration import (
     calibrate, calibrated_design, hanging_suspected, moving_load_deflection,
 )
-from tracktransition.io.files import design_from_dict, design_to_toml
+from tracktransition.inputs import design_from_dict
+from tracktransition.io.files import design_to_toml
 from tracktransition.static import track_stiffness
 from tracktransition.track.assembly import assemble, build_track
 from tracktransition.track.layout import resolve_layout, with_subgrade_bedding
@@ -65,7 +66,7 @@ def with_profile(make, factor):
     """The design with E_f of every ballasted design seat scaled by factor(x)."""
     lay = resolve_layout(make())
     comps = []
-    for i in np.flatnonzero(lay.in_design & (lay.kind == 0)):
+    for i in np.flatnonzero(lay.in_design & lay.has_ballast):
         x = lay.x[i]
         comps.append({"type": "subgrade", "start": max(0.0, x - 0.3), "end": x + 0.3,
                       "bedding_modulus": float(lay.support_bedding[i] * factor(x))})

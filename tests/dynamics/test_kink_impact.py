@@ -11,7 +11,7 @@ import pytest
 
 from tracktransition.dynamics.impact import kink_impedance
 from tracktransition.dynamics.run import PassOptions, PassScenario, run_pass
-from tracktransition.io.files import design_from_dict, load_vehicle
+from tracktransition.inputs import design_from_dict, load_vehicle
 from tracktransition.track.assembly import build_track
 
 UNIFORM = tomllib.loads("""
@@ -46,7 +46,7 @@ def _max_force(track, speed, alpha):
     eta = alpha * np.clip(x - (xk - 30), 0.0, 30.0)           # downwards positive
     r = run_pass(PassScenario(d, load_vehicle("P"), speed, "B"),
                  PassOptions(irregularity=(x, eta)))
-    return 1e3 * r.summary()["max_wrc_force_kN"]
+    return float(r.force[r.evaluated].max())
 
 
 def test_force_at_a_kink_grows_with_the_velocity_change_alone(track):

@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from tracktransition.dynamics.run import PassOptions, PassScenario, run_pass
-from tracktransition.model.design import Design, Pad, Sleeper, SpringSection, SpringSupport
+from tracktransition.model.design import Design, Pad, Sleeper, SpringSupport
+from tracktransition.track.sections import SpringSection
 from tracktransition.model.vehicle import Vehicle
 from tracktransition.static import self_weight_equilibrium
 from tracktransition.track.assembly import build_track

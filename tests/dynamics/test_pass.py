@@ -6,7 +6,7 @@ import pytest
 from tracktransition.dynamics.run import (
     PassInputError, PassOptions, PassScenario, case_name, run_pass,
 )
-from tracktransition.io.files import load_design, load_vehicle
+from tracktransition.inputs import load_design, load_vehicle
 
 
 @pytest.fixture(scope="module")
@@ -46,15 +46,6 @@ def test_peak_sleeper_forces_one_cycle_per_axle(run_p300):
     assert np.all(peak < 0.6 * r.static_wheel_load)
 
 
-def test_summary_keys(run_p300):
-    s = run_p300.summary()
-    for k in ("case", "static_wheel_load_kN", "max_wrc_force_kN", "min_wrc_force_kN",
-              "dynamic_factor_percent", "dynamic_loss_factor_percent", "cv_percent"):
-        assert k in s
-    assert s["dynamic_factor_percent"] == pytest.approx(
-        100 * (s["max_wrc_force_kN"] / s["static_wheel_load_kN"] - 1))
-
-
 @pytest.mark.parametrize("kw, words", [
     ({"speed": 0.0}, "speed"),
     ({"speed": -3.0}, "speed"),
@@ -68,7 +59,7 @@ def test_bad_scenarios(kw, words):
 
 
 def test_vehicle_longer_than_the_track():
-    from tracktransition.io.files import design_from_dict
+    from tracktransition.inputs import design_from_dict
 
     short = design_from_dict({"sections": [{"type": "ballasted", "length": "12 m",
                                             "pad": {"stiffness": "65 kN/mm"}}]})
@@ -95,13 +86,13 @@ def test_result_does_not_depend_on_the_kernel_chunks(monkeypatch):
     """The kernel keeps no stale per-step scratch between steps: a velocity left from an
     earlier step once reached the damping of a gap element outside the solved range
     and made L123_U2 diverge after its first settlement increment."""
-    import tracktransition.settlement.longterm as lt
+    import tracktransition.longterm.loop as lt
 
     seen = []
     real = lt.run_pass
     monkeypatch.setattr(lt, "run_pass", lambda sc, *a, **kw: seen.append(sc) or real(sc, *a, **kw))
     lt.run_longterm(load_design("L123_U2"), load_vehicle("P"), 300 / 3.6, "S",
-                    lt.SettlementOptions(traffic_axles=8))
+                    lt.LongTermOptions(traffic_axles=8))
     sc = seen[1]                       # the track after one pass of settlement
     assert sc.settlement.max() > 1e-4
     a = run_pass(sc, PassOptions(chunk=1))

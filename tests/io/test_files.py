@@ -3,7 +3,8 @@ import tomllib
 import pytest
 
 from tracktransition import catalog
-from tracktransition.io.files import InputError, design_from_dict, design_to_toml, load_design
+from tracktransition.inputs import InputError, design_from_dict, load_design
+from tracktransition.io.files import design_to_toml
 
 EXPECTED = {"no-intervention", "standard", "benchmark", "SS", "SL", "FS", "L12", "L123",
             "L1234", "L123_U", "L123_U2", "scenario-1", "scenario-2", "scenario-3",

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from tracktransition.calibration import calibrate
-from tracktransition.io.files import InputError, design_from_dict
+from tracktransition.inputs import InputError, design_from_dict
 from tracktransition.io.measurements import (
     CALIBRATION_COLUMNS, read_measurement_csv, write_calibration_csv,
 )

@@ -4,7 +4,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from tracktransition.io.files import InputError, design_from_dict
+from tracktransition.inputs import InputError, design_from_dict
 from tracktransition.track.layout import resolve_layout
 
 
@@ -77,7 +77,7 @@ section_st = st.one_of(
 @st.composite
 def valid_designs(draw):
     secs = draw(st.lists(section_st, min_size=1, max_size=5))
-    from tracktransition.io.files import design_from_dict as build
+    from tracktransition.inputs import design_from_dict as build
 
     total = build({"sections": secs, "components": []}).length
     comps = []

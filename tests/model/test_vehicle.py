@@ -1,7 +1,7 @@
 import pytest
 
 from tracktransition import catalog
-from tracktransition.io.files import InputError, load_vehicle, vehicle_from_dict
+from tracktransition.inputs import InputError, load_vehicle, vehicle_from_dict
 
 
 @pytest.mark.parametrize("name, load", [("P", 95.6e3), ("G", 125.0e3), ("SIMPACK-coach", 95.0e3)])

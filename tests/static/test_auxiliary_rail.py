@@ -4,8 +4,8 @@ from dataclasses import replace
 
 import numpy as np
 
-from tracktransition.io.files import load_design
-from tracktransition.model.design import AuxiliaryRail
+from tracktransition.inputs import load_design
+from tracktransition.track.components import AuxiliaryRail
 from tracktransition.static import loaded_equilibrium, track_stiffness
 from tracktransition.track.assembly import build_track
 

@@ -6,9 +6,9 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from tracktransition.model.design import (
-    BallastedSection, Design, Pad, PrescribedGap, Sleeper, SpringSection, SpringSupport,
-)
+from tracktransition.model.design import Design, Pad, Sleeper, SpringSupport
+from tracktransition.track.components import PrescribedGap
+from tracktransition.track.sections import BallastedSection, SpringSection
 from tracktransition.static import (
     StaticConvergenceError, loaded_equilibrium, self_weight_equilibrium, solve_static,
     track_stiffness,
@@ -116,7 +116,7 @@ def test_a_wheel_closes_a_small_gap():
 
 
 def test_gaps_case_converges_within_a_bounded_number_of_iterations():
-    from tracktransition.io.files import load_design
+    from tracktransition.inputs import load_design
 
     system = build_track(load_design("gaps-25-27"))
     r = track_stiffness(system)

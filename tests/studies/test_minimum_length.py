@@ -3,18 +3,18 @@
 import numpy as np
 import pytest
 
-from tracktransition.io.files import load_design, load_vehicle
+from tracktransition.inputs import load_design, load_vehicle
 from tracktransition.studies.minimum_length import (
     din_en_16432_2_length, dynamic_factor_for_length, minimum_length, ramp_profile,
     ramp_settlement,
 )
-from tracktransition.track.layout import KIND_BALLASTED, resolve_layout
+from tracktransition.track.layout import resolve_layout
 
 
 def test_ramp_runs_from_the_slab_to_the_full_depth():
     lay = resolve_layout(load_design("ideal-transition"))
     s = ramp_settlement(lay, 10e-3, 30.0)
-    slab = lay.kind != KIND_BALLASTED
+    slab = ~lay.has_ballast
     assert np.all(s[slab] == 0.0)
     assert s.max() == pytest.approx(10e-3)
     ramp = (s > 0) & (s < 10e-3)
@@ -43,7 +43,7 @@ def test_rail_ramp_has_the_settlement_ramp_at_the_seats_and_sharp_kinks():
     lay = resolve_layout(load_design("ideal-transition"))
     x, eta = ramp_profile(lay, 10e-3, 30.0)
     s = ramp_settlement(lay, 10e-3, 30.0)
-    ballasted = lay.kind == KIND_BALLASTED
+    ballasted = lay.has_ballast
     assert np.allclose(np.interp(lay.x[ballasted], x, eta), s[ballasted], atol=1e-12)
     assert np.allclose(np.interp(lay.x[~ballasted], x, eta), 0.0)
     # the gradient jumps from 0 to dH/L within one sample: the kink is not rounded

@@ -3,12 +3,12 @@
 import json
 import os
 import signal
-import tomllib
 
 import numpy as np
 import pytest
 
-from tracktransition.studies.runner import gather, run_case, run_study
+from tracktransition.io.study_files import gather
+from tracktransition.studies.runner import run_case, run_study
 from tracktransition.studies.spec import StudyError, expand, load_study
 
 SMALL = {"name": "small", "kind": "pass", "designs": ["standard"], "vehicles": ["P"],
@@ -22,8 +22,7 @@ def test_product_of_lists_and_parameters():
     cases = expand(st)
     assert len(cases) == 2 * 2 * 2
     assert len({c.key for c in cases}) == 8
-    d = tomllib.loads(cases[1].design_toml)
-    assert d["sections"][0]["pad"]["stiffness"].startswith("70")
+    assert cases[1].design.sections[0].pad.stiffness == 70e6
 
 
 def test_minimum_length_cases_per_ramp_and_depth():
@@ -38,12 +37,11 @@ def test_minimum_length_cases_per_ramp_and_depth():
 
 def test_subsection_length_moves_the_components():
     c = expand(load_study("transition-length"))[0]       # x = 3 m
-    d = tomllib.loads(c.design_toml)
-    lengths = {s["name"]: s["length"] for s in d["sections"]}
-    assert lengths["subsection 1"] == lengths["subsection 3"] == "3 m"
-    aux = next(x for x in d["components"] if x["type"] == "auxiliary_rail")
+    lengths = {s.name: s.length for s in c.design.sections}
+    assert lengths["subsection 1"] == lengths["subsection 3"] == 3.0
+    aux = next(x for x in c.design.components if x.type == "auxiliary_rail")
     # 15 m over the three subsections before, 5 m into the ballastless track: kept
-    assert (aux["start"], aux["end"]) == ("51 m", "65 m")
+    assert (aux.start, aux.end) == (51.0, 65.0)
 
 
 @pytest.mark.parametrize("change, words", [

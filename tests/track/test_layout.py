@@ -1,7 +1,7 @@
 import numpy as np
 
-from tracktransition.io.files import load_design
-from tracktransition.track.layout import KIND_BALLASTED, KIND_BALLASTLESS, resolve_layout
+from tracktransition.inputs import load_design
+from tracktransition.track.layout import resolve_layout
 
 
 def seats_where(lay, mask):
@@ -20,10 +20,11 @@ def test_standard_layout_follows_the_dissertation(standard_design):
     # discontinuities at seats 87, 112 and 137 (§5.3, SPEC-NOTES)
     assert pad[86] == 65e6 and pad[87] == 60e6 and pad[111] == 60e6 and pad[112] == 40e6
     assert pad[136] == 40e6 and pad[137] == 27e6 and pad[161] == 27e6 and pad[162] == 22.5e6
-    kinds = dict(zip(lay.number, lay.kind))
-    assert kinds[161] == KIND_BALLASTED and kinds[162] == KIND_BALLASTLESS
+    ballast = dict(zip(lay.number, lay.has_ballast))
+    slab = dict(zip(lay.number, lay.slab_area > 0))
+    assert ballast[161] and not slab[161] and slab[162] and not ballast[162]
     hbl = lay.support_bedding > 1.2e8
-    assert list(seats_where(lay, hbl & (lay.kind == KIND_BALLASTED))) == list(range(145, 162))
+    assert list(seats_where(lay, hbl & lay.has_ballast)) == list(range(145, 162))
     aux = lay.aux_rails[0]
     assert list(lay.number[aux.seats]) == list(range(137, 169))
     glued = lay.settlement_factor == 0.0

@@ -5,8 +5,9 @@ import tomllib
 import numpy as np
 import pytest
 
-from tracktransition.io.files import InputError, design_from_dict, design_to_toml
-from tracktransition.model.design import SubgradeSupport
+from tracktransition.inputs import InputError, design_from_dict
+from tracktransition.io.files import design_to_toml
+from tracktransition.track.components import SubgradeSupport
 from tracktransition.static import track_stiffness
 from tracktransition.track.assembly import build_track
 from tracktransition.track.ballast import series, zhai_subgrade_stiffness
@@ -49,7 +50,7 @@ def test_component_sets_bedding_and_damping_of_the_ballasted_seats_in_range():
 def test_component_leaves_slab_seats_alone():
     full = {"type": "subgrade", "start": 0, "end": "24.5 m", "bedding_modulus": "0.05 N/mm^3"}
     lay, ref = resolve_layout(design([full])), resolve_layout(design())
-    slab = lay.kind == 1
+    slab = lay.slab_area > 0
     assert slab.any()
     assert np.array_equal(lay.support_bedding[slab], ref.support_bedding[slab])
     assert np.array_equal(lay.contact_k, ref.contact_k)

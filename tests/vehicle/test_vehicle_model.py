@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from tracktransition.io.files import load_vehicle
+from tracktransition.inputs import load_vehicle
 from tracktransition.vehicle.contact import hertz_constant, hertz_deflection, hertz_force
 from tracktransition.vehicle.model import build_vehicle, vehicle_static_state
 

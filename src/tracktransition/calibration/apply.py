@@ -6,8 +6,9 @@ import dataclasses
 
 import numpy as np
 
-from ..model.design import Design, SubgradeSupport
-from ..track.layout import KIND_BALLASTED, _in_range, resolve_layout
+from ..model.design import Design
+from ..track.components import SubgradeSupport
+from ..track.layout import in_range, resolve_layout
 from .identify import CalibrationResult
 
 __all__ = ["calibrated_design"]
@@ -51,7 +52,7 @@ def calibrated_design(design: Design, result: CalibrationResult,
         raise ValueError(f"result does not fit the design: {exc.args[0]}") from None
     if not np.allclose(lay.x[idx], result.x, atol=1e-6):
         raise ValueError("result does not fit the design: its seat positions differ")
-    cal = result.calibrated & (lay.kind[idx] == KIND_BALLASTED)
+    cal = result.calibrated & lay.has_ballast[idx]
     seats, idx = result.seats[cal], idx[cal]
     values = np.asarray(result.bedding_modulus, float)[cal]
     if significant_digits is not None:
@@ -77,5 +78,5 @@ def calibrated_design(design: Design, result: CalibrationResult,
 
 
 def _covered(lay, c: SubgradeSupport, seats: set[int]) -> bool:
-    m = _in_range(lay.x, c.start, c.end) & lay.in_design & (lay.kind == KIND_BALLASTED)
+    m = in_range(lay.x, c.start, c.end) & lay.in_design & lay.has_ballast
     return set(int(n) for n in lay.number[m]) <= seats

@@ -18,6 +18,7 @@ import scipy.sparse.linalg as spla
 from ..static.equilibrium import loaded_equilibrium, self_weight_equilibrium
 from ..static.newton import internal_forces, tangent_stiffness
 from ..track.assembly import TrackSystem
+from ..track.elements import element_states
 
 __all__ = ["MovingLoadDeflection", "moving_load_deflection"]
 
@@ -44,16 +45,12 @@ class MovingLoadDeflection:
 
 
 def _states(system: TrackSystem, U: np.ndarray, gap: np.ndarray):
-    """Contact activity (n, c) and fastening segments (nf, c) of displacement columns."""
-    b = system.ballast_dof
-    d = U[system.sleeper_dof] - np.where(b[:, None] >= 0, U[np.maximum(b, 0)], 0.0)
-    active = d >= gap[:, None]
-    segs = np.zeros((len(system.fast_rail_dof), U.shape[1]), int)
-    for ic, (dp, _fp) in enumerate(system.curves):
-        m = system.fast_curve == ic
-        dd = U[system.fast_rail_dof[m]] - U[system.fast_sleeper_dof[m]]
-        segs[m] = np.clip(np.searchsorted(dp, dd, side="right") - 1, 0, len(dp) - 2)
-    return active, segs
+    """Contact closure (n, c) and fastening segments (nf, c) of displacement columns."""
+    el = system.with_gap(gap)
+    closed = np.zeros((len(el.c_s), U.shape[1]), np.bool_)
+    segs = np.zeros((len(el.f_r), U.shape[1]), np.int64)
+    element_states(np.ascontiguousarray(U), el, closed, segs)
+    return closed, segs
 
 
 def moving_load_deflection(system: TrackSystem, index: np.ndarray, load: float,
@@ -90,7 +87,8 @@ def moving_load_deflection(system: TrackSystem, index: np.ndarray, load: float,
     params = np.zeros(0, int) if params is None else np.asarray(params, int)
     cache: dict = {}
     base = self_weight_equilibrium(system, cache=cache)
-    _, _, _, (active0, _, segs0) = internal_forces(system, base.u, base.gap_input)
+    st0 = internal_forces(system, base.u, base.gap_input)
+    active0, segs0 = st0.closed == 1, st0.segments
     lu = spla.splu(tangent_stiffness(system, base.u, base.gap_input))
     F = np.zeros((system.n_dof, len(index)))
     for c, i in enumerate(index):

@@ -22,11 +22,10 @@ from typing import Literal
 
 import numpy as np
 
-from ..model.design import BoundLayer, Design
+from ..model.design import Design
 from ..track.assembly import ModelOptions, assemble
-from ..track.layout import (
-    KIND_BALLASTED, SeatLayout, _in_range, resolve_layout, with_subgrade_bedding,
-)
+from ..track.components import BoundLayer
+from ..track.layout import SeatLayout, in_range, resolve_layout, with_subgrade_bedding
 from .forward import moving_load_deflection
 from .schemes import METHODS, Problem
 
@@ -124,7 +123,7 @@ def _check_inputs(layout: SeatLayout, idx: np.ndarray, deflection, wheel_load: f
     if bad.any():
         raise ValueError(f"deflection at rail seat {seats[bad][0]}: must be a positive "
                          f"(downward) deflection [m], got {w[bad][0]!r}")
-    if not (layout.kind[idx] == KIND_BALLASTED).any():
+    if not layout.has_ballast[idx].any():
         raise ValueError("measured: no measured seat is on ballasted track, so there is no "
                          "subgrade to calibrate")
     return w
@@ -135,7 +134,7 @@ def _support_group(design: Design, layout: SeatLayout) -> np.ndarray:
     group = layout.section.astype(np.int64)
     for c in design.components:
         if isinstance(c, BoundLayer):
-            group = 2 * group + _in_range(layout.x, c.start, c.end)
+            group = 2 * group + in_range(layout.x, c.start, c.end)
     return group
 
 
@@ -276,7 +275,7 @@ def calibrate(design: Design, measured, deflection, wheel_load: float,
     wm = _check_inputs(layout, idx, deflection, wheel_load)
     order = np.argsort(layout.number[idx])
     idx, wm = idx[order], wm[order]
-    rows = np.flatnonzero(layout.kind[idx] == KIND_BALLASTED)
+    rows = np.flatnonzero(layout.has_ballast[idx])
     params = idx[rows]
     rail = design.rail
 

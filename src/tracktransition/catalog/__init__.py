@@ -11,7 +11,10 @@ from importlib import resources
 
 __all__ = ["KINDS", "names", "read", "text"]
 
-KINDS = ("designs", "vehicles", "rails", "fastenings", "load_paths", "studies")
+KINDS = ("designs", "vehicles", "rails", "fastenings", "load_paths", "studies", "reference")
+#: What one entry of each kind is called in messages.
+ENTRY = {"designs": "design", "vehicles": "vehicle", "rails": "rail", "fastenings": "fastening",
+         "load_paths": "load path", "studies": "study", "reference": "reference table"}
 
 
 def _folder(kind: str):
@@ -29,7 +32,7 @@ def text(kind: str, name: str) -> str:
     """The TOML text of an entry; KeyError naming the known entries if absent."""
     f = _folder(kind) / f"{name}.toml"
     if not f.is_file():
-        raise KeyError(f"unknown {kind[:-1]} {name!r}; known: {', '.join(names(kind))}")
+        raise KeyError(f"unknown {ENTRY[kind]} {name!r}; known: {', '.join(names(kind))}")
     return f.read_text(encoding="utf-8")
 
 

@@ -1,26 +1,68 @@
-"""Numba kernels of the time integrators: arrays and scalars only.
+"""Numba kernels shared by the time integrators, and the records they take.
 
-With ``NUMBA_DISABLE_JIT=1`` the same functions run as plain Python (slowly), for
-debugging.
+Kernels take arrays and scalars only, grouped into a few named tuples (numba reads
+their fields as struct members): :class:`Motion` (where the wheels are), :class:`Wheels`
+(the rail as the wheels meet it), :class:`Monitor` (what is recorded besides the wheels)
+and :class:`Outputs` (the histories of one chunk of steps). The non-linear track
+elements come from :mod:`tracktransition.track.elements`. With
+``NUMBA_DISABLE_JIT=1`` the same functions run as plain Python (slowly), for debugging.
 """
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 from numba import njit
+
+__all__ = ["Motion", "Wheels", "Monitor", "Outputs", "OK", "DIVERGED", "CONTACT_FAILED",
+           "NONLINEAR_FAILED"]
 
 # status codes returned by the step loops
 OK, DIVERGED, CONTACT_FAILED, NONLINEAR_FAILED = 0, 1, 2, 3
 
 
-@njit(cache=True)
-def csr_matvec(indptr, indices, data, x, out):
-    """out = A x for a CSR matrix."""
-    for i in range(len(indptr) - 1):
-        s = 0.0
-        for k in range(indptr[i], indptr[i + 1]):
-            s += data[k] * x[indices[k]]
-        out[i] = s
+class Motion(NamedTuple):
+    """The vehicle's path: x_lead(t) = x_lead0 + sgn (speed t - offset)."""
+
+    speed: float            #: [m/s]
+    sgn: float              #: +1 towards +x, -1 towards -x
+    x_lead0: float          #: leading wheel at t = 0 [m]
+    offsets: np.ndarray     #: distance of each wheel behind the leading one [m]
+    hertz_g: np.ndarray     #: Hertz constant G of each wheel [m/N^(2/3)]
+
+
+class Wheels(NamedTuple):
+    """The main rail as the wheels meet it."""
+
+    rail_x: np.ndarray      #: node positions [m]
+    rail_dof: np.ndarray    #: unknown of rail DoF 2k (deflection), 2k+1 (slope)
+    ei: float               #: bending stiffness [N m^2]
+    irr_x: np.ndarray       #: irregularity profile positions [m] (may be empty)
+    irr_y: np.ndarray       #: irregularity, down + [m]
+
+
+class Monitor(NamedTuple):
+    """What is recorded of the track: monitored seats and the peak contact forces."""
+
+    sleeper: np.ndarray     #: unknown of each monitored sleeper
+    ballast: np.ndarray     #: unknown of its ballast mass (-1: none)
+    element: np.ndarray     #: rail element over it (-1: no moment, as with a modal rail)
+    seat_x: np.ndarray      #: position of every seat [m]
+    peak: np.ndarray        #: peak sleeper-support force under each wheel (n_seat, n_w) [N]
+
+
+class Outputs(NamedTuple):
+    """Histories of a chunk of steps: (steps, wheels) and (steps, monitored seats)."""
+
+    P: np.ndarray           #: wheel-rail force [N]
+    uw: np.ndarray          #: wheel displacement [m]
+    aw: np.ndarray          #: wheel acceleration [m/s^2]
+    xw: np.ndarray          #: wheel position [m]
+    us: np.ndarray          #: sleeper displacement [m]
+    ub: np.ndarray          #: ballast displacement [m]
+    M: np.ndarray           #: rail moment over the seat [N m]
+    it: np.ndarray          #: iterations per step [-]
 
 
 @njit(cache=True)
@@ -46,62 +88,6 @@ def band_solve(lrow, lcol, rhs, out):
         for k in range(1, k1 + 1):
             s -= lcol[i, k] * out[i + k]
         out[i] = s / lcol[i, 0]
-
-
-@njit(cache=True)
-def curve_force(d, cd, cf, c0, c1):
-    """Piecewise-linear curve (points c0..c1-1 of cd, cf), end segments extended.
-
-    Returns (force, slope).
-    """
-    j = c0
-    while j < c1 - 2 and d >= cd[j + 1]:
-        j += 1
-    slope = (cf[j + 1] - cf[j]) / (cd[j + 1] - cd[j])
-    return cf[j] + slope * (d - cd[j]), slope
-
-
-@njit(cache=True)
-def track_nonlinear(u, v, c_s, c_b, c_k, c_c, c_gap, f_r, f_s, f_ref, f_c0, f_c1, cd, cf,
-                    subtract_reference, freeze, state, g, fc, ff):
-    """Forces of the sleeper-support contacts (eq. 2) and auxiliary fastenings.
-
-    Contact: F = k (d - gap) + c d' while d = u_s - u_b >= gap, never pulling (F >= 0).
-    ``state[i]`` (1 closed, 0 open) is set from that rule, or with ``freeze`` taken as
-    given, so that an implicit step's iterations do not chatter across the jump of the
-    damping force where the gap closes; a frozen closed contact keeps its linear law.
-    With ``subtract_reference`` the reference linear part that the implicit matrix
-    holds (contact closed: k d + c d'; fastening: f_ref d) is taken off, so ``g`` is
-    the pseudo-force that corrects it. ``fc`` gets the contact forces (>= 0).
-    """
-    g[:] = 0.0
-    for i in range(c_s.shape[0]):
-        s, b = c_s[i], c_b[i]
-        d = u[s]
-        dv = v[s]
-        if b >= 0:
-            d -= u[b]
-            dv -= v[b]
-        f = c_k[i] * (d - c_gap[i]) + c_c[i] * dv
-        if not freeze:
-            state[i] = 1 if (d >= c_gap[i] and f > 0.0) else 0
-        if state[i] == 0:
-            f = 0.0
-        fc[i] = f if f > 0.0 else 0.0
-        if subtract_reference:
-            f -= c_k[i] * d + c_c[i] * dv
-        g[s] += f
-        if b >= 0:
-            g[b] -= f
-    for i in range(f_r.shape[0]):
-        r, s = f_r[i], f_s[i]
-        d = u[r] - u[s]
-        f, _ = curve_force(d, cd, cf, f_c0[i], f_c1[i])
-        ff[i] = f
-        if subtract_reference:
-            f -= f_ref[i] * d
-        g[r] += f
-        g[s] -= f
 
 
 @njit(cache=True)
@@ -190,8 +176,14 @@ def solve_contact(d0, A, G, p):
 
 
 @njit(cache=True)
-def wheel_geometry(xw, rail_x, rail_dof, cols, col_lo, irr_x, irr_y, ei, shape, dofs, rnum,
-                   crail, cloc, eta):
+def wheel_positions(t1, motion, xw):
+    """Positions of the wheels at time t1 [m]."""
+    for j in range(xw.shape[0]):
+        xw[j] = motion.x_lead0 + motion.sgn * (motion.speed * t1 - motion.offsets[j])
+
+
+@njit(cache=True)
+def wheel_geometry(xw, wheels, cols, col_lo, shape, dofs, rnum, crail, cloc, eta):
     """Shape functions, rail DoFs, rail compliance matrix and irregularity per wheel.
 
     ``cols[r]`` holds column r of the implicit matrix's inverse (main-rail DoF r) on
@@ -204,13 +196,13 @@ def wheel_geometry(xw, rail_x, rail_dof, cols, col_lo, irr_x, irr_y, ei, shape, 
     nw = xw.shape[0]
     w = cols.shape[1]
     for j in range(nw):
-        e, xi, l = rail_element(xw[j], rail_x)
+        e, xi, l = rail_element(xw[j], wheels.rail_x)
         hermite4(xi, l, shape[j])
-        cloc[j] = l**3 * xi**3 * (1.0 - xi) ** 3 / (3.0 * ei)
+        cloc[j] = l**3 * xi**3 * (1.0 - xi) ** 3 / (3.0 * wheels.ei)
         for a in range(4):
             rnum[j, a] = 2 * e + a
-            dofs[j, a] = rail_dof[2 * e + a]
-        eta[j] = interp(xw[j], irr_x, irr_y)
+            dofs[j, a] = wheels.rail_dof[2 * e + a]
+        eta[j] = interp(xw[j], wheels.irr_x, wheels.irr_y)
     for j in range(nw):
         for k in range(nw):
             c = 0.0
@@ -224,42 +216,27 @@ def wheel_geometry(xw, rail_x, rail_dof, cols, col_lo, irr_x, irr_y, ei, shape, 
 
 
 @njit(cache=True)
-def add_columns(u, cols, col_lo, shape, rnum, dp):
-    """u += A^-1 sum_j N_j dp_j with the windowed columns."""
-    w = cols.shape[1]
-    n = u.shape[0]
-    for j in range(dp.shape[0]):
-        if dp[j] == 0.0:
-            continue
-        for a in range(4):
-            r = rnum[j, a]
-            c = shape[j, a] * dp[j]
-            lo = col_lo[r]
-            hi = lo + w if lo + w < n else n
-            for q in range(lo, hi):
-                u[q] += c * cols[r, q - lo]
-
-
-@njit(cache=True)
-def record(k, xw, P, uw, aw, u, mon_s, mon_b, mon_e, rail_dof, rail_x, ei, fc, seat_x,
-           peak, s0, s1, out_P, out_uw, out_aw, out_xw, out_us, out_ub, out_M):
+def record(k, xw, P, uw, aw, u, wheels, mon, fc, s0, s1, out):
+    """Write step k of the histories; raise the peak contact forces of seats s0..s1."""
     nw = xw.shape[0]
     for j in range(nw):
-        out_P[k, j] = P[j]
-        out_uw[k, j] = uw[j]
-        out_aw[k, j] = aw[j]
-        out_xw[k, j] = xw[j]
-    for m in range(mon_s.shape[0]):
-        out_us[k, m] = u[mon_s[m]]
-        out_ub[k, m] = u[mon_b[m]] if mon_b[m] >= 0 else 0.0
-        e = mon_e[m]
+        out.P[k, j] = P[j]
+        out.uw[k, j] = uw[j]
+        out.aw[k, j] = aw[j]
+        out.xw[k, j] = xw[j]
+    rail_x, rail_dof = wheels.rail_x, wheels.rail_dof
+    for m in range(mon.sleeper.shape[0]):
+        out.us[k, m] = u[mon.sleeper[m]]
+        out.ub[k, m] = u[mon.ballast[m]] if mon.ballast[m] >= 0 else 0.0
+        e = mon.element[m]
         if e < 0:  # not available (modal rail)
-            out_M[k, m] = np.nan
+            out.M[k, m] = np.nan
             continue
         l = rail_x[e + 1] - rail_x[e]
         curv = ((-6.0 / l**2) * u[rail_dof[2 * e]] + (-4.0 / l) * u[rail_dof[2 * e + 1]]
                 + (6.0 / l**2) * u[rail_dof[2 * e + 2]] + (-2.0 / l) * u[rail_dof[2 * e + 3]])
-        out_M[k, m] = -ei * curv
+        out.M[k, m] = -wheels.ei * curv
+    seat_x, peak = mon.seat_x, mon.peak
     for i in range(s0, s1):
         best, jb = 1e300, 0
         for j in range(nw):
@@ -268,8 +245,6 @@ def record(k, xw, P, uw, aw, u, mon_s, mon_b, mon_e, rail_dof, rail_x, ei, fc, s
                 best, jb = dx, j
         if fc[i] > peak[i, jb]:
             peak[i, jb] = fc[i]
-
-
 @njit(cache=True)
 def band_solve_local(lrow, lcol, rhs, out, lo, hi, eps):
     """Solve L L^T x = rhs for a right-hand side that vanishes outside [lo, hi).
@@ -323,7 +298,6 @@ def band_solve_local(lrow, lcol, rhs, out, lo, hi, eps):
     start = i if i > 0 else 0
     return start, end
 
-
 @njit(cache=True)
 def seat_range(c_s, lo, hi):
     """Seats whose sleeper DoF lies in [lo, hi) (sleeper DoFs increase with the seat)."""
@@ -345,363 +319,19 @@ def seat_range(c_s, lo, hi):
             b_ = m
     return s0, a
 
-
 @njit(cache=True)
-def nonlinear_local(u, v, c_s, c_b, c_k, c_c, c_gap, f_r, f_s, f_ref, f_c0, f_c1, cd, cf,
-                    s0, s1, q0, q1, freeze, state, gc, gf, g, fc, ff):
-    """Pseudo-forces of the non-linear elements of seats s0..s1 (contacts) and
-    fastenings q0..q1, updated in place in g; returns the largest change [N].
-
-    Contact: F = k (d - gap) + c d' while d = u_s - u_b >= gap, never pulling (F >= 0).
-    ``state[i]`` (1 closed, 0 open) is set from that rule, or with ``freeze`` taken as
-    given, so that the iterations of a step do not chatter across the jump of the
-    damping force where a gap closes; a frozen closed contact keeps its linear law.
-    The pseudo-force is the element force less the reference linear part that the
-    implicit matrix holds (contact closed: k d + c d'; fastening: f_ref d).
-    """
-    dmax = 0.0
-    for i in range(s0, s1):
-        s, b = c_s[i], c_b[i]
-        d = u[s]
-        dv = v[s]
-        if b >= 0:
-            d -= u[b]
-            dv -= v[b]
-        f = c_k[i] * (d - c_gap[i]) + c_c[i] * dv
-        if not freeze:
-            state[i] = 1 if (d >= c_gap[i] and f > 0.0) else 0
-        if state[i] == 0:
-            f = 0.0
-        fc[i] = f if f > 0.0 else 0.0
-        f -= c_k[i] * d + c_c[i] * dv
-        delta = f - gc[i]
-        if delta != 0.0:
-            g[s] += delta
-            if b >= 0:
-                g[b] -= delta
-            gc[i] = f
-            if abs(delta) > dmax:
-                dmax = abs(delta)
-    for i in range(q0, q1):
-        r, s = f_r[i], f_s[i]
-        d = u[r] - u[s]
-        f, _ = curve_force(d, cd, cf, f_c0[i], f_c1[i])
-        ff[i] = f
-        f -= f_ref[i] * d
-        delta = f - gf[i]
-        if delta != 0.0:
-            g[r] += delta
-            g[s] -= delta
-            gf[i] = f
-            if abs(delta) > dmax:
-                dmax = abs(delta)
-    return dmax
-
-
-@njit(cache=True)
-def newmark_run(i0, i1, dt, speed, sgn, xlead0, offsets, G,
-                lrow, lcol, cols, col_lo, KMC_ip, KMC_ix, K_d, M_d, C_d, fg,
-                c_s, c_b, c_k, c_c, c_gap, f_r, f_s, f_ref, f_c0, f_c1, cd, cf,
-                rail_x, rail_dof, ei,
-                Kvi, Mv, Cv, fv, Bv, Cw, irr_x, irr_y, tol_g, eps, eps_rest, max_iter,
-                u, v, a, uv, vv, av, P, g, gc, gf, fc, ff, cstate, active,
-                mon_s, mon_b, mon_e, seat_x, peak,
-                out_P, out_uw, out_aw, out_xw, out_us, out_ub, out_M, out_it):
-    """Newmark average acceleration (eqs. 4-5, beta = 1/4, gamma = 1/2), steps i0..i1.
-
-    Incremental form K^ du = f - g - K u + M (4/dt v + a) + C v + N^T P, solved only
-    over the part of the track that moves (:func:`band_solve_local`); ``active``
-    holds that DoF range between calls. Per step one band solve with the wheel-rail
-    forces and pseudo-forces of the last step; the wheel-rail forces by Newton with
-    the exact local compliances of vehicle and rail, the track's response to their
-    change added from the windowed columns of the inverse (linear superposition);
-    further solves only where a non-linear element's pseudo-force moved by more than
-    ``tol_g`` (a gap opening or closing). Returns (status, step).
-    """
+def add_columns(u, cols, col_lo, shape, rnum, dp):
+    """u += A^-1 sum_j N_j dp_j with the windowed columns."""
+    w = cols.shape[1]
     n = u.shape[0]
-    nv = uv.shape[0]
-    nw = offsets.shape[0]
-    bw = lrow.shape[1] - 1
-    wcol = cols.shape[1]
-    c0, c1, c2 = 4.0 / dt**2, 2.0 / dt, 4.0 / dt
-    rt = np.zeros(n)
-    rhs = np.zeros(n)
-    du = np.zeros(n)
-    vt = np.zeros(n)
-    xw = np.empty(nw)
-    shape = np.empty((nw, 4))
-    dofs = np.empty((nw, 4), np.int64)
-    rnum = np.empty((nw, 4), np.int64)
-    crail = np.empty((nw, nw))
-    cloc = np.empty(nw)
-    eta = np.empty(nw)
-    A = np.empty((nw, nw))
-    d0 = np.empty(nw)
-    pn = np.empty(nw)
-    dp = np.empty(nw)
-    rv = np.empty(nv)
-    uv0 = np.empty(nv)
-    w0 = np.empty(nw)
-    uvn = np.empty(nv)
-    for i in range(i0, i1):
-        t1 = (i + 1) * dt
-        for j in range(nw):
-            xw[j] = xlead0 + sgn * (speed * t1 - offsets[j])
-        wheel_geometry(xw, rail_x, rail_dof, cols, col_lo, irr_x, irr_y, ei, shape, dofs, rnum,
-                       crail, cloc, eta)
-        lo, hi = active[0], active[1]
-        for j in range(nw):
-            for q in range(4):
-                if dofs[j, q] < lo:
-                    lo = dofs[j, q]
-                if dofs[j, q] + 1 > hi:
-                    hi = dofs[j, q] + 1
-        lo = lo - bw if lo - bw > 0 else 0
-        hi = hi + bw if hi + bw < n else n
-        for r in range(lo, hi):
-            sm = fg[r]
-            for q in range(KMC_ip[r], KMC_ip[r + 1]):
-                col = KMC_ix[q]
-                sm += -K_d[q] * u[col] + M_d[q] * (c2 * v[col] + a[col]) + C_d[q] * v[col]
-            rt[r] = sm
-        for p_ in range(nv):
-            s = fv[p_]
-            for q in range(nv):
-                s += Mv[p_, q] * (c0 * uv[q] + c2 * vv[q] + av[q]) + Cv[p_, q] * (c1 * uv[q] + vv[q])
-            rv[p_] = s
-        for p_ in range(nv):
-            s = 0.0
-            for q in range(nv):
-                s += Kvi[p_, q] * rv[q]
-            uv0[p_] = s
-        for j in range(nw):
-            s = 0.0
-            for q in range(nv):
-                s += Bv[j, q] * uv0[q]
-            w0[j] = s
-            for k in range(nw):
-                A[j, k] = Cw[j, k] + crail[j, k]
-            A[j, j] += cloc[j]
-        it = 0
-        converged = False
-        slo, shi = lo, hi
-        while it < max_iter:
-            it += 1
-            for k in range(slo, shi):
-                du[k] = 0.0
-            for r in range(lo, hi):
-                rhs[r] = rt[r] - g[r]
-            for j in range(nw):
-                for q in range(4):
-                    rhs[dofs[j, q]] += shape[j, q] * P[j]
-            slo, shi = band_solve_local(lrow, lcol, rhs, du, lo, hi, eps)
-            for j in range(nw):
-                r = 0.0
-                for q in range(4):
-                    r += shape[j, q] * (u[dofs[j, q]] + du[dofs[j, q]])
-                d = w0[j] - r - eta[j]
-                for k in range(nw):
-                    d += crail[j, k] * P[k]
-                d0[j] = d
-                pn[j] = P[j]
-            if not solve_contact(d0, A, G, pn):
-                return CONTACT_FAILED, i
-            for j in range(nw):
-                dp[j] = pn[j] - P[j]
-                P[j] = pn[j]
-                for q in range(4):
-                    c_lo = col_lo[rnum[j, q]]
-                    c_hi = c_lo + wcol if c_lo + wcol < n else n
-                    if c_lo < slo:
-                        for k in range(c_lo, slo):
-                            du[k] = 0.0
-                        slo = c_lo
-                    if c_hi > shi:
-                        for k in range(shi, c_hi):
-                            du[k] = 0.0
-                        shi = c_hi
-            add_columns(du, cols, col_lo, shape, rnum, dp)
-            for k in range(slo, shi):
-                u[k] += du[k]
-                vt[k] = c1 * du[k] - v[k]
-            s0, s1 = seat_range(c_s, slo, shi)
-            q0, q1 = seat_range(f_s, slo, shi)
-            dg = nonlinear_local(u, vt, c_s, c_b, c_k, c_c, c_gap, f_r, f_s, f_ref, f_c0, f_c1,
-                                 cd, cf, s0, s1, q0, q1, it > 1, cstate, gc, gf, g, fc, ff)
-            if dg <= tol_g:
-                converged = True
-                break
-            for k in range(slo, shi):
-                u[k] -= du[k]
-                vt[k] = 0.0  # the next iteration may cover less: no stale velocity
-        if not converged:
-            return NONLINEAR_FAILED, i
-        chk = 0.0
-        dmax = 0.0
-        for k in range(slo, shi):
-            an = c0 * du[k] - c2 * v[k] - a[k]
-            v[k] = vt[k]
-            a[k] = an
-            chk += abs(u[k])
-            if abs(du[k]) > dmax:
-                dmax = abs(du[k])
-        if not np.isfinite(chk) or chk > 1e3 * n:
-            return DIVERGED, i
-        # the track moves where the increment is above eps_rest of its largest; the
-        # rest comes to rest (the range follows the vehicle and leaves the wake behind)
-        new_lo, new_hi = shi, slo
-        for k in range(slo, shi):
-            if abs(du[k]) > eps_rest * dmax:
-                new_lo = k
-                break
-        for k in range(shi - 1, slo - 1, -1):
-            if abs(du[k]) > eps_rest * dmax:
-                new_hi = k + 1
-                break
-        if new_hi <= new_lo:
-            new_lo, new_hi = lo, hi
-        for k in range(min(active[0], slo), max(active[1], shi)):
-            if k < new_lo or k >= new_hi:
-                v[k] = 0.0
-                a[k] = 0.0
-                vt[k] = 0.0
-        active[0], active[1] = new_lo, new_hi
-        for p_ in range(nv):
-            s = uv0[p_]
-            for q in range(nv):
-                for j in range(nw):
-                    s -= Kvi[p_, q] * Bv[j, q] * P[j]
-            uvn[p_] = s
-        for p_ in range(nv):
-            an = c0 * (uvn[p_] - uv[p_]) - c2 * vv[p_] - av[p_]
-            vv[p_] = c1 * (uvn[p_] - uv[p_]) - vv[p_]
-            av[p_] = an
-            uv[p_] = uvn[p_]
-        for j in range(nw):
-            s1_, s2_ = 0.0, 0.0
-            for q in range(nv):
-                s1_ += Bv[j, q] * uv[q]
-                s2_ += Bv[j, q] * av[q]
-            w0[j] = s1_
-            eta[j] = s2_
-        s0, s1 = seat_range(c_s, slo, shi)
-        record(i - i0, xw, P, w0, eta, u, mon_s, mon_b, mon_e, rail_dof, rail_x, ei, fc,
-               seat_x, peak, s0, s1, out_P, out_uw, out_aw, out_xw, out_us, out_ub, out_M)
-        out_it[i - i0] = it
-    return OK, i1
+    for j in range(dp.shape[0]):
+        if dp[j] == 0.0:
+            continue
+        for a in range(4):
+            r = rnum[j, a]
+            c = shape[j, a] * dp[j]
+            lo = col_lo[r]
+            hi = lo + w if lo + w < n else n
+            for q in range(lo, hi):
+                u[q] += c * cols[r, q - lo]
 
-
-@njit(cache=True)
-def zhai_run(i0, i1, dt, speed, sgn, xlead0, offsets, G, psi, phi,
-             mrow, mcol, K_ip, K_ix, K_d, C_d, fg,
-             c_s, c_b, c_k, c_c, c_gap, f_r, f_s, f_ref, f_c0, f_c1, cd, cf,
-             rail_x, rail_dof, ei,
-             Mvi, Kv, Cv, fv, Bv, irr_x, irr_y, phim,
-             u, v, a, a_prev, uv, vv, av, av_prev, P, g, fc, ff, cstate,
-             mon_s, mon_b, mon_e, seat_x, peak,
-             out_P, out_uw, out_aw, out_xw, out_us, out_ub, out_M):
-    """Zhai's explicit method (eqs. 6-7), steps i0..i1; the first step (i = 0) with
-    psi = phi = 0. ``mrow, mcol``: band Cholesky factor of the mass matrix (diagonal:
-    bandwidth 0). With a modal rail, ``phim`` (n_rail_dof, n_modes) maps the first
-    n_modes unknowns to the rail's nodal DoFs; otherwise it has no columns and
-    ``rail_dof`` points at the rail DoFs directly."""
-    nm = phim.shape[1]
-    n = u.shape[0]
-    nv = uv.shape[0]
-    nw = offsets.shape[0]
-    rhs = np.empty(n)
-    xw = np.empty(nw)
-    shape = np.empty((nw, 4))
-    dofs = np.empty((nw, 4), np.int64)
-    rnum = np.empty((nw, 4), np.int64)
-    crail = np.empty((nw, nw))
-    cloc = np.empty(nw)
-    eta = np.empty(nw)
-    wv = np.empty(nw)
-    one = np.empty((1, 1))
-    d1 = np.empty(1)
-    g1 = np.empty(1)
-    p1 = np.empty(1)
-    rv = np.empty(nv)
-    nocols = np.zeros((1, 1))
-    nolo = np.full(2 * rail_x.shape[0], n + 10, np.int64)
-    for i in range(i0, i1):
-        ps, ph = (psi, phi) if i > 0 else (0.0, 0.0)
-        t1 = (i + 1) * dt
-        for k in range(n):
-            du = dt * v[k] + (0.5 + ps) * dt**2 * a[k] - ps * dt**2 * a_prev[k]
-            v[k] += (1.0 + ph) * dt * a[k] - ph * dt * a_prev[k]
-            u[k] += du
-            a_prev[k] = a[k]
-        for p_ in range(nv):
-            du = dt * vv[p_] + (0.5 + ps) * dt**2 * av[p_] - ps * dt**2 * av_prev[p_]
-            vv[p_] += (1.0 + ph) * dt * av[p_] - ph * dt * av_prev[p_]
-            uv[p_] += du
-            av_prev[p_] = av[p_]
-        for j in range(nw):
-            xw[j] = xlead0 + sgn * (speed * t1 - offsets[j])
-        wheel_geometry(xw, rail_x, rail_dof, nocols, nolo, irr_x, irr_y, ei, shape, dofs, rnum,
-                       crail, cloc, eta)
-        for j in range(nw):
-            s = 0.0
-            for q in range(nv):
-                s += Bv[j, q] * uv[q]
-            wv[j] = s
-            r = 0.0
-            for q in range(4):
-                if nm == 0:
-                    r += shape[j, q] * u[dofs[j, q]]
-                else:
-                    rr = rnum[j, q]
-                    for k in range(nm):
-                        r += shape[j, q] * phim[rr, k] * u[k]
-            # P = H(d - cloc P): the element's local flexibility, solved by Newton
-            d1[0] = s - r - eta[j]
-            one[0, 0] = cloc[j]
-            g1[0] = G[j]
-            p1[0] = P[j]
-            if not solve_contact(d1, one, g1, p1):
-                return CONTACT_FAILED, i
-            P[j] = p1[0]
-        track_nonlinear(u, v, c_s, c_b, c_k, c_c, c_gap, f_r, f_s, f_ref, f_c0, f_c1,
-                        cd, cf, False, False, cstate, g, fc, ff)
-        chk = 0.0
-        for r in range(n):
-            sm = 0.0
-            for q in range(K_ip[r], K_ip[r + 1]):
-                col = K_ix[q]
-                sm += K_d[q] * u[col] + C_d[q] * v[col]
-            rhs[r] = fg[r] - sm - g[r]
-            chk += abs(u[r])
-        if not np.isfinite(chk) or chk > 1e3 * n:
-            return DIVERGED, i
-        for j in range(nw):
-            for q in range(4):
-                if nm == 0:
-                    rhs[dofs[j, q]] += shape[j, q] * P[j]
-                else:
-                    rr = rnum[j, q]
-                    for k in range(nm):
-                        rhs[k] += shape[j, q] * phim[rr, k] * P[j]
-        band_solve(mrow, mcol, rhs, a)
-        for p_ in range(nv):
-            s = fv[p_]
-            for q in range(nv):
-                s -= Kv[p_, q] * uv[q] + Cv[p_, q] * vv[q]
-            for j in range(nw):
-                s -= Bv[j, p_] * P[j]
-            rv[p_] = s
-        for p_ in range(nv):
-            s = 0.0
-            for q in range(nv):
-                s += Mvi[p_, q] * rv[q]
-            av[p_] = s
-        for j in range(nw):
-            s = 0.0
-            for q in range(nv):
-                s += Bv[j, q] * av[q]
-            eta[j] = s
-        record(i - i0, xw, P, wv, eta, u, mon_s, mon_b, mon_e, rail_dof, rail_x, ei, fc,
-               seat_x, peak, 0, seat_x.shape[0], out_P, out_uw, out_aw, out_xw, out_us, out_ub,
-               out_M)
-    return OK, i1

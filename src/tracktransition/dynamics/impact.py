@@ -14,6 +14,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..static.stiffness import track_stiffness
+from ..track.assembly import build_track
+from ..vehicle.contact import hertz_constant
+
 __all__ = ["KinkImpedance", "kink_impedance"]
 
 
@@ -40,16 +44,11 @@ class KinkImpedance:
 
 def kink_impedance(design, vehicle, seat: int | None = None) -> KinkImpedance:
     """The impedances at seat index ``seat`` (default: the middle ballasted design seat)."""
-    from ..static.stiffness import track_stiffness
-    from ..track.assembly import build_track
-    from ..track.layout import KIND_BALLASTED
-    from ..vehicle.contact import hertz_constant
-
     q = vehicle.wheel_load(design.gravity)
     system = build_track(design)
     if seat is None:
         lay = system.layout
-        idx = np.flatnonzero(lay.in_design & (lay.kind == KIND_BALLASTED))
+        idx = np.flatnonzero(lay.in_design & lay.has_ballast)
         seat = int(idx[len(idx) // 2])
     k = float(track_stiffness(system, q, seats=[seat]).stiffness[0])
     rail = design.rail

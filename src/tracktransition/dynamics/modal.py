@@ -17,8 +17,10 @@ import scipy.sparse as sp
 
 from ..track.assembly import TrackSystem
 from ..track.beam import assemble_beam
+from ..track.elements import NonlinearElements, spring_triplets
 
-__all__ = ["RailModes", "rail_modes", "ModalSystem", "reduce"]
+__all__ = ["RailModes", "rail_modes", "ModalSystem", "reduce", "with_reference",
+           "modal_eigenvalue"]
 
 
 @dataclass(frozen=True)
@@ -44,8 +46,6 @@ def rail_modes(track: TrackSystem, cutoff_hz: float = 1000.0) -> RailModes:
     if not cutoff_hz > 0:
         raise ValueError("cutoff: must be positive")
     n = 2 * len(track.rail_x)
-    lay = track.layout
-    del lay
     m = track.M[:n, :n].toarray()  # the rail's own mass: nothing else sits on its DoFs
     r, c, kv, _, _ = assemble_beam(track.rail_x, 0, track.rail_ei, 1.0, False, 0.0)
     k = sp.csr_matrix((kv, (r, c)), shape=(n, n)).toarray()
@@ -81,3 +81,25 @@ def reduce(track: TrackSystem, modes: RailModes) -> ModalSystem:
         raise ValueError("modal rail: the other masses must be lumped (use lumped_mass)")
     return ModalSystem(modes=modes, other=other, K=K, C=C, m_diag=np.diag(M).copy(),
                        f=T.T @ track.f_gravity)
+
+
+def with_reference(k: np.ndarray, el: NonlinearElements) -> np.ndarray:
+    """Dense stiffness plus closed contacts and fastenings at their reference slopes."""
+    k = k.copy()
+    for a, b, kk in ((el.c_s, el.c_b, el.c_k), (el.f_r, el.f_s, el.f_ref)):
+        rows, cols, vals = spring_triplets(a, b, kk)
+        np.add.at(k, (np.concatenate(rows), np.concatenate(cols)), np.concatenate(vals))
+    return k
+
+
+def modal_eigenvalue(K: sp.csr_matrix, m_diag: np.ndarray, el: NonlinearElements,
+                     phi: np.ndarray, k_hertz: float) -> float:
+    """omega_max^2 of the modal system [1/s^2]: contacts closed, fastenings at their
+    reference slopes, a Hertz spring on every rail node (a bound)."""
+    k = with_reference(K.toarray(), el)
+    nm = phi.shape[1]
+    pw = phi[0::2]
+    k[:nm, :nm] += k_hertz * (pw.T @ pw)
+    d = 1.0 / np.sqrt(m_diag)
+    return float(sla.eigvalsh(d[:, None] * k * d[None, :],
+                              subset_by_index=(len(d) - 1, len(d) - 1))[0])

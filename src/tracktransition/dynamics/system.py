@@ -14,11 +14,14 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 
+from scipy.sparse.linalg import eigsh
+
 from ..track.assembly import TrackSystem
+from ..track.elements import NonlinearElements, curve_slopes, spring_triplets
 from . import _kernels as kern
 
 __all__ = ["DynamicArrays", "prepare", "band_factor", "shared_pattern", "rail_columns",
-           "stability_time_step"]
+           "reference_slopes", "position_order", "largest_eigenvalue", "stable_time_step"]
 
 
 @dataclass(frozen=True)
@@ -32,27 +35,11 @@ class DynamicArrays:
     M: sp.csr_matrix
     K_lin: sp.csr_matrix      #: linear stiffness alone (explicit integration)
     C_lin: sp.csr_matrix
-    fg: np.ndarray
-    c_s: np.ndarray
-    c_b: np.ndarray
-    c_k: np.ndarray
-    c_c: np.ndarray
-    f_r: np.ndarray
-    f_s: np.ndarray
-    f_ref: np.ndarray
-    f_c0: np.ndarray
-    f_c1: np.ndarray
-    cd: np.ndarray
-    cf: np.ndarray
+    fg: np.ndarray            #: self-weight [N]
+    elements: NonlinearElements  #: in this order, with gaps and reference slopes
     rail_dof: np.ndarray      #: new index of main-rail DoF 2k (deflection), 2k+1 (slope)
     sleeper_dof: np.ndarray   #: new index per seat
     ballast_dof: np.ndarray   #: new index per seat, -1 where none
-
-
-def _csr(a: sp.spmatrix):
-    a = sp.csr_matrix(a)
-    a.sort_indices()
-    return a.indptr.astype(np.int64), a.indices.astype(np.int64), a.data.astype(float)
 
 
 def band_factor(a: sp.spmatrix) -> tuple[np.ndarray, np.ndarray]:
@@ -86,19 +73,21 @@ def shared_pattern(*mats: sp.spmatrix):
     return (pattern.indptr.astype(np.int64), c.astype(np.int64), *vals)
 
 
-def _reference_slopes(track: TrackSystem, u0: np.ndarray) -> np.ndarray:
+def reference_slopes(track: TrackSystem, u0: np.ndarray) -> np.ndarray:
     """Slope of each fastening curve at its static deformation [N/m].
 
     The implicit matrix holds this slope; the pseudo-force corrects the difference
     to the actual curve.
     """
-    out = np.zeros(len(track.fast_rail_dof))
-    for ic, (dp, fp) in enumerate(track.curves):
-        m = track.fast_curve == ic
-        d = u0[track.fast_rail_dof[m]] - u0[track.fast_sleeper_dof[m]]
-        j = np.clip(np.searchsorted(dp, d, side="right") - 1, 0, len(dp) - 2)
-        out[m] = (fp[j + 1] - fp[j]) / (dp[j + 1] - dp[j])
+    out = np.zeros(len(track.elements.f_r))
+    curve_slopes(u0, track.elements, out)
     return out
+
+
+def _springs(n: int, a, b, k) -> sp.csr_matrix:
+    rows, cols, vals = spring_triplets(a, b, k)
+    return sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                         shape=(n, n))
 
 
 def position_order(track: TrackSystem) -> np.ndarray:
@@ -118,28 +107,18 @@ def position_order(track: TrackSystem) -> np.ndarray:
     return np.lexsort((np.arange(n), kind, x)).astype(np.int64)
 
 
-def prepare(track: TrackSystem, u0: np.ndarray) -> DynamicArrays:
+def prepare(track: TrackSystem, u0: np.ndarray, gap: np.ndarray) -> DynamicArrays:
     """Reorder the track and tabulate its non-linear elements for the kernels.
 
-    ``u0`` (the static state) fixes the reference slope of each fastening.
+    ``u0`` (the static state) fixes the reference slope of each fastening; ``gap`` is
+    the support offset per seat (eq. 2) [m].
     """
     n = track.n_dof
-    s, b = track.sleeper_dof, track.ballast_dof
-    g = b >= 0
-    rows = [s, b[g], s[g], b[g]]
-    cols = [s, b[g], b[g], s[g]]
-
-    def pair(k):
-        k = np.asarray(k, float)
-        return sp.csr_matrix((np.concatenate([k, k[g], -k[g], -k[g]]),
-                              (np.concatenate(rows), np.concatenate(cols))), shape=(n, n))
-
-    slopes = _reference_slopes(track, u0)
-    r, q = track.fast_rail_dof, track.fast_sleeper_dof
-    kf = sp.csr_matrix((np.concatenate([slopes, slopes, -slopes, -slopes]),
-                        (np.concatenate([r, q, r, q]), np.concatenate([r, q, q, r]))), shape=(n, n))
-    K = track.K + pair(track.contact_k) + kf
-    C = track.C + pair(track.contact_c)
+    el = track.with_gap(gap)
+    slopes = reference_slopes(track, u0)
+    K = (track.K + _springs(n, el.c_s, el.c_b, el.c_k)
+         + _springs(n, el.f_r, el.f_s, slopes))
+    C = track.C + _springs(n, el.c_s, el.c_b, el.c_c)
     perm = position_order(track)
     iperm = np.empty_like(perm)
     iperm[perm] = np.arange(n)
@@ -147,23 +126,15 @@ def prepare(track: TrackSystem, u0: np.ndarray) -> DynamicArrays:
     def P(a):
         return sp.csr_matrix(a)[perm][:, perm].tocsr()
 
+    s, q = track.sleeper_dof, el.f_s
     if np.any(np.diff(iperm[s]) <= 0) or (len(q) and np.any(np.diff(iperm[q]) < 0)):
         raise AssertionError("DoF order: sleepers must follow the seats")
-    curves_d = [c[0] for c in track.curves]
-    offs = np.cumsum([0] + [len(c) for c in curves_d])
-    cid = track.fast_curve
+    new = el._replace(f_ref=slopes).renumbered(iperm)
     return DynamicArrays(
         perm=perm, iperm=iperm, K=P(K), C=P(C), M=P(track.M), K_lin=P(track.K), C_lin=P(track.C),
-        fg=track.f_gravity[perm].copy(),
-        c_s=iperm[s], c_b=np.where(g, iperm[np.maximum(b, 0)], -1).astype(np.int64),
-        c_k=track.contact_k.astype(float), c_c=track.contact_c.astype(float),
-        f_r=iperm[r].astype(np.int64), f_s=iperm[q].astype(np.int64), f_ref=slopes,
-        f_c0=offs[cid].astype(np.int64) if len(cid) else np.zeros(0, np.int64),
-        f_c1=offs[cid + 1].astype(np.int64) if len(cid) else np.zeros(0, np.int64),
-        cd=np.concatenate(curves_d) if curves_d else np.zeros(0),
-        cf=np.concatenate([c[1] for c in track.curves]) if curves_d else np.zeros(0),
+        fg=track.f_gravity[perm].copy(), elements=new,
         rail_dof=iperm[np.arange(2 * len(track.rail_x))].astype(np.int64),
-        sleeper_dof=iperm[s], ballast_dof=np.where(g, iperm[np.maximum(b, 0)], -1).astype(np.int64),
+        sleeper_dof=new.c_s, ballast_dof=new.c_b,
     )
 
 
@@ -198,19 +169,22 @@ def rail_columns(factor: tuple[np.ndarray, np.ndarray], rail_dof: np.ndarray,
     return cols, lo
 
 
-def stability_time_step(arrays: DynamicArrays, extra_k: float = 0.0, safety: float = 0.7) -> float:
-    """Largest stable step of Zhai's method, 2 / omega_max, times a safety factor [s].
+def largest_eigenvalue(arrays: DynamicArrays, extra_k: float = 0.0) -> float:
+    """omega_max^2 of the stiffest linearisation of the track [1/s^2].
 
-    omega_max from the stiffest linearisation of the track (contacts closed,
-    fastenings at their steepest slope) by the Lanczos method; ``extra_k`` adds a
-    wheel-rail contact stiffness to each rail node (a bound, not an estimate).
+    Contacts closed, fastenings at their reference slopes, by the Lanczos method from a
+    fixed start vector (so that the result, and a time step from it, is repeatable);
+    ``extra_k`` adds a wheel-rail contact stiffness to each rail node (a bound, not an
+    estimate).
     """
-    from scipy.sparse.linalg import eigsh
-
     K = arrays.K.copy()
     if extra_k:
         K = K + sp.diags(np.where(np.isin(np.arange(K.shape[0]), arrays.rail_dof[0::2]),
                                   extra_k, 0.0))
-    lam = eigsh(K, k=1, M=arrays.M.tocsc(), which="LM", return_eigenvectors=False,
-                tol=1e-3)[0]
+    return float(eigsh(K, k=1, M=arrays.M.tocsc(), which="LM", return_eigenvectors=False,
+                       tol=1e-3, v0=np.ones(K.shape[0]))[0])
+
+
+def stable_time_step(lam: float, safety: float) -> float:
+    """Zhai's step: ``safety`` times the stability limit 2 / omega_max [s]."""
     return safety * 2.0 / np.sqrt(lam)

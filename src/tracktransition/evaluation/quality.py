@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .limits import sr_thresholds
+
 __all__ = ["chord_versine", "chord_transfer", "sr_profile", "sr_thresholds",
            "first_exceedance", "CHORD_A", "CHORD_B"]
 
@@ -55,20 +57,6 @@ def sr_profile(x: np.ndarray, versine: np.ndarray, window: float = CHORD_A + CHO
         seg = m[a:b]
         out[i] = seg.max() - seg.min()
     return out
-
-
-#: Table 6-3: (upper speed bound [km/h], SR_A, SR_100, SR_lim [mm]).
-_TABLE_6_3 = ((80, 12, 15, 21), (120, 10, 13, 17), (160, 8, 11, 14), (230, 6, 9, 11),
-              (np.inf, 5, 7, 9))
-
-
-def sr_thresholds(line_speed: float) -> dict[str, float]:
-    """SR_A, SR_100, SR_lim of Table 6-3 for a line speed [m/s]; values in [m]."""
-    kmh = line_speed * 3.6
-    for vmax, a, h, lim in _TABLE_6_3:
-        if kmh <= vmax + 1e-9:
-            return {"SR_A": a * 1e-3, "SR_100": h * 1e-3, "SR_lim": lim * 1e-3}
-    raise AssertionError
 
 
 def first_exceedance(traffic: np.ndarray, value: np.ndarray, threshold: float) -> float | None:

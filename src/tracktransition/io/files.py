@@ -1,172 +1,23 @@
-"""Design and vehicle files: TOML with units in, validated dataclasses out, and back.
-
-A design or vehicle is named from the built-in catalogue or given as a path to a TOML
-file. References inside a file (``rail = "60E1"``, ``fastening = "SKL24-stiff"``) are
-resolved from the catalogue. Every problem is reported as an :class:`InputError`
-whose message names the field.
-"""
+"""Design files out: the complete design as TOML, every quantity with its unit."""
 
 from __future__ import annotations
 
-import tomllib
-from pathlib import Path
-from typing import Any
-
 import tomli_w
-from pydantic import TypeAdapter, ValidationError
 
-from .. import catalog
+from ..inputs import design_to_dict
 from ..model.design import Design
-from ..model.vehicle import Vehicle
 
-__all__ = ["InputError", "load_design", "load_vehicle", "design_from_dict", "design_to_toml",
-           "vehicle_from_dict", "read_toml"]
-
-_TAGS = {"ballasted", "ballastless", "spring", "auxiliary_rail", "bound_layer",
-         "under_sleeper_pad", "glued_ballast", "under_ballast_mat", "subgrade",
-         "gap"}
-
-
-class InputError(ValueError):
-    """Invalid input; the message names each offending field."""
-
-
-def _loc(loc: tuple) -> str:
-    out = ""
-    prev_int = False
-    for part in loc:
-        if isinstance(part, int):
-            out += f"[{part}]"
-            prev_int = True
-            continue
-        if prev_int and part in _TAGS:  # discriminator tag pydantic puts in the path
-            prev_int = False
-            continue
-        if isinstance(part, str) and (part.startswith("function-") or "[" in part):
-            continue
-        out += ("." if out else "") + str(part)
-        prev_int = False
-    return out
-
-
-def format_validation_error(exc: ValidationError, origin: str) -> str:
-    """One line per problem: ``field: message``."""
-    lines = [f"invalid input in {origin}:"]
-    for e in exc.errors():
-        msg = e["msg"].removeprefix("Value error, ")
-        if e["type"] in ("unexpected_keyword_argument", "extra_forbidden"):
-            msg = "unknown field (check the spelling; `tracktransition show` lists the fields)"
-        elif e["type"] == "missing_argument":
-            msg = "missing: this field is required"
-        where = _loc(e["loc"])
-        lines.append(f"  {where}: {msg}" if where else f"  {msg}")
-    return "\n".join(lines)
-
-
-def read_toml(path: str | Path) -> dict:
-    """Read a TOML file; InputError for a missing or malformed file."""
-    p = Path(path)
-    if not p.is_file():
-        raise InputError(f"{p}: no such file")
-    try:
-        return tomllib.loads(p.read_text(encoding="utf-8"))
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise InputError(f"{p}: not a valid TOML file ({exc})") from None
-
-
-def _reference(kind: str, value: Any, field: str) -> Any:
-    if isinstance(value, str):
-        try:
-            return catalog.read(kind, value)
-        except KeyError as exc:
-            raise InputError(f"{field}: {exc.args[0]}") from None
-    return value
-
-
-def _resolve_references(data: dict) -> dict:
-    data = dict(data)
-    if "rail" in data:
-        data["rail"] = _reference("rails", data["rail"], "rail")
-    comps = data.get("components")
-    if isinstance(comps, list):
-        out = []
-        for i, c in enumerate(comps):
-            if isinstance(c, dict):
-                c = dict(c)
-                for key, kind in (("rail", "rails"), ("fastening", "fastenings")):
-                    if key in c:
-                        c[key] = _reference(kind, c[key], f"components[{i}].{key}")
-            out.append(c)
-        data["components"] = out
-    return data
-
-
-def design_from_dict(data: dict, origin: str = "design") -> Design:
-    """Validate a design given as a dict (catalogue references allowed)."""
-    if not isinstance(data, dict):
-        raise InputError(f"{origin}: expected a table of design fields")
-    try:
-        design = Design(**_resolve_references(data))
-    except ValidationError as exc:
-        raise InputError(format_validation_error(exc, origin)) from None
-    except TypeError as exc:
-        raise InputError(f"invalid input in {origin}: {exc}") from None
-    from ..track.layout import LayoutError, resolve_layout
-
-    try:
-        resolve_layout(design)
-    except LayoutError as exc:
-        raise InputError(f"invalid input in {origin}:\n  {exc}") from None
-    return design
-
-
-def vehicle_from_dict(data: dict, origin: str = "vehicle") -> Vehicle:
-    """Validate a vehicle given as a dict."""
-    try:
-        return Vehicle(**data)
-    except ValidationError as exc:
-        raise InputError(format_validation_error(exc, origin)) from None
-    except TypeError as exc:
-        raise InputError(f"invalid input in {origin}: {exc}") from None
-
-
-def _source(kind: str, source: str | Path) -> tuple[dict, str]:
-    p = Path(source)
-    if p.suffix == ".toml" or p.exists():
-        return read_toml(p), str(p)
-    try:
-        return catalog.read(kind, str(source)), f"catalogue {kind[:-1]} '{source}'"
-    except KeyError as exc:
-        raise InputError(f"{exc.args[0]} (nor is it a file)") from None
-
-
-def load_design(source: str | Path) -> Design:
-    """A design from the catalogue by name, or from a TOML file."""
-    return design_from_dict(*_source("designs", source))
-
-
-def load_vehicle(source: str | Path) -> Vehicle:
-    """A vehicle from the catalogue by name, or from a TOML file."""
-    return vehicle_from_dict(*_source("vehicles", source))
-
-
-def _order(obj):
-    if isinstance(obj, dict):
-        head = {k: obj[k] for k in ("type", "name") if k in obj}
-        rest = {k: _order(v) for k, v in obj.items() if k not in head and v is not None}
-        return head | rest
-    if isinstance(obj, list):
-        return [_order(v) for v in obj]
-    return obj
+__all__ = ["design_to_toml"]
 
 
 def design_to_toml(design: Design) -> str:
     """The full design as TOML, every quantity written with its unit."""
-    data = TypeAdapter(Design).dump_python(design, mode="json")
-    data = _order(data)
+    data = design_to_dict(design)
     top = {k: data[k] for k in ("name", "description", "boundary_seats", "gravity", "rail")}
     top["sections"] = data["sections"]
     top["components"] = data["components"]
     if not top["components"]:
         del top["components"]
+    if data.get("settlement") is not None:
+        top["settlement"] = data["settlement"]
     return tomli_w.dumps(top)

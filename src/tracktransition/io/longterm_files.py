@@ -7,11 +7,12 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import __version__
+from .._version import __version__
+from ..longterm.loop import LongTermResult
 from ..model.design import Design
-from ..settlement.longterm import AXLE_LOAD_TONNES, LongTermResult
+from ..units import AXLE_LOAD_TONNES
 from .files import design_to_toml
-from .results import atomic_write_text
+from .results import atomic_write_text, write_summary_json
 
 __all__ = ["write_longterm_results"]
 
@@ -44,7 +45,8 @@ def longterm_dataset(res: LongTermResult, design: Design):
         coords={"reevaluation": r, "seat": res.seat_number},
         attrs={"case": res.case, "tracktransition_version": __version__,
                "design_toml": design_to_toml(design),
-               "summary_json": json.dumps(res.summary())},
+               "summary_json": json.dumps(res.summary().to_dict()),
+               "settlement_law": res.law},
     )
 
 
@@ -54,7 +56,6 @@ def write_longterm_results(out: Path, res: LongTermResult, design: Design) -> di
     tmp = out / ".longterm.nc.part"
     longterm_dataset(res, design).to_netcdf(tmp, engine="h5netcdf")
     tmp.replace(out / "longterm.nc")
-    summary = res.summary() | {"tracktransition_version": __version__}
-    atomic_write_text(out / "summary.json", json.dumps(summary, indent=2) + "\n")
+    data = write_summary_json(out / "summary.json", res.summary())
     atomic_write_text(out / "design.toml", design_to_toml(design))
-    return summary
+    return data

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from ..calibration import CalibrationResult
-from .files import InputError
+from ..errors import InputError
 
 __all__ = ["read_measurement_csv", "write_calibration_csv", "CALIBRATION_COLUMNS"]
 

@@ -7,16 +7,17 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import __version__
+from .._version import __version__
 from ..dynamics.run import PassResult
+from ..evaluation.summaries import PassSummary
 from ..model.design import Design
 from .files import design_to_toml
-from .results import atomic_write_text
+from .results import atomic_write_text, write_summary_json
 
 __all__ = ["pass_dataset", "write_pass_results"]
 
 
-def pass_dataset(result: PassResult, design: Design):
+def pass_dataset(result: PassResult, design: Design, summary: PassSummary):
     """The histories of a run as an xarray Dataset (SI units in the attributes)."""
     import xarray as xr
 
@@ -51,20 +52,20 @@ def pass_dataset(result: PassResult, design: Design):
         attrs={"case": result.case, "algorithm": result.algorithm,
                "time_step_s": result.time_step, "static_wheel_load_N": result.static_wheel_load,
                "tracktransition_version": __version__, "design_toml": design_to_toml(design),
-               "summary_json": json.dumps(result.summary())},
+               "summary_json": json.dumps(summary.to_dict())},
     )
     return ds
 
 
-def write_pass_results(out: Path, result: PassResult, design: Design) -> dict:
-    """Write pass.nc, summary.json and design.toml; return the summary."""
+def write_pass_results(out: Path, result: PassResult, design: Design,
+                       summary: PassSummary) -> dict:
+    """Write pass.nc, summary.json and design.toml; return the summary as written."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    ds = pass_dataset(result, design)
+    ds = pass_dataset(result, design, summary)
     tmp = out / ".pass.nc.part"
     ds.to_netcdf(tmp, engine="h5netcdf")
     tmp.replace(out / "pass.nc")
-    summary = result.summary() | {"tracktransition_version": __version__}
-    atomic_write_text(out / "summary.json", json.dumps(summary, indent=2) + "\n")
+    data = write_summary_json(out / "summary.json", summary)
     atomic_write_text(out / "design.toml", design_to_toml(design))
-    return summary
+    return data

@@ -1,35 +1,48 @@
-"""Result files of the static analysis: ``static.csv``, ``summary.json``, the design."""
+"""Writing results safely, and the static analysis' files: ``static.csv``,
+``summary.json``, the design."""
 
 from __future__ import annotations
 
 import csv
+import io
 import json
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
-from .. import __version__
+from .._atomic import atomic_write_text
+from .._version import __version__
+from ..errors import InputError
+from ..evaluation.summaries import Summary
 from ..model.design import Design
-from ..static.stiffness import SectionSummary, StiffnessResult
+from ..static.stiffness import StiffnessResult
 from ..track.assembly import TrackSystem
-from .files import InputError, design_to_toml
+from .files import design_to_toml
 
-__all__ = ["write_static_results", "read_settlement_csv", "read_profile_csv",
-           "atomic_write_text"]
+__all__ = ["write_static_results", "static_dataset", "read_settlement_csv", "read_profile_csv",
+           "atomic_write_text", "write_summary_json", "write_csv", "STATIC_COLUMNS"]
+
+#: Columns of static.csv.
+STATIC_COLUMNS = ("seat", "x_m", "section", "deflection_mm", "track_stiffness_kN_per_mm",
+                  "gap_mm")
 
 
-def atomic_write_text(path: Path, text: str) -> None:
-    """Write a file so that it is either complete or absent."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-    with os.fdopen(fd, "w", encoding="utf-8", newline="") as f:
-        f.write(text)
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(tmp, 0o666 & ~umask)
-    os.replace(tmp, path)
+def write_summary_json(path: Path, summary: Summary | dict) -> dict:
+    """summary.json: the key figures and the package version; returns the dict."""
+    data = (summary.to_dict() if isinstance(summary, Summary) else dict(summary)) | {
+        "tracktransition_version": __version__}
+    atomic_write_text(Path(path), json.dumps(data, indent=2) + "\n")
+    return data
+
+
+def write_csv(path: Path, header, rows) -> None:
+    """A CSV table (floats written with 6 significant digits)."""
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(header)
+    for r in rows:
+        w.writerow([f"{v:.6g}" if isinstance(v, float) else v for v in r])
+    atomic_write_text(Path(path), buf.getvalue())
 
 
 def static_rows(system: TrackSystem, result: StiffnessResult) -> list[dict]:
@@ -48,47 +61,19 @@ def static_rows(system: TrackSystem, result: StiffnessResult) -> list[dict]:
     return rows
 
 
-def static_summary(design: Design, system: TrackSystem, result: StiffnessResult,
-                   summary: SectionSummary) -> dict:
-    """The key figures of a static analysis as plain JSON data."""
-    base = result.base
-    m = system.layout.in_design
-    return {
-        "design": design.name,
-        "tracktransition_version": __version__,
-        "load_kN": result.load / 1e3,
-        "sections": [
-            {"name": n, "middle_seat": int(s), "deflection_mm": float(d * 1e3),
-             "track_stiffness_kN_per_mm": float(k / 1e6)}
-            for n, s, d, k in zip(summary.names, summary.middle_seat, summary.deflection,
-                                  summary.stiffness)
-        ],
-        "max_adjacent_deflection_difference_mm": summary.max_adjacent_difference * 1e3,
-        "max_difference_between": list(summary.max_difference_between),
-        "din_en_16432_2_limit_mm": summary.din_limit * 1e3,
-        "din_en_16432_2_met": summary.din_ok,
-        "max_gap_mm": float(base.gap[m].max() * 1e3),
-        "unsupported_sleepers": int(base.unsupported[m].sum()),
-        "max_newton_iterations": int(result.newton_iterations.max()),
-    }
-
-
 def write_static_results(out: Path, design: Design, system: TrackSystem,
-                         result: StiffnessResult, summary: SectionSummary) -> dict:
+                         result: StiffnessResult, summary: Summary) -> dict:
     """Write static.csv, summary.json and design.toml into ``out``; return the summary."""
     out = Path(out)
     rows = static_rows(system, result)
-    import io
-
     buf = io.StringIO()
-    w = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
+    w = csv.DictWriter(buf, fieldnames=list(STATIC_COLUMNS), lineterminator="\n")
     w.writeheader()
     for r in rows:
         w.writerow({k: (f"{v:.6g}" if isinstance(v, float) and k != "x_m" else v)
                     for k, v in r.items()})
     atomic_write_text(out / "static.csv", buf.getvalue())
-    data = static_summary(design, system, result, summary)
-    atomic_write_text(out / "summary.json", json.dumps(data, indent=2) + "\n")
+    data = write_summary_json(out / "summary.json", summary)
     atomic_write_text(out / "design.toml", design_to_toml(design))
     return data
 
@@ -154,3 +139,24 @@ def read_profile_csv(path: Path, value_column: str = "eta_mm") -> tuple[np.ndarr
     if np.any(np.diff(x) <= 0):
         raise InputError(f"{path}: x_m must increase strictly")
     return x, np.array(ys)
+
+
+def static_dataset(system: TrackSystem, result: StiffnessResult, design: Design,
+                   summary: Summary):
+    """The static analysis as an xarray Dataset along ``seat`` (SI units)."""
+    import xarray as xr  # heavy: imported when a dataset is made
+
+    lay = system.layout
+    i = result.seats
+    return xr.Dataset(
+        {"x": (("seat",), lay.x[i], {"units": "m"}),
+         "deflection": (("seat",), result.deflection,
+                        {"units": "m", "long_name": "rail deflection under the point load, eq. (15)"}),
+         "track_stiffness": (("seat",), result.stiffness, {"units": "N m-1"}),
+         "gap": (("seat",), result.base.gap[i],
+                 {"units": "m", "long_name": "under-sleeper gap under self-weight"}),
+         "section": (("seat",), np.array([lay.section_names[s] for s in lay.section[i]]))},
+        coords={"seat": lay.number[i]},
+        attrs={"design": design.name, "load_N": result.load,
+               "tracktransition_version": __version__, "design_toml": design_to_toml(design),
+               "summary_json": json.dumps(summary.to_dict())})

@@ -8,6 +8,14 @@ extension, under-sleeper pads, glued ballast, under-ballast mat, subgrade beddin
 modulus (as identified by the calibration of §3.4) and prescribed under-sleeper gaps.
 Defaults are the dissertation's Appendix 3-3 values.
 
+Section and component *types* are open: each is a class registered in
+:data:`SECTIONS` or :data:`COMPONENTS` under the default of its ``type`` field, and
+says itself how it changes the rail seats (its ``apply`` method, called while the
+track layer resolves a design). The built-in types live in
+:mod:`tracktransition.track.sections` and :mod:`tracktransition.track.components`;
+a design file names a type by its ``type`` tag. Likewise an optional settlement law
+(``[settlement]``, tag ``law``) is one of :data:`SETTLEMENT_LAWS`.
+
 Positions are in metres from the first rail seat of the design (x = 0). A rail seat
 at position x belongs to the section or component whose interval (start, end]
 contains it; the first seat of the track (x = start of the first section) belongs to
@@ -16,25 +24,27 @@ the first section and to any component starting there.
 
 from __future__ import annotations
 
+import json
 import math
-from typing import Annotated, Literal, Union
-
 from dataclasses import field
+from typing import Annotated, Any
 
-from pydantic import ConfigDict, Field, model_validator
-from pydantic.dataclasses import dataclass
+from pydantic import ConfigDict, Field, TypeAdapter, model_validator
+from pydantic.dataclasses import dataclass, rebuild_dataclass
+from pydantic_core import core_schema
 
+from ..registry import Registry
 from ..units import Quantity
 
 __all__ = [
     "Rail", "Pad", "Sleeper", "Ballast", "Subgrade", "SlabSupport", "SpringSupport",
-    "BallastedSection", "BallastlessSection", "SpringSection", "Section",
-    "Fastening", "AuxiliaryRail", "BoundLayer", "UnderSleeperPad", "GluedBallast",
-    "UnderBallastMat", "SubgradeSupport", "PrescribedGap", "Component", "Design",
-    "POSITION_TOL",
+    "Fastening", "Section", "Component", "Design", "SECTIONS", "COMPONENTS",
+    "SETTLEMENT_LAWS", "POSITION_TOL", "CONFIG", "fingerprint",
 ]
 
-_CFG = ConfigDict(extra="forbid")
+#: Configuration of every input dataclass: unknown fields are errors.
+CONFIG = ConfigDict(extra="forbid")
+_CFG = CONFIG
 #: Tolerance for comparing positions along the track [m].
 POSITION_TOL = 1e-6
 
@@ -141,76 +151,6 @@ class SpringSupport:
     damping: Damping = 3.115e4
 
 
-def _check_spacing(length: float, spacing: float, name: str) -> None:
-    n = length / spacing
-    if abs(n - round(n)) > 1e-6 * max(1.0, n) or round(n) < 1:
-        raise ValueError(
-            f"section '{name}': length {length:g} m is not a whole number (>= 1) "
-            f"of seat spacings {spacing:g} m"
-        )
-
-
-@dataclass(frozen=True, config=_CFG)
-class _SectionBase:
-    """Shared checks of all section types: a whole number of seat bays."""
-
-    @model_validator(mode="after")
-    def _whole_bays(self):
-        _check_spacing(self.length, self.seat_spacing, self.name)
-        return self
-
-    @property
-    def n_seats(self) -> int:
-        return int(round(self.length / self.seat_spacing))
-
-
-@dataclass(frozen=True, config=_CFG)
-class BallastedSection(_SectionBase):
-    """Ballasted track: pad, half sleeper, ballast pyramid, subgrade."""
-
-    pad: Pad
-    length: PositiveLength
-    type: Literal["ballasted"] = "ballasted"
-    name: str = "ballasted track"
-    seat_spacing: PositiveLength = 0.6
-    start: Length | None = None
-    sleeper: Sleeper = Sleeper()
-    ballast: Ballast = Ballast()
-    subgrade: Subgrade = Subgrade()
-
-
-@dataclass(frozen=True, config=_CFG)
-class BallastlessSection(_SectionBase):
-    """Ballastless (slab) track: pad and rail seat on a stiff layer."""
-
-    pad: Pad
-    length: PositiveLength
-    type: Literal["ballastless"] = "ballastless"
-    name: str = "ballastless track"
-    seat_spacing: PositiveLength = 0.65
-    start: Length | None = None
-    support: SlabSupport = SlabSupport()
-
-
-@dataclass(frozen=True, config=_CFG)
-class SpringSection(_SectionBase):
-    """Pad and half sleeper on one lumped support spring-damper (§3.3, Table 3-2)."""
-
-    pad: Pad
-    length: PositiveLength
-    support: SpringSupport
-    type: Literal["spring"] = "spring"
-    name: str = "sleeper on spring"
-    seat_spacing: PositiveLength = 0.6
-    start: Length | None = None
-    sleeper: Sleeper = Sleeper()
-
-
-Section = Annotated[
-    Union[BallastedSection, BallastlessSection, SpringSection], Field(discriminator="type")
-]
-
-
 @dataclass(frozen=True, config=_CFG)
 class Fastening:
     """Non-linear fastening as a piecewise-linear force-deflection curve.
@@ -246,138 +186,112 @@ class Fastening:
         return self
 
 
-@dataclass(frozen=True, config=_CFG)
-class AuxiliaryRail:
-    """Auxiliary (guard) rail as a second beam, tied to the sleepers in its range."""
+# --- open types: sections, components, settlement laws ----------------------------------
 
-    start: Length
-    end: Length
-    type: Literal["auxiliary_rail"] = "auxiliary_rail"
-    name: str = "auxiliary rail"
-    rail: Rail = Rail()
-    fastening: Fastening = Fastening()
+def _tag(field_name: str):
+    def key(cls) -> str:
+        f = getattr(cls, "__dataclass_fields__", {}).get(field_name)
+        if f is None or not isinstance(f.default, str):
+            raise TypeError(f"{cls.__name__}: needs a '{field_name}' field with a string "
+                            "default, the tag files name it by")
+        return f.default
+    return key
 
 
-@dataclass(frozen=True, config=_CFG)
-class BoundLayer:
-    """Hydraulically bonded layer (HBL) or other bound layer under the ballast.
+#: Section types by their ``type`` tag (built-ins: :mod:`tracktransition.track.sections`).
+SECTIONS: Registry[type] = Registry("section type", key=_tag("type"))
+#: Component types by their ``type`` tag (built-ins: :mod:`tracktransition.track.components`).
+COMPONENTS: Registry[type] = Registry("component type", key=_tag("type"))
+#: Settlement laws by their ``law`` tag (built-ins: :mod:`tracktransition.settlement`).
+SETTLEMENT_LAWS: Registry[type] = Registry("settlement law", key=_tag("law"))
 
-    Replaces the subgrade bedding modulus at the ballasted seats in its range. If
-    ``bedding_modulus`` is not given it follows eq. (14) from the layer modulus E1,
-    the subgrade modulus E2 and the thickness h1.
+
+class _OneOf:
+    """Pydantic schema of 'one of the types in a registry', chosen by a tag field.
+
+    The schema is generated from the registry's entries when the enclosing dataclass
+    is (re)built, so that a type registered later (a plug-in, a test's toy type) is
+    accepted from then on.
     """
 
-    start: Length
-    end: Length
-    type: Literal["bound_layer"] = "bound_layer"
-    name: str = "HBL extension"
-    bedding_modulus: PositiveBedding | None = None
-    layer_modulus: PositiveModulus = 1.0e10
-    subgrade_modulus: PositiveModulus = 1.0e8
-    thickness: PositiveLength = 0.15
+    def __init__(self, registry: Registry, tag: str):
+        self.registry, self.tag = registry, tag
+
+    def __get_pydantic_core_schema__(self, source, handler):
+        choices = {name: handler.generate_schema(cls) for name, cls in self.registry.items()}
+        if not choices:  # before the built-ins are registered
+            return core_schema.any_schema()
+        return core_schema.tagged_union_schema(choices, discriminator=self.tag)
+
+
+@dataclass(frozen=True, config=_CFG)
+class Section:
+    """Base of all section types: a stretch of track with a whole number of seat bays.
+
+    A section type defines its fields (with at least ``type``, ``name``, ``length``,
+    ``seat_spacing``, ``start`` and ``pad``) and :meth:`apply`, which sets the
+    properties of its rail seats.
+    """
+
+    @model_validator(mode="after")
+    def _whole_bays(self):
+        n = self.length / self.seat_spacing
+        if abs(n - round(n)) > 1e-6 * max(1.0, n) or round(n) < 1:
+            raise ValueError(
+                f"section '{self.name}': length {self.length:g} m is not a whole number (>= 1) "
+                f"of seat spacings {self.seat_spacing:g} m")
+        return self
 
     @property
-    def equivalent_bedding_modulus(self) -> float:
-        """Bedding modulus used [N/m^3]: given, or eq. (14)."""
-        if self.bedding_modulus is not None:
-            return self.bedding_modulus
-        from ..design_rules import hbl_bedding_modulus
+    def n_seats(self) -> int:
+        """Rail seats of the section, its first one excepted [-]."""
+        return int(round(self.length / self.seat_spacing))
 
-        return hbl_bedding_modulus(self.layer_modulus, self.subgrade_modulus, self.thickness)
-
-
-@dataclass(frozen=True, config=_CFG)
-class UnderSleeperPad:
-    """USP: spring (bedding modulus x sleeper contact area) between sleeper and ballast."""
-
-    start: Length
-    end: Length
-    bedding_modulus: PositiveBedding
-    type: Literal["under_sleeper_pad"] = "under_sleeper_pad"
-    name: str = "USP"
-    #: Factor on the ballast load for settlement (Loy 2008: -25 %).
-    settlement_load_factor: Annotated[float, Field(gt=0, le=1)] = 0.75
+    def apply(self, seats, mask) -> None:
+        """Set the properties of the seats ``mask`` of a
+        :class:`~tracktransition.track.layout.SeatEditor`."""
+        raise NotImplementedError(f"{type(self).__name__}: a section type defines apply()")
 
 
 @dataclass(frozen=True, config=_CFG)
-class GluedBallast:
-    """Glued (polyurethane-bonded) ballast: stiffness unchanged (§5.2), settlement scaled."""
+class Component:
+    """Base of all component types: something placed over (start, end] of the track.
 
-    start: Length
-    end: Length
-    type: Literal["glued_ballast"] = "glued_ballast"
-    name: str = "glued ballast"
-    settlement_factor: Annotated[float, Field(ge=0)] = 0.0
-
-
-@dataclass(frozen=True, config=_CFG)
-class UnderBallastMat:
-    """Under-ballast mat: spring in series with the subgrade (§3.4.2).
-
-    Its stiffness per seat is the bedding modulus times the pyramid base area of
-    eq. (34), l_s (l_e + 2 h_b tan(alpha)), the area over which the subgrade works.
+    A component type defines its fields (at least ``type`` and ``name``) and
+    :meth:`apply`, which changes the rail seats in its range (and may add a beam with
+    non-linear fastenings, as the auxiliary rail does).
     """
 
     start: Length
     end: Length
-    bedding_modulus: PositiveBedding
-    type: Literal["under_ballast_mat"] = "under_ballast_mat"
-    name: str = "UBM"
 
+    #: False when the component checks its own seats (an empty range is then allowed)
+    requires_seats = True
 
-@dataclass(frozen=True, config=_CFG)
-class SubgradeSupport:
-    """Subgrade bedding modulus over a range, replacing the section's (§3.4).
-
-    Sets the bedding modulus E_f of eq. (34) (and, if given, the subgrade damping) at
-    the ballasted seats in (start, end]; other seats are left as they are. This is
-    what the calibration of §3.4 identifies per rail seat, so
-    :func:`tracktransition.calibration.calibrated_design` writes one such component
-    per run of equal moduli. Where several bedding components (``bound_layer``,
-    ``subgrade``) cover a seat, the last in the list wins; an under-ballast mat stays
-    in series with the result whatever the order.
-    """
-
-    start: Length
-    end: Length
-    bedding_modulus: PositiveBedding
-    type: Literal["subgrade"] = "subgrade"
-    name: str = "subgrade"
-    damping: Damping | None = None
-
-
-@dataclass(frozen=True, config=_CFG)
-class PrescribedGap:
-    """Prescribed under-sleeper gap at the seats in range: the opening between sleeper
-    and support in the self-weight equilibrium (delta_sb of eq. 2), as in §3.3."""
-
-    start: Length
-    end: Length
-    size: Annotated[Quantity("m", "mm"), Field(ge=0)]
-    type: Literal["gap"] = "gap"
-    name: str = "gap"
-
-
-Component = Annotated[
-    Union[AuxiliaryRail, BoundLayer, UnderSleeperPad, GluedBallast, UnderBallastMat,
-          SubgradeSupport, PrescribedGap],
-    Field(discriminator="type"),
-]
+    def apply(self, seats, mask) -> None:
+        """Change the seats ``mask`` of a :class:`~tracktransition.track.layout.SeatEditor`."""
+        raise NotImplementedError(f"{type(self).__name__}: a component type defines apply()")
 
 
 @dataclass(frozen=True, config=_CFG)
 class Design:
-    """A track design: rail, sections in order along the track, components."""
+    """A track design: rail, sections in order along the track, components.
 
-    sections: Annotated[list[Section], Field(min_length=1)]
+    ``settlement`` optionally names the settlement law of the ballast and its
+    parameters (a table with ``law = "varandas"`` and the law's fields); without it
+    the long-term loop uses the default law.
+    """
+
+    sections: Annotated[list[Annotated[Any, _OneOf(SECTIONS, "type")]], Field(min_length=1)]
     name: str = "design"
     description: str = ""
     rail: Rail = Rail()
-    components: list[Component] = field(default_factory=list)
+    components: list[Annotated[Any, _OneOf(COMPONENTS, "type")]] = field(default_factory=list)
     #: Rail seats added beyond each end, continuing the end sections, to keep the
     #: free rail ends away from the results [-].
     boundary_seats: Annotated[int, Field(ge=0, le=1000)] = 20
     gravity: Annotated[Quantity("m/s^2"), Field(gt=0)] = 9.81
+    settlement: Annotated[Any, _OneOf(SETTLEMENT_LAWS, "law")] | None = None
 
     @model_validator(mode="after")
     def _layout(self):
@@ -420,3 +334,18 @@ class Design:
             out.append((x, x + s.length))
             x += s.length
         return out
+
+
+def _rebuild() -> None:
+    rebuild_dataclass(Design, force=True)
+
+
+for _registry in (SECTIONS, COMPONENTS, SETTLEMENT_LAWS):
+    _registry.on_change(_rebuild)
+
+
+def fingerprint(obj) -> str:
+    """Canonical JSON of an input object (a design, a vehicle, options): the text that
+    cache keys and checkpoint keys hash. Two equal inputs give the same text."""
+    return json.dumps(TypeAdapter(type(obj)).dump_python(obj, mode="json"), sort_keys=True,
+                      default=str)

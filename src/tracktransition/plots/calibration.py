@@ -7,10 +7,14 @@ from pathlib import Path
 
 import numpy as np
 
-from .static import _plt
+from .figure import pyplot as _plt
+from .figure import save
+
+__all__ = ["plot_calibration"]
 
 
-def plot_calibration(res, out: Path) -> None:
+def plot_calibration(res, out: Path) -> list[Path]:
+    """The figures of a :class:`~tracktransition.calibration.CalibrationResult`; their paths."""
     plt = _plt()
     out = Path(out)
     fig, ax = plt.subplots(figsize=(9, 3.5))
@@ -22,9 +26,7 @@ def plot_calibration(res, out: Path) -> None:
                  f"{res.residual_rms * 1e3:.3f} mm")
     ax.grid(alpha=0.3)
     ax.legend()
-    fig.tight_layout()
-    fig.savefig(out / "calibration_deflection.png", dpi=120)
-    plt.close(fig)
+    files = [save(fig, out / "calibration_deflection.png")]
     fig, ax = plt.subplots(figsize=(9, 3.5))
     k = np.where(res.calibrated, res.bedding_modulus, np.nan) / 1e9
     ax.semilogy(res.seats, k, ".-", label="identified")
@@ -34,6 +36,5 @@ def plot_calibration(res, out: Path) -> None:
     ax.set(xlabel="rail seat [-]", ylabel="bedding modulus [N/mm^3]", title=res.method)
     ax.grid(alpha=0.3, which="both")
     ax.legend()
-    fig.tight_layout()
-    fig.savefig(out / "calibration_modulus.png", dpi=120)
-    plt.close(fig)
+    files.append(save(fig, out / "calibration_modulus.png"))
+    return files

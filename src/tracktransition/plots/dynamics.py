@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from ..dynamics.run import PassResult
-from .static import _plt
+from .figure import pyplot as _plt
 
 __all__ = ["plot_pass"]
 

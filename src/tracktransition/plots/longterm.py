@@ -6,8 +6,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..settlement.longterm import AXLE_LOAD_TONNES, LongTermResult
-from .static import _plt
+from ..longterm.loop import LongTermResult
+from ..units import AXLE_LOAD_TONNES
+from .figure import pyplot as _plt
 
 __all__ = ["plot_longterm"]
 

@@ -8,17 +8,9 @@ import numpy as np
 
 from ..static.stiffness import StiffnessResult
 from ..track.assembly import TrackSystem
+from .figure import pyplot as _plt
 
 __all__ = ["plot_static", "plot_pad_curves"]
-
-
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def _section_lines(ax, system: TrackSystem, seats: np.ndarray):

@@ -1,1 +1,4 @@
-"""Module III: ballast settlement laws and the long-term loop."""
+"""Module III: ballast settlement laws behind one contract, and their registry."""
+
+from .contract import SETTLEMENT_LAWS, BlockSettlement, SettlementLaw, default_law  # noqa: F401
+from .varandas import VarandasLaw  # noqa: F401  (importing it registers the law)

@@ -2,4 +2,4 @@
 
 from .equilibrium import StaticState, loaded_equilibrium, self_weight_equilibrium  # noqa: F401
 from .newton import StaticConvergenceError, solve_static  # noqa: F401
-from .stiffness import section_summary, track_stiffness  # noqa: F401
+from .stiffness import StiffnessResult, track_stiffness  # noqa: F401

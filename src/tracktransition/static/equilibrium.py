@@ -85,7 +85,7 @@ def _with_prescribed_gaps(system: TrackSystem, delta: np.ndarray, cache, max_ite
 
 
 def _state(system: TrackSystem, u: np.ndarray, gap: np.ndarray, iterations: int) -> StaticState:
-    _, fc, ff, _ = internal_forces(system, u, gap)
+    st = internal_forces(system, u, gap)
     b = system.ballast_dof
     ballast = np.where(b >= 0, u[np.maximum(b, 0)], 0.0)
     rail = u[system.seat_rail_dof]
@@ -93,7 +93,8 @@ def _state(system: TrackSystem, u: np.ndarray, gap: np.ndarray, iterations: int)
     open_gap = np.maximum(0.0, gap - (sleeper - ballast))
     pad = system.layout.pad_k * (rail - sleeper)
     return StaticState(u=u, gap_input=gap, rail=rail, sleeper=sleeper, ballast=ballast,
-                       gap=open_gap, contact_force=fc, pad_force=pad, fastening_force=ff,
+                       gap=open_gap, contact_force=st.contact_force, pad_force=pad,
+                       fastening_force=st.fastening_force,
                        iterations=iterations)
 
 

@@ -21,9 +21,10 @@ import scipy.sparse.linalg as spla
 from scipy.optimize import brentq
 
 from ..track.assembly import TrackSystem
+from ..track.elements import element_forces, spring_triplets
 
-__all__ = ["StaticConvergenceError", "NewtonResult", "solve_static", "internal_forces",
-           "tangent_stiffness"]
+__all__ = ["StaticConvergenceError", "NewtonResult", "ElementState", "solve_static",
+           "internal_forces", "tangent_stiffness"]
 
 log = logging.getLogger(__name__)
 
@@ -47,68 +48,55 @@ class NewtonResult:
     factorisations: int    #: distinct tangent factorisations [-]
 
 
-def _curve_eval(d: np.ndarray, dp: np.ndarray, fp: np.ndarray):
-    """Force, slope and segment of a piecewise-linear curve, end segments extended."""
-    j = np.clip(np.searchsorted(dp, d, side="right") - 1, 0, len(dp) - 2)
-    slope = (fp[j + 1] - fp[j]) / (dp[j + 1] - dp[j])
-    return fp[j] + slope * (d - dp[j]), slope, j
+@dataclass(frozen=True)
+class ElementState:
+    """Forces and state of the non-linear elements at a displacement."""
+
+    force: np.ndarray            #: internal force vector of the non-linear elements [N]
+    contact_force: np.ndarray    #: sleeper-support force per seat, compression + [N]
+    fastening_force: np.ndarray  #: auxiliary fastening forces, compression + [N]
+    closed: np.ndarray           #: contact closed per seat [-]
+    slopes: np.ndarray           #: fastening slopes [N/m]
+    segments: np.ndarray         #: fastening curve segments [-]
+
+    @property
+    def key(self) -> tuple[bytes, bytes]:
+        """What fixes the tangent: closed contacts and curve segments."""
+        return self.closed.tobytes(), self.segments.tobytes()
 
 
-def _contact_deformation(system: TrackSystem, u: np.ndarray) -> np.ndarray:
-    b = system.ballast_dof
-    return u[system.sleeper_dof] - np.where(b >= 0, u[np.maximum(b, 0)], 0.0)
+def internal_forces(system: TrackSystem, u: np.ndarray, gap: np.ndarray) -> ElementState:
+    """Non-linear element forces at rest (eq. 2 contacts, fastening curves) at ``u``.
 
-
-def internal_forces(system: TrackSystem, u: np.ndarray, gap: np.ndarray):
-    """Non-linear element forces and their state.
-
-    Returns
-    -------
-    f_nl : internal force vector of the non-linear elements [N]
-    contact_force : sleeper-support force per seat, compression + [N]
-    fastening_force : auxiliary fastening forces, compression + [N]
-    state : (active contacts, fastening slopes, fastening segments)
+    Parameters
+    ----------
+    system : assembled track
+    u : displacement [m, rad]
+    gap : support offset delta_sb per seat [m]
     """
-    f = np.zeros(system.n_dof)
-    d = _contact_deformation(system, u)
-    active = d >= gap
-    fc = np.where(active, system.contact_k * (d - gap), 0.0)
-    b = system.ballast_dof
-    np.add.at(f, system.sleeper_dof, fc)
-    np.add.at(f, b[b >= 0], -fc[b >= 0])
-    ff = np.zeros(len(system.fast_rail_dof))
-    slopes = np.zeros_like(ff)
-    segs = np.zeros(len(ff), int)
-    for ic, (dp, fp) in enumerate(system.curves):
-        m = system.fast_curve == ic
-        dd = u[system.fast_rail_dof[m]] - u[system.fast_sleeper_dof[m]]
-        ff[m], slopes[m], segs[m] = _curve_eval(dd, dp, fp)
-    np.add.at(f, system.fast_rail_dof, ff)
-    np.add.at(f, system.fast_sleeper_dof, -ff)
-    return f, fc, ff, (active, slopes, segs)
+    el = system.with_gap(gap)
+    nc, nf = len(el.c_s), len(el.f_r)
+    out = ElementState(np.zeros(system.n_dof), np.zeros(nc), np.zeros(nf),
+                       np.zeros(nc, np.int8), np.zeros(nf), np.zeros(nf, np.int64))
+    element_forces(np.asarray(u, float), np.zeros(system.n_dof), el, False, False, out.closed,
+                   out.force, out.contact_force, out.fastening_force, out.slopes, out.segments)
+    return out
 
 
-def _tangent(system: TrackSystem, active: np.ndarray, slopes: np.ndarray) -> sp.csc_matrix:
-    rows, cols, vals = [], [], []
-    k = np.where(active, system.contact_k, 0.0)
-    s, b = system.sleeper_dof, system.ballast_dof
-    g = b >= 0
-    rows += [s, b[g], s[g], b[g]]
-    cols += [s, b[g], b[g], s[g]]
-    vals += [k, k[g], -k[g], -k[g]]
-    r, q = system.fast_rail_dof, system.fast_sleeper_dof
-    rows += [r, q, r, q]
-    cols += [r, q, q, r]
-    vals += [slopes, slopes, -slopes, -slopes]
-    kt = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+def _tangent(system: TrackSystem, closed: np.ndarray, slopes: np.ndarray) -> sp.csc_matrix:
+    el = system.elements
+    rows, cols, vals = spring_triplets(el.c_s, el.c_b, np.where(closed == 1, el.c_k, 0.0))
+    r2, c2, v2 = spring_triplets(el.f_r, el.f_s, slopes)
+    kt = sp.csr_matrix((np.concatenate(vals + v2),
+                        (np.concatenate(rows + r2), np.concatenate(cols + c2))),
                        shape=system.K.shape)
     return (system.K + kt).tocsc()
 
 
 def tangent_stiffness(system: TrackSystem, u: np.ndarray, gap: np.ndarray) -> sp.csc_matrix:
     """Tangent stiffness at the state u with gaps ``gap`` [N/m, N, N m]."""
-    _, _, _, (active, slopes, _) = internal_forces(system, u, gap)
-    return _tangent(system, active, slopes)
+    st = internal_forces(system, u, gap)
+    return _tangent(system, st.closed, st.slopes)
 
 
 def _where(system: TrackSystem, r: np.ndarray) -> str:
@@ -149,16 +137,16 @@ def solve_static(system: TrackSystem, f_ext: np.ndarray, gap: np.ndarray,
     n_fact = 0
 
     def residual(v):
-        fnl, _, _, st = internal_forces(system, v, gap)
-        return f_ext - system.K @ v - fnl, st
+        st = internal_forces(system, v, gap)
+        return f_ext - system.K @ v - st.force, st
 
     r, state = residual(u)
     for it in range(1, max_iter + 1):
-        key = (state[0].tobytes(), state[2].tobytes())
+        key = state.key
         lu = cache.get(key)
         if lu is None:
             try:
-                lu = spla.splu(_tangent(system, state[0], state[1]))
+                lu = spla.splu(_tangent(system, state.closed, state.slopes))
             except RuntimeError as exc:
                 raise StaticConvergenceError(
                     "static equilibrium: the tangent stiffness is singular, so part of the "
@@ -177,7 +165,7 @@ def solve_static(system: TrackSystem, f_ext: np.ndarray, gap: np.ndarray,
         log.debug("newton %d: alpha=%.3g residual=%.3e N", it, alpha, rn)
         # A full step that leaves every element in the state it was solved with is the
         # exact solution of the piecewise-linear problem, up to round-off.
-        exact = alpha == 1.0 and key == (state[0].tobytes(), state[2].tobytes())
+        exact = alpha == 1.0 and key == state.key
         if rn <= rtol * fnorm or (exact and rn <= EXACT_RTOL * fnorm):
             return NewtonResult(u, it, float(rn), n_fact)
     raise StaticConvergenceError(

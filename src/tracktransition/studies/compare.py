@@ -3,17 +3,15 @@
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
+from ..evaluation.summaries import LONG_TERM_COMPARED as _LONG_KEYS
+from ..evaluation.summaries import PASS_COMPARED as _PASS_KEYS
 from . import reference as ref
 
-__all__ = ["compare", "reference_for"]
+__all__ = ["compare", "reference_for", "REPRODUCIBLE"]
 
-#: the quantities compared per study kind (those our summaries carry)
-_PASS_KEYS = ("dynamic_factor_percent", "dynamic_loss_factor_percent", "max_wrc_force_kN",
-              "min_wrc_force_kN", "cv_percent")
-_LONG_KEYS = ("dynamic_factor_percent", "cv_percent", "max_sr_mm", "max_gap_mm",
-              "max_settlement_mm", "unsupported_sleepers", "max_wrc_force_kN")
+#: The dissertation's studies shipped as study files, compared by :func:`compare`.
+REPRODUCIBLE = ("chapter-5", "chapter-6", "scenarios", "transition-length", "minimum-length")
 
 
 def reference_for(study: str, rec: dict) -> dict:
@@ -39,8 +37,10 @@ def _fmt(x) -> str:
     return f"{x:.4g}" if isinstance(x, float) else str(x)
 
 
-def compare(study: str, records: list[dict], out: Path | None = None) -> tuple[list, str]:
-    """Rows (case, quantity, ours, theirs, deviation) and a Markdown table."""
+def compare(study: str, records: list[dict]) -> tuple[list, str, dict[str, str]]:
+    """Rows (case, quantity, ours, theirs, deviation), a Markdown table, and the text of
+    any extra table by file name (minimum-length: ``minimum_length.csv``)."""
+    files = {}
     rows = []
     for rec in records:
         theirs = reference_for(study, rec)
@@ -69,8 +69,9 @@ def compare(study: str, records: list[dict], out: Path | None = None) -> tuple[l
     if study == "chapter-6":
         lines += ["", _ranking(records)]
     if study == "minimum-length":
-        lines += ["", _minimum_length_csv(records, out)]
-    return rows, "\n".join(lines) + "\n"
+        files["minimum_length.csv"] = _minimum_length_csv(records)
+        lines += ["", "minimum_length.csv written beside this file."]
+    return rows, "\n".join(lines) + "\n", files
 
 
 def _ranking(records: list[dict]) -> str:
@@ -83,9 +84,7 @@ def _ranking(records: list[dict]) -> str:
             + f"; the dissertation's (from its statements): {theirs}.")
 
 
-def _minimum_length_csv(records: list[dict], out: Path | None) -> str:
-    from ..io.results import atomic_write_text
-
+def _minimum_length_csv(records: list[dict]) -> str:
     lines = ["speed_kmh,settlement_difference_mm,minimum_length_m,dissertation_m,"
              "din_en_16432_2_m,ramp"]
     for r in records:
@@ -96,6 +95,4 @@ def _minimum_length_csv(records: list[dict], out: Path | None) -> str:
         lines.append(",".join(_fmt(x) if x is not None else "" for x in (
             float(sp), dh, s.get("minimum_length_m"), None if th is None else float(th),
             s.get("din_en_16432_2_m"), r.get("ramp", "ballast"))))
-    if out is not None:
-        atomic_write_text(Path(out) / "minimum_length.csv", "\n".join(lines) + "\n")
-    return "minimum_length.csv written beside this file."
+    return "\n".join(lines) + "\n"

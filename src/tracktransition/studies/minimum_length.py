@@ -15,31 +15,36 @@ method on L, not read from a plot.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
+from scipy.optimize import brentq
+
+from ..dynamics.run import run_pass
+from ..dynamics.setup import PassOptions, PassScenario
+from ..evaluation.limits import din_minimum_transition_length
+from ..evaluation.wheel_rail import pass_summary
+from ..track.layout import resolve_layout
 
 __all__ = ["ramp_settlement", "ramp_profile", "dynamic_factor_for_length", "minimum_length",
-           "MinimumLength", "din_en_16432_2_length", "RAMPS"]
+           "MinimumLength", "din_en_16432_2_length", "RAMPS", "SHAPES"]
 
 #: where the ramp lies: under the sleepers (ballast settlement) or in the rail's top
 RAMPS = ("ballast", "rail")
+#: the ramp's shape: constant gradient, or a half cosine without kinks
+SHAPES = ("linear", "cosine")
 
 
 def din_en_16432_2_length(speed: float) -> float:
     """Eq. (1) of DIN EN 16432-2: L = 0.5 V, V in m/s, L in m."""
-    from ..design_rules import din_minimum_transition_length
-
     return din_minimum_transition_length(speed)
 
 
 def _ramp(layout, depth: float, length: float, shape: str):
     """``f(x)``, the ramp's depth [m] at positions x; the ballasted seats; the kinks [m]."""
-    from ..track.layout import KIND_BALLASTED
-
-    if shape not in ("linear", "cosine"):
+    if shape not in SHAPES:
         raise ValueError(f"shape: must be 'linear' or 'cosine', not '{shape}'")
-    ballasted = layout.kind == KIND_BALLASTED
+    ballasted = layout.has_ballast
     d = np.flatnonzero(layout.in_design)
     slab = d[~ballasted[d]]
     if slab.size == 0 or not ballasted[d].any():
@@ -79,11 +84,6 @@ def dynamic_factor_for_length(design, vehicle, speed: float, depth: float, lengt
                               shape: str = "linear", options=None, cache=None,
                               ramp: str = "ballast") -> float:
     """Dynamic factor [%] of one run from the ballastless side over the ramp."""
-    from dataclasses import replace
-
-    from ..dynamics.run import PassOptions, PassScenario, run_pass
-    from ..track.layout import resolve_layout
-
     options = options or PassOptions()
     layout = resolve_layout(design)
     if ramp == "ballast":
@@ -99,7 +99,7 @@ def dynamic_factor_for_length(design, vehicle, speed: float, depth: float, lengt
     else:
         raise ValueError(f"ramp: must be one of {', '.join(RAMPS)}, not '{ramp}'")
     r = run_pass(sc, options, cache=cache)
-    return float(r.summary()["dynamic_factor_percent"])
+    return pass_summary(r).dynamic_factor_percent
 
 
 @dataclass
@@ -116,8 +116,6 @@ def minimum_length(design, vehicle, speed: float, depth: float, limit_percent: f
                    shape: str = "linear", bounds: tuple[float, float] = (0.6, 90.0),
                    xtol: float = 0.25, options=None, ramp: str = "ballast") -> MinimumLength:
     """The L at which the dynamic factor falls to ``limit_percent`` (Brent on L)."""
-    from scipy.optimize import brentq
-
     cache: dict = {}
     out = MinimumLength(speed, depth, limit_percent, None)
 

@@ -3,9 +3,9 @@
 Finished cases are written to ``OUT/cases/<key>.json`` as they complete (the key hashes
 the case's full input and the package version), so that a study run again, or after an
 interruption, computes only what is missing. A failing case is recorded with its error
-and does not stop the others. The gathered results are one xarray dataset along a
-``case`` dimension (``study.nc``) and a table of every case's key figures
-(``summary.csv``).
+and does not stop the others. :func:`tracktransition.io.study_files.gather` turns the
+records into one xarray dataset along a ``case`` dimension (``study.nc``) and a table
+of every case's key figures (``summary.csv``).
 """
 
 from __future__ import annotations
@@ -20,17 +20,21 @@ from typing import Callable
 
 import numpy as np
 
+from .._version import __version__
+from ..dynamics.run import run_pass
+from ..dynamics.setup import PassScenario
+from ..evaluation.limits import din_minimum_transition_length
+from ..evaluation.summaries import STUDY_COLUMNS, MinimumLengthSummary
+from ..evaluation.wheel_rail import pass_summary
+from .._atomic import atomic_write_text
+from ..longterm.loop import run_longterm
+from .minimum_length import minimum_length
 from .spec import Case, StudyError
 
-__all__ = ["run_case", "run_study", "gather", "SUMMARY_COLUMNS"]
+__all__ = ["run_case", "run_study", "SUMMARY_COLUMNS"]
 
 #: key figures in summary.csv, in this order (those a case kind has)
-SUMMARY_COLUMNS = ("dynamic_factor_percent", "cv_percent", "dynamic_loss_factor_percent",
-                   "max_wrc_force_kN", "min_wrc_force_kN", "axle_loads", "max_settlement_mm",
-                   "max_gap_mm", "unsupported_sleepers", "max_sr_mm", "reevaluations",
-                   "SR_A_exceeded_at_axle_loads", "SR_100_exceeded_at_axle_loads",
-                   "SR_lim_exceeded_at_axle_loads", "settlement_difference_mm",
-                   "minimum_length_m", "din_en_16432_2_m", "evaluations")
+SUMMARY_COLUMNS = STUDY_COLUMNS
 
 
 def _finite(x):
@@ -56,43 +60,34 @@ def run_case(case: Case) -> dict:
 
 def _record(case: Case, error: str | None = None) -> dict:
     """What identifies a case in its record."""
-    return {"key": case.key, "name": case.name, "kind": case.kind, "design": case.design,
-            "vehicle": case.vehicle, "speed_kmh": case.speed * 3.6, "direction": case.direction,
-            "params": dict(case.params), "error": error}
+    return {"key": case.key, "name": case.name, "kind": case.kind, "design": case.design_name,
+            "vehicle": case.vehicle_name, "speed_kmh": case.speed * 3.6,
+            "direction": case.direction, "params": dict(case.params), "error": error}
 
 
 def _compute(case: Case) -> dict:
-    import tomllib
-
-    from ..dynamics.run import PassOptions, PassScenario, run_pass
-    from ..io.files import design_from_dict, vehicle_from_dict
-    from ..settlement.longterm import SettlementOptions, run_longterm
-
-    design = design_from_dict(tomllib.loads(case.design_toml), case.design)
-    vehicle = vehicle_from_dict(json.loads(case.vehicle_toml), case.vehicle)
-    popt = PassOptions(**dict(case.passopt))
     if case.kind == "minimum-length":
-        from .minimum_length import din_en_16432_2_length, minimum_length
-
         ex = dict(case.extra)
-        m = minimum_length(design, vehicle, case.speed, ex["depth"], ex["limit_percent"],
-                           ex["shape"], options=popt, ramp=ex.get("ramp", "ballast"))
-        return {"ramp": ex.get("ramp", "ballast"),
-                "summary": {"minimum_length_m": m.length,
-                            "settlement_difference_mm": ex["depth"] * 1e3,
-                            "limit_percent": ex["limit_percent"],
-                            "din_en_16432_2_m": din_en_16432_2_length(case.speed),
-                            "evaluations": len(m.evaluations)},
-                "evaluations": m.evaluations, "note": m.note}
+        m = minimum_length(case.design, case.vehicle, case.speed, ex["depth"],
+                           ex["limit_percent"], ex["shape"], options=case.pass_options,
+                           ramp=ex["ramp"])
+        s = MinimumLengthSummary(minimum_length_m=m.length,
+                                 settlement_difference_mm=ex["depth"] * 1e3,
+                                 limit_percent=ex["limit_percent"],
+                                 din_en_16432_2_m=din_minimum_transition_length(case.speed),
+                                 evaluations=len(m.evaluations))
+        return {"ramp": ex["ramp"], "summary": s.to_dict(), "evaluations": m.evaluations,
+                "note": m.note}
     if case.kind == "pass":
-        r = run_pass(PassScenario(design, vehicle, case.speed, case.direction), popt)
-        s = {k: _finite(v) for k, v in r.summary().items() if not isinstance(v, (dict, list))}
+        r = run_pass(PassScenario(case.design, case.vehicle, case.speed, case.direction),
+                     case.pass_options)
+        s = {k: _finite(v) for k, v in pass_summary(r).to_dict().items()}
         peak = r.peak_contact_force.max(axis=1)
         return {"summary": s, "profile": {"seat_x": r.seat_x.tolist(),
                                           "peak_sleeper_force_kN": (peak / 1e3).tolist()}}
-    res = run_longterm(design, vehicle, case.speed, case.direction,
-                       SettlementOptions(**dict(case.settlement)), popt)
-    s = {k: _finite(v) for k, v in res.summary().items()}
+    res = run_longterm(case.design, case.vehicle, case.speed, case.direction, case.options,
+                       case.pass_options, law=case.law)
+    s = {k: _finite(v) for k, v in res.summary().to_dict().items()}
     return {"summary": s,
             "history": {"axle_loads": list(map(float, res.traffic)),
                         "max_sr_mm": [1e3 * x for x in res.max_sr],
@@ -105,8 +100,6 @@ def _compute(case: Case) -> dict:
 
 
 def _write_json(path: Path, data: dict) -> None:
-    from ..io.results import atomic_write_text
-
     atomic_write_text(path, json.dumps(data, indent=1, default=_finite))
 
 
@@ -189,58 +182,3 @@ def run_study(cases: list[Case], out: Path, *, scheduler: str | None = None,
             if cluster is not None:
                 cluster.close()
     return [records[c.key] for c in cases]
-
-
-def gather(records: list[dict], out: Path, study: dict | None = None):
-    """study.nc (xarray along ``case``) and summary.csv from the records."""
-    import xarray as xr
-
-    from .. import __version__
-    from ..io.results import atomic_write_text
-
-    out = Path(out)
-    n = len(records)
-    pnames = sorted({p for r in records for p in r.get("params", {})})
-    cols = [c for c in SUMMARY_COLUMNS if any(c in (r.get("summary") or {}) for r in records)]
-    coords = {"case": [r["name"] for r in records],
-              "design": ("case", [r["design"] for r in records]),
-              "vehicle": ("case", [r["vehicle"] for r in records]),
-              "speed_kmh": ("case", [r["speed_kmh"] for r in records]),
-              "direction": ("case", [r["direction"] for r in records])}
-    for p in pnames:
-        coords[p] = ("case", [r.get("params", {}).get(p, "") for r in records])
-    if any("ramp" in r for r in records):  # minimum-length: where the ramp lies
-        coords["ramp"] = ("case", [r.get("ramp", "") for r in records])
-    data = {}
-    for c in cols:
-        data[c] = ("case", np.array([np.nan if (r.get("summary") or {}).get(c) is None
-                                     else float(r["summary"][c]) for r in records]))
-    data["error"] = ("case", [r.get("error") or "" for r in records])
-    data["wall_s"] = ("case", np.array([r.get("wall_s", np.nan) for r in records], float))
-    hist = [r.get("history") for r in records]
-    if any(hist):
-        m = max(len(h["axle_loads"]) for h in hist if h)
-        for k in ("axle_loads", "max_sr_mm", "max_settlement_mm", "max_gap_mm",
-                  "dynamic_factor_percent"):
-            a = np.full((n, m), np.nan)
-            for i, h in enumerate(hist):
-                if h:
-                    a[i, :len(h[k])] = h[k]
-            data[f"history_{k}"] = (("case", "reevaluation"), a)
-    ds = xr.Dataset(data, coords=coords,
-                    attrs={"tracktransition_version": __version__,
-                           "study": json.dumps(study or {}, default=str)})
-    tmp = out / ".study.nc.tmp"
-    ds.to_netcdf(tmp, engine="h5netcdf")
-    os.replace(tmp, out / "study.nc")
-    head = ["case", "design", "vehicle", "speed_kmh", "direction", *pnames, *cols, "error"]
-    lines = [",".join(head)]
-    for r in records:
-        s = r.get("summary") or {}
-        row = [r["name"], r["design"], r["vehicle"], f"{r['speed_kmh']:.0f}", r["direction"],
-               *[str(r.get("params", {}).get(p, "")) for p in pnames],
-               *["" if s.get(c) is None else f"{s[c]:.6g}" for c in cols],
-               (r.get("error") or "").replace(",", ";").replace("\n", " ")]
-        lines.append(",".join(f'"{x}"' if "," in x or " " in x else x for x in row))
-    atomic_write_text(out / "summary.csv", "\n".join(lines) + "\n")
-    return ds

@@ -1,11 +1,16 @@
 """Study files: cases as the product of designs x vehicles x speeds x directions x
-parameter values, each a train run ("pass") or a long-term run ("longterm").
+parameter values, each a train run ("pass"), a long-term run ("longterm") or a
+minimum-length search ("minimum-length").
 
-A parameter is addressed by a dotted path: ``design.<...>`` into the design's TOML
-(sections and components by index or by name, e.g. ``design.sections.subsection 1.length``),
-``vehicle.<field>``, ``settlement.<field>`` (SettlementOptions) or ``pass.<field>``
-(PassOptions). Values take units as in design files. Every case is expanded up front
-and validated, so that a wrong path or value stops the study before anything runs.
+A parameter is addressed by a dotted path: ``design.<...>`` into the design (sections
+and components by index or by name, e.g. ``design.sections.subsection 1.length``),
+``vehicle.<field>``, ``settlement.<field>`` (a loop option of
+:class:`~tracktransition.longterm.LongTermOptions`, ``law`` for the settlement law's
+name, or a parameter of the law), ``pass.<field>``
+(:class:`~tracktransition.dynamics.setup.PassOptions`) or ``layout.subsection_length``.
+Values take units as in design files. Every case is expanded up front and
+validated, so that a wrong path or value stops the study before anything runs. A
+case carries its design, vehicle, options and law as objects.
 """
 
 from __future__ import annotations
@@ -15,21 +20,37 @@ import hashlib
 import itertools
 import json
 import tomllib
-from dataclasses import dataclass, fields
+from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 
-from .. import __version__
-from ..io.files import InputError, design_from_dict, design_to_toml, read_toml, vehicle_from_dict
+import numpy as np
+from pydantic import ValidationError
+
+from .. import catalog
+from .._version import __version__
+from ..dynamics.setup import PassOptions
+from ..errors import InputError
+from ..inputs import (
+    design_from_dict, design_to_dict, format_validation_error, read_source, read_toml,
+    vehicle_from_dict,
+)
+from ..longterm.loop import LongTermOptions
+from ..model.design import Design, fingerprint
+from ..model.vehicle import Vehicle
+from ..registry import RegistryError
+from ..settlement.contract import SETTLEMENT_LAWS, SettlementLaw, default_law, make_law
+from ..units import speed_from, to_si, traffic_axles_from
+from .minimum_length import RAMPS, SHAPES
 
 __all__ = ["Case", "StudyError", "load_study", "expand", "set_path", "KINDS"]
 
 KINDS = ("pass", "longterm", "minimum-length")
-
-#: SI unit of the options that carry one (others are plain numbers or words)
-_SETTLEMENT_UNITS = {"traffic_axles": "", "delta_s": "m", "f0": "N", "gamma_stiff": "m",
-                     "gamma_normal": "m", "gamma_soft": "m", "stiff_bedding": "N/m^3",
-                     "soft_bedding": "N/m^3"}
+#: SI unit of the loop and pass options that carry one (others are plain numbers or words)
+_LOOP_UNITS = {"delta_s": "m"}
 _PASS_UNITS = {"time_step": "s", "margin": "m", "rail_modes_hz": "Hz"}
+_KNOWN = {"name", "description", "kind", "designs", "vehicles", "speeds", "directions",
+          "traffic", "parameters", "settlement", "pass", "reference",
+          "settlement_differences", "limit_percent", "shape", "ramps"}
 
 
 class StudyError(InputError):
@@ -42,24 +63,28 @@ class Case:
 
     name: str
     kind: str
-    design: str            # the design's name
-    design_toml: str       # the full design, parameters applied
-    vehicle: str
-    vehicle_toml: str
-    speed: float           # [m/s]
+    design_name: str
+    design: Design
+    vehicle_name: str
+    vehicle: Vehicle
+    speed: float                       #: [m/s]
     direction: str
-    traffic: float | None  # axle loads (longterm)
-    settlement: tuple      # ((field, value), ...) SettlementOptions overrides
-    passopt: tuple         # ((field, value), ...) PassOptions overrides
-    params: tuple          # ((path, value as written), ...)
-    extra: tuple = ()      # kind-specific: minimum-length (depth [m], limit [%], shape)
+    pass_options: PassOptions
+    options: LongTermOptions | None    #: longterm: the loop
+    law: SettlementLaw | None          #: longterm: the settlement law
+    params: tuple                      #: ((path, value as written), ...)
+    extra: tuple = ()                  #: minimum-length: depth [m], limit [%], shape, ramp
 
     @property
     def key(self) -> str:
         """Hash of the full input and the package version: the cache key."""
-        blob = json.dumps({k: getattr(self, k) for k in (
-            "kind", "design_toml", "vehicle_toml", "speed", "direction", "traffic",
-            "settlement", "passopt", "extra")} | {"version": __version__}, sort_keys=True, default=str)
+        blob = json.dumps({
+            "kind": self.kind, "design": fingerprint(self.design),
+            "vehicle": fingerprint(self.vehicle), "speed": self.speed,
+            "direction": self.direction, "pass": repr(self.pass_options),
+            "options": None if self.options is None else asdict(self.options),
+            "law": None if self.law is None else fingerprint(self.law),
+            "extra": self.extra, "version": __version__}, sort_keys=True, default=str)
         return hashlib.sha256(blob.encode()).hexdigest()[:20]
 
 
@@ -94,36 +119,11 @@ def set_path(data: dict, path: str, segments: list[str], value) -> dict:
     return out
 
 
-def _option(cls, units: dict, group: str, fieldname: str, value, path: str):
-    from ..units import to_si
-
-    names = {f.name for f in fields(cls)}
-    if fieldname not in names:
-        raise StudyError(f"'{path}': unknown {group} option '{fieldname}'; known: "
-                         f"{', '.join(sorted(names))}")
-    if units.get(fieldname) and isinstance(value, str):
-        try:
-            return to_si(value, units[fieldname])
-        except ValueError as exc:
-            raise StudyError(f"'{path}': {exc}") from None
-    return value
-
-
-def _parsed(parse, value, field: str):
-    try:
-        return parse(value)
-    except ValueError as exc:
-        raise StudyError(f"{field}: {exc}") from None
-
-
 def stretch_subsections(ddict: dict, value, path: str) -> dict:
-    """A copy of the complete design table ``ddict`` with every section named 'subsection ...' to the length ``value`` and move the
-    components with the track: positions map piecewise linearly from the old section
-    boundaries to the new ones (§6.8, Fig. 6-39)."""
-    import numpy as np
-
-    from ..units import to_si
-
+    """A copy of the complete design table ``ddict`` with every section named
+    'subsection ...' at the length ``value``, the components moved with the track:
+    positions map piecewise linearly from the old section boundaries to the new ones
+    (§6.8, Fig. 6-39)."""
     data = copy.deepcopy(ddict)
     try:
         x = to_si(value, "m")
@@ -150,8 +150,6 @@ def stretch_subsections(ddict: dict, value, path: str) -> dict:
 
 def load_study(source: str | Path) -> dict:
     """A study file's table: a path, or a built-in study by name."""
-    from .. import catalog
-
     p = Path(source)
     if p.suffix == ".toml" or p.exists():
         try:
@@ -164,22 +162,14 @@ def load_study(source: str | Path) -> dict:
         raise StudyError(str(exc.args[0])) from None
 
 
-def expand(study: dict) -> list[Case]:
-    """All cases of a study, validated; StudyError naming the field otherwise."""
-    from ..dynamics.run import PassOptions
-    from ..io.files import _source
-    from ..settlement.longterm import SettlementOptions
+def _parsed(parse, value, what: str):
+    try:
+        return parse(value)
+    except ValueError as exc:
+        raise StudyError(f"{what}: {exc}") from None
 
-    known = {"name", "description", "kind", "designs", "vehicles", "speeds", "directions",
-             "traffic", "parameters", "settlement", "pass", "reference",
-             "settlement_differences", "limit_percent", "shape", "ramps"}
-    extra = set(study) - known
-    if extra:
-        raise StudyError(f"study: unknown field(s) {', '.join(sorted(extra))}; known: "
-                         f"{', '.join(sorted(known))}")
-    kind = study.get("kind", "pass")
-    if kind not in KINDS:
-        raise StudyError(f"kind: must be one of {', '.join(KINDS)}, not '{kind}'")
+
+def _lists(study: dict) -> dict[str, list]:
     lists = {}
     for key, default in (("designs", None), ("vehicles", ["P"]), ("speeds", [300]),
                          ("directions", ["S"])):
@@ -194,6 +184,10 @@ def expand(study: dict) -> list[Case]:
     for d in lists["directions"]:
         if d not in ("B", "S"):
             raise StudyError(f"directions: '{d}' is not B or S")
+    return lists
+
+
+def _parameters(study: dict) -> dict[str, list]:
     params = study.get("parameters", {})
     if not isinstance(params, dict):
         raise StudyError("parameters: expected a table of path = [values]")
@@ -207,104 +201,155 @@ def expand(study: dict) -> list[Case]:
         if path.startswith("layout.") and path != "layout.subsection_length":
             raise StudyError(f"parameters: '{path}': the only layout parameter is "
                              "layout.subsection_length")
-    from ..settlement.longterm import traffic_axles_from
-    from ..units import speed_from
+    return params
 
-    traffic = (_parsed(traffic_axles_from, study.get("traffic", 4.1e6), "traffic")
-               if kind == "longterm" else None)
-    fixed_s = dict(study.get("settlement", {}))
-    fixed_p = dict(study.get("pass", {}))
+
+def _ramp_cases(study: dict) -> list:
+    """minimum-length: (depth [m], ramp, limit [%], shape) per case; [None] otherwise."""
+    if study.get("kind", "pass") != "minimum-length":
+        return [None]
+    raw = study.get("settlement_differences", ["10 mm"])
+    if not isinstance(raw, list) or not raw:
+        raise StudyError("settlement_differences: expected a non-empty list")
+    depths = [_parsed(lambda x: to_si(x, "m"), x, "settlement_differences") for x in raw]
+    if min(depths) <= 0:
+        raise StudyError("settlement_differences: must be positive")
+    limit = float(study.get("limit_percent", 25.0))
+    shape = study.get("shape", "linear")
+    if shape not in SHAPES:
+        raise StudyError(f"shape: must be 'linear' or 'cosine', not '{shape}'")
+    ramps = study.get("ramps", ["ballast"])
+    if not isinstance(ramps, list) or not ramps:
+        raise StudyError("ramps: expected a non-empty list")
+    for r in ramps:
+        if r not in RAMPS:
+            raise StudyError(f"ramps: '{r}' is not one of {', '.join(RAMPS)}")
+    return [(dh, r, limit, shape) for r in ramps for dh in depths]
+
+
+def _sources(lists: dict):
     designs, vehicles = {}, {}
     for name in lists["designs"]:
-        try:  # the complete design, every field written, so that any path exists
-            designs[name] = tomllib.loads(design_to_toml(design_from_dict(
-                *_source("designs", name))))
+        try:
+            designs[name] = design_from_dict(*read_source("designs", name))
         except (InputError, KeyError) as exc:
             raise StudyError(f"designs: {exc.args[0] if exc.args else exc}") from None
     for name in lists["vehicles"]:
         try:
-            vehicles[name] = _source("vehicles", name)[0]
+            vehicles[name] = read_source("vehicles", name)[0]
         except (InputError, KeyError) as exc:
             raise StudyError(f"vehicles: {exc.args[0] if exc.args else exc}") from None
+    return designs, vehicles
 
-    ramp_cases = [None]  # minimum-length: (depth [m], ramp) pairs
-    if kind == "minimum-length":
-        from ..units import to_si
 
-        raw = study.get("settlement_differences", ["10 mm"])
-        if not isinstance(raw, list) or not raw:
-            raise StudyError("settlement_differences: expected a non-empty list")
-        try:
-            depths = [to_si(x, "m") for x in raw]
-        except ValueError as exc:
-            raise StudyError(f"settlement_differences: {exc}") from None
-        if min(depths) <= 0:
-            raise StudyError("settlement_differences: must be positive")
-        limit = float(study.get("limit_percent", 25.0))
-        shape = study.get("shape", "linear")
-        if shape not in ("linear", "cosine"):
-            raise StudyError(f"shape: must be 'linear' or 'cosine', not '{shape}'")
-        from .minimum_length import RAMPS
+def _option(cls, units: dict, group: str, name: str, value, path: str):
+    names = {f.name for f in fields(cls)}
+    if name not in names:
+        raise StudyError(f"'{path}': unknown {group} option '{name}'; known: "
+                         f"{', '.join(sorted(names))}")
+    if units.get(name) and isinstance(value, str):
+        return _parsed(lambda v: to_si(v, units[name]), value, f"'{path}'")
+    return value
 
-        ramps = study.get("ramps", ["ballast"])
-        if not isinstance(ramps, list) or not ramps:
-            raise StudyError("ramps: expected a non-empty list")
-        for r in ramps:
-            if r not in RAMPS:
-                raise StudyError(f"ramps: '{r}' is not one of {', '.join(RAMPS)}")
-        ramp_cases = [(dh, r) for r in ramps for dh in depths]
-    cases = []
+
+def _settlement(design: Design, values: dict, origin: str):
+    """Loop options and the law from ``settlement.`` entries (law fields by name)."""
+    loop_names = {f.name for f in fields(LongTermOptions)}
+    loop = {k: _option(LongTermOptions, _LOOP_UNITS, "settlement", k, v, f"settlement.{k}")
+            for k, v in values.items() if k in loop_names}
+    rest = {k: v for k, v in values.items() if k not in loop_names}
+    name = rest.pop("law", None)
+    try:
+        cls = SETTLEMENT_LAWS.get(name) if name else type(design.settlement or default_law())
+    except RegistryError as exc:
+        raise StudyError(f"settlement.law: {exc}") from None
+    law_names = {f.name for f in fields(cls)} - {"law"}
+    for k in rest:
+        if k not in law_names:
+            raise StudyError(f"'settlement.{k}': unknown settlement option '{k}'; known: "
+                             f"{', '.join(sorted(loop_names | law_names | {'law'}))}")
+    try:
+        law = make_law(name, design.settlement, **rest)
+    except ValidationError as exc:
+        raise StudyError(format_validation_error(exc, f"{origin}: settlement law")) from None
+    return loop, law
+
+
+def _case(kind, dn, ddict, design, vn, vdict, speed, direction, ramp, pnames, pv, fixed_s,
+          fixed_p, traffic) -> Case:
+    sopt, popt = dict(fixed_s), dict(fixed_p)
+    for path, value in zip(pnames, pv):
+        head, rest = path.split(".", 1)
+        if head == "layout":
+            ddict = stretch_subsections(ddict, value, path)
+        elif head == "design":
+            ddict = set_path(ddict, path, rest.split("."), value)
+        elif head == "vehicle":
+            vdict = set_path(vdict, path, rest.split("."), value)
+        elif head == "settlement":
+            sopt[rest] = value
+        else:
+            popt[rest] = value
+    label = ", ".join(f"{p}={v}" for p, v in zip(pnames, pv))
+    origin = f"design '{dn}'" + (f" with {label}" if label else "")
+    popt = {k: _option(PassOptions, _PASS_UNITS, "pass", k, v, f"pass.{k}")
+            for k, v in popt.items()}
+    if ddict is not None:
+        design = design_from_dict(ddict, origin)
+    vehicle = vehicle_from_dict(vdict, f"vehicle '{vn}'")
+    options = law = None
+    loop, settlement_law = _settlement(design, sopt, origin)  # checked whatever the kind
+    if kind == "longterm":
+        options = _built(LongTermOptions, dict(loop, traffic_axles=traffic), origin)
+        law = settlement_law
+    pass_options = _built(PassOptions, popt, origin)
+    name = f"{vn}-{speed * 3.6:.0f}-{direction}-{dn}" + (f" [{label}]" if label else "")
+    extra = ()
+    if ramp is not None:
+        depth, r, limit, shape = ramp
+        name += f" [dH={depth * 1e3:g} mm]" + ("" if r == "ballast" else f" [{r} ramp]")
+        extra = (("depth", depth), ("limit_percent", limit), ("shape", shape), ("ramp", r))
+    return Case(name=name, kind=kind, design_name=dn, design=design, vehicle_name=vn,
+                vehicle=vehicle, speed=speed, direction=direction, pass_options=pass_options,
+                options=options, law=law, params=tuple((p, str(v)) for p, v in zip(pnames, pv)),
+                extra=extra)
+
+
+def _built(cls, values: dict, origin: str):
+    try:
+        return cls(**values)
+    except (ValueError, TypeError) as exc:
+        raise StudyError(f"{origin}: {exc}") from None
+
+
+def expand(study: dict) -> list[Case]:
+    """All cases of a study, validated; StudyError naming the field otherwise."""
+    extra = set(study) - _KNOWN
+    if extra:
+        raise StudyError(f"study: unknown field(s) {', '.join(sorted(extra))}; known: "
+                         f"{', '.join(sorted(_KNOWN))}")
+    kind = study.get("kind", "pass")
+    if kind not in KINDS:
+        raise StudyError(f"kind: must be one of {', '.join(KINDS)}, not '{kind}'")
+    lists, params = _lists(study), _parameters(study)
+    traffic = (_parsed(traffic_axles_from, study.get("traffic", 4.1e6), "traffic")
+               if kind == "longterm" else None)
+    designs, vehicles = _sources(lists)
+    # only a case that varies the design needs it as editable data
+    edits = any(p.split(".", 1)[0] in ("design", "layout") for p in params)
+    tables = {n: design_to_dict(d) for n, d in designs.items()} if edits else {}
     pnames = list(params)
-    for dn, vn, sp, di, ramp_case, *pv in itertools.product(
-            lists["designs"], lists["vehicles"], lists["speeds"], lists["directions"], ramp_cases,
-            *[params[p] for p in pnames]):
-        ddict, vdict = designs[dn], vehicles[vn]
-        sopt, popt = dict(fixed_s), dict(fixed_p)
-        for path, value in zip(pnames, pv):
-            head, rest = path.split(".", 1)
-            segs = rest.split(".")
-            if head == "layout":
-                ddict = stretch_subsections(ddict, value, path)
-            elif head == "design":
-                ddict = set_path(ddict, path, segs, value)
-            elif head == "vehicle":
-                vdict = set_path(vdict, path, segs, value)
-            elif head == "settlement":
-                sopt[rest] = value
-            else:
-                popt[rest] = value
-        sopt = {k: _option(SettlementOptions, _SETTLEMENT_UNITS, "settlement", k, v,
-                           f"settlement.{k}") for k, v in sopt.items()}
-        popt = {k: _option(PassOptions, _PASS_UNITS, "pass", k, v, f"pass.{k}")
-                for k, v in popt.items()}
-        if kind == "longterm":
-            sopt["traffic_axles"] = traffic
-        label = ", ".join(f"{p}={v}" for p, v in zip(pnames, pv))
-        origin = f"design '{dn}'" + (f" with {label}" if label else "")
-        try:
-            design = design_from_dict(ddict, origin)
-            vehicle_from_dict(vdict, f"vehicle '{vn}'")
-            SettlementOptions(**sopt)
-            PassOptions(**popt)
-        except (ValueError, TypeError) as exc:
-            raise StudyError(f"{origin}: {exc}") from None
+    cases = []
+    for dn, vn, sp, di, ramp, *pv in itertools.product(
+            lists["designs"], lists["vehicles"], lists["speeds"], lists["directions"],
+            _ramp_cases(study), *[params[p] for p in pnames]):
         speed = _parsed(speed_from, sp, "speeds")
-        name = f"{vn}-{speed * 3.6:.0f}-{di}-{dn}" + (f" [{label}]" if label else "")
-        extra = ()
-        if ramp_case is not None:
-            depth, ramp = ramp_case
-            name += f" [dH={depth * 1e3:g} mm]" + ("" if ramp == "ballast" else f" [{ramp} ramp]")
-            extra = (("depth", depth), ("limit_percent", limit), ("shape", shape),
-                     ("ramp", ramp))
-        cases.append(Case(name=name, kind=kind, design=dn, design_toml=design_to_toml(design),
-                          vehicle=vn, vehicle_toml=json.dumps(vdict, sort_keys=True, default=str),
-                          speed=speed, direction=di, traffic=traffic,
-                          settlement=tuple(sorted(sopt.items())),
-                          passopt=tuple(sorted(popt.items())),
-                          params=tuple((p, str(v)) for p, v in zip(pnames, pv)),
-                          extra=extra))
-    if not cases:
-        raise StudyError("study: the product of its lists is empty")
+        try:
+            cases.append(_case(kind, dn, tables.get(dn), designs[dn], vn, vehicles[vn], speed,
+                               di, ramp, pnames, pv, study.get("settlement", {}),
+                               study.get("pass", {}), traffic))
+        except InputError as exc:
+            raise StudyError(str(exc)) from None
     names = [c.name for c in cases]
     if len(set(names)) != len(names):
         raise StudyError("study: two cases have the same name (a list repeats a value)")

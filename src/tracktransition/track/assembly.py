@@ -5,7 +5,7 @@ auxiliary-rail nodes, then one vertical DoF per sleeper (rail-seat mass) and one
 ballast mass. The linear part (rail beams, rail pads, ballast-subgrade springs, ballast
 shear springs) is assembled into ``K``, ``C`` and ``M``; the non-linear elements are
 kept as element tables: the sleeper-support contact of eq. (2) and the auxiliary-rail
-fastenings.
+fastenings (:mod:`.elements`).
 """
 
 from __future__ import annotations
@@ -17,6 +17,7 @@ import scipy.sparse as sp
 
 from ..model.design import Design
 from .beam import assemble_beam, hermite, mesh_between
+from .elements import NonlinearElements, spring_triplets
 from .layout import SeatLayout, resolve_layout
 
 __all__ = ["ModelOptions", "TrackSystem", "assemble", "build_track"]
@@ -42,7 +43,7 @@ class ModelOptions:
 
 @dataclass(frozen=True)
 class TrackSystem:
-    """Assembled track: linear matrices plus non-linear element tables (SI units)."""
+    """Assembled track: linear matrices plus the table of non-linear elements (SI units)."""
 
     layout: SeatLayout
     n_dof: int
@@ -55,24 +56,28 @@ class TrackSystem:
     seat_rail_node: np.ndarray  #: main-rail node at each seat
     sleeper_dof: np.ndarray     #: per seat
     ballast_dof: np.ndarray     #: per seat, -1 where none
-    contact_k: np.ndarray       #: sleeper-support contact stiffness per seat [N/m]
-    contact_c: np.ndarray       #: [N s/m]
-    fast_rail_dof: np.ndarray   #: auxiliary-rail deflection DoF of each fastening
-    fast_sleeper_dof: np.ndarray
-    fast_seat: np.ndarray       #: seat index of each fastening
-    fast_curve: np.ndarray      #: curve index of each fastening
-    curves: tuple[tuple[np.ndarray, np.ndarray], ...]  #: (deflection [m], force [N])
+    elements: NonlinearElements  #: contacts (one per seat) and fastenings, no gaps
     aux_x: tuple[np.ndarray, ...]       #: node positions of each auxiliary rail [m]
     aux_dof0: tuple[int, ...]           #: first DoF of each auxiliary rail
-
-    def rail_w_dof(self, node: np.ndarray | int):
-        """Deflection DoF of main-rail node(s)."""
-        return 2 * np.asarray(node)
 
     @property
     def seat_rail_dof(self) -> np.ndarray:
         """Main-rail deflection DoF above each seat."""
         return 2 * self.seat_rail_node
+
+    @property
+    def contact_k(self) -> np.ndarray:
+        """Sleeper-support contact stiffness per seat [N/m]."""
+        return self.elements.c_k
+
+    @property
+    def contact_c(self) -> np.ndarray:
+        """Sleeper-support contact damping per seat [N s/m]."""
+        return self.elements.c_c
+
+    def with_gap(self, gap: np.ndarray) -> NonlinearElements:
+        """The element table with support offsets ``gap`` per seat [m]."""
+        return self.elements._replace(c_gap=np.asarray(gap, float))
 
     def rail_element(self, x: float) -> tuple[int, float, float]:
         """Element index, local coordinate xi in [0, 1] and length at position x."""
@@ -97,14 +102,45 @@ class TrackSystem:
         return float(hermite(xi, l) @ u[2 * e:2 * e + 4])
 
 
-def _spring(rows, cols, vals, a, b, k):
-    """Add springs k between DoFs a and b (b = -1: to the ground)."""
-    a, b, k = np.asarray(a), np.asarray(b), np.asarray(k, float)
-    rows.append(a); cols.append(a); vals.append(k)
-    g = b >= 0
-    rows += [b[g], a[g], b[g]]
-    cols += [b[g], b[g], a[g]]
-    vals += [k[g], -k[g], -k[g]]
+def _add(target: tuple[list, list, list], triplets: tuple[list, list, list]) -> None:
+    for t, add in zip(target, triplets):
+        t += add
+
+
+def _aux_meshes(layout: SeatLayout, ne: int, dof: int):
+    """Node positions and first DoF of each auxiliary rail: its ends and its seats,
+    each bay split like the main rail's."""
+    aux_x, aux_dof0 = [], []
+    for a in layout.aux_rails:
+        pts = np.unique(np.concatenate([[a.start, a.end], layout.x[a.seats]]))
+        bay = np.diff(pts)
+        per = np.maximum(1, np.ceil(ne * bay / np.min(np.diff(layout.x)) - 1e-9)).astype(int)
+        aux_x.append(mesh_between(pts, per))
+        aux_dof0.append(dof)
+        dof += 2 * len(aux_x[-1])
+    return aux_x, aux_dof0, dof
+
+
+def _element_table(layout: SeatLayout, aux_x, aux_dof0, sleeper_dof, contact_k, contact_c,
+                ballast_dof) -> NonlinearElements:
+    """The element table: a contact under every sleeper, a curve at every fastening."""
+    fr, fs, fcurve, curves = [], [], [], []
+    for ia, (a, xa, d0) in enumerate(zip(layout.aux_rails, aux_x, aux_dof0)):
+        node = np.searchsorted(xa, layout.x[a.seats] - 1e-9)
+        fr.append(d0 + 2 * node)
+        fs.append(sleeper_dof[a.seats])
+        fcurve.append(np.full(len(a.seats), ia))
+        curves.append((a.curve_deflection, a.curve_force))
+    cat = (lambda v: np.concatenate(v).astype(np.int64) if v else np.zeros(0, np.int64))
+    cid = cat(fcurve)
+    offs = np.cumsum([0] + [len(c[0]) for c in curves]).astype(np.int64)
+    f = np.zeros(len(cid))
+    return NonlinearElements(
+        c_s=sleeper_dof.astype(np.int64), c_b=ballast_dof.astype(np.int64),
+        c_k=contact_k.astype(float), c_c=contact_c.astype(float), c_gap=np.zeros(layout.n),
+        f_r=cat(fr), f_s=cat(fs), f_ref=f, f_c0=offs[cid], f_c1=offs[cid + 1],
+        cd=np.concatenate([c[0] for c in curves]) if curves else np.zeros(0),
+        cf=np.concatenate([c[1] for c in curves]) if curves else np.zeros(0))
 
 
 def assemble(layout: SeatLayout, rail_ei: float, rail_m: float, rayleigh: tuple[float, float],
@@ -114,17 +150,7 @@ def assemble(layout: SeatLayout, rail_ei: float, rail_m: float, rayleigh: tuple[
     n = layout.n
     rail_x = mesh_between(layout.x, ne)
     seat_rail_node = np.arange(n) * ne
-    n_rail = 2 * len(rail_x)
-
-    aux_x, aux_dof0 = [], []
-    dof = n_rail
-    for a in layout.aux_rails:
-        pts = np.unique(np.concatenate([[a.start, a.end], layout.x[a.seats]]))
-        bay = np.diff(pts)
-        per = np.maximum(1, np.ceil(ne * bay / np.min(np.diff(layout.x)) - 1e-9)).astype(int)
-        aux_x.append(mesh_between(pts, per))
-        aux_dof0.append(dof)
-        dof += 2 * len(aux_x[-1])
+    aux_x, aux_dof0, dof = _aux_meshes(layout, ne, 2 * len(rail_x))
     sleeper_dof = dof + np.arange(n)
     dof += n
     ballast_dof = np.full(n, -1)
@@ -132,7 +158,7 @@ def assemble(layout: SeatLayout, rail_ei: float, rail_m: float, rayleigh: tuple[
     ballast_dof[layout.has_ballast] = dof + np.arange(nbal)
     n_dof = dof + nbal
 
-    kr, kc, kv, mr, mc, mv, cr, cc, cv = [], [], [], [], [], [], [], [], []
+    k_t, m_t, c_t = ([], [], []), ([], [], []), ([], [], [])
     f = np.zeros(n_dof)
     beams = [(0, rail_x, rail_ei, rail_m, rayleigh)]
     beams += [(d0, xa, a.youngs_modulus * a.second_moment, a.mass_per_length,
@@ -140,48 +166,39 @@ def assemble(layout: SeatLayout, rail_ei: float, rail_m: float, rayleigh: tuple[
               for d0, xa, a in zip(aux_dof0, aux_x, layout.aux_rails)]
     for d0, xb, ei, m, (ra, rb) in beams:
         r, c, k_e, m_e, (fd, fv) = assemble_beam(xb, d0, ei, m, options.lumped_mass, gravity)
-        kr.append(r); kc.append(c); kv.append(k_e)
-        mr.append(r); mc.append(c); mv.append(m_e)
-        cr.append(r); cc.append(c); cv.append(ra * m_e + rb * k_e)
+        _add(k_t, ([r], [c], [k_e]))
+        _add(m_t, ([r], [c], [m_e]))
+        _add(c_t, ([r], [c], [ra * m_e + rb * k_e]))
         np.add.at(f, fd, fv)
 
     rail_dof = 2 * seat_rail_node
-    _spring(kr, kc, kv, rail_dof, sleeper_dof, layout.pad_k)
-    _spring(cr, cc, cv, rail_dof, sleeper_dof, layout.pad_c)
     b = layout.has_ballast
-    _spring(kr, kc, kv, ballast_dof[b], np.full(nbal, -1), layout.subgrade_k[b])
-    _spring(cr, cc, cv, ballast_dof[b], np.full(nbal, -1), layout.subgrade_c[b])
+    ground = np.full(nbal, -1)
+    _add(k_t, spring_triplets(rail_dof, sleeper_dof, layout.pad_k))
+    _add(c_t, spring_triplets(rail_dof, sleeper_dof, layout.pad_c))
+    _add(k_t, spring_triplets(ballast_dof[b], ground, layout.subgrade_k[b]))
+    _add(c_t, spring_triplets(ballast_dof[b], ground, layout.subgrade_c[b]))
     pair = np.flatnonzero(layout.shear_k > 0)
-    _spring(kr, kc, kv, ballast_dof[pair], ballast_dof[pair + 1], layout.shear_k[pair])
+    _add(k_t, spring_triplets(ballast_dof[pair], ballast_dof[pair + 1], layout.shear_k[pair]))
     pair_c = np.flatnonzero(layout.shear_c > 0)
-    _spring(cr, cc, cv, ballast_dof[pair_c], ballast_dof[pair_c + 1], layout.shear_c[pair_c])
-
-    mr += [sleeper_dof, ballast_dof[b]]
-    mc += [sleeper_dof, ballast_dof[b]]
-    mv += [layout.sleeper_mass, layout.ballast_mass[b]]
+    _add(c_t, spring_triplets(ballast_dof[pair_c], ballast_dof[pair_c + 1],
+                              layout.shear_c[pair_c]))
+    _add(m_t, ([sleeper_dof, ballast_dof[b]], [sleeper_dof, ballast_dof[b]],
+               [layout.sleeper_mass, layout.ballast_mass[b]]))
     f[sleeper_dof] += layout.sleeper_mass * gravity
     f[ballast_dof[b]] += layout.ballast_mass[b] * gravity
 
-    def mat(r, c, v):
+    def mat(t):
+        r, c, v = t
         return sp.csr_matrix((np.concatenate(v), (np.concatenate(r), np.concatenate(c))),
                              shape=(n_dof, n_dof))
 
-    fr, fs, fseat, fcurve, curves = [], [], [], [], []
-    for ia, (a, xa, d0) in enumerate(zip(layout.aux_rails, aux_x, aux_dof0)):
-        node = np.searchsorted(xa, layout.x[a.seats] - 1e-9)
-        fr.append(d0 + 2 * node)
-        fs.append(sleeper_dof[a.seats])
-        fseat.append(a.seats)
-        fcurve.append(np.full(len(a.seats), ia))
-        curves.append((a.curve_deflection, a.curve_force))
-    cat = (lambda v: np.concatenate(v).astype(int) if v else np.zeros(0, int))
-
     return TrackSystem(
-        layout=layout, n_dof=n_dof, K=mat(kr, kc, kv), C=mat(cr, cc, cv), M=mat(mr, mc, mv),
-        f_gravity=f, rail_x=rail_x, rail_ei=rail_ei, seat_rail_node=seat_rail_node,
-        sleeper_dof=sleeper_dof, ballast_dof=ballast_dof, contact_k=layout.contact_k.copy(),
-        contact_c=layout.contact_c.copy(), fast_rail_dof=cat(fr), fast_sleeper_dof=cat(fs),
-        fast_seat=cat(fseat), fast_curve=cat(fcurve), curves=tuple(curves),
+        layout=layout, n_dof=n_dof, K=mat(k_t), C=mat(c_t), M=mat(m_t), f_gravity=f,
+        rail_x=rail_x, rail_ei=rail_ei, seat_rail_node=seat_rail_node,
+        sleeper_dof=sleeper_dof, ballast_dof=ballast_dof,
+        elements=_element_table(layout, aux_x, aux_dof0, sleeper_dof, layout.contact_k,
+                             layout.contact_c, ballast_dof),
         aux_x=tuple(aux_x), aux_dof0=tuple(aux_dof0),
     )
 

@@ -1,33 +1,25 @@
 """Resolve a design into per-rail-seat properties (plain float arrays, SI units).
 
-Order of the components: the bedding modulus below the ballast comes from the
-section, then from the ``bound_layer`` and ``subgrade`` components in list order (the
-last one covering a seat wins); the subgrade spring of eq. (34) follows from it, and
-under-ballast mats are then put in series with that spring, so a mat is never lost
-whatever its place in the list.
+Each section sets the properties of its seats (:meth:`Section.apply`), then each
+component changes the seats in its range, in list order (:meth:`Component.apply`);
+both work on a :class:`SeatEditor`. Order of the support: the bedding modulus below
+the ballast comes from the section, then from the ``bound_layer`` and ``subgrade``
+components in list order (the last one covering a seat wins); the subgrade spring of
+eq. (34) follows from it once every component has been applied, and under-ballast
+mats are then put in series with that spring, so a mat is never lost whatever its
+place in the list.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
-from ..model.design import (
-    POSITION_TOL, AuxiliaryRail, BallastedSection, BallastlessSection, BoundLayer, Design,
-    GluedBallast, PrescribedGap, SpringSection, SubgradeSupport, UnderBallastMat,
-    UnderSleeperPad,
-)
-from .ballast import (
-    series, zhai_ballast_mass, zhai_ballast_stiffness, zhai_pyramid_base_width,
-    zhai_subgrade_stiffness,
-)
+from ..model.design import POSITION_TOL, Design
 
-__all__ = ["SeatLayout", "AuxRailLayout", "resolve_layout", "with_subgrade_bedding",
-           "subgrade_spring", "LayoutError",
-           "KIND_BALLASTED", "KIND_BALLASTLESS", "KIND_SPRING"]
-
-KIND_BALLASTED, KIND_BALLASTLESS, KIND_SPRING = 0, 1, 2
+__all__ = ["SeatLayout", "AuxRailLayout", "SeatEditor", "resolve_layout",
+           "with_subgrade_bedding", "subgrade_spring", "in_range", "LayoutError"]
 
 
 class LayoutError(ValueError):
@@ -64,18 +56,20 @@ class SeatLayout:
     in_design: np.ndarray        #: False for boundary seats
     section: np.ndarray          #: section index [-]
     section_names: tuple[str, ...]
-    kind: np.ndarray             #: KIND_* code
     pad_k: np.ndarray            #: rail pad stiffness [N/m]
     pad_c: np.ndarray            #: rail pad damping [N s/m]
     sleeper_mass: np.ndarray     #: half sleeper / rail-seat mass [kg]
     contact_k: np.ndarray        #: sleeper-support contact stiffness, USP in series [N/m]
     contact_c: np.ndarray        #: its damping [N s/m]
-    has_ballast: np.ndarray      #: True where a ballast mass sits below the sleeper
+    has_ballast: np.ndarray      #: True where a ballast mass on a subgrade sits below the sleeper
+    has_sleeper: np.ndarray      #: True where a sleeper (not a slab) carries the rail seat
     ballast_mass: np.ndarray     #: [kg] (0 without ballast)
     subgrade_k: np.ndarray       #: ballast-subgrade stiffness, UBM in series [N/m]
     subgrade_c: np.ndarray       #: [N s/m]
     support_bedding: np.ndarray  #: bedding modulus below the ballast or slab [N/m^3]
     subgrade_area: np.ndarray    #: area the bedding acts on, eq. (34) (0 without ballast) [m^2]
+    sleeper_area: np.ndarray     #: bottom area of the half sleeper (0 without sleeper) [m^2]
+    slab_area: np.ndarray        #: area of the slab layer under the seat (0 without slab) [m^2]
     mat_compliance: np.ndarray   #: under-ballast mats in series with the subgrade [m/N]
     shear_k: np.ndarray          #: ballast shear spring to the next seat (n-1) [N/m]
     shear_c: np.ndarray          #: [N s/m] (n-1)
@@ -111,6 +105,65 @@ class SeatLayout:
         return int(idx[0])
 
 
+#: Per-seat arrays a section sets and components change, with their initial values
+#: (before any section); the boolean ones are flags.
+_SEAT_ARRAYS = {
+    "pad_k": 0.0, "pad_c": 0.0, "sleeper_mass": 0.0, "contact_k": 0.0, "contact_c": 0.0,
+    "has_ballast": False, "has_sleeper": False, "ballast_mass": 0.0, "subgrade_c": 0.0,
+    "support_bedding": np.nan, "subgrade_area": 0.0, "sleeper_area": 0.0, "slab_area": 0.0,
+    "shear_k": 0.0, "shear_c": 0.0, "mat_compliance": 0.0, "initial_gap": 0.0,
+    "settlement_factor": 1.0, "settlement_load_factor": 1.0, "usp": False,
+}
+
+
+class SeatEditor:
+    """The per-seat arrays of a design being resolved, for sections and components.
+
+    Sections set the properties of their seats with :meth:`set`; components change
+    the arrays (attributes named as the fields of :class:`SeatLayout`, e.g.
+    ``seats.pad_k``) in place, with masks such as ``mask & seats.has_ballast``, and may
+    add an auxiliary rail with :meth:`add_aux_rail`. ``label`` names the component
+    being applied, for messages; raise :class:`LayoutError` for a placement that
+    cannot work.
+    """
+
+    def __init__(self, x: np.ndarray, in_design: np.ndarray):
+        self.x = x
+        self.in_design = in_design
+        self.label = ""
+        self.aux_rails: list[AuxRailLayout] = []
+        n = len(x)
+        for name, init in _SEAT_ARRAYS.items():
+            setattr(self, name, np.full(n, init, dtype=bool if isinstance(init, bool) else float))
+
+    def set(self, mask: np.ndarray, **values) -> None:
+        """Set per-seat properties (scalars) at the seats ``mask``."""
+        for name, value in values.items():
+            if name not in _SEAT_ARRAYS:
+                raise AttributeError(f"no seat property '{name}'; known: "
+                                     f"{', '.join(_SEAT_ARRAYS)}")
+            getattr(self, name)[mask] = value
+
+    def fail(self, message: str) -> None:
+        """Raise :class:`LayoutError` for the component being applied."""
+        raise LayoutError(f"{self.label}: {message}" if self.label else message)
+
+    def add_aux_rail(self, rail: AuxRailLayout) -> None:
+        """Add a beam fastened to the seats ``rail.seats`` by its fastening curve."""
+        self.aux_rails.append(rail)
+
+    @staticmethod
+    def series(a, b):
+        """Two springs in series [N/m] (elementwise)."""
+        return 1.0 / (1.0 / np.asarray(a, float) + 1.0 / np.asarray(b, float))
+
+
+def in_range(x: np.ndarray, start: float, end: float) -> np.ndarray:
+    """Seats in (start, end]; a range starting at the track start includes x = 0."""
+    lo = start + POSITION_TOL if start > POSITION_TOL else -POSITION_TOL
+    return (x > lo) & (x <= end + POSITION_TOL)
+
+
 def _seat_positions(design: Design) -> tuple[np.ndarray, np.ndarray]:
     """Positions and section index of the design seats (no boundary)."""
     xs, sec = [0.0], [0]
@@ -119,51 +172,6 @@ def _seat_positions(design: Design) -> tuple[np.ndarray, np.ndarray]:
             xs.append(x0 + k * s.seat_spacing)
             sec.append(i)
     return np.array(xs), np.array(sec)
-
-
-def _in_range(x: np.ndarray, start: float, end: float) -> np.ndarray:
-    """Seats in (start, end]; a range starting at the track start includes x = 0."""
-    lo = start + POSITION_TOL if start > POSITION_TOL else -POSITION_TOL
-    return (x > lo) & (x <= end + POSITION_TOL)
-
-
-def _section_properties(s, spacing: float) -> dict:
-    """Seat properties given by a section alone."""
-    p = dict(pad_k=s.pad.stiffness, pad_c=s.pad.damping)
-    if isinstance(s, BallastedSection):
-        sl, b = s.sleeper, s.ballast
-        p.update(
-            kind=KIND_BALLASTED, sleeper_mass=sl.mass,
-            contact_k=zhai_ballast_stiffness(spacing, sl.effective_length, sl.width,
-                                             b.thickness, b.angle, b.youngs_modulus),
-            contact_c=b.damping, has_ballast=True,
-            ballast_mass=zhai_ballast_mass(spacing, sl.effective_length, sl.width,
-                                           b.thickness, b.angle, b.density),
-            subgrade_k=zhai_subgrade_stiffness(spacing, sl.effective_length, b.thickness,
-                                               b.angle, s.subgrade.bedding_modulus),
-            subgrade_area=spacing * zhai_pyramid_base_width(sl.effective_length, b.thickness,
-                                                            b.angle),
-            subgrade_c=s.subgrade.damping, support_bedding=s.subgrade.bedding_modulus,
-            shear_k=b.shear_stiffness, shear_c=b.shear_damping,
-        )
-    elif isinstance(s, BallastlessSection):
-        sup = s.support
-        p.update(
-            kind=KIND_BALLASTLESS, sleeper_mass=sup.mass_per_length * spacing,
-            contact_k=sup.bedding_modulus * sup.width * spacing, contact_c=sup.damping,
-            has_ballast=False, ballast_mass=0.0, subgrade_k=0.0, subgrade_c=0.0,
-            subgrade_area=0.0, support_bedding=sup.bedding_modulus, shear_k=0.0, shear_c=0.0,
-        )
-    elif isinstance(s, SpringSection):
-        p.update(
-            kind=KIND_SPRING, sleeper_mass=s.sleeper.mass, contact_k=s.support.stiffness,
-            contact_c=s.support.damping, has_ballast=False, ballast_mass=0.0,
-            subgrade_k=0.0, subgrade_c=0.0, subgrade_area=0.0, support_bedding=np.nan,
-            shear_k=0.0, shear_c=0.0,
-        )
-    else:  # pragma: no cover - the schema admits no other type
-        raise LayoutError(f"unknown section type {type(s).__name__}")
-    return p
 
 
 def resolve_layout(design: Design) -> SeatLayout:
@@ -175,93 +183,37 @@ def resolve_layout(design: Design) -> SeatLayout:
     x = np.concatenate([x_d[0] - s_first * np.arange(nb, 0, -1), x_d,
                         x_d[-1] + s_last * np.arange(1, nb + 1)])
     sec = np.concatenate([np.zeros(nb, int), sec_d, np.full(nb, len(design.sections) - 1)])
-    n = len(x)
-    number = np.arange(1 - nb, len(x_d) + nb + 1)
-    in_design = np.zeros(n, bool)
+    in_design = np.zeros(len(x), bool)
     in_design[nb:nb + len(x_d)] = True
 
-    props = [_section_properties(design.sections[i], design.sections[i].seat_spacing)
-             for i in range(len(design.sections))]
-    keys = props[0].keys() | set().union(*(p.keys() for p in props))
-    arr = {k: np.array([props[i][k] for i in sec],
-                       dtype=bool if k == "has_ballast" else float) for k in keys}
-    arr["kind"] = arr["kind"].astype(int)
-    initial_gap = np.zeros(n)
-    settlement_factor = np.ones(n)
-    load_factor = np.ones(n)
-    usp = np.zeros(n, bool)
-    mat_compliance = np.zeros(n)
-    aux: list[AuxRailLayout] = []
-    ballasted = arr["kind"] == KIND_BALLASTED
-
+    seats = SeatEditor(x, in_design)
+    for i, s in enumerate(design.sections):
+        s.apply(seats, sec == i)
     for ci, c in enumerate(design.components):
-        m = _in_range(x, c.start, c.end) & in_design
-        label = f"components[{ci}] '{c.name}'"
-        if not m.any() and not isinstance(c, AuxiliaryRail):
-            raise LayoutError(f"{label}: no rail seat lies in ({c.start:g}, {c.end:g}] m")
-        if isinstance(c, BoundLayer):
-            arr["support_bedding"][m & ballasted] = c.equivalent_bedding_modulus
-        elif isinstance(c, SubgradeSupport):
-            arr["support_bedding"][m & ballasted] = c.bedding_modulus
-            if c.damping is not None:
-                arr["subgrade_c"][m & ballasted] = c.damping
-        elif isinstance(c, UnderSleeperPad):
-            if (m & (arr["kind"] == KIND_BALLASTLESS)).any():
-                raise LayoutError(f"{label}: under-sleeper pads need sleepers, but the range "
-                                  "covers ballastless track")
-            for i in np.flatnonzero(m):
-                s = design.sections[sec[i]]
-                arr["contact_k"][i] = series(arr["contact_k"][i],
-                                             c.bedding_modulus * s.sleeper.contact_area)
-            usp |= m
-            load_factor[m] *= c.settlement_load_factor
-        elif isinstance(c, GluedBallast):
-            settlement_factor[m & ballasted] *= c.settlement_factor
-        elif isinstance(c, UnderBallastMat):
-            for i in np.flatnonzero(m):
-                s = design.sections[sec[i]]
-                if arr["kind"][i] == KIND_BALLASTED:
-                    mat_compliance[i] += 1.0 / (c.bedding_modulus * arr["subgrade_area"][i])
-                elif arr["kind"][i] == KIND_BALLASTLESS:
-                    area = s.seat_spacing * s.support.width
-                    arr["contact_k"][i] = series(arr["contact_k"][i], c.bedding_modulus * area)
-                else:
-                    raise LayoutError(f"{label}: an under-ballast mat needs ballast or a slab, "
-                                      "not a lumped spring support")
-        elif isinstance(c, PrescribedGap):
-            initial_gap[m] += c.size
-        elif isinstance(c, AuxiliaryRail):
-            seats = np.flatnonzero(m)
-            if seats.size < 2:
-                raise LayoutError(f"{label}: an auxiliary rail must span at least two rail seats")
-            r, f = c.rail, c.fastening
-            aux.append(AuxRailLayout(
-                name=c.name, start=c.start, end=c.end, seats=seats,
-                youngs_modulus=r.youngs_modulus, second_moment=r.second_moment,
-                mass_per_length=r.mass_per_length, rayleigh_alpha=r.rayleigh_alpha,
-                rayleigh_beta=r.rayleigh_beta,
-                curve_deflection=np.asarray(f.deflection, float),
-                curve_force=np.asarray(f.force, float)))
+        m = in_range(x, c.start, c.end) & in_design
+        seats.label = f"components[{ci}] '{c.name}'"
+        if c.requires_seats and not m.any():
+            seats.fail(f"no rail seat lies in ({c.start:g}, {c.end:g}] m")
+        c.apply(seats, m)
+    return _finished(design, seats, x, sec, in_design, nb, len(x_d))
 
-    arr["subgrade_k"] = np.where(
-        ballasted, subgrade_spring(arr["subgrade_area"], arr["support_bedding"], mat_compliance),
-        arr["subgrade_k"])
-    both = arr["has_ballast"][:-1] & arr["has_ballast"][1:]
-    shear_k = np.where(both, 0.5 * (arr["shear_k"][:-1] + arr["shear_k"][1:]), 0.0)
-    shear_c = np.where(both, 0.5 * (arr["shear_c"][:-1] + arr["shear_c"][1:]), 0.0)
+
+def _finished(design, seats: SeatEditor, x, sec, in_design, nb: int, n_design: int):
+    """The layout once every section and component is applied: subgrade springs of
+    eq. (34) with mats in series, ballast shear springs between ballasted neighbours."""
+    b = seats.has_ballast
+    subgrade_k = np.where(b, subgrade_spring(seats.subgrade_area, seats.support_bedding,
+                                             seats.mat_compliance), 0.0)
+    both = b[:-1] & b[1:]
+    shear_k = np.where(both, 0.5 * (seats.shear_k[:-1] + seats.shear_k[1:]), 0.0)
+    shear_c = np.where(both, 0.5 * (seats.shear_c[:-1] + seats.shear_c[1:]), 0.0)
+    arrays = {f.name: getattr(seats, f.name) for f in fields(SeatLayout)
+              if f.name in _SEAT_ARRAYS}
+    arrays.update(subgrade_k=subgrade_k, shear_k=shear_k, shear_c=shear_c)
     return SeatLayout(
-        number=number, x=x, in_design=in_design, section=sec,
-        section_names=tuple(s.name for s in design.sections), kind=arr["kind"],
-        pad_k=arr["pad_k"], pad_c=arr["pad_c"], sleeper_mass=arr["sleeper_mass"],
-        contact_k=arr["contact_k"], contact_c=arr["contact_c"],
-        has_ballast=arr["has_ballast"], ballast_mass=arr["ballast_mass"],
-        subgrade_k=arr["subgrade_k"], subgrade_c=arr["subgrade_c"],
-        support_bedding=arr["support_bedding"], subgrade_area=arr["subgrade_area"],
-        mat_compliance=mat_compliance, shear_k=shear_k, shear_c=shear_c,
-        initial_gap=initial_gap, settlement_factor=settlement_factor,
-        settlement_load_factor=load_factor, usp=usp, aux_rails=tuple(aux),
-        design_length=design.length,
-    )
+        number=np.arange(1 - nb, n_design + nb + 1), x=x, in_design=in_design, section=sec,
+        section_names=tuple(s.name for s in design.sections), aux_rails=tuple(seats.aux_rails),
+        design_length=design.length, **arrays)
 
 
 def subgrade_spring(area, bedding, mat_compliance):
@@ -279,7 +231,7 @@ def subgrade_spring(area, bedding, mat_compliance):
     series with it (§3.4.2).
     """
     k = np.asarray(area, float) * np.asarray(bedding, float)
-    with np.errstate(divide="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore"):
         return np.where(k > 0, 1.0 / (1.0 / np.where(k > 0, k, 1.0) + mat_compliance), 0.0)
 
 
@@ -297,7 +249,7 @@ def with_subgrade_bedding(layout: SeatLayout, index: np.ndarray,
     bedding : new bedding modulus per seat in ``index`` [N/m^3]
     """
     index = np.asarray(index, int)
-    if not (layout.kind[index] == KIND_BALLASTED).all():
+    if not layout.has_ballast[index].all():
         raise LayoutError("with_subgrade_bedding: only ballasted seats have a subgrade")
     sb = layout.support_bedding.copy()
     sb[index] = bedding

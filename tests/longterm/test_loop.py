@@ -2,25 +2,32 @@
 
 import numpy as np
 import pytest
+from pydantic import ValidationError
 
-from tracktransition.io.files import load_design, load_vehicle
-from tracktransition.settlement.longterm import (
-    CheckpointError, SettlementOptions, run_longterm, support_gamma,
-)
+import tracktransition.longterm.loop as lt
+from tracktransition.dynamics.setup import DynamicsError
+from tracktransition.inputs import load_design, load_vehicle
+from tracktransition.io.checkpoint import NpzCheckpoint
+from tracktransition.longterm import CheckpointError, LongTermOptions, run_longterm
+from tracktransition.settlement import VarandasLaw
 from tracktransition.track.layout import resolve_layout
 
-SHORT = SettlementOptions(traffic_axles=2000.0)
+SHORT = LongTermOptions(traffic_axles=2000.0)
+
+
+def _gamma(design):
+    lay = resolve_layout(load_design(design))
+    seats = lt.settling_seats(lay)
+    g = VarandasLaw().gamma(lay.support_bedding[seats], lay.settlement_factor[seats])
+    return dict(zip(lay.number[seats], g))
 
 
 def test_gamma_follows_the_support():
-    opt = SettlementOptions()
-    lay = resolve_layout(load_design("standard"))
-    g = dict(zip(lay.number, support_gamma(lay, opt)))
+    g = _gamma("standard")
     assert g[40] == 10e-3            # open track on normal subgrade
-    assert g[90] == 0.0 and g[150] == 0.0  # glued ballast does not settle (factor 0)
-    assert g[200] == 0.0             # ballastless track
-    lay_b = resolve_layout(load_design("benchmark"))
-    gb = dict(zip(lay_b.number, support_gamma(lay_b, opt)))
+    assert 90 not in g and 150 not in g  # glued ballast does not settle (factor 0)
+    assert 200 not in g              # ballastless track
+    gb = _gamma("benchmark")
     assert gb[150] == 5e-3 and gb[140] == 10e-3  # on the HBL: stiff support
 
 
@@ -40,16 +47,27 @@ def test_settles_in_steps_of_delta_s(uninterrupted):
 
 
 def test_resume_gives_the_uninterrupted_result(tmp_path, uninterrupted):
-    ck = tmp_path / "ck.npz"
+    ck = NpzCheckpoint(tmp_path / "ck.npz")
     d, v = load_design("scenario-2"), load_vehicle("P")
-    part = run_longterm(d, v, 300 / 3.6, "S", SettlementOptions(traffic_axles=2000.0,
-                                                               max_reevaluations=3),
-                        checkpoint=ck)
+    part = run_longterm(d, v, 300 / 3.6, "S", LongTermOptions(traffic_axles=2000.0,
+                                                             max_reevaluations=3), store=ck)
     assert not part.completed and ck.exists()
-    full = run_longterm(d, v, 300 / 3.6, "S", SHORT, checkpoint=ck, resume=True)
+    full = run_longterm(d, v, 300 / 3.6, "S", SHORT, store=ck, resume=True)
     assert full.traffic == uninterrupted.traffic
     assert np.allclose(full.settlement[-1], uninterrupted.settlement[-1], rtol=0, atol=1e-15)
     assert full.summary() == uninterrupted.summary()
+
+
+def test_the_checkpoint_records_the_law(tmp_path):
+    ck = NpzCheckpoint(tmp_path / "ck.npz")
+    d, v = load_design("scenario-2"), load_vehicle("P")
+    run_longterm(d, v, 300 / 3.6, "S", LongTermOptions(traffic_axles=500.0), store=ck,
+                 law=VarandasLaw(n0=2e5))
+    cp = ck.load()
+    assert '"law": "varandas"' in cp.law and '"n0": 200000.0' in cp.law
+    with pytest.raises(CheckpointError, match="other inputs"):
+        run_longterm(d, v, 300 / 3.6, "S", LongTermOptions(traffic_axles=500.0), store=ck,
+                     resume=True, law=VarandasLaw(n0=1e6))
 
 
 def test_foreign_or_corrupt_checkpoint(tmp_path):
@@ -57,20 +75,22 @@ def test_foreign_or_corrupt_checkpoint(tmp_path):
     ck.write_bytes(b"not a checkpoint")
     with pytest.raises(CheckpointError, match="cannot read"):
         run_longterm(load_design("scenario-2"), load_vehicle("P"), 300 / 3.6, "S", SHORT,
-                     checkpoint=ck, resume=True)
+                     store=NpzCheckpoint(ck), resume=True)
 
 
 @pytest.mark.parametrize("kw", [{"traffic_axles": 0.0}, {"traffic_axles": -1.0},
-                                {"delta_s": 0.0}, {"n0": -1.0}])
+                                {"delta_s": 0.0}])
 def test_bad_options(kw):
     with pytest.raises(ValueError):
-        SettlementOptions(**kw)
+        LongTermOptions(**kw)
+
+
+def test_bad_law_parameters():
+    with pytest.raises(ValidationError, match="n0"):
+        VarandasLaw(n0=-1.0)
 
 
 def test_a_failing_run_keeps_the_last_checkpoint(tmp_path, monkeypatch, uninterrupted):
-    import tracktransition.settlement.longterm as lt
-    from tracktransition.dynamics.run import DynamicsError
-
     real, calls = lt.run_pass, []
 
     def failing(*a, **kw):
@@ -79,24 +99,23 @@ def test_a_failing_run_keeps_the_last_checkpoint(tmp_path, monkeypatch, uninterr
             raise DynamicsError("diverged at step 12")
         return real(*a, **kw)
 
-    ck = tmp_path / "ck.npz"
+    ck = NpzCheckpoint(tmp_path / "ck.npz")
     d, v = load_design("scenario-2"), load_vehicle("P")
     monkeypatch.setattr(lt, "run_pass", failing)
     with pytest.raises(DynamicsError, match="diverged at step 12.*checkpoint.*intact"):
-        run_longterm(d, v, 300 / 3.6, "S", SHORT, checkpoint=ck)
-    before = ck.read_bytes()
+        run_longterm(d, v, 300 / 3.6, "S", SHORT, store=ck)
+    before = ck.path.read_bytes()
     monkeypatch.setattr(lt, "run_pass", real)
-    full = run_longterm(d, v, 300 / 3.6, "S", SHORT, checkpoint=ck, resume=True)
+    full = run_longterm(d, v, 300 / 3.6, "S", SHORT, store=ck, resume=True)
     assert full.summary() == uninterrupted.summary()
-    assert before != ck.read_bytes()
+    assert before != ck.path.read_bytes()
 
 
 def test_adaptive_rule_fewer_runs_close_result():
     d, v = load_design("scenario-2"), load_vehicle("P")
-    opt = SettlementOptions(traffic_axles=2e4)
-    lit = run_longterm(d, v, 300 / 3.6, "S", opt)
-    ada = run_longterm(d, v, 300 / 3.6, "S", SettlementOptions(traffic_axles=2e4,
-                                                              reevaluation="adaptive"))
+    lit = run_longterm(d, v, 300 / 3.6, "S", LongTermOptions(traffic_axles=2e4))
+    ada = run_longterm(d, v, 300 / 3.6, "S", LongTermOptions(traffic_axles=2e4,
+                                                            reevaluation="adaptive"))
     assert ada.reevaluations <= lit.reevaluations
     assert ada.max_settlement[-1] == pytest.approx(lit.max_settlement[-1], rel=0.05)
     assert ada.traffic[-1] == lit.traffic[-1]
@@ -106,15 +125,15 @@ def test_adaptive_rule_fewer_runs_close_result():
                                 {"load_tolerance": 0.0}])
 def test_bad_rule_options(kw):
     with pytest.raises(ValueError, match=list(kw)[0]):
-        SettlementOptions(**kw)
+        LongTermOptions(**kw)
 
 
 def test_stop_at_a_threshold_ends_the_run_there():
-    opt = SettlementOptions(traffic_axles=1.5e6, stop_at="SR_A")
+    opt = LongTermOptions(traffic_axles=1.5e6, stop_at="SR_A")
     r = run_longterm(load_design("scenario-3"), load_vehicle("P"), 300 / 3.6, "S", opt)
     s = r.summary()
-    assert r.completed and s["axle_loads"] < 1.5e6
+    assert r.completed and s.axle_loads < 1.5e6
     assert r.max_sr[-1] > r.thresholds["SR_A"] >= r.max_sr[-2]
-    assert s["SR_A_exceeded_at_axle_loads"] <= s["axle_loads"]
+    assert s.SR_A_exceeded_at_axle_loads <= s.axle_loads
     with pytest.raises(ValueError, match="stop_at"):
-        SettlementOptions(stop_at="SR_B")
+        LongTermOptions(stop_at="SR_B")

@@ -1,0 +1,424 @@
+"""The public Python API: ``import tracktransition as tt``.
+
+Each entry point takes designs and vehicles as objects or by name (catalogue names or
+TOML files), quantities as SI numbers or as strings with units (``"300 km/h"``,
+``"95.6 kN"``, ``"80 MGT"``), and returns a result object with ``.summary`` (the typed
+key figures), ``.to_xarray()`` and ``.save(folder)`` (the files the command line
+writes). For example::
+
+    import tracktransition as tt
+
+    run = tt.train_run("standard", "P", speed="300 km/h", direction="B")
+    run.summary.dynamic_factor_percent      # 2.877...
+    lt = tt.long_term("benchmark", traffic="10 MGT")
+    lt.summary.max_settlement_mm
+
+The stages behind them (:mod:`~tracktransition.static`,
+:mod:`~tracktransition.dynamics`, :mod:`~tracktransition.longterm`, ...) stay
+available for finer control.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from . import catalog
+from ._version import __version__
+from .calibration import CalibrationResult, calibrate as _calibrate, calibrated_design
+from .design_rules import PadDesign, design_pads, pad_deflection_curves
+from .dynamics.run import PassResult, run_pass
+from .dynamics.setup import PassOptions, PassScenario
+from .errors import InputError
+from .evaluation.static import static_summary
+from .evaluation.summaries import (
+    CalibrationSummary, LongTermSummary, PassSummary, StaticSummary,
+)
+from .evaluation.wheel_rail import pass_summary
+from ._atomic import atomic_write_text
+from .inputs import load_design, load_vehicle
+from .io.checkpoint import NpzCheckpoint
+from .io.files import design_to_toml
+from .io.longterm_files import longterm_dataset, write_longterm_results
+from .io.measurements import write_calibration_csv
+from .io.pass_files import pass_dataset, write_pass_results
+from .io.results import static_dataset, write_static_results, write_summary_json
+from .io.study_files import gather
+from .longterm.loop import LongTermOptions, LongTermResult, run_longterm
+from .model.design import Design
+from .model.vehicle import Vehicle
+from .plots.calibration import plot_calibration
+from .plots.dynamics import plot_pass
+from .plots.longterm import plot_longterm
+from .plots.static import plot_static
+from .geometry.irregularity import generate
+from .io.results import read_profile_csv
+from .settlement.contract import SettlementLaw, make_law
+from .studies.compare import REPRODUCIBLE, compare
+from .settlement.laws import VarandasParameters, load_path_curves
+from .static.stiffness import StiffnessResult, track_stiffness
+from .studies.runner import run_study
+from .studies.spec import Case, expand, load_study
+from .track.assembly import TrackSystem, build_track
+from .track.layout import resolve_layout
+from .units import speed_from, to_si, traffic_axles_from
+
+__all__ = [
+    "designs", "vehicles", "load_design", "load_vehicle", "static_analysis", "train_run",
+    "long_term", "settlement_curves", "study", "reproduce", "calibrate", "design_pads",
+    "rail_irregularity",
+    "pad_deflection_curves", "PadDesign", "REPRODUCIBLE", "StaticAnalysis", "TrainRun", "LongTerm", "Study",
+    "Calibration",
+]
+
+#: A speed given as a bare number above this is surely not in m/s [m/s].
+_FASTEST = 200.0
+
+
+def designs() -> list[str]:
+    """Names of the built-in designs (chapters 3, 5 and 6)."""
+    return catalog.names("designs")
+
+
+def vehicles() -> list[str]:
+    """Names of the built-in vehicles (Appendix 3, Table 3-3)."""
+    return catalog.names("vehicles")
+
+
+def _design(design: Design | str | Path) -> Design:
+    return design if isinstance(design, Design) else load_design(design)
+
+
+def _vehicle(vehicle: Vehicle | str | Path) -> Vehicle:
+    return vehicle if isinstance(vehicle, Vehicle) else load_vehicle(vehicle)
+
+
+def _speed(speed: float | str) -> float:
+    """[m/s] from a number in m/s or a quantity string ("300 km/h")."""
+    if isinstance(speed, str):  # a bare number in a string is km/h, as on the command line
+        try:
+            return speed_from(speed)
+        except ValueError as exc:
+            raise InputError(f"speed: {exc}") from None
+    v = float(speed)
+    if not 0 < v <= _FASTEST:
+        raise InputError(f"speed: {speed!r} m/s is not a train speed; give a number in m/s "
+                         "or a string with a unit, e.g. '300 km/h'")
+    return v
+
+
+def _quantity(value: float | str, unit: str, what: str) -> float:
+    try:
+        v = to_si(value, unit)
+    except ValueError as exc:
+        raise InputError(f"{what}: {exc}") from None
+    if not v > 0:
+        raise InputError(f"{what}: must be positive")
+    return v
+
+
+def rail_irregularity(design: Design | str, profile: str | Path | None = None,
+                      spectrum: str | None = None, seed: int | None = 1,
+                      scale: float = 1.0) -> tuple[np.ndarray, np.ndarray] | None:
+    """The rail irregularity of a run over ``design`` (x [m], eta [m], down +), or None.
+
+    A measured profile (CSV with columns ``x_m``, ``eta_mm``) or one drawn from a PSD
+    (:data:`~tracktransition.geometry.irregularity.SPECTRA`, with a seed) over the whole
+    modelled track; ``scale`` multiplies its amplitude.
+    """
+    if profile is not None and spectrum is not None:
+        raise InputError("irregularity and spectrum: give one of them")
+    if not np.isfinite(scale) or scale < 0:
+        raise InputError("irregularity scale: must be a finite number >= 0")
+    if profile is not None:
+        x, eta = read_profile_csv(Path(profile))
+        return x, scale * eta
+    if spectrum is None:
+        return None
+    lay = resolve_layout(_design(design))
+    x0, x1 = lay.x[0] - 1.0, lay.x[-1] + 1.0
+    try:
+        x, eta = generate(spectrum, x1 - x0, 0.05, seed, amplitude_scale=scale)
+    except ValueError as exc:
+        raise InputError(f"spectrum: {exc}") from None
+    return x + x0, eta
+
+
+@dataclass(frozen=True)
+class StaticAnalysis:
+    """Module I: deflection and track stiffness with the load over each seat (eq. 15)."""
+
+    design: Design
+    system: TrackSystem
+    result: StiffnessResult
+
+    @property
+    def summary(self) -> StaticSummary:
+        return static_summary(self.design.name, self.system, self.result)
+
+    def to_xarray(self):
+        return static_dataset(self.system, self.result, self.design, self.summary)
+
+    def save(self, out: str | Path, plots: bool = True) -> list[Path]:
+        """static.csv, summary.json, design.toml and (plots) Figs. 5-3, 5-4."""
+        out = Path(out)
+        write_static_results(out, self.design, self.system, self.result, self.summary)
+        files = [out / "static.csv", out / "summary.json", out / "design.toml"]
+        if plots:
+            files += plot_static(self.system, self.result, out, self.design.name)
+        return files
+
+
+def static_analysis(design: Design | str, load: float | str = 95.6e3,
+                    settlement: np.ndarray | None = None) -> StaticAnalysis:
+    """Static track stiffness of every design seat under a point load (§5.3).
+
+    Parameters
+    ----------
+    design : a design, or its catalogue name or TOML file
+    load : point load [N], or a string with a unit
+    settlement : ballast settlement per seat, boundary seats included [m]
+    """
+    d = _design(design)
+    system = build_track(d)
+    return StaticAnalysis(d, system, track_stiffness(
+        system, _quantity(load, "N", "load"), settlement=settlement))
+
+
+@dataclass(frozen=True)
+class TrainRun:
+    """Module II: one train run; ``result`` holds the histories (SI units)."""
+
+    design: Design
+    result: PassResult
+
+    @property
+    def summary(self) -> PassSummary:
+        return pass_summary(self.result)
+
+    def to_xarray(self):
+        return pass_dataset(self.result, self.design, self.summary)
+
+    def save(self, out: str | Path, plots: bool = True) -> list[Path]:
+        """pass.nc, summary.json, design.toml and (plots) Figs. 5-5 to 5-10."""
+        out = Path(out)
+        write_pass_results(out, self.result, self.design, self.summary)
+        files = [out / "pass.nc", out / "summary.json", out / "design.toml"]
+        if plots:
+            files += plot_pass(self.result, out)
+        return files
+
+
+def train_run(design: Design | str, vehicle: Vehicle | str = "P", speed: float | str = "300 km/h",
+              direction: str = "B", options: PassOptions = PassOptions(),
+              settlement: np.ndarray | None = None,
+              progress: Callable[[int, int], None] | None = None) -> TrainRun:
+    """One vehicle over a design at constant speed (Module II, §5.4).
+
+    Parameters
+    ----------
+    design, vehicle : objects, or catalogue names or TOML files
+    speed : [m/s], or a string with a unit ("300 km/h")
+    direction : "B" starts on the ballasted side, "S" on the ballastless side
+    options : numerical choices (:class:`~tracktransition.dynamics.setup.PassOptions`)
+    settlement : ballast settlement per seat, boundary seats included [m]
+    progress : called with (steps done, steps)
+    """
+    d = _design(design)
+    sc = PassScenario(d, _vehicle(vehicle), _speed(speed), direction, settlement=settlement)
+    return TrainRun(d, run_pass(sc, options, progress))
+
+
+@dataclass(frozen=True)
+class LongTerm:
+    """Modules I-IV: settlement, gaps and SR values under traffic."""
+
+    design: Design
+    result: LongTermResult
+
+    @property
+    def summary(self) -> LongTermSummary:
+        return self.result.summary()
+
+    def to_xarray(self):
+        return longterm_dataset(self.result, self.design)
+
+    def save(self, out: str | Path, plots: bool = True) -> list[Path]:
+        """longterm.nc, summary.json, design.toml and (plots) Figs. 6-3 to 6-9."""
+        out = Path(out)
+        write_longterm_results(out, self.result, self.design)
+        files = [out / "longterm.nc", out / "summary.json", out / "design.toml"]
+        if plots:
+            files += plot_longterm(self.result, out)
+        return files
+
+
+def long_term(design: Design | str, vehicle: Vehicle | str = "P",
+              speed: float | str = "300 km/h", direction: str = "S",
+              traffic: float | str = "80 MGT", options: LongTermOptions | None = None,
+              pass_options: PassOptions = PassOptions(), law: SettlementLaw | str | None = None,
+              checkpoint: str | Path | None = None, resume: bool = False,
+              progress: Callable[[float, float], None] | None = None) -> LongTerm:
+    """The long-term loop of Fig. 6-2 to a traffic (Modules I-IV, §6.2).
+
+    Parameters
+    ----------
+    design, vehicle : objects, or catalogue names or TOML files
+    speed : [m/s], or a string with a unit
+    direction : start side, "B" or "S"
+    traffic : axle loads, or a mass such as "80 MGT" (19.5 t per axle)
+    options : loop options; their ``traffic_axles`` is replaced by ``traffic``
+    pass_options : numerical options of the train runs
+    law : a settlement law object or name; None: the design's, else Varandas
+    checkpoint : a checkpoint file written at every re-evaluation
+    resume : continue from ``checkpoint``
+    progress : called with (axle loads done, axle loads)
+    """
+    d = _design(design)
+    try:
+        n = traffic_axles_from(traffic)
+    except ValueError as exc:
+        raise InputError(f"traffic: {exc}") from None
+    opt = replace(options or LongTermOptions(), traffic_axles=n)
+    if isinstance(law, str):
+        law = make_law(law, d.settlement)
+    store = NpzCheckpoint(checkpoint) if checkpoint is not None else None
+    res = run_longterm(d, _vehicle(vehicle), _speed(speed), direction, opt, pass_options,
+                       law=law, store=store, resume=resume, progress=progress)
+    return LongTerm(d, res)
+
+
+def settlement_curves(amplitudes, cycles, gamma: float | str = 5e-3, n0: float = 1e5) -> dict:
+    """Settlement against cycles under the laws of §4 for a load path (Fig. 4-1).
+
+    Parameters
+    ----------
+    amplitudes : load amplitude of each block [N] (or strings with units)
+    cycles : cycles of each block [-]
+    gamma, n0 : Varandas' gamma [m] and N0 [-] (Table 4-3)
+    """
+    amps = [_quantity(a, "N", "amplitude") for a in amplitudes]
+    cyc = [float(c) for c in cycles]
+    if len(amps) != len(cyc) or not amps or min(cyc) <= 0:
+        raise InputError("load path: 'amplitude' and 'cycles' need the same, non-zero length "
+                         "and positive values")
+    return load_path_curves(amps, cyc, VarandasParameters(gamma=_quantity(gamma, "m", "gamma"),
+                                                          n0=n0))
+
+
+@dataclass(frozen=True)
+class Study:
+    """Many cases at once; ``records`` hold each case's key figures or its error."""
+
+    spec: dict
+    cases: list[Case]
+    records: list[dict]
+    out: Path
+
+    @property
+    def summary(self) -> list[dict]:
+        """Per case: its name and key figures (or its error)."""
+        return [{"case": r["name"], **(r.get("summary") or {}), "error": r.get("error")}
+                for r in self.records]
+
+    @property
+    def failed(self) -> list[dict]:
+        return [r for r in self.records if r.get("error")]
+
+    def to_xarray(self):
+        return gather(self.records, self.out, self.spec)
+
+
+def study(source: str | Path | dict, out: str | Path, *, scheduler: str | None = None,
+          workers: int | None = None, serial: bool = False,
+          progress: Callable[[dict], None] | None = None) -> Study:
+    """Run a study (a file, a built-in study's name, or its table) into ``out``.
+
+    Finished cases are kept under ``out/cases``; ``study.nc`` and ``summary.csv`` are
+    written when the study ends. See :mod:`tracktransition.studies.spec`.
+    """
+    spec = source if isinstance(source, dict) else load_study(source)
+    cases = expand(spec)
+    records = run_study(cases, Path(out), scheduler=scheduler, workers=workers, serial=serial,
+                        progress=progress)
+    s = Study(spec, cases, records, Path(out))
+    s.to_xarray()
+    return s
+
+
+def reproduce(name: str, out: str | Path, docs: str | Path | None = None, *,
+              scheduler: str | None = None, workers: int | None = None, serial: bool = False,
+              progress: Callable[[dict], None] | None = None) -> Study:
+    """Run one of the dissertation's studies and put our numbers beside its numbers.
+
+    Writes, besides the study's files, ``comparison.md`` and ``comparison.json`` (and
+    ``minimum_length.csv`` for Table 6-10) into ``out``, and the comparison into
+    ``docs/data/reproduce/NAME.json`` when ``docs`` holds the validation document.
+    """
+    if name not in REPRODUCIBLE:
+        raise InputError(f"reproduce: unknown study '{name}'; known: {', '.join(REPRODUCIBLE)}")
+    out = Path(out)
+    s = study(name, out, scheduler=scheduler, workers=workers, serial=serial, progress=progress)
+    rows, md, files = compare(name, s.records)
+    atomic_write_text(out / "comparison.md", md)
+    for fname, text in files.items():
+        atomic_write_text(out / fname, text)
+    data = json.dumps({"name": name, "version": __version__, "rows": rows,
+                       "wall_s": sum(r.get("wall_s") or 0.0 for r in s.records)}, indent=1)
+    atomic_write_text(out / "comparison.json", data)
+    if docs is not None and (Path(docs) / "validation.md").exists():
+        atomic_write_text(Path(docs) / "data" / "reproduce" / f"{name}.json", data)
+    return s
+
+
+@dataclass(frozen=True)
+class Calibration:
+    """§3.4: the subgrade bedding modulus per seat identified from measured deflections."""
+
+    design: Design
+    result: CalibrationResult
+
+    @property
+    def calibrated_design(self) -> Design:
+        """The design with the identified moduli, for every other entry point."""
+        return calibrated_design(self.design, self.result)
+
+    @property
+    def summary(self) -> CalibrationSummary:
+        r = self.result
+        return CalibrationSummary(
+            design=self.design.name, method=r.method, wheel_load_kN=r.wheel_load / 1e3,
+            seats_measured=int(len(r.seats)), seats_calibrated=int(r.calibrated.sum()),
+            residual_rms_mm=r.residual_rms * 1e3, iterations=r.iterations,
+            converged=bool(r.converged),
+            hanging_suspected_seats=[int(n) for n in r.seats[r.hanging_suspected]],
+            regularization=r.regularization, message=r.message)
+
+    def save(self, out: str | Path, plots: bool = True) -> list[Path]:
+        """calibrated.csv, calibrated.toml, summary.json and (plots) Figs. 3-16, 3-17."""
+        out = Path(out)
+        out.mkdir(parents=True, exist_ok=True)
+        write_calibration_csv(out / "calibrated.csv", self.result)
+        atomic_write_text(out / "calibrated.toml", design_to_toml(self.calibrated_design))
+        write_summary_json(out / "summary.json", self.summary)
+        files = [out / "calibrated.csv", out / "calibrated.toml", out / "summary.json"]
+        if plots:
+            files += plot_calibration(self.result, out)
+        return files
+
+
+def calibrate(design: Design | str, measured, deflection, wheel_load: float | str = 95e3,
+              method: str = "fixed-point", **kwargs) -> Calibration:
+    """Identify the subgrade bedding modulus of every measured ballasted seat (§3.4).
+
+    ``measured`` are seat numbers (integers) or positions [m], ``deflection`` the rail
+    deflection with the wheel over each [m]; further options as
+    :func:`tracktransition.calibration.calibrate`.
+    """
+    d = _design(design)
+    return Calibration(d, _calibrate(d, measured, deflection,
+                                     _quantity(wheel_load, "N", "wheel_load"), method, **kwargs))

@@ -1,0 +1,106 @@
+"""The typer application, its consoles and what every command group shares: parsing
+options with units into SI numbers, and printing key figures."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import Any
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from .. import api
+from ..errors import InputError
+from ..evaluation.summaries import Summary, describe
+from ..units import speed_from, to_si, traffic_axles_from
+
+app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
+                  help="Design and assess railway track transitions.")
+out_console = Console()
+err_console = Console(stderr=True)
+
+#: Exit codes: bad input, solver failure.
+EXIT_INPUT, EXIT_SOLVER = 2, 1
+
+
+class Fail(Exception):
+    """End the command with a message and an exit code."""
+
+    def __init__(self, message: str, code: int = EXIT_INPUT):
+        super().__init__(message)
+        self.code = code
+
+
+def parsed(parse: Callable[[Any], float], value: Any, option: str) -> float:
+    """``parse(value)``, a ValueError becoming a message that names the option."""
+    try:
+        return parse(value)
+    except ValueError as exc:
+        raise Fail(f"{option}: {exc}") from None
+
+
+def quantity(value: str, si_unit: str, option: str, positive: bool = True) -> float:
+    """An option with a unit, in SI; positive unless told otherwise."""
+    v = parsed(lambda x: to_si(x, si_unit), value, option)
+    if positive and not v > 0:
+        raise Fail(f"{option}: must be positive")
+    return v
+
+
+def speed(value: str) -> float:
+    """A speed: a bare number is km/h (railway usage), else a quantity ('83.3 m/s')."""
+    return parsed(speed_from, value, "--speed")
+
+
+def traffic(value: str) -> float:
+    """Traffic: axle loads as a bare number, or a mass ('80 MGT') at 19.5 t per axle."""
+    return parsed(traffic_axles_from, value, "--traffic")
+
+
+def direction(value: str) -> str:
+    d = value.upper()
+    if d not in ("B", "S"):
+        raise Fail("--direction: must be B or S")
+    return d
+
+
+def irregularity(design, profile, spectrum, seed: int, scale: float):
+    """The rail irregularity of --irregularity FILE or --spectrum NAME (x, eta) or None."""
+    if profile is not None and spectrum is not None:
+        raise Fail("--irregularity and --spectrum: give one of them")
+    if not math.isfinite(scale) or scale < 0:
+        raise Fail("--irregularity-scale: must be a finite number >= 0")
+    try:
+        return api.rail_irregularity(design, profile, spectrum, seed, scale)
+    except InputError as exc:
+        if spectrum is not None:
+            raise Fail(f"--spectrum: {str(exc).removeprefix('spectrum: ')}") from None
+        raise
+
+
+def summary_table(summary: Summary, title: str, names=None) -> Table:
+    """Key figures as a table: field, value and unit."""
+    data = summary.to_dict()
+    t = Table("quantity", "value", "unit", title=title)
+    for k in names or data:
+        if k == "case":
+            continue
+        v = data[k]
+        if isinstance(v, list):
+            continue
+        unit, _ = describe(type(summary), k)
+        t.add_row(k, "-" if v is None else (f"{v:.4g}" if isinstance(v, float) else str(v)),
+                  unit)
+    return t
+
+
+def written(out, files) -> None:
+    """Say which files a command wrote."""
+    out_console.print(f"written: {out}/" + ", ".join(p.name for p in files))
+
+
+__all__ = ["app", "out_console", "err_console", "Fail", "EXIT_INPUT", "EXIT_SOLVER", "parsed",
+           "quantity", "speed", "traffic", "direction", "irregularity", "summary_table", "written",
+           "InputError"]

@@ -1,0 +1,131 @@
+"""Long-term commands (Modules I-IV): longterm, run, settlement-laws."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Optional
+
+import typer
+from pydantic import ValidationError
+from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+from rich.table import Table
+
+from .. import api, catalog
+from ..dynamics.setup import PassInputError, PassOptions
+from ..inputs import format_validation_error, read_toml
+from ..io.tables import write_settlement_curves
+from ..longterm.loop import CheckpointError, LongTermOptions
+from ..plots.settlement import plot_settlement_laws
+from ..registry import RegistryError
+from ..settlement.contract import make_law
+from .app import Fail, app, direction, err_console, out_console, quantity, speed, summary_table, traffic, written
+from .app import irregularity as irregularity_option
+
+
+def _law(design, name: str | None, n0: float | None):
+    """The design's law (or ``name``), with N0 replaced when given."""
+    params = {} if n0 is None else {"n0": n0}
+    try:
+        return make_law(name, design.settlement, **params)
+    except RegistryError as exc:
+        raise Fail(f"--law: {exc}") from None
+    except TypeError:
+        raise Fail(f"--n0: the settlement law '{name}' has no N0") from None
+    except ValidationError as exc:
+        raise Fail(format_validation_error(exc, "the settlement law").replace("\n", " ")) from None
+
+
+def _longterm(design: str, vehicle: str, speed_: str, direction_: str, traffic_: str,
+              delta_s: str, n0: float | None, out: Path, resume: bool, plots: bool,
+              irregularity: Path | None = None, spectrum: str | None = None, seed: int = 1,
+              rule: str = "settlement", law: str | None = None) -> None:
+    d = api.load_design(design)
+    v = api.load_vehicle(vehicle)
+    sp, di = speed(speed_), direction(direction_)
+    ds = quantity(delta_s, "m", "--delta-s")
+    try:
+        opt = LongTermOptions(traffic_axles=traffic(traffic_), delta_s=ds, reevaluation=rule)
+    except ValueError as exc:
+        raise Fail(str(exc).replace("reevaluation:", "--rule:")) from None
+    settlement_law = _law(d, law, n0)
+    irr = irregularity_option(d, irregularity, spectrum, seed, 1.0)
+    out.mkdir(parents=True, exist_ok=True)
+    ckpt = out / "checkpoint.npz"
+    if ckpt.exists() and not resume:
+        ckpt.unlink()
+    try:
+        with Progress(TextColumn("{task.description}"), BarColumn(),
+                      TextColumn("{task.completed:,.0f} / {task.total:,.0f} axle loads"),
+                      TimeElapsedColumn(), console=err_console, transient=True) as bar:
+            task = bar.add_task(f"{d.name}: {v.name} at {sp * 3.6:.0f} km/h",
+                                total=opt.traffic_axles)
+            lt = api.long_term(d, v, sp, di, opt.traffic_axles, opt,
+                               PassOptions(irregularity=irr), law=settlement_law,
+                               checkpoint=ckpt, resume=resume,
+                               progress=lambda a, b: bar.update(task, completed=a))
+    except (PassInputError, CheckpointError) as exc:
+        raise Fail(str(exc)) from None
+    files = lt.save(out, plots=plots)
+    out_console.print(summary_table(lt.summary, lt.summary.case))
+    written(out, files + [ckpt])
+
+
+@app.command()
+def longterm(
+    design: Annotated[str, typer.Argument(help="catalogue design name or TOML file")] = "benchmark",
+    vehicle: Annotated[str, typer.Option(help="catalogue vehicle or TOML file")] = "P",
+    speed_: Annotated[str, typer.Option("--speed", help="speed: km/h as a bare number, or e.g. '83.3 m/s'")] = "300",
+    direction_: Annotated[str, typer.Option("--direction", help="start side: B or S")] = "S",
+    traffic_: Annotated[str, typer.Option("--traffic", help="axle loads, or a mass such as '80 MGT' (19.5 t per axle)")] = "80 MGT",
+    delta_s: Annotated[str, typer.Option(help="settlement step between train runs")] = "0.2 mm",
+    law: Annotated[Optional[str], typer.Option(help="settlement law (default: the design's, else varandas)")] = None,
+    n0: Annotated[Optional[float], typer.Option(help="reference cycles N0 of the Varandas law (default 1e6)")] = None,
+    out: Annotated[Path, typer.Option(help="output folder")] = Path("results/longterm"),
+    resume: Annotated[bool, typer.Option(help="continue from the checkpoint in --out")] = False,
+    plots: Annotated[bool, typer.Option(help="write the figures")] = True,
+    irregularity: Annotated[Optional[Path], typer.Option(help="initial rail geometry: CSV with columns x_m, eta_mm (down +)")] = None,
+    spectrum: Annotated[Optional[str], typer.Option(help="initial rail geometry drawn from a PSD (german-low, german-high, fra-1 .. fra-6)")] = None,
+    seed: Annotated[int, typer.Option(help="seed of the random geometry")] = 1,
+    rule: Annotated[str, typer.Option(help="re-evaluation rule: settlement (largest increment reaches --delta-s) or adaptive")] = "settlement",
+) -> None:
+    """Long-term analysis (Modules I-IV): settlement, gaps, SR values, maintenance interval."""
+    _longterm(design, vehicle, speed_, direction_, traffic_, delta_s, n0, out, resume, plots,
+              irregularity, spectrum, seed, rule, law)
+
+
+@app.command()
+def run(
+    out: Annotated[Path, typer.Option(help="output folder")] = Path("results/benchmark-P-300-S"),
+    resume: Annotated[bool, typer.Option(help="continue from the checkpoint in --out")] = False,
+) -> None:
+    """The main job: long-term analysis of `benchmark`, P-300-S, 80 MGT."""
+    _longterm("benchmark", "P", "300", "S", "80 MGT", "0.2 mm", None, out, resume, True)
+
+
+@app.command("settlement-laws")
+def settlement_laws(
+    load_path: Annotated[str, typer.Option(help="load path: catalogue name (path-1, path-2) or TOML with amplitude = [...], cycles = [...]")] = "path-1",
+    gamma: Annotated[str, typer.Option(help="Varandas gamma")] = "5 mm",
+    n0: Annotated[float, typer.Option(help="Varandas N0")] = 1e5,
+    out: Annotated[Path, typer.Option(help="output folder")] = Path("results/settlement-laws"),
+) -> None:
+    """Settlement curves of the laws of §4 for a load path (Fig. 4-1)."""
+    p = Path(load_path)
+    try:
+        data = read_toml(p) if (p.suffix == ".toml" or p.exists()) else catalog.read("load_paths", load_path)
+    except KeyError as exc:
+        raise Fail(str(exc.args[0])) from None
+    try:
+        amps, cycles = data["amplitude"], data["cycles"]
+    except (KeyError, TypeError) as exc:
+        raise Fail(f"load path: needs lists 'amplitude' and 'cycles' ({exc})") from None
+    curves = api.settlement_curves(amps, cycles, quantity(gamma, "m", "--gamma"), n0)
+    files = [write_settlement_curves(out / "settlement_laws.csv", curves),
+             plot_settlement_laws(curves, f"load path {data.get('name', load_path)}",
+                                  out / "settlement_laws.png")]
+    t = Table("law", "final settlement [mm]")
+    for k, v in curves.items():
+        if k != "cycles":
+            t.add_row(k, f"{v[-1] * 1e3:.3f}")
+    out_console.print(t)
+    written(out, files)

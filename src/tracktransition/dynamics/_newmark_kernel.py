@@ -1,0 +1,265 @@
+"""The Newmark step loop (algorithm 2) as a numba kernel; its caller is
+:mod:`tracktransition.dynamics.newmark`."""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit
+
+from ..track.elements import update_element_forces
+from ._kernels import (
+    CONTACT_FAILED, DIVERGED, NONLINEAR_FAILED, OK, add_columns, band_solve_local, record,
+    seat_range, solve_contact, wheel_geometry, wheel_positions,
+)
+
+__all__ = ["Implicit", "VehicleImplicit", "NewmarkState", "Tolerances", "newmark_run"]
+
+
+class Implicit(NamedTuple):
+    """The track's implicit matrix K^ = K + 2/dt C + 4/dt^2 M and what the step needs."""
+
+    lrow: np.ndarray        #: band Cholesky factor of K^ by rows
+    lcol: np.ndarray        #: ... by columns
+    cols: np.ndarray        #: columns of K^-1 for the main-rail DoFs, on a band
+    col_lo: np.ndarray      #: first DoF of each column's band
+    ip: np.ndarray          #: CSR index pointer of the pattern shared by K, M, C
+    ix: np.ndarray          #: CSR column indices
+    K: np.ndarray           #: values of K on the pattern [N/m]
+    M: np.ndarray           #: values of M [kg]
+    C: np.ndarray           #: values of C [N s/m]
+    fg: np.ndarray          #: self-weight [N]
+
+
+class VehicleImplicit(NamedTuple):
+    """The vehicle's matrices; ``Kvi`` the inverse of its implicit matrix and ``Cw`` the
+    wheels' compliance B Kvi B^T."""
+
+    Kvi: np.ndarray
+    M: np.ndarray
+    C: np.ndarray
+    f: np.ndarray
+    B: np.ndarray
+    Cw: np.ndarray
+
+
+class NewmarkState(NamedTuple):
+    """Track (u, v, a), vehicle (uv, vv, av), wheel-rail forces P, the pseudo-forces
+    (total ``g``; per contact ``gc`` and fastening ``gf``), element forces (``fc``,
+    ``ff``), contact states and the moving DoF range ``active``; updated in place."""
+
+    u: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    uv: np.ndarray
+    vv: np.ndarray
+    av: np.ndarray
+    P: np.ndarray
+    g: np.ndarray
+    gc: np.ndarray
+    gf: np.ndarray
+    fc: np.ndarray
+    ff: np.ndarray
+    cstate: np.ndarray
+    active: np.ndarray
+
+
+class Tolerances(NamedTuple):
+    """tol_g: pseudo-force change accepted in a step [N]; eps: band-solve truncation;
+    eps_rest: increment below which the track is at rest; max_iter per step."""
+
+    tol_g: float
+    eps: float
+    eps_rest: float
+    max_iter: int
+
+
+@njit(cache=True)
+def newmark_run(i0, i1, dt, motion, mat, el, wheels, veh, tol, st, mon, out):
+    """Newmark average acceleration (eqs. 4-5, beta = 1/4, gamma = 1/2), steps i0..i1.
+
+    Incremental form K^ du = f - g - K u + M (4/dt v + a) + C v + N^T P, solved only
+    over the part of the track that moves (:func:`band_solve_local`); ``st.active``
+    holds that DoF range between calls. Per step one band solve with the wheel-rail
+    forces and pseudo-forces of the last step; the wheel-rail forces by Newton with
+    the exact local compliances of vehicle and rail, the track's response to their
+    change added from the windowed columns of the inverse (linear superposition);
+    further solves only where a non-linear element's pseudo-force moved by more than
+    ``tol.tol_g`` (a gap opening or closing). Returns (status, step).
+    """
+    u, v, a, uv, vv, av, P = st.u, st.v, st.a, st.uv, st.vv, st.av, st.P
+    g, active = st.g, st.active
+    lrow, lcol, cols, col_lo = mat.lrow, mat.lcol, mat.cols, mat.col_lo
+    KMC_ip, KMC_ix, K_d, M_d, C_d, fg = mat.ip, mat.ix, mat.K, mat.M, mat.C, mat.fg
+    Kvi, Mv, Cv, fv, Bv, Cw = veh.Kvi, veh.M, veh.C, veh.f, veh.B, veh.Cw
+    c_s, f_s = el.c_s, el.f_s
+    G = motion.hertz_g
+    n = u.shape[0]
+    nv = uv.shape[0]
+    nw = motion.offsets.shape[0]
+    bw = lrow.shape[1] - 1
+    wcol = cols.shape[1]
+    c0, c1, c2 = 4.0 / dt**2, 2.0 / dt, 4.0 / dt
+    rt = np.zeros(n)
+    rhs = np.zeros(n)
+    du = np.zeros(n)
+    vt = np.zeros(n)
+    xw = np.empty(nw)
+    shape = np.empty((nw, 4))
+    dofs = np.empty((nw, 4), np.int64)
+    rnum = np.empty((nw, 4), np.int64)
+    crail = np.empty((nw, nw))
+    cloc = np.empty(nw)
+    eta = np.empty(nw)
+    A = np.empty((nw, nw))
+    d0 = np.empty(nw)
+    pn = np.empty(nw)
+    dp = np.empty(nw)
+    rv = np.empty(nv)
+    uv0 = np.empty(nv)
+    w0 = np.empty(nw)
+    uvn = np.empty(nv)
+    for i in range(i0, i1):
+        t1 = (i + 1) * dt
+        wheel_positions(t1, motion, xw)
+        wheel_geometry(xw, wheels, cols, col_lo, shape, dofs, rnum, crail, cloc, eta)
+        lo, hi = active[0], active[1]
+        for j in range(nw):
+            for q in range(4):
+                if dofs[j, q] < lo:
+                    lo = dofs[j, q]
+                if dofs[j, q] + 1 > hi:
+                    hi = dofs[j, q] + 1
+        lo = lo - bw if lo - bw > 0 else 0
+        hi = hi + bw if hi + bw < n else n
+        for r in range(lo, hi):
+            sm = fg[r]
+            for q in range(KMC_ip[r], KMC_ip[r + 1]):
+                col = KMC_ix[q]
+                sm += -K_d[q] * u[col] + M_d[q] * (c2 * v[col] + a[col]) + C_d[q] * v[col]
+            rt[r] = sm
+        for p_ in range(nv):
+            s = fv[p_]
+            for q in range(nv):
+                s += Mv[p_, q] * (c0 * uv[q] + c2 * vv[q] + av[q]) + Cv[p_, q] * (c1 * uv[q] + vv[q])
+            rv[p_] = s
+        for p_ in range(nv):
+            s = 0.0
+            for q in range(nv):
+                s += Kvi[p_, q] * rv[q]
+            uv0[p_] = s
+        for j in range(nw):
+            s = 0.0
+            for q in range(nv):
+                s += Bv[j, q] * uv0[q]
+            w0[j] = s
+            for k in range(nw):
+                A[j, k] = Cw[j, k] + crail[j, k]
+            A[j, j] += cloc[j]
+        it = 0
+        converged = False
+        slo, shi = lo, hi
+        while it < tol.max_iter:
+            it += 1
+            for k in range(slo, shi):
+                du[k] = 0.0
+            for r in range(lo, hi):
+                rhs[r] = rt[r] - g[r]
+            for j in range(nw):
+                for q in range(4):
+                    rhs[dofs[j, q]] += shape[j, q] * P[j]
+            slo, shi = band_solve_local(lrow, lcol, rhs, du, lo, hi, tol.eps)
+            for j in range(nw):
+                r = 0.0
+                for q in range(4):
+                    r += shape[j, q] * (u[dofs[j, q]] + du[dofs[j, q]])
+                d = w0[j] - r - eta[j]
+                for k in range(nw):
+                    d += crail[j, k] * P[k]
+                d0[j] = d
+                pn[j] = P[j]
+            if not solve_contact(d0, A, G, pn):
+                return CONTACT_FAILED, i
+            for j in range(nw):
+                dp[j] = pn[j] - P[j]
+                P[j] = pn[j]
+                for q in range(4):
+                    c_lo = col_lo[rnum[j, q]]
+                    c_hi = c_lo + wcol if c_lo + wcol < n else n
+                    if c_lo < slo:
+                        for k in range(c_lo, slo):
+                            du[k] = 0.0
+                        slo = c_lo
+                    if c_hi > shi:
+                        for k in range(shi, c_hi):
+                            du[k] = 0.0
+                        shi = c_hi
+            add_columns(du, cols, col_lo, shape, rnum, dp)
+            for k in range(slo, shi):
+                u[k] += du[k]
+                vt[k] = c1 * du[k] - v[k]
+            s0, s1 = seat_range(c_s, slo, shi)
+            q0, q1 = seat_range(f_s, slo, shi)
+            dg = update_element_forces(u, vt, el, s0, s1, q0, q1, it > 1, st.cstate, st.gc,
+                                       st.gf, g, st.fc, st.ff)
+            if dg <= tol.tol_g:
+                converged = True
+                break
+            for k in range(slo, shi):
+                u[k] -= du[k]
+                vt[k] = 0.0  # the next iteration may cover less: no stale velocity
+        if not converged:
+            return NONLINEAR_FAILED, i
+        chk = 0.0
+        dmax = 0.0
+        for k in range(slo, shi):
+            an = c0 * du[k] - c2 * v[k] - a[k]
+            v[k] = vt[k]
+            a[k] = an
+            chk += abs(u[k])
+            if abs(du[k]) > dmax:
+                dmax = abs(du[k])
+        if not np.isfinite(chk) or chk > 1e3 * n:
+            return DIVERGED, i
+        # the track moves where the increment is above eps_rest of its largest; the
+        # rest comes to rest (the range follows the vehicle and leaves the wake behind)
+        new_lo, new_hi = shi, slo
+        for k in range(slo, shi):
+            if abs(du[k]) > tol.eps_rest * dmax:
+                new_lo = k
+                break
+        for k in range(shi - 1, slo - 1, -1):
+            if abs(du[k]) > tol.eps_rest * dmax:
+                new_hi = k + 1
+                break
+        if new_hi <= new_lo:
+            new_lo, new_hi = lo, hi
+        for k in range(min(active[0], slo), max(active[1], shi)):
+            if k < new_lo or k >= new_hi:
+                v[k] = 0.0
+                a[k] = 0.0
+                vt[k] = 0.0
+        active[0], active[1] = new_lo, new_hi
+        for p_ in range(nv):
+            s = uv0[p_]
+            for q in range(nv):
+                for j in range(nw):
+                    s -= Kvi[p_, q] * Bv[j, q] * P[j]
+            uvn[p_] = s
+        for p_ in range(nv):
+            an = c0 * (uvn[p_] - uv[p_]) - c2 * vv[p_] - av[p_]
+            vv[p_] = c1 * (uvn[p_] - uv[p_]) - vv[p_]
+            av[p_] = an
+            uv[p_] = uvn[p_]
+        for j in range(nw):
+            s1_, s2_ = 0.0, 0.0
+            for q in range(nv):
+                s1_ += Bv[j, q] * uv[q]
+                s2_ += Bv[j, q] * av[q]
+            w0[j] = s1_
+            eta[j] = s2_
+        s0, s1 = seat_range(c_s, slo, shi)
+        record(i - i0, xw, P, w0, eta, u, wheels, mon, st.fc, s0, s1, out)
+        out.it[i - i0] = it
+    return OK, i1

@@ -1,0 +1,108 @@
+"""Algorithm 2: Newmark-beta (average acceleration), iterated within each step."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..track.elements import update_element_forces
+from . import _kernels as kern
+from ._newmark_kernel import Implicit, NewmarkState, Tolerances, VehicleImplicit, newmark_run
+from .contract import INTEGRATORS, Histories, monitor, motion, run_in_chunks
+from .setup import PassInputError, PassOptions, PassSetup
+from .system import DynamicArrays, band_factor, prepare, rail_columns, shared_pattern
+
+__all__ = ["Newmark", "SOLVE_EPS", "TOL_G"]
+
+#: Relative size below which the local band solve treats the increment as zero [-].
+SOLVE_EPS = 1e-10
+#: Pseudo-force change accepted within a Newmark step, relative to the wheel load [-].
+TOL_G = 1e-3
+#: Iterations on the non-linear elements within one step [-].
+MAX_ITER = 60
+
+
+@dataclass(frozen=True)
+class Newmark:
+    """Newmark average acceleration (eqs. 4-5, beta = 1/4, gamma = 1/2).
+
+    Unconditionally stable; the non-linear elements enter as pseudo-forces against
+    their reference linearisation, iterated within each step until they settle.
+
+    rest_tolerance : see :class:`~tracktransition.dynamics.setup.PassOptions`
+    """
+
+    rest_tolerance: float = 1e-3
+    name = "newmark"
+    lumped_mass = False
+
+    @classmethod
+    def from_options(cls, options: PassOptions) -> "Newmark":
+        if options.rail_modes_hz is not None:
+            raise PassInputError("rail_modes: a modal rail is an option of algorithm 1 (zhai)")
+        return cls(rest_tolerance=float(options.rest_tolerance))
+
+    def prepare(self, setup: PassSetup) -> DynamicArrays:
+        return prepare(setup.track, setup.u0, setup.gap)
+
+    def default_dt(self, setup: PassSetup, plan: DynamicArrays) -> float:
+        """Accuracy, not stability (the method is unconditionally stable): 0.4 ms, and
+        at least 15 steps per seat bay (convergence study in docs/validation.md)."""
+        return min(4e-4, setup.seat_spacing / setup.speed / 15.0)
+
+    def check_dt(self, setup: PassSetup, plan: DynamicArrays, dt: float) -> None:
+        return None
+
+    def _implicit(self, arrays: DynamicArrays, dt: float, cache: dict | None) -> Implicit:
+        """The factorised implicit matrix; kept in ``cache`` for the next run.
+
+        The matrix holds the fastening curves' slopes at the static state, which
+        settlement can move onto another branch of a curve: they are part of the key.
+        """
+        c0, c1 = 4.0 / dt**2, 2.0 / dt
+        key = (dt, arrays.elements.f_ref.tobytes())
+        kept = cache.get("newmark") if cache is not None else None
+        hit = kept[1] if kept is not None and kept[0] == key else None
+        if hit is None:
+            khat = (arrays.K + c1 * arrays.C + c0 * arrays.M).tocsr()
+            factor = band_factor(khat)
+            hit = (factor, *rail_columns(factor, arrays.rail_dof),
+                   shared_pattern(arrays.K, arrays.M, arrays.C))
+            if cache is not None:
+                cache["newmark"] = (key, hit)  # the latest only
+        (lrow, lcol), cols, col_lo, (ip, ix, k, m, c) = hit
+        return Implicit(lrow, lcol, cols, col_lo, ip, ix, k, m, c, arrays.fg)
+
+    def run(self, setup: PassSetup, plan: DynamicArrays, dt: float, n_steps: int,
+            progress, cache: dict | None = None) -> Histories:
+        arrays, track, veh = plan, setup.track, setup.vehicle
+        mat = self._implicit(arrays, dt, cache)
+        c0, c1 = 4.0 / dt**2, 2.0 / dt
+        kvi = np.linalg.inv(veh.K + c1 * veh.C + c0 * veh.M)
+        vmat = VehicleImplicit(kvi, veh.M, veh.C, veh.f, veh.B, veh.B @ kvi @ veh.B.T)
+        el = arrays.elements
+        n, nc, nq = arrays.K.shape[0], len(el.c_s), len(el.f_r)
+        st = NewmarkState(
+            u=setup.u0[arrays.perm].copy(), v=np.zeros(n), a=np.zeros(n), uv=setup.uv0.copy(),
+            vv=np.zeros(len(setup.uv0)), av=np.zeros(len(setup.uv0)),
+            P=np.full(veh.n_wheels, veh.static_wheel_load), g=np.zeros(n), gc=np.zeros(nc),
+            gf=np.zeros(nq), fc=np.zeros(nc), ff=np.zeros(nq), cstate=np.zeros(nc, np.int8),
+            active=np.zeros(2, np.int64))
+        update_element_forces(st.u, st.v, el, 0, nc, 0, nq, False, st.cstate, st.gc, st.gf,
+                              st.g, st.fc, st.ff)
+        st.active[:] = arrays.rail_dof[2 * track.rail_element(setup.wheel_x0[0])[0]]
+        idx = setup.monitor_index
+        mon = monitor(setup, arrays.sleeper_dof, arrays.ballast_dof,
+                      np.minimum(track.seat_rail_node[idx], len(track.rail_x) - 2))
+        wheels = kern.Wheels(track.rail_x, arrays.rail_dof, track.rail_ei, *setup.irregularity)
+        tol = Tolerances(TOL_G * veh.static_wheel_load, SOLVE_EPS, self.rest_tolerance, MAX_ITER)
+        mo = motion(setup)
+        return run_in_chunks(
+            setup, dt, n_steps, mon,
+            lambda i0, i1, out: newmark_run(i0, i1, dt, mo, mat, el, wheels, vmat, tol, st,
+                                            mon, out),
+            progress)
+
+
+INTEGRATORS.register(Newmark.from_options, name="newmark")

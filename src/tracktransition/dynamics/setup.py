@@ -1,0 +1,275 @@
+"""What a train run is asked to do, and the frozen set-up every integrator reads.
+
+Before the run, Module I brings track and vehicle to static equilibrium under
+self-weight and the static wheel loads at the start position, so that no start-up
+transient appears (:func:`build_setup`). The set-up is then fixed: the integrators
+read it and never change it (its arrays are read-only).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..model.design import Design
+from ..model.vehicle import Vehicle
+from ..static.equilibrium import StaticState, loaded_equilibrium, self_weight_equilibrium
+from ..track.assembly import ModelOptions, TrackSystem, build_track
+from ..vehicle.contact import hertz_deflection
+from ..vehicle.model import VehicleModel, build_vehicle, vehicle_static_state
+
+__all__ = ["PassOptions", "PassScenario", "PassSetup", "DynamicsError", "PassInputError",
+           "build_setup", "case_name", "boundary_seats_for_full_passage", "DEFAULT_MARGIN"]
+
+#: Default distance of the vehicle from the design track at start and end (§5.4) [m].
+DEFAULT_MARGIN = 3.6
+
+
+class DynamicsError(RuntimeError):
+    """A run that diverged or failed in contact; the message says when and where."""
+
+
+class PassInputError(ValueError):
+    """A run that cannot be set up as asked (the message names the field)."""
+
+
+@dataclass(frozen=True)
+class PassOptions:
+    """Numerical choices of a run.
+
+    algorithm : a key of :data:`~tracktransition.dynamics.contract.INTEGRATORS`:
+        "newmark" (algorithm 2) or "zhai" (algorithm 1)
+    time_step : [s]; None: the integrator's default (Newmark 0.4 ms or 1/15 of the
+        seat-passing period, whichever is smaller, for accuracy; Zhai ``safety`` times
+        its stability limit)
+    elements_per_bay : rail elements between two seats
+    lumped_mass : HRZ-lumped rail mass; None: the integrator's choice (lumped for
+        Zhai, whose stability limit it raises about sixfold; consistent, eq. 26, for
+        Newmark)
+    margin : distance of the rear wheel before the first design seat at the start and
+        of the leading wheel beyond the last at the end [m]
+    monitor_seats : seat numbers with sleeper, ballast and rail-moment histories;
+        None: the middle seat of every section
+    irregularity : (x [m], eta [m]) rail irregularity profile, downwards positive
+    safety : fraction of the stability limit for Zhai's default step
+    chunk : steps per kernel call (progress granularity)
+    rest_tolerance : Newmark only: track DoFs whose increment in a step is below this
+        fraction of the step's largest are taken to be at rest, so that each step
+        works only on the stretch of track that moves (0: the whole track every step)
+    rail_modes_hz : Zhai only: represent the main rail by its modes up to this
+        frequency (the dissertation: 1000 Hz) instead of its nodal DoFs
+    full_passage : every wheel passes every design seat: the run starts with the
+        leading wheel ``margin`` before the first seat and ends with the rear wheel
+        ``margin`` beyond the last (the long-term loop needs this, so that each seat
+        takes one load cycle per axle); False: the rear wheel starts and the leading
+        wheel ends ``margin`` outside the design (§5.4)
+    """
+
+    algorithm: str = "newmark"
+    time_step: float | None = None
+    elements_per_bay: int = 1
+    lumped_mass: bool | None = None
+    margin: float = DEFAULT_MARGIN
+    monitor_seats: tuple[int, ...] | None = None
+    irregularity: tuple[np.ndarray, np.ndarray] | None = None
+    safety: float = 0.7
+    chunk: int = 2000
+    rest_tolerance: float = 1e-3
+    rail_modes_hz: float | None = None
+    full_passage: bool = False
+
+
+@dataclass(frozen=True)
+class PassScenario:
+    """A design, a vehicle, a speed [m/s] and a direction ('B' or 'S'), and optionally
+    the ballast settlement per seat (boundary seats included) [m]."""
+
+    design: Design
+    vehicle: Vehicle
+    speed: float
+    direction: str = "B"
+    settlement: np.ndarray | None = None
+
+    def __post_init__(self):
+        if not (isinstance(self.speed, (int, float)) and math.isfinite(self.speed) and self.speed > 0):
+            raise PassInputError("speed: must be positive")
+        if self.direction not in ("B", "S"):
+            raise PassInputError("direction: must be 'B' (start on the ballasted side) or 'S' "
+                                 "(start on the ballastless side)")
+
+
+def case_name(design: Design, vehicle: Vehicle, speed: float, direction: str) -> str:
+    """Table 5-1: vehicle - speed [km/h] - start side - intervention."""
+    tag = {"standard": "S", "no-intervention": "N"}.get(design.name, design.name)
+    return f"{vehicle.name}-{speed * 3.6:.0f}-{direction}-{tag}"
+
+
+@dataclass(frozen=True)
+class PassSetup:
+    """Everything a train run needs, fixed before time stepping (SI units).
+
+    Arrays per seat have the layout's length (boundary seats included); ``u0`` is the
+    loaded static state of the track DoFs, ``base`` the self-weight state.
+    """
+
+    scenario: PassScenario
+    options: PassOptions
+    track: TrackSystem
+    vehicle: VehicleModel
+    sgn: int                     #: +1 when the vehicle travels towards +x
+    x_lead0: float               #: leading wheel at t = 0 [m]
+    distance: float              #: travel of the leading wheel [m]
+    wheel_x0: np.ndarray         #: wheel positions at t = 0 [m]
+    base: StaticState            #: self-weight equilibrium (Module I)
+    u0: np.ndarray               #: static equilibrium with the wheels at wheel_x0 [m, rad]
+    uv0: np.ndarray              #: vehicle in that equilibrium [m, rad]
+    gap: np.ndarray              #: support offset per seat (eq. 2) [m]
+    irregularity: tuple[np.ndarray, np.ndarray]  #: (x [m], eta [m]); empty: none
+    monitor_seats: np.ndarray    #: seat numbers with histories
+    monitor_index: np.ndarray    #: their array indices
+    k_hertz: float               #: linearised Hertz stiffness at the static load [N/m]
+
+    @property
+    def speed(self) -> float:
+        """[m/s]"""
+        return float(self.scenario.speed)
+
+    @property
+    def n_wheels(self) -> int:
+        return self.vehicle.n_wheels
+
+    @property
+    def seat_spacing(self) -> float:
+        """Smallest seat spacing [m]."""
+        return float(np.min(np.diff(self.track.layout.x)))
+
+    def lead_x(self, step: int, dt: float) -> float:
+        """Leading wheel after ``step`` steps of ``dt`` [m]."""
+        return self.x_lead0 + self.sgn * self.speed * step * dt
+
+
+def _travel(track: TrackSystem, direction: str) -> int:
+    """+1 when the run goes towards +x. 'B' starts at the end with ballasted track."""
+    b = track.layout.has_ballast[track.layout.in_design]
+    first, last = bool(b[0]), bool(b[-1])
+    if direction == "B":
+        return -1 if (last and not first) else 1
+    return 1 if (last and not first) else -1
+
+
+def _geometry(track: TrackSystem, veh: VehicleModel, sc: PassScenario, margin: float,
+              full: bool = False):
+    lay = track.layout
+    x_first, x_last = lay.x[lay.in_design][[0, -1]]
+    length = veh.length
+    if length >= x_last - x_first:
+        raise PassInputError(f"vehicle: '{sc.vehicle.name}' ({length:.1f} m between its outer "
+                             f"wheels) is longer than the track ({x_last - x_first:.1f} m)")
+    sgn = _travel(track, sc.direction)
+    extra = length if full else 0.0
+    if sgn > 0:
+        x_lead0, x_lead1 = x_first - margin + length - extra, x_last + margin + extra
+    else:
+        x_lead0, x_lead1 = x_last + margin - length + extra, x_first - margin - extra
+    rear0 = x_lead0 - sgn * length
+    for x, what in ((rear0, "start"), (x_lead1, "end")):
+        if not (track.rail_x[0] + 0.5 <= x <= track.rail_x[-1] - 0.5):
+            raise PassInputError(
+                f"margin: a wheel at x = {x:.2f} m at the {what} lies off the modelled rail "
+                f"[{track.rail_x[0]:.2f}, {track.rail_x[-1]:.2f}] m; add boundary_seats or "
+                "reduce the margin")
+    return sgn, x_lead0, abs(x_lead1 - x_lead0)
+
+
+def boundary_seats_for_full_passage(design: Design, vehicle: Vehicle,
+                                    margin: float = DEFAULT_MARGIN) -> int:
+    """Boundary seats on each side that a ``full_passage`` run of this vehicle needs."""
+    length = build_vehicle(vehicle).length
+    spacing = min(design.sections[0].seat_spacing, design.sections[-1].seat_spacing)
+    return max(design.boundary_seats, int(math.ceil((margin + length + 0.6) / spacing)) + 1)
+
+
+def _local_flexibility(track: TrackSystem, x: float) -> float:
+    """Deflection of the rail element under a unit load at x beyond the cubic
+    interpolation of its nodes: a^3 b^3 / (3 EI l^3) [m/N] (clamped element)."""
+    _, xi, l = track.rail_element(x)
+    return l**3 * xi**3 * (1 - xi) ** 3 / (3 * track.rail_ei)
+
+
+def _irr(irr, x):
+    if irr is None or len(irr[0]) == 0:
+        return 0.0
+    return float(np.interp(x, irr[0], irr[1]))
+
+
+def _static_start(track: TrackSystem, veh: VehicleModel, sc: PassScenario, wheel_x, irr):
+    base = self_weight_equilibrium(track, sc.settlement)
+    w = veh.static_wheel_load
+    st = loaded_equilibrium(track, base, [(x, w) for x in wheel_x])
+    eta = np.array([_irr(irr, x) for x in wheel_x])
+    uw = (np.array([track.rail_deflection(st.u, x) + w * _local_flexibility(track, x)
+                    for x in wheel_x]) + eta + hertz_deflection(w, veh.hertz_g))
+    uv, p = vehicle_static_state(veh, uw)
+    if not np.allclose(p, w, rtol=1e-6):
+        raise DynamicsError(f"vehicle: static wheel loads {p} differ from {w:.1f} N")
+    return st, uv, base
+
+
+def _check_irregularity(options: PassOptions, veh: VehicleModel, sgn: int, x_lead0: float,
+                        distance: float) -> tuple[np.ndarray, np.ndarray]:
+    if options.irregularity is None:
+        return np.zeros(0), np.zeros(0)
+    ends = [x_lead0, x_lead0 + sgn * distance]
+    need = (min(ends) - veh.length * (sgn > 0), max(ends) + veh.length * (sgn < 0))
+    xi = np.asarray(options.irregularity[0])
+    if xi.size < 2 or xi[0] > need[0] + 1e-9 or xi[-1] < need[1] - 1e-9:
+        have = f"{xi[0]:.2f} to {xi[-1]:.2f} m" if xi.size else "nothing"
+        raise PassInputError(f"irregularity: the profile covers {have}, shorter than the "
+                             f"run, whose wheels travel from {need[0]:.2f} to {need[1]:.2f} m")
+    return (np.array(options.irregularity[0], float), np.array(options.irregularity[1], float))
+
+
+def _monitors(track: TrackSystem, design: Design, seats) -> tuple[np.ndarray, np.ndarray]:
+    """Monitored seat numbers (default: the middle seat of every section), indices."""
+    lay = track.layout
+    design_idx = np.flatnonzero(lay.in_design)
+    if seats is not None:
+        numbers = np.asarray(seats, int)
+    else:
+        numbers = np.array([lay.number[design_idx[lay.section[design_idx] == s]][
+            (lay.section[design_idx] == s).sum() // 2] for s in range(len(design.sections))])
+    return numbers, np.array([lay.seat_index(int(m)) for m in numbers], int)
+
+
+def _frozen(*arrays: np.ndarray) -> None:
+    for a in arrays:
+        a.flags.writeable = False
+
+
+def build_setup(sc: PassScenario, options: PassOptions, lumped_mass: bool) -> PassSetup:
+    """Track and vehicle in static equilibrium at the start position (Module I).
+
+    Raises
+    ------
+    PassInputError
+        A vehicle longer than the track, wheels off the modelled rail, a profile
+        shorter than the run, an unknown monitored seat.
+    """
+    track = build_track(sc.design, ModelOptions(options.elements_per_bay, lumped_mass))
+    veh = build_vehicle(sc.vehicle, sc.design.gravity)
+    sgn, x_lead0, distance = _geometry(track, veh, sc, options.margin, options.full_passage)
+    irr = _check_irregularity(options, veh, sgn, x_lead0, distance)
+    wheel_x0 = x_lead0 - sgn * veh.wheel_offset
+    st, uv0, base = _static_start(track, veh, sc, wheel_x0, options.irregularity)
+    w = veh.static_wheel_load
+    numbers, index = _monitors(track, sc.design, options.monitor_seats)
+    setup = PassSetup(
+        scenario=sc, options=options, track=track, vehicle=veh, sgn=sgn, x_lead0=x_lead0,
+        distance=distance, wheel_x0=wheel_x0, base=base, u0=st.u, uv0=uv0,
+        gap=st.gap_input.astype(float), irregularity=irr, monitor_seats=numbers,
+        monitor_index=index, k_hertz=1.5 * w / hertz_deflection(w, veh.hertz_g))
+    _frozen(setup.wheel_x0, setup.u0, setup.uv0, setup.gap, *setup.irregularity,
+            setup.monitor_seats, setup.monitor_index)
+    return setup

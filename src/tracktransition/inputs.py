@@ -1,0 +1,160 @@
+"""Inputs from plain data: designs and vehicles by catalogue name, TOML file or dict.
+
+A design or vehicle is named from the built-in catalogue or given as a path to a TOML
+file. References inside a file (``rail = "60E1"``, ``fastening = "SKL24-stiff"``) are
+resolved from the catalogue. A design is validated field by field (the model's
+dataclasses) and then laid out (the track), so that a design that cannot be built is
+refused before any work starts. Every problem is an :class:`~tracktransition.errors.InputError`
+whose message names the field.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+from typing import Any
+
+from pydantic import TypeAdapter, ValidationError
+
+from . import catalog
+from .errors import InputError
+from .model.design import COMPONENTS, SECTIONS, SETTLEMENT_LAWS, Design
+from .model.vehicle import Vehicle
+from .track.layout import LayoutError, resolve_layout
+
+__all__ = ["InputError", "load_design", "load_vehicle", "design_from_dict", "design_to_dict",
+           "vehicle_from_dict", "read_toml", "read_source", "format_validation_error"]
+
+
+def _loc(loc: tuple) -> str:
+    tags = set(SECTIONS) | set(COMPONENTS) | set(SETTLEMENT_LAWS)
+    out = ""
+    prev_int = False
+    for part in loc:
+        if isinstance(part, int):
+            out += f"[{part}]"
+            prev_int = True
+            continue
+        if (prev_int or part in SETTLEMENT_LAWS) and part in tags:  # discriminator tag pydantic puts in the path
+            prev_int = False
+            continue
+        if isinstance(part, str) and (part.startswith("function-") or "[" in part):
+            continue
+        out += ("." if out else "") + str(part)
+        prev_int = False
+    return out
+
+
+def format_validation_error(exc: ValidationError, origin: str) -> str:
+    """One line per problem: ``field: message``."""
+    lines = [f"invalid input in {origin}:"]
+    for e in exc.errors():
+        msg = e["msg"].removeprefix("Value error, ")
+        if e["type"] in ("unexpected_keyword_argument", "extra_forbidden"):
+            msg = "unknown field (check the spelling; `tracktransition show` lists the fields)"
+        elif e["type"] == "missing_argument":
+            msg = "missing: this field is required"
+        where = _loc(e["loc"])
+        lines.append(f"  {where}: {msg}" if where else f"  {msg}")
+    return "\n".join(lines)
+
+
+def read_toml(path: str | Path) -> dict:
+    """Read a TOML file; InputError for a missing or malformed file."""
+    p = Path(path)
+    if not p.is_file():
+        raise InputError(f"{p}: no such file")
+    try:
+        return tomllib.loads(p.read_text(encoding="utf-8"))
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise InputError(f"{p}: not a valid TOML file ({exc})") from None
+
+
+def _reference(kind: str, value: Any, field: str) -> Any:
+    if isinstance(value, str):
+        try:
+            return catalog.read(kind, value)
+        except KeyError as exc:
+            raise InputError(f"{field}: {exc.args[0]}") from None
+    return value
+
+
+def _resolve_references(data: dict) -> dict:
+    data = dict(data)
+    if "rail" in data:
+        data["rail"] = _reference("rails", data["rail"], "rail")
+    comps = data.get("components")
+    if isinstance(comps, list):
+        out = []
+        for i, c in enumerate(comps):
+            if isinstance(c, dict):
+                c = dict(c)
+                for key, kind in (("rail", "rails"), ("fastening", "fastenings")):
+                    if key in c:
+                        c[key] = _reference(kind, c[key], f"components[{i}].{key}")
+            out.append(c)
+        data["components"] = out
+    return data
+
+
+def design_from_dict(data: dict, origin: str = "design") -> Design:
+    """Validate a design given as a dict (catalogue references allowed)."""
+    if not isinstance(data, dict):
+        raise InputError(f"{origin}: expected a table of design fields")
+    try:
+        design = Design(**_resolve_references(data))
+    except ValidationError as exc:
+        raise InputError(format_validation_error(exc, origin)) from None
+    except TypeError as exc:
+        raise InputError(f"invalid input in {origin}: {exc}") from None
+    try:
+        resolve_layout(design)
+    except LayoutError as exc:
+        raise InputError(f"invalid input in {origin}:\n  {exc}") from None
+    return design
+
+
+def vehicle_from_dict(data: dict, origin: str = "vehicle") -> Vehicle:
+    """Validate a vehicle given as a dict."""
+    try:
+        return Vehicle(**data)
+    except ValidationError as exc:
+        raise InputError(format_validation_error(exc, origin)) from None
+    except TypeError as exc:
+        raise InputError(f"invalid input in {origin}: {exc}") from None
+
+
+def read_source(kind: str, source: str | Path) -> tuple[dict, str]:
+    """A catalogue entry by name, or a TOML file by path: (table, where it came from)."""
+    p = Path(source)
+    if p.suffix == ".toml" or p.exists():
+        return read_toml(p), str(p)
+    try:
+        return catalog.read(kind, str(source)), f"catalogue {catalog.ENTRY[kind]} '{source}'"
+    except KeyError as exc:
+        raise InputError(f"{exc.args[0]} (nor is it a file)") from None
+
+
+def load_design(source: str | Path) -> Design:
+    """A design from the catalogue by name, or from a TOML file."""
+    return design_from_dict(*read_source("designs", source))
+
+
+def load_vehicle(source: str | Path) -> Vehicle:
+    """A vehicle from the catalogue by name, or from a TOML file."""
+    return vehicle_from_dict(*read_source("vehicles", source))
+
+
+def _order(obj):
+    if isinstance(obj, dict):
+        head = {k: obj[k] for k in ("type", "name") if k in obj}
+        rest = {k: _order(v) for k, v in obj.items() if k not in head and v is not None}
+        return head | rest
+    if isinstance(obj, list):
+        return [_order(v) for v in obj]
+    return obj
+
+
+def design_to_dict(design: Design) -> dict:
+    """The full design as plain data, every quantity a string with its unit."""
+    return _order(TypeAdapter(Design).dump_python(design, mode="json"))

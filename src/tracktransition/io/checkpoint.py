@@ -1,0 +1,56 @@
+"""The long-term run's checkpoint as a file (``checkpoint.npz``).
+
+:class:`NpzCheckpoint` is the :class:`~tracktransition.longterm.CheckpointStore` the
+command line and the Python API hand to the long-term loop. The file is replaced
+atomically, so that it is always either the previous or the new checkpoint.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from ..longterm.loop import HISTORY, Checkpoint, CheckpointError
+
+__all__ = ["NpzCheckpoint"]
+
+
+class NpzCheckpoint:
+    """A checkpoint kept in one ``.npz`` file (no pickles)."""
+
+    def __init__(self, path: str | Path):
+        self.path = Path(path)
+
+    def __str__(self) -> str:
+        return str(self.path)
+
+    def exists(self) -> bool:
+        return self.path.exists()
+
+    def save(self, cp: Checkpoint) -> None:
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        arrays = {f"law_{k}": np.asarray(v) for k, v in cp.law_state.items()}
+        arrays |= {f"history_{k}": np.asarray(cp.history[k], float) for k in HISTORY}
+        fd, tmp = tempfile.mkstemp(dir=self.path.parent, prefix=".checkpoint.", suffix=".npz")
+        os.close(fd)
+        np.savez(tmp, key=np.array(cp.key), law=np.array(cp.law), settlement=cp.settlement,
+                 passes_done=np.array(cp.passes_done), step=np.array(cp.step), **arrays)
+        os.replace(tmp, self.path)
+
+    def load(self) -> Checkpoint | None:
+        if not self.path.exists():
+            return None
+        try:
+            with np.load(self.path, allow_pickle=False) as z:
+                return Checkpoint(
+                    key=str(z["key"]), law=str(z["law"]), settlement=z["settlement"].copy(),
+                    law_state={k[4:]: z[k].copy() for k in z.files if k.startswith("law_")},
+                    passes_done=int(z["passes_done"]), step=float(z["step"]),
+                    history={k: z[f"history_{k}"].copy() for k in HISTORY})
+        except Exception as exc:  # a truncated or foreign file
+            raise CheckpointError(f"{self.path}: cannot read the checkpoint "
+                                  f"({exc.__class__.__name__}: {exc}); delete it to start "
+                                  "afresh") from None

@@ -1,0 +1,393 @@
+"""The long-term loop of Fig. 2-2 / Fig. 6-2 (§6.2.1).
+
+Module I with the current settlement (gaps, unloaded geometry), Module II (one pass;
+one load cycle per axle, its load the axle's peak sleeper-ballast force), Module III
+(a settlement law, :mod:`tracktransition.settlement`), Module IV (the evaluation of
+each state). A new pass is made only when the largest settlement increment since the
+last one reaches delta_s; in between the loads are taken as unchanged, and the number
+of passes until then is found by bisection on the law's closed form. Every
+re-evaluation can be handed to a checkpoint store, from which ``resume`` continues
+with the same result as an uninterrupted run; the loop itself writes no file.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import logging
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field, replace
+from typing import Protocol
+
+import numpy as np
+
+from .._version import __version__
+from ..dynamics.run import PassResult, run_pass
+from ..dynamics.setup import (
+    DynamicsError, PassOptions, PassScenario, boundary_seats_for_full_passage, case_name,
+)
+from ..evaluation.limits import sr_thresholds
+from ..evaluation.quality import chord_versine, first_exceedance, sr_profile
+from ..evaluation.summaries import LongTermSummary
+from ..evaluation.wheel_rail import pass_summary
+from ..model.design import Design, fingerprint
+from ..model.vehicle import Vehicle
+from ..settlement.contract import SettlementLaw, default_law
+from ..static.newton import StaticConvergenceError
+from ..track.layout import SeatLayout, resolve_layout
+from ..units import AXLE_LOAD_TONNES
+
+__all__ = ["LongTermOptions", "LongTermResult", "Checkpoint", "CheckpointStore",
+           "CheckpointError", "run_longterm", "settling_seats", "HISTORY"]
+
+log = logging.getLogger(__name__)
+
+#: What the result records per re-evaluation: scalars, then profiles along the design.
+HISTORY = ("traffic", "max_settlement", "max_gap", "unsupported", "dynamic_factor", "cv",
+           "max_sr", "settlement", "gap", "force", "level", "versine")
+
+
+class CheckpointError(ValueError):
+    """A checkpoint that cannot be read or belongs to other inputs."""
+
+
+@dataclass(frozen=True)
+class LongTermOptions:
+    """Loop parameters (§6.2.1).
+
+    traffic_axles : traffic to run [axle loads]
+    delta_s : settlement step between train runs [m]
+    max_reevaluations : limit of train runs after the first [-]
+    stop_at : end the run early once the largest SR value exceeds this threshold of
+        Table 6-3 ("SR_A", "SR_100" or "SR_lim"): the maintenance point (§6.5.1)
+    reevaluation : "settlement": a new train run when the largest settlement
+        increment since the last reaches delta_s (§6.2.1 read literally);
+        "adaptive": the step starts at delta_s and doubles (up to max_step_factor x
+        delta_s) while the peak sleeper-ballast loads change by less than
+        load_tolerance between runs, and falls back to delta_s when they change by more
+        (docs/validation.md compares)
+    """
+
+    traffic_axles: float = 4.1e6
+    delta_s: float = 0.2e-3
+    max_reevaluations: int = 5000
+    stop_at: str | None = None
+    reevaluation: str = "settlement"
+    load_tolerance: float = 0.05
+    max_step_factor: float = 8.0
+
+    def __post_init__(self):
+        if not self.traffic_axles > 0:
+            raise ValueError("traffic: must be positive")
+        if not self.delta_s > 0:
+            raise ValueError("delta_s: must be positive")
+        if self.stop_at not in (None, "SR_A", "SR_100", "SR_lim"):
+            raise ValueError("stop_at: must be SR_A, SR_100 or SR_lim")
+        if self.reevaluation not in ("settlement", "adaptive"):
+            raise ValueError("reevaluation: must be 'settlement' or 'adaptive'")
+        if not self.max_step_factor >= 1:
+            raise ValueError("max_step_factor: must be at least 1")
+        if not (isinstance(self.max_reevaluations, int) and self.max_reevaluations >= 1):
+            raise ValueError("max_reevaluations: must be a whole number >= 1")
+        if not self.load_tolerance > 0:
+            raise ValueError("load_tolerance: must be positive")
+
+
+@dataclass
+class LongTermResult:
+    """History (one entry per re-evaluation, plus the final state) and profiles."""
+
+    case: str
+    seat_number: np.ndarray
+    seat_x: np.ndarray
+    law: str = ""                                          # the law, as canonical JSON
+    traffic: list = field(default_factory=list)            # axle loads
+    max_settlement: list = field(default_factory=list)     # [m]
+    max_gap: list = field(default_factory=list)            # [m]
+    unsupported: list = field(default_factory=list)
+    dynamic_factor: list = field(default_factory=list)     # [%]
+    cv: list = field(default_factory=list)                 # [%]
+    max_sr: list = field(default_factory=list)             # [m]
+    settlement: list = field(default_factory=list)         # profiles [m]
+    gap: list = field(default_factory=list)
+    force: list = field(default_factory=list)              # max wheel-rail force near seat [N]
+    level: list = field(default_factory=list)              # loaded level [m]
+    versine: list = field(default_factory=list)            # [m]
+    thresholds: dict = field(default_factory=dict)         # [m]
+    completed: bool = False
+
+    @property
+    def reevaluations(self) -> int:
+        return max(0, len(self.traffic) - 1)
+
+    def summary(self) -> LongTermSummary:
+        """The state after the traffic, and when each SR threshold was first exceeded."""
+        crossing = {}
+        for name, thr in self.thresholds.items():
+            t = first_exceedance(self.traffic, self.max_sr, thr)
+            crossing[f"{name}_exceeded_at_axle_loads"] = t
+            crossing[f"{name}_exceeded_at_mgt"] = None if t is None else t * AXLE_LOAD_TONNES / 1e6
+        return LongTermSummary(
+            case=self.case, axle_loads=float(self.traffic[-1]),
+            mgt=float(self.traffic[-1] * AXLE_LOAD_TONNES / 1e6),
+            max_settlement_mm=float(self.max_settlement[-1] * 1e3),
+            max_gap_mm=float(self.max_gap[-1] * 1e3),
+            unsupported_sleepers=int(self.unsupported[-1]),
+            dynamic_factor_percent=float(self.dynamic_factor[-1]),
+            cv_percent=float(self.cv[-1]), max_sr_mm=float(self.max_sr[-1] * 1e3),
+            reevaluations=self.reevaluations, completed=self.completed, **crossing)
+
+
+@dataclass(frozen=True)
+class Checkpoint:
+    """The state of a long-term run after a re-evaluation: enough to resume it."""
+
+    key: str                        #: hash of the inputs (design, vehicle, options, law)
+    law: str                        #: the law as canonical JSON
+    settlement: np.ndarray          #: per seat, boundary seats included [m]
+    law_state: dict                 #: the law's state as named arrays
+    passes_done: int                #: train passes of the traffic so far [-]
+    step: float                     #: the current settlement step [m]
+    history: dict                   #: the result's histories (HISTORY) as arrays
+
+
+class CheckpointStore(Protocol):
+    """Where a long-term run keeps its checkpoint (a file: :mod:`tracktransition.io`)."""
+
+    def load(self) -> Checkpoint | None:
+        """The stored checkpoint, None when there is none; CheckpointError if unreadable."""
+        ...
+
+    def save(self, checkpoint: Checkpoint) -> None:
+        """Store a checkpoint so that it is either complete or absent."""
+        ...
+
+
+def settling_seats(layout: SeatLayout) -> np.ndarray:
+    """Indices of the design seats whose ballast settles (ballast, factor > 0)."""
+    return np.flatnonzero(layout.has_ballast & layout.in_design & (layout.settlement_factor > 0))
+
+
+def _evaluate(res: LongTermResult, r: PassResult, settlement: np.ndarray, gap: np.ndarray,
+              layout: SeatLayout, traffic: float) -> None:
+    """Module IV on one state: loaded level, chord versine, SR, forces, gaps."""
+    d = layout.in_design
+    xs = layout.x[d]
+    lead = r.evaluated[:, 0]
+    order = np.argsort(r.wheel_x[lead, 0])
+    xw = r.wheel_x[lead, 0][order]
+    lvl = np.interp(xs, xw, r.wheel_displacement[lead, 0][order])
+    xv, m = chord_versine(xs, lvl)
+    sr = sr_profile(xv, m)
+    versine = np.interp(xs, xv, m, left=np.nan, right=np.nan)
+    f = np.full(len(xs), np.nan)
+    bins = np.searchsorted(xs, r.wheel_x[r.evaluated], side="left").clip(0, len(xs) - 1)
+    np.fmax.at(f, bins, r.force[r.evaluated])
+    s = pass_summary(r)
+    res.traffic.append(float(traffic))
+    res.max_settlement.append(float(settlement[d].max()))
+    res.max_gap.append(float(gap[d].max()))
+    res.unsupported.append(int((gap[d] > 1e-6).sum()))
+    res.dynamic_factor.append(s.dynamic_factor_percent)
+    res.cv.append(s.cv_percent)
+    res.max_sr.append(float(sr.max()) if sr.size else 0.0)
+    res.settlement.append(settlement[d].copy())
+    res.gap.append(gap[d].copy())
+    res.force.append(f)
+    res.level.append(lvl)
+    res.versine.append(versine)
+
+
+def _passes_until(block, delta_s: float, remaining_passes: int) -> int:
+    """Number of passes after which the largest settlement increment reaches delta_s."""
+    def largest(k):
+        inc = block.increments(k)
+        return float(np.max(inc)) if inc.size else 0.0
+
+    if remaining_passes <= 1 or largest(remaining_passes) <= delta_s:
+        return max(1, remaining_passes)
+    lo, hi = 0, 1
+    while largest(hi) < delta_s:
+        lo, hi = hi, min(remaining_passes, hi * 4)
+    while hi - lo > max(1, lo // 1000):
+        mid = (lo + hi) // 2
+        if largest(mid) < delta_s:
+            lo = mid
+        else:
+            hi = mid
+    return max(1, hi)
+
+
+def _input_key(design: Design, vehicle: Vehicle, speed: float, direction: str,
+               pass_opt: PassOptions, opt: LongTermOptions, law: SettlementLaw) -> str:
+    blob = json.dumps({"design": fingerprint(design), "vehicle": fingerprint(vehicle),
+                       "speed": speed, "direction": direction, "pass": repr(pass_opt),
+                       "options": {k: v for k, v in asdict(opt).items()
+                                   if k != "max_reevaluations"},
+                       "law": fingerprint(law), "version": __version__}, sort_keys=True)
+    return hashlib.sha256(blob.encode()).hexdigest()
+
+
+def _next_step(step: float, before: np.ndarray, after: np.ndarray,
+               opt: LongTermOptions) -> float:
+    """Adaptive settlement step: doubled while the loads hardly change, else delta_s."""
+    scale = float(np.max(np.abs(before))) or 1.0
+    change = float(np.max(np.abs(after - before))) / scale
+    if change <= 0.5 * opt.load_tolerance:
+        return min(2.0 * step, opt.max_step_factor * opt.delta_s)
+    if change > opt.load_tolerance:
+        return max(0.5 * step, opt.delta_s)
+    return step
+
+
+def _continue_into_boundary(settlement: np.ndarray, layout: SeatLayout) -> None:
+    """The boundary track continues the end sections: it settles as the end seat.
+
+    Boundary seats carry no load cycles of their own (their loads are edge effects
+    of the finite model); without this the design's end seats would stand on a
+    settlement step to an unsettled boundary track that a real line does not have.
+    """
+    d = np.flatnonzero(layout.in_design)
+    settlement[:d[0]] = settlement[d[0]]
+    settlement[d[-1] + 1:] = settlement[d[-1]]
+
+
+def _design_gap(r: PassResult, layout: SeatLayout) -> np.ndarray:
+    """Open under-sleeper gap of every seat (boundary seats included) [m]."""
+    gap = np.zeros(layout.n)
+    gap[layout.in_design] = r.static_gap
+    return gap
+
+
+@dataclass
+class _Loop:
+    """The state the loop carries from one re-evaluation to the next."""
+
+    settlement: np.ndarray
+    law_state: object
+    passes_done: int
+    step: float
+
+
+def _restore(store: CheckpointStore, key: str, law: SettlementLaw, res: LongTermResult,
+             bedding: np.ndarray, factor: np.ndarray) -> _Loop | None:
+    cp = store.load()
+    if cp is None:
+        return None
+    if cp.key != key:
+        raise CheckpointError(f"{store}: the checkpoint belongs to other inputs (design, "
+                              "vehicle, speed, options, settlement law or version differ)")
+    try:
+        state = law.from_arrays(cp.law_state, bedding, factor)
+    except (ValueError, KeyError, IndexError) as exc:
+        raise CheckpointError(f"{store}: the checkpoint does not match this track "
+                              f"({exc})") from None
+    for k in HISTORY:
+        a = cp.history[k]
+        setattr(res, k, [int(x) for x in a] if k == "unsupported" else
+                [float(x) for x in a] if a.ndim == 1 else [row.copy() for row in a])
+    log.info("resumed at %.0f axle loads", res.traffic[-1])
+    return _Loop(cp.settlement.copy(), state, cp.passes_done, cp.step)
+
+
+def _checkpoint(key: str, law: SettlementLaw, res: LongTermResult, loop: _Loop) -> Checkpoint:
+    return Checkpoint(key=key, law=fingerprint(law), settlement=loop.settlement.copy(),
+                      law_state=law.to_arrays(loop.law_state), passes_done=loop.passes_done,
+                      step=loop.step,
+                      history={k: np.asarray(getattr(res, k), float) for k in HISTORY})
+
+
+def run_longterm(design: Design, vehicle: Vehicle, speed: float, direction: str,
+                 opt: LongTermOptions = LongTermOptions(),
+                 pass_options: PassOptions = PassOptions(),
+                 law: SettlementLaw | None = None,
+                 store: CheckpointStore | None = None, resume: bool = False,
+                 progress: Callable[[float, float], None] | None = None) -> LongTermResult:
+    """Settlement, gaps and track quality after ``opt.traffic_axles`` axle loads.
+
+    Each history entry is the state at its traffic, evaluated by a pass over the
+    settled track; the loads of that pass drive the settlement until the next one.
+
+    Parameters
+    ----------
+    design, vehicle : the track and the train
+    speed : [m/s]
+    direction : "B" or "S" (start side)
+    opt : loop parameters
+    pass_options : numerical options of the train runs (``full_passage`` is set)
+    law : the settlement law; None: the design's (``design.settlement``), else the
+        default law (Varandas with its defaults)
+    store : where each re-evaluation's checkpoint goes (None: nowhere)
+    resume : continue from the checkpoint in ``store`` if there is one
+    progress : called with (traffic done, traffic) [axle loads] at every re-evaluation
+
+    Raises
+    ------
+    CheckpointError
+        A checkpoint of other inputs, or one that does not fit the track.
+    DynamicsError, StaticConvergenceError
+        A train run or a static solve that failed; the message says at which traffic,
+        and that the checkpoint of the last re-evaluation is intact.
+    """
+    law = law or design.settlement or default_law()
+    key = _input_key(design, vehicle, speed, direction, pass_options, opt, law)
+    # every axle passes every design seat (one load cycle per axle and seat): the run
+    # needs the whole vehicle off the design at both ends, on a longer boundary track
+    pass_options = replace(pass_options, full_passage=True)
+    nb = boundary_seats_for_full_passage(design, vehicle, pass_options.margin)
+    if nb != design.boundary_seats:
+        design = replace(design, boundary_seats=nb)
+    layout = resolve_layout(design)
+    settles = settling_seats(layout)
+    bedding, factor = layout.support_bedding[settles], layout.settlement_factor[settles]
+    load_factor = layout.settlement_load_factor[settles]
+    res = LongTermResult(case=case_name(design, vehicle, speed, direction),
+                         seat_number=layout.number[layout.in_design],
+                         seat_x=layout.x[layout.in_design], law=fingerprint(law),
+                         thresholds=sr_thresholds(speed))
+    loop = (_restore(store, key, law, res, bedding, factor) if resume and store else None) \
+        or _Loop(np.zeros(layout.n), law.start(bedding, factor), 0, opt.delta_s)
+    solver_cache: dict = {}  # the implicit matrix does not change with settlement
+
+    def evaluate_state(traffic):
+        try:
+            r = run_pass(PassScenario(design, vehicle, speed, direction,
+                                      settlement=loop.settlement.copy()),
+                         pass_options, cache=solver_cache)
+        except (DynamicsError, StaticConvergenceError) as exc:
+            kept = (f"; the checkpoint {store} of {res.traffic[-1]:.0f} axle loads is "
+                    "intact" if store is not None and res.traffic else "")
+            raise type(exc)(f"long-term run at {traffic:.0f} axle loads: {exc}{kept}") from exc
+        if not res.traffic or traffic > res.traffic[-1]:
+            _evaluate(res, r, loop.settlement, _design_gap(r, layout), layout, traffic)
+        return r
+
+    r = evaluate_state(res.traffic[-1] if res.traffic else 0.0)
+    n_axles = r.force.shape[1]
+    design_idx = np.flatnonzero(layout.in_design)
+    while True:
+        traffic = res.traffic[-1]
+        if progress:
+            progress(traffic, opt.traffic_axles)
+        remaining = int(round((opt.traffic_axles - traffic) / n_axles))
+        if opt.stop_at is not None and res.max_sr[-1] > res.thresholds[opt.stop_at]:
+            remaining = 0  # the maintenance point is reached: the run is complete
+        if remaining <= 0 or res.reevaluations >= opt.max_reevaluations:
+            res.completed = remaining <= 0
+            break
+        peaks = np.zeros((layout.n, n_axles))
+        peaks[design_idx] = r.peak_contact_force
+        loads = [peaks[i] * load_factor[j] for j, i in enumerate(settles)]
+        block = law.block(loop.law_state, loads)
+        k = _passes_until(block, loop.step, remaining)
+        loop.settlement[settles] += block.increments(k)
+        _continue_into_boundary(loop.settlement, layout)
+        law.add(loop.law_state, loads, k)
+        loop.passes_done += k
+        previous = r.peak_contact_force
+        r = evaluate_state(traffic + k * n_axles)
+        if opt.reevaluation == "adaptive":
+            loop.step = _next_step(loop.step, previous, r.peak_contact_force, opt)
+        if store is not None:
+            store.save(_checkpoint(key, law, res, loop))
+    return res

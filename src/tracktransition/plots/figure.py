@@ -1,0 +1,24 @@
+"""Matplotlib for the figures: the non-interactive backend, imported when a figure is
+drawn (matplotlib takes a while to import, and most commands draw nothing)."""
+
+from __future__ import annotations
+
+__all__ = ["pyplot", "save"]
+
+
+def pyplot():
+    """matplotlib.pyplot with the Agg backend."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def save(fig, path, dpi: int = 120):
+    """Lay out, write and close a figure; returns its path."""
+    fig.tight_layout()
+    fig.savefig(path, dpi=dpi)
+    pyplot().close(fig)
+    return path

@@ -1,0 +1,86 @@
+"""Figures of a study from its ``study.nc``: histories against traffic, the minimum
+length against speed beside Table 6-10 and DIN EN 16432-2, or the dynamic factor per
+case."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ..evaluation.summaries import LongTermSummary, describe
+from ..studies.reference import TABLE_6_10_MIN_LENGTH_M
+from .figure import pyplot
+
+__all__ = ["study_figures"]
+
+
+def _label(name: str) -> str:
+    unit, text = describe(LongTermSummary, name)
+    return f"{text} [{unit}]" if unit else text
+
+
+def _histories(ds, names, plt):
+    out = []
+    for var, key in (("history_max_settlement_mm", "max_settlement_mm"),
+                     ("history_max_gap_mm", "max_gap_mm"),
+                     ("history_max_sr_mm", "max_sr_mm"),
+                     ("history_dynamic_factor_percent", "dynamic_factor_percent")):
+        fig, ax = plt.subplots(figsize=(9, 4))
+        for i, n in enumerate(names):
+            ax.plot(ds["history_axle_loads"].values[i] / 1e6, ds[var].values[i], label=n)
+        label = _label(key)
+        ax.set(xlabel="axle loads [million]", ylabel=label)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+        fig.tight_layout()
+        out.append((fig, label + " against traffic"))
+    return out
+
+
+def _minimum_length(ds, plt):
+    fig, ax = plt.subplots(figsize=(7, 4))
+    sp = ds["speed_kmh"].values
+    dh = ds["settlement_difference_mm"].values
+    ramp = ds["ramp"].values if "ramp" in ds.coords else np.full(sp.shape, "ballast")
+    for j, h in enumerate(np.unique(dh)):
+        for r, style in (("ballast", "o-"), ("rail", "s:")):
+            m = (dh == h) & (ramp == r)
+            if not m.any():
+                continue
+            o = np.argsort(sp[m])
+            ax.plot(sp[m][o], ds["minimum_length_m"].values[m][o], style,
+                    color=f"C{j}", label=f"dH = {h:g} mm, ramp in the {r}")
+        ref = sorted((s_, v) for (s_, h_), v in TABLE_6_10_MIN_LENGTH_M.items() if h_ == round(h))
+        if ref:
+            ax.plot(*zip(*ref), "x--", color=f"C{j}", alpha=0.6,
+                    label=f"dH = {h:g} mm, dissertation (Table 6-10)")
+    o = np.argsort(sp)
+    ax.plot(sp[o], ds["din_en_16432_2_m"].values[o], "k--", label="DIN EN 16432-2: 0.5 V")
+    ax.set(xlabel="speed [km/h]", ylabel="minimum length [m]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    return [(fig, "minimum transition length (Table 6-10, Fig. 6-43)")]
+
+
+def study_figures(path: Path) -> list[tuple[object, str]]:
+    """(figure, caption) pairs for a study; close the figures after use."""
+    import xarray as xr  # heavy: imported when a study is drawn
+
+    plt = pyplot()
+    out = []
+    with xr.open_dataset(path, engine="h5netcdf") as ds:
+        names = [str(c) for c in ds["case"].values]
+        if "history_axle_loads" in ds:
+            out += _histories(ds, names, plt)
+        if "minimum_length_m" in ds:
+            out += _minimum_length(ds, plt)
+        elif "dynamic_factor_percent" in ds and "history_axle_loads" not in ds:
+            fig, ax = plt.subplots(figsize=(9, 0.3 * len(names) + 1.5))
+            ax.barh(names, ds["dynamic_factor_percent"].values)
+            ax.set(xlabel="dynamic factor [%]")
+            ax.tick_params(axis="y", labelsize=7)
+            fig.tight_layout()
+            out.append((fig, "dynamic factor per case"))
+    return out

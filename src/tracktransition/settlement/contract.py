@@ -1,0 +1,111 @@
+"""The contract of a settlement law, as the long-term loop calls it.
+
+A settlement law is a frozen dataclass of its parameters (with units, validated like
+any input) deriving from :class:`SettlementLaw` and registered in
+:data:`~tracktransition.model.design.SETTLEMENT_LAWS` under the default of its
+``law`` field. It keeps a *state* for the settling sleepers of a track (its load
+history) and answers, for a block of load cycles repeated k times, the settlement
+increment of every sleeper, in closed form where it can, so that the loop can find
+the k at which the largest increment reaches the settlement step.
+
+The loop calls, per long-term run::
+
+    state = law.start(bedding, factor)          # one entry per settling sleeper
+    block = law.block(state, loads)             # loads[j]: amplitudes of one pass [N]
+    block.increments(k)                         # [m] per sleeper, for k passes
+    law.add(state, loads, k)                    # the history grows (in place)
+    law.to_arrays(state) / law.from_arrays(a)   # the checkpoint
+
+A new law is one file with such a class, decorated ``@SETTLEMENT_LAWS.register``; it
+is then selectable by name from a design file (``[settlement] law = "..."``), a study
+(``settlement.law``) and the command line (``--law``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import fields
+from typing import Any, Protocol
+
+import numpy as np
+from pydantic.dataclasses import dataclass
+
+from ..model.design import CONFIG, SETTLEMENT_LAWS
+
+__all__ = ["SettlementLaw", "BlockSettlement", "SETTLEMENT_LAWS", "default_law", "make_law",
+           "law_fields"]
+
+
+class BlockSettlement(Protocol):
+    """Settlement increments of the sleepers for k repetitions of a block of loads."""
+
+    def increments(self, k: float) -> np.ndarray:
+        """Increment of every settling sleeper after k repetitions [m]."""
+        ...
+
+
+@dataclass(frozen=True, config=CONFIG)
+class SettlementLaw:
+    """Base of the settlement laws (see the module text for the contract)."""
+
+    def start(self, bedding: np.ndarray, factor: np.ndarray) -> Any:
+        """The state of sleepers with no load history.
+
+        Parameters
+        ----------
+        bedding : bedding modulus below the ballast of each settling sleeper [N/m^3]
+            (a law may grade its parameters by the support, as Table 4-3 does)
+        factor : factor on each sleeper's settlement (glued ballast) [-]
+        """
+        raise NotImplementedError
+
+    def block(self, state: Any, loads: list[np.ndarray]) -> BlockSettlement:
+        """Increments for repetitions of one block: ``loads[j]`` are the load amplitudes
+        of sleeper j in one block (one per axle of a pass) [N]."""
+        raise NotImplementedError
+
+    def add(self, state: Any, loads: list[np.ndarray], k: float) -> None:
+        """Add k repetitions of the block to the history (in place)."""
+        raise NotImplementedError
+
+    def to_arrays(self, state: Any) -> dict[str, np.ndarray]:
+        """The state as named arrays, for a checkpoint."""
+        raise NotImplementedError
+
+    def from_arrays(self, arrays: dict[str, np.ndarray], bedding: np.ndarray,
+                    factor: np.ndarray) -> Any:
+        """The state back from :meth:`to_arrays` for the same sleepers."""
+        raise NotImplementedError
+
+
+def default_law() -> SettlementLaw:
+    """The law used when neither the design nor the options name one (Varandas)."""
+    return SETTLEMENT_LAWS.get("varandas")()
+
+
+def law_fields(law: SettlementLaw) -> dict:
+    """The parameters of a law (without its tag)."""
+    return {f.name: getattr(law, f.name) for f in fields(law) if f.name != "law"}
+
+
+def make_law(name: str | None = None, base: SettlementLaw | None = None,
+             **params) -> SettlementLaw:
+    """A law by name (None: the kind of ``base``) with ``params`` changed.
+
+    Parameters keep ``base``'s values where the kind is the same, else the law's
+    defaults; values may carry units as in design files.
+
+    Raises
+    ------
+    RegistryError
+        An unknown law name (the message lists the known ones).
+    TypeError
+        A parameter the law does not have.
+    pydantic.ValidationError
+        A value the law refuses.
+    """
+    base = base or default_law()
+    cls = SETTLEMENT_LAWS.get(name) if name else type(base)
+    if not params and cls is type(base):
+        return base
+    kept = law_fields(base) if cls is type(base) else {}
+    return cls(**(kept | params))
