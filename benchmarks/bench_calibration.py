@@ -37,17 +37,23 @@ def main() -> None:
             r = calibrate(design, seats, w, 95e3, method)
             best = min(best, time.perf_counter() - t)
         err = np.abs(r.bedding_modulus[r.calibrated] / true - 1)
-        print(f"{method:20s} best of 3 {best:.2f} s, {r.iterations} model evaluations, "
-              f"converged {r.converged}, rms residual {r.residual_rms * 1e3:.4f} mm, "
-              f"median / max error {np.median(err):.1%} / {err.max():.1%}")
+        print(
+            f"{method:20s} best of 3 {best:.2f} s, {r.iterations} model evaluations, "
+            f"converged {r.converged}, rms residual {r.residual_rms * 1e3:.4f} mm, "
+            f"median / max error {np.median(err):.1%} / {err.max():.1%}"
+        )
 
 
 def _fake(lay, seats, factor):
     """A result-like object carrying the true moduli, for calibrated_design."""
     idx = lay.seat_indices(seats)
-    return SimpleNamespace(seats=seats, x=lay.x[idx], calibrated=lay.has_ballast[idx],
-                           bedding_modulus=(lay.support_bedding * factor)[idx],
-                           method="synthetic truth")
+    return SimpleNamespace(
+        seats=seats,
+        x=lay.x[idx],
+        calibrated=lay.has_ballast[idx],
+        bedding_modulus=(lay.support_bedding * factor)[idx],
+        method="synthetic truth",
+    )
 
 
 if __name__ == "__main__":

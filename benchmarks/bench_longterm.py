@@ -35,20 +35,27 @@ def main() -> None:
 
     lt.run_pass = timed
     t0 = time.perf_counter()
-    res = lt.run_longterm(d, v, 300 / 3.6, "S", lt.LongTermOptions(
-        traffic_axles=args.traffic, reevaluation=args.rule))
+    res = lt.run_longterm(
+        d, v, 300 / 3.6, "S", lt.LongTermOptions(traffic_axles=args.traffic, reevaluation=args.rule)
+    )
     wall = time.perf_counter() - t0
     lt.run_pass = real
     n = res.reevaluations
     s = res.summary().to_dict()
-    print(f"benchmark P-300-S, {res.traffic[-1]:.3g} axle loads, rule '{args.rule}': "
-          f"{wall:.1f} s wall, {n} re-evaluations ({n + 1} train runs)")
-    print(f"  {wall / (n + 1):.3f} s per train run and re-evaluation: train run "
-          f"{spent['pass'] / (n + 1):.3f} s, the rest (Module I inside the run excluded; "
-          f"settlement law, evaluation, bisection) {(wall - spent['pass']) / (n + 1):.3f} s")
-    print(f"  max settlement {s['max_settlement_mm']:.2f} mm, max gap {s['max_gap_mm']:.2f} mm, "
-          f"{s['unsupported_sleepers']} unsupported, DF {s['dynamic_factor_percent']:.1f} %, "
-          f"SR {s['max_sr_mm']:.2f} mm")
+    print(
+        f"benchmark P-300-S, {res.traffic[-1]:.3g} axle loads, rule '{args.rule}': "
+        f"{wall:.1f} s wall, {n} re-evaluations ({n + 1} train runs)"
+    )
+    print(
+        f"  {wall / (n + 1):.3f} s per train run and re-evaluation: train run "
+        f"{spent['pass'] / (n + 1):.3f} s, the rest (Module I inside the run excluded; "
+        f"settlement law, evaluation, bisection) {(wall - spent['pass']) / (n + 1):.3f} s"
+    )
+    print(
+        f"  max settlement {s['max_settlement_mm']:.2f} mm, max gap {s['max_gap_mm']:.2f} mm, "
+        f"{s['unsupported_sleepers']} unsupported, DF {s['dynamic_factor_percent']:.1f} %, "
+        f"SR {s['max_sr_mm']:.2f} mm"
+    )
 
 
 if __name__ == "__main__":

@@ -28,17 +28,32 @@ def main() -> None:
     total = 0.0
     for name in STUDIES:
         t = time.perf_counter()
-        subprocess.run([sys.executable, "-m", "tracktransition", "reproduce", name, "--out",
-                        str(args.out), "--workers", str(args.workers), "--docs",
-                        str(args.out / "no-docs")], check=True)
+        subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "tracktransition",
+                "reproduce",
+                name,
+                "--out",
+                str(args.out),
+                "--workers",
+                str(args.workers),
+                "--docs",
+                str(args.out / "no-docs"),
+            ],
+            check=True,
+        )
         wall = time.perf_counter() - t
         total += wall
         data = json.loads((args.out / name / "comparison.json").read_text())
         n = len(list((args.out / name / "cases").glob("*.json")))
-        print(f"{name}: {wall:.0f} s wall, {n} cases, {data['wall_s']:.0f} s of case time",
-              flush=True)
-    print(f"reproduce, all five: {total:.0f} s wall ({total / 60:.1f} min) on "
-          f"{args.workers} workers")
+        print(
+            f"{name}: {wall:.0f} s wall, {n} cases, {data['wall_s']:.0f} s of case time", flush=True
+        )
+    print(
+        f"reproduce, all five: {total:.0f} s wall ({total / 60:.1f} min) on {args.workers} workers"
+    )
 
 
 if __name__ == "__main__":

@@ -23,9 +23,11 @@ def main() -> None:
         r = track_stiffness(system)
         best = min(best, time.perf_counter() - s)
     print(f"assembly: {1e3 * (t1 - t0):.1f} ms ({system.n_dof} DoFs)")
-    print(f"track stiffness, {len(r.seats)} load cases: best of 3 {best:.3f} s "
-          f"({1e3 * best / len(r.seats):.2f} ms per case, max "
-          f"{r.newton_iterations.max()} Newton iterations)")
+    print(
+        f"track stiffness, {len(r.seats)} load cases: best of 3 {best:.3f} s "
+        f"({1e3 * best / len(r.seats):.2f} ms per case, max "
+        f"{r.newton_iterations.max()} Newton iterations)"
+    )
 
 
 if __name__ == "__main__":

@@ -33,8 +33,13 @@ from tracktransition.track.assembly import ModelOptions, build_track
 from tracktransition.track.components import SubgradeSupport
 from tracktransition.track.layout import resolve_layout
 from tracktransition.validation import (
-    Check, convergence_study, dynamic_checks, gaps_as_settlement_variant, implied_usp_factor,
-    noted_deviations, static_checks,
+    Check,
+    convergence_study,
+    dynamic_checks,
+    gaps_as_settlement_variant,
+    implied_usp_factor,
+    noted_deviations,
+    static_checks,
 )
 
 INTRO = """\
@@ -144,7 +149,6 @@ settlements by about 1.6 times.
 
 def law_checks():
 
-
     out = []
     g = "Varandas law (§4.2)"
     p = VarandasParameters(gamma=5e-3, n0=1e5)
@@ -155,33 +159,70 @@ def law_checks():
     h.add([56.5e3], [5e5])
     s1 = h.settlement()
     h.add([84.8e3], [3e5])
-    out.append(Check(g, "Demharter test, gamma 5 mm: after 0.5 M cycles at 56.5 kN", "mm",
-                     s1 * 1e3, float("nan"), None, "Fig. 4-2 lost; plotted by settlement-laws"))
-    out.append(Check(g, "Demharter test: after a further 0.3 M cycles at 84.8 kN", "mm",
-                     h.settlement() * 1e3, float("nan"), None))
+    out.append(
+        Check(
+            g,
+            "Demharter test, gamma 5 mm: after 0.5 M cycles at 56.5 kN",
+            "mm",
+            s1 * 1e3,
+            float("nan"),
+            None,
+            "Fig. 4-2 lost; plotted by settlement-laws",
+        )
+    )
+    out.append(
+        Check(
+            g,
+            "Demharter test: after a further 0.3 M cycles at 84.8 kN",
+            "mm",
+            h.settlement() * 1e3,
+            float("nan"),
+            None,
+        )
+    )
     x = np.arange(0.0, 200.0, 0.01)
     worst = 0.0
     for lam in (3.0, 8.6, 15.0, 40.0):
         k = 2 * np.pi / lam
         xs, m = chord_versine(x, np.sin(k * x))
-        worst = max(worst, float(np.abs(m - np.imag(chord_transfer(lam) * np.exp(1j * k * xs))).max()))
-    out.append(Check("eq. (16) chord filter", "largest error against the closed-form transfer "
-                     "function, unit sinusoids of 3-40 m", "-", worst, 1e-4, 0.0, mode="below"))
+        worst = max(
+            worst, float(np.abs(m - np.imag(chord_transfer(lam) * np.exp(1j * k * xs))).max())
+        )
+    out.append(
+        Check(
+            "eq. (16) chord filter",
+            "largest error against the closed-form transfer function, unit sinusoids of 3-40 m",
+            "-",
+            worst,
+            1e-4,
+            0.0,
+            mode="below",
+        )
+    )
     return out
 
 
 def chapter6_checks(path):
 
-
-
     if not path.exists():
         return [], "not computed: run scripts/run_chapter6.py"
     data = json.loads(path.read_text())
     out = []
-    ref = {"benchmark": {"max_settlement_mm": 8.1, "dynamic_factor_percent": 38.9,
-                         "cv_percent": 3.30, "max_sr_mm": 3.8, "max_gap_mm": 1.8},
-           "L123_U2": {"dynamic_factor_percent": 3.9, "cv_percent": 1.22, "max_sr_mm": 1.8,
-                       "max_gap_mm": 0.5}}
+    ref = {
+        "benchmark": {
+            "max_settlement_mm": 8.1,
+            "dynamic_factor_percent": 38.9,
+            "cv_percent": 3.30,
+            "max_sr_mm": 3.8,
+            "max_gap_mm": 1.8,
+        },
+        "L123_U2": {
+            "dynamic_factor_percent": 3.9,
+            "cv_percent": 1.22,
+            "max_sr_mm": 1.8,
+            "max_gap_mm": 0.5,
+        },
+    }
     for name, d in data.items():
         if d.get("design") not in ref or d.get("rule", "settlement") != "settlement":
             continue
@@ -193,43 +234,107 @@ def chapter6_checks(path):
             lay = resolve_layout(load_design(d["design"]))
             ballasted = lay.has_ballast[lay.in_design]
             st = np.asarray(d["settlement_final"])[ballasted] * 1e3
-            out.append(Check(g, "settlement of the open track (median of the ballasted "
-                             "seats)", "mm", float(np.median(st)), float("nan"), None,
-                             "the dissertation's loaded level there is about 7.9 mm"
-                             if d["design"] == "benchmark" else ""))
-        out.append(Check(g, "unsupported sleepers (whole track)", "-",
-                         s["unsupported_sleepers"], 11 if d["design"] == "benchmark" else float("nan"),
-                         None, "the dissertation counts 6 between ballastless track and "
-                         "subsection 1 plus 5 at the HBL end" if d["design"] == "benchmark" else ""))
+            out.append(
+                Check(
+                    g,
+                    "settlement of the open track (median of the ballasted seats)",
+                    "mm",
+                    float(np.median(st)),
+                    float("nan"),
+                    None,
+                    "the dissertation's loaded level there is about 7.9 mm"
+                    if d["design"] == "benchmark"
+                    else "",
+                )
+            )
+        out.append(
+            Check(
+                g,
+                "unsupported sleepers (whole track)",
+                "-",
+                s["unsupported_sleepers"],
+                11 if d["design"] == "benchmark" else float("nan"),
+                None,
+                "the dissertation counts 6 between ballastless track and "
+                "subsection 1 plus 5 at the HBL end"
+                if d["design"] == "benchmark"
+                else "",
+            )
+        )
     b, u = data.get("benchmark N0=1e6"), data.get("L123_U2 N0=1e6")
     if b and u:
         g = "§6.9 ranking: L123_U2 against the benchmark (N0 = 1e6)"
         for key in ("dynamic_factor_percent", "max_sr_mm"):
-            out.append(Check(g, f"{key.replace('_', ' ')}: L123_U2 below the benchmark", "",
-                             u["summary"][key], b["summary"][key], 0.0, mode="below"))
+            out.append(
+                Check(
+                    g,
+                    f"{key.replace('_', ' ')}: L123_U2 below the benchmark",
+                    "",
+                    u["summary"][key],
+                    b["summary"][key],
+                    0.0,
+                    mode="below",
+                )
+            )
         for key in ("max_gap_mm", "cv_percent"):
-            out.append(Check(g, f"{key.replace('_', ' ')}: L123_U2 beside the benchmark", "",
-                             u["summary"][key], b["summary"][key], None))
+            out.append(
+                Check(
+                    g,
+                    f"{key.replace('_', ' ')}: L123_U2 beside the benchmark",
+                    "",
+                    u["summary"][key],
+                    b["summary"][key],
+                    None,
+                )
+            )
     sc = [data.get(f"scenario-{i} N0=1e6") for i in (1, 2, 3)]
     if all(sc):
         g = "§6.5.1 scenarios 1-3: axle loads until SR_lim (9 mm)"
         for i, (d, theirs) in enumerate(zip(sc, (3e5, 1.2e5, 5e4)), start=1):
             t = d["summary"]["SR_lim_exceeded_at_axle_loads"]
-            out.append(Check(g, f"scenario {i}", "axle loads", float("nan") if t is None else t,
-                             theirs, None, "not reached within 1.5e6" if t is None else ""))
-    g = ("re-evaluation rules: 'adaptive' (doubling the settlement step while the loads "
-         "change < 2.5 %, load_tolerance 0.05) beside the literal delta_s rule")
+            out.append(
+                Check(
+                    g,
+                    f"scenario {i}",
+                    "axle loads",
+                    float("nan") if t is None else t,
+                    theirs,
+                    None,
+                    "not reached within 1.5e6" if t is None else "",
+                )
+            )
+    g = (
+        "re-evaluation rules: 'adaptive' (doubling the settlement step while the loads "
+        "change < 2.5 %, load_tolerance 0.05) beside the literal delta_s rule"
+    )
     for name, d in data.items():
         lit = data.get(name.replace(" adaptive", ""))
         if d.get("rule") != "adaptive" or not lit:
             continue
         a, b = d["summary"], lit["summary"]
         for key in ("max_settlement_mm", "max_gap_mm", "dynamic_factor_percent", "max_sr_mm"):
-            out.append(Check(g, f"{d['design']}: {key.replace('_', ' ')}", "", a[key], b[key],
-                             0.05, "dissertation column: the literal rule"))
-        out.append(Check(g, f"{d['design']}: re-evaluations (wall time {d['wall_s']:.0f} s "
-                         f"against {lit['wall_s']:.0f} s)", "-", a["reevaluations"],
-                         b["reevaluations"], None))
+            out.append(
+                Check(
+                    g,
+                    f"{d['design']}: {key.replace('_', ' ')}",
+                    "",
+                    a[key],
+                    b[key],
+                    0.05,
+                    "dissertation column: the literal rule",
+                )
+            )
+        out.append(
+            Check(
+                g,
+                f"{d['design']}: re-evaluations (wall time {d['wall_s']:.0f} s "
+                f"against {lit['wall_s']:.0f} s)",
+                "-",
+                a["reevaluations"],
+                b["reevaluations"],
+                None,
+            )
+        )
     return out, f"generated {data and next(iter(data.values()))['version']}"
 
 
@@ -265,22 +370,23 @@ the force grows with the amplitude, as §5.6 expects on real geometry.
 
 def geometry_rows() -> list[str]:
 
-
     d, v = load_design("standard"), load_vehicle("P")
     lay = resolve_layout(d)
     x0 = lay.x[0] - 1.0
     x, eta = generate("german-low", lay.x[-1] + 1.0 - x0, 0.05, 1)
     lines = [GEOMETRY.rstrip("\n")]
     for scale in (0.0, 0.25, 0.5, 1.0):
-        r = run_pass(PassScenario(d, v, 300 / 3.6, "B"),
-                     PassOptions(irregularity=(x + x0, scale * eta)))
-        lines.append(f"| {scale:g} | {1e3 * scale * float(np.std(eta)):.2f} | "
-                     f"{pass_summary(r).dynamic_factor_percent:.2f} |")
+        r = run_pass(
+            PassScenario(d, v, 300 / 3.6, "B"), PassOptions(irregularity=(x + x0, scale * eta))
+        )
+        lines.append(
+            f"| {scale:g} | {1e3 * scale * float(np.std(eta)):.2f} | "
+            f"{pass_summary(r).dynamic_factor_percent:.2f} |"
+        )
     return lines + [""]
 
 
 def calibration_rows() -> list[str]:
-
 
     d = load_design("standard")
     lay = resolve_layout(d)
@@ -288,31 +394,39 @@ def calibration_rows() -> list[str]:
     patch = (seats >= 30) & (seats <= 40)
 
     xs = lay.x[lay.in_design]
-    comp = SubgradeSupport(name="soft patch", start=float(xs[29] - 0.3),
-                           end=float(xs[39] + 0.3), bedding_modulus=0.05e9)
+    comp = SubgradeSupport(
+        name="soft patch",
+        start=float(xs[29] - 0.3),
+        end=float(xs[39] + 0.3),
+        bedding_modulus=0.05e9,
+    )
     dt = replace(d, components=tuple(d.components) + (comp,))
     sys_t = build_track(dt, ModelOptions())
     idx = np.flatnonzero(lay.in_design)[:100]
     w = moving_load_deflection(sys_t, idx, 95e3).deflection
     rng = np.random.default_rng(0)
     meas = w + rng.normal(0.0, 0.02e-3, w.shape)
-    lines = ["Calibration (§3.4) on synthetic data: deflections of `standard` with the "
-             "subgrade halved at seats 30-40 (0.05 N/mm^3), 95 kN, noise 0.02 mm (seed 0), "
-             "seats 1-100 measured; identified modulus at the patch and beside it. The neighbour "
-             "term (weight 1) rounds the patch's edges, where the largest errors sit; "
-             "tests/calibration checks the 5 % recovery where the deflection is sensitive.",
-             "",
-             "| method | evaluations | RMS residual [mm] | patch median [N/mm^3] | "
-             "open track median [N/mm^3] | median error [%] | 90th percentile error [%] |",
-             "|---|---|---|---|---|---|---|"]
+    lines = [
+        "Calibration (§3.4) on synthetic data: deflections of `standard` with the "
+        "subgrade halved at seats 30-40 (0.05 N/mm^3), 95 kN, noise 0.02 mm (seed 0), "
+        "seats 1-100 measured; identified modulus at the patch and beside it. The neighbour "
+        "term (weight 1) rounds the patch's edges, where the largest errors sit; "
+        "tests/calibration checks the 5 % recovery where the deflection is sensitive.",
+        "",
+        "| method | evaluations | RMS residual [mm] | patch median [N/mm^3] | "
+        "open track median [N/mm^3] | median error [%] | 90th percentile error [%] |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for m in ("fixed-point", "least-squares"):
         res = calibrate(d, seats[:100], meas, 95e3, m)
         k = res.bedding_modulus / 1e9
         t = np.where(patch[:100], 0.05, 0.10)
         e = 100 * np.abs(k[res.calibrated] / t[res.calibrated] - 1)
-        lines.append(f"| {m} | {res.iterations} | {res.residual_rms * 1e3:.4f} | "
-                     f"{np.median(k[patch[:100]]):.4f} | {np.median(k[(~patch[:100]) & res.calibrated]):.4f} "
-                     f"| {np.median(e):.1f} | {np.percentile(e, 90):.1f} |")
+        lines.append(
+            f"| {m} | {res.iterations} | {res.residual_rms * 1e3:.4f} | "
+            f"{np.median(k[patch[:100]]):.4f} | {np.median(k[(~patch[:100]) & res.calibrated]):.4f} "
+            f"| {np.median(e):.1f} | {np.percentile(e, 90):.1f} |"
+        )
     return lines + [""]
 
 
@@ -321,17 +435,26 @@ def reproduce_tables(folder: Path) -> list[str]:
     files = sorted(folder.glob("*.json")) if folder.exists() else []
     if not files:
         return [REPRODUCE.format(note="not computed: run tracktransition reproduce"), ""]
-    lines = [REPRODUCE.format(note=", ".join(
-        f"{f.stem} {json.loads(f.read_text())['version']}" for f in files)), ""]
+    lines = [
+        REPRODUCE.format(
+            note=", ".join(f"{f.stem} {json.loads(f.read_text())['version']}" for f in files)
+        ),
+        "",
+    ]
     for f in files:
         d = json.loads(f.read_text())
-        lines += [f"### {d['name']} ({d['wall_s']:.0f} s of case time)", "",
-                  "| case | quantity | ours | dissertation | deviation |", "|---|---|---|---|---|"]
+        lines += [
+            f"### {d['name']} ({d['wall_s']:.0f} s of case time)",
+            "",
+            "| case | quantity | ours | dissertation | deviation |",
+            "|---|---|---|---|---|",
+        ]
         for r in d["rows"]:
             ours = "failed: " + r["error"] if r.get("error") else _fmt(r["ours"])
             dev = "-" if r["deviation_percent"] is None else f"{r['deviation_percent']:+.1f} %"
-            lines.append(f"| {r['case']} | {r['quantity']} | {ours} | "
-                         f"{_fmt(r['dissertation'])} | {dev} |")
+            lines.append(
+                f"| {r['case']} | {r['quantity']} | {ours} | {_fmt(r['dissertation'])} | {dev} |"
+            )
         lines.append("")
     return lines
 
@@ -375,8 +498,6 @@ fitted value.
 def kink_criterion(folder: Path) -> list[str]:
     """Table 6-10 and our minimum lengths as the vertical velocity change at a kink."""
 
-
-
     f = folder / "minimum-length.json"
     if not f.exists():
         return []
@@ -393,22 +514,46 @@ def kink_criterion(folder: Path) -> list[str]:
         if lr:
             dv_r.append(v * dh * 1e-3 / lr)
         lb_text = "<= 0.6" if lb is not None and lb <= 0.6 + 1e-9 else _fmt(lb)
-        rows.append(f"| {sp} | {dh} | {lt:g} | {dv_t[-1]:.4f} | {_fmt(lr)} | "
-                    f"{f'{v * dh * 1e-3 / lr:.4f}' if lr else '-'} | {lb_text} |")
+        rows.append(
+            f"| {sp} | {dh} | {lt:g} | {dv_t[-1]:.4f} | {_fmt(lr)} | "
+            f"{f'{v * dh * 1e-3 / lr:.4f}' if lr else '-'} | {lb_text} |"
+        )
     if not dv_r:
         return []
     z = kink_impedance(load_design("ideal-transition"), load_vehicle("P"))
-    q, mw, kh, k_track, beta, me = (z.wheel_load, z.wheel_mass, z.hertz_stiffness,
-                                    z.track_stiffness, z.beta, z.rail_mass)
+    q, mw, kh, k_track, beta, me = (
+        z.wheel_load,
+        z.wheel_mass,
+        z.hertz_stiffness,
+        z.track_stiffness,
+        z.beta,
+        z.rail_mass,
+    )
     z_rigid, z_p1 = z.rigid_rail, z.p1
     dF = 0.25 * q
     tm, rm = float(np.mean(dv_t)), float(np.mean(dv_r))
     head = KINK.format(
-        theirs_mean=tm, theirs_min=min(dv_t), theirs_max=max(dv_t), rail_min=min(dv_r),
-        rail_max=max(dv_r), ratio=rm / tm, q=q / 1e3, z_theirs=dF / tm, z_ours=dF / rm, mw=mw,
-        kh=kh, z_rigid=z_rigid, dv_rigid=dF / z_rigid, me=me, lb=1 / beta, kt=k_track / 1e6, z_p1=z_p1,
-        dv_p1=dF / z_p1, dev_rigid=100 * abs(dF / z_rigid - tm) / tm,
-        dev_p1=100 * abs(dF / z_p1 - rm) / rm)
+        theirs_mean=tm,
+        theirs_min=min(dv_t),
+        theirs_max=max(dv_t),
+        rail_min=min(dv_r),
+        rail_max=max(dv_r),
+        ratio=rm / tm,
+        q=q / 1e3,
+        z_theirs=dF / tm,
+        z_ours=dF / rm,
+        mw=mw,
+        kh=kh,
+        z_rigid=z_rigid,
+        dv_rigid=dF / z_rigid,
+        me=me,
+        lb=1 / beta,
+        kt=k_track / 1e6,
+        z_p1=z_p1,
+        dv_p1=dF / z_p1,
+        dev_rigid=100 * abs(dF / z_rigid - tm) / tm,
+        dev_p1=100 * abs(dF / z_p1 - rm) / rm,
+    )
     return [head.rstrip("\n")] + rows + [""]
 
 
@@ -421,9 +566,12 @@ def _fmt(x) -> str:
 def table(checks) -> list[str]:
     lines = []
     for group, rows in groupby(checks, key=lambda c: c.group):
-        lines += [f"### {group}", "",
-                  "| quantity | unit | ours | dissertation | deviation | tolerance | status |",
-                  "|---|---|---|---|---|---|---|"]
+        lines += [
+            f"### {group}",
+            "",
+            "| quantity | unit | ours | dissertation | deviation | tolerance | status |",
+            "|---|---|---|---|---|---|---|",
+        ]
         for c in rows:
             if math.isnan(c.theirs):
                 dev = "-"
@@ -443,8 +591,10 @@ def table(checks) -> list[str]:
                 tol = f"±{100 * c.tolerance:g} %"
             status = {None: "shown", True: "ok", False: "**outside**"}[c.ok]
             note = f" ({c.note})" if c.note else ""
-            lines.append(f"| {c.quantity}{note} | {c.unit} | {_fmt(c.ours)} | {_fmt(c.theirs)} "
-                         f"| {dev} | {tol} | {status} |")
+            lines.append(
+                f"| {c.quantity}{note} | {c.unit} | {_fmt(c.ours)} | {_fmt(c.theirs)} "
+                f"| {dev} | {tol} | {status} |"
+            )
         lines.append("")
     return lines
 
@@ -457,24 +607,38 @@ def main() -> None:
     dyn = dynamic_checks()
     n_ok = sum(1 for c in checks + dyn if c.ok)
     n_asserted = sum(1 for c in checks + dyn if c.ok is not None)
-    text = [INTRO.format(version=__version__, python=platform.python_version(),
-                         today=date.today().isoformat()),
-            f"{n_ok} of {n_asserted} asserted checks within tolerance.", ""]
+    text = [
+        INTRO.format(
+            version=__version__, python=platform.python_version(), today=date.today().isoformat()
+        ),
+        f"{n_ok} of {n_asserted} asserted checks within tolerance.",
+        "",
+    ]
     text += table(checks)
     text += [DYNAMICS, ""] + table(dyn)
     misses = [c for c in dyn if c.known_miss]
     if misses:
-        text += ["Numbers asked for and not met: "
-                 + "; ".join(f"{c.quantity} ({_fmt(c.ours)} vs {_fmt(c.theirs)} {c.unit})"
-                             for c in misses) + ".", ""]
+        text += [
+            "Numbers asked for and not met: "
+            + "; ".join(
+                f"{c.quantity} ({_fmt(c.ours)} vs {_fmt(c.theirs)} {c.unit})" for c in misses
+            )
+            + ".",
+            "",
+        ]
     conv = convergence_study()
     base = conv["default"][0]
     text.append(CONVERGENCE.rstrip("\n"))
     for name, (df, dt, ne) in conv.items():
         text.append(f"| {name} | {dt * 1e3:.2g} ms | {ne} | {df:.3f} | {df - base:+.3f} |")
-    text += ["", "### §3.3 gaps read as settlement (shown, not asserted)", "",
-             "The sagging hanging sleepers close part of each gap under self-weight; more "
-             "load then reaches seats 25 and 26.", ""]
+    text += [
+        "",
+        "### §3.3 gaps read as settlement (shown, not asserted)",
+        "",
+        "The sagging hanging sleepers close part of each gap under self-weight; more "
+        "load then reaches seats 25 and 26.",
+        "",
+    ]
     text += table(gaps_as_settlement_variant())
     c6, note = chapter6_checks(Path("docs/data/chapter6.json"))
     text += [LONGTERM.format(data_note=note), ""] + table(law_checks()) + table(c6)

@@ -41,16 +41,28 @@ def main() -> None:
         if args.only and name not in args.only:
             continue
         t = time.perf_counter()
-        res = run_longterm(load_design(design), vehicle, 300 / 3.6, "S",
-                           LongTermOptions(traffic_axles=traffic, reevaluation=rule),
-                           law=VarandasLaw(n0=n0))
+        res = run_longterm(
+            load_design(design),
+            vehicle,
+            300 / 3.6,
+            "S",
+            LongTermOptions(traffic_axles=traffic, reevaluation=rule),
+            law=VarandasLaw(n0=n0),
+        )
         wall = time.perf_counter() - t
-        data[name] = {"summary": res.summary().to_dict(), "wall_s": wall, "version": __version__,
-                      "traffic": res.traffic, "max_sr": res.max_sr,
-                      "max_settlement": res.max_settlement,
-                      "design": design, "rule": rule, "seat_number": [int(x) for x in res.seat_number],
-                      "settlement_final": [float(x) for x in res.settlement[-1]],
-                      "gap_final": [float(x) for x in res.gap[-1]]}
+        data[name] = {
+            "summary": res.summary().to_dict(),
+            "wall_s": wall,
+            "version": __version__,
+            "traffic": res.traffic,
+            "max_sr": res.max_sr,
+            "max_settlement": res.max_settlement,
+            "design": design,
+            "rule": rule,
+            "seat_number": [int(x) for x in res.seat_number],
+            "settlement_final": [float(x) for x in res.settlement[-1]],
+            "gap_final": [float(x) for x in res.gap[-1]],
+        }
         args.out.parent.mkdir(parents=True, exist_ok=True)
         args.out.write_text(json.dumps(data, indent=1))
         print(f"{name}: {wall:.0f} s, {res.reevaluations} re-evaluations", flush=True)

@@ -4,8 +4,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from tracktransition.design_rules import (
-    din_minimum_transition_length, eq17_target_deflections, hbl_bedding_modulus,
-    pad_stiffness_for_deflection, point_load_deflection,
+    din_minimum_transition_length,
+    eq17_target_deflections,
+    hbl_bedding_modulus,
+    pad_stiffness_for_deflection,
+    point_load_deflection,
 )
 
 

@@ -11,7 +11,9 @@ CHECKS = [c for c in static_checks() if c.tolerance is not None]
 def test_dissertation_number(check):
     assert abs(check.deviation) <= check.tolerance, (
         f"{check.quantity}: ours {check.ours:.4g} {check.unit}, dissertation "
-        f"{check.theirs:.4g} ({100 * check.deviation:+.2f} %, tolerance {100 * check.tolerance:g} %)")
+        f"{check.theirs:.4g} ({100 * check.deviation:+.2f} %, "
+        f"tolerance {100 * check.tolerance:g} %)"
+    )
 
 
 def test_standard_design_meets_din_en_16432_2(standard_system):

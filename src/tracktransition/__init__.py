@@ -6,42 +6,50 @@
 first use, so that importing the package stays quick.
 """
 
+from importlib import import_module
+
 from ._version import __version__
 
 # the built-in section, component and settlement-law types register themselves
-from .track import components as _components, sections as _sections  # noqa: F401,E402
-from .settlement import varandas as _varandas  # noqa: F401,E402
+from .settlement import varandas as _varandas  # noqa: F401
+from .track import components as _components  # noqa: F401
+from .track import sections as _sections  # noqa: F401
 
-#: Public names and the module each comes from.
-_PUBLIC = {
-    **{n: "api" for n in (
+#: The modules of the public names.
+_MODULES = {
+    "api": (
         "designs", "vehicles", "load_design", "load_vehicle", "static_analysis", "train_run",
-        "long_term", "settlement_curves", "study", "calibrate", "design_pads",
-        "pad_deflection_curves", "StaticAnalysis", "TrainRun", "LongTerm", "Study",
-        "Calibration")},
-    **{n: "model.design" for n in ("Design", "Rail", "Pad", "Sleeper", "Ballast", "Subgrade",
-                                   "SlabSupport", "SpringSupport", "Fastening", "SECTIONS",
-                                   "COMPONENTS", "SETTLEMENT_LAWS", "Section", "Component")},
-    "Vehicle": "model.vehicle",
-    **{n: "track.sections" for n in ("BallastedSection", "BallastlessSection", "SpringSection")},
-    **{n: "track.components" for n in ("AuxiliaryRail", "BoundLayer", "UnderSleeperPad",
-                                       "GluedBallast", "UnderBallastMat", "SubgradeSupport",
-                                       "PrescribedGap")},
-    **{n: "settlement" for n in ("SettlementLaw", "VarandasLaw")},
-    "PassOptions": "dynamics.setup",
-    "LongTermOptions": "longterm.loop",
-    "InputError": "errors",
-    **{n: "evaluation.summaries" for n in ("PassSummary", "StaticSummary", "LongTermSummary",
-                                           "MinimumLengthSummary", "CalibrationSummary")},
-}
+        "long_term", "settlement_curves", "study", "reproduce", "calibrate", "design_pads",
+        "pad_deflection_curves", "rail_irregularity", "StaticAnalysis", "TrainRun", "LongTerm",
+        "Study", "Calibration",
+    ),
+    "model.design": (
+        "Design", "Rail", "Pad", "Sleeper", "Ballast", "Subgrade", "SlabSupport",
+        "SpringSupport", "Fastening", "Section", "Component", "SECTIONS", "COMPONENTS",
+        "SETTLEMENT_LAWS",
+    ),
+    "model.vehicle": ("Vehicle",),
+    "track.sections": ("BallastedSection", "BallastlessSection", "SpringSection"),
+    "track.components": (
+        "AuxiliaryRail", "BoundLayer", "UnderSleeperPad", "GluedBallast", "UnderBallastMat",
+        "SubgradeSupport", "PrescribedGap",
+    ),
+    "settlement": ("SettlementLaw", "VarandasLaw"),
+    "dynamics.setup": ("PassOptions",),
+    "longterm.loop": ("LongTermOptions",),
+    "errors": ("InputError",),
+    "evaluation.summaries": (
+        "PassSummary", "StaticSummary", "LongTermSummary", "MinimumLengthSummary",
+        "CalibrationSummary",
+    ),
+}  # fmt: skip
+_PUBLIC = {name: module for module, names in _MODULES.items() for name in names}
 
-__all__ = ["__version__", *_PUBLIC]
+__all__ = ["__version__", *_PUBLIC]  # noqa: PLE0604
 
 
 def __getattr__(name: str):
     if name in _PUBLIC:
-        from importlib import import_module
-
         value = getattr(import_module(f".{_PUBLIC[name]}", __name__), name)
         globals()[name] = value
         return value

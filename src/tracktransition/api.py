@@ -28,25 +28,30 @@ from pathlib import Path
 import numpy as np
 
 from . import catalog
+from ._atomic import atomic_write_text
 from ._version import __version__
-from .calibration import CalibrationResult, calibrate as _calibrate, calibrated_design
+from .calibration import CalibrationResult, calibrated_design
+from .calibration import calibrate as _calibrate
 from .design_rules import PadDesign, design_pads, pad_deflection_curves
 from .dynamics.run import PassResult, run_pass
 from .dynamics.setup import PassOptions, PassScenario
 from .errors import InputError
 from .evaluation.static import static_summary
 from .evaluation.summaries import (
-    CalibrationSummary, LongTermSummary, PassSummary, StaticSummary,
+    CalibrationSummary,
+    LongTermSummary,
+    PassSummary,
+    StaticSummary,
 )
 from .evaluation.wheel_rail import pass_summary
-from ._atomic import atomic_write_text
+from .geometry.irregularity import generate
 from .inputs import load_design, load_vehicle
 from .io.checkpoint import NpzCheckpoint
 from .io.files import design_to_toml
 from .io.longterm_files import longterm_dataset, write_longterm_results
 from .io.measurements import write_calibration_csv
 from .io.pass_files import pass_dataset, write_pass_results
-from .io.results import static_dataset, write_static_results, write_summary_json
+from .io.results import read_profile_csv, static_dataset, write_static_results, write_summary_json
 from .io.study_files import gather
 from .longterm.loop import LongTermOptions, LongTermResult, run_longterm
 from .model.design import Design
@@ -55,12 +60,10 @@ from .plots.calibration import plot_calibration
 from .plots.dynamics import plot_pass
 from .plots.longterm import plot_longterm
 from .plots.static import plot_static
-from .geometry.irregularity import generate
-from .io.results import read_profile_csv
 from .settlement.contract import SettlementLaw, make_law
-from .studies.compare import REPRODUCIBLE, compare
 from .settlement.laws import VarandasParameters, load_path_curves
 from .static.stiffness import StiffnessResult, track_stiffness
+from .studies.compare import REPRODUCIBLE, compare
 from .studies.runner import run_study
 from .studies.spec import Case, expand, load_study
 from .track.assembly import TrackSystem, build_track
@@ -68,10 +71,26 @@ from .track.layout import resolve_layout
 from .units import speed_from, to_si, traffic_axles_from
 
 __all__ = [
-    "designs", "vehicles", "load_design", "load_vehicle", "static_analysis", "train_run",
-    "long_term", "settlement_curves", "study", "reproduce", "calibrate", "design_pads",
+    "designs",
+    "vehicles",
+    "load_design",
+    "load_vehicle",
+    "static_analysis",
+    "train_run",
+    "long_term",
+    "settlement_curves",
+    "study",
+    "reproduce",
+    "calibrate",
+    "design_pads",
     "rail_irregularity",
-    "pad_deflection_curves", "PadDesign", "REPRODUCIBLE", "StaticAnalysis", "TrainRun", "LongTerm", "Study",
+    "pad_deflection_curves",
+    "PadDesign",
+    "REPRODUCIBLE",
+    "StaticAnalysis",
+    "TrainRun",
+    "LongTerm",
+    "Study",
     "Calibration",
 ]
 
@@ -106,8 +125,10 @@ def _speed(speed: float | str) -> float:
             raise InputError(f"speed: {exc}") from None
     v = float(speed)
     if not 0 < v <= _FASTEST:
-        raise InputError(f"speed: {speed!r} m/s is not a train speed; give a number in m/s "
-                         "or a string with a unit, e.g. '300 km/h'")
+        raise InputError(
+            f"speed: {speed!r} m/s is not a train speed; give a number in m/s "
+            "or a string with a unit, e.g. '300 km/h'"
+        )
     return v
 
 
@@ -121,9 +142,13 @@ def _quantity(value: float | str, unit: str, what: str) -> float:
     return v
 
 
-def rail_irregularity(design: Design | str, profile: str | Path | None = None,
-                      spectrum: str | None = None, seed: int | None = 1,
-                      scale: float = 1.0) -> tuple[np.ndarray, np.ndarray] | None:
+def rail_irregularity(
+    design: Design | str,
+    profile: str | Path | None = None,
+    spectrum: str | None = None,
+    seed: int | None = 1,
+    scale: float = 1.0,
+) -> tuple[np.ndarray, np.ndarray] | None:
     """The rail irregularity of a run over ``design`` (x [m], eta [m], down +), or None.
 
     A measured profile (CSV with columns ``x_m``, ``eta_mm``) or one drawn from a PSD
@@ -173,8 +198,9 @@ class StaticAnalysis:
         return files
 
 
-def static_analysis(design: Design | str, load: float | str = 95.6e3,
-                    settlement: np.ndarray | None = None) -> StaticAnalysis:
+def static_analysis(
+    design: Design | str, load: float | str = 95.6e3, settlement: np.ndarray | None = None
+) -> StaticAnalysis:
     """Static track stiffness of every design seat under a point load (§5.3).
 
     Parameters
@@ -185,8 +211,9 @@ def static_analysis(design: Design | str, load: float | str = 95.6e3,
     """
     d = _design(design)
     system = build_track(d)
-    return StaticAnalysis(d, system, track_stiffness(
-        system, _quantity(load, "N", "load"), settlement=settlement))
+    return StaticAnalysis(
+        d, system, track_stiffness(system, _quantity(load, "N", "load"), settlement=settlement)
+    )
 
 
 @dataclass(frozen=True)
@@ -213,10 +240,15 @@ class TrainRun:
         return files
 
 
-def train_run(design: Design | str, vehicle: Vehicle | str = "P", speed: float | str = "300 km/h",
-              direction: str = "B", options: PassOptions = PassOptions(),
-              settlement: np.ndarray | None = None,
-              progress: Callable[[int, int], None] | None = None) -> TrainRun:
+def train_run(
+    design: Design | str,
+    vehicle: Vehicle | str = "P",
+    speed: float | str = "300 km/h",
+    direction: str = "B",
+    options: PassOptions = PassOptions(),
+    settlement: np.ndarray | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> TrainRun:
     """One vehicle over a design at constant speed (Module II, §5.4).
 
     Parameters
@@ -257,12 +289,19 @@ class LongTerm:
         return files
 
 
-def long_term(design: Design | str, vehicle: Vehicle | str = "P",
-              speed: float | str = "300 km/h", direction: str = "S",
-              traffic: float | str = "80 MGT", options: LongTermOptions | None = None,
-              pass_options: PassOptions = PassOptions(), law: SettlementLaw | str | None = None,
-              checkpoint: str | Path | None = None, resume: bool = False,
-              progress: Callable[[float, float], None] | None = None) -> LongTerm:
+def long_term(
+    design: Design | str,
+    vehicle: Vehicle | str = "P",
+    speed: float | str = "300 km/h",
+    direction: str = "S",
+    traffic: float | str = "80 MGT",
+    options: LongTermOptions | None = None,
+    pass_options: PassOptions = PassOptions(),
+    law: SettlementLaw | str | None = None,
+    checkpoint: str | Path | None = None,
+    resume: bool = False,
+    progress: Callable[[float, float], None] | None = None,
+) -> LongTerm:
     """The long-term loop of Fig. 6-2 to a traffic (Modules I-IV, §6.2).
 
     Parameters
@@ -287,8 +326,18 @@ def long_term(design: Design | str, vehicle: Vehicle | str = "P",
     if isinstance(law, str):
         law = make_law(law, d.settlement)
     store = NpzCheckpoint(checkpoint) if checkpoint is not None else None
-    res = run_longterm(d, _vehicle(vehicle), _speed(speed), direction, opt, pass_options,
-                       law=law, store=store, resume=resume, progress=progress)
+    res = run_longterm(
+        d,
+        _vehicle(vehicle),
+        _speed(speed),
+        direction,
+        opt,
+        pass_options,
+        law=law,
+        store=store,
+        resume=resume,
+        progress=progress,
+    )
     return LongTerm(d, res)
 
 
@@ -304,10 +353,12 @@ def settlement_curves(amplitudes, cycles, gamma: float | str = 5e-3, n0: float =
     amps = [_quantity(a, "N", "amplitude") for a in amplitudes]
     cyc = [float(c) for c in cycles]
     if len(amps) != len(cyc) or not amps or min(cyc) <= 0:
-        raise InputError("load path: 'amplitude' and 'cycles' need the same, non-zero length "
-                         "and positive values")
-    return load_path_curves(amps, cyc, VarandasParameters(gamma=_quantity(gamma, "m", "gamma"),
-                                                          n0=n0))
+        raise InputError(
+            "load path: 'amplitude' and 'cycles' need the same, non-zero length and positive values"
+        )
+    return load_path_curves(
+        amps, cyc, VarandasParameters(gamma=_quantity(gamma, "m", "gamma"), n0=n0)
+    )
 
 
 @dataclass(frozen=True)
@@ -322,8 +373,10 @@ class Study:
     @property
     def summary(self) -> list[dict]:
         """Per case: its name and key figures (or its error)."""
-        return [{"case": r["name"], **(r.get("summary") or {}), "error": r.get("error")}
-                for r in self.records]
+        return [
+            {"case": r["name"], **(r.get("summary") or {}), "error": r.get("error")}
+            for r in self.records
+        ]
 
     @property
     def failed(self) -> list[dict]:
@@ -333,9 +386,15 @@ class Study:
         return gather(self.records, self.out, self.spec)
 
 
-def study(source: str | Path | dict, out: str | Path, *, scheduler: str | None = None,
-          workers: int | None = None, serial: bool = False,
-          progress: Callable[[dict], None] | None = None) -> Study:
+def study(
+    source: str | Path | dict,
+    out: str | Path,
+    *,
+    scheduler: str | None = None,
+    workers: int | None = None,
+    serial: bool = False,
+    progress: Callable[[dict], None] | None = None,
+) -> Study:
     """Run a study (a file, a built-in study's name, or its table) into ``out``.
 
     Finished cases are kept under ``out/cases``; ``study.nc`` and ``summary.csv`` are
@@ -343,16 +402,24 @@ def study(source: str | Path | dict, out: str | Path, *, scheduler: str | None =
     """
     spec = source if isinstance(source, dict) else load_study(source)
     cases = expand(spec)
-    records = run_study(cases, Path(out), scheduler=scheduler, workers=workers, serial=serial,
-                        progress=progress)
+    records = run_study(
+        cases, Path(out), scheduler=scheduler, workers=workers, serial=serial, progress=progress
+    )
     s = Study(spec, cases, records, Path(out))
     s.to_xarray()
     return s
 
 
-def reproduce(name: str, out: str | Path, docs: str | Path | None = None, *,
-              scheduler: str | None = None, workers: int | None = None, serial: bool = False,
-              progress: Callable[[dict], None] | None = None) -> Study:
+def reproduce(
+    name: str,
+    out: str | Path,
+    docs: str | Path | None = None,
+    *,
+    scheduler: str | None = None,
+    workers: int | None = None,
+    serial: bool = False,
+    progress: Callable[[dict], None] | None = None,
+) -> Study:
     """Run one of the dissertation's studies and put our numbers beside its numbers.
 
     Writes, besides the study's files, ``comparison.md`` and ``comparison.json`` (and
@@ -367,8 +434,15 @@ def reproduce(name: str, out: str | Path, docs: str | Path | None = None, *,
     atomic_write_text(out / "comparison.md", md)
     for fname, text in files.items():
         atomic_write_text(out / fname, text)
-    data = json.dumps({"name": name, "version": __version__, "rows": rows,
-                       "wall_s": sum(r.get("wall_s") or 0.0 for r in s.records)}, indent=1)
+    data = json.dumps(
+        {
+            "name": name,
+            "version": __version__,
+            "rows": rows,
+            "wall_s": sum(r.get("wall_s") or 0.0 for r in s.records),
+        },
+        indent=1,
+    )
     atomic_write_text(out / "comparison.json", data)
     if docs is not None and (Path(docs) / "validation.md").exists():
         atomic_write_text(Path(docs) / "data" / "reproduce" / f"{name}.json", data)
@@ -391,12 +465,18 @@ class Calibration:
     def summary(self) -> CalibrationSummary:
         r = self.result
         return CalibrationSummary(
-            design=self.design.name, method=r.method, wheel_load_kN=r.wheel_load / 1e3,
-            seats_measured=int(len(r.seats)), seats_calibrated=int(r.calibrated.sum()),
-            residual_rms_mm=r.residual_rms * 1e3, iterations=r.iterations,
+            design=self.design.name,
+            method=r.method,
+            wheel_load_kN=r.wheel_load / 1e3,
+            seats_measured=int(len(r.seats)),
+            seats_calibrated=int(r.calibrated.sum()),
+            residual_rms_mm=r.residual_rms * 1e3,
+            iterations=r.iterations,
             converged=bool(r.converged),
             hanging_suspected_seats=[int(n) for n in r.seats[r.hanging_suspected]],
-            regularization=r.regularization, message=r.message)
+            regularization=r.regularization,
+            message=r.message,
+        )
 
     def save(self, out: str | Path, plots: bool = True) -> list[Path]:
         """calibrated.csv, calibrated.toml, summary.json and (plots) Figs. 3-16, 3-17."""
@@ -411,8 +491,14 @@ class Calibration:
         return files
 
 
-def calibrate(design: Design | str, measured, deflection, wheel_load: float | str = 95e3,
-              method: str = "fixed-point", **kwargs) -> Calibration:
+def calibrate(
+    design: Design | str,
+    measured,
+    deflection,
+    wheel_load: float | str = 95e3,
+    method: str = "fixed-point",
+    **kwargs,
+) -> Calibration:
     """Identify the subgrade bedding modulus of every measured ballasted seat (§3.4).
 
     ``measured`` are seat numbers (integers) or positions [m], ``deflection`` the rail
@@ -420,5 +506,9 @@ def calibrate(design: Design | str, measured, deflection, wheel_load: float | st
     :func:`tracktransition.calibration.calibrate`.
     """
     d = _design(design)
-    return Calibration(d, _calibrate(d, measured, deflection,
-                                     _quantity(wheel_load, "N", "wheel_load"), method, **kwargs))
+    return Calibration(
+        d,
+        _calibrate(
+            d, measured, deflection, _quantity(wheel_load, "N", "wheel_load"), method, **kwargs
+        ),
+    )

@@ -14,9 +14,18 @@ from .track.assembly import ModelOptions, build_track
 from .track.components import hbl_bedding_modulus
 from .track.sections import BallastedSection
 
-__all__ = ["din_minimum_transition_length", "hbl_bedding_modulus", "eq17_target_deflections",
-           "uniform_track", "point_load_deflection", "pad_stiffness_for_deflection",
-           "PadDesign", "design_pads", "pad_deflection_curves", "DISSERTATION_END_DEFLECTIONS"]
+__all__ = [
+    "din_minimum_transition_length",
+    "hbl_bedding_modulus",
+    "eq17_target_deflections",
+    "uniform_track",
+    "point_load_deflection",
+    "pad_stiffness_for_deflection",
+    "PadDesign",
+    "design_pads",
+    "pad_deflection_curves",
+    "DISSERTATION_END_DEFLECTIONS",
+]
 
 
 # --- rail-seat stiffness design, §6.5.2 -------------------------------------------------
@@ -53,25 +62,39 @@ def eq17_target_deflections(n: int, s_ballasted: float, s_ballastless: float) ->
     return s_ballasted + (s_ballastless - s_ballasted) * i / (n + 1)
 
 
-def uniform_track(pad_stiffness: float, bedding_modulus: float,
-                  template: BallastedSection | None = None, n_bays: int = 60) -> Design:
+def uniform_track(
+    pad_stiffness: float,
+    bedding_modulus: float,
+    template: BallastedSection | None = None,
+    n_bays: int = 60,
+) -> Design:
     """A long uniform ballasted track for the point-load model of §5.3 / §6.5.2."""
     t = template or BallastedSection(pad=Pad(65e6), length=36.0)
-    sec = replace(t, pad=replace(t.pad, stiffness=pad_stiffness),
-                  subgrade=replace(t.subgrade, bedding_modulus=bedding_modulus),
-                  length=n_bays * t.seat_spacing, start=None, name="uniform track")
+    sec = replace(
+        t,
+        pad=replace(t.pad, stiffness=pad_stiffness),
+        subgrade=replace(t.subgrade, bedding_modulus=bedding_modulus),
+        length=n_bays * t.seat_spacing,
+        start=None,
+        name="uniform track",
+    )
     return Design(sections=[sec], name="uniform track")
 
 
-def point_load_deflection(pad_stiffness: float, bedding_modulus: float,
-                          load: float = 95.6e3, template: BallastedSection | None = None) -> float:
+def point_load_deflection(
+    pad_stiffness: float,
+    bedding_modulus: float,
+    load: float = 95.6e3,
+    template: BallastedSection | None = None,
+) -> float:
     """Elastic rail deflection under a point load over the middle seat [m] (§6.5.2).
 
     Self-weight first, then the point load over the seat in the middle of the track;
     the deflection is the difference (eq. 15).
     """
-    system = build_track(uniform_track(pad_stiffness, bedding_modulus, template),
-                         ModelOptions(elements_per_bay=1))
+    system = build_track(
+        uniform_track(pad_stiffness, bedding_modulus, template), ModelOptions(elements_per_bay=1)
+    )
     lay = system.layout
     mid = int(np.flatnonzero(lay.in_design)[lay.in_design.sum() // 2])
     base = self_weight_equilibrium(system)
@@ -79,9 +102,13 @@ def point_load_deflection(pad_stiffness: float, bedding_modulus: float,
     return float(st.rail[mid] - base.rail[mid])
 
 
-def pad_stiffness_for_deflection(target: float, bedding_modulus: float, load: float = 95.6e3,
-                                 template: BallastedSection | None = None,
-                                 bracket: tuple[float, float] = (1e6, 1e10)) -> float:
+def pad_stiffness_for_deflection(
+    target: float,
+    bedding_modulus: float,
+    load: float = 95.6e3,
+    template: BallastedSection | None = None,
+    bracket: tuple[float, float] = (1e6, 1e10),
+) -> float:
     """Rail pad stiffness [N/m] giving a target static deflection [m] (§6.5.2, step 3).
 
     A root search (Brent) on the point-load model replaces reading Fig. 6-23.
@@ -91,6 +118,7 @@ def pad_stiffness_for_deflection(target: float, bedding_modulus: float, load: fl
     ValueError
         When no pad stiffness in ``bracket`` reaches the target.
     """
+
     def f(k):
         return point_load_deflection(k, bedding_modulus, load, template) - target
 
@@ -100,7 +128,8 @@ def pad_stiffness_for_deflection(target: float, bedding_modulus: float, load: fl
         raise ValueError(
             f"target deflection {target * 1e3:.3f} mm: not reachable with pads between "
             f"{lo / 1e6:g} and {hi / 1e6:g} kN/mm on {bedding_modulus / 1e9:g} N/mm^3 "
-            f"(deflections {(f_hi + target) * 1e3:.3f} to {(f_lo + target) * 1e3:.3f} mm)")
+            f"(deflections {(f_hi + target) * 1e3:.3f} to {(f_lo + target) * 1e3:.3f} mm)"
+        )
     return brentq(f, lo, hi, xtol=1.0, rtol=1e-8)
 
 
@@ -108,16 +137,20 @@ def pad_stiffness_for_deflection(target: float, bedding_modulus: float, load: fl
 class PadDesign:
     """Result of the rail-seat stiffness design, counted from the ballasted side."""
 
-    target_deflection: np.ndarray   #: eq. (17) [m]
-    bedding_modulus: np.ndarray     #: [N/m^3]
-    pad_stiffness: np.ndarray       #: [N/m]
-    load: float                     #: [N]
+    target_deflection: np.ndarray  #: eq. (17) [m]
+    bedding_modulus: np.ndarray  #: [N/m^3]
+    pad_stiffness: np.ndarray  #: [N/m]
+    load: float  #: [N]
 
 
-def design_pads(n: int, bedding_modulus: list[float] | np.ndarray,
-                s_ballasted: float = DISSERTATION_END_DEFLECTIONS[0],
-                s_ballastless: float = DISSERTATION_END_DEFLECTIONS[1],
-                load: float = 95.6e3, template: BallastedSection | None = None) -> PadDesign:
+def design_pads(
+    n: int,
+    bedding_modulus: list[float] | np.ndarray,
+    s_ballasted: float = DISSERTATION_END_DEFLECTIONS[0],
+    s_ballastless: float = DISSERTATION_END_DEFLECTIONS[1],
+    load: float = 95.6e3,
+    template: BallastedSection | None = None,
+) -> PadDesign:
     """Pad stiffness of each of n subsections for a uniform deflection change (§6.5.2).
 
     ``bedding_modulus`` lists the subgrade bedding modulus of each subsection from the
@@ -131,11 +164,16 @@ def design_pads(n: int, bedding_modulus: list[float] | np.ndarray,
     return PadDesign(target_deflection=s, bedding_modulus=k, pad_stiffness=pads, load=load)
 
 
-def pad_deflection_curves(pads: np.ndarray, bedding_moduli: list[float], load: float = 95.6e3,
-                          template: BallastedSection | None = None) -> np.ndarray:
+def pad_deflection_curves(
+    pads: np.ndarray,
+    bedding_moduli: list[float],
+    load: float = 95.6e3,
+    template: BallastedSection | None = None,
+) -> np.ndarray:
     """Static deflection [m] for each bedding modulus (rows) and pad stiffness (cols).
 
     The curves of Fig. 6-23.
     """
-    return np.array([[point_load_deflection(p, b, load, template) for p in pads]
-                     for b in bedding_moduli])
+    return np.array(
+        [[point_load_deflection(p, b, load, template) for p in pads] for b in bedding_moduli]
+    )

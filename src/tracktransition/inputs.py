@@ -22,8 +22,17 @@ from .model.design import COMPONENTS, SECTIONS, SETTLEMENT_LAWS, Design
 from .model.vehicle import Vehicle
 from .track.layout import LayoutError, resolve_layout
 
-__all__ = ["InputError", "load_design", "load_vehicle", "design_from_dict", "design_to_dict",
-           "vehicle_from_dict", "read_toml", "read_source", "format_validation_error"]
+__all__ = [
+    "InputError",
+    "load_design",
+    "load_vehicle",
+    "design_from_dict",
+    "design_to_dict",
+    "vehicle_from_dict",
+    "read_toml",
+    "read_source",
+    "format_validation_error",
+]
 
 
 def _loc(loc: tuple) -> str:
@@ -35,7 +44,9 @@ def _loc(loc: tuple) -> str:
             out += f"[{part}]"
             prev_int = True
             continue
-        if (prev_int or part in SETTLEMENT_LAWS) and part in tags:  # discriminator tag pydantic puts in the path
+        if (
+            prev_int or part in SETTLEMENT_LAWS
+        ) and part in tags:  # discriminator tag pydantic puts in the path
             prev_int = False
             continue
         if isinstance(part, str) and (part.startswith("function-") or "[" in part):

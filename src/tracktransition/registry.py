@@ -47,6 +47,7 @@ class Registry(Generic[T]):
 
     def register(self, entry: T | None = None, *, name: str | None = None):
         """Register ``entry`` under ``name`` (or its own key); usable as a decorator."""
+
         def add(obj: T) -> T:
             n = name if name is not None else (self._key(obj) if self._key else None)
             if not isinstance(n, str) or not n:
@@ -67,8 +68,9 @@ class Registry(Generic[T]):
         try:
             return self._entries[name]
         except (KeyError, TypeError):
-            raise RegistryError(f"unknown {self.what} {name!r}; known: "
-                                f"{', '.join(self._entries) or 'none'}") from None
+            raise RegistryError(
+                f"unknown {self.what} {name!r}; known: {', '.join(self._entries) or 'none'}"
+            ) from None
 
     def names(self) -> list[str]:
         """The registered names, in registration order."""

@@ -23,9 +23,11 @@ from .plots.study import study_figures
 
 __all__ = ["write_report"]
 
-_STYLE = ("body{font-family:sans-serif;max-width:1100px;margin:auto}"
-          "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px 6px;"
-          "font-size:13px}img{max-width:100%}")
+_STYLE = (
+    "body{font-family:sans-serif;max-width:1100px;margin:auto}"
+    "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px 6px;"
+    "font-size:13px}img{max-width:100%}"
+)
 
 
 def _png(fig) -> bytes:
@@ -37,14 +39,17 @@ def _png(fig) -> bytes:
 
 def _img(data: bytes, caption: str) -> str:
     b = base64.b64encode(data).decode()
-    return (f'<figure><img alt="{html.escape(caption)}" src="data:image/png;base64,{b}">'
-            f"<figcaption>{html.escape(caption)}</figcaption></figure>")
+    return (
+        f'<figure><img alt="{html.escape(caption)}" src="data:image/png;base64,{b}">'
+        f"<figcaption>{html.escape(caption)}</figcaption></figure>"
+    )
 
 
 def _table(rows: list[list[str]], head: list[str]) -> str:
     h = "".join(f"<th>{html.escape(x)}</th>" for x in head)
-    body = "".join("<tr>" + "".join(f"<td>{html.escape(str(x))}</td>" for x in r) + "</tr>"
-                   for r in rows)
+    body = "".join(
+        "<tr>" + "".join(f"<td>{html.escape(str(x))}</td>" for x in r) + "</tr>" for r in rows
+    )
     return f"<table><thead><tr>{h}</tr></thead><tbody>{body}</tbody></table>"
 
 
@@ -53,16 +58,26 @@ def _key_figures(folder: Path) -> tuple[str, list[str]]:
     summary, study = folder / "summary.json", folder / "summary.csv"
     if summary.exists():
         s = json.loads(summary.read_text())
-        return str(s.get("case", folder.name)), ["<h2>Key figures</h2>" + _table(
-            [[k, "-" if v is None else (f"{v:.4g}" if isinstance(v, float) else v)]
-             for k, v in s.items() if not isinstance(v, (dict, list))], ["quantity", "value"])]
+        return str(s.get("case", folder.name)), [
+            "<h2>Key figures</h2>"
+            + _table(
+                [
+                    [k, "-" if v is None else (f"{v:.4g}" if isinstance(v, float) else v)]
+                    for k, v in s.items()
+                    if not isinstance(v, (dict, list))
+                ],
+                ["quantity", "value"],
+            )
+        ]
     if study.exists():
         with study.open(newline="") as f:
             rows = list(csv.reader(f))
         parts = ["<h2>Cases</h2>" + _table(rows[1:], rows[0])] if rows else []
         if (folder / "study.nc").exists():
-            parts.append("<h2>Study figures</h2>" + "".join(
-                _img(_png(fig), cap) for fig, cap in study_figures(folder / "study.nc")))
+            parts.append(
+                "<h2>Study figures</h2>"
+                + "".join(_img(_png(fig), cap) for fig, cap in study_figures(folder / "study.nc"))
+            )
         return folder.name, parts
     raise InputError(f"{folder}: neither summary.json (a run) nor summary.csv (a study)")
 
@@ -76,22 +91,33 @@ def write_report(folder: Path, out: Path | None = None) -> Path:
     dfile = folder / "design.toml"
     if dfile.exists():
         design = design_from_dict(read_toml(dfile), str(dfile))
-        parts.insert(0, "<h2>Design</h2>" + _img(_png(design_figure(design)), "the design "
-                     "along the track: sections, components (bars), rail-pad stiffness")
-                     + f"<details><summary>design file</summary><pre>"
-                       f"{html.escape(dfile.read_text())}</pre></details>")
+        parts.insert(
+            0,
+            "<h2>Design</h2>"
+            + _img(
+                _png(design_figure(design)),
+                "the design along the track: sections, components (bars), rail-pad stiffness",
+            )
+            + f"<details><summary>design file</summary><pre>"
+            f"{html.escape(dfile.read_text())}</pre></details>",
+        )
     figs = sorted(p for p in folder.glob("*.png"))
     if figs:
-        parts.append("<h2>Figures</h2>" + "".join(_img(p.read_bytes(), p.stem.replace("_", " "))
-                                                  for p in figs))
+        parts.append(
+            "<h2>Figures</h2>"
+            + "".join(_img(p.read_bytes(), p.stem.replace("_", " ")) for p in figs)
+        )
     cmp_ = folder / "comparison.md"
     if cmp_.exists():
-        parts.append("<h2>Beside the dissertation</h2><pre>" + html.escape(cmp_.read_text())
-                     + "</pre>")
-    page = (f"<!doctype html><html><head><meta charset='utf-8'><title>{html.escape(title)}"
-            f"</title><style>{_STYLE}</style></head><body>"
-            f"<h1>{html.escape(title)}</h1><p>tracktransition {__version__}, from "
-            f"{html.escape(str(folder))}</p>" + "".join(parts) + "</body></html>")
+        parts.append(
+            "<h2>Beside the dissertation</h2><pre>" + html.escape(cmp_.read_text()) + "</pre>"
+        )
+    page = (
+        f"<!doctype html><html><head><meta charset='utf-8'><title>{html.escape(title)}"
+        f"</title><style>{_STYLE}</style></head><body>"
+        f"<h1>{html.escape(title)}</h1><p>tracktransition {__version__}, from "
+        f"{html.escape(str(folder))}</p>" + "".join(parts) + "</body></html>"
+    )
     target = Path(out) if out else folder / "report.html"
     atomic_write_text(target, page)
     return target

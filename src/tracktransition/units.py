@@ -14,8 +14,16 @@ from typing import Annotated, Any
 
 from pydantic import BeforeValidator, PlainSerializer
 
-__all__ = ["Quantity", "QuantitySpec", "to_si", "format_quantity", "quantity_spec",
-           "speed_from", "traffic_axles_from", "AXLE_LOAD_TONNES"]
+__all__ = [
+    "Quantity",
+    "QuantitySpec",
+    "to_si",
+    "format_quantity",
+    "quantity_spec",
+    "speed_from",
+    "traffic_axles_from",
+    "AXLE_LOAD_TONNES",
+]
 
 #: Axle load that converts axle loads to gross tonnes (§6.1.2) [t].
 AXLE_LOAD_TONNES = 19.5
@@ -62,8 +70,14 @@ def to_si(value: Any, si_unit: str) -> float:
 
     try:
         q = ureg.Quantity(value.strip())
-    except (pint.errors.UndefinedUnitError, pint.errors.DefinitionSyntaxError,
-            ValueError, AttributeError, TypeError, SyntaxError) as exc:
+    except (
+        pint.errors.UndefinedUnitError,
+        pint.errors.DefinitionSyntaxError,
+        ValueError,
+        AttributeError,
+        TypeError,
+        SyntaxError,
+    ) as exc:
         raise ValueError(f"cannot read {value!r} as a quantity ({exc})") from None
     target = ureg.Quantity(1.0, si_unit)
     if not isinstance(q, ureg.Quantity):  # a bare number written as a string

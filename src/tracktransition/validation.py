@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 from scipy.optimize import brentq
@@ -25,9 +25,16 @@ from .track.ballast import zhai_ballast_mass, zhai_ballast_mass_as_printed
 from .track.components import AuxiliaryRail, UnderSleeperPad
 from .track.layout import resolve_layout
 
-__all__ = ["Check", "static_checks", "noted_deviations", "implied_usp_factor",
-           "dynamic_checks", "convergence_study", "algorithm_agreement",
-           "gaps_as_settlement_variant"]
+__all__ = [
+    "Check",
+    "static_checks",
+    "noted_deviations",
+    "implied_usp_factor",
+    "dynamic_checks",
+    "convergence_study",
+    "algorithm_agreement",
+    "gaps_as_settlement_variant",
+]
 
 
 @dataclass(frozen=True)
@@ -39,10 +46,10 @@ class Check:
     unit: str
     ours: float
     theirs: float
-    tolerance: float | None   #: relative tolerance (absolute for mode "abs"); None: shown only
+    tolerance: float | None  #: relative tolerance (absolute for mode "abs"); None: shown only
     note: str = ""
-    mode: str = "rel"         #: "rel", "abs" (|ours - theirs| <= tol) or "below" (ours < theirs)
-    known_miss: str = ""      #: why a number the issue asks for is not met (tests: strict xfail)
+    mode: str = "rel"  #: "rel", "abs" (|ours - theirs| <= tol) or "below" (ours < theirs)
+    known_miss: str = ""  #: why a number the issue asks for is not met (tests: strict xfail)
 
     @property
     def deviation(self) -> float:
@@ -60,7 +67,7 @@ class Check:
         return abs(self.deviation) <= self.tolerance
 
 
-@lru_cache(maxsize=None)
+@cache
 def _stiffness(design_name: str):
     system = build_track(load_design(design_name))
     return system, track_stiffness(system)
@@ -81,58 +88,113 @@ def _section_5_3() -> list[Check]:
     # HBL adds its own step within subsection 1.
     out = []
     d, k = _at_seat("standard", 44)
-    out += [Check(g, "ballasted track deflection (seat 44)", "mm", d * 1e3, 1.02, 0.02),
-            Check(g, "ballasted track stiffness (seat 44)", "kN/mm", k / 1e6, 93.7, 0.02)]
+    out += [
+        Check(g, "ballasted track deflection (seat 44)", "mm", d * 1e3, 1.02, 0.02),
+        Check(g, "ballasted track stiffness (seat 44)", "kN/mm", k / 1e6, 93.7, 0.02),
+    ]
     d, k = _at_seat("standard", 202)
-    out += [Check(g, "ballastless track deflection (seat 202)", "mm", d * 1e3, 1.57, 0.03),
-            Check(g, "ballastless track stiffness (seat 202)", "kN/mm", k / 1e6, 60.9, 0.03)]
-    for seat, name, ref in ((99, "subsection 3", 90.6), (124, "subsection 2", 75.3),
-                            (141, "subsection 1 without HBL", 61.7)):
+    out += [
+        Check(g, "ballastless track deflection (seat 202)", "mm", d * 1e3, 1.57, 0.03),
+        Check(g, "ballastless track stiffness (seat 202)", "kN/mm", k / 1e6, 60.9, 0.03),
+    ]
+    for seat, name, ref in (
+        (99, "subsection 3", 90.6),
+        (124, "subsection 2", 75.3),
+        (141, "subsection 1 without HBL", 61.7),
+    ):
         _, k = _at_seat("standard", seat)
         out.append(Check(g, f"{name} stiffness (seat {seat})", "kN/mm", k / 1e6, ref, 0.02))
     _, k = _at_seat("standard", 153)
-    out.append(Check(g, "subsection 1 on the HBL (seat 153)", "kN/mm", k / 1e6, math.nan, None,
-                     "not quoted in the text (Fig. 5-4 only)"))
+    out.append(
+        Check(
+            g,
+            "subsection 1 on the HBL (seat 153)",
+            "kN/mm",
+            k / 1e6,
+            math.nan,
+            None,
+            "not quoted in the text (Fig. 5-4 only)",
+        )
+    )
     return out
 
 
 def _table_6_5() -> list[Check]:
-    ref = {1: (87.7, 65.5, 1.09, 1.46, 0.37), 2: (93.7, 60.9, 1.02, 1.57, 0.55),
-           3: (106.2, 56.2, 0.90, 1.70, 0.80)}
+    ref = {
+        1: (87.7, 65.5, 1.09, 1.46, 0.37),
+        2: (93.7, 60.9, 1.02, 1.57, 0.55),
+        3: (106.2, 56.2, 0.90, 1.70, 0.80),
+    }
     out = []
     for n, (kb, kl, db, dl, dv) in ref.items():
         g = f"Table 6-5 scenario {n}"
         d1, k1 = _at_seat(f"scenario-{n}", 81)
         d2, k2 = _at_seat(f"scenario-{n}", 202)
-        out += [Check(g, "ballasted track stiffness", "kN/mm", k1 / 1e6, kb, 0.02),
-                Check(g, "ballastless track stiffness", "kN/mm", k2 / 1e6, kl, 0.03),
-                Check(g, "ballasted track deflection", "mm", d1 * 1e3, db, 0.02),
-                Check(g, "ballastless track deflection", "mm", d2 * 1e3, dl, 0.03),
-                Check(g, "deflection variation", "mm", (d2 - d1) * 1e3, dv, None,
-                      "difference of two rounded numbers in the table")]
+        out += [
+            Check(g, "ballasted track stiffness", "kN/mm", k1 / 1e6, kb, 0.02),
+            Check(g, "ballastless track stiffness", "kN/mm", k2 / 1e6, kl, 0.03),
+            Check(g, "ballasted track deflection", "mm", d1 * 1e3, db, 0.02),
+            Check(g, "ballastless track deflection", "mm", d2 * 1e3, dl, 0.03),
+            Check(
+                g,
+                "deflection variation",
+                "mm",
+                (d2 - d1) * 1e3,
+                dv,
+                None,
+                "difference of two rounded numbers in the table",
+            ),
+        ]
     return out
 
 
 def _table_6_6() -> list[Check]:
     g = "Table 6-6 (point load on uniform track, §6.5.2)"
-    rows = (("subsection 3", 48e6, 1.0e8, 1.16), ("subsection 2", 38e6, 1.0e8, 1.30),
-            ("subsection 1", 28e6, 1.6e8, 1.44))
+    rows = (
+        ("subsection 3", 48e6, 1.0e8, 1.16),
+        ("subsection 2", 38e6, 1.0e8, 1.30),
+        ("subsection 1", 28e6, 1.6e8, 1.44),
+    )
     out = []
     for name, pad, bed, ref in rows:
         d = point_load_deflection(pad, bed)
-        out.append(Check(g, f"{name}: deflection with pad {pad / 1e6:g} kN/mm on "
-                            f"{bed / 1e9:g} N/mm^3", "mm", d * 1e3, ref, 0.02))
+        out.append(
+            Check(
+                g,
+                f"{name}: deflection with pad {pad / 1e6:g} kN/mm on {bed / 1e9:g} N/mm^3",
+                "mm",
+                d * 1e3,
+                ref,
+                0.02,
+            )
+        )
     for name, pad, bed, ref in rows:
         k = pad_stiffness_for_deflection(ref * 1e-3, bed)
-        out.append(Check(g, f"{name}: pad for {ref} mm on {bed / 1e9:g} N/mm^3 (design rule)",
-                         "kN/mm", k / 1e6, pad / 1e6, 0.05))
+        out.append(
+            Check(
+                g,
+                f"{name}: pad for {ref} mm on {bed / 1e9:g} N/mm^3 (design rule)",
+                "kN/mm",
+                k / 1e6,
+                pad / 1e6,
+                0.05,
+            )
+        )
     return out
 
 
 def _eq14() -> list[Check]:
     k = hbl_bedding_modulus(1.0e10, 1.0e8, 0.15)
-    return [Check("eq. (14) HBL bedding modulus", "E1 = 10000, E2 = 100 N/mm^2, h1 = 150 mm",
-                  "N/mm^3", k / 1e9, 0.16, 0.01)]
+    return [
+        Check(
+            "eq. (14) HBL bedding modulus",
+            "E1 = 10000, E2 = 100 N/mm^2, h1 = 150 mm",
+            "N/mm^3",
+            k / 1e9,
+            0.16,
+            0.01,
+        )
+    ]
 
 
 def static_checks() -> list[Check]:
@@ -144,21 +206,36 @@ def noted_deviations() -> list[Check]:
     """Numbers shown for what they reveal, not asserted (tolerance None)."""
     a = math.radians(35.0)
     prism = 0.6 * (1.04 + 2 * 0.35 * math.tan(a)) * 0.35 * 1800.0
-    out = [Check("eq. (30) ballast vibrating mass (Appendix 3-3 track)",
-                 "our geometric pyramid vs eq. (30) as printed", "kg",
-                 zhai_ballast_mass(0.6, 1.04, 0.285, 0.35, a, 1800.0),
-                 zhai_ballast_mass_as_printed(0.6, 1.04, 0.285, 0.35, a, 1800.0), None,
-                 f"eq. (30) as printed exceeds the whole ballast prism under one bay, "
-                 f"{prism:.0f} kg")]
+    out = [
+        Check(
+            "eq. (30) ballast vibrating mass (Appendix 3-3 track)",
+            "our geometric pyramid vs eq. (30) as printed",
+            "kg",
+            zhai_ballast_mass(0.6, 1.04, 0.285, 0.35, a, 1800.0),
+            zhai_ballast_mass_as_printed(0.6, 1.04, 0.285, 0.35, a, 1800.0),
+            None,
+            f"eq. (30) as printed exceeds the whole ballast prism under one bay, {prism:.0f} kg",
+        )
+    ]
     # Table 6-8: the pads with USP were chosen to keep the Table 6-6 deflections.
-    for design, seat, name, aim in (("L123_U", 124, "subsection 2 (pad 45, USP 0.2)", 1.30),
-                                    ("L123_U", 153, "subsection 1 (pad 32, USP 0.2, HBL)", 1.44),
-                                    ("L123_U2", 124, "subsection 2 (pad 45, USP 0.2)", 1.30),
-                                    ("L123_U2", 153, "subsection 1 (pad 38, USP 0.1, HBL)", 1.44)):
+    for design, seat, name, aim in (
+        ("L123_U", 124, "subsection 2 (pad 45, USP 0.2)", 1.30),
+        ("L123_U", 153, "subsection 1 (pad 32, USP 0.2, HBL)", 1.44),
+        ("L123_U2", 124, "subsection 2 (pad 45, USP 0.2)", 1.30),
+        ("L123_U2", 153, "subsection 1 (pad 38, USP 0.1, HBL)", 1.44),
+    ):
         d, _ = _at_seat(design, seat)
-        out.append(Check("Table 6-8 design intent (deflection of Table 6-6)",
-                         f"{design} {name}", "mm", d * 1e3, aim, None,
-                         "USP as bedding modulus x half-sleeper area l_e l_b in series"))
+        out.append(
+            Check(
+                "Table 6-8 design intent (deflection of Table 6-6)",
+                f"{design} {name}",
+                "mm",
+                d * 1e3,
+                aim,
+                None,
+                "USP as bedding modulus x half-sleeper area l_e l_b in series",
+            )
+        )
     return out
 
 
@@ -171,8 +248,12 @@ def implied_usp_factor(design_name: str, seat: int, aim: float) -> float:
     design = load_design(design_name)
 
     def deflection(f):
-        comps = [replace(c, bedding_modulus=c.bedding_modulus * f)
-                 if isinstance(c, UnderSleeperPad) else c for c in design.components]
+        comps = [
+            replace(c, bedding_modulus=c.bedding_modulus * f)
+            if isinstance(c, UnderSleeperPad)
+            else c
+            for c in design.components
+        ]
         system = build_track(replace(design, components=comps))
         i = system.layout.seat_index(seat)
         return track_stiffness(system, seats=[i]).deflection[0] - aim
@@ -182,17 +263,35 @@ def implied_usp_factor(design_name: str, seat: int, aim: float) -> float:
 
 # --- Module II ------------------------------------------------------------------------
 
-@lru_cache(maxsize=None)
-def _pass(design_name: str, vehicle: str, kmh: float, direction: str, algorithm: str = "newmark",
-          dt: float | None = None, ne: int = 1, monitor: tuple | None = None,
-          without_aux: bool = False, rest: float = 1e-3, modes: float | None = None):
+
+@cache
+def _pass(
+    design_name: str,
+    vehicle: str,
+    kmh: float,
+    direction: str,
+    algorithm: str = "newmark",
+    dt: float | None = None,
+    ne: int = 1,
+    monitor: tuple | None = None,
+    without_aux: bool = False,
+    rest: float = 1e-3,
+    modes: float | None = None,
+):
     d = load_design(design_name)
     if without_aux:
         d = replace(d, components=[c for c in d.components if not isinstance(c, AuxiliaryRail)])
-    return run_pass(PassScenario(d, load_vehicle(vehicle), kmh / 3.6, direction),
-                    PassOptions(algorithm=algorithm, time_step=dt, elements_per_bay=ne,
-                                monitor_seats=monitor, rest_tolerance=rest,
-                                rail_modes_hz=modes))
+    return run_pass(
+        PassScenario(d, load_vehicle(vehicle), kmh / 3.6, direction),
+        PassOptions(
+            algorithm=algorithm,
+            time_step=dt,
+            elements_per_bay=ne,
+            monitor_seats=monitor,
+            rest_tolerance=rest,
+            rail_modes_hz=modes,
+        ),
+    )
 
 
 def _df(r) -> float:
@@ -220,9 +319,12 @@ def convergence_study() -> dict:
     half = _pass("standard", "P", 300.0, "B", dt=base.time_step / 2)
     fine = _pass("standard", "P", 300.0, "B", ne=2)
     whole = _pass("standard", "P", 300.0, "B", rest=0.0)
-    return {"default": (_df(base), base.time_step, 1), "half time step": (_df(half), half.time_step, 1),
-            "two elements per bay": (_df(fine), fine.time_step, 2),
-            "whole track every step (rest tolerance 0)": (_df(whole), whole.time_step, 1)}
+    return {
+        "default": (_df(base), base.time_step, 1),
+        "half time step": (_df(half), half.time_step, 1),
+        "two elements per bay": (_df(fine), fine.time_step, 2),
+        "whole track every step (rest tolerance 0)": (_df(whole), whole.time_step, 1),
+    }
 
 
 def dynamic_checks() -> list[Check]:
@@ -232,47 +334,105 @@ def dynamic_checks() -> list[Check]:
     r = _pass("step-20-200", "SIMPACK-coach", 180.0, "B")
     front = r.force[r.evaluated[:, 0], 0].max() / 1e3
     out.append(Check(g, "largest front-wheel force", "kN", front, 100.9, 0.02))
-    out.append(Check(g, "algorithms 1 and 2: largest difference of the force histories",
-                     "% of P0", 100 * algorithm_agreement(), 3.0, 0.0, mode="below",
-                     note="limit 3 %"))
-    out.append(Check(g, "algorithm 1 with the rail by its modes to 1000 Hz, against 2",
-                     "% of P0", 100 * algorithm_agreement(modal=True), 3.0, 0.0, mode="below",
-                     note="limit 3 %"))
+    out.append(
+        Check(
+            g,
+            "algorithms 1 and 2: largest difference of the force histories",
+            "% of P0",
+            100 * algorithm_agreement(),
+            3.0,
+            0.0,
+            mode="below",
+            note="limit 3 %",
+        )
+    )
+    out.append(
+        Check(
+            g,
+            "algorithm 1 with the rail by its modes to 1000 Hz, against 2",
+            "% of P0",
+            100 * algorithm_agreement(modal=True),
+            3.0,
+            0.0,
+            mode="below",
+            note="limit 3 %",
+        )
+    )
     g = "§3.3 gaps of 1 / 2 / 1 mm under seats 25-27 (bogie model, 180 km/h)"
     r = _pass("gaps-25-27", "SIMPACK-coach", 180.0, "B", monitor=(31, 25, 26))
     out.append(Check(g, "largest dynamic factor", "-", 1 + _df(r) / 100, 1.08, 0.02, mode="abs"))
     el = r.elastic_sleeper_deflection() * 1e3
-    miss = ("more load reaches the sleeper over the 2 mm gap here than in the dissertation "
-            "(docs/validation.md)")
+    miss = (
+        "more load reaches the sleeper over the 2 mm gap here than in the dissertation "
+        "(docs/validation.md)"
+    )
     for k, (seat, ref) in enumerate(((31, 1.44), (25, 1.31), (26, 0.70))):
         dev = abs(el[k] / ref - 1)
-        out.append(Check(g, f"elastic sleeper deflection, seat {seat}", "mm", el[k], ref, 0.05,
-                         known_miss="" if dev <= 0.05 else miss))
+        out.append(
+            Check(
+                g,
+                f"elastic sleeper deflection, seat {seat}",
+                "mm",
+                el[k],
+                ref,
+                0.05,
+                known_miss="" if dev <= 0.05 else miss,
+            )
+        )
     g = "§5.4 standard design"
     for kmh, ref in ((300.0, 2.6), (230.0, 1.8), (160.0, 0.8)):
         r = _pass("standard", "P", kmh, "B")
         out.append(Check(g, f"P-{kmh:.0f}-B-S dynamic factor", "%", _df(r), ref, 0.6, mode="abs"))
     r = _pass("standard", "P", 300.0, "B")
-    out.append(Check(g, "P-300-B-S smallest force", "kN", pass_summary(r).min_wrc_force_kN, 93.1,
-                     None))
-    out.append(Check(g, "P-300-B-S dynamic loss factor", "%",
-                     pass_summary(r).dynamic_loss_factor_percent, 2.6, 0.6, mode="abs"))
+    out.append(
+        Check(g, "P-300-B-S smallest force", "kN", pass_summary(r).min_wrc_force_kN, 93.1, None)
+    )
+    out.append(
+        Check(
+            g,
+            "P-300-B-S dynamic loss factor",
+            "%",
+            pass_summary(r).dynamic_loss_factor_percent,
+            2.6,
+            0.6,
+            mode="abs",
+        )
+    )
     gr = _pass("standard", "G", 160.0, "B")
-    out.append(Check(g, "G-160-B-S dynamic factor (below 1.5 %)", "%", _df(gr), 1.5, 0.0,
-                     mode="below"))
+    out.append(
+        Check(g, "G-160-B-S dynamic factor (below 1.5 %)", "%", _df(gr), 1.5, 0.0, mode="below")
+    )
     s_ = _pass("standard", "P", 300.0, "S")
-    out.append(Check(g, "P-300-S-S dynamic factor, beside P-300-B-S", "%", _df(s_), _df(r), 0.5,
-                     mode="abs", note="the dissertation: the same 2.6 %"))
+    out.append(
+        Check(
+            g,
+            "P-300-S-S dynamic factor, beside P-300-B-S",
+            "%",
+            _df(s_),
+            _df(r),
+            0.5,
+            mode="abs",
+            note="the dissertation: the same 2.6 %",
+        )
+    )
     n = _pass("no-intervention", "P", 300.0, "B")
-    out.append(Check(g, "no intervention, P-300-B dynamic factor", "%", _df(n), 3.9, 0.7,
-                     mode="abs"))
+    out.append(
+        Check(g, "no intervention, P-300-B dynamic factor", "%", _df(n), 3.9, 0.7, mode="abs")
+    )
     na = _pass("standard", "P", 300.0, "B", without_aux=True)
-    out.append(Check("§5.5 auxiliary rail on new track", "largest force without / with the "
-                     "auxiliary rail - 1", "%",
-                     100 * (na.force[na.evaluated].max() / r.force[r.evaluated].max() - 1), 0.0,
-                     0.3, mode="abs", note="the dissertation: nearly no influence"))
+    out.append(
+        Check(
+            "§5.5 auxiliary rail on new track",
+            "largest force without / with the auxiliary rail - 1",
+            "%",
+            100 * (na.force[na.evaluated].max() / r.force[r.evaluated].max() - 1),
+            0.0,
+            0.3,
+            mode="abs",
+            note="the dissertation: nearly no influence",
+        )
+    )
     return out
-
 
 
 def gaps_as_settlement_variant() -> list[Check]:
@@ -285,8 +445,10 @@ def gaps_as_settlement_variant() -> list[Check]:
     lay = resolve_layout(d)
     settlement = lay.initial_gap.copy()
     bare = replace(d, components=[])
-    r = run_pass(PassScenario(bare, load_vehicle("SIMPACK-coach"), 50.0, "B", settlement=settlement),
-                 PassOptions(monitor_seats=(31, 25, 26)))
+    r = run_pass(
+        PassScenario(bare, load_vehicle("SIMPACK-coach"), 50.0, "B", settlement=settlement),
+        PassOptions(monitor_seats=(31, 25, 26)),
+    )
     el = r.elastic_sleeper_deflection() * 1e3
     g = "§3.3 gaps, variant: read as a settlement of 1 / 2 / 1 mm"
     out = [Check(g, "largest dynamic factor", "-", 1 + _df(r) / 100, 1.08, None, mode="abs")]

@@ -1,39 +1,68 @@
 """The pass command: result files, irregularities, bad input."""
 
-import csv
 import json
 
 import pytest
 
 
 def test_pass_writes_netcdf_summary_and_figures(cli, tmp_path):
-    r = cli("pass", "no-intervention", "--vehicle", "P", "--speed", "160", "--direction", "S",
-            "--out", str(tmp_path))
+    r = cli(
+        "pass",
+        "no-intervention",
+        "--vehicle",
+        "P",
+        "--speed",
+        "160",
+        "--direction",
+        "S",
+        "--out",
+        str(tmp_path),
+    )
     assert r.returncode == 0, r.stderr
     s = json.loads((tmp_path / "summary.json").read_text())
-    for key in ("case", "static_wheel_load_kN", "max_wrc_force_kN", "min_wrc_force_kN",
-                "dynamic_factor_percent", "dynamic_loss_factor_percent", "cv_percent"):
+    for key in (
+        "case",
+        "static_wheel_load_kN",
+        "max_wrc_force_kN",
+        "min_wrc_force_kN",
+        "dynamic_factor_percent",
+        "dynamic_loss_factor_percent",
+        "cv_percent",
+    ):
         assert key in s
     assert s["case"] == "P-160-S-N"
     import xarray as xr
 
     with xr.open_dataset(tmp_path / "pass.nc", engine="h5netcdf") as ds:
         assert ds["wrc_force"].shape[1] == 4
-        assert float(ds["wrc_force"].max()) / 1e3 == pytest.approx(s["max_wrc_force_kN"],
-                                                                    rel=1e-9)
+        assert float(ds["wrc_force"].max()) / 1e3 == pytest.approx(s["max_wrc_force_kN"], rel=1e-9)
         assert "design_toml" in ds.attrs
     assert (tmp_path / "pass_force.png").stat().st_size > 1000
 
 
-@pytest.mark.parametrize("args, words", [
-    (("pass", "standard", "--speed", "0"), "--speed"),
-    (("pass", "standard", "--speed", "-10 km/h"), "--speed"),
-    (("pass", "standard", "--vehicle", "nope"), "unknown vehicle"),
-    (("pass", "standard", "--direction", "X"), "direction"),
-    (("pass", "step-20-200", "--vehicle", "SIMPACK-coach", "--algorithm", "zhai",
-      "--time-step", "1 ms"), "stability limit"),
-    (("pass", "standard", "--algorithm", "rk4"), "algorithm"),
-])
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (("pass", "standard", "--speed", "0"), "--speed"),
+        (("pass", "standard", "--speed", "-10 km/h"), "--speed"),
+        (("pass", "standard", "--vehicle", "nope"), "unknown vehicle"),
+        (("pass", "standard", "--direction", "X"), "direction"),
+        (
+            (
+                "pass",
+                "step-20-200",
+                "--vehicle",
+                "SIMPACK-coach",
+                "--algorithm",
+                "zhai",
+                "--time-step",
+                "1 ms",
+            ),
+            "stability limit",
+        ),
+        (("pass", "standard", "--algorithm", "rk4"), "algorithm"),
+    ],
+)
 def test_pass_bad_input_exit_code_2(cli, args, words):
     r = cli(*args)
     assert r.returncode == 2, r.stderr
@@ -46,15 +75,28 @@ def test_pass_with_an_irregularity_dip_raises_the_dynamic_factor(cli, tmp_path):
     x = np.arange(-20.0, 170.01, 0.1)  # the run goes onto the boundary track
     eta = 1.0 * np.exp(-(((x - 60.0) / 1.5) ** 2))  # a 1 mm dip in the rail at x = 60 m
     f = tmp_path / "irr.csv"
-    f.write_text("x_m,eta_mm\n" + "".join(f"{a:.2f},{b:.6f}\n" for a, b in zip(x, eta)),
-                 encoding="utf-8")
-    flat = cli("pass", "no-intervention", "--speed", "230", "--out", str(tmp_path / "a"),
-               "--no-plots")
-    dip = cli("pass", "no-intervention", "--speed", "230", "--irregularity", str(f),
-              "--out", str(tmp_path / "b"), "--no-plots")
+    f.write_text(
+        "x_m,eta_mm\n" + "".join(f"{a:.2f},{b:.6f}\n" for a, b in zip(x, eta)), encoding="utf-8"
+    )
+    flat = cli(
+        "pass", "no-intervention", "--speed", "230", "--out", str(tmp_path / "a"), "--no-plots"
+    )
+    dip = cli(
+        "pass",
+        "no-intervention",
+        "--speed",
+        "230",
+        "--irregularity",
+        str(f),
+        "--out",
+        str(tmp_path / "b"),
+        "--no-plots",
+    )
     assert flat.returncode == 0 and dip.returncode == 0, dip.stderr
-    df = [json.loads((tmp_path / k / "summary.json").read_text())["dynamic_factor_percent"]
-          for k in ("a", "b")]
+    df = [
+        json.loads((tmp_path / k / "summary.json").read_text())["dynamic_factor_percent"]
+        for k in ("a", "b")
+    ]
     assert df[1] > df[0] + 2.0
 
 
@@ -73,20 +115,45 @@ def test_psd_irregularity_raises_the_dynamic_factor_with_its_amplitude(cli, tmp_
     dfs = []
     for scale in ("0", "0.25", "0.5"):
         out = tmp_path / scale
-        r = cli("pass", "standard", "--spectrum", "german-low", "--seed", "7",
-                "--irregularity-scale", scale, "--no-plots", "--out", str(out))
+        r = cli(
+            "pass",
+            "standard",
+            "--spectrum",
+            "german-low",
+            "--seed",
+            "7",
+            "--irregularity-scale",
+            scale,
+            "--no-plots",
+            "--out",
+            str(out),
+        )
         assert r.returncode == 0, r.stderr
         dfs.append(_df(out))
     assert dfs[0] < dfs[1] < dfs[2]
     again = tmp_path / "again"
-    cli("pass", "standard", "--spectrum", "german-low", "--seed", "7", "--irregularity-scale",
-        "0.5", "--no-plots", "--out", str(again))
+    cli(
+        "pass",
+        "standard",
+        "--spectrum",
+        "german-low",
+        "--seed",
+        "7",
+        "--irregularity-scale",
+        "0.5",
+        "--no-plots",
+        "--out",
+        str(again),
+    )
     assert _df(again) == dfs[2]
 
 
-@pytest.mark.parametrize("args, words", [
-    (("--spectrum", "german-mid"), "unknown spectrum 'german-mid'"),
-    (("--spectrum", "german-low", "--irregularity-scale", "-1"), "--irregularity-scale"),
-])
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (("--spectrum", "german-mid"), "unknown spectrum 'german-mid'"),
+        (("--spectrum", "german-low", "--irregularity-scale", "-1"), "--irregularity-scale"),
+    ],
+)
 def test_bad_spectrum_options(cli, args, words, tmp_path):
     cli("pass", "standard", *args, "--out", str(tmp_path)).assert_input_error(words)

@@ -5,18 +5,39 @@ import json
 
 import pytest
 
-
-SUMMARY_KEYS = {"case", "axle_loads", "max_settlement_mm", "max_gap_mm", "unsupported_sleepers",
-                "dynamic_factor_percent", "cv_percent", "max_sr_mm", "reevaluations",
-                "SR_A_exceeded_at_axle_loads", "SR_100_exceeded_at_axle_loads",
-                "SR_lim_exceeded_at_axle_loads"}
+SUMMARY_KEYS = {
+    "case",
+    "axle_loads",
+    "max_settlement_mm",
+    "max_gap_mm",
+    "unsupported_sleepers",
+    "dynamic_factor_percent",
+    "cv_percent",
+    "max_sr_mm",
+    "reevaluations",
+    "SR_A_exceeded_at_axle_loads",
+    "SR_100_exceeded_at_axle_loads",
+    "SR_lim_exceeded_at_axle_loads",
+}
 
 
 def test_longterm_writes_history_summary_and_figures(cli, tmp_path):
     import xarray as xr
 
-    r = cli("longterm", "benchmark", "--vehicle", "P", "--speed", "300", "--direction", "S",
-            "--traffic", "3e4", "--out", str(tmp_path))
+    r = cli(
+        "longterm",
+        "benchmark",
+        "--vehicle",
+        "P",
+        "--speed",
+        "300",
+        "--direction",
+        "S",
+        "--traffic",
+        "3e4",
+        "--out",
+        str(tmp_path),
+    )
     assert r.returncode == 0, r.stderr
     s = json.loads((tmp_path / "summary.json").read_text())
     assert SUMMARY_KEYS <= set(s)
@@ -24,9 +45,21 @@ def test_longterm_writes_history_summary_and_figures(cli, tmp_path):
     assert s["max_settlement_mm"] > 0 and s["reevaluations"] >= 1
     with xr.open_dataset(tmp_path / "longterm.nc", engine="h5netcdf") as ds:
         assert ds.sizes["reevaluation"] == s["reevaluations"] + 1
-        for v in ("axle_loads", "mgt", "max_settlement", "max_gap", "unsupported_sleepers",
-                  "dynamic_factor", "cv", "max_sr", "settlement", "gap", "wrc_force",
-                  "loaded_level", "versine"):
+        for v in (
+            "axle_loads",
+            "mgt",
+            "max_settlement",
+            "max_gap",
+            "unsupported_sleepers",
+            "dynamic_factor",
+            "cv",
+            "max_sr",
+            "settlement",
+            "gap",
+            "wrc_force",
+            "loaded_level",
+            "versine",
+        ):
             assert v in ds, v
         assert float(ds["max_settlement"][-1]) * 1e3 == pytest.approx(s["max_settlement_mm"])
     for png in ("settlement.png", "gap.png", "sr_development.png"):
@@ -35,25 +68,34 @@ def test_longterm_writes_history_summary_and_figures(cli, tmp_path):
 
 def test_traffic_in_mgt_equals_axle_loads(cli, tmp_path):
     a, b = tmp_path / "a", tmp_path / "b"
-    assert cli("longterm", "benchmark", "--traffic", "0.39 MGT", "--no-plots",
-               "--out", str(a)).returncode == 0
-    assert cli("longterm", "benchmark", "--traffic", "20000", "--no-plots",
-               "--out", str(b)).returncode == 0
+    assert (
+        cli(
+            "longterm", "benchmark", "--traffic", "0.39 MGT", "--no-plots", "--out", str(a)
+        ).returncode
+        == 0
+    )
+    assert (
+        cli("longterm", "benchmark", "--traffic", "20000", "--no-plots", "--out", str(b)).returncode
+        == 0
+    )
     sa = json.loads((a / "summary.json").read_text())
     sb = json.loads((b / "summary.json").read_text())
     assert sa["axle_loads"] == sb["axle_loads"]
     assert sa["max_settlement_mm"] == sb["max_settlement_mm"]
 
 
-@pytest.mark.parametrize("args, words", [
-    (("longterm", "benchmark", "--traffic", "0"), "--traffic: must be positive"),
-    (("longterm", "benchmark", "--traffic", "-2 MGT"), "--traffic: must be positive"),
-    (("longterm", "benchmark", "--traffic", "80 m"), "--traffic"),
-    (("longterm", "benchmark", "--delta-s", "0 mm"), "--delta-s: must be positive"),
-    (("longterm", "benchmark", "--direction", "X"), "--direction"),
-    (("settlement-laws", "--load-path", "nope"), "nope"),
-    (("settlement-laws", "--gamma", "-1 mm"), "--gamma"),
-])
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (("longterm", "benchmark", "--traffic", "0"), "--traffic: must be positive"),
+        (("longterm", "benchmark", "--traffic", "-2 MGT"), "--traffic: must be positive"),
+        (("longterm", "benchmark", "--traffic", "80 m"), "--traffic"),
+        (("longterm", "benchmark", "--delta-s", "0 mm"), "--delta-s: must be positive"),
+        (("longterm", "benchmark", "--direction", "X"), "--direction"),
+        (("settlement-laws", "--load-path", "nope"), "nope"),
+        (("settlement-laws", "--gamma", "-1 mm"), "--gamma"),
+    ],
+)
 def test_longterm_bad_input_exit_code_2(cli, args, words, tmp_path):
     cli(*args, "--out", str(tmp_path)).assert_input_error(words)
 
@@ -93,6 +135,7 @@ def test_a_profile_shorter_than_the_run(cli, tmp_path):
     f.write_text("x_m,eta_mm\n0,0\n50,0.5\n", encoding="utf-8")
     r = cli("pass", "standard", "--irregularity", str(f), "--out", str(tmp_path))
     assert r.returncode == 2 and "shorter than the run" in r.stderr
-    r = cli("longterm", "standard", "--irregularity", str(f), "--traffic", "100",
-            "--out", str(tmp_path))
+    r = cli(
+        "longterm", "standard", "--irregularity", str(f), "--traffic", "100", "--out", str(tmp_path)
+    )
     assert r.returncode == 2 and "shorter than the run" in r.stderr

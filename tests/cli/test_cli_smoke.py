@@ -5,8 +5,13 @@ import sys
 
 
 def run(*args):
-    return subprocess.run([sys.executable, "-m", "tracktransition", *args], capture_output=True,
-                          text=True, timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "tracktransition", *args],
+        capture_output=True,
+        check=False,
+        text=True,
+        timeout=300,
+    )
 
 
 def test_help_lists_the_commands():

@@ -10,18 +10,24 @@ def test_report_is_one_self_contained_html(cli, tmp_path):
     r = cli("report", str(tmp_path))
     assert r.returncode == 0, r.stderr
     page = (tmp_path / "report.html").read_text()
-    assert page.count("data:image/png;base64,") >= 4     # design drawing and the figures
+    assert page.count("data:image/png;base64,") >= 4  # design drawing and the figures
     assert "dynamic_factor_percent" in page and "[[sections]]" in page
     assert "http://" not in page and "https://" not in page and "<script" not in page
     bad = cli("report", str(tmp_path / "nothing"))
     assert bad.returncode == 2 and "no such folder" in " ".join(bad.stderr.split())
 
 
-@pytest.mark.parametrize("body, words", [
-    ('designs = ["standard"]\n[parameters]\n"design.sections.0.nope" = [1]\n', "unknown field 'nope'"),
-    ('designs = ["nowhere"]\n', "unknown design 'nowhere'"),
-    ('designs = ["standard"]\nspeeds = []\n', "speeds: empty"),
-])
+@pytest.mark.parametrize(
+    "body, words",
+    [
+        (
+            'designs = ["standard"]\n[parameters]\n"design.sections.0.nope" = [1]\n',
+            "unknown field 'nope'",
+        ),
+        ('designs = ["nowhere"]\n', "unknown design 'nowhere'"),
+        ('designs = ["standard"]\nspeeds = []\n', "speeds: empty"),
+    ],
+)
 def test_study_bad_input_writes_nothing(cli, body, words, tmp_path):
     f = tmp_path / "s.toml"
     f.write_text(body, encoding="utf-8")
@@ -42,8 +48,9 @@ def test_study_unreachable_scheduler_and_unknown_reproduction(cli, tmp_path):
 
 def test_study_serial_run_writes_dataset_and_table(cli, tmp_path):
     f = tmp_path / "s.toml"
-    f.write_text('designs = ["standard"]\nspeeds = [160]\ndirections = ["B", "S"]\n',
-                 encoding="utf-8")
+    f.write_text(
+        'designs = ["standard"]\nspeeds = [160]\ndirections = ["B", "S"]\n', encoding="utf-8"
+    )
     r = cli("study", str(f), "--serial", "--out", str(tmp_path / "o"))
     assert r.returncode == 0, r.stderr
     rows = list(csv.DictReader((tmp_path / "o" / "summary.csv").open()))

@@ -5,15 +5,22 @@ import pytest
 from tracktransition.validation import convergence_study, dynamic_checks
 
 CHECKS = dynamic_checks()
-PARAMS = [pytest.param(c, id=f"{c.group}: {c.quantity}",
-                       marks=[pytest.mark.xfail(strict=True, reason=c.known_miss)] if c.known_miss else [])
-          for c in CHECKS if c.tolerance is not None]
+PARAMS = [
+    pytest.param(
+        c,
+        id=f"{c.group}: {c.quantity}",
+        marks=[pytest.mark.xfail(strict=True, reason=c.known_miss)] if c.known_miss else [],
+    )
+    for c in CHECKS
+    if c.tolerance is not None
+]
 
 
 @pytest.mark.parametrize("check", PARAMS)
 def test_dissertation_number(check):
-    assert check.ok, (f"{check.quantity}: ours {check.ours:.4g} {check.unit}, dissertation "
-                      f"{check.theirs:.4g}")
+    assert check.ok, (
+        f"{check.quantity}: ours {check.ours:.4g} {check.unit}, dissertation {check.theirs:.4g}"
+    )
 
 
 def test_convergence_in_time_step_and_mesh():

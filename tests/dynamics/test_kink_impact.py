@@ -34,7 +34,7 @@ def track():
     system = build_track(d)
     lay = system.layout
     design_x = lay.x[lay.in_design]
-    x_kink = 0.5 * (design_x.min() + design_x.max()) + 0.3   # midway between two seats
+    x_kink = 0.5 * (design_x.min() + design_x.max()) + 0.3  # midway between two seats
     return d, system, x_kink
 
 
@@ -43,9 +43,8 @@ def _max_force(track, speed, alpha):
     d, system, xk = track
     lay = system.layout
     x = np.union1d(np.arange(lay.x[0] - 100, lay.x[-1] + 100, 0.02), [xk - 30, xk])
-    eta = alpha * np.clip(x - (xk - 30), 0.0, 30.0)           # downwards positive
-    r = run_pass(PassScenario(d, load_vehicle("P"), speed, "B"),
-                 PassOptions(irregularity=(x, eta)))
+    eta = alpha * np.clip(x - (xk - 30), 0.0, 30.0)  # downwards positive
+    r = run_pass(PassScenario(d, load_vehicle("P"), speed, "B"), PassOptions(irregularity=(x, eta)))
     return float(r.force[r.evaluated].max())
 
 
@@ -54,12 +53,12 @@ def test_force_at_a_kink_grows_with_the_velocity_change_alone(track):
     df1 = _max_force(track, 300 / 3.6, 1e-3) - f0
     df2 = _max_force(track, 300 / 3.6, 2e-3) - f0
     df_slow = _max_force(track, 150 / 3.6, 2e-3) - _max_force(track, 150 / 3.6, 0.0)
-    assert df2 == pytest.approx(2 * df1, rel=0.10)       # linear in alpha
-    assert df_slow == pytest.approx(df1, rel=0.15)       # alpha V, not V, counts
+    assert df2 == pytest.approx(2 * df1, rel=0.10)  # linear in alpha
+    assert df_slow == pytest.approx(df1, rel=0.15)  # alpha V, not V, counts
 
 
 def test_force_at_a_kink_is_the_p1_force(track):
-    z = kink_impedance(track[0], load_vehicle("P"))      # at the middle seat
+    z = kink_impedance(track[0], load_vehicle("P"))  # at the middle seat
     speed, alpha = 300 / 3.6, 1e-3
     df = _max_force(track, speed, alpha) - _max_force(track, speed, 0.0)
     assert df == pytest.approx(z.p1 * alpha * speed, rel=0.20)

@@ -6,13 +6,13 @@ import pytest
 
 from tracktransition.dynamics.run import PassOptions, PassScenario, run_pass
 from tracktransition.model.design import Design, Pad, Sleeper, SpringSupport
-from tracktransition.track.sections import SpringSection
 from tracktransition.model.vehicle import Vehicle
 from tracktransition.static import self_weight_equilibrium
 from tracktransition.track.assembly import build_track
+from tracktransition.track.sections import SpringSection
 from tracktransition.vehicle.contact import hertz_constant, hertz_deflection
 
-A, K_F, C_F, M_S = 0.05, 50e6, 2e5, 1.0   # spacing [m], foundation [N/m^2], [N s/m^2], [kg]
+A, K_F, C_F, M_S = 0.05, 50e6, 2e5, 1.0  # spacing [m], foundation [N/m^2], [N s/m^2], [kg]
 P = 95e3
 
 
@@ -25,22 +25,37 @@ def steady_state_under_load(v, ei, m, k, c, n=2**18, span=400.0):
 
 def constant_force_vehicle():
     # a light bogie on soft primary springs: in the steady state the wheel force is P
-    return Vehicle(name="constant load", kind="bogie", bogie_mass=1.0, wheelset_mass=20.0,
-                   bogie_pitch_inertia=1.0, primary_stiffness=1e3, primary_damping=0.0,
-                   secondary_stiffness=1.0, secondary_damping=0.0, wheelset_semi_spacing=15.0,
-                   static_wheel_load=P)
+    return Vehicle(
+        name="constant load",
+        kind="bogie",
+        bogie_mass=1.0,
+        wheelset_mass=20.0,
+        bogie_pitch_inertia=1.0,
+        primary_stiffness=1e3,
+        primary_damping=0.0,
+        secondary_stiffness=1.0,
+        secondary_damping=0.0,
+        wheelset_semi_spacing=15.0,
+        static_wheel_load=P,
+    )
 
 
 @pytest.mark.parametrize("speed", [50.0, 300.0])
 def test_moving_load_matches_the_steady_state(speed):
-    sec = SpringSection(pad=Pad(1e12, damping=0.0), length=90.0, seat_spacing=A,
-                        support=SpringSupport(stiffness=K_F * A, damping=C_F * A),
-                        sleeper=Sleeper(mass=M_S))
+    sec = SpringSection(
+        pad=Pad(1e12, damping=0.0),
+        length=90.0,
+        seat_spacing=A,
+        support=SpringSupport(stiffness=K_F * A, damping=C_F * A),
+        sleeper=Sleeper(mass=M_S),
+    )
     # A large gravity preloads the tensionless supports, so that none lifts off where the
     # rail rises ahead of and behind the load: the closed form's foundation takes tension.
     design = Design(sections=[sec], boundary_seats=200, gravity=9.81e3)
-    r = run_pass(PassScenario(design, constant_force_vehicle(), speed, "B"),
-                 PassOptions(time_step=A / speed / 4))
+    r = run_pass(
+        PassScenario(design, constant_force_vehicle(), speed, "B"),
+        PassOptions(time_step=A / speed / 4),
+    )
     sw = self_weight_equilibrium(build_track(design))
     ei = design.rail.bending_stiffness
     m = design.rail.mass_per_length + M_S / A
@@ -48,8 +63,11 @@ def test_moving_load_matches_the_steady_state(speed):
     # the wheel rides the rail: rail deflection = wheel position - Hertz compression;
     # take the middle of the run, after the start transient has died out
     mid = (r.wheel_x[:, 0] > 45.0) & (r.wheel_x[:, 0] < 50.0)
-    rail = (r.wheel_displacement[mid, 0] - hertz_deflection(P, hertz_constant(0.46))
-            - sw.rail[design.boundary_seats + 1000])
+    rail = (
+        r.wheel_displacement[mid, 0]
+        - hertz_deflection(P, hertz_constant(0.46))
+        - sw.rail[design.boundary_seats + 1000]
+    )
     static = P * (K_F / (4 * ei)) ** 0.25 / (2 * K_F)
     assert abs(r.force[mid, 0] / P - 1).max() < 2e-3
     assert rail.mean() == pytest.approx(ref, rel=0.01)

@@ -4,7 +4,11 @@ import numpy as np
 import pytest
 
 from tracktransition.dynamics.run import (
-    PassInputError, PassOptions, PassScenario, case_name, run_pass,
+    PassInputError,
+    PassOptions,
+    PassScenario,
+    case_name,
+    run_pass,
 )
 from tracktransition.inputs import load_design, load_vehicle
 
@@ -46,14 +50,19 @@ def test_peak_sleeper_forces_one_cycle_per_axle(run_p300):
     assert np.all(peak < 0.6 * r.static_wheel_load)
 
 
-@pytest.mark.parametrize("kw, words", [
-    ({"speed": 0.0}, "speed"),
-    ({"speed": -3.0}, "speed"),
-    ({"direction": "X"}, "direction"),
-])
+@pytest.mark.parametrize(
+    "kw, words",
+    [
+        ({"speed": 0.0}, "speed"),
+        ({"speed": -3.0}, "speed"),
+        ({"direction": "X"}, "direction"),
+    ],
+)
 def test_bad_scenarios(kw, words):
-    args = dict(design=load_design("standard"), vehicle=load_vehicle("P"), speed=50.0,
-                direction="B") | kw
+    args = (
+        dict(design=load_design("standard"), vehicle=load_vehicle("P"), speed=50.0, direction="B")
+        | kw
+    )
     with pytest.raises(PassInputError, match=words):
         PassScenario(**args)
 
@@ -61,25 +70,30 @@ def test_bad_scenarios(kw, words):
 def test_vehicle_longer_than_the_track():
     from tracktransition.inputs import design_from_dict
 
-    short = design_from_dict({"sections": [{"type": "ballasted", "length": "12 m",
-                                            "pad": {"stiffness": "65 kN/mm"}}]})
+    short = design_from_dict(
+        {"sections": [{"type": "ballasted", "length": "12 m", "pad": {"stiffness": "65 kN/mm"}}]}
+    )
     with pytest.raises(PassInputError, match="longer than the track"):
         run_pass(PassScenario(short, load_vehicle("P"), 50.0, "B"))
 
 
 def test_time_step_above_the_stability_limit():
     with pytest.raises(PassInputError, match="stability limit"):
-        run_pass(PassScenario(load_design("step-20-200"), load_vehicle("SIMPACK-coach"), 50.0, "B"),
-                 PassOptions(algorithm="zhai", time_step=1e-3))
+        run_pass(
+            PassScenario(load_design("step-20-200"), load_vehicle("SIMPACK-coach"), 50.0, "B"),
+            PassOptions(algorithm="zhai", time_step=1e-3),
+        )
 
 
 def test_wheels_start_in_equilibrium_with_the_hertz_compression():
     # after the first step the wheel forces are still the static wheel load: the wheels
     # were placed at rail level + eta + G P^(2/3) (eqs. 37-38)
-    r = run_pass(PassScenario(load_design("step-20-200"), load_vehicle("SIMPACK-coach"), 50.0, "B"),
-                 PassOptions(time_step=1e-5, chunk=10), progress=None)
+    r = run_pass(
+        PassScenario(load_design("step-20-200"), load_vehicle("SIMPACK-coach"), 50.0, "B"),
+        PassOptions(time_step=1e-5, chunk=10),
+        progress=None,
+    )
     assert r.force[0] == pytest.approx([95e3, 95e3], rel=2e-3)
-
 
 
 def test_result_does_not_depend_on_the_kernel_chunks(monkeypatch):
@@ -91,9 +105,14 @@ def test_result_does_not_depend_on_the_kernel_chunks(monkeypatch):
     seen = []
     real = lt.run_pass
     monkeypatch.setattr(lt, "run_pass", lambda sc, *a, **kw: seen.append(sc) or real(sc, *a, **kw))
-    lt.run_longterm(load_design("L123_U2"), load_vehicle("P"), 300 / 3.6, "S",
-                    lt.LongTermOptions(traffic_axles=8))
-    sc = seen[1]                       # the track after one pass of settlement
+    lt.run_longterm(
+        load_design("L123_U2"),
+        load_vehicle("P"),
+        300 / 3.6,
+        "S",
+        lt.LongTermOptions(traffic_axles=8),
+    )
+    sc = seen[1]  # the track after one pass of settlement
     assert sc.settlement.max() > 1e-4
     a = run_pass(sc, PassOptions(chunk=1))
     b = run_pass(sc, PassOptions(chunk=4000))

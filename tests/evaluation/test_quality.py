@@ -2,7 +2,11 @@ import numpy as np
 import pytest
 
 from tracktransition.evaluation.quality import (
-    chord_transfer, chord_versine, first_exceedance, sr_profile, sr_thresholds,
+    chord_transfer,
+    chord_versine,
+    first_exceedance,
+    sr_profile,
+    sr_thresholds,
 )
 
 

@@ -24,9 +24,11 @@ def test_summary_figures_agree(run_p300):
     f = run_p300.force[run_p300.evaluated]
     assert s.max_wrc_force_kN == pytest.approx(f.max() / 1e3)
     assert s.dynamic_factor_percent == pytest.approx(
-        100 * (s.max_wrc_force_kN / s.static_wheel_load_kN - 1))
+        100 * (s.max_wrc_force_kN / s.static_wheel_load_kN - 1)
+    )
     assert s.dynamic_loss_factor_percent == pytest.approx(
-        100 * (1 - s.min_wrc_force_kN / s.static_wheel_load_kN))
+        100 * (1 - s.min_wrc_force_kN / s.static_wheel_load_kN)
+    )
     assert s.cv_percent == pytest.approx(100 * f.std() / f.mean())
     assert 1 <= s.max_wheelset <= 4 and 1 <= s.min_wheelset <= 4
 

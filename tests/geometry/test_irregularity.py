@@ -1,3 +1,4 @@
+import itertools
 import math
 
 import numpy as np
@@ -5,13 +6,21 @@ import pytest
 from scipy import integrate
 
 from tracktransition.geometry.irregularity import (
-    SPECTRA, FRASpectrum, GermanSpectrum, band_variance, generate, periodogram, psd,
+    SPECTRA,
+    FRASpectrum,
+    GermanSpectrum,
+    band_variance,
+    generate,
+    periodogram,
+    psd,
 )
 
 # Published constants (see the module docstring for the sources):
 # name -> (A_v [m^2 rad/m], Omega_c [rad/m], Omega_r [rad/m]).
-GERMAN_VERTICAL = {"german-low": (4.032e-7, 0.8246, 0.0206),
-                   "german-high": (1.080e-6, 0.8246, 0.0206)}
+GERMAN_VERTICAL = {
+    "german-low": (4.032e-7, 0.8246, 0.0206),
+    "german-high": (1.080e-6, 0.8246, 0.0206),
+}
 # FRA class -> A_v [cm^2 rad/m]; Omega_c = 0.8245 rad/m, k = 0.25.
 FRA_VERTICAL = {1: 1.2107, 2: 1.0181, 3: 0.6816, 4: 0.5376, 5: 0.2095, 6: 0.0339}
 
@@ -20,9 +29,15 @@ BAND = (1.0, 80.0)  # default wavelength band [m]
 
 def german_closed_form_variance(a_v, omega_c, omega_r, lmin, lmax):
     """int S dOmega; partial fractions: S = A_v Oc^2/(Oc^2-Or^2) (1/(W^2+Or^2) - 1/(W^2+Oc^2))."""
+
     def prim(w):
-        return a_v * omega_c**2 / (omega_c**2 - omega_r**2) * (
-            math.atan(w / omega_r) / omega_r - math.atan(w / omega_c) / omega_c)
+        return (
+            a_v
+            * omega_c**2
+            / (omega_c**2 - omega_r**2)
+            * (math.atan(w / omega_r) / omega_r - math.atan(w / omega_c) / omega_c)
+        )
+
     return prim(2 * math.pi / lmin) - prim(2 * math.pi / lmax)
 
 
@@ -31,12 +46,14 @@ def gaussian_rel_se_of_variance(name, length, lmin=BAND[0], lmax=BAND[1]):
     Var(s^2) ~ (2/L) int R(tau)^2 dtau = (2 pi / L) int S^2 dOmega (one-sided S). The
     random-phase generator (fixed amplitudes) scatters less than a Gaussian process, so
     this is a conservative yardstick."""
-    s2, _ = integrate.quad(lambda w: psd(name, w) ** 2, 2 * math.pi / lmax, 2 * math.pi / lmin,
-                           limit=200)
+    s2, _ = integrate.quad(
+        lambda w: psd(name, w) ** 2, 2 * math.pi / lmax, 2 * math.pi / lmin, limit=200
+    )
     return math.sqrt(2 * math.pi * s2 / length) / band_variance(name, lmin, lmax)
 
 
 # --- spectra --------------------------------------------------------------------------------
+
 
 def test_registry_holds_the_published_constants():
     for name, (a_v, oc, orr) in GERMAN_VERTICAL.items():
@@ -70,10 +87,12 @@ def test_band_variance_against_closed_form(name):
     a_v, oc, orr = GERMAN_VERTICAL[name]
     for lmin, lmax in ((1.0, 80.0), (3.0, 25.0), (0.5, 300.0)):
         assert band_variance(name, lmin, lmax) == pytest.approx(
-            german_closed_form_variance(a_v, oc, orr, lmin, lmax), rel=1e-9)
+            german_closed_form_variance(a_v, oc, orr, lmin, lmax), rel=1e-9
+        )
 
 
 # --- generator ------------------------------------------------------------------------------
+
 
 def test_grid_seed_and_scale():
     x, a = generate("german-low", 1000.0, 0.25, seed=7)
@@ -101,8 +120,9 @@ def test_high_spectrum_is_rougher_than_low_by_sqrt_av_ratio():
     # of at most half the Gaussian relative error of the variance, so 4 standard errors
     # of the difference of two such means bound the ratio.
     s_lo = np.mean([generate("german-low", 2000.0, 0.25, seed=s)[1].std() for s in range(8)])
-    s_hi = np.mean([generate("german-high", 2000.0, 0.25, seed=s)[1].std()
-                    for s in range(100, 108)])
+    s_hi = np.mean(
+        [generate("german-high", 2000.0, 0.25, seed=s)[1].std() for s in range(100, 108)]
+    )
     se = 0.5 * gaussian_rel_se_of_variance("german-low", 2000.0) / math.sqrt(8)
     assert s_hi / s_lo == pytest.approx(ratio, rel=4 * math.sqrt(2) * se)
 
@@ -128,8 +148,19 @@ def test_white_spectrum_from_a_callable():
     lmin, lmax = 2.0, 20.0
     target = s0 * (2 * np.pi / lmin - 2 * np.pi / lmax)
     assert band_variance(lambda w: np.full_like(w, s0), lmin, lmax) == pytest.approx(target)
-    var = [np.var(generate(lambda w: np.full_like(w, s0), 2000.0, 0.2, seed=s,
-                           wavelength_min=lmin, wavelength_max=lmax)[1]) for s in range(8)]
+    var = [
+        np.var(
+            generate(
+                lambda w: np.full_like(w, s0),
+                2000.0,
+                0.2,
+                seed=s,
+                wavelength_min=lmin,
+                wavelength_max=lmax,
+            )[1]
+        )
+        for s in range(8)
+    ]
     # Gaussian theory for a white band of width B: rel. SE of s^2 = sqrt(2 pi / (L B)),
     # here 0.033 per profile; 4 standard errors of the mean of 8 (~4.7 %).
     rel_se = math.sqrt(2 * np.pi / (2000.0 * (2 * np.pi / lmin - 2 * np.pi / lmax)))
@@ -137,6 +168,7 @@ def test_white_spectrum_from_a_callable():
 
 
 # --- periodogram ----------------------------------------------------------------------------
+
 
 def test_periodogram_normalisation_with_a_sinusoid():
     dx, a, wl = 0.25, 3e-3, 12.5  # 12.5 m fits 80 times into 1000 m
@@ -160,7 +192,7 @@ def test_welch_estimate_matches_psd_in_bands(name):
     # octave bands from 40 m to 1.25 m: inside the 1-80 m band and clear of its edges by
     # more than the Hann main lobe (2 bins of 2 pi / 400 m)
     edges = 2 * np.pi / np.geomspace(40.0, 1.25, 6)
-    for lo, hi in zip(edges[:-1], edges[1:]):
+    for lo, hi in itertools.pairwise(edges):
         m = (w >= lo) & (w < hi)
         t = s_true[m]
         ratio = s_est[m].sum() / t.sum()
@@ -177,24 +209,28 @@ def test_welch_estimate_matches_psd_in_bands(name):
 
 # --- validation -----------------------------------------------------------------------------
 
-@pytest.mark.parametrize("kwargs, arg", [
-    (dict(length=0.0), "length"),
-    (dict(length=-5.0), "length"),
-    (dict(length=float("nan")), "length"),
-    (dict(dx=0.0), "dx"),
-    (dict(dx=0.5), "dx"),  # = wavelength_min / 2
-    (dict(dx=0.6), "dx"),
-    (dict(length=0.1, dx=0.2), "dx"),
-    (dict(wavelength_min=80.0), "wavelength_min"),
-    (dict(wavelength_min=100.0), "wavelength_min"),
-    (dict(wavelength_min=-1.0), "wavelength_min"),
-    (dict(wavelength_max="long"), "wavelength_max"),
-    (dict(amplitude_scale=-1.0), "amplitude_scale"),
-    (dict(amplitude_scale=float("inf")), "amplitude_scale"),
-    (dict(name_or_callable="german-medium"), "name_or_callable"),
-    (dict(name_or_callable=42), "name_or_callable"),
-    (dict(name_or_callable=lambda w: -np.ones_like(w)), "name_or_callable"),
-])
+
+@pytest.mark.parametrize(
+    "kwargs, arg",
+    [
+        (dict(length=0.0), "length"),
+        (dict(length=-5.0), "length"),
+        (dict(length=float("nan")), "length"),
+        (dict(dx=0.0), "dx"),
+        (dict(dx=0.5), "dx"),  # = wavelength_min / 2
+        (dict(dx=0.6), "dx"),
+        (dict(length=0.1, dx=0.2), "dx"),
+        (dict(wavelength_min=80.0), "wavelength_min"),
+        (dict(wavelength_min=100.0), "wavelength_min"),
+        (dict(wavelength_min=-1.0), "wavelength_min"),
+        (dict(wavelength_max="long"), "wavelength_max"),
+        (dict(amplitude_scale=-1.0), "amplitude_scale"),
+        (dict(amplitude_scale=float("inf")), "amplitude_scale"),
+        (dict(name_or_callable="german-medium"), "name_or_callable"),
+        (dict(name_or_callable=42), "name_or_callable"),
+        (dict(name_or_callable=lambda w: -np.ones_like(w)), "name_or_callable"),
+    ],
+)
 def test_bad_inputs_name_the_argument(kwargs, arg):
     args = dict(name_or_callable="german-low", length=100.0, dx=0.25, seed=0)
     args.update(kwargs)
@@ -205,7 +241,7 @@ def test_bad_inputs_name_the_argument(kwargs, arg):
 def test_unknown_name_lists_the_known_spectra():
     with pytest.raises(ValueError, match="german-high, german-low"):
         generate("german", 100.0, 0.25, seed=0)
-    with pytest.raises(ValueError, match="name.*fra-6"):
+    with pytest.raises(ValueError, match=r"name.*fra-6"):
         psd("ore-b176", 1.0)
     with pytest.raises(ValueError, match="omega"):
         psd("german-low", [-1.0, 1.0])

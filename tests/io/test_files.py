@@ -6,9 +6,25 @@ from tracktransition import catalog
 from tracktransition.inputs import InputError, design_from_dict, load_design
 from tracktransition.io.files import design_to_toml
 
-EXPECTED = {"no-intervention", "standard", "benchmark", "SS", "SL", "FS", "L12", "L123",
-            "L1234", "L123_U", "L123_U2", "scenario-1", "scenario-2", "scenario-3",
-            "step-20-200", "gaps-25-27", "ideal-transition"}
+EXPECTED = {
+    "no-intervention",
+    "standard",
+    "benchmark",
+    "SS",
+    "SL",
+    "FS",
+    "L12",
+    "L123",
+    "L1234",
+    "L123_U",
+    "L123_U2",
+    "scenario-1",
+    "scenario-2",
+    "scenario-3",
+    "step-20-200",
+    "gaps-25-27",
+    "ideal-transition",
+}
 
 
 def test_catalogue_holds_the_dissertation_designs():
@@ -28,8 +44,9 @@ def test_written_design_carries_units():
 
 
 def test_bare_numbers_are_si():
-    d = design_from_dict({"sections": [{"type": "ballasted", "length": 6,
-                                        "pad": {"stiffness": 6.5e7}}]})
+    d = design_from_dict(
+        {"sections": [{"type": "ballasted", "length": 6, "pad": {"stiffness": 6.5e7}}]}
+    )
     assert d.sections[0].pad.stiffness == 6.5e7
 
 

@@ -24,9 +24,9 @@ def _gamma(design):
 
 def test_gamma_follows_the_support():
     g = _gamma("standard")
-    assert g[40] == 10e-3            # open track on normal subgrade
+    assert g[40] == 10e-3  # open track on normal subgrade
     assert 90 not in g and 150 not in g  # glued ballast does not settle (factor 0)
-    assert 200 not in g              # ballastless track
+    assert 200 not in g  # ballastless track
     gb = _gamma("benchmark")
     assert gb[150] == 5e-3 and gb[140] == 10e-3  # on the HBL: stiff support
 
@@ -49,8 +49,9 @@ def test_settles_in_steps_of_delta_s(uninterrupted):
 def test_resume_gives_the_uninterrupted_result(tmp_path, uninterrupted):
     ck = NpzCheckpoint(tmp_path / "ck.npz")
     d, v = load_design("scenario-2"), load_vehicle("P")
-    part = run_longterm(d, v, 300 / 3.6, "S", LongTermOptions(traffic_axles=2000.0,
-                                                             max_reevaluations=3), store=ck)
+    part = run_longterm(
+        d, v, 300 / 3.6, "S", LongTermOptions(traffic_axles=2000.0, max_reevaluations=3), store=ck
+    )
     assert not part.completed and ck.exists()
     full = run_longterm(d, v, 300 / 3.6, "S", SHORT, store=ck, resume=True)
     assert full.traffic == uninterrupted.traffic
@@ -61,25 +62,46 @@ def test_resume_gives_the_uninterrupted_result(tmp_path, uninterrupted):
 def test_the_checkpoint_records_the_law(tmp_path):
     ck = NpzCheckpoint(tmp_path / "ck.npz")
     d, v = load_design("scenario-2"), load_vehicle("P")
-    run_longterm(d, v, 300 / 3.6, "S", LongTermOptions(traffic_axles=500.0), store=ck,
-                 law=VarandasLaw(n0=2e5))
+    run_longterm(
+        d,
+        v,
+        300 / 3.6,
+        "S",
+        LongTermOptions(traffic_axles=500.0),
+        store=ck,
+        law=VarandasLaw(n0=2e5),
+    )
     cp = ck.load()
     assert '"law": "varandas"' in cp.law and '"n0": 200000.0' in cp.law
     with pytest.raises(CheckpointError, match="other inputs"):
-        run_longterm(d, v, 300 / 3.6, "S", LongTermOptions(traffic_axles=500.0), store=ck,
-                     resume=True, law=VarandasLaw(n0=1e6))
+        run_longterm(
+            d,
+            v,
+            300 / 3.6,
+            "S",
+            LongTermOptions(traffic_axles=500.0),
+            store=ck,
+            resume=True,
+            law=VarandasLaw(n0=1e6),
+        )
 
 
 def test_foreign_or_corrupt_checkpoint(tmp_path):
     ck = tmp_path / "ck.npz"
     ck.write_bytes(b"not a checkpoint")
     with pytest.raises(CheckpointError, match="cannot read"):
-        run_longterm(load_design("scenario-2"), load_vehicle("P"), 300 / 3.6, "S", SHORT,
-                     store=NpzCheckpoint(ck), resume=True)
+        run_longterm(
+            load_design("scenario-2"),
+            load_vehicle("P"),
+            300 / 3.6,
+            "S",
+            SHORT,
+            store=NpzCheckpoint(ck),
+            resume=True,
+        )
 
 
-@pytest.mark.parametrize("kw", [{"traffic_axles": 0.0}, {"traffic_axles": -1.0},
-                                {"delta_s": 0.0}])
+@pytest.mark.parametrize("kw", [{"traffic_axles": 0.0}, {"traffic_axles": -1.0}, {"delta_s": 0.0}])
 def test_bad_options(kw):
     with pytest.raises(ValueError):
         LongTermOptions(**kw)
@@ -102,7 +124,7 @@ def test_a_failing_run_keeps_the_last_checkpoint(tmp_path, monkeypatch, uninterr
     ck = NpzCheckpoint(tmp_path / "ck.npz")
     d, v = load_design("scenario-2"), load_vehicle("P")
     monkeypatch.setattr(lt, "run_pass", failing)
-    with pytest.raises(DynamicsError, match="diverged at step 12.*checkpoint.*intact"):
+    with pytest.raises(DynamicsError, match=r"diverged at step 12.*checkpoint.*intact"):
         run_longterm(d, v, 300 / 3.6, "S", SHORT, store=ck)
     before = ck.path.read_bytes()
     monkeypatch.setattr(lt, "run_pass", real)
@@ -114,17 +136,19 @@ def test_a_failing_run_keeps_the_last_checkpoint(tmp_path, monkeypatch, uninterr
 def test_adaptive_rule_fewer_runs_close_result():
     d, v = load_design("scenario-2"), load_vehicle("P")
     lit = run_longterm(d, v, 300 / 3.6, "S", LongTermOptions(traffic_axles=2e4))
-    ada = run_longterm(d, v, 300 / 3.6, "S", LongTermOptions(traffic_axles=2e4,
-                                                            reevaluation="adaptive"))
+    ada = run_longterm(
+        d, v, 300 / 3.6, "S", LongTermOptions(traffic_axles=2e4, reevaluation="adaptive")
+    )
     assert ada.reevaluations <= lit.reevaluations
     assert ada.max_settlement[-1] == pytest.approx(lit.max_settlement[-1], rel=0.05)
     assert ada.traffic[-1] == lit.traffic[-1]
 
 
-@pytest.mark.parametrize("kw", [{"reevaluation": "sometimes"}, {"max_step_factor": 0.5},
-                                {"load_tolerance": 0.0}])
+@pytest.mark.parametrize(
+    "kw", [{"reevaluation": "sometimes"}, {"max_step_factor": 0.5}, {"load_tolerance": 0.0}]
+)
 def test_bad_rule_options(kw):
-    with pytest.raises(ValueError, match=list(kw)[0]):
+    with pytest.raises(ValueError, match=next(iter(kw))):
         LongTermOptions(**kw)
 
 

@@ -29,32 +29,80 @@ def test_minimal_design_uses_appendix_3_3_defaults():
     assert s.subgrade.bedding_modulus == 1.0e8 and d.rail.youngs_modulus == 2.1e11
 
 
-@pytest.mark.parametrize("data, field, words", [
-    ({"sections": [ballasted(pad="65 kN")]}, "sections[0].pad.stiffness", "dimension"),
-    ({"sections": [ballasted(length="-6 m")]}, "sections[0].length", "greater than 0"),
-    ({"sections": [ballasted(length=0)]}, "sections[0].length", "greater than 0"),
-    ({"sections": [ballasted(), slab(seat_spacing="0 m")]}, "sections[1].seat_spacing", "greater"),
-    ({"sections": [ballasted(length="6.1 m")]}, "sections[0]", "whole number"),
-    ({"sections": []}, "sections", "at least 1"),
-    ({"sections": [ballasted(), slab(start="5 m")]}, "sections[1]", "overlapping"),
-    ({"sections": [ballasted(), slab(start="7 m")]}, "sections[1]", "gap"),
-    ({"sections": [ballasted()], "components": [
-        {"type": "gap", "start": "4 m", "end": "9 m", "size": "1 mm"}]}, "components[0]", "outside"),
-    ({"sections": [ballasted()], "components": [
-        {"type": "gap", "start": "4 m", "end": "3 m", "size": "1 mm"}]}, "components[0]", "after start"),
-    ({"sections": [ballasted()], "components": [
-        {"type": "bound_layer", "start": "1.3 m", "end": "1.5 m"}]}, "components[0]", "no rail seat"),
-    ({"sections": [{"type": "floating", "length": "6 m"}]}, "sections[0]", "floating"),
-    ({"sections": [ballasted(padd={"stiffness": 1})]}, "sections[0].padd", "unknown field"),
-    ({"sections": [ballasted()], "rail": "61E9"}, "rail", "unknown rail"),
-    ({"sections": [ballasted()], "components": [
-        {"type": "auxiliary_rail", "start": 0, "end": 6, "fastening": "nope"}]},
-     "components[0].fastening", "unknown fastening"),
-    ({"sections": [slab()], "components": [
-        {"type": "under_sleeper_pad", "start": 0, "end": 6.5, "bedding_modulus": "0.1 N/mm^3"}]},
-     "components[0]", "ballastless"),
-    ({"sections": [ballasted(ballast={"angle": 35})]}, "sections[0].ballast.angle", "less than"),
-])
+@pytest.mark.parametrize(
+    "data, field, words",
+    [
+        ({"sections": [ballasted(pad="65 kN")]}, "sections[0].pad.stiffness", "dimension"),
+        ({"sections": [ballasted(length="-6 m")]}, "sections[0].length", "greater than 0"),
+        ({"sections": [ballasted(length=0)]}, "sections[0].length", "greater than 0"),
+        (
+            {"sections": [ballasted(), slab(seat_spacing="0 m")]},
+            "sections[1].seat_spacing",
+            "greater",
+        ),
+        ({"sections": [ballasted(length="6.1 m")]}, "sections[0]", "whole number"),
+        ({"sections": []}, "sections", "at least 1"),
+        ({"sections": [ballasted(), slab(start="5 m")]}, "sections[1]", "overlapping"),
+        ({"sections": [ballasted(), slab(start="7 m")]}, "sections[1]", "gap"),
+        (
+            {
+                "sections": [ballasted()],
+                "components": [{"type": "gap", "start": "4 m", "end": "9 m", "size": "1 mm"}],
+            },
+            "components[0]",
+            "outside",
+        ),
+        (
+            {
+                "sections": [ballasted()],
+                "components": [{"type": "gap", "start": "4 m", "end": "3 m", "size": "1 mm"}],
+            },
+            "components[0]",
+            "after start",
+        ),
+        (
+            {
+                "sections": [ballasted()],
+                "components": [{"type": "bound_layer", "start": "1.3 m", "end": "1.5 m"}],
+            },
+            "components[0]",
+            "no rail seat",
+        ),
+        ({"sections": [{"type": "floating", "length": "6 m"}]}, "sections[0]", "floating"),
+        ({"sections": [ballasted(padd={"stiffness": 1})]}, "sections[0].padd", "unknown field"),
+        ({"sections": [ballasted()], "rail": "61E9"}, "rail", "unknown rail"),
+        (
+            {
+                "sections": [ballasted()],
+                "components": [
+                    {"type": "auxiliary_rail", "start": 0, "end": 6, "fastening": "nope"}
+                ],
+            },
+            "components[0].fastening",
+            "unknown fastening",
+        ),
+        (
+            {
+                "sections": [slab()],
+                "components": [
+                    {
+                        "type": "under_sleeper_pad",
+                        "start": 0,
+                        "end": 6.5,
+                        "bedding_modulus": "0.1 N/mm^3",
+                    }
+                ],
+            },
+            "components[0]",
+            "ballastless",
+        ),
+        (
+            {"sections": [ballasted(ballast={"angle": 35})]},
+            "sections[0].ballast.angle",
+            "less than",
+        ),
+    ],
+)
 def test_bad_input_names_the_field(data, field, words):
     msg = error_of(data)
     assert field in msg
@@ -64,13 +112,22 @@ def test_bad_input_names_the_field(data, field, words):
 # --- property-based ------------------------------------------------------------------
 
 section_st = st.one_of(
-    st.builds(lambda n, k: ballasted(length=f"{0.6 * n} m", pad=f"{k} kN/mm"),
-              st.integers(1, 40), st.floats(10, 200)),
+    st.builds(
+        lambda n, k: ballasted(length=f"{0.6 * n} m", pad=f"{k} kN/mm"),
+        st.integers(1, 40),
+        st.floats(10, 200),
+    ),
     st.builds(lambda n: slab(length=f"{0.65 * n} m"), st.integers(1, 40)),
-    st.builds(lambda n, k: {"type": "spring", "length": f"{0.6 * n} m",
-                            "pad": {"stiffness": "65 kN/mm"},
-                            "support": {"stiffness": f"{k} kN/mm"}},
-              st.integers(1, 40), st.floats(5, 500)),
+    st.builds(
+        lambda n, k: {
+            "type": "spring",
+            "length": f"{0.6 * n} m",
+            "pad": {"stiffness": "65 kN/mm"},
+            "support": {"stiffness": f"{k} kN/mm"},
+        },
+        st.integers(1, 40),
+        st.floats(5, 500),
+    ),
 )
 
 
@@ -86,11 +143,17 @@ def valid_designs(draw):
         b = draw(st.floats(a + 1.5, total)) if a + 1.5 < total else None
         if b is None:
             continue
-        comps.append(draw(st.sampled_from([
-            {"type": "gap", "start": a, "end": b, "size": "0.5 mm"},
-            {"type": "glued_ballast", "start": a, "end": b},
-            {"type": "auxiliary_rail", "start": a, "end": b},
-        ])))
+        comps.append(
+            draw(
+                st.sampled_from(
+                    [
+                        {"type": "gap", "start": a, "end": b, "size": "0.5 mm"},
+                        {"type": "glued_ballast", "start": a, "end": b},
+                        {"type": "auxiliary_rail", "start": a, "end": b},
+                    ]
+                )
+            )
+        )
     return {"sections": secs, "components": comps}
 
 
@@ -117,8 +180,10 @@ def test_random_invalid_section_values_are_named(field, value):
 
 
 @settings(max_examples=40, deadline=None)
-@given(field=st.sampled_from(["stiffness", "damping"]),
-       value=st.sampled_from(["1 m", "abc", -5.0, "-1 kN/mm", [1, 2], {"a": 1}]))
+@given(
+    field=st.sampled_from(["stiffness", "damping"]),
+    value=st.sampled_from(["1 m", "abc", -5.0, "-1 kN/mm", [1, 2], {"a": 1}]),
+)
 def test_random_invalid_pad_values_are_named(field, value):
     pad = {"stiffness": "65 kN/mm", field: value}
     msg = error_of({"sections": [{"type": "ballasted", "length": "6 m", "pad": pad}]})

@@ -6,8 +6,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from tracktransition.settlement.laws import (
-    LoadHistogram, VarandasParameters, demharter_settlement, generalized_harmonic,
-    hettler_dietrich_settlement, sato_dahlberg_rate,
+    LoadHistogram,
+    VarandasParameters,
+    demharter_settlement,
+    generalized_harmonic,
+    hettler_dietrich_settlement,
+    sato_dahlberg_rate,
 )
 
 PAR = VarandasParameters(gamma=5e-3)
@@ -28,8 +32,10 @@ def test_partial_sums_match_the_series():
 
 
 @settings(max_examples=30, deadline=None)
-@given(st.lists(st.tuples(st.floats(5e3, 150e3), st.integers(1, 200_000)), min_size=1,
-                max_size=6), st.randoms())
+@given(
+    st.lists(st.tuples(st.floats(5e3, 150e3), st.integers(1, 200_000)), min_size=1, max_size=6),
+    st.randoms(),
+)
 def test_final_settlement_does_not_depend_on_the_order(blocks, rnd):
     a, b = LoadHistogram(PAR), LoadHistogram(PAR)
     for f, n in blocks:

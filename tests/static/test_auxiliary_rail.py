@@ -5,9 +5,9 @@ from dataclasses import replace
 import numpy as np
 
 from tracktransition.inputs import load_design
-from tracktransition.track.components import AuxiliaryRail
 from tracktransition.static import loaded_equilibrium, track_stiffness
 from tracktransition.track.assembly import build_track
+from tracktransition.track.components import AuxiliaryRail
 
 
 def test_auxiliary_rail_barely_changes_the_track_stiffness(standard_system):

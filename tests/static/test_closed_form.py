@@ -7,13 +7,16 @@ import numpy as np
 import pytest
 
 from tracktransition.model.design import Design, Pad, Sleeper, SpringSupport
-from tracktransition.track.components import PrescribedGap
-from tracktransition.track.sections import BallastedSection, SpringSection
 from tracktransition.static import (
-    StaticConvergenceError, loaded_equilibrium, self_weight_equilibrium, solve_static,
+    StaticConvergenceError,
+    loaded_equilibrium,
+    self_weight_equilibrium,
+    solve_static,
     track_stiffness,
 )
 from tracktransition.track.assembly import ModelOptions, build_track
+from tracktransition.track.components import PrescribedGap
+from tracktransition.track.sections import BallastedSection, SpringSection
 
 
 def hetenyi(x, p, k, ei):
@@ -24,12 +27,16 @@ def hetenyi(x, p, k, ei):
 
 
 def test_densely_supported_rail_matches_hetenyi():
-    a, k_found = 0.05, 50e6                      # spacing [m], foundation modulus [N/m^2]
+    a, k_found = 0.05, 50e6  # spacing [m], foundation modulus [N/m^2]
     # Heavy sleepers preload the tensionless supports, so that none lifts off where the
     # beam rises (x > 3 pi / 4 beta): Hetenyi's foundation takes tension.
-    sec = SpringSection(pad=Pad(1e11), length=40.0, seat_spacing=a,
-                        support=SpringSupport(stiffness=k_found * a),
-                        sleeper=Sleeper(mass=500.0))
+    sec = SpringSection(
+        pad=Pad(1e11),
+        length=40.0,
+        seat_spacing=a,
+        support=SpringSupport(stiffness=k_found * a),
+        sleeper=Sleeper(mass=500.0),
+    )
     d = Design(sections=[sec], boundary_seats=0)
     system = build_track(d, ModelOptions(elements_per_bay=1))
     lay = system.layout
@@ -68,8 +75,9 @@ def test_mirrored_design_gives_mirrored_stiffness():
     a = BallastedSection(pad=Pad(65e6), length=12.0, name="a")
     b = BallastedSection(pad=Pad(27e6), length=12.0, name="b")
     r1 = track_stiffness(build_track(Design(sections=[a, b])))
-    r2 = track_stiffness(build_track(Design(sections=[replace(b, length=11.4),
-                                                      replace(a, length=12.6)])))
+    r2 = track_stiffness(
+        build_track(Design(sections=[replace(b, length=11.4), replace(a, length=12.6)]))
+    )
     assert np.allclose(r1.deflection, r2.deflection[::-1], rtol=1e-9)
 
 
@@ -125,9 +133,12 @@ def test_gaps_case_converges_within_a_bounded_number_of_iterations():
 
 
 def test_unsupported_track_is_a_clear_error():
-    d = Design(sections=[BallastedSection(pad=Pad(65e6), length=6.0)], boundary_seats=0,
-               components=[PrescribedGap(start=0.0, end=6.0, size=0.05)])
-    with pytest.raises(StaticConvergenceError, match="no support|singular|converge"):
+    d = Design(
+        sections=[BallastedSection(pad=Pad(65e6), length=6.0)],
+        boundary_seats=0,
+        components=[PrescribedGap(start=0.0, end=6.0, size=0.05)],
+    )
+    with pytest.raises(StaticConvergenceError, match=r"no support|singular|converge"):
         self_weight_equilibrium(build_track(d))
 
 

@@ -5,7 +5,10 @@ import pytest
 
 from tracktransition.inputs import load_design, load_vehicle
 from tracktransition.studies.minimum_length import (
-    din_en_16432_2_length, dynamic_factor_for_length, minimum_length, ramp_profile,
+    din_en_16432_2_length,
+    dynamic_factor_for_length,
+    minimum_length,
+    ramp_profile,
     ramp_settlement,
 )
 from tracktransition.track.layout import resolve_layout

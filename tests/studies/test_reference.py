@@ -34,11 +34,22 @@ def _same_shape(values: dict, sources: dict):
 def test_summary_keys_match_our_summaries():
     from tracktransition.studies.runner import SUMMARY_COLUMNS
 
-    used = {q for d in (*ref.SHORT_TERM.values(), *ref.LONG_TERM.values(),
-                        *ref.SCENARIOS.values()) for q in d}
-    ours = {"dynamic_factor_percent", "cv_percent", "dynamic_loss_factor_percent",
-            "max_wrc_force_kN", "min_wrc_force_kN", "max_sr_mm", "max_gap_mm",
-            "max_settlement_mm", "SR_lim_exceeded_at_axle_loads"}
+    used = {
+        q
+        for d in (*ref.SHORT_TERM.values(), *ref.LONG_TERM.values(), *ref.SCENARIOS.values())
+        for q in d
+    }
+    ours = {
+        "dynamic_factor_percent",
+        "cv_percent",
+        "dynamic_loss_factor_percent",
+        "max_wrc_force_kN",
+        "min_wrc_force_kN",
+        "max_sr_mm",
+        "max_gap_mm",
+        "max_settlement_mm",
+        "SR_lim_exceeded_at_axle_loads",
+    }
     assert ours <= set(SUMMARY_COLUMNS)
     assert ours <= used
 
@@ -52,8 +63,13 @@ def test_short_term():
         assert design in DESIGNS and design in ("standard", "no-intervention")
         _positive_finite(values)
     _same_shape(ref.SHORT_TERM, ref.SHORT_TERM_SOURCES)
-    _positive_finite({"no_intervention": ref.NO_INTERVENTION_DYNAMIC_FACTOR_PERCENT,
-                      **ref.LIU_2015_DYNAMIC_FACTOR_PERCENT, **ref.STANDARD_STATIC_5_3})
+    _positive_finite(
+        {
+            "no_intervention": ref.NO_INTERVENTION_DYNAMIC_FACTOR_PERCENT,
+            **ref.LIU_2015_DYNAMIC_FACTOR_PERCENT,
+            **ref.STANDARD_STATIC_5_3,
+        }
+    )
 
 
 def test_long_term():
@@ -75,8 +91,7 @@ def test_long_term():
 def test_tables_6_11_6_12_agree_with_long_term(table, direction):
     assert set(table) == {"benchmark", "L123_U2"}
     for design, values in table.items():
-        assert values.keys() == {"dynamic_factor_percent", "cv_percent", "max_sr_mm",
-                                 "max_gap_mm"}
+        assert values.keys() == {"dynamic_factor_percent", "cv_percent", "max_sr_mm", "max_gap_mm"}
         _positive_finite(values)
         for q, v in values.items():
             assert ref.LONG_TERM[(design, direction)][q] == v

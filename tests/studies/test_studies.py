@@ -11,14 +11,22 @@ from tracktransition.io.study_files import gather
 from tracktransition.studies.runner import run_case, run_study
 from tracktransition.studies.spec import StudyError, expand, load_study
 
-SMALL = {"name": "small", "kind": "pass", "designs": ["standard"], "vehicles": ["P"],
-         "speeds": [300, 160], "directions": ["B"]}
+SMALL = {
+    "name": "small",
+    "kind": "pass",
+    "designs": ["standard"],
+    "vehicles": ["P"],
+    "speeds": [300, 160],
+    "directions": ["B"],
+}
 
 
 def test_product_of_lists_and_parameters():
-    st = dict(SMALL, directions=["B", "S"],
-              parameters={"design.sections.ballasted track.pad.stiffness": ["60 kN/mm",
-                                                                             "70 kN/mm"]})
+    st = dict(
+        SMALL,
+        directions=["B", "S"],
+        parameters={"design.sections.ballasted track.pad.stiffness": ["60 kN/mm", "70 kN/mm"]},
+    )
     cases = expand(st)
     assert len(cases) == 2 * 2 * 2
     assert len({c.key for c in cases}) == 8
@@ -26,9 +34,14 @@ def test_product_of_lists_and_parameters():
 
 
 def test_minimum_length_cases_per_ramp_and_depth():
-    st = {"name": "m", "kind": "minimum-length", "designs": ["ideal-transition"],
-          "speeds": [300], "settlement_differences": ["5 mm", "10 mm"],
-          "ramps": ["ballast", "rail"]}
+    st = {
+        "name": "m",
+        "kind": "minimum-length",
+        "designs": ["ideal-transition"],
+        "speeds": [300],
+        "settlement_differences": ["5 mm", "10 mm"],
+        "ramps": ["ballast", "rail"],
+    }
     cases = expand(st)
     assert [dict(c.extra)["ramp"] for c in cases] == ["ballast", "ballast", "rail", "rail"]
     assert cases[2].name.endswith("[dH=5 mm] [rail ramp]")
@@ -36,7 +49,7 @@ def test_minimum_length_cases_per_ramp_and_depth():
 
 
 def test_subsection_length_moves_the_components():
-    c = expand(load_study("transition-length"))[0]       # x = 3 m
+    c = expand(load_study("transition-length"))[0]  # x = 3 m
     lengths = {s.name: s.length for s in c.design.sections}
     assert lengths["subsection 1"] == lengths["subsection 3"] == 3.0
     aux = next(x for x in c.design.components if x.type == "auxiliary_rail")
@@ -44,17 +57,20 @@ def test_subsection_length_moves_the_components():
     assert (aux.start, aux.end) == (51.0, 65.0)
 
 
-@pytest.mark.parametrize("change, words", [
-    ({"parameters": {"design.sections.nope.length": ["3 m"]}}, "no single entry named 'nope'"),
-    ({"parameters": {"settlement.gama": [1]}}, "unknown settlement option 'gama'"),
-    ({"parameters": {"wheel.x": [1]}}, "a path starts with"),
-    ({"designs": ["nowhere"]}, "unknown design 'nowhere'"),
-    ({"speeds": []}, "speeds: empty"),
-    ({"kind": "forever"}, "kind: must be one of"),
-    ({"directions": ["N"]}, "directions: 'N'"),
-    ({"kind": "minimum-length", "ramps": ["sleeper"]}, "ramps: 'sleeper' is not one of"),
-    ({"kind": "minimum-length", "ramps": []}, "ramps: expected a non-empty list"),
-])
+@pytest.mark.parametrize(
+    "change, words",
+    [
+        ({"parameters": {"design.sections.nope.length": ["3 m"]}}, "no single entry named 'nope'"),
+        ({"parameters": {"settlement.gama": [1]}}, "unknown settlement option 'gama'"),
+        ({"parameters": {"wheel.x": [1]}}, "a path starts with"),
+        ({"designs": ["nowhere"]}, "unknown design 'nowhere'"),
+        ({"speeds": []}, "speeds: empty"),
+        ({"kind": "forever"}, "kind: must be one of"),
+        ({"directions": ["N"]}, "directions: 'N'"),
+        ({"kind": "minimum-length", "ramps": ["sleeper"]}, "ramps: 'sleeper' is not one of"),
+        ({"kind": "minimum-length", "ramps": []}, "ramps: expected a non-empty list"),
+    ],
+)
 def test_bad_studies_name_the_field(change, words):
     with pytest.raises(StudyError, match=words):
         expand(dict(SMALL, **change))
@@ -71,7 +87,7 @@ def test_finished_cases_are_reused_and_failures_recorded(tmp_path, monkeypatch):
     calls = []
     monkeypatch.setattr(runner, "run_case", lambda c: calls.append(c.name) or run_case(c))
     again = run_study(cases, tmp_path, serial=True)
-    assert calls == [cases[1].name]            # only the failed case is computed again
+    assert calls == [cases[1].name]  # only the failed case is computed again
     assert again[0] == recs[0]
     ds = gather(again, tmp_path, st)
     assert ds.sizes["case"] == 2 and ds["error"].values[0] == ""
@@ -89,8 +105,9 @@ def test_unreachable_scheduler_writes_nothing(tmp_path):
 def cluster():
     from distributed import LocalCluster
 
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                      dashboard_address=None, silence_logs=50) as c:
+    with LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=50
+    ) as c:
         yield c
 
 
@@ -106,22 +123,30 @@ def test_distributed_equals_serial(tmp_path, cluster):
 def test_a_killed_worker_does_not_stop_the_study(tmp_path, cluster):
     from distributed import Client
 
-    st = {"name": "lt", "kind": "longterm", "designs": ["scenario-2"], "vehicles": ["P"],
-          "speeds": [300], "directions": ["S"], "traffic": 1.5e4,
-          "parameters": {"settlement.delta_s": ["0.2 mm", "0.25 mm", "0.3 mm", "0.35 mm"]}}
+    st = {
+        "name": "lt",
+        "kind": "longterm",
+        "designs": ["scenario-2"],
+        "vehicles": ["P"],
+        "speeds": [300],
+        "directions": ["S"],
+        "traffic": 1.5e4,
+        "parameters": {"settlement.delta_s": ["0.2 mm", "0.25 mm", "0.3 mm", "0.35 mm"]},
+    }
     cases = expand(st)
     with Client(cluster.scheduler_address) as client:
         pids = list(client.run(os.getpid).values())
 
     killed = []
 
-    def kill_on_first_result(rec):      # both workers are busy with the next cases then
+    def kill_on_first_result(rec):  # both workers are busy with the next cases then
         if not killed:
             os.kill(pids[0], signal.SIGKILL)
             killed.append(rec["name"])
 
-    recs = run_study(cases, tmp_path, scheduler=cluster.scheduler_address,
-                     progress=kill_on_first_result)
+    recs = run_study(
+        cases, tmp_path, scheduler=cluster.scheduler_address, progress=kill_on_first_result
+    )
     with Client(cluster.scheduler_address) as client:
         assert pids[0] not in client.run(os.getpid).values()
     assert all(r["error"] is None for r in recs), [r["error"] for r in recs]
@@ -136,10 +161,17 @@ def test_a_killed_worker_does_not_stop_the_study(tmp_path, cluster):
 def test_report_of_a_study(tmp_path):
     from tracktransition.report import write_report
 
-    st = {"name": "lt", "kind": "longterm", "designs": ["scenario-2"], "vehicles": ["P"],
-          "speeds": [300], "directions": ["S"], "traffic": 3e3}
+    st = {
+        "name": "lt",
+        "kind": "longterm",
+        "designs": ["scenario-2"],
+        "vehicles": ["P"],
+        "speeds": [300],
+        "directions": ["S"],
+        "traffic": 3e3,
+    }
     recs = run_study(expand(st), tmp_path, serial=True)
     gather(recs, tmp_path, st)
     page = write_report(tmp_path).read_text()
-    assert page.count("data:image/png;base64,") == 4      # settlement, gap, SR, DF histories
+    assert page.count("data:image/png;base64,") == 4  # settlement, gap, SR, DF histories
     assert "P-300-S-scenario-2" in page and "<script" not in page

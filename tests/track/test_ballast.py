@@ -3,7 +3,10 @@ import math
 import pytest
 
 from tracktransition.track.ballast import (
-    series, zhai_ballast_mass, zhai_ballast_stiffness, zhai_overlap_height,
+    series,
+    zhai_ballast_mass,
+    zhai_ballast_stiffness,
+    zhai_overlap_height,
     zhai_subgrade_stiffness,
 )
 
@@ -12,7 +15,8 @@ A = math.radians(35.0)
 
 def test_overlap_height_eq29():
     assert zhai_overlap_height(0.6, 0.285, 0.35, A) == pytest.approx(
-        0.35 - 0.315 / (2 * math.tan(A)), rel=1e-12)
+        0.35 - 0.315 / (2 * math.tan(A)), rel=1e-12
+    )
 
 
 def test_mass_is_bounded_by_the_ballast_prism_under_one_bay():
@@ -40,7 +44,8 @@ def test_stiffness_eq31_is_series_of_eq32_eq33():
 
 def test_subgrade_eq34():
     assert zhai_subgrade_stiffness(0.6, 1.04, 0.35, A, 1e8) == pytest.approx(
-        0.6 * (1.04 + 0.7 * math.tan(A)) * 1e8, rel=1e-12)
+        0.6 * (1.04 + 0.7 * math.tan(A)) * 1e8, rel=1e-12
+    )
 
 
 def test_series():

@@ -7,26 +7,40 @@ import pytest
 
 from tracktransition.inputs import InputError, design_from_dict
 from tracktransition.io.files import design_to_toml
-from tracktransition.track.components import SubgradeSupport
 from tracktransition.static import track_stiffness
 from tracktransition.track.assembly import build_track
 from tracktransition.track.ballast import series, zhai_subgrade_stiffness
+from tracktransition.track.components import SubgradeSupport
 from tracktransition.track.layout import resolve_layout
 
 
 def design(components=(), bedding="0.1 N/mm^3", boundary_seats=10):
-    return design_from_dict({
-        "name": "subgrade-test", "boundary_seats": boundary_seats,
-        "sections": [
-            {"type": "ballasted", "length": "18 m", "pad": {"stiffness": "65 kN/mm"},
-             "subgrade": {"bedding_modulus": bedding}},
-            {"type": "ballastless", "length": "6.5 m", "pad": {"stiffness": "22.5 kN/mm"}},
-        ],
-        "components": list(components)})
+    return design_from_dict(
+        {
+            "name": "subgrade-test",
+            "boundary_seats": boundary_seats,
+            "sections": [
+                {
+                    "type": "ballasted",
+                    "length": "18 m",
+                    "pad": {"stiffness": "65 kN/mm"},
+                    "subgrade": {"bedding_modulus": bedding},
+                },
+                {"type": "ballastless", "length": "6.5 m", "pad": {"stiffness": "22.5 kN/mm"}},
+            ],
+            "components": list(components),
+        }
+    )
 
 
-PATCH = {"type": "subgrade", "name": "soft patch", "start": "5.7 m", "end": "9.3 m",
-         "bedding_modulus": "0.04 N/mm^3", "damping": "20 kN*s/m"}
+PATCH = {
+    "type": "subgrade",
+    "name": "soft patch",
+    "start": "5.7 m",
+    "end": "9.3 m",
+    "bedding_modulus": "0.04 N/mm^3",
+    "damping": "20 kN*s/m",
+}
 
 
 def area(lay, i):
@@ -57,8 +71,7 @@ def test_component_leaves_slab_seats_alone():
 
 
 def test_under_ballast_mat_stays_in_series_whatever_the_order():
-    mat = {"type": "under_ballast_mat", "start": 0, "end": "18 m",
-           "bedding_modulus": "0.1 N/mm^3"}
+    mat = {"type": "under_ballast_mat", "start": 0, "end": "18 m", "bedding_modulus": "0.1 N/mm^3"}
     a = resolve_layout(design([mat, PATCH]))
     b = resolve_layout(design([PATCH, mat]))
     assert np.array_equal(a.subgrade_k, b.subgrade_k)
@@ -110,12 +123,15 @@ def test_round_trips_through_toml_with_units():
     assert back.components == no_damping.components and back.components[0].damping is None
 
 
-@pytest.mark.parametrize("change, words", [
-    ({"bedding_modulus": "0 N/mm^3"}, "components[0].bedding_modulus"),
-    ({"bedding_modulus": "0.1 kN/mm"}, "dimension"),
-    ({"start": "6.1 m", "end": "6.5 m"}, "no rail seat"),
-    ({"end": "30 m"}, "outside"),
-])
+@pytest.mark.parametrize(
+    "change, words",
+    [
+        ({"bedding_modulus": "0 N/mm^3"}, "components[0].bedding_modulus"),
+        ({"bedding_modulus": "0.1 kN/mm"}, "dimension"),
+        ({"start": "6.1 m", "end": "6.5 m"}, "no rail seat"),
+        ({"end": "30 m"}, "outside"),
+    ],
+)
 def test_bad_component_names_the_field(change, words):
     with pytest.raises(InputError, match=r"components\[0\]") as e:
         design([PATCH | change])

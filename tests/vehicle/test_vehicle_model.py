@@ -11,7 +11,7 @@ def test_static_wheel_loads_are_statically_determinate(name, load):
     m = build_vehicle(load_vehicle(name))
     assert m.static_wheel_load == pytest.approx(load, abs=100.0)
     # wheels at uneven heights: every wheel still carries the same load
-    uw = np.array([1.0, 1.4, 0.7, 1.1][:m.n_wheels]) * 1e-3
+    uw = np.array([1.0, 1.4, 0.7, 1.1][: m.n_wheels]) * 1e-3
     u, p = vehicle_static_state(m, uw)
     assert p == pytest.approx(np.full(m.n_wheels, m.static_wheel_load), rel=1e-9)
     assert m.B @ u == pytest.approx(uw, abs=1e-12)

@@ -5,13 +5,25 @@ Pipeline: design + measured deflection per seat --calibrate--> CalibrationResult
 accepts.
 """
 
-from .apply import calibrated_design  # noqa: F401
-from .forward import MovingLoadDeflection, moving_load_deflection  # noqa: F401
-from .identify import (  # noqa: F401
-    DEFAULT_BOUNDS, DEFAULT_REGULARIZATION, CalibrationResult, calibrate, hanging_suspected,
+from .apply import calibrated_design
+from .forward import MovingLoadDeflection, moving_load_deflection
+from .identify import (
+    DEFAULT_BOUNDS,
+    DEFAULT_REGULARIZATION,
+    CalibrationResult,
+    calibrate,
+    hanging_suspected,
 )
-from .schemes import METHODS  # noqa: F401
+from .schemes import METHODS
 
-__all__ = ["calibrate", "calibrated_design", "CalibrationResult", "hanging_suspected",
-           "moving_load_deflection", "MovingLoadDeflection", "METHODS", "DEFAULT_BOUNDS",
-           "DEFAULT_REGULARIZATION"]
+__all__ = [
+    "calibrate",
+    "calibrated_design",
+    "CalibrationResult",
+    "hanging_suspected",
+    "moving_load_deflection",
+    "MovingLoadDeflection",
+    "METHODS",
+    "DEFAULT_BOUNDS",
+    "DEFAULT_REGULARIZATION",
+]

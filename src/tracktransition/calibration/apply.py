@@ -23,16 +23,17 @@ def _runs(seats: np.ndarray, values: np.ndarray):
             start = k
 
 
-def calibrated_design(design: Design, result: CalibrationResult,
-                      significant_digits: int | None = None) -> Design:
+def calibrated_design(
+    design: Design, result: CalibrationResult, significant_digits: int | None = None
+) -> Design:
     """The design with the identified bedding moduli as ``subgrade`` components.
 
     One component per run of consecutive calibrated seats with equal modulus (all
     seats unless ``significant_digits`` rounds the moduli first), each reaching half
     way to the neighbouring seats but not beyond its section, appended after the
     existing components so that it wins over the section's subgrade and any bound
-    layer (an under-ballast mat stays in series). Earlier ``subgrade`` components whose ballasted seats are all
-    recalibrated are dropped.
+    layer (an under-ballast mat stays in series). Earlier ``subgrade`` components whose
+    ballasted seats are all recalibrated are dropped.
 
     Parameters
     ----------
@@ -66,17 +67,28 @@ def calibrated_design(design: Design, result: CalibrationResult,
         end = 0.5 * (lay.x[ib] + lay.x[ib + 1]) if ib + 1 < lay.n else lay.x[ib]
         start, end = max(lo, start), min(hi, end)
         label = f"seat {seats[a]}" if a == b else f"seats {seats[a]}-{seats[b]}"
-        new.append(SubgradeSupport(start=start, end=end, bedding_modulus=float(values[a]),
-                                   name=f"calibrated subgrade, {label}"))
-    done = set(int(s) for s in seats)
-    keep = [c for c in design.components
-            if not (isinstance(c, SubgradeSupport) and _covered(lay, c, done))]
+        new.append(
+            SubgradeSupport(
+                start=start,
+                end=end,
+                bedding_modulus=float(values[a]),
+                name=f"calibrated subgrade, {label}",
+            )
+        )
+    done = {int(s) for s in seats}
+    keep = [
+        c
+        for c in design.components
+        if not (isinstance(c, SubgradeSupport) and _covered(lay, c, done))
+    ]
     text = f"subgrade calibrated from measured deflections (§3.4, {result.method})"
     return dataclasses.replace(
-        design, components=keep + new,
-        description=f"{design.description}; {text}" if design.description else text)
+        design,
+        components=keep + new,
+        description=f"{design.description}; {text}" if design.description else text,
+    )
 
 
 def _covered(lay, c: SubgradeSupport, seats: set[int]) -> bool:
     m = in_range(lay.x, c.start, c.end) & lay.in_design & lay.has_ballast
-    return set(int(n) for n in lay.number[m]) <= seats
+    return {int(n) for n in lay.number[m]} <= seats

@@ -30,12 +30,12 @@ class MovingLoadDeflection:
     Shapes: m loaded seats, q parameter seats.
     """
 
-    load: float              #: wheel load [N]
-    index: np.ndarray        #: loaded seats, array indices (m,)
-    params: np.ndarray       #: parameter seats, array indices (q,)
-    deflection: np.ndarray   #: s_F - s_0 at the loaded seat (m,) [m]
-    jacobian: np.ndarray     #: d deflection_i / d ln E_f,j (m, q) [m]
-    newton_cases: int        #: load cases that changed a contact state and needed Newton [-]
+    load: float  #: wheel load [N]
+    index: np.ndarray  #: loaded seats, array indices (m,)
+    params: np.ndarray  #: parameter seats, array indices (q,)
+    deflection: np.ndarray  #: s_F - s_0 at the loaded seat (m,) [m]
+    jacobian: np.ndarray  #: d deflection_i / d ln E_f,j (m, q) [m]
+    newton_cases: int  #: load cases that changed a contact state and needed Newton [-]
 
     @property
     def sensitivity(self) -> np.ndarray:
@@ -53,8 +53,9 @@ def _states(system: TrackSystem, U: np.ndarray, gap: np.ndarray):
     return closed, segs
 
 
-def moving_load_deflection(system: TrackSystem, index: np.ndarray, load: float,
-                           params: np.ndarray | None = None) -> MovingLoadDeflection:
+def moving_load_deflection(
+    system: TrackSystem, index: np.ndarray, load: float, params: np.ndarray | None = None
+) -> MovingLoadDeflection:
     """Rail deflection s_F - s_0 at each seat of ``index`` with ``load`` over it.
 
     Parameters
@@ -95,8 +96,9 @@ def moving_load_deflection(system: TrackSystem, index: np.ndarray, load: float,
         F[:, c] = system.rail_load(system.layout.x[i], load)
     dU = lu.solve(F)
     active, segs = _states(system, base.u[:, None] + dU, base.gap_input)
-    changed = np.flatnonzero(~((active == active0[:, None]).all(0)
-                               & (segs == segs0[:, None]).all(0)))
+    changed = np.flatnonzero(
+        ~((active == active0[:, None]).all(0) & (segs == segs0[:, None]).all(0))
+    )
     for c in changed:
         st = loaded_equilibrium(system, base, [(system.layout.x[index[c]], load)], cache=cache)
         dU[:, c] = st.u - base.u
@@ -104,7 +106,13 @@ def moving_load_deflection(system: TrackSystem, index: np.ndarray, load: float,
     lay = system.layout
     k = lay.subgrade_k[params]
     dk = k**2 / (lay.subgrade_area[params] * lay.support_bedding[params])
-    du_b = dU[system.ballast_dof[params]].T            # (m, q)
-    jac = -du_b**2 / load * dk[None, :]
-    return MovingLoadDeflection(load=float(load), index=index, params=params, deflection=w,
-                                jacobian=jac, newton_cases=len(changed))
+    du_b = dU[system.ballast_dof[params]].T  # (m, q)
+    jac = -(du_b**2) / load * dk[None, :]
+    return MovingLoadDeflection(
+        load=float(load),
+        index=index,
+        params=params,
+        deflection=w,
+        jacobian=jac,
+        newton_cases=len(changed),
+    )

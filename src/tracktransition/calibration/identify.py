@@ -29,8 +29,13 @@ from ..track.layout import SeatLayout, in_range, resolve_layout, with_subgrade_b
 from .forward import moving_load_deflection
 from .schemes import METHODS, Problem
 
-__all__ = ["CalibrationResult", "calibrate", "hanging_suspected", "DEFAULT_REGULARIZATION",
-           "DEFAULT_BOUNDS"]
+__all__ = [
+    "CalibrationResult",
+    "calibrate",
+    "hanging_suspected",
+    "DEFAULT_REGULARIZATION",
+    "DEFAULT_BOUNDS",
+]
 
 log = logging.getLogger(__name__)
 
@@ -56,21 +61,21 @@ class CalibrationResult:
     """
 
     method: str
-    wheel_load: float            #: [N]
-    seats: np.ndarray            #: seat numbers (1 = first seat of the design) [-]
-    x: np.ndarray                #: seat positions [m]
+    wheel_load: float  #: [N]
+    seats: np.ndarray  #: seat numbers (1 = first seat of the design) [-]
+    x: np.ndarray  #: seat positions [m]
     bedding_modulus: np.ndarray  #: identified E_f [N/m^3]
-    calibrated: np.ndarray       #: True where E_f was identified (ballasted seats)
-    measured: np.ndarray         #: measured deflection s_F - s_0 [m]
-    computed: np.ndarray         #: computed deflection with the identified moduli [m]
-    sensitivity: np.ndarray      #: -d ln s_i / d ln E_f,i at the result [-]
+    calibrated: np.ndarray  #: True where E_f was identified (ballasted seats)
+    measured: np.ndarray  #: measured deflection s_F - s_0 [m]
+    computed: np.ndarray  #: computed deflection with the identified moduli [m]
+    sensitivity: np.ndarray  #: -d ln s_i / d ln E_f,i at the result [-]
     hanging_suspected: np.ndarray  #: True where E_f is far below the neighbours' [-]
-    at_lower_bound: np.ndarray   #: True where E_f sits at the lower bound [-]
-    residual_rms: float          #: RMS of computed - measured [m]
-    iterations: int              #: model evaluations [-]
+    at_lower_bound: np.ndarray  #: True where E_f sits at the lower bound [-]
+    residual_rms: float  #: RMS of computed - measured [m]
+    iterations: int  #: model evaluations [-]
     converged: bool
-    history: np.ndarray          #: RMS residual per model evaluation [m]
-    regularization: float        #: weight of the neighbour term used [-]
+    history: np.ndarray  #: RMS residual per model evaluation [m]
+    regularization: float  #: weight of the neighbour term used [-]
     bounds: tuple[float, float]  #: bounds of E_f [N/m^3]
     message: str
 
@@ -84,8 +89,7 @@ def _measured_index(layout: SeatLayout, measured, by: str | None, x_tol: float) 
     """Array indices of the measured seats; ValueError naming a seat off the track."""
     m = np.asarray(measured)
     if m.ndim != 1:
-        raise ValueError("measured: expected a one-dimensional array of seat numbers or "
-                         "positions")
+        raise ValueError("measured: expected a one-dimensional array of seat numbers or positions")
     if by is None:
         by = "seat" if np.issubdtype(m.dtype, np.integer) else "x"
     if by == "seat":
@@ -103,7 +107,8 @@ def _measured_index(layout: SeatLayout, measured, by: str | None, x_tol: float) 
         if not np.isfinite(xv) or abs(xs[j] - xv) > x_tol:
             raise ValueError(
                 f"measured: no rail seat of the design track [{xs[0]:g}, {xs[-1]:g}] m at "
-                f"x = {xv:g} m (nearest: seat {layout.number[first + j]} at {xs[j]:g} m)")
+                f"x = {xv:g} m (nearest: seat {layout.number[first + j]} at {xs[j]:g} m)"
+            )
         out[k] = first + j
     return out
 
@@ -113,19 +118,23 @@ def _check_inputs(layout: SeatLayout, idx: np.ndarray, deflection, wheel_load: f
     if not (np.isfinite(wheel_load) and wheel_load > 0):
         raise ValueError(f"wheel_load: must be a positive force [N], got {wheel_load!r}")
     if w.shape != idx.shape:
-        raise ValueError(f"deflection: expected {idx.size} values (one per measured seat), "
-                         f"got {w.size}")
+        raise ValueError(
+            f"deflection: expected {idx.size} values (one per measured seat), got {w.size}"
+        )
     seats = layout.number[idx]
     dup = seats[np.flatnonzero(np.diff(np.sort(seats)) == 0)]
     if dup.size:
         raise ValueError(f"measured: rail seat {dup[0]} is given more than once")
     bad = ~(np.isfinite(w) & (w > 0))
     if bad.any():
-        raise ValueError(f"deflection at rail seat {seats[bad][0]}: must be a positive "
-                         f"(downward) deflection [m], got {w[bad][0]!r}")
+        raise ValueError(
+            f"deflection at rail seat {seats[bad][0]}: must be a positive "
+            f"(downward) deflection [m], got {w[bad][0]!r}"
+        )
     if not layout.has_ballast[idx].any():
-        raise ValueError("measured: no measured seat is on ballasted track, so there is no "
-                         "subgrade to calibrate")
+        raise ValueError(
+            "measured: no measured seat is on ballasted track, so there is no subgrade to calibrate"
+        )
     return w
 
 
@@ -151,8 +160,13 @@ def _pairs(layout: SeatLayout, params: np.ndarray, group: np.ndarray) -> np.ndar
     return np.stack([i, i + 1], axis=1) if i.size else np.zeros((0, 2), int)
 
 
-def hanging_suspected(seats: np.ndarray, modulus: np.ndarray, calibrated: np.ndarray,
-                      ratio: float = 0.3, window: int = 3) -> np.ndarray:
+def hanging_suspected(
+    seats: np.ndarray,
+    modulus: np.ndarray,
+    calibrated: np.ndarray,
+    ratio: float = 0.3,
+    window: int = 3,
+) -> np.ndarray:
     """Seats whose modulus is far below their neighbours' (a hanging sleeper, §3.4.1).
 
     Parameters
@@ -187,15 +201,24 @@ def _neighbour_reference(seats, modulus, calibrated, window: int) -> np.ndarray:
     return out
 
 
-def calibrate(design: Design, measured, deflection, wheel_load: float,
-              method: Literal["fixed-point", "fixed-point-row-sum",
-                              "least-squares"] = "fixed-point", *,
-              by: Literal["seat", "x"] | None = None, regularization: float | None = None,
-              max_iter: int = 100, tol: float = 1e-4,
-              bounds: tuple[float, float] = DEFAULT_BOUNDS, hanging_ratio: float = 0.3,
-              hanging_window: int = 3, max_rounds: int = 4,
-              x_tol: float = 0.01,
-              options: ModelOptions = ModelOptions()) -> CalibrationResult:
+def calibrate(
+    design: Design,
+    measured,
+    deflection,
+    wheel_load: float,
+    method: Literal["fixed-point", "fixed-point-row-sum", "least-squares"] = "fixed-point",
+    *,
+    by: Literal["seat", "x"] | None = None,
+    regularization: float | None = None,
+    max_iter: int = 100,
+    tol: float = 1e-4,
+    bounds: tuple[float, float] = DEFAULT_BOUNDS,
+    hanging_ratio: float = 0.3,
+    hanging_window: int = 3,
+    max_rounds: int = 4,
+    x_tol: float = 0.01,
+    options: ModelOptions = ModelOptions(),
+) -> CalibrationResult:
     """Identify the subgrade bedding modulus of every measured ballasted rail seat.
 
     Parameters
@@ -281,22 +304,47 @@ def calibrate(design: Design, measured, deflection, wheel_load: float,
 
     def forward(x: np.ndarray):
         lay = with_subgrade_bedding(layout, params, np.exp(x))
-        system = assemble(lay, rail.bending_stiffness, rail.mass_per_length,
-                          (rail.rayleigh_alpha, rail.rayleigh_beta), design.gravity, options)
+        system = assemble(
+            lay,
+            rail.bending_stiffness,
+            rail.mass_per_length,
+            (rail.rayleigh_alpha, rail.rayleigh_beta),
+            design.gravity,
+            options,
+        )
         return moving_load_deflection(system, idx, wheel_load, params)
 
     pairs = _pairs(layout, params, _support_group(design, layout))
-    problem = Problem(forward=forward,
-                      x0=np.clip(np.log(layout.support_bedding[params]), np.log(lo), np.log(hi)),
-                      measured=wm, rows=rows, pairs=pairs, lower=np.log(lo), upper=np.log(hi),
-                      regularization=mu, pair_weights=np.ones(len(pairs)),
-                      max_iter=int(max_iter), tol=tol)
-    res = _with_release(METHODS[method], problem, layout.number[params], hanging_ratio,
-                        hanging_window, max_rounds)
-    log.info("calibration (%s): %s after %d model evaluations", method, res.message,
-             res.iterations)
-    return _result(method, float(wheel_load), layout, idx, rows, wm, res, mu, (lo, hi),
-                   hanging_ratio, hanging_window)
+    problem = Problem(
+        forward=forward,
+        x0=np.clip(np.log(layout.support_bedding[params]), np.log(lo), np.log(hi)),
+        measured=wm,
+        rows=rows,
+        pairs=pairs,
+        lower=np.log(lo),
+        upper=np.log(hi),
+        regularization=mu,
+        pair_weights=np.ones(len(pairs)),
+        max_iter=int(max_iter),
+        tol=tol,
+    )
+    res = _with_release(
+        METHODS[method], problem, layout.number[params], hanging_ratio, hanging_window, max_rounds
+    )
+    log.info("calibration (%s): %s after %d model evaluations", method, res.message, res.iterations)
+    return _result(
+        method,
+        float(wheel_load),
+        layout,
+        idx,
+        rows,
+        wm,
+        res,
+        mu,
+        (lo, hi),
+        hanging_ratio,
+        hanging_window,
+    )
 
 
 def _local_modulus(problem: Problem, res) -> np.ndarray:
@@ -317,8 +365,9 @@ def _robust_scale(r: np.ndarray) -> float:
     return float(1.4826 * np.median(np.abs(r - np.median(r))))
 
 
-def _with_release(scheme, problem: Problem, seats: np.ndarray, ratio: float, window: int,
-                  max_rounds: int):
+def _with_release(
+    scheme, problem: Problem, seats: np.ndarray, ratio: float, window: int, max_rounds: int
+):
     """Run a scheme; free suspected hanging seats from the neighbour term and rerun.
 
     The neighbour term smears a hanging sleeper over its neighbours: the fit lowers a
@@ -341,8 +390,10 @@ def _with_release(scheme, problem: Problem, seats: np.ndarray, ratio: float, win
         local = _local_modulus(problem, res)
         nb_ref = _neighbour_reference(seats, np.exp(res.x), everywhere, window)
         excess = problem.measured[problem.rows] - res.state.deflection[problem.rows]
-        new = released | ((np.exp(local) < RELEASE_FACTOR * ratio * nb_ref)
-                          & (excess > SIGNIFICANCE * _robust_scale(excess)))
+        new = released | (
+            (np.exp(local) < RELEASE_FACTOR * ratio * nb_ref)
+            & (excess > SIGNIFICANCE * _robust_scale(excess))
+        )
         settled = bool((new == released).all())
         if settled or rounds >= max_rounds:
             break
@@ -360,8 +411,13 @@ def _with_release(scheme, problem: Problem, seats: np.ndarray, ratio: float, win
         msg += f"; {int(released.sum())} seat(s) freed from the neighbour term"
     if not settled:
         msg += f"; suspected hanging seats still changing after {rounds} rounds"
-    return replace(res, iterations=total, converged=res.converged and settled,
-                   history=np.concatenate(history), message=msg)
+    return replace(
+        res,
+        iterations=total,
+        converged=res.converged and settled,
+        history=np.concatenate(history),
+        message=msg,
+    )
 
 
 def _result(method, load, layout, idx, rows, wm, res, mu, bounds, ratio, window):
@@ -378,9 +434,22 @@ def _result(method, load, layout, idx, rows, wm, res, mu, bounds, ratio, window)
     hang = hanging_suspected(seats, modulus, calibrated, ratio, window) | low
     computed = res.state.deflection
     return CalibrationResult(
-        method=method, wheel_load=load, seats=seats, x=layout.x[idx], bedding_modulus=modulus,
-        calibrated=calibrated, measured=wm, computed=computed, sensitivity=sens,
-        hanging_suspected=hang, at_lower_bound=low,
-        residual_rms=float(np.sqrt(np.mean((computed - wm) ** 2))), iterations=res.iterations,
-        converged=res.converged, history=res.history, regularization=mu, bounds=bounds,
-        message=res.message)
+        method=method,
+        wheel_load=load,
+        seats=seats,
+        x=layout.x[idx],
+        bedding_modulus=modulus,
+        calibrated=calibrated,
+        measured=wm,
+        computed=computed,
+        sensitivity=sens,
+        hanging_suspected=hang,
+        at_lower_bound=low,
+        residual_rms=float(np.sqrt(np.mean((computed - wm) ** 2))),
+        iterations=res.iterations,
+        converged=res.converged,
+        history=res.history,
+        regularization=mu,
+        bounds=bounds,
+        message=res.message,
+    )

@@ -10,9 +10,9 @@ log-moduli the regulariser ties together.
 from __future__ import annotations
 
 import logging
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import partial
-from typing import Callable
 
 import numpy as np
 from scipy.linalg import solve_banded
@@ -20,8 +20,15 @@ from scipy.optimize import least_squares
 
 from .forward import MovingLoadDeflection
 
-__all__ = ["SchemeResult", "Problem", "fixed_point", "regularised_least_squares", "METHODS",
-           "difference_matrix", "MM"]
+__all__ = [
+    "SchemeResult",
+    "Problem",
+    "fixed_point",
+    "regularised_least_squares",
+    "METHODS",
+    "difference_matrix",
+    "MM",
+]
 
 log = logging.getLogger(__name__)
 
@@ -39,29 +46,29 @@ class Problem:
     """What a scheme needs: the model, the data and the settings."""
 
     forward: Callable[[np.ndarray], MovingLoadDeflection]
-    x0: np.ndarray              #: start, ln E_f [ln(N/m^3)] (q,)
-    measured: np.ndarray        #: all measured deflections [m] (m,)
-    rows: np.ndarray            #: measurement row of each calibrated seat (q,)
-    pairs: np.ndarray           #: (p, 2) neighbouring parameter pairs
-    lower: float                #: ln of the lower bound of E_f
-    upper: float                #: ln of the upper bound of E_f
-    regularization: float       #: weight of the neighbour term [-]
-    pair_weights: np.ndarray    #: relative weight of each neighbour pair (p,) [-]
-    max_iter: int               #: iteration (model evaluation) limit [-]
-    tol: float                  #: convergence tolerance [-]
-    max_step: float = 1.0       #: largest change of ln E_f in one fixed-point step [-]
-    relaxation: float = 1.0     #: fixed point: factor omega on the step, 0 < omega < 2 [-]
+    x0: np.ndarray  #: start, ln E_f [ln(N/m^3)] (q,)
+    measured: np.ndarray  #: all measured deflections [m] (m,)
+    rows: np.ndarray  #: measurement row of each calibrated seat (q,)
+    pairs: np.ndarray  #: (p, 2) neighbouring parameter pairs
+    lower: float  #: ln of the lower bound of E_f
+    upper: float  #: ln of the upper bound of E_f
+    regularization: float  #: weight of the neighbour term [-]
+    pair_weights: np.ndarray  #: relative weight of each neighbour pair (p,) [-]
+    max_iter: int  #: iteration (model evaluation) limit [-]
+    tol: float  #: convergence tolerance [-]
+    max_step: float = 1.0  #: largest change of ln E_f in one fixed-point step [-]
+    relaxation: float = 1.0  #: fixed point: factor omega on the step, 0 < omega < 2 [-]
 
 
 @dataclass(frozen=True)
 class SchemeResult:
     """Identified log-moduli and the work it took."""
 
-    x: np.ndarray               #: ln E_f [ln(N/m^3)]
+    x: np.ndarray  #: ln E_f [ln(N/m^3)]
     state: MovingLoadDeflection  #: the model at x
-    iterations: int             #: model evaluations (fixed point: updates + 1) [-]
+    iterations: int  #: model evaluations (fixed point: updates + 1) [-]
     converged: bool
-    history: np.ndarray         #: RMS deflection residual over all measurements per iteration [m]
+    history: np.ndarray  #: RMS deflection residual over all measurements per iteration [m]
     message: str
 
 
@@ -89,8 +96,8 @@ def _banded(diag: np.ndarray, pairs: np.ndarray, mu: np.ndarray) -> np.ndarray:
     for (i, j), m in zip(pairs, mu):
         ab[1, i] += m
         ab[1, j] += m
-        ab[0, j] -= m       # upper diagonal: A[i, i+1]
-        ab[2, i] -= m       # lower diagonal: A[i+1, i]
+        ab[0, j] -= m  # upper diagonal: A[i, i+1]
+        ab[2, i] -= m  # lower diagonal: A[i+1, i]
     return ab
 
 
@@ -157,16 +164,28 @@ def fixed_point(p: Problem, preconditioner: str = "newton") -> SchemeResult:
         worst = float(np.abs(rho[~held]).max()) if (~held).any() else 0.0
         log.debug("fixed point %d: max |rho| = %.3e, rms = %.3e m", it, worst, history[-1])
         if worst <= p.tol:
-            return SchemeResult(x, st, it, True, np.array(history),
-                                f"converged: max |ln(s/s_tar) - mu L ln E| = {worst:.2e}")
+            return SchemeResult(
+                x,
+                st,
+                it,
+                True,
+                np.array(history),
+                f"converged: max |ln(s/s_tar) - mu L ln E| = {worst:.2e}",
+            )
         if it == p.max_iter:
             break
         step = np.zeros_like(x)
         step[~held] = _STEPS[preconditioner](st.sensitivity[p.rows], p.pairs, mu, rho, held)
         step = np.clip(p.relaxation * step, -p.max_step, p.max_step)
         x = np.clip(x + step, p.lower, p.upper)
-    return SchemeResult(x, st, p.max_iter, False, np.array(history),
-                        f"not converged in {p.max_iter} iterations: max |rho| = {worst:.2e}")
+    return SchemeResult(
+        x,
+        st,
+        p.max_iter,
+        False,
+        np.array(history),
+        f"not converged in {p.max_iter} iterations: max |rho| = {worst:.2e}",
+    )
 
 
 def _newton_step(sens, pairs, mu, rho, held):
@@ -177,7 +196,7 @@ def _newton_step(sens, pairs, mu, rho, held):
     a = a[np.ix_(free, free)]
     try:
         return np.linalg.solve(a, rho[free])
-    except np.linalg.LinAlgError:   # a seat without any sensitivity and no neighbour term
+    except np.linalg.LinAlgError:  # a seat without any sensitivity and no neighbour term
         return np.linalg.lstsq(a, rho[free], rcond=None)[0]
 
 
@@ -213,8 +232,7 @@ def regularised_least_squares(p: Problem) -> SchemeResult:
     of standard deviation sigma, lambda = (sigma / 1 mm)^2 / tau^2 for neighbouring
     log-moduli expected to differ by about tau.
     """
-    d = difference_matrix(p.pairs, len(p.x0)) * np.sqrt(p.regularization
-                                                       * p.pair_weights)[:, None]
+    d = difference_matrix(p.pairs, len(p.x0)) * np.sqrt(p.regularization * p.pair_weights)[:, None]
     memo: dict = {}
     history: list[float] = []
 
@@ -232,12 +250,27 @@ def regularised_least_squares(p: Problem) -> SchemeResult:
     def jac(x):
         return np.vstack([state(x).jacobian / MM, d])
 
-    sol = least_squares(fun, np.clip(p.x0, p.lower, p.upper), jac=jac,
-                        bounds=(p.lower, p.upper), method="trf", x_scale=1.0,
-                        xtol=p.tol, ftol=p.tol, gtol=p.tol, max_nfev=p.max_iter,
-                        tr_solver=TR_SOLVER)
-    return SchemeResult(sol.x, state(sol.x), int(sol.nfev), bool(sol.status > 0),
-                        np.array(history), str(sol.message))
+    sol = least_squares(
+        fun,
+        np.clip(p.x0, p.lower, p.upper),
+        jac=jac,
+        bounds=(p.lower, p.upper),
+        method="trf",
+        x_scale=1.0,
+        xtol=p.tol,
+        ftol=p.tol,
+        gtol=p.tol,
+        max_nfev=p.max_iter,
+        tr_solver=TR_SOLVER,
+    )
+    return SchemeResult(
+        sol.x,
+        state(sol.x),
+        int(sol.nfev),
+        bool(sol.status > 0),
+        np.array(history),
+        str(sol.message),
+    )
 
 
 #: Identification schemes by name.

@@ -13,8 +13,15 @@ __all__ = ["KINDS", "names", "read", "text"]
 
 KINDS = ("designs", "vehicles", "rails", "fastenings", "load_paths", "studies", "reference")
 #: What one entry of each kind is called in messages.
-ENTRY = {"designs": "design", "vehicles": "vehicle", "rails": "rail", "fastenings": "fastening",
-         "load_paths": "load path", "studies": "study", "reference": "reference table"}
+ENTRY = {
+    "designs": "design",
+    "vehicles": "vehicle",
+    "rails": "rail",
+    "fastenings": "fastening",
+    "load_paths": "load path",
+    "studies": "study",
+    "reference": "reference table",
+}
 
 
 def _folder(kind: str):

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import logging
 import sys
+
 import typer
 
 from .._version import __version__

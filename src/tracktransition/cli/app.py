@@ -16,8 +16,12 @@ from ..errors import InputError
 from ..evaluation.summaries import Summary, describe
 from ..units import speed_from, to_si, traffic_axles_from
 
-app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
-                  help="Design and assess railway track transitions.")
+app = typer.Typer(
+    add_completion=False,
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+    help="Design and assess railway track transitions.",
+)
 out_console = Console()
 err_console = Console(stderr=True)
 
@@ -91,8 +95,7 @@ def summary_table(summary: Summary, title: str, names=None) -> Table:
         if isinstance(v, list):
             continue
         unit, _ = describe(type(summary), k)
-        t.add_row(k, "-" if v is None else (f"{v:.4g}" if isinstance(v, float) else str(v)),
-                  unit)
+        t.add_row(k, "-" if v is None else (f"{v:.4g}" if isinstance(v, float) else str(v)), unit)
     return t
 
 
@@ -101,6 +104,20 @@ def written(out, files) -> None:
     out_console.print(f"written: {out}/" + ", ".join(p.name for p in files))
 
 
-__all__ = ["app", "out_console", "err_console", "Fail", "EXIT_INPUT", "EXIT_SOLVER", "parsed",
-           "quantity", "speed", "traffic", "direction", "irregularity", "summary_table", "written",
-           "InputError"]
+__all__ = [
+    "app",
+    "out_console",
+    "err_console",
+    "Fail",
+    "EXIT_INPUT",
+    "EXIT_SOLVER",
+    "parsed",
+    "quantity",
+    "speed",
+    "traffic",
+    "direction",
+    "irregularity",
+    "summary_table",
+    "written",
+    "InputError",
+]

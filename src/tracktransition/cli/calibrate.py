@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, Optional
+from typing import Annotated
 
 import typer
 
@@ -15,11 +15,19 @@ from .app import Fail, app, err_console, out_console, quantity, summary_table, w
 
 @app.command()
 def calibrate(
-    design: Annotated[str, typer.Argument(help="the track as built: catalogue design or TOML file")],
-    measurement: Annotated[Path, typer.Argument(help="CSV with columns seat (or x_m) and deflection_mm")],
+    design: Annotated[
+        str, typer.Argument(help="the track as built: catalogue design or TOML file")
+    ],
+    measurement: Annotated[
+        Path, typer.Argument(help="CSV with columns seat (or x_m) and deflection_mm")
+    ],
     load: Annotated[str, typer.Option(help="static wheel load of the measurement")] = "95 kN",
-    method: Annotated[str, typer.Option(help="fixed-point, fixed-point-row-sum or least-squares")] = "fixed-point",
-    regularization: Annotated[Optional[float], typer.Option(help="weight of the neighbour term on ln E_f (default 1)")] = None,
+    method: Annotated[
+        str, typer.Option(help="fixed-point, fixed-point-row-sum or least-squares")
+    ] = "fixed-point",
+    regularization: Annotated[
+        float | None, typer.Option(help="weight of the neighbour term on ln E_f (default 1)")
+    ] = None,
     out: Annotated[Path, typer.Option(help="output folder")] = Path("results/calibration"),
     plots: Annotated[bool, typer.Option(help="write the figures")] = True,
 ) -> None:
@@ -38,6 +46,9 @@ def calibrate(
     files = cal.save(out, plots=plots)
     out_console.print(summary_table(cal.summary, f"calibration of {d.name}"))
     if not cal.result.converged:
-        err_console.print(f"warning: not converged after {cal.result.iterations} evaluations: "
-                          f"{cal.result.message}", markup=False)
+        err_console.print(
+            f"warning: not converged after {cal.result.iterations} evaluations: "
+            f"{cal.result.message}",
+            markup=False,
+        )
     written(out, files)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, Optional
+from typing import Annotated
 
 import typer
 from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
@@ -14,8 +14,17 @@ from .app import Fail, app, err_console, out_console, quantity, speed, summary_t
 from .app import irregularity as irregularity_option
 
 #: What the console shows of a run's summary.
-SHOWN = ("static_wheel_load_kN", "max_wrc_force_kN", "min_wrc_force_kN", "dynamic_factor_percent",
-         "dynamic_loss_factor_percent", "cv_percent", "max_at_seat", "min_at_seat", "time_step_s")
+SHOWN = (
+    "static_wheel_load_kN",
+    "max_wrc_force_kN",
+    "min_wrc_force_kN",
+    "dynamic_factor_percent",
+    "dynamic_loss_factor_percent",
+    "cv_percent",
+    "max_at_seat",
+    "min_at_seat",
+    "time_step_s",
+)
 
 
 def monitor_seats(value: str | None):
@@ -30,18 +39,44 @@ def monitor_seats(value: str | None):
 @app.command("pass")
 def pass_cmd(
     design: Annotated[str, typer.Argument(help="catalogue design name or TOML file")] = "standard",
-    vehicle: Annotated[str, typer.Option(help="catalogue vehicle (P, G, SIMPACK-coach) or TOML file")] = "P",
-    speed_: Annotated[str, typer.Option("--speed", help="speed: km/h as a bare number, or e.g. '83.3 m/s'")] = "300",
-    direction_: Annotated[str, typer.Option("--direction", help="start side: B (ballasted) or S (ballastless)")] = "B",
-    algorithm: Annotated[str, typer.Option(help="newmark (algorithm 2) or zhai (algorithm 1)")] = "newmark",
-    time_step: Annotated[Optional[str], typer.Option(help="time step, e.g. '0.2 ms'; default from accuracy / stability")] = None,
+    vehicle: Annotated[
+        str, typer.Option(help="catalogue vehicle (P, G, SIMPACK-coach) or TOML file")
+    ] = "P",
+    speed_: Annotated[
+        str, typer.Option("--speed", help="speed: km/h as a bare number, or e.g. '83.3 m/s'")
+    ] = "300",
+    direction_: Annotated[
+        str, typer.Option("--direction", help="start side: B (ballasted) or S (ballastless)")
+    ] = "B",
+    algorithm: Annotated[
+        str, typer.Option(help="newmark (algorithm 2) or zhai (algorithm 1)")
+    ] = "newmark",
+    time_step: Annotated[
+        str | None,
+        typer.Option(help="time step, e.g. '0.2 ms'; default from accuracy / stability"),
+    ] = None,
     elements_per_bay: Annotated[int, typer.Option(help="rail elements per seat bay")] = 1,
-    monitor: Annotated[Optional[str], typer.Option(help="seats with sleeper histories, e.g. 25,26,31")] = None,
-    rail_modes: Annotated[Optional[str], typer.Option(help="zhai only: the rail by its modes up to this frequency, e.g. '1000 Hz'")] = None,
-    irregularity: Annotated[Optional[Path], typer.Option(help="rail irregularity: CSV with columns x_m, eta_mm (down +)")] = None,
-    spectrum: Annotated[Optional[str], typer.Option(help="random irregularity from a PSD: german-low, german-high, fra-1 .. fra-6")] = None,
+    monitor: Annotated[
+        str | None, typer.Option(help="seats with sleeper histories, e.g. 25,26,31")
+    ] = None,
+    rail_modes: Annotated[
+        str | None,
+        typer.Option(help="zhai only: the rail by its modes up to this frequency, e.g. '1000 Hz'"),
+    ] = None,
+    irregularity: Annotated[
+        Path | None,
+        typer.Option(help="rail irregularity: CSV with columns x_m, eta_mm (down +)"),
+    ] = None,
+    spectrum: Annotated[
+        str | None,
+        typer.Option(
+            help="random irregularity from a PSD: german-low, german-high, fra-1 .. fra-6"
+        ),
+    ] = None,
     seed: Annotated[int, typer.Option(help="seed of the random irregularity")] = 1,
-    irregularity_scale: Annotated[float, typer.Option(help="factor on the irregularity amplitude")] = 1.0,
+    irregularity_scale: Annotated[
+        float, typer.Option(help="factor on the irregularity amplitude")
+    ] = 1.0,
     out: Annotated[Path, typer.Option(help="output folder")] = Path("results/pass"),
     plots: Annotated[bool, typer.Option(help="write the figures")] = True,
 ) -> None:
@@ -54,16 +89,32 @@ def pass_cmd(
     sp = speed(speed_)
     modes = None if rail_modes is None else quantity(rail_modes, "1/s", "--rail-modes")
     irr = irregularity_option(d, irregularity, spectrum, seed, irregularity_scale)
-    opts = PassOptions(algorithm=algorithm, time_step=dt, elements_per_bay=elements_per_bay,
-                       monitor_seats=monitor_seats(monitor), rail_modes_hz=modes,
-                       irregularity=irr)
+    opts = PassOptions(
+        algorithm=algorithm,
+        time_step=dt,
+        elements_per_bay=elements_per_bay,
+        monitor_seats=monitor_seats(monitor),
+        rail_modes_hz=modes,
+        irregularity=irr,
+    )
     try:
-        with Progress(TextColumn("{task.description}"), BarColumn(),
-                      TextColumn("{task.percentage:>3.0f}%"), TimeRemainingColumn(),
-                      console=err_console, transient=True) as bar:
+        with Progress(
+            TextColumn("{task.description}"),
+            BarColumn(),
+            TextColumn("{task.percentage:>3.0f}%"),
+            TimeRemainingColumn(),
+            console=err_console,
+            transient=True,
+        ) as bar:
             task = bar.add_task(f"{d.name}: {v.name} at {sp * 3.6:.0f} km/h", total=None)
-            run = api.train_run(d, v, sp, direction_.upper(), opts,
-                                progress=lambda i, n: bar.update(task, completed=i, total=n))
+            run = api.train_run(
+                d,
+                v,
+                sp,
+                direction_.upper(),
+                opts,
+                progress=lambda i, n: bar.update(task, completed=i, total=n),
+            )
     except (PassInputError, KeyError) as exc:
         raise Fail(str(exc).strip("'\"")) from None
     files = run.save(out, plots=plots)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, Optional
+from typing import Annotated
 
 import typer
 from pydantic import ValidationError
@@ -18,7 +18,18 @@ from ..longterm.loop import CheckpointError, LongTermOptions
 from ..plots.settlement import plot_settlement_laws
 from ..registry import RegistryError
 from ..settlement.contract import make_law
-from .app import Fail, app, direction, err_console, out_console, quantity, speed, summary_table, traffic, written
+from .app import (
+    Fail,
+    app,
+    direction,
+    err_console,
+    out_console,
+    quantity,
+    speed,
+    summary_table,
+    traffic,
+    written,
+)
 from .app import irregularity as irregularity_option
 
 
@@ -35,10 +46,23 @@ def _law(design, name: str | None, n0: float | None):
         raise Fail(format_validation_error(exc, "the settlement law").replace("\n", " ")) from None
 
 
-def _longterm(design: str, vehicle: str, speed_: str, direction_: str, traffic_: str,
-              delta_s: str, n0: float | None, out: Path, resume: bool, plots: bool,
-              irregularity: Path | None = None, spectrum: str | None = None, seed: int = 1,
-              rule: str = "settlement", law: str | None = None) -> None:
+def _longterm(
+    design: str,
+    vehicle: str,
+    speed_: str,
+    direction_: str,
+    traffic_: str,
+    delta_s: str,
+    n0: float | None,
+    out: Path,
+    resume: bool,
+    plots: bool,
+    irregularity: Path | None = None,
+    spectrum: str | None = None,
+    seed: int = 1,
+    rule: str = "settlement",
+    law: str | None = None,
+) -> None:
     d = api.load_design(design)
     v = api.load_vehicle(vehicle)
     sp, di = speed(speed_), direction(direction_)
@@ -54,15 +78,30 @@ def _longterm(design: str, vehicle: str, speed_: str, direction_: str, traffic_:
     if ckpt.exists() and not resume:
         ckpt.unlink()
     try:
-        with Progress(TextColumn("{task.description}"), BarColumn(),
-                      TextColumn("{task.completed:,.0f} / {task.total:,.0f} axle loads"),
-                      TimeElapsedColumn(), console=err_console, transient=True) as bar:
-            task = bar.add_task(f"{d.name}: {v.name} at {sp * 3.6:.0f} km/h",
-                                total=opt.traffic_axles)
-            lt = api.long_term(d, v, sp, di, opt.traffic_axles, opt,
-                               PassOptions(irregularity=irr), law=settlement_law,
-                               checkpoint=ckpt, resume=resume,
-                               progress=lambda a, b: bar.update(task, completed=a))
+        with Progress(
+            TextColumn("{task.description}"),
+            BarColumn(),
+            TextColumn("{task.completed:,.0f} / {task.total:,.0f} axle loads"),
+            TimeElapsedColumn(),
+            console=err_console,
+            transient=True,
+        ) as bar:
+            task = bar.add_task(
+                f"{d.name}: {v.name} at {sp * 3.6:.0f} km/h", total=opt.traffic_axles
+            )
+            lt = api.long_term(
+                d,
+                v,
+                sp,
+                di,
+                opt.traffic_axles,
+                opt,
+                PassOptions(irregularity=irr),
+                law=settlement_law,
+                checkpoint=ckpt,
+                resume=resume,
+                progress=lambda a, b: bar.update(task, completed=a),
+            )
     except (PassInputError, CheckpointError) as exc:
         raise Fail(str(exc)) from None
     files = lt.save(out, plots=plots)
@@ -74,23 +113,60 @@ def _longterm(design: str, vehicle: str, speed_: str, direction_: str, traffic_:
 def longterm(
     design: Annotated[str, typer.Argument(help="catalogue design name or TOML file")] = "benchmark",
     vehicle: Annotated[str, typer.Option(help="catalogue vehicle or TOML file")] = "P",
-    speed_: Annotated[str, typer.Option("--speed", help="speed: km/h as a bare number, or e.g. '83.3 m/s'")] = "300",
+    speed_: Annotated[
+        str, typer.Option("--speed", help="speed: km/h as a bare number, or e.g. '83.3 m/s'")
+    ] = "300",
     direction_: Annotated[str, typer.Option("--direction", help="start side: B or S")] = "S",
-    traffic_: Annotated[str, typer.Option("--traffic", help="axle loads, or a mass such as '80 MGT' (19.5 t per axle)")] = "80 MGT",
+    traffic_: Annotated[
+        str,
+        typer.Option("--traffic", help="axle loads, or a mass such as '80 MGT' (19.5 t per axle)"),
+    ] = "80 MGT",
     delta_s: Annotated[str, typer.Option(help="settlement step between train runs")] = "0.2 mm",
-    law: Annotated[Optional[str], typer.Option(help="settlement law (default: the design's, else varandas)")] = None,
-    n0: Annotated[Optional[float], typer.Option(help="reference cycles N0 of the Varandas law (default 1e6)")] = None,
+    law: Annotated[
+        str | None, typer.Option(help="settlement law (default: the design's, else varandas)")
+    ] = None,
+    n0: Annotated[
+        float | None, typer.Option(help="reference cycles N0 of the Varandas law (default 1e6)")
+    ] = None,
     out: Annotated[Path, typer.Option(help="output folder")] = Path("results/longterm"),
     resume: Annotated[bool, typer.Option(help="continue from the checkpoint in --out")] = False,
     plots: Annotated[bool, typer.Option(help="write the figures")] = True,
-    irregularity: Annotated[Optional[Path], typer.Option(help="initial rail geometry: CSV with columns x_m, eta_mm (down +)")] = None,
-    spectrum: Annotated[Optional[str], typer.Option(help="initial rail geometry drawn from a PSD (german-low, german-high, fra-1 .. fra-6)")] = None,
+    irregularity: Annotated[
+        Path | None,
+        typer.Option(help="initial rail geometry: CSV with columns x_m, eta_mm (down +)"),
+    ] = None,
+    spectrum: Annotated[
+        str | None,
+        typer.Option(
+            help="initial rail geometry drawn from a PSD (german-low, german-high, fra-1 .. fra-6)"
+        ),
+    ] = None,
     seed: Annotated[int, typer.Option(help="seed of the random geometry")] = 1,
-    rule: Annotated[str, typer.Option(help="re-evaluation rule: settlement (largest increment reaches --delta-s) or adaptive")] = "settlement",
+    rule: Annotated[
+        str,
+        typer.Option(
+            help="re-evaluation rule: settlement (largest increment reaches --delta-s) or adaptive"
+        ),
+    ] = "settlement",
 ) -> None:
     """Long-term analysis (Modules I-IV): settlement, gaps, SR values, maintenance interval."""
-    _longterm(design, vehicle, speed_, direction_, traffic_, delta_s, n0, out, resume, plots,
-              irregularity, spectrum, seed, rule, law)
+    _longterm(
+        design,
+        vehicle,
+        speed_,
+        direction_,
+        traffic_,
+        delta_s,
+        n0,
+        out,
+        resume,
+        plots,
+        irregularity,
+        spectrum,
+        seed,
+        rule,
+        law,
+    )
 
 
 @app.command()
@@ -104,7 +180,13 @@ def run(
 
 @app.command("settlement-laws")
 def settlement_laws(
-    load_path: Annotated[str, typer.Option(help="load path: catalogue name (path-1, path-2) or TOML with amplitude = [...], cycles = [...]")] = "path-1",
+    load_path: Annotated[
+        str,
+        typer.Option(
+            help="load path: catalogue name (path-1, path-2) or TOML with "
+            "amplitude = [...], cycles = [...]"
+        ),
+    ] = "path-1",
     gamma: Annotated[str, typer.Option(help="Varandas gamma")] = "5 mm",
     n0: Annotated[float, typer.Option(help="Varandas N0")] = 1e5,
     out: Annotated[Path, typer.Option(help="output folder")] = Path("results/settlement-laws"),
@@ -112,7 +194,11 @@ def settlement_laws(
     """Settlement curves of the laws of §4 for a load path (Fig. 4-1)."""
     p = Path(load_path)
     try:
-        data = read_toml(p) if (p.suffix == ".toml" or p.exists()) else catalog.read("load_paths", load_path)
+        data = (
+            read_toml(p)
+            if (p.suffix == ".toml" or p.exists())
+            else catalog.read("load_paths", load_path)
+        )
     except KeyError as exc:
         raise Fail(str(exc.args[0])) from None
     try:
@@ -120,9 +206,12 @@ def settlement_laws(
     except (KeyError, TypeError) as exc:
         raise Fail(f"load path: needs lists 'amplitude' and 'cycles' ({exc})") from None
     curves = api.settlement_curves(amps, cycles, quantity(gamma, "m", "--gamma"), n0)
-    files = [write_settlement_curves(out / "settlement_laws.csv", curves),
-             plot_settlement_laws(curves, f"load path {data.get('name', load_path)}",
-                                  out / "settlement_laws.png")]
+    files = [
+        write_settlement_curves(out / "settlement_laws.csv", curves),
+        plot_settlement_laws(
+            curves, f"load path {data.get('name', load_path)}", out / "settlement_laws.png"
+        ),
+    ]
     t = Table("law", "final settlement [mm]")
     for k, v in curves.items():
         if k != "cycles":

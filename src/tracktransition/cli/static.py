@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, Optional
+from typing import Annotated
 
 import numpy as np
 import typer
@@ -20,9 +20,13 @@ from .app import Fail, app, out_console, quantity, written
 @app.command()
 def static(
     design: Annotated[str, typer.Argument(help="catalogue design name or TOML file")] = "standard",
-    load: Annotated[str, typer.Option(help="point load over each seat, e.g. '95.6 kN'")] = "95.6 kN",
-    settlement: Annotated[Optional[Path], typer.Option(
-        help="CSV with columns seat, settlement_mm (ballast settlement per seat)")] = None,
+    load: Annotated[
+        str, typer.Option(help="point load over each seat, e.g. '95.6 kN'")
+    ] = "95.6 kN",
+    settlement: Annotated[
+        Path | None,
+        typer.Option(help="CSV with columns seat, settlement_mm (ballast settlement per seat)"),
+    ] = None,
     out: Annotated[Path, typer.Option(help="output folder")] = Path("results/static"),
     plots: Annotated[bool, typer.Option(help="write the figures")] = True,
 ) -> None:
@@ -34,33 +38,55 @@ def static(
         res = api.static_analysis(d, f, settlement=s)
     files = res.save(out, plots=plots)
     summary = res.summary
-    t = Table("section", "middle seat", "deflection [mm]", "track stiffness [kN/mm]",
-              title=f"{d.name}: static point load {f / 1e3:g} kN")
+    t = Table(
+        "section",
+        "middle seat",
+        "deflection [mm]",
+        "track stiffness [kN/mm]",
+        title=f"{d.name}: static point load {f / 1e3:g} kN",
+    )
     for sec in summary.sections:
-        t.add_row(sec.name, str(sec.middle_seat), f"{sec.deflection_mm:.3f}",
-                  f"{sec.track_stiffness_kN_per_mm:.1f}")
+        t.add_row(
+            sec.name,
+            str(sec.middle_seat),
+            f"{sec.deflection_mm:.3f}",
+            f"{sec.track_stiffness_kN_per_mm:.1f}",
+        )
     out_console.print(t)
     ok = "met" if summary.din_en_16432_2_met else "NOT met"
     out_console.print(
         f"largest adjacent-section deflection difference "
         f"{summary.max_adjacent_deflection_difference_mm:.3f} mm "
         f"({' / '.join(summary.max_difference_between)}); DIN EN 16432-2 limit "
-        f"{summary.din_en_16432_2_limit_mm:g} mm {ok}")
-    out_console.print(f"unsupported sleepers: {summary.unsupported_sleepers}, "
-                      f"largest gap {summary.max_gap_mm:.3f} mm")
+        f"{summary.din_en_16432_2_limit_mm:g} mm {ok}"
+    )
+    out_console.print(
+        f"unsupported sleepers: {summary.unsupported_sleepers}, "
+        f"largest gap {summary.max_gap_mm:.3f} mm"
+    )
     written(out, files)
 
 
 @app.command("design-pads")
 def design_pads(
     subsections: Annotated[int, typer.Option(help="number of transition subsections n")] = 3,
-    bedding: Annotated[Optional[list[str]], typer.Option(
-        help="subgrade bedding modulus per subsection from the ballasted side "
-             "(repeat; one value for all)")] = None,
-    ballasted_deflection: Annotated[str, typer.Option(help="static deflection of the ballasted track")] = "1.02 mm",
-    ballastless_deflection: Annotated[str, typer.Option(help="static deflection of the ballastless track")] = "1.57 mm",
+    bedding: Annotated[
+        list[str] | None,
+        typer.Option(
+            help="subgrade bedding modulus per subsection from the ballasted side "
+            "(repeat; one value for all)"
+        ),
+    ] = None,
+    ballasted_deflection: Annotated[
+        str, typer.Option(help="static deflection of the ballasted track")
+    ] = "1.02 mm",
+    ballastless_deflection: Annotated[
+        str, typer.Option(help="static deflection of the ballastless track")
+    ] = "1.57 mm",
     load: Annotated[str, typer.Option(help="point load")] = "95.6 kN",
-    out: Annotated[Optional[Path], typer.Option(help="folder for pad_design.csv and Fig. 6-23")] = None,
+    out: Annotated[
+        Path | None, typer.Option(help="folder for pad_design.csv and Fig. 6-23")
+    ] = None,
 ) -> None:
     """Rail-seat stiffness design of §6.5.2: eq. (17) targets, pads by root search."""
     if subsections < 1:
@@ -75,18 +101,25 @@ def design_pads(
         res = api.design_pads(subsections, beds, sb, sl, f)
     except ValueError as exc:
         raise Fail(str(exc)) from None
-    t = Table("subsection (from ballasted side)", "target deflection [mm]",
-              "bedding modulus [N/mm³]", "pad stiffness [kN/mm]",
-              title="rail-seat stiffness design, eq. (17)")
-    for i, (s, b, k) in enumerate(zip(res.target_deflection, res.bedding_modulus,
-                                      res.pad_stiffness), start=1):
+    t = Table(
+        "subsection (from ballasted side)",
+        "target deflection [mm]",
+        "bedding modulus [N/mm³]",
+        "pad stiffness [kN/mm]",
+        title="rail-seat stiffness design, eq. (17)",
+    )
+    for i, (s, b, k) in enumerate(
+        zip(res.target_deflection, res.bedding_modulus, res.pad_stiffness), start=1
+    ):
         t.add_row(str(i), f"{s * 1e3:.4f}", f"{b / 1e9:g}", f"{k / 1e6:.2f}")
     out_console.print(t)
     if out is not None:
         pads = np.linspace(22.5e6, 65e6, 18)
         curve_beds = sorted(set(beds) | {1.0e8, 1.6e8})
         curves = api.pad_deflection_curves(pads, curve_beds, f)
-        files = [write_pad_design(out / "pad_design.csv", res),
-                 write_pad_curves(out / "pad_curves.csv", pads, curve_beds, curves),
-                 plot_pad_curves(pads, curve_beds, curves, out / "pad_curves.png")]
+        files = [
+            write_pad_design(out / "pad_design.csv", res),
+            write_pad_curves(out / "pad_curves.csv", pads, curve_beds, curves),
+            plot_pad_curves(pads, curve_beds, curves, out / "pad_curves.png"),
+        ]
         written(out, files)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, Optional
+from typing import Annotated
 
 import typer
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
@@ -16,17 +16,24 @@ from .app import EXIT_SOLVER, Fail, app, err_console, out_console
 
 def _run(run, name: str, total: int):
     """Run a study with a progress bar; report the failed cases."""
-    with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
-                  TextColumn("cases"), TimeElapsedColumn(), console=err_console,
-                  transient=True) as bar:
+    with Progress(
+        TextColumn("{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn("cases"),
+        TimeElapsedColumn(),
+        console=err_console,
+        transient=True,
+    ) as bar:
         task = bar.add_task(name, total=total)
         try:
             s = run(lambda rec: bar.advance(task))
         except StudyError as exc:
             raise Fail(str(exc)) from None
     for rec in s.failed:
-        err_console.print(f"case {rec['name']} failed: {rec['error']}", markup=False,
-                          highlight=False)
+        err_console.print(
+            f"case {rec['name']} failed: {rec['error']}", markup=False, highlight=False
+        )
     return s
 
 
@@ -41,48 +48,83 @@ def _cases(source: str):
 @app.command()
 def study(
     file: Annotated[str, typer.Argument(help="study TOML file or built-in study name")],
-    scheduler: Annotated[Optional[str], typer.Option(help="address of a running Dask scheduler (tcp://host:8786)")] = None,
-    workers: Annotated[Optional[int], typer.Option(help="local worker processes (default: one per core)")] = None,
-    serial: Annotated[bool, typer.Option(help="run the cases one after another in this process")] = False,
+    scheduler: Annotated[
+        str | None, typer.Option(help="address of a running Dask scheduler (tcp://host:8786)")
+    ] = None,
+    workers: Annotated[
+        int | None, typer.Option(help="local worker processes (default: one per core)")
+    ] = None,
+    serial: Annotated[
+        bool, typer.Option(help="run the cases one after another in this process")
+    ] = False,
     out: Annotated[Path, typer.Option(help="output folder")] = Path("results/study"),
 ) -> None:
     """Run a study: every case of designs x vehicles x speeds x directions x parameters."""
     if workers is not None and workers < 1:
         raise Fail("--workers: must be at least 1")
     spec, cases = _cases(file)
-    s = _run(lambda p: api.study(spec, out, scheduler=scheduler, workers=workers,
-                                 serial=serial, progress=p), spec.get("name", "study"), len(cases))
+    s = _run(
+        lambda p: api.study(
+            spec, out, scheduler=scheduler, workers=workers, serial=serial, progress=p
+        ),
+        spec.get("name", "study"),
+        len(cases),
+    )
     n_bad = len(s.failed)
-    out_console.print(f"{len(s.records) - n_bad} of {len(s.records)} cases computed; written: "
-                      f"{out}/study.nc, summary.csv, cases/")
+    out_console.print(
+        f"{len(s.records) - n_bad} of {len(s.records)} cases computed; written: "
+        f"{out}/study.nc, summary.csv, cases/"
+    )
     if n_bad:
         raise Fail(f"{n_bad} case(s) failed (see summary.csv, column error)", EXIT_SOLVER)
 
 
 @app.command()
 def reproduce(
-    name: Annotated[Optional[str], typer.Argument(help="one of chapter-5, chapter-6, scenarios, transition-length, minimum-length; all when omitted")] = None,
+    name: Annotated[
+        str | None,
+        typer.Argument(
+            help="one of chapter-5, chapter-6, scenarios, transition-length, "
+            "minimum-length; all when omitted"
+        ),
+    ] = None,
     out: Annotated[Path, typer.Option(help="output folder")] = Path("results/reproduce"),
-    scheduler: Annotated[Optional[str], typer.Option(help="address of a running Dask scheduler")] = None,
-    workers: Annotated[Optional[int], typer.Option(help="local worker processes")] = None,
+    scheduler: Annotated[
+        str | None, typer.Option(help="address of a running Dask scheduler")
+    ] = None,
+    workers: Annotated[int | None, typer.Option(help="local worker processes")] = None,
     serial: Annotated[bool, typer.Option(help="run in this process")] = False,
-    docs: Annotated[Path, typer.Option(help="folder of the validation document; the comparison goes to DOCS/data/reproduce/NAME.json when it exists")] = Path("docs"),
+    docs: Annotated[
+        Path,
+        typer.Option(
+            help="folder of the validation document; the comparison goes to "
+            "DOCS/data/reproduce/NAME.json when it exists"
+        ),
+    ] = Path("docs"),
 ) -> None:
     """Run the dissertation's studies and compare with its numbers."""
     if name is not None and name not in api.REPRODUCIBLE:
         raise Fail(f"reproduce: unknown study '{name}'; known: {', '.join(api.REPRODUCIBLE)}")
-    for n in ([name] if name else api.REPRODUCIBLE):
+    for n in [name] if name else api.REPRODUCIBLE:
         _, cases = _cases(n)
-        s = _run(lambda p, n=n: api.reproduce(n, out / n, docs, scheduler=scheduler,
-                                              workers=workers, serial=serial, progress=p),
-                 n, len(cases))
+        s = _run(
+            lambda p, n=n: api.reproduce(
+                n, out / n, docs, scheduler=scheduler, workers=workers, serial=serial, progress=p
+            ),
+            n,
+            len(cases),
+        )
         out_console.print(f"{n}: {len(s.records)} cases; written: {out / n}/comparison.md")
 
 
 @app.command()
 def report(
-    folder: Annotated[Path, typer.Argument(help="result folder of pass, longterm, run, study or reproduce")],
-    out: Annotated[Optional[Path], typer.Option(help="HTML file (default: FOLDER/report.html)")] = None,
+    folder: Annotated[
+        Path, typer.Argument(help="result folder of pass, longterm, run, study or reproduce")
+    ],
+    out: Annotated[
+        Path | None, typer.Option(help="HTML file (default: FOLDER/report.html)")
+    ] = None,
 ) -> None:
     """One self-contained HTML report of a result folder (opens offline)."""
     out_console.print(f"written: {write_report(folder, out)}")

@@ -15,8 +15,16 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-__all__ = ["Motion", "Wheels", "Monitor", "Outputs", "OK", "DIVERGED", "CONTACT_FAILED",
-           "NONLINEAR_FAILED"]
+__all__ = [
+    "Motion",
+    "Wheels",
+    "Monitor",
+    "Outputs",
+    "OK",
+    "DIVERGED",
+    "CONTACT_FAILED",
+    "NONLINEAR_FAILED",
+]
 
 # status codes returned by the step loops
 OK, DIVERGED, CONTACT_FAILED, NONLINEAR_FAILED = 0, 1, 2, 3
@@ -25,44 +33,44 @@ OK, DIVERGED, CONTACT_FAILED, NONLINEAR_FAILED = 0, 1, 2, 3
 class Motion(NamedTuple):
     """The vehicle's path: x_lead(t) = x_lead0 + sgn (speed t - offset)."""
 
-    speed: float            #: [m/s]
-    sgn: float              #: +1 towards +x, -1 towards -x
-    x_lead0: float          #: leading wheel at t = 0 [m]
-    offsets: np.ndarray     #: distance of each wheel behind the leading one [m]
-    hertz_g: np.ndarray     #: Hertz constant G of each wheel [m/N^(2/3)]
+    speed: float  #: [m/s]
+    sgn: float  #: +1 towards +x, -1 towards -x
+    x_lead0: float  #: leading wheel at t = 0 [m]
+    offsets: np.ndarray  #: distance of each wheel behind the leading one [m]
+    hertz_g: np.ndarray  #: Hertz constant G of each wheel [m/N^(2/3)]
 
 
 class Wheels(NamedTuple):
     """The main rail as the wheels meet it."""
 
-    rail_x: np.ndarray      #: node positions [m]
-    rail_dof: np.ndarray    #: unknown of rail DoF 2k (deflection), 2k+1 (slope)
-    ei: float               #: bending stiffness [N m^2]
-    irr_x: np.ndarray       #: irregularity profile positions [m] (may be empty)
-    irr_y: np.ndarray       #: irregularity, down + [m]
+    rail_x: np.ndarray  #: node positions [m]
+    rail_dof: np.ndarray  #: unknown of rail DoF 2k (deflection), 2k+1 (slope)
+    ei: float  #: bending stiffness [N m^2]
+    irr_x: np.ndarray  #: irregularity profile positions [m] (may be empty)
+    irr_y: np.ndarray  #: irregularity, down + [m]
 
 
 class Monitor(NamedTuple):
     """What is recorded of the track: monitored seats and the peak contact forces."""
 
-    sleeper: np.ndarray     #: unknown of each monitored sleeper
-    ballast: np.ndarray     #: unknown of its ballast mass (-1: none)
-    element: np.ndarray     #: rail element over it (-1: no moment, as with a modal rail)
-    seat_x: np.ndarray      #: position of every seat [m]
-    peak: np.ndarray        #: peak sleeper-support force under each wheel (n_seat, n_w) [N]
+    sleeper: np.ndarray  #: unknown of each monitored sleeper
+    ballast: np.ndarray  #: unknown of its ballast mass (-1: none)
+    element: np.ndarray  #: rail element over it (-1: no moment, as with a modal rail)
+    seat_x: np.ndarray  #: position of every seat [m]
+    peak: np.ndarray  #: peak sleeper-support force under each wheel (n_seat, n_w) [N]
 
 
 class Outputs(NamedTuple):
     """Histories of a chunk of steps: (steps, wheels) and (steps, monitored seats)."""
 
-    P: np.ndarray           #: wheel-rail force [N]
-    uw: np.ndarray          #: wheel displacement [m]
-    aw: np.ndarray          #: wheel acceleration [m/s^2]
-    xw: np.ndarray          #: wheel position [m]
-    us: np.ndarray          #: sleeper displacement [m]
-    ub: np.ndarray          #: ballast displacement [m]
-    M: np.ndarray           #: rail moment over the seat [N m]
-    it: np.ndarray          #: iterations per step [-]
+    P: np.ndarray  #: wheel-rail force [N]
+    uw: np.ndarray  #: wheel displacement [m]
+    aw: np.ndarray  #: wheel acceleration [m/s^2]
+    xw: np.ndarray  #: wheel position [m]
+    us: np.ndarray  #: sleeper displacement [m]
+    ub: np.ndarray  #: ballast displacement [m]
+    M: np.ndarray  #: rail moment over the seat [N m]
+    it: np.ndarray  #: iterations per step [-]
 
 
 @njit(cache=True)
@@ -115,7 +123,7 @@ def hermite4(xi, l, out):
     out[0] = 1 - 3 * xi**2 + 2 * xi**3
     out[1] = l * (xi - 2 * xi**2 + xi**3)
     out[2] = 3 * xi**2 - 2 * xi**3
-    out[3] = l * (-xi**2 + xi**3)
+    out[3] = l * (-(xi**2) + xi**3)
 
 
 @njit(cache=True)
@@ -149,7 +157,7 @@ def solve_contact(d0, A, G, p):
     nw = d0.shape[0]
     J = np.empty((nw, nw))
     r = np.empty(nw)
-    for it in range(50):
+    for _ in range(50):
         err = 0.0
         for j in range(nw):
             d = d0[j]
@@ -233,8 +241,12 @@ def record(k, xw, P, uw, aw, u, wheels, mon, fc, s0, s1, out):
             out.M[k, m] = np.nan
             continue
         l = rail_x[e + 1] - rail_x[e]
-        curv = ((-6.0 / l**2) * u[rail_dof[2 * e]] + (-4.0 / l) * u[rail_dof[2 * e + 1]]
-                + (6.0 / l**2) * u[rail_dof[2 * e + 2]] + (-2.0 / l) * u[rail_dof[2 * e + 3]])
+        curv = (
+            (-6.0 / l**2) * u[rail_dof[2 * e]]
+            + (-4.0 / l) * u[rail_dof[2 * e + 1]]
+            + (6.0 / l**2) * u[rail_dof[2 * e + 2]]
+            + (-2.0 / l) * u[rail_dof[2 * e + 3]]
+        )
         out.M[k, m] = -wheels.ei * curv
     seat_x, peak = mon.seat_x, mon.peak
     for i in range(s0, s1):
@@ -245,6 +257,8 @@ def record(k, xw, P, uw, aw, u, wheels, mon, fc, s0, s1, out):
                 best, jb = dx, j
         if fc[i] > peak[i, jb]:
             peak[i, jb] = fc[i]
+
+
 @njit(cache=True)
 def band_solve_local(lrow, lcol, rhs, out, lo, hi, eps):
     """Solve L L^T x = rhs for a right-hand side that vanishes outside [lo, hi).
@@ -298,6 +312,7 @@ def band_solve_local(lrow, lcol, rhs, out, lo, hi, eps):
     start = i if i > 0 else 0
     return start, end
 
+
 @njit(cache=True)
 def seat_range(c_s, lo, hi):
     """Seats whose sleeper DoF lies in [lo, hi) (sleeper DoFs increase with the seat)."""
@@ -319,6 +334,7 @@ def seat_range(c_s, lo, hi):
             b_ = m
     return s0, a
 
+
 @njit(cache=True)
 def add_columns(u, cols, col_lo, shape, rnum, dp):
     """u += A^-1 sum_j N_j dp_j with the windowed columns."""
@@ -334,4 +350,3 @@ def add_columns(u, cols, col_lo, shape, rnum, dp):
             hi = lo + w if lo + w < n else n
             for q in range(lo, hi):
                 u[q] += c * cols[r, q - lo]
-

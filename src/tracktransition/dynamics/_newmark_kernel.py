@@ -10,8 +10,17 @@ from numba import njit
 
 from ..track.elements import update_element_forces
 from ._kernels import (
-    CONTACT_FAILED, DIVERGED, NONLINEAR_FAILED, OK, add_columns, band_solve_local, record,
-    seat_range, solve_contact, wheel_geometry, wheel_positions,
+    CONTACT_FAILED,
+    DIVERGED,
+    NONLINEAR_FAILED,
+    OK,
+    add_columns,
+    band_solve_local,
+    record,
+    seat_range,
+    solve_contact,
+    wheel_geometry,
+    wheel_positions,
 )
 
 __all__ = ["Implicit", "VehicleImplicit", "NewmarkState", "Tolerances", "newmark_run"]
@@ -20,16 +29,16 @@ __all__ = ["Implicit", "VehicleImplicit", "NewmarkState", "Tolerances", "newmark
 class Implicit(NamedTuple):
     """The track's implicit matrix K^ = K + 2/dt C + 4/dt^2 M and what the step needs."""
 
-    lrow: np.ndarray        #: band Cholesky factor of K^ by rows
-    lcol: np.ndarray        #: ... by columns
-    cols: np.ndarray        #: columns of K^-1 for the main-rail DoFs, on a band
-    col_lo: np.ndarray      #: first DoF of each column's band
-    ip: np.ndarray          #: CSR index pointer of the pattern shared by K, M, C
-    ix: np.ndarray          #: CSR column indices
-    K: np.ndarray           #: values of K on the pattern [N/m]
-    M: np.ndarray           #: values of M [kg]
-    C: np.ndarray           #: values of C [N s/m]
-    fg: np.ndarray          #: self-weight [N]
+    lrow: np.ndarray  #: band Cholesky factor of K^ by rows
+    lcol: np.ndarray  #: ... by columns
+    cols: np.ndarray  #: columns of K^-1 for the main-rail DoFs, on a band
+    col_lo: np.ndarray  #: first DoF of each column's band
+    ip: np.ndarray  #: CSR index pointer of the pattern shared by K, M, C
+    ix: np.ndarray  #: CSR column indices
+    K: np.ndarray  #: values of K on the pattern [N/m]
+    M: np.ndarray  #: values of M [kg]
+    C: np.ndarray  #: values of C [N s/m]
+    fg: np.ndarray  #: self-weight [N]
 
 
 class VehicleImplicit(NamedTuple):
@@ -142,7 +151,9 @@ def newmark_run(i0, i1, dt, motion, mat, el, wheels, veh, tol, st, mon, out):
         for p_ in range(nv):
             s = fv[p_]
             for q in range(nv):
-                s += Mv[p_, q] * (c0 * uv[q] + c2 * vv[q] + av[q]) + Cv[p_, q] * (c1 * uv[q] + vv[q])
+                s += Mv[p_, q] * (c0 * uv[q] + c2 * vv[q] + av[q]) + Cv[p_, q] * (
+                    c1 * uv[q] + vv[q]
+                )
             rv[p_] = s
         for p_ in range(nv):
             s = 0.0
@@ -201,8 +212,9 @@ def newmark_run(i0, i1, dt, motion, mat, el, wheels, veh, tol, st, mon, out):
                 vt[k] = c1 * du[k] - v[k]
             s0, s1 = seat_range(c_s, slo, shi)
             q0, q1 = seat_range(f_s, slo, shi)
-            dg = update_element_forces(u, vt, el, s0, s1, q0, q1, it > 1, st.cstate, st.gc,
-                                       st.gf, g, st.fc, st.ff)
+            dg = update_element_forces(
+                u, vt, el, s0, s1, q0, q1, it > 1, st.cstate, st.gc, st.gf, g, st.fc, st.ff
+            )
             if dg <= tol.tol_g:
                 converged = True
                 break

@@ -10,7 +10,13 @@ from numba import njit
 
 from ..track.elements import element_forces
 from ._kernels import (
-    CONTACT_FAILED, DIVERGED, OK, band_solve, record, solve_contact, wheel_geometry,
+    CONTACT_FAILED,
+    DIVERGED,
+    OK,
+    band_solve,
+    record,
+    solve_contact,
+    wheel_geometry,
     wheel_positions,
 )
 

@@ -39,15 +39,15 @@ class Histories:
     """What a run records (SI units): per step and wheel, per step and monitored seat,
     and the peak sleeper-support force of every seat under each wheel."""
 
-    force: np.ndarray                #: wheel-rail force (n_steps, n_w) [N]
-    wheel_displacement: np.ndarray   #: (n_steps, n_w) [m]
-    wheel_acceleration: np.ndarray   #: (n_steps, n_w) [m/s^2]
-    wheel_x: np.ndarray              #: (n_steps, n_w) [m]
-    sleeper: np.ndarray              #: sleeper displacement (n_steps, n_mon) [m]
-    ballast: np.ndarray              #: ballast displacement (n_steps, n_mon) [m]
-    rail_moment: np.ndarray          #: (n_steps, n_mon) [N m]; NaN where not available
-    iterations: np.ndarray           #: per step (n_steps,) [-]
-    peak_contact_force: np.ndarray   #: (n_seats, n_w) [N]
+    force: np.ndarray  #: wheel-rail force (n_steps, n_w) [N]
+    wheel_displacement: np.ndarray  #: (n_steps, n_w) [m]
+    wheel_acceleration: np.ndarray  #: (n_steps, n_w) [m/s^2]
+    wheel_x: np.ndarray  #: (n_steps, n_w) [m]
+    sleeper: np.ndarray  #: sleeper displacement (n_steps, n_mon) [m]
+    ballast: np.ndarray  #: ballast displacement (n_steps, n_mon) [m]
+    rail_moment: np.ndarray  #: (n_steps, n_mon) [N m]; NaN where not available
+    iterations: np.ndarray  #: per step (n_steps,) [-]
+    peak_contact_force: np.ndarray  #: (n_seats, n_w) [N]
 
 
 class Integrator(Protocol):
@@ -62,29 +62,42 @@ class Integrator(Protocol):
 
     def check_dt(self, setup: PassSetup, plan: Any, dt: float) -> None: ...
 
-    def run(self, setup: PassSetup, plan: Any, dt: float, n_steps: int,
-            progress: Callable[[int], None], cache: dict | None) -> Histories: ...
+    def run(
+        self,
+        setup: PassSetup,
+        plan: Any,
+        dt: float,
+        n_steps: int,
+        progress: Callable[[int], None],
+        cache: dict | None,
+    ) -> Histories: ...
 
 
 #: Integrator factories by algorithm name: ``INTEGRATORS.get(name)(options)``.
 INTEGRATORS: Registry[Callable[[PassOptions], Integrator]] = Registry("algorithm")
 
 
-def monitor(setup: PassSetup, sleeper_dof: np.ndarray, ballast_dof: np.ndarray,
-            element: np.ndarray) -> kern.Monitor:
+def monitor(
+    setup: PassSetup, sleeper_dof: np.ndarray, ballast_dof: np.ndarray, element: np.ndarray
+) -> kern.Monitor:
     """What the kernels record besides the wheels, in an integrator's own unknowns."""
     idx = setup.monitor_index
     lay = setup.track.layout
-    return kern.Monitor(np.asarray(sleeper_dof[idx], np.int64),
-                        np.asarray(ballast_dof[idx], np.int64),
-                        np.asarray(element, np.int64), lay.x.copy(),
-                        np.zeros((lay.n, setup.n_wheels)))
+    return kern.Monitor(
+        np.asarray(sleeper_dof[idx], np.int64),
+        np.asarray(ballast_dof[idx], np.int64),
+        np.asarray(element, np.int64),
+        lay.x.copy(),
+        np.zeros((lay.n, setup.n_wheels)),
+    )
 
 
-_WHAT = {kern.DIVERGED: "the solution diverged (non-finite or huge displacements)",
-         kern.CONTACT_FAILED: "the wheel-rail contact iteration did not converge",
-         kern.NONLINEAR_FAILED: "the iteration on the track's non-linear elements (gaps, "
-                                "fastenings) did not converge"}
+_WHAT = {
+    kern.DIVERGED: "the solution diverged (non-finite or huge displacements)",
+    kern.CONTACT_FAILED: "the wheel-rail contact iteration did not converge",
+    kern.NONLINEAR_FAILED: "the iteration on the track's non-linear elements (gaps, "
+    "fastenings) did not converge",
+}
 
 
 def _check(code: int, step: int, dt: float, setup: PassSetup) -> None:
@@ -93,31 +106,53 @@ def _check(code: int, step: int, dt: float, setup: PassSetup) -> None:
     lay = setup.track.layout
     xs = setup.lead_x(step, dt)
     seat = np.interp(xs, lay.x, lay.number)
-    raise DynamicsError(f"{_WHAT[code]} at t = {step * dt:.5f} s (step {step}), leading wheel "
-                        f"at x = {xs:.2f} m (seat {seat:.0f}); try a smaller time step")
+    raise DynamicsError(
+        f"{_WHAT[code]} at t = {step * dt:.5f} s (step {step}), leading wheel "
+        f"at x = {xs:.2f} m (seat {seat:.0f}); try a smaller time step"
+    )
 
 
-def run_in_chunks(setup: PassSetup, dt: float, n_steps: int, mon: kern.Monitor,
-                  step: Callable[[int, int, kern.Outputs], tuple[int, int]],
-                  progress: Callable[[int], None]) -> Histories:
+def run_in_chunks(
+    setup: PassSetup,
+    dt: float,
+    n_steps: int,
+    mon: kern.Monitor,
+    step: Callable[[int, int, kern.Outputs], tuple[int, int]],
+    progress: Callable[[int], None],
+) -> Histories:
     """Call a kernel ``step(i0, i1, outputs)`` over chunks of steps, check its status."""
     nw, nm = setup.n_wheels, len(setup.monitor_index)
-    out = kern.Outputs(*(np.zeros((n_steps, nw)) for _ in range(4)),
-                       *(np.zeros((n_steps, nm)) for _ in range(3)),
-                       np.zeros(n_steps, np.int64))
+    out = kern.Outputs(
+        *(np.zeros((n_steps, nw)) for _ in range(4)),
+        *(np.zeros((n_steps, nm)) for _ in range(3)),
+        np.zeros(n_steps, np.int64),
+    )
     chunk = setup.options.chunk
     for i0 in range(0, n_steps, chunk):
         i1 = min(n_steps, i0 + chunk)
         code, at = step(i0, i1, kern.Outputs(*(a[i0:i1] for a in out)))
         _check(code, at, dt, setup)
         progress(i1)
-    return Histories(force=out.P, wheel_displacement=out.uw, wheel_acceleration=out.aw,
-                     wheel_x=out.xw, sleeper=out.us, ballast=out.ub, rail_moment=out.M,
-                     iterations=out.it, peak_contact_force=mon.peak)
+    return Histories(
+        force=out.P,
+        wheel_displacement=out.uw,
+        wheel_acceleration=out.aw,
+        wheel_x=out.xw,
+        sleeper=out.us,
+        ballast=out.ub,
+        rail_moment=out.M,
+        iterations=out.it,
+        peak_contact_force=mon.peak,
+    )
 
 
 def motion(setup: PassSetup) -> kern.Motion:
     """The vehicle's path for the kernels."""
     veh = setup.vehicle
-    return kern.Motion(setup.speed, float(setup.sgn), setup.x_lead0, veh.wheel_offset,
-                       np.full(veh.n_wheels, veh.hertz_g))
+    return kern.Motion(
+        setup.speed,
+        float(setup.sgn),
+        setup.x_lead0,
+        veh.wheel_offset,
+        np.full(veh.n_wheels, veh.hertz_g),
+    )

@@ -23,12 +23,12 @@ __all__ = ["KinkImpedance", "kink_impedance"]
 
 @dataclass(frozen=True)
 class KinkImpedance:
-    wheel_load: float      #: static wheel load Q [N]
-    wheel_mass: float      #: unsprung mass per wheel m [kg]
+    wheel_load: float  #: static wheel load Q [N]
+    wheel_mass: float  #: unsprung mass per wheel m [kg]
     hertz_stiffness: float  #: k_H at Q [N/m]
     track_stiffness: float  #: static track stiffness k at the seat [N/m]
-    beta: float            #: characteristic wavenumber [1/m]
-    rail_mass: float       #: effective rail mass M_e [kg]
+    beta: float  #: characteristic wavenumber [1/m]
+    rail_mass: float  #: effective rail mass M_e [kg]
 
     @property
     def p1(self) -> float:
@@ -53,6 +53,11 @@ def kink_impedance(design, vehicle, seat: int | None = None) -> KinkImpedance:
     k = float(track_stiffness(system, q, seats=[seat]).stiffness[0])
     rail = design.rail
     beta = (k / (8 * rail.youngs_modulus * rail.second_moment)) ** (1 / 3)
-    return KinkImpedance(wheel_load=q, wheel_mass=vehicle.wheelset_mass / 2,
-                         hertz_stiffness=1.5 * q ** (1 / 3) / hertz_constant(vehicle.wheel_radius),
-                         track_stiffness=k, beta=beta, rail_mass=rail.mass_per_length / beta)
+    return KinkImpedance(
+        wheel_load=q,
+        wheel_mass=vehicle.wheelset_mass / 2,
+        hertz_stiffness=1.5 * q ** (1 / 3) / hertz_constant(vehicle.wheel_radius),
+        track_stiffness=k,
+        beta=beta,
+        rail_mass=rail.mass_per_length / beta,
+    )

@@ -7,15 +7,25 @@ closed forms (order of accuracy on a damped oscillator).
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 
 __all__ = ["newmark_linear", "zhai_linear", "SCHEMES"]
 
 
-def newmark_linear(M, C, K, f: Callable[[float], np.ndarray], u0, v0, dt: float, n: int,
-                   beta: float = 0.25, gamma: float = 0.5) -> np.ndarray:
+def newmark_linear(
+    M,
+    C,
+    K,
+    f: Callable[[float], np.ndarray],
+    u0,
+    v0,
+    dt: float,
+    n: int,
+    beta: float = 0.25,
+    gamma: float = 0.5,
+) -> np.ndarray:
     """Newmark-beta, eqs. (4)-(5) (average acceleration by default); displacements (n+1, dof).
 
     Notes
@@ -30,9 +40,12 @@ def newmark_linear(M, C, K, f: Callable[[float], np.ndarray], u0, v0, dt: float,
     out = [u.copy()]
     for i in range(n):
         t1 = (i + 1) * dt
-        p = (f(t1) + M @ (u / (beta * dt**2) + v / (beta * dt) + (0.5 / beta - 1) * a)
-             + C @ (gamma / (beta * dt) * u + (gamma / beta - 1) * v
-                    + dt * (gamma / (2 * beta) - 1) * a))
+        p = (
+            f(t1)
+            + M @ (u / (beta * dt**2) + v / (beta * dt) + (0.5 / beta - 1) * a)
+            + C
+            @ (gamma / (beta * dt) * u + (gamma / beta - 1) * v + dt * (gamma / (2 * beta) - 1) * a)
+        )
         un = np.linalg.solve(kh, p)
         an = (un - u) / (beta * dt**2) - v / (beta * dt) - (0.5 / beta - 1) * a
         v = v + dt * ((1 - gamma) * a + gamma * an)
@@ -41,8 +54,18 @@ def newmark_linear(M, C, K, f: Callable[[float], np.ndarray], u0, v0, dt: float,
     return np.array(out)
 
 
-def zhai_linear(M, C, K, f: Callable[[float], np.ndarray], u0, v0, dt: float, n: int,
-                psi: float = 0.5, phi: float = 0.5) -> np.ndarray:
+def zhai_linear(
+    M,
+    C,
+    K,
+    f: Callable[[float], np.ndarray],
+    u0,
+    v0,
+    dt: float,
+    n: int,
+    psi: float = 0.5,
+    phi: float = 0.5,
+) -> np.ndarray:
     """Zhai's explicit two-step method, eqs. (6)-(7); displacements (n+1, dof).
 
     The first step has no previous acceleration and uses psi = phi = 0.

@@ -19,16 +19,15 @@ from ..track.assembly import TrackSystem
 from ..track.beam import assemble_beam
 from ..track.elements import NonlinearElements, spring_triplets
 
-__all__ = ["RailModes", "rail_modes", "ModalSystem", "reduce", "with_reference",
-           "modal_eigenvalue"]
+__all__ = ["RailModes", "rail_modes", "ModalSystem", "reduce", "with_reference", "modal_eigenvalue"]
 
 
 @dataclass(frozen=True)
 class RailModes:
     """Mass-normalised modes of the free main rail."""
 
-    phi: np.ndarray      #: (n_rail_dof, n_modes)
-    omega: np.ndarray    #: circular frequencies [rad/s]
+    phi: np.ndarray  #: (n_rail_dof, n_modes)
+    omega: np.ndarray  #: circular frequencies [rad/s]
 
     @property
     def cutoff_hz(self) -> float:
@@ -58,18 +57,18 @@ class ModalSystem:
     """Track with a modal main rail: coordinates q (rail modes) then the other DoFs."""
 
     modes: RailModes
-    other: np.ndarray      #: original indices of the non-rail DoFs
-    K: np.ndarray          #: dense reduced stiffness (n_m + n_o)^2 [N/m]
-    C: np.ndarray          #: dense reduced damping
-    m_diag: np.ndarray     #: diagonal reduced mass
-    f: np.ndarray          #: reduced gravity load
+    other: np.ndarray  #: original indices of the non-rail DoFs
+    K: np.ndarray  #: dense reduced stiffness (n_m + n_o)^2 [N/m]
+    C: np.ndarray  #: dense reduced damping
+    m_diag: np.ndarray  #: diagonal reduced mass
+    f: np.ndarray  #: reduced gravity load
 
 
 def reduce(track: TrackSystem, modes: RailModes) -> ModalSystem:
     """Project the linear track matrices onto the rail modes (T^T A T)."""
     n_r = 2 * len(track.rail_x)
     other = np.arange(n_r, track.n_dof)
-    nm, no = modes.phi.shape[1], len(other)
+    no = len(other)
     T = sp.bmat([[sp.csr_matrix(modes.phi), None], [None, sp.identity(no)]]).tocsr()
 
     def red(a):
@@ -79,8 +78,9 @@ def reduce(track: TrackSystem, modes: RailModes) -> ModalSystem:
     off = M - np.diag(np.diag(M))
     if np.abs(off).max() > 1e-9 * np.abs(np.diag(M)).max():
         raise ValueError("modal rail: the other masses must be lumped (use lumped_mass)")
-    return ModalSystem(modes=modes, other=other, K=K, C=C, m_diag=np.diag(M).copy(),
-                       f=T.T @ track.f_gravity)
+    return ModalSystem(
+        modes=modes, other=other, K=K, C=C, m_diag=np.diag(M).copy(), f=T.T @ track.f_gravity
+    )
 
 
 def with_reference(k: np.ndarray, el: NonlinearElements) -> np.ndarray:
@@ -92,8 +92,9 @@ def with_reference(k: np.ndarray, el: NonlinearElements) -> np.ndarray:
     return k
 
 
-def modal_eigenvalue(K: sp.csr_matrix, m_diag: np.ndarray, el: NonlinearElements,
-                     phi: np.ndarray, k_hertz: float) -> float:
+def modal_eigenvalue(
+    K: sp.csr_matrix, m_diag: np.ndarray, el: NonlinearElements, phi: np.ndarray, k_hertz: float
+) -> float:
     """omega_max^2 of the modal system [1/s^2]: contacts closed, fastenings at their
     reference slopes, a Hertz spring on every rail node (a bound)."""
     k = with_reference(K.toarray(), el)
@@ -101,5 +102,6 @@ def modal_eigenvalue(K: sp.csr_matrix, m_diag: np.ndarray, el: NonlinearElements
     pw = phi[0::2]
     k[:nm, :nm] += k_hertz * (pw.T @ pw)
     d = 1.0 / np.sqrt(m_diag)
-    return float(sla.eigvalsh(d[:, None] * k * d[None, :],
-                              subset_by_index=(len(d) - 1, len(d) - 1))[0])
+    return float(
+        sla.eigvalsh(d[:, None] * k * d[None, :], subset_by_index=(len(d) - 1, len(d) - 1))[0]
+    )

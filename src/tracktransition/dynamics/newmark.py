@@ -38,7 +38,7 @@ class Newmark:
     lumped_mass = False
 
     @classmethod
-    def from_options(cls, options: PassOptions) -> "Newmark":
+    def from_options(cls, options: PassOptions) -> Newmark:
         if options.rail_modes_hz is not None:
             raise PassInputError("rail_modes: a modal rail is an option of algorithm 1 (zhai)")
         return cls(rest_tolerance=float(options.rest_tolerance))
@@ -67,15 +67,25 @@ class Newmark:
         if hit is None:
             khat = (arrays.K + c1 * arrays.C + c0 * arrays.M).tocsr()
             factor = band_factor(khat)
-            hit = (factor, *rail_columns(factor, arrays.rail_dof),
-                   shared_pattern(arrays.K, arrays.M, arrays.C))
+            hit = (
+                factor,
+                *rail_columns(factor, arrays.rail_dof),
+                shared_pattern(arrays.K, arrays.M, arrays.C),
+            )
             if cache is not None:
                 cache["newmark"] = (key, hit)  # the latest only
         (lrow, lcol), cols, col_lo, (ip, ix, k, m, c) = hit
         return Implicit(lrow, lcol, cols, col_lo, ip, ix, k, m, c, arrays.fg)
 
-    def run(self, setup: PassSetup, plan: DynamicArrays, dt: float, n_steps: int,
-            progress, cache: dict | None = None) -> Histories:
+    def run(
+        self,
+        setup: PassSetup,
+        plan: DynamicArrays,
+        dt: float,
+        n_steps: int,
+        progress,
+        cache: dict | None = None,
+    ) -> Histories:
         arrays, track, veh = plan, setup.track, setup.vehicle
         mat = self._implicit(arrays, dt, cache)
         c0, c1 = 4.0 / dt**2, 2.0 / dt
@@ -84,25 +94,45 @@ class Newmark:
         el = arrays.elements
         n, nc, nq = arrays.K.shape[0], len(el.c_s), len(el.f_r)
         st = NewmarkState(
-            u=setup.u0[arrays.perm].copy(), v=np.zeros(n), a=np.zeros(n), uv=setup.uv0.copy(),
-            vv=np.zeros(len(setup.uv0)), av=np.zeros(len(setup.uv0)),
-            P=np.full(veh.n_wheels, veh.static_wheel_load), g=np.zeros(n), gc=np.zeros(nc),
-            gf=np.zeros(nq), fc=np.zeros(nc), ff=np.zeros(nq), cstate=np.zeros(nc, np.int8),
-            active=np.zeros(2, np.int64))
-        update_element_forces(st.u, st.v, el, 0, nc, 0, nq, False, st.cstate, st.gc, st.gf,
-                              st.g, st.fc, st.ff)
+            u=setup.u0[arrays.perm].copy(),
+            v=np.zeros(n),
+            a=np.zeros(n),
+            uv=setup.uv0.copy(),
+            vv=np.zeros(len(setup.uv0)),
+            av=np.zeros(len(setup.uv0)),
+            P=np.full(veh.n_wheels, veh.static_wheel_load),
+            g=np.zeros(n),
+            gc=np.zeros(nc),
+            gf=np.zeros(nq),
+            fc=np.zeros(nc),
+            ff=np.zeros(nq),
+            cstate=np.zeros(nc, np.int8),
+            active=np.zeros(2, np.int64),
+        )
+        update_element_forces(
+            st.u, st.v, el, 0, nc, 0, nq, False, st.cstate, st.gc, st.gf, st.g, st.fc, st.ff
+        )
         st.active[:] = arrays.rail_dof[2 * track.rail_element(setup.wheel_x0[0])[0]]
         idx = setup.monitor_index
-        mon = monitor(setup, arrays.sleeper_dof, arrays.ballast_dof,
-                      np.minimum(track.seat_rail_node[idx], len(track.rail_x) - 2))
+        mon = monitor(
+            setup,
+            arrays.sleeper_dof,
+            arrays.ballast_dof,
+            np.minimum(track.seat_rail_node[idx], len(track.rail_x) - 2),
+        )
         wheels = kern.Wheels(track.rail_x, arrays.rail_dof, track.rail_ei, *setup.irregularity)
         tol = Tolerances(TOL_G * veh.static_wheel_load, SOLVE_EPS, self.rest_tolerance, MAX_ITER)
         mo = motion(setup)
         return run_in_chunks(
-            setup, dt, n_steps, mon,
-            lambda i0, i1, out: newmark_run(i0, i1, dt, mo, mat, el, wheels, vmat, tol, st,
-                                            mon, out),
-            progress)
+            setup,
+            dt,
+            n_steps,
+            mon,
+            lambda i0, i1, out: newmark_run(
+                i0, i1, dt, mo, mat, el, wheels, vmat, tol, st, mon, out
+            ),
+            progress,
+        )
 
 
 INTEGRATORS.register(Newmark.from_options, name="newmark")

@@ -17,15 +17,24 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..registry import RegistryError
-from . import newmark as _newmark, zhai as _zhai  # noqa: F401  (they register themselves)
 from .contract import INTEGRATORS, Histories
+from .newmark import Newmark
 from .setup import (
-    PassInputError, PassOptions, PassScenario, PassSetup, build_setup, case_name,
+    PassInputError,
+    PassOptions,
+    PassScenario,
+    PassSetup,
+    build_setup,
+    case_name,
 )
+from .zhai import Zhai
 
-__all__ = ["PassResult", "run_pass"]
+__all__ = ["PassResult", "run_pass", "BUILT_IN"]
 
 log = logging.getLogger(__name__)
+
+#: The built-in integrators (importing them registers them in INTEGRATORS).
+BUILT_IN = (Newmark, Zhai)
 
 
 @dataclass(frozen=True)
@@ -35,25 +44,27 @@ class PassResult:
     case: str
     algorithm: str
     time_step: float
-    static_wheel_load: float        #: [N]
-    time: np.ndarray                #: [s]
-    wheel_x: np.ndarray             #: wheel positions along the track [m]
-    wheel_seat: np.ndarray          #: position as a (fractional) seat number [-]
-    force: np.ndarray               #: wheel-rail force [N]
+    static_wheel_load: float  #: [N]
+    time: np.ndarray  #: [s]
+    wheel_x: np.ndarray  #: wheel positions along the track [m]
+    wheel_seat: np.ndarray  #: position as a (fractional) seat number [-]
+    force: np.ndarray  #: wheel-rail force [N]
     wheel_displacement: np.ndarray  #: vertical wheel position, the loaded level [m]
     wheel_acceleration: np.ndarray  #: [m/s^2]
-    evaluated: np.ndarray           #: True where the wheel is on the design track
-    monitor_seats: np.ndarray       #: seat numbers
-    sleeper_displacement: np.ndarray   #: from the self-weight state (n_steps, n_monitor) [m]
-    ballast_displacement: np.ndarray   #: from the self-weight state [m]
-    monitor_gap: np.ndarray         #: open under-sleeper gap in the self-weight state [m]
-    rail_moment: np.ndarray            #: rail bending moment over the seat [N m]
-    seat_number: np.ndarray         #: design seats [-]
-    seat_x: np.ndarray              #: [m]
-    peak_contact_force: np.ndarray  #: sleeper-ballast peak force under each wheel (n_seats, n_w) [N]
+    evaluated: np.ndarray  #: True where the wheel is on the design track
+    monitor_seats: np.ndarray  #: seat numbers
+    sleeper_displacement: np.ndarray  #: from the self-weight state (n_steps, n_monitor) [m]
+    ballast_displacement: np.ndarray  #: from the self-weight state [m]
+    monitor_gap: np.ndarray  #: open under-sleeper gap in the self-weight state [m]
+    rail_moment: np.ndarray  #: rail bending moment over the seat [N m]
+    seat_number: np.ndarray  #: design seats [-]
+    seat_x: np.ndarray  #: [m]
+    peak_contact_force: (
+        np.ndarray
+    )  #: sleeper-ballast peak force under each wheel (n_seats, n_w) [N]
     static_contact_force: np.ndarray  #: sleeper-ballast force under self-weight [N]
-    static_gap: np.ndarray          #: open under-sleeper gap under self-weight [m]
-    iterations: np.ndarray          #: per step (Newmark) [-]
+    static_gap: np.ndarray  #: open under-sleeper gap under self-weight [m]
+    iterations: np.ndarray  #: per step (Newmark) [-]
 
     def elastic_sleeper_deflection(self) -> np.ndarray:
         """Largest sleeper deflection beyond its gap at each monitored seat [m] (§3.3)."""
@@ -64,8 +75,9 @@ def _integrator(options: PassOptions):
     try:
         factory = INTEGRATORS.get(options.algorithm)
     except RegistryError:
-        raise PassInputError(f"algorithm: unknown '{options.algorithm}'; known: "
-                             f"{', '.join(INTEGRATORS)}") from None
+        raise PassInputError(
+            f"algorithm: unknown '{options.algorithm}'; known: {', '.join(INTEGRATORS)}"
+        ) from None
     return factory(options)
 
 
@@ -89,22 +101,37 @@ def _result(setup: PassSetup, hist: Histories, name: str, dt: float, n_steps: in
     travelled = sc.speed * t >= setup.options.margin
     evaluated = (xw >= x_first - 1e-9) & (xw <= x_last + 1e-9) & travelled[:, None]
     return PassResult(
-        case=case_name(sc.design, sc.vehicle, sc.speed, sc.direction), algorithm=name,
-        time_step=dt, static_wheel_load=setup.vehicle.static_wheel_load, time=t, wheel_x=xw,
-        wheel_seat=np.interp(xw, lay.x, lay.number), force=hist.force,
-        wheel_displacement=hist.wheel_displacement, wheel_acceleration=hist.wheel_acceleration,
-        evaluated=evaluated, monitor_seats=np.array(setup.monitor_seats),
+        case=case_name(sc.design, sc.vehicle, sc.speed, sc.direction),
+        algorithm=name,
+        time_step=dt,
+        static_wheel_load=setup.vehicle.static_wheel_load,
+        time=t,
+        wheel_x=xw,
+        wheel_seat=np.interp(xw, lay.x, lay.number),
+        force=hist.force,
+        wheel_displacement=hist.wheel_displacement,
+        wheel_acceleration=hist.wheel_acceleration,
+        evaluated=evaluated,
+        monitor_seats=np.array(setup.monitor_seats),
         sleeper_displacement=hist.sleeper - base.sleeper[idx],
-        ballast_displacement=hist.ballast - base.ballast[idx], monitor_gap=base.gap[idx],
-        rail_moment=hist.rail_moment, seat_number=lay.number[design_idx],
-        seat_x=lay.x[design_idx], peak_contact_force=hist.peak_contact_force[design_idx],
-        static_contact_force=base.contact_force[design_idx], static_gap=base.gap[design_idx],
-        iterations=hist.iterations)
+        ballast_displacement=hist.ballast - base.ballast[idx],
+        monitor_gap=base.gap[idx],
+        rail_moment=hist.rail_moment,
+        seat_number=lay.number[design_idx],
+        seat_x=lay.x[design_idx],
+        peak_contact_force=hist.peak_contact_force[design_idx],
+        static_contact_force=base.contact_force[design_idx],
+        static_gap=base.gap[design_idx],
+        iterations=hist.iterations,
+    )
 
 
-def run_pass(sc: PassScenario, options: PassOptions = PassOptions(),
-             progress: Callable[[int, int], None] | None = None,
-             cache: dict | None = None) -> PassResult:
+def run_pass(
+    sc: PassScenario,
+    options: PassOptions = PassOptions(),
+    progress: Callable[[int, int], None] | None = None,
+    cache: dict | None = None,
+) -> PassResult:
     """One train run: static start (Module I), integration, histories.
 
     Parameters
@@ -131,6 +158,12 @@ def run_pass(sc: PassScenario, options: PassOptions = PassOptions(),
     dt = _time_step(integ, setup, plan, options)
     n_steps = int(math.ceil(setup.distance / (sc.speed * dt)))
     log.info("%s: %d steps of %.3g s, %d DoFs", integ.name, n_steps, dt, setup.track.n_dof)
-    hist = integ.run(setup, plan, dt, n_steps,
-                     (lambda i: progress(i, n_steps)) if progress else (lambda i: None), cache)
+    hist = integ.run(
+        setup,
+        plan,
+        dt,
+        n_steps,
+        (lambda i: progress(i, n_steps)) if progress else (lambda i: None),
+        cache,
+    )
     return _result(setup, hist, integ.name, dt, n_steps)

@@ -20,8 +20,17 @@ from ..track.assembly import ModelOptions, TrackSystem, build_track
 from ..vehicle.contact import hertz_deflection
 from ..vehicle.model import VehicleModel, build_vehicle, vehicle_static_state
 
-__all__ = ["PassOptions", "PassScenario", "PassSetup", "DynamicsError", "PassInputError",
-           "build_setup", "case_name", "boundary_seats_for_full_passage", "DEFAULT_MARGIN"]
+__all__ = [
+    "PassOptions",
+    "PassScenario",
+    "PassSetup",
+    "DynamicsError",
+    "PassInputError",
+    "build_setup",
+    "case_name",
+    "boundary_seats_for_full_passage",
+    "DEFAULT_MARGIN",
+]
 
 #: Default distance of the vehicle from the design track at start and end (§5.4) [m].
 DEFAULT_MARGIN = 3.6
@@ -93,11 +102,15 @@ class PassScenario:
     settlement: np.ndarray | None = None
 
     def __post_init__(self):
-        if not (isinstance(self.speed, (int, float)) and math.isfinite(self.speed) and self.speed > 0):
+        if not (
+            isinstance(self.speed, (int, float)) and math.isfinite(self.speed) and self.speed > 0
+        ):
             raise PassInputError("speed: must be positive")
         if self.direction not in ("B", "S"):
-            raise PassInputError("direction: must be 'B' (start on the ballasted side) or 'S' "
-                                 "(start on the ballastless side)")
+            raise PassInputError(
+                "direction: must be 'B' (start on the ballasted side) or 'S' "
+                "(start on the ballastless side)"
+            )
 
 
 def case_name(design: Design, vehicle: Vehicle, speed: float, direction: str) -> str:
@@ -118,18 +131,18 @@ class PassSetup:
     options: PassOptions
     track: TrackSystem
     vehicle: VehicleModel
-    sgn: int                     #: +1 when the vehicle travels towards +x
-    x_lead0: float               #: leading wheel at t = 0 [m]
-    distance: float              #: travel of the leading wheel [m]
-    wheel_x0: np.ndarray         #: wheel positions at t = 0 [m]
-    base: StaticState            #: self-weight equilibrium (Module I)
-    u0: np.ndarray               #: static equilibrium with the wheels at wheel_x0 [m, rad]
-    uv0: np.ndarray              #: vehicle in that equilibrium [m, rad]
-    gap: np.ndarray              #: support offset per seat (eq. 2) [m]
+    sgn: int  #: +1 when the vehicle travels towards +x
+    x_lead0: float  #: leading wheel at t = 0 [m]
+    distance: float  #: travel of the leading wheel [m]
+    wheel_x0: np.ndarray  #: wheel positions at t = 0 [m]
+    base: StaticState  #: self-weight equilibrium (Module I)
+    u0: np.ndarray  #: static equilibrium with the wheels at wheel_x0 [m, rad]
+    uv0: np.ndarray  #: vehicle in that equilibrium [m, rad]
+    gap: np.ndarray  #: support offset per seat (eq. 2) [m]
     irregularity: tuple[np.ndarray, np.ndarray]  #: (x [m], eta [m]); empty: none
-    monitor_seats: np.ndarray    #: seat numbers with histories
-    monitor_index: np.ndarray    #: their array indices
-    k_hertz: float               #: linearised Hertz stiffness at the static load [N/m]
+    monitor_seats: np.ndarray  #: seat numbers with histories
+    monitor_index: np.ndarray  #: their array indices
+    k_hertz: float  #: linearised Hertz stiffness at the static load [N/m]
 
     @property
     def speed(self) -> float:
@@ -159,14 +172,17 @@ def _travel(track: TrackSystem, direction: str) -> int:
     return 1 if (last and not first) else -1
 
 
-def _geometry(track: TrackSystem, veh: VehicleModel, sc: PassScenario, margin: float,
-              full: bool = False):
+def _geometry(
+    track: TrackSystem, veh: VehicleModel, sc: PassScenario, margin: float, full: bool = False
+):
     lay = track.layout
     x_first, x_last = lay.x[lay.in_design][[0, -1]]
     length = veh.length
     if length >= x_last - x_first:
-        raise PassInputError(f"vehicle: '{sc.vehicle.name}' ({length:.1f} m between its outer "
-                             f"wheels) is longer than the track ({x_last - x_first:.1f} m)")
+        raise PassInputError(
+            f"vehicle: '{sc.vehicle.name}' ({length:.1f} m between its outer "
+            f"wheels) is longer than the track ({x_last - x_first:.1f} m)"
+        )
     sgn = _travel(track, sc.direction)
     extra = length if full else 0.0
     if sgn > 0:
@@ -179,12 +195,14 @@ def _geometry(track: TrackSystem, veh: VehicleModel, sc: PassScenario, margin: f
             raise PassInputError(
                 f"margin: a wheel at x = {x:.2f} m at the {what} lies off the modelled rail "
                 f"[{track.rail_x[0]:.2f}, {track.rail_x[-1]:.2f}] m; add boundary_seats or "
-                "reduce the margin")
+                "reduce the margin"
+            )
     return sgn, x_lead0, abs(x_lead1 - x_lead0)
 
 
-def boundary_seats_for_full_passage(design: Design, vehicle: Vehicle,
-                                    margin: float = DEFAULT_MARGIN) -> int:
+def boundary_seats_for_full_passage(
+    design: Design, vehicle: Vehicle, margin: float = DEFAULT_MARGIN
+) -> int:
     """Boundary seats on each side that a ``full_passage`` run of this vehicle needs."""
     length = build_vehicle(vehicle).length
     spacing = min(design.sections[0].seat_spacing, design.sections[-1].seat_spacing)
@@ -209,16 +227,22 @@ def _static_start(track: TrackSystem, veh: VehicleModel, sc: PassScenario, wheel
     w = veh.static_wheel_load
     st = loaded_equilibrium(track, base, [(x, w) for x in wheel_x])
     eta = np.array([_irr(irr, x) for x in wheel_x])
-    uw = (np.array([track.rail_deflection(st.u, x) + w * _local_flexibility(track, x)
-                    for x in wheel_x]) + eta + hertz_deflection(w, veh.hertz_g))
+    uw = (
+        np.array(
+            [track.rail_deflection(st.u, x) + w * _local_flexibility(track, x) for x in wheel_x]
+        )
+        + eta
+        + hertz_deflection(w, veh.hertz_g)
+    )
     uv, p = vehicle_static_state(veh, uw)
     if not np.allclose(p, w, rtol=1e-6):
         raise DynamicsError(f"vehicle: static wheel loads {p} differ from {w:.1f} N")
     return st, uv, base
 
 
-def _check_irregularity(options: PassOptions, veh: VehicleModel, sgn: int, x_lead0: float,
-                        distance: float) -> tuple[np.ndarray, np.ndarray]:
+def _check_irregularity(
+    options: PassOptions, veh: VehicleModel, sgn: int, x_lead0: float, distance: float
+) -> tuple[np.ndarray, np.ndarray]:
     if options.irregularity is None:
         return np.zeros(0), np.zeros(0)
     ends = [x_lead0, x_lead0 + sgn * distance]
@@ -226,8 +250,10 @@ def _check_irregularity(options: PassOptions, veh: VehicleModel, sgn: int, x_lea
     xi = np.asarray(options.irregularity[0])
     if xi.size < 2 or xi[0] > need[0] + 1e-9 or xi[-1] < need[1] - 1e-9:
         have = f"{xi[0]:.2f} to {xi[-1]:.2f} m" if xi.size else "nothing"
-        raise PassInputError(f"irregularity: the profile covers {have}, shorter than the "
-                             f"run, whose wheels travel from {need[0]:.2f} to {need[1]:.2f} m")
+        raise PassInputError(
+            f"irregularity: the profile covers {have}, shorter than the "
+            f"run, whose wheels travel from {need[0]:.2f} to {need[1]:.2f} m"
+        )
     return (np.array(options.irregularity[0], float), np.array(options.irregularity[1], float))
 
 
@@ -238,8 +264,14 @@ def _monitors(track: TrackSystem, design: Design, seats) -> tuple[np.ndarray, np
     if seats is not None:
         numbers = np.asarray(seats, int)
     else:
-        numbers = np.array([lay.number[design_idx[lay.section[design_idx] == s]][
-            (lay.section[design_idx] == s).sum() // 2] for s in range(len(design.sections))])
+        numbers = np.array(
+            [
+                lay.number[design_idx[lay.section[design_idx] == s]][
+                    (lay.section[design_idx] == s).sum() // 2
+                ]
+                for s in range(len(design.sections))
+            ]
+        )
     return numbers, np.array([lay.seat_index(int(m)) for m in numbers], int)
 
 
@@ -266,10 +298,30 @@ def build_setup(sc: PassScenario, options: PassOptions, lumped_mass: bool) -> Pa
     w = veh.static_wheel_load
     numbers, index = _monitors(track, sc.design, options.monitor_seats)
     setup = PassSetup(
-        scenario=sc, options=options, track=track, vehicle=veh, sgn=sgn, x_lead0=x_lead0,
-        distance=distance, wheel_x0=wheel_x0, base=base, u0=st.u, uv0=uv0,
-        gap=st.gap_input.astype(float), irregularity=irr, monitor_seats=numbers,
-        monitor_index=index, k_hertz=1.5 * w / hertz_deflection(w, veh.hertz_g))
-    _frozen(setup.wheel_x0, setup.u0, setup.uv0, setup.gap, *setup.irregularity,
-            setup.monitor_seats, setup.monitor_index)
+        scenario=sc,
+        options=options,
+        track=track,
+        vehicle=veh,
+        sgn=sgn,
+        x_lead0=x_lead0,
+        distance=distance,
+        wheel_x0=wheel_x0,
+        base=base,
+        u0=st.u,
+        uv0=uv0,
+        gap=st.gap_input.astype(float),
+        irregularity=irr,
+        monitor_seats=numbers,
+        monitor_index=index,
+        k_hertz=1.5 * w / hertz_deflection(w, veh.hertz_g),
+    )
+    _frozen(
+        setup.wheel_x0,
+        setup.u0,
+        setup.uv0,
+        setup.gap,
+        *setup.irregularity,
+        setup.monitor_seats,
+        setup.monitor_index,
+    )
     return setup

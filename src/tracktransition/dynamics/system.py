@@ -13,15 +13,23 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
-
 from scipy.sparse.linalg import eigsh
 
 from ..track.assembly import TrackSystem
 from ..track.elements import NonlinearElements, curve_slopes, spring_triplets
 from . import _kernels as kern
 
-__all__ = ["DynamicArrays", "prepare", "band_factor", "shared_pattern", "rail_columns",
-           "reference_slopes", "position_order", "largest_eigenvalue", "stable_time_step"]
+__all__ = [
+    "DynamicArrays",
+    "prepare",
+    "band_factor",
+    "shared_pattern",
+    "rail_columns",
+    "reference_slopes",
+    "position_order",
+    "largest_eigenvalue",
+    "stable_time_step",
+]
 
 
 @dataclass(frozen=True)
@@ -30,16 +38,16 @@ class DynamicArrays:
 
     perm: np.ndarray
     iperm: np.ndarray
-    K: sp.csr_matrix          #: linear stiffness with the reference of the non-linear elements
+    K: sp.csr_matrix  #: linear stiffness with the reference of the non-linear elements
     C: sp.csr_matrix
     M: sp.csr_matrix
-    K_lin: sp.csr_matrix      #: linear stiffness alone (explicit integration)
+    K_lin: sp.csr_matrix  #: linear stiffness alone (explicit integration)
     C_lin: sp.csr_matrix
-    fg: np.ndarray            #: self-weight [N]
+    fg: np.ndarray  #: self-weight [N]
     elements: NonlinearElements  #: in this order, with gaps and reference slopes
-    rail_dof: np.ndarray      #: new index of main-rail DoF 2k (deflection), 2k+1 (slope)
-    sleeper_dof: np.ndarray   #: new index per seat
-    ballast_dof: np.ndarray   #: new index per seat, -1 where none
+    rail_dof: np.ndarray  #: new index of main-rail DoF 2k (deflection), 2k+1 (slope)
+    sleeper_dof: np.ndarray  #: new index per seat
+    ballast_dof: np.ndarray  #: new index per seat, -1 where none
 
 
 def band_factor(a: sp.spmatrix) -> tuple[np.ndarray, np.ndarray]:
@@ -86,8 +94,9 @@ def reference_slopes(track: TrackSystem, u0: np.ndarray) -> np.ndarray:
 
 def _springs(n: int, a, b, k) -> sp.csr_matrix:
     rows, cols, vals = spring_triplets(a, b, k)
-    return sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                         shape=(n, n))
+    return sp.csr_matrix(
+        (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n)
+    )
 
 
 def position_order(track: TrackSystem) -> np.ndarray:
@@ -95,10 +104,10 @@ def position_order(track: TrackSystem) -> np.ndarray:
     n = track.n_dof
     x, kind = np.zeros(n), np.zeros(n)
     nr = len(track.rail_x)
-    x[0:2 * nr:2] = x[1:2 * nr:2] = track.rail_x
+    x[0 : 2 * nr : 2] = x[1 : 2 * nr : 2] = track.rail_x
     for xa, d0 in zip(track.aux_x, track.aux_dof0):
-        x[d0:d0 + 2 * len(xa):2] = x[d0 + 1:d0 + 2 * len(xa):2] = xa
-        kind[d0:d0 + 2 * len(xa)] = 1
+        x[d0 : d0 + 2 * len(xa) : 2] = x[d0 + 1 : d0 + 2 * len(xa) : 2] = xa
+        kind[d0 : d0 + 2 * len(xa)] = 1
     x[track.sleeper_dof] = track.layout.x
     kind[track.sleeper_dof] = 2
     b = track.ballast_dof >= 0
@@ -116,8 +125,7 @@ def prepare(track: TrackSystem, u0: np.ndarray, gap: np.ndarray) -> DynamicArray
     n = track.n_dof
     el = track.with_gap(gap)
     slopes = reference_slopes(track, u0)
-    K = (track.K + _springs(n, el.c_s, el.c_b, el.c_k)
-         + _springs(n, el.f_r, el.f_s, slopes))
+    K = track.K + _springs(n, el.c_s, el.c_b, el.c_k) + _springs(n, el.f_r, el.f_s, slopes)
     C = track.C + _springs(n, el.c_s, el.c_b, el.c_c)
     perm = position_order(track)
     iperm = np.empty_like(perm)
@@ -131,15 +139,24 @@ def prepare(track: TrackSystem, u0: np.ndarray, gap: np.ndarray) -> DynamicArray
         raise AssertionError("DoF order: sleepers must follow the seats")
     new = el._replace(f_ref=slopes).renumbered(iperm)
     return DynamicArrays(
-        perm=perm, iperm=iperm, K=P(K), C=P(C), M=P(track.M), K_lin=P(track.K), C_lin=P(track.C),
-        fg=track.f_gravity[perm].copy(), elements=new,
+        perm=perm,
+        iperm=iperm,
+        K=P(K),
+        C=P(C),
+        M=P(track.M),
+        K_lin=P(track.K),
+        C_lin=P(track.C),
+        fg=track.f_gravity[perm].copy(),
+        elements=new,
         rail_dof=iperm[np.arange(2 * len(track.rail_x))].astype(np.int64),
-        sleeper_dof=new.c_s, ballast_dof=new.c_b,
+        sleeper_dof=new.c_s,
+        ballast_dof=new.c_b,
     )
 
 
-def rail_columns(factor: tuple[np.ndarray, np.ndarray], rail_dof: np.ndarray,
-                 rel_tol: float = 1e-12) -> tuple[np.ndarray, np.ndarray]:
+def rail_columns(
+    factor: tuple[np.ndarray, np.ndarray], rail_dof: np.ndarray, rel_tol: float = 1e-12
+) -> tuple[np.ndarray, np.ndarray]:
     """Columns of A^-1 for every main-rail DoF, kept on the band where they matter.
 
     The implicit matrix is dominated by mass / dt^2, so its inverse decays within a
@@ -165,7 +182,7 @@ def rail_columns(factor: tuple[np.ndarray, np.ndarray], rail_dof: np.ndarray,
     lo = np.minimum(lo, max(0, n - w))
     cols = np.zeros((nr, w))
     for r in range(nr):
-        cols[r] = full[r, lo[r]:lo[r] + w]
+        cols[r] = full[r, lo[r] : lo[r] + w]
     return cols, lo
 
 
@@ -179,10 +196,20 @@ def largest_eigenvalue(arrays: DynamicArrays, extra_k: float = 0.0) -> float:
     """
     K = arrays.K.copy()
     if extra_k:
-        K = K + sp.diags(np.where(np.isin(np.arange(K.shape[0]), arrays.rail_dof[0::2]),
-                                  extra_k, 0.0))
-    return float(eigsh(K, k=1, M=arrays.M.tocsc(), which="LM", return_eigenvectors=False,
-                       tol=1e-3, v0=np.ones(K.shape[0]))[0])
+        K = K + sp.diags(
+            np.where(np.isin(np.arange(K.shape[0]), arrays.rail_dof[0::2]), extra_k, 0.0)
+        )
+    return float(
+        eigsh(
+            K,
+            k=1,
+            M=arrays.M.tocsc(),
+            which="LM",
+            return_eigenvectors=False,
+            tol=1e-3,
+            v0=np.ones(K.shape[0]),
+        )[0]
+    )
 
 
 def stable_time_step(lam: float, safety: float) -> float:

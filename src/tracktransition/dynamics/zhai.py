@@ -23,7 +23,11 @@ from .contract import INTEGRATORS, Histories, monitor, motion, run_in_chunks
 from .modal import modal_eigenvalue, rail_modes, reduce, with_reference
 from .setup import DynamicsError, PassInputError, PassOptions, PassSetup
 from .system import (
-    band_factor, largest_eigenvalue, prepare, reference_slopes, shared_pattern,
+    band_factor,
+    largest_eigenvalue,
+    prepare,
+    reference_slopes,
+    shared_pattern,
     stable_time_step,
 )
 
@@ -36,17 +40,18 @@ class ZhaiPlan:
 
     mat: Explicit
     elements: NonlinearElements
-    u0: np.ndarray            #: start state in these unknowns
-    rail_dof: np.ndarray      #: unknown of main-rail DoF 2k, 2k+1 (modal: the DoF itself)
-    mon: tuple                #: (sleeper, ballast, rail element) unknowns of the monitored seats
-    lam: float                #: omega_max^2 of the stiffest linearisation [1/s^2]
+    u0: np.ndarray  #: start state in these unknowns
+    rail_dof: np.ndarray  #: unknown of main-rail DoF 2k, 2k+1 (modal: the DoF itself)
+    mon: tuple  #: (sleeper, ballast, rail element) unknowns of the monitored seats
+    lam: float  #: omega_max^2 of the stiffest linearisation [1/s^2]
 
 
 def _check(plan: ZhaiPlan, dt: float, what: str) -> None:
     limit = stable_time_step(plan.lam, 1.0)
     if dt > limit:
-        raise PassInputError(f"time_step: {dt:.3g} s exceeds the stability limit of {what}, "
-                             f"{limit:.3g} s")
+        raise PassInputError(
+            f"time_step: {dt:.3g} s exceeds the stability limit of {what}, {limit:.3g} s"
+        )
 
 
 @dataclass(frozen=True)
@@ -75,11 +80,17 @@ class Zhai:
         mrow, mcol = band_factor(arrays.M)
         mat = Explicit(mrow, mcol, ip, ix, k, c, arrays.fg, np.zeros((len(arrays.rail_dof), 0)))
         return ZhaiPlan(
-            mat=mat, elements=arrays.elements, u0=setup.u0[arrays.perm].copy(),
+            mat=mat,
+            elements=arrays.elements,
+            u0=setup.u0[arrays.perm].copy(),
             rail_dof=arrays.rail_dof,
-            mon=(arrays.sleeper_dof, arrays.ballast_dof,
-                 np.minimum(track.seat_rail_node[idx], len(track.rail_x) - 2)),
-            lam=largest_eigenvalue(arrays, setup.k_hertz))
+            mon=(
+                arrays.sleeper_dof,
+                arrays.ballast_dof,
+                np.minimum(track.seat_rail_node[idx], len(track.rail_x) - 2),
+            ),
+            lam=largest_eigenvalue(arrays, setup.k_hertz),
+        )
 
     def default_dt(self, setup: PassSetup, plan: ZhaiPlan) -> float:
         return stable_time_step(plan.lam, self.safety)
@@ -87,27 +98,50 @@ class Zhai:
     def check_dt(self, setup: PassSetup, plan: ZhaiPlan, dt: float) -> None:
         _check(plan, dt, "Zhai's method for this model")
 
-    def run(self, setup: PassSetup, plan: ZhaiPlan, dt: float, n_steps: int,
-            progress, cache: dict | None = None) -> Histories:
+    def run(
+        self,
+        setup: PassSetup,
+        plan: ZhaiPlan,
+        dt: float,
+        n_steps: int,
+        progress,
+        cache: dict | None = None,
+    ) -> Histories:
         veh = setup.vehicle
         el = plan.elements
         n, nc, nq, nv = len(plan.mat.fg), len(el.c_s), len(el.f_r), len(setup.uv0)
         st = ZhaiState(
-            u=plan.u0.copy(), v=np.zeros(n), a=np.zeros(n), a_prev=np.zeros(n),
-            uv=setup.uv0.copy(), vv=np.zeros(nv), av=np.zeros(nv), av_prev=np.zeros(nv),
-            P=np.full(veh.n_wheels, veh.static_wheel_load), g=np.zeros(n), fc=np.zeros(nc),
-            ff=np.zeros(nq), cstate=np.zeros(nc, np.int8), fslope=np.zeros(nq),
-            fseg=np.zeros(nq, np.int64))
+            u=plan.u0.copy(),
+            v=np.zeros(n),
+            a=np.zeros(n),
+            a_prev=np.zeros(n),
+            uv=setup.uv0.copy(),
+            vv=np.zeros(nv),
+            av=np.zeros(nv),
+            av_prev=np.zeros(nv),
+            P=np.full(veh.n_wheels, veh.static_wheel_load),
+            g=np.zeros(n),
+            fc=np.zeros(nc),
+            ff=np.zeros(nq),
+            cstate=np.zeros(nc, np.int8),
+            fslope=np.zeros(nq),
+            fseg=np.zeros(nq, np.int64),
+        )
         vmat = VehicleExplicit(np.linalg.inv(veh.M), veh.K, veh.C, veh.f, veh.B)
         mon = monitor(setup, *plan.mon)
         track = setup.track
         wheels = kern.Wheels(track.rail_x, plan.rail_dof, track.rail_ei, *setup.irregularity)
         mo = motion(setup)
         return run_in_chunks(
-            setup, dt, n_steps, mon,
-            lambda i0, i1, out: zhai_run(i0, i1, dt, self.psi, self.phi, mo, plan.mat, el,
-                                         wheels, vmat, st, mon, out),
-            progress)
+            setup,
+            dt,
+            n_steps,
+            mon,
+            lambda i0, i1, out: zhai_run(
+                i0, i1, dt, self.psi, self.phi, mo, plan.mat, el, wheels, vmat, st, mon, out
+            ),
+            progress,
+        )
 
 
 @dataclass(frozen=True)
@@ -129,22 +163,29 @@ class ZhaiModal(Zhai):
         nm, n_r = modes.phi.shape[1], 2 * len(track.rail_x)
         mp = np.full(track.n_dof, -1, np.int64)
         mp[red.other] = nm + np.arange(len(red.other))
-        el = track.with_gap(setup.gap)._replace(
-            f_ref=reference_slopes(track, setup.u0)).renumbered(mp)
+        el = (
+            track.with_gap(setup.gap)
+            ._replace(f_ref=reference_slopes(track, setup.u0))
+            .renumbered(mp)
+        )
         K, C = sp.csr_matrix(red.K), sp.csr_matrix(red.C)
         sq = np.sqrt(red.m_diag)[:, None]
         ip, ix, k, c = shared_pattern(K, C)
         mat = Explicit(sq.copy(), sq.copy(), ip, ix, k, c, red.f, modes.phi)
-        u0 = np.concatenate([modes.phi.T @ (track.M[:n_r, :n_r] @ setup.u0[:n_r]),
-                             setup.u0[n_r:]])
+        u0 = np.concatenate([modes.phi.T @ (track.M[:n_r, :n_r] @ setup.u0[:n_r]), setup.u0[n_r:]])
         idx = setup.monitor_index
         return ZhaiPlan(
-            mat=mat, elements=el, u0=_modal_static(setup, mat, el, K, u0),
+            mat=mat,
+            elements=el,
+            u0=_modal_static(setup, mat, el, K, u0),
             rail_dof=np.arange(n_r, dtype=np.int64),
-            mon=(mp[track.sleeper_dof], np.where(track.ballast_dof >= 0,
-                                                 mp[np.maximum(track.ballast_dof, 0)], -1),
-                 np.full(len(idx), -1, np.int64)),
-            lam=modal_eigenvalue(K, red.m_diag, el, modes.phi, setup.k_hertz))
+            mon=(
+                mp[track.sleeper_dof],
+                np.where(track.ballast_dof >= 0, mp[np.maximum(track.ballast_dof, 0)], -1),
+                np.full(len(idx), -1, np.int64),
+            ),
+            lam=modal_eigenvalue(K, red.m_diag, el, modes.phi, setup.k_hertz),
+        )
 
     def default_dt(self, setup: PassSetup, plan: ZhaiPlan) -> float:
         return self.safety * stable_time_step(plan.lam, 1.0)
@@ -153,8 +194,9 @@ class ZhaiModal(Zhai):
         _check(plan, dt, "Zhai's method with the modal rail")
 
 
-def _modal_static(setup: PassSetup, mat: Explicit, el: NonlinearElements, K: sp.csr_matrix,
-                  u: np.ndarray) -> np.ndarray:
+def _modal_static(
+    setup: PassSetup, mat: Explicit, el: NonlinearElements, K: sp.csr_matrix, u: np.ndarray
+) -> np.ndarray:
     """Static equilibrium in the modal coordinates under self-weight and the static
     wheel loads, from ``u``, by fixed-point iteration on the element pseudo-forces."""
     track = setup.track
@@ -163,7 +205,7 @@ def _modal_static(setup: PassSetup, mat: Explicit, el: NonlinearElements, K: sp.
     f = mat.fg.copy()
     for x in setup.wheel_x0:
         e, xi, l = track.rail_element(x)
-        f[:nm] += setup.vehicle.static_wheel_load * (mat.phi[2 * e:2 * e + 4].T @ hermite(xi, l))
+        f[:nm] += setup.vehicle.static_wheel_load * (mat.phi[2 * e : 2 * e + 4].T @ hermite(xi, l))
     lu = sla.lu_factor(with_reference(K.toarray(), el))
     u = u.copy()
     nc, nq = len(el.c_s), len(el.f_r)

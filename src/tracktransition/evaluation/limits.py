@@ -13,8 +13,12 @@ import numpy as np
 
 from .. import catalog
 
-__all__ = ["DIN_EN_16432_2_MAX_DEFLECTION_DIFFERENCE", "din_minimum_transition_length",
-           "sr_thresholds", "SR_THRESHOLD_NAMES"]
+__all__ = [
+    "DIN_EN_16432_2_MAX_DEFLECTION_DIFFERENCE",
+    "din_minimum_transition_length",
+    "sr_thresholds",
+    "SR_THRESHOLD_NAMES",
+]
 
 #: Largest design deflection difference between adjacent subsections [m].
 DIN_EN_16432_2_MAX_DEFLECTION_DIFFERENCE = 0.5e-3
@@ -37,8 +41,13 @@ def din_minimum_transition_length(speed: float) -> float:
 @lru_cache(maxsize=1)
 def _table_6_3() -> tuple:
     rows = catalog.read("reference", "table-6-3")["rows"]
-    return tuple((np.inf if r["speed_kmh_max"] == "inf" else float(r["speed_kmh_max"]),
-                  *(float(r[k]) for k in SR_THRESHOLD_NAMES)) for r in rows)
+    return tuple(
+        (
+            np.inf if r["speed_kmh_max"] == "inf" else float(r["speed_kmh_max"]),
+            *(float(r[k]) for k in SR_THRESHOLD_NAMES),
+        )
+        for r in rows
+    )
 
 
 def sr_thresholds(line_speed: float) -> dict[str, float]:

@@ -6,15 +6,23 @@ import numpy as np
 
 from .limits import sr_thresholds
 
-__all__ = ["chord_versine", "chord_transfer", "sr_profile", "sr_thresholds",
-           "first_exceedance", "CHORD_A", "CHORD_B"]
+__all__ = [
+    "chord_versine",
+    "chord_transfer",
+    "sr_profile",
+    "sr_thresholds",
+    "first_exceedance",
+    "CHORD_A",
+    "CHORD_B",
+]
 
 #: Chord lengths of the longitudinal-level measurement of Ril 821.2001 [m].
 CHORD_A, CHORD_B = 2.6, 6.0
 
 
-def chord_versine(x: np.ndarray, level: np.ndarray, a: float = CHORD_A,
-                  b: float = CHORD_B) -> tuple[np.ndarray, np.ndarray]:
+def chord_versine(
+    x: np.ndarray, level: np.ndarray, a: float = CHORD_A, b: float = CHORD_B
+) -> tuple[np.ndarray, np.ndarray]:
     """Chord-based measured level m(x) = h3 - a/(a+b) h1 - b/(a+b) h2, eq. (16).
 
     h3 = g(x); h2 = g(x - a) at distance a behind, h1 = g(x + b) at distance b ahead, so

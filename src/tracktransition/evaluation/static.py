@@ -25,8 +25,12 @@ def _middle_seats(system: TrackSystem, result: StiffnessResult):
     return out
 
 
-def static_summary(design_name: str, system: TrackSystem, result: StiffnessResult,
-                   limit: float = DIN_EN_16432_2_MAX_DEFLECTION_DIFFERENCE) -> StaticSummary:
+def static_summary(
+    design_name: str,
+    system: TrackSystem,
+    result: StiffnessResult,
+    limit: float = DIN_EN_16432_2_MAX_DEFLECTION_DIFFERENCE,
+) -> StaticSummary:
     """Deflection and stiffness at the middle seat of each section, the largest
     deflection difference of adjacent sections against DIN EN 16432-2, and the gaps
     under self-weight.
@@ -48,15 +52,22 @@ def static_summary(design_name: str, system: TrackSystem, result: StiffnessResul
     base = result.base
     m = lay.in_design
     return StaticSummary(
-        design=design_name, load_kN=result.load / 1e3,
-        sections=[SectionFigures(name=n, middle_seat=int(lay.number[i]),
-                                 deflection_mm=float(result.deflection[k] * 1e3),
-                                 track_stiffness_kN_per_mm=float(result.stiffness[k] / 1e6))
-                  for n, i, k in mids],
+        design=design_name,
+        load_kN=result.load / 1e3,
+        sections=[
+            SectionFigures(
+                name=n,
+                middle_seat=int(lay.number[i]),
+                deflection_mm=float(result.deflection[k] * 1e3),
+                track_stiffness_kN_per_mm=float(result.stiffness[k] / 1e6),
+            )
+            for n, i, k in mids
+        ],
         max_adjacent_deflection_difference_mm=biggest * 1e3,
         max_difference_between=[names[j], names[j + 1]] if diff.size else [names[0], names[0]],
         din_en_16432_2_limit_mm=limit * 1e3,
         din_en_16432_2_met=bool(biggest <= limit + 1e-12),
         max_gap_mm=float(base.gap[m].max() * 1e3),
         unsupported_sleepers=int(base.unsupported[m].sum()),
-        max_newton_iterations=int(result.newton_iterations.max()))
+        max_newton_iterations=int(result.newton_iterations.max()),
+    )

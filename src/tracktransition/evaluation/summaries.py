@@ -14,14 +14,35 @@ from __future__ import annotations
 from dataclasses import MISSING, dataclass, field, fields, is_dataclass
 from typing import Any
 
-__all__ = ["Summary", "figure", "describe", "UNIT_SUFFIX", "PassSummary", "SectionFigures",
-           "StaticSummary", "LongTermSummary", "MinimumLengthSummary", "CalibrationSummary",
-           "select", "STUDY_COLUMNS", "PASS_COMPARED", "LONG_TERM_COMPARED"]
+__all__ = [
+    "Summary",
+    "figure",
+    "describe",
+    "UNIT_SUFFIX",
+    "PassSummary",
+    "SectionFigures",
+    "StaticSummary",
+    "LongTermSummary",
+    "MinimumLengthSummary",
+    "CalibrationSummary",
+    "select",
+    "STUDY_COLUMNS",
+    "PASS_COMPARED",
+    "LONG_TERM_COMPARED",
+]
 
 #: How a field name ends for each unit.
-UNIT_SUFFIX = {"kN": "_kN", "mm": "_mm", "%": "_percent", "s": "_s", "m": "_m",
-               "kN/mm": "_kN_per_mm", "N/mm^3": "_N_per_mm3", "MGT": "mgt",
-               "axle loads": "axle_loads"}
+UNIT_SUFFIX = {
+    "kN": "_kN",
+    "mm": "_mm",
+    "%": "_percent",
+    "s": "_s",
+    "m": "_m",
+    "kN/mm": "_kN_per_mm",
+    "N/mm^3": "_N_per_mm3",
+    "MGT": "mgt",
+    "axle loads": "axle_loads",
+}
 
 
 def figure(unit: str = "", description: str = "", default: Any = MISSING):
@@ -80,9 +101,11 @@ class PassSummary(Summary):
     max_wrc_force_kN: float = figure("kN", "largest wheel-rail contact force")
     min_wrc_force_kN: float = figure("kN", "smallest wheel-rail contact force")
     dynamic_factor_percent: float = figure(
-        "%", "largest wheel-rail force above the static wheel load (dynamic factor - 1)")
+        "%", "largest wheel-rail force above the static wheel load (dynamic factor - 1)"
+    )
     dynamic_loss_factor_percent: float = figure(
-        "%", "smallest wheel-rail force below the static wheel load")
+        "%", "smallest wheel-rail force below the static wheel load"
+    )
     cv_percent: float = figure("%", "coefficient of variation of the wheel-rail force")
     mean_wrc_force_kN: float = figure("kN", "mean wheel-rail force")
     max_at_seat: float = figure("", "rail seat where the largest force occurs")
@@ -109,10 +132,12 @@ class StaticSummary(Summary):
     load_kN: float = figure("kN", "point load over each seat in turn")
     sections: list[SectionFigures] = figure("", "per section, at its middle seat")
     max_adjacent_deflection_difference_mm: float = figure(
-        "mm", "largest deflection difference of adjacent sections")
+        "mm", "largest deflection difference of adjacent sections"
+    )
     max_difference_between: list[str] = figure("", "the two sections with that difference")
     din_en_16432_2_limit_mm: float = figure(
-        "mm", "DIN EN 16432-2 limit of the adjacent-section deflection difference")
+        "mm", "DIN EN 16432-2 limit of the adjacent-section deflection difference"
+    )
     din_en_16432_2_met: bool = figure("", "whether every adjacent difference is within it")
     max_gap_mm: float = figure("mm", "largest under-sleeper gap under self-weight")
     unsupported_sleepers: int = figure("", "sleepers hanging in a gap under self-weight")
@@ -135,13 +160,16 @@ class LongTermSummary(Summary):
     reevaluations: int = figure("", "train runs after the first")
     completed: bool = figure("", "whether the run reached its traffic (or its stop)")
     SR_A_exceeded_at_axle_loads: float | None = figure(
-        "axle loads", "traffic at which the largest SR value first exceeds SR_A (Table 6-3)")
+        "axle loads", "traffic at which the largest SR value first exceeds SR_A (Table 6-3)"
+    )
     SR_A_exceeded_at_mgt: float | None = figure("MGT", "the same in MGT")
     SR_100_exceeded_at_axle_loads: float | None = figure(
-        "axle loads", "traffic at which it first exceeds SR_100")
+        "axle loads", "traffic at which it first exceeds SR_100"
+    )
     SR_100_exceeded_at_mgt: float | None = figure("MGT", "the same in MGT")
     SR_lim_exceeded_at_axle_loads: float | None = figure(
-        "axle loads", "traffic at which it first exceeds SR_lim")
+        "axle loads", "traffic at which it first exceeds SR_lim"
+    )
     SR_lim_exceeded_at_mgt: float | None = figure("MGT", "the same in MGT")
 
 
@@ -149,8 +177,9 @@ class LongTermSummary(Summary):
 class MinimumLengthSummary(Summary):
     """Minimum length of an ideal transition (§6.8, Table 6-10)."""
 
-    minimum_length_m: float | None = figure("m", "length at which the dynamic factor meets "
-                                                 "the limit (None: not bracketed)")
+    minimum_length_m: float | None = figure(
+        "m", "length at which the dynamic factor meets the limit (None: not bracketed)"
+    )
     settlement_difference_mm: float = figure("mm", "settlement difference dH of the ramp")
     limit_percent: float = figure("%", "limit of the dynamic factor")
     din_en_16432_2_m: float = figure("m", "DIN EN 16432-2, eq. (1): L = 0.5 V")
@@ -169,8 +198,7 @@ class CalibrationSummary(Summary):
     residual_rms_mm: float = figure("mm", "RMS of computed minus measured deflection")
     iterations: int = figure("", "model evaluations")
     converged: bool = figure("", "whether the scheme converged")
-    hanging_suspected_seats: list[int] = figure("", "seats flagged as probable hanging "
-                                                    "sleepers")
+    hanging_suspected_seats: list[int] = figure("", "seats flagged as probable hanging sleepers")
     regularization: float = figure("", "weight of the neighbour term")
     message: str = figure("", "how the scheme ended")
 
@@ -178,18 +206,45 @@ class CalibrationSummary(Summary):
 #: Columns of a study's summary.csv and study.nc (those a case kind has), in order.
 STUDY_COLUMNS = select(
     (PassSummary, LongTermSummary, MinimumLengthSummary),
-    "dynamic_factor_percent", "cv_percent", "dynamic_loss_factor_percent", "max_wrc_force_kN",
-    "min_wrc_force_kN", "axle_loads", "max_settlement_mm", "max_gap_mm",
-    "unsupported_sleepers", "max_sr_mm", "reevaluations", "SR_A_exceeded_at_axle_loads",
-    "SR_100_exceeded_at_axle_loads", "SR_lim_exceeded_at_axle_loads",
-    "settlement_difference_mm", "minimum_length_m", "din_en_16432_2_m", "evaluations")
+    "dynamic_factor_percent",
+    "cv_percent",
+    "dynamic_loss_factor_percent",
+    "max_wrc_force_kN",
+    "min_wrc_force_kN",
+    "axle_loads",
+    "max_settlement_mm",
+    "max_gap_mm",
+    "unsupported_sleepers",
+    "max_sr_mm",
+    "reevaluations",
+    "SR_A_exceeded_at_axle_loads",
+    "SR_100_exceeded_at_axle_loads",
+    "SR_lim_exceeded_at_axle_loads",
+    "settlement_difference_mm",
+    "minimum_length_m",
+    "din_en_16432_2_m",
+    "evaluations",
+)
 
 #: Quantities compared with the dissertation where it gives none for a case.
-PASS_COMPARED = select((PassSummary,), "dynamic_factor_percent", "dynamic_loss_factor_percent",
-                       "max_wrc_force_kN", "min_wrc_force_kN", "cv_percent")
-LONG_TERM_COMPARED = select((LongTermSummary, PassSummary), "dynamic_factor_percent",
-                            "cv_percent", "max_sr_mm", "max_gap_mm", "max_settlement_mm",
-                            "unsupported_sleepers", "max_wrc_force_kN")
+PASS_COMPARED = select(
+    (PassSummary,),
+    "dynamic_factor_percent",
+    "dynamic_loss_factor_percent",
+    "max_wrc_force_kN",
+    "min_wrc_force_kN",
+    "cv_percent",
+)
+LONG_TERM_COMPARED = select(
+    (LongTermSummary, PassSummary),
+    "dynamic_factor_percent",
+    "cv_percent",
+    "max_sr_mm",
+    "max_gap_mm",
+    "max_settlement_mm",
+    "unsupported_sleepers",
+    "max_wrc_force_kN",
+)
 
 
 def is_summary(obj) -> bool:

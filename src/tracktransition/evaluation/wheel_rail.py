@@ -35,7 +35,9 @@ def pass_summary(r: PassResult) -> PassSummary:
     imax = np.unravel_index(np.argmax(np.where(r.evaluated, r.force, -np.inf)), r.force.shape)
     imin = np.unravel_index(np.argmin(np.where(r.evaluated, r.force, np.inf)), r.force.shape)
     return PassSummary(
-        case=r.case, algorithm=r.algorithm, time_step_s=r.time_step,
+        case=r.case,
+        algorithm=r.algorithm,
+        time_step_s=r.time_step,
         static_wheel_load_kN=w / 1e3,
         max_wrc_force_kN=float(f.max() / 1e3),
         min_wrc_force_kN=float(f.min() / 1e3),

@@ -63,8 +63,15 @@ from types import MappingProxyType
 import numpy as np
 from scipy import fft, integrate, signal
 
-__all__ = ["GermanSpectrum", "FRASpectrum", "SPECTRA", "psd", "band_variance", "generate",
-           "periodogram"]
+__all__ = [
+    "GermanSpectrum",
+    "FRASpectrum",
+    "SPECTRA",
+    "psd",
+    "band_variance",
+    "generate",
+    "periodogram",
+]
 
 log = logging.getLogger(__name__)
 
@@ -137,11 +144,13 @@ class FRASpectrum:
 _FRA_AV_CM2 = (1.2107, 1.0181, 0.6816, 0.5376, 0.2095, 0.0339)
 
 #: Named spectra (read-only): name -> one-sided S(Omega) [m^2/(rad/m)].
-SPECTRA: MappingProxyType[str, GermanSpectrum | FRASpectrum] = MappingProxyType({
-    "german-low": GermanSpectrum(a_v=4.032e-7),
-    "german-high": GermanSpectrum(a_v=1.080e-6),
-    **{f"fra-{c}": FRASpectrum(a_v=a * 1e-4) for c, a in enumerate(_FRA_AV_CM2, start=1)},
-})
+SPECTRA: MappingProxyType[str, GermanSpectrum | FRASpectrum] = MappingProxyType(
+    {
+        "german-low": GermanSpectrum(a_v=4.032e-7),
+        "german-high": GermanSpectrum(a_v=1.080e-6),
+        **{f"fra-{c}": FRASpectrum(a_v=a * 1e-4) for c, a in enumerate(_FRA_AV_CM2, start=1)},
+    }
+)
 
 
 def _spectrum(spec: SpectrumLike, arg: str) -> Callable[[np.ndarray], np.ndarray]:
@@ -149,19 +158,22 @@ def _spectrum(spec: SpectrumLike, arg: str) -> Callable[[np.ndarray], np.ndarray
         try:
             return SPECTRA[spec]
         except KeyError:
-            raise ValueError(f"{arg}: unknown spectrum {spec!r}; known: "
-                             f"{', '.join(sorted(SPECTRA))}") from None
+            raise ValueError(
+                f"{arg}: unknown spectrum {spec!r}; known: {', '.join(sorted(SPECTRA))}"
+            ) from None
     if callable(spec):
         return spec
-    raise ValueError(f"{arg}: expected a spectrum name or a callable S(omega), "
-                     f"got {type(spec).__name__}")
+    raise ValueError(
+        f"{arg}: expected a spectrum name or a callable S(omega), got {type(spec).__name__}"
+    )
 
 
 def _evaluate(s: Callable[[np.ndarray], np.ndarray], omega: np.ndarray, arg: str) -> np.ndarray:
     out = np.asarray(s(omega), float)
     if out.shape != omega.shape or not np.all(np.isfinite(out)) or np.any(out < 0):
-        raise ValueError(f"{arg}: the spectrum must return finite values >= 0 of the shape "
-                         f"of omega")
+        raise ValueError(
+            f"{arg}: the spectrum must return finite values >= 0 of the shape of omega"
+        )
     return out
 
 
@@ -205,8 +217,9 @@ def psd(name: SpectrumLike, omega) -> np.ndarray:
     return np.asarray(s(w), float)
 
 
-def band_variance(name_or_callable: SpectrumLike, wavelength_min: float = 1.0,
-                  wavelength_max: float = 80.0) -> float:
+def band_variance(
+    name_or_callable: SpectrumLike, wavelength_min: float = 1.0, wavelength_max: float = 80.0
+) -> float:
     """Variance [m^2] of the irregularity in a wavelength band: int S(Omega) dOmega.
 
     Parameters
@@ -217,8 +230,14 @@ def band_variance(name_or_callable: SpectrumLike, wavelength_min: float = 1.0,
     s = _spectrum(name_or_callable, "name_or_callable")
     lo, hi = _band(wavelength_min, wavelength_max)
     # In log Omega the integrand S * Omega is smooth over the decades of the band.
-    val, _ = integrate.quad(lambda u: float(s(np.asarray(np.exp(u))) * np.exp(u)),
-                            math.log(lo), math.log(hi), epsabs=0.0, epsrel=1e-10, limit=200)
+    val, _ = integrate.quad(
+        lambda u: float(s(np.asarray(np.exp(u))) * np.exp(u)),
+        math.log(lo),
+        math.log(hi),
+        epsabs=0.0,
+        epsrel=1e-10,
+        limit=200,
+    )
     return val
 
 
@@ -231,9 +250,15 @@ def _cell_powers(s, k: np.ndarray, d_omega: float, lo: float, hi: float) -> np.n
     return half * (_evaluate(s, nodes, "name_or_callable") @ _GAUSS_WEIGHTS)
 
 
-def generate(name_or_callable: SpectrumLike, length: float, dx: float, seed,
-             wavelength_min: float = 1.0, wavelength_max: float = 80.0,
-             amplitude_scale: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+def generate(
+    name_or_callable: SpectrumLike,
+    length: float,
+    dx: float,
+    seed,
+    wavelength_min: float = 1.0,
+    wavelength_max: float = 80.0,
+    amplitude_scale: float = 1.0,
+) -> tuple[np.ndarray, np.ndarray]:
     """Random vertical irregularity profile by the spectral representation method.
 
     Parameters
@@ -273,8 +298,10 @@ def generate(name_or_callable: SpectrumLike, length: float, dx: float, seed,
     if length <= 0:
         raise ValueError(f"length must be > 0 [m], got {length}")
     if not 0 < dx < 0.5 * float(wavelength_min):
-        raise ValueError(f"dx must satisfy 0 < dx < wavelength_min/2 = "
-                         f"{0.5 * float(wavelength_min)} [m], got {dx}")
+        raise ValueError(
+            f"dx must satisfy 0 < dx < wavelength_min/2 = "
+            f"{0.5 * float(wavelength_min)} [m], got {dx}"
+        )
     if dx > length:
         raise ValueError(f"dx must not exceed length ({length} m), got {dx}")
     if scale < 0:
@@ -285,16 +312,16 @@ def generate(name_or_callable: SpectrumLike, length: float, dx: float, seed,
     m += m % 2
     d_omega = 2 * np.pi / (m * dx)
     # The Nyquist term (k = m/2) is real and would lose half of its power: stop below it.
-    k = np.arange(max(1, math.ceil(lo / d_omega - 0.5)),
-                  min(m // 2 - 1, math.floor(hi / d_omega + 0.5)) + 1)
+    k = np.arange(
+        max(1, math.ceil(lo / d_omega - 0.5)), min(m // 2 - 1, math.floor(hi / d_omega + 0.5)) + 1
+    )
     amp = np.sqrt(2 * _cell_powers(s, k, d_omega, lo, hi))
     phase = np.random.default_rng(seed).uniform(0.0, 2 * np.pi, k.size)
     half = np.zeros(m // 2 + 1, complex)
     half[k] = amp * np.exp(1j * phase)
     # irfft(Y) = (1/m) (2 Re sum_k Y_k exp(i 2 pi k j / m)) for Y_0 = Y_{m/2} = 0
     eta = fft.irfft(half, n=m)[:n] * (0.5 * m)
-    log.debug("irregularity: %d components, dOmega = %.3g rad/m, %d samples", k.size,
-              d_omega, n)
+    log.debug("irregularity: %d components, dOmega = %.3g rad/m, %d samples", k.size, d_omega, n)
     return dx * np.arange(n), scale * eta
 
 
@@ -331,9 +358,18 @@ def periodogram(x, eta, segment_length: float | None = None) -> tuple[np.ndarray
     else:
         nperseg = int(round(_number(segment_length, "segment_length") / dx))
         if not 4 <= nperseg <= x.size:
-            raise ValueError(f"segment_length must lie between 4 dx and the profile length "
-                             f"({x[-1] - x[0] + dx} m), got {segment_length}")
+            raise ValueError(
+                f"segment_length must lie between 4 dx and the profile length "
+                f"({x[-1] - x[0] + dx} m), got {segment_length}"
+            )
     # welch works in cycles/m: omega = 2 pi f and S_omega = S_f / (2 pi) keep the integral.
-    f, s_f = signal.welch(eta, fs=1.0 / dx, window="hann", nperseg=nperseg,
-                          noverlap=nperseg // 2, detrend="constant", scaling="density")
+    f, s_f = signal.welch(
+        eta,
+        fs=1.0 / dx,
+        window="hann",
+        nperseg=nperseg,
+        noverlap=nperseg // 2,
+        detrend="constant",
+        scaling="density",
+    )
     return 2 * np.pi * f, s_f / (2 * np.pi)

@@ -36,8 +36,15 @@ class NpzCheckpoint:
         arrays |= {f"history_{k}": np.asarray(cp.history[k], float) for k in HISTORY}
         fd, tmp = tempfile.mkstemp(dir=self.path.parent, prefix=".checkpoint.", suffix=".npz")
         os.close(fd)
-        np.savez(tmp, key=np.array(cp.key), law=np.array(cp.law), settlement=cp.settlement,
-                 passes_done=np.array(cp.passes_done), step=np.array(cp.step), **arrays)
+        np.savez(
+            tmp,
+            key=np.array(cp.key),
+            law=np.array(cp.law),
+            settlement=cp.settlement,
+            passes_done=np.array(cp.passes_done),
+            step=np.array(cp.step),
+            **arrays,
+        )
         os.replace(tmp, self.path)
 
     def load(self) -> Checkpoint | None:
@@ -46,11 +53,17 @@ class NpzCheckpoint:
         try:
             with np.load(self.path, allow_pickle=False) as z:
                 return Checkpoint(
-                    key=str(z["key"]), law=str(z["law"]), settlement=z["settlement"].copy(),
+                    key=str(z["key"]),
+                    law=str(z["law"]),
+                    settlement=z["settlement"].copy(),
                     law_state={k[4:]: z[k].copy() for k in z.files if k.startswith("law_")},
-                    passes_done=int(z["passes_done"]), step=float(z["step"]),
-                    history={k: z[f"history_{k}"].copy() for k in HISTORY})
+                    passes_done=int(z["passes_done"]),
+                    step=float(z["step"]),
+                    history={k: z[f"history_{k}"].copy() for k in HISTORY},
+                )
         except Exception as exc:  # a truncated or foreign file
-            raise CheckpointError(f"{self.path}: cannot read the checkpoint "
-                                  f"({exc.__class__.__name__}: {exc}); delete it to start "
-                                  "afresh") from None
+            raise CheckpointError(
+                f"{self.path}: cannot read the checkpoint "
+                f"({exc.__class__.__name__}: {exc}); delete it to start "
+                "afresh"
+            ) from None

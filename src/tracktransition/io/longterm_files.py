@@ -25,8 +25,11 @@ def longterm_dataset(res: LongTermResult, design: Design):
     return xr.Dataset(
         {
             "axle_loads": (("reevaluation",), np.asarray(res.traffic)),
-            "mgt": (("reevaluation",), np.asarray(res.traffic) * AXLE_LOAD_TONNES / 1e6,
-                    {"long_name": "traffic in million gross tonnes at 19.5 t per axle"}),
+            "mgt": (
+                ("reevaluation",),
+                np.asarray(res.traffic) * AXLE_LOAD_TONNES / 1e6,
+                {"long_name": "traffic in million gross tonnes at 19.5 t per axle"},
+            ),
             "max_settlement": (("reevaluation",), np.asarray(res.max_settlement), {"units": "m"}),
             "max_gap": (("reevaluation",), np.asarray(res.max_gap), {"units": "m"}),
             "unsupported_sleepers": (("reevaluation",), np.asarray(res.unsupported)),
@@ -35,18 +38,26 @@ def longterm_dataset(res: LongTermResult, design: Design):
             "max_sr": (("reevaluation",), np.asarray(res.max_sr), {"units": "m"}),
             "settlement": prof("settlement") + ({"units": "m"},),
             "gap": prof("gap") + ({"units": "m"},),
-            "wrc_force": prof("force") + ({"units": "N", "long_name": "largest wheel-rail "
-                                           "force of any wheelset near the seat"},),
+            "wrc_force": prof("force")
+            + (
+                {
+                    "units": "N",
+                    "long_name": "largest wheel-rail force of any wheelset near the seat",
+                },
+            ),
             "loaded_level": prof("level") + ({"units": "m"},),
-            "versine": prof("versine") + ({"units": "m", "long_name": "chord measurement, "
-                                           "eq. (16)"},),
+            "versine": prof("versine")
+            + ({"units": "m", "long_name": "chord measurement, eq. (16)"},),
             "seat_x": (("seat",), res.seat_x, {"units": "m"}),
         },
         coords={"reevaluation": r, "seat": res.seat_number},
-        attrs={"case": res.case, "tracktransition_version": __version__,
-               "design_toml": design_to_toml(design),
-               "summary_json": json.dumps(res.summary().to_dict()),
-               "settlement_law": res.law},
+        attrs={
+            "case": res.case,
+            "tracktransition_version": __version__,
+            "design_toml": design_to_toml(design),
+            "summary_json": json.dumps(res.summary().to_dict()),
+            "settlement_law": res.law,
+        },
     )
 
 

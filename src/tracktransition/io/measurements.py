@@ -21,8 +21,14 @@ from ..errors import InputError
 __all__ = ["read_measurement_csv", "write_calibration_csv", "CALIBRATION_COLUMNS"]
 
 #: Columns of the calibration table.
-CALIBRATION_COLUMNS = ("seat", "x_m", "bedding_modulus_N_per_mm3", "measured_mm",
-                       "computed_mm", "hanging_suspected")
+CALIBRATION_COLUMNS = (
+    "seat",
+    "x_m",
+    "bedding_modulus_N_per_mm3",
+    "measured_mm",
+    "computed_mm",
+    "hanging_suspected",
+)
 
 
 def _rows(path: Path):
@@ -31,8 +37,11 @@ def _rows(path: Path):
         text = path.read_text(encoding="utf-8-sig")
     except UnicodeDecodeError as exc:
         raise InputError(f"{path}: not a UTF-8 text file ({exc})") from None
-    lines = [(n, ln) for n, ln in enumerate(text.splitlines(), 1)
-             if ln.strip() and not ln.lstrip().startswith("#")]
+    lines = [
+        (n, ln)
+        for n, ln in enumerate(text.splitlines(), 1)
+        if ln.strip() and not ln.lstrip().startswith("#")
+    ]
     reader = csv.reader([ln for _, ln in lines], skipinitialspace=True)
     return [(n, [c.strip() for c in row]) for (n, _), row in zip(lines, reader)]
 
@@ -73,15 +82,19 @@ def read_measurement_csv(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
         raise InputError(f"{p}: no such file")
     rows = _rows(p)
     if not rows:
-        raise InputError(f"{p}: empty file (expected a header with 'seat' or 'x_m' and "
-                         "'deflection_mm')")
+        raise InputError(
+            f"{p}: empty file (expected a header with 'seat' or 'x_m' and 'deflection_mm')"
+        )
     header = rows[0][1]
     where = "seat" if "seat" in header else "x_m" if "x_m" in header else None
     missing = ([] if where else ["'seat' or 'x_m'"]) + (
-        [] if "deflection_mm" in header else ["'deflection_mm'"])
+        [] if "deflection_mm" in header else ["'deflection_mm'"]
+    )
     if missing:
-        raise InputError(f"{p}, line {rows[0][0]}: missing column {' and '.join(missing)} "
-                         f"(header: {', '.join(header)})")
+        raise InputError(
+            f"{p}, line {rows[0][0]}: missing column {' and '.join(missing)} "
+            f"(header: {', '.join(header)})"
+        )
     if len(rows) == 1:
         raise InputError(f"{p}: no measurements below the header")
     ip, iw = header.index(where), header.index("deflection_mm")
@@ -91,8 +104,9 @@ def read_measurement_csv(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
             raise InputError(f"{p}, line {line}: expected {len(header)} fields, got {len(row)}")
         v = _number(row[ip], where, p, line)
         if where == "seat" and v != round(v):
-            raise InputError(f"{p}, line {line}: column 'seat': {row[ip]!r} is not a whole "
-                             "seat number")
+            raise InputError(
+                f"{p}, line {line}: column 'seat': {row[ip]!r} is not a whole seat number"
+            )
         pos.append(v)
         w.append(_number(row[iw], "deflection_mm", p, line) * 1e-3)
     positions = np.array(pos, dtype=np.int64 if where == "seat" else np.float64)
@@ -110,9 +124,22 @@ def write_calibration_csv(path: str | Path, result: CalibrationResult) -> Path:
     with p.open("w", newline="", encoding="utf-8") as f:
         out = csv.writer(f)
         out.writerow(CALIBRATION_COLUMNS)
-        for s, x, k, wm, wc, h in zip(result.seats, result.x, result.bedding_modulus,
-                                      result.measured, result.computed,
-                                      result.hanging_suspected):
-            out.writerow([int(s), f"{x:.6g}", "" if not np.isfinite(k) else f"{k * 1e-9:.6g}",
-                          f"{wm * 1e3:.6g}", f"{wc * 1e3:.6g}", str(bool(h)).lower()])
+        for s, x, k, wm, wc, h in zip(
+            result.seats,
+            result.x,
+            result.bedding_modulus,
+            result.measured,
+            result.computed,
+            result.hanging_suspected,
+        ):
+            out.writerow(
+                [
+                    int(s),
+                    f"{x:.6g}",
+                    "" if not np.isfinite(k) else f"{k * 1e-9:.6g}",
+                    f"{wm * 1e3:.6g}",
+                    f"{wc * 1e3:.6g}",
+                    str(bool(h)).lower(),
+                ]
+            )
     return p

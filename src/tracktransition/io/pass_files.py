@@ -26,39 +26,74 @@ def pass_dataset(result: PassResult, design: Design, summary: PassSummary):
         {
             "wheel_x": (("time", "wheelset"), result.wheel_x, {"units": "m"}),
             "wheel_seat": (("time", "wheelset"), result.wheel_seat, {"units": "1"}),
-            "wrc_force": (("time", "wheelset"), result.force,
-                          {"units": "N", "long_name": "wheel-rail contact force"}),
-            "wheel_displacement": (("time", "wheelset"), result.wheel_displacement,
-                                   {"units": "m", "long_name": "vertical wheel position "
-                                    "(loaded longitudinal level), downwards positive"}),
-            "wheel_acceleration": (("time", "wheelset"), result.wheel_acceleration,
-                                   {"units": "m s-2"}),
+            "wrc_force": (
+                ("time", "wheelset"),
+                result.force,
+                {"units": "N", "long_name": "wheel-rail contact force"},
+            ),
+            "wheel_displacement": (
+                ("time", "wheelset"),
+                result.wheel_displacement,
+                {
+                    "units": "m",
+                    "long_name": "vertical wheel position "
+                    "(loaded longitudinal level), downwards positive",
+                },
+            ),
+            "wheel_acceleration": (
+                ("time", "wheelset"),
+                result.wheel_acceleration,
+                {"units": "m s-2"},
+            ),
             "evaluated": (("time", "wheelset"), result.evaluated.astype(np.int8)),
-            "sleeper_displacement": (("time", "monitor_seat"), result.sleeper_displacement,
-                                     {"units": "m", "long_name": "from the self-weight state"}),
-            "ballast_displacement": (("time", "monitor_seat"), result.ballast_displacement,
-                                     {"units": "m"}),
-            "rail_moment": (("time", "monitor_seat"), result.rail_moment,
-                            {"units": "N m", "long_name": "rail bending moment over the seat"}),
+            "sleeper_displacement": (
+                ("time", "monitor_seat"),
+                result.sleeper_displacement,
+                {"units": "m", "long_name": "from the self-weight state"},
+            ),
+            "ballast_displacement": (
+                ("time", "monitor_seat"),
+                result.ballast_displacement,
+                {"units": "m"},
+            ),
+            "rail_moment": (
+                ("time", "monitor_seat"),
+                result.rail_moment,
+                {"units": "N m", "long_name": "rail bending moment over the seat"},
+            ),
             "monitor_gap": (("monitor_seat",), result.monitor_gap, {"units": "m"}),
-            "peak_contact_force": (("seat", "wheelset"), result.peak_contact_force,
-                                   {"units": "N", "long_name": "peak sleeper-ballast force "
-                                    "under each wheelset (one load cycle per axle)"}),
+            "peak_contact_force": (
+                ("seat", "wheelset"),
+                result.peak_contact_force,
+                {
+                    "units": "N",
+                    "long_name": "peak sleeper-ballast force "
+                    "under each wheelset (one load cycle per axle)",
+                },
+            ),
             "static_contact_force": (("seat",), result.static_contact_force, {"units": "N"}),
             "seat_x": (("seat",), result.seat_x, {"units": "m"}),
         },
-        coords={"time": ("time", result.time, {"units": "s"}), "wheelset": wheel,
-                "monitor_seat": result.monitor_seats, "seat": result.seat_number},
-        attrs={"case": result.case, "algorithm": result.algorithm,
-               "time_step_s": result.time_step, "static_wheel_load_N": result.static_wheel_load,
-               "tracktransition_version": __version__, "design_toml": design_to_toml(design),
-               "summary_json": json.dumps(summary.to_dict())},
+        coords={
+            "time": ("time", result.time, {"units": "s"}),
+            "wheelset": wheel,
+            "monitor_seat": result.monitor_seats,
+            "seat": result.seat_number,
+        },
+        attrs={
+            "case": result.case,
+            "algorithm": result.algorithm,
+            "time_step_s": result.time_step,
+            "static_wheel_load_N": result.static_wheel_load,
+            "tracktransition_version": __version__,
+            "design_toml": design_to_toml(design),
+            "summary_json": json.dumps(summary.to_dict()),
+        },
     )
     return ds
 
 
-def write_pass_results(out: Path, result: PassResult, design: Design,
-                       summary: PassSummary) -> dict:
+def write_pass_results(out: Path, result: PassResult, design: Design, summary: PassSummary) -> dict:
     """Write pass.nc, summary.json and design.toml; return the summary as written."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)

@@ -19,18 +19,26 @@ from ..static.stiffness import StiffnessResult
 from ..track.assembly import TrackSystem
 from .files import design_to_toml
 
-__all__ = ["write_static_results", "static_dataset", "read_settlement_csv", "read_profile_csv",
-           "atomic_write_text", "write_summary_json", "write_csv", "STATIC_COLUMNS"]
+__all__ = [
+    "write_static_results",
+    "static_dataset",
+    "read_settlement_csv",
+    "read_profile_csv",
+    "atomic_write_text",
+    "write_summary_json",
+    "write_csv",
+    "STATIC_COLUMNS",
+]
 
 #: Columns of static.csv.
-STATIC_COLUMNS = ("seat", "x_m", "section", "deflection_mm", "track_stiffness_kN_per_mm",
-                  "gap_mm")
+STATIC_COLUMNS = ("seat", "x_m", "section", "deflection_mm", "track_stiffness_kN_per_mm", "gap_mm")
 
 
 def write_summary_json(path: Path, summary: Summary | dict) -> dict:
     """summary.json: the key figures and the package version; returns the dict."""
     data = (summary.to_dict() if isinstance(summary, Summary) else dict(summary)) | {
-        "tracktransition_version": __version__}
+        "tracktransition_version": __version__
+    }
     atomic_write_text(Path(path), json.dumps(data, indent=2) + "\n")
     return data
 
@@ -50,19 +58,22 @@ def static_rows(system: TrackSystem, result: StiffnessResult) -> list[dict]:
     lay = system.layout
     rows = []
     for j, i in enumerate(result.seats):
-        rows.append({
-            "seat": int(lay.number[i]),
-            "x_m": round(float(lay.x[i]), 6),
-            "section": lay.section_names[lay.section[i]],
-            "deflection_mm": float(result.deflection[j] * 1e3),
-            "track_stiffness_kN_per_mm": float(result.stiffness[j] / 1e6),
-            "gap_mm": float(result.base.gap[i] * 1e3),
-        })
+        rows.append(
+            {
+                "seat": int(lay.number[i]),
+                "x_m": round(float(lay.x[i]), 6),
+                "section": lay.section_names[lay.section[i]],
+                "deflection_mm": float(result.deflection[j] * 1e3),
+                "track_stiffness_kN_per_mm": float(result.stiffness[j] / 1e6),
+                "gap_mm": float(result.base.gap[i] * 1e3),
+            }
+        )
     return rows
 
 
-def write_static_results(out: Path, design: Design, system: TrackSystem,
-                         result: StiffnessResult, summary: Summary) -> dict:
+def write_static_results(
+    out: Path, design: Design, system: TrackSystem, result: StiffnessResult, summary: Summary
+) -> dict:
     """Write static.csv, summary.json and design.toml into ``out``; return the summary."""
     out = Path(out)
     rows = static_rows(system, result)
@@ -70,8 +81,9 @@ def write_static_results(out: Path, design: Design, system: TrackSystem,
     w = csv.DictWriter(buf, fieldnames=list(STATIC_COLUMNS), lineterminator="\n")
     w.writeheader()
     for r in rows:
-        w.writerow({k: (f"{v:.6g}" if isinstance(v, float) and k != "x_m" else v)
-                    for k, v in r.items()})
+        w.writerow(
+            {k: (f"{v:.6g}" if isinstance(v, float) and k != "x_m" else v) for k, v in r.items()}
+        )
     atomic_write_text(out / "static.csv", buf.getvalue())
     data = write_summary_json(out / "summary.json", summary)
     atomic_write_text(out / "design.toml", design_to_toml(design))
@@ -97,15 +109,18 @@ def read_settlement_csv(path: Path, system: TrackSystem) -> np.ndarray:
             try:
                 seat, value = int(row["seat"]), float(row["settlement_mm"])
             except (TypeError, ValueError):
-                raise InputError(f"{path}, line {line}: 'seat' must be an integer and "
-                                 "'settlement_mm' a number") from None
+                raise InputError(
+                    f"{path}, line {line}: 'seat' must be an integer and 'settlement_mm' a number"
+                ) from None
             if not np.isfinite(value):
                 raise InputError(f"{path}, line {line}: settlement_mm is not finite")
             try:
                 s[lay.seat_index(seat)] = value * 1e-3
             except KeyError:
-                raise InputError(f"{path}, line {line}: seat {seat} is not on the track "
-                                 f"(seats {lay.number[0]} to {lay.number[-1]})") from None
+                raise InputError(
+                    f"{path}, line {line}: seat {seat} is not on the track "
+                    f"(seats {lay.number[0]} to {lay.number[-1]})"
+                ) from None
     return s
 
 
@@ -127,8 +142,9 @@ def read_profile_csv(path: Path, value_column: str = "eta_mm") -> tuple[np.ndarr
             try:
                 x, y = float(row["x_m"]), float(row[value_column])
             except (TypeError, ValueError):
-                raise InputError(f"{path}, line {line}: 'x_m' and '{value_column}' must be "
-                                 "numbers") from None
+                raise InputError(
+                    f"{path}, line {line}: 'x_m' and '{value_column}' must be numbers"
+                ) from None
             if not (np.isfinite(x) and np.isfinite(y)):
                 raise InputError(f"{path}, line {line}: not a finite number")
             xs.append(x)
@@ -141,22 +157,34 @@ def read_profile_csv(path: Path, value_column: str = "eta_mm") -> tuple[np.ndarr
     return x, np.array(ys)
 
 
-def static_dataset(system: TrackSystem, result: StiffnessResult, design: Design,
-                   summary: Summary):
+def static_dataset(system: TrackSystem, result: StiffnessResult, design: Design, summary: Summary):
     """The static analysis as an xarray Dataset along ``seat`` (SI units)."""
     import xarray as xr  # heavy: imported when a dataset is made
 
     lay = system.layout
     i = result.seats
     return xr.Dataset(
-        {"x": (("seat",), lay.x[i], {"units": "m"}),
-         "deflection": (("seat",), result.deflection,
-                        {"units": "m", "long_name": "rail deflection under the point load, eq. (15)"}),
-         "track_stiffness": (("seat",), result.stiffness, {"units": "N m-1"}),
-         "gap": (("seat",), result.base.gap[i],
-                 {"units": "m", "long_name": "under-sleeper gap under self-weight"}),
-         "section": (("seat",), np.array([lay.section_names[s] for s in lay.section[i]]))},
+        {
+            "x": (("seat",), lay.x[i], {"units": "m"}),
+            "deflection": (
+                ("seat",),
+                result.deflection,
+                {"units": "m", "long_name": "rail deflection under the point load, eq. (15)"},
+            ),
+            "track_stiffness": (("seat",), result.stiffness, {"units": "N m-1"}),
+            "gap": (
+                ("seat",),
+                result.base.gap[i],
+                {"units": "m", "long_name": "under-sleeper gap under self-weight"},
+            ),
+            "section": (("seat",), np.array([lay.section_names[s] for s in lay.section[i]])),
+        },
         coords={"seat": lay.number[i]},
-        attrs={"design": design.name, "load_N": result.load,
-               "tracktransition_version": __version__, "design_toml": design_to_toml(design),
-               "summary_json": json.dumps(summary.to_dict())})
+        attrs={
+            "design": design.name,
+            "load_N": result.load,
+            "tracktransition_version": __version__,
+            "design_toml": design_to_toml(design),
+            "summary_json": json.dumps(summary.to_dict()),
+        },
+    )

@@ -23,34 +23,53 @@ def gather(records: list[dict], out: Path, study: dict | None = None):
     n = len(records)
     pnames = sorted({p for r in records for p in r.get("params", {})})
     cols = [c for c in SUMMARY_COLUMNS if any(c in (r.get("summary") or {}) for r in records)]
-    coords = {"case": [r["name"] for r in records],
-              "design": ("case", [r["design"] for r in records]),
-              "vehicle": ("case", [r["vehicle"] for r in records]),
-              "speed_kmh": ("case", [r["speed_kmh"] for r in records]),
-              "direction": ("case", [r["direction"] for r in records])}
+    coords = {
+        "case": [r["name"] for r in records],
+        "design": ("case", [r["design"] for r in records]),
+        "vehicle": ("case", [r["vehicle"] for r in records]),
+        "speed_kmh": ("case", [r["speed_kmh"] for r in records]),
+        "direction": ("case", [r["direction"] for r in records]),
+    }
     for p in pnames:
         coords[p] = ("case", [r.get("params", {}).get(p, "") for r in records])
     if any("ramp" in r for r in records):  # minimum-length: where the ramp lies
         coords["ramp"] = ("case", [r.get("ramp", "") for r in records])
     data = {}
     for c in cols:
-        data[c] = ("case", np.array([np.nan if (r.get("summary") or {}).get(c) is None
-                                     else float(r["summary"][c]) for r in records]))
+        data[c] = (
+            "case",
+            np.array(
+                [
+                    np.nan if (r.get("summary") or {}).get(c) is None else float(r["summary"][c])
+                    for r in records
+                ]
+            ),
+        )
     data["error"] = ("case", [r.get("error") or "" for r in records])
     data["wall_s"] = ("case", np.array([r.get("wall_s", np.nan) for r in records], float))
     hist = [r.get("history") for r in records]
     if any(hist):
         m = max(len(h["axle_loads"]) for h in hist if h)
-        for k in ("axle_loads", "max_sr_mm", "max_settlement_mm", "max_gap_mm",
-                  "dynamic_factor_percent"):
+        for k in (
+            "axle_loads",
+            "max_sr_mm",
+            "max_settlement_mm",
+            "max_gap_mm",
+            "dynamic_factor_percent",
+        ):
             a = np.full((n, m), np.nan)
             for i, h in enumerate(hist):
                 if h:
-                    a[i, :len(h[k])] = h[k]
+                    a[i, : len(h[k])] = h[k]
             data[f"history_{k}"] = (("case", "reevaluation"), a)
-    ds = xr.Dataset(data, coords=coords,
-                    attrs={"tracktransition_version": __version__,
-                           "study": json.dumps(study or {}, default=str)})
+    ds = xr.Dataset(
+        data,
+        coords=coords,
+        attrs={
+            "tracktransition_version": __version__,
+            "study": json.dumps(study or {}, default=str),
+        },
+    )
     tmp = out / ".study.nc.tmp"
     ds.to_netcdf(tmp, engine="h5netcdf")
     os.replace(tmp, out / "study.nc")
@@ -58,10 +77,16 @@ def gather(records: list[dict], out: Path, study: dict | None = None):
     lines = [",".join(head)]
     for r in records:
         s = r.get("summary") or {}
-        row = [r["name"], r["design"], r["vehicle"], f"{r['speed_kmh']:.0f}", r["direction"],
-               *[str(r.get("params", {}).get(p, "")) for p in pnames],
-               *["" if s.get(c) is None else f"{s[c]:.6g}" for c in cols],
-               (r.get("error") or "").replace(",", ";").replace("\n", " ")]
+        row = [
+            r["name"],
+            r["design"],
+            r["vehicle"],
+            f"{r['speed_kmh']:.0f}",
+            r["direction"],
+            *[str(r.get("params", {}).get(p, "")) for p in pnames],
+            *["" if s.get(c) is None else f"{s[c]:.6g}" for c in cols],
+            (r.get("error") or "").replace(",", ";").replace("\n", " "),
+        ]
         lines.append(",".join(f'"{x}"' if "," in x or " " in x else x for x in row))
     atomic_write_text(out / "summary.csv", "\n".join(lines) + "\n")
     return ds

@@ -16,26 +16,46 @@ __all__ = ["write_pad_design", "write_pad_curves", "write_settlement_curves"]
 def write_pad_design(path: Path, res: PadDesign) -> Path:
     """pad_design.csv: per subsection from the ballasted side, eq. (17) target, bedding
     modulus and pad stiffness."""
-    write_csv(path, ("subsection_from_ballasted_side", "target_deflection_mm",
-                     "bedding_modulus_N_per_mm3", "pad_stiffness_kN_per_mm"),
-              [(i, s * 1e3, b / 1e9, k / 1e6) for i, (s, b, k) in enumerate(
-                  zip(res.target_deflection, res.bedding_modulus, res.pad_stiffness), start=1)])
+    write_csv(
+        path,
+        (
+            "subsection_from_ballasted_side",
+            "target_deflection_mm",
+            "bedding_modulus_N_per_mm3",
+            "pad_stiffness_kN_per_mm",
+        ),
+        [
+            (i, s * 1e3, b / 1e9, k / 1e6)
+            for i, (s, b, k) in enumerate(
+                zip(res.target_deflection, res.bedding_modulus, res.pad_stiffness), start=1
+            )
+        ],
+    )
     return Path(path)
 
 
-def write_pad_curves(path: Path, pads: np.ndarray, bedding: list[float],
-                     deflection: np.ndarray) -> Path:
+def write_pad_curves(
+    path: Path, pads: np.ndarray, bedding: list[float], deflection: np.ndarray
+) -> Path:
     """pad_curves.csv: static deflection per bedding modulus and pad stiffness (Fig. 6-23)."""
-    write_csv(path, ("bedding_modulus_N_per_mm3", "pad_stiffness_kN_per_mm", "deflection_mm"),
-              [(b / 1e9, p / 1e6, d * 1e3) for b, ds in zip(bedding, deflection)
-               for p, d in zip(pads, ds)])
+    write_csv(
+        path,
+        ("bedding_modulus_N_per_mm3", "pad_stiffness_kN_per_mm", "deflection_mm"),
+        [
+            (b / 1e9, p / 1e6, d * 1e3)
+            for b, ds in zip(bedding, deflection)
+            for p, d in zip(pads, ds)
+        ],
+    )
     return Path(path)
 
 
 def write_settlement_curves(path: Path, curves: dict) -> Path:
     """settlement_laws.csv: cycles, then the settlement of each law [mm]."""
     keys = [k for k in curves if k != "cycles"]
-    rows = [[f"{curves['cycles'][i]:.0f}"] + [float(curves[k][i] * 1e3) for k in keys]
-            for i in range(len(curves["cycles"]))]
+    rows = [
+        [f"{curves['cycles'][i]:.0f}"] + [float(curves[k][i] * 1e3) for k in keys]
+        for i in range(len(curves["cycles"]))
+    ]
     write_csv(path, ["cycles"] + [f"{k}_mm" for k in keys], rows)
     return Path(path)

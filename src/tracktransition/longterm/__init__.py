@@ -2,5 +2,10 @@
 under traffic."""
 
 from .loop import (  # noqa: F401
-    Checkpoint, CheckpointError, CheckpointStore, LongTermOptions, LongTermResult, run_longterm,
+    Checkpoint,
+    CheckpointError,
+    CheckpointStore,
+    LongTermOptions,
+    LongTermResult,
+    run_longterm,
 )

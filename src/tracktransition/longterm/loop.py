@@ -24,7 +24,11 @@ import numpy as np
 from .._version import __version__
 from ..dynamics.run import PassResult, run_pass
 from ..dynamics.setup import (
-    DynamicsError, PassOptions, PassScenario, boundary_seats_for_full_passage, case_name,
+    DynamicsError,
+    PassOptions,
+    PassScenario,
+    boundary_seats_for_full_passage,
+    case_name,
 )
 from ..evaluation.limits import sr_thresholds
 from ..evaluation.quality import chord_versine, first_exceedance, sr_profile
@@ -37,14 +41,34 @@ from ..static.newton import StaticConvergenceError
 from ..track.layout import SeatLayout, resolve_layout
 from ..units import AXLE_LOAD_TONNES
 
-__all__ = ["LongTermOptions", "LongTermResult", "Checkpoint", "CheckpointStore",
-           "CheckpointError", "run_longterm", "settling_seats", "HISTORY"]
+__all__ = [
+    "LongTermOptions",
+    "LongTermResult",
+    "Checkpoint",
+    "CheckpointStore",
+    "CheckpointError",
+    "run_longterm",
+    "settling_seats",
+    "HISTORY",
+]
 
 log = logging.getLogger(__name__)
 
 #: What the result records per re-evaluation: scalars, then profiles along the design.
-HISTORY = ("traffic", "max_settlement", "max_gap", "unsupported", "dynamic_factor", "cv",
-           "max_sr", "settlement", "gap", "force", "level", "versine")
+HISTORY = (
+    "traffic",
+    "max_settlement",
+    "max_gap",
+    "unsupported",
+    "dynamic_factor",
+    "cv",
+    "max_sr",
+    "settlement",
+    "gap",
+    "force",
+    "level",
+    "versine",
+)
 
 
 class CheckpointError(ValueError):
@@ -100,20 +124,20 @@ class LongTermResult:
     case: str
     seat_number: np.ndarray
     seat_x: np.ndarray
-    law: str = ""                                          # the law, as canonical JSON
-    traffic: list = field(default_factory=list)            # axle loads
-    max_settlement: list = field(default_factory=list)     # [m]
-    max_gap: list = field(default_factory=list)            # [m]
+    law: str = ""  # the law, as canonical JSON
+    traffic: list = field(default_factory=list)  # axle loads
+    max_settlement: list = field(default_factory=list)  # [m]
+    max_gap: list = field(default_factory=list)  # [m]
     unsupported: list = field(default_factory=list)
-    dynamic_factor: list = field(default_factory=list)     # [%]
-    cv: list = field(default_factory=list)                 # [%]
-    max_sr: list = field(default_factory=list)             # [m]
-    settlement: list = field(default_factory=list)         # profiles [m]
+    dynamic_factor: list = field(default_factory=list)  # [%]
+    cv: list = field(default_factory=list)  # [%]
+    max_sr: list = field(default_factory=list)  # [m]
+    settlement: list = field(default_factory=list)  # profiles [m]
     gap: list = field(default_factory=list)
-    force: list = field(default_factory=list)              # max wheel-rail force near seat [N]
-    level: list = field(default_factory=list)              # loaded level [m]
-    versine: list = field(default_factory=list)            # [m]
-    thresholds: dict = field(default_factory=dict)         # [m]
+    force: list = field(default_factory=list)  # max wheel-rail force near seat [N]
+    level: list = field(default_factory=list)  # loaded level [m]
+    versine: list = field(default_factory=list)  # [m]
+    thresholds: dict = field(default_factory=dict)  # [m]
     completed: bool = False
 
     @property
@@ -128,27 +152,32 @@ class LongTermResult:
             crossing[f"{name}_exceeded_at_axle_loads"] = t
             crossing[f"{name}_exceeded_at_mgt"] = None if t is None else t * AXLE_LOAD_TONNES / 1e6
         return LongTermSummary(
-            case=self.case, axle_loads=float(self.traffic[-1]),
+            case=self.case,
+            axle_loads=float(self.traffic[-1]),
             mgt=float(self.traffic[-1] * AXLE_LOAD_TONNES / 1e6),
             max_settlement_mm=float(self.max_settlement[-1] * 1e3),
             max_gap_mm=float(self.max_gap[-1] * 1e3),
             unsupported_sleepers=int(self.unsupported[-1]),
             dynamic_factor_percent=float(self.dynamic_factor[-1]),
-            cv_percent=float(self.cv[-1]), max_sr_mm=float(self.max_sr[-1] * 1e3),
-            reevaluations=self.reevaluations, completed=self.completed, **crossing)
+            cv_percent=float(self.cv[-1]),
+            max_sr_mm=float(self.max_sr[-1] * 1e3),
+            reevaluations=self.reevaluations,
+            completed=self.completed,
+            **crossing,
+        )
 
 
 @dataclass(frozen=True)
 class Checkpoint:
     """The state of a long-term run after a re-evaluation: enough to resume it."""
 
-    key: str                        #: hash of the inputs (design, vehicle, options, law)
-    law: str                        #: the law as canonical JSON
-    settlement: np.ndarray          #: per seat, boundary seats included [m]
-    law_state: dict                 #: the law's state as named arrays
-    passes_done: int                #: train passes of the traffic so far [-]
-    step: float                     #: the current settlement step [m]
-    history: dict                   #: the result's histories (HISTORY) as arrays
+    key: str  #: hash of the inputs (design, vehicle, options, law)
+    law: str  #: the law as canonical JSON
+    settlement: np.ndarray  #: per seat, boundary seats included [m]
+    law_state: dict  #: the law's state as named arrays
+    passes_done: int  #: train passes of the traffic so far [-]
+    step: float  #: the current settlement step [m]
+    history: dict  #: the result's histories (HISTORY) as arrays
 
 
 class CheckpointStore(Protocol):
@@ -168,8 +197,14 @@ def settling_seats(layout: SeatLayout) -> np.ndarray:
     return np.flatnonzero(layout.has_ballast & layout.in_design & (layout.settlement_factor > 0))
 
 
-def _evaluate(res: LongTermResult, r: PassResult, settlement: np.ndarray, gap: np.ndarray,
-              layout: SeatLayout, traffic: float) -> None:
+def _evaluate(
+    res: LongTermResult,
+    r: PassResult,
+    settlement: np.ndarray,
+    gap: np.ndarray,
+    layout: SeatLayout,
+    traffic: float,
+) -> None:
     """Module IV on one state: loaded level, chord versine, SR, forces, gaps."""
     d = layout.in_design
     xs = layout.x[d]
@@ -200,6 +235,7 @@ def _evaluate(res: LongTermResult, r: PassResult, settlement: np.ndarray, gap: n
 
 def _passes_until(block, delta_s: float, remaining_passes: int) -> int:
     """Number of passes after which the largest settlement increment reaches delta_s."""
+
     def largest(k):
         inc = block.increments(k)
         return float(np.max(inc)) if inc.size else 0.0
@@ -218,18 +254,32 @@ def _passes_until(block, delta_s: float, remaining_passes: int) -> int:
     return max(1, hi)
 
 
-def _input_key(design: Design, vehicle: Vehicle, speed: float, direction: str,
-               pass_opt: PassOptions, opt: LongTermOptions, law: SettlementLaw) -> str:
-    blob = json.dumps({"design": fingerprint(design), "vehicle": fingerprint(vehicle),
-                       "speed": speed, "direction": direction, "pass": repr(pass_opt),
-                       "options": {k: v for k, v in asdict(opt).items()
-                                   if k != "max_reevaluations"},
-                       "law": fingerprint(law), "version": __version__}, sort_keys=True)
+def _input_key(
+    design: Design,
+    vehicle: Vehicle,
+    speed: float,
+    direction: str,
+    pass_opt: PassOptions,
+    opt: LongTermOptions,
+    law: SettlementLaw,
+) -> str:
+    blob = json.dumps(
+        {
+            "design": fingerprint(design),
+            "vehicle": fingerprint(vehicle),
+            "speed": speed,
+            "direction": direction,
+            "pass": repr(pass_opt),
+            "options": {k: v for k, v in asdict(opt).items() if k != "max_reevaluations"},
+            "law": fingerprint(law),
+            "version": __version__,
+        },
+        sort_keys=True,
+    )
     return hashlib.sha256(blob.encode()).hexdigest()
 
 
-def _next_step(step: float, before: np.ndarray, after: np.ndarray,
-               opt: LongTermOptions) -> float:
+def _next_step(step: float, before: np.ndarray, after: np.ndarray, opt: LongTermOptions) -> float:
     """Adaptive settlement step: doubled while the loads hardly change, else delta_s."""
     scale = float(np.max(np.abs(before))) or 1.0
     change = float(np.max(np.abs(after - before))) / scale
@@ -248,8 +298,8 @@ def _continue_into_boundary(settlement: np.ndarray, layout: SeatLayout) -> None:
     settlement step to an unsettled boundary track that a real line does not have.
     """
     d = np.flatnonzero(layout.in_design)
-    settlement[:d[0]] = settlement[d[0]]
-    settlement[d[-1] + 1:] = settlement[d[-1]]
+    settlement[: d[0]] = settlement[d[0]]
+    settlement[d[-1] + 1 :] = settlement[d[-1]]
 
 
 def _design_gap(r: PassResult, layout: SeatLayout) -> np.ndarray:
@@ -269,40 +319,67 @@ class _Loop:
     step: float
 
 
-def _restore(store: CheckpointStore, key: str, law: SettlementLaw, res: LongTermResult,
-             bedding: np.ndarray, factor: np.ndarray) -> _Loop | None:
+def _restore(
+    store: CheckpointStore,
+    key: str,
+    law: SettlementLaw,
+    res: LongTermResult,
+    bedding: np.ndarray,
+    factor: np.ndarray,
+) -> _Loop | None:
     cp = store.load()
     if cp is None:
         return None
     if cp.key != key:
-        raise CheckpointError(f"{store}: the checkpoint belongs to other inputs (design, "
-                              "vehicle, speed, options, settlement law or version differ)")
+        raise CheckpointError(
+            f"{store}: the checkpoint belongs to other inputs (design, "
+            "vehicle, speed, options, settlement law or version differ)"
+        )
     try:
         state = law.from_arrays(cp.law_state, bedding, factor)
     except (ValueError, KeyError, IndexError) as exc:
-        raise CheckpointError(f"{store}: the checkpoint does not match this track "
-                              f"({exc})") from None
+        raise CheckpointError(
+            f"{store}: the checkpoint does not match this track ({exc})"
+        ) from None
     for k in HISTORY:
         a = cp.history[k]
-        setattr(res, k, [int(x) for x in a] if k == "unsupported" else
-                [float(x) for x in a] if a.ndim == 1 else [row.copy() for row in a])
+        setattr(
+            res,
+            k,
+            [int(x) for x in a]
+            if k == "unsupported"
+            else [float(x) for x in a]
+            if a.ndim == 1
+            else [row.copy() for row in a],
+        )
     log.info("resumed at %.0f axle loads", res.traffic[-1])
     return _Loop(cp.settlement.copy(), state, cp.passes_done, cp.step)
 
 
 def _checkpoint(key: str, law: SettlementLaw, res: LongTermResult, loop: _Loop) -> Checkpoint:
-    return Checkpoint(key=key, law=fingerprint(law), settlement=loop.settlement.copy(),
-                      law_state=law.to_arrays(loop.law_state), passes_done=loop.passes_done,
-                      step=loop.step,
-                      history={k: np.asarray(getattr(res, k), float) for k in HISTORY})
+    return Checkpoint(
+        key=key,
+        law=fingerprint(law),
+        settlement=loop.settlement.copy(),
+        law_state=law.to_arrays(loop.law_state),
+        passes_done=loop.passes_done,
+        step=loop.step,
+        history={k: np.asarray(getattr(res, k), float) for k in HISTORY},
+    )
 
 
-def run_longterm(design: Design, vehicle: Vehicle, speed: float, direction: str,
-                 opt: LongTermOptions = LongTermOptions(),
-                 pass_options: PassOptions = PassOptions(),
-                 law: SettlementLaw | None = None,
-                 store: CheckpointStore | None = None, resume: bool = False,
-                 progress: Callable[[float, float], None] | None = None) -> LongTermResult:
+def run_longterm(
+    design: Design,
+    vehicle: Vehicle,
+    speed: float,
+    direction: str,
+    opt: LongTermOptions = LongTermOptions(),
+    pass_options: PassOptions = PassOptions(),
+    law: SettlementLaw | None = None,
+    store: CheckpointStore | None = None,
+    resume: bool = False,
+    progress: Callable[[float, float], None] | None = None,
+) -> LongTermResult:
     """Settlement, gaps and track quality after ``opt.traffic_axles`` axle loads.
 
     Each history entry is the state at its traffic, evaluated by a pass over the
@@ -341,22 +418,31 @@ def run_longterm(design: Design, vehicle: Vehicle, speed: float, direction: str,
     settles = settling_seats(layout)
     bedding, factor = layout.support_bedding[settles], layout.settlement_factor[settles]
     load_factor = layout.settlement_load_factor[settles]
-    res = LongTermResult(case=case_name(design, vehicle, speed, direction),
-                         seat_number=layout.number[layout.in_design],
-                         seat_x=layout.x[layout.in_design], law=fingerprint(law),
-                         thresholds=sr_thresholds(speed))
-    loop = (_restore(store, key, law, res, bedding, factor) if resume and store else None) \
-        or _Loop(np.zeros(layout.n), law.start(bedding, factor), 0, opt.delta_s)
+    res = LongTermResult(
+        case=case_name(design, vehicle, speed, direction),
+        seat_number=layout.number[layout.in_design],
+        seat_x=layout.x[layout.in_design],
+        law=fingerprint(law),
+        thresholds=sr_thresholds(speed),
+    )
+    loop = (_restore(store, key, law, res, bedding, factor) if resume and store else None) or _Loop(
+        np.zeros(layout.n), law.start(bedding, factor), 0, opt.delta_s
+    )
     solver_cache: dict = {}  # the implicit matrix does not change with settlement
 
     def evaluate_state(traffic):
         try:
-            r = run_pass(PassScenario(design, vehicle, speed, direction,
-                                      settlement=loop.settlement.copy()),
-                         pass_options, cache=solver_cache)
+            r = run_pass(
+                PassScenario(design, vehicle, speed, direction, settlement=loop.settlement.copy()),
+                pass_options,
+                cache=solver_cache,
+            )
         except (DynamicsError, StaticConvergenceError) as exc:
-            kept = (f"; the checkpoint {store} of {res.traffic[-1]:.0f} axle loads is "
-                    "intact" if store is not None and res.traffic else "")
+            kept = (
+                f"; the checkpoint {store} of {res.traffic[-1]:.0f} axle loads is intact"
+                if store is not None and res.traffic
+                else ""
+            )
             raise type(exc)(f"long-term run at {traffic:.0f} axle loads: {exc}{kept}") from exc
         if not res.traffic or traffic > res.traffic[-1]:
             _evaluate(res, r, loop.settlement, _design_gap(r, layout), layout, traffic)

@@ -1,4 +1,4 @@
 """Input dataclasses: track designs and vehicles (SI units, no numerics)."""
 
-from .design import *  # noqa: F401,F403
+from .design import *  # noqa: F403
 from .vehicle import Vehicle  # noqa: F401

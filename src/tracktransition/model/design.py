@@ -27,6 +27,7 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import field
+from itertools import pairwise
 from typing import Annotated, Any
 
 from pydantic import ConfigDict, Field, TypeAdapter, model_validator
@@ -37,9 +38,23 @@ from ..registry import Registry
 from ..units import Quantity
 
 __all__ = [
-    "Rail", "Pad", "Sleeper", "Ballast", "Subgrade", "SlabSupport", "SpringSupport",
-    "Fastening", "Section", "Component", "Design", "SECTIONS", "COMPONENTS",
-    "SETTLEMENT_LAWS", "POSITION_TOL", "CONFIG", "fingerprint",
+    "Rail",
+    "Pad",
+    "Sleeper",
+    "Ballast",
+    "Subgrade",
+    "SlabSupport",
+    "SpringSupport",
+    "Fastening",
+    "Section",
+    "Component",
+    "Design",
+    "SECTIONS",
+    "COMPONENTS",
+    "SETTLEMENT_LAWS",
+    "POSITION_TOL",
+    "CONFIG",
+    "fingerprint",
 ]
 
 #: Configuration of every input dataclass: unknown fields are errors.
@@ -165,18 +180,22 @@ class Fastening:
 
     name: str = "SKL24-2mm-gap"
     deflection: list[Quantity("m", "mm")] = field(
-        default_factory=lambda: [-0.012, -0.002, 0.0, 0.001])
+        default_factory=lambda: [-0.012, -0.002, 0.0, 0.001]
+    )
     force: list[Quantity("N", "kN")] = field(
-        default_factory=lambda: [-517288.0, -3288.0, 0.0, 400000.0])
+        default_factory=lambda: [-517288.0, -3288.0, 0.0, 400000.0]
+    )
 
     @model_validator(mode="after")
     def _curve(self):
         d, f = list(self.deflection), list(self.force)
         if len(d) != len(f) or len(d) < 2:
-            raise ValueError("fastening curve: 'deflection' and 'force' need the same length (>= 2)")
-        if any(b <= a for a, b in zip(d, d[1:])):
+            raise ValueError(
+                "fastening curve: 'deflection' and 'force' need the same length (>= 2)"
+            )
+        if any(b <= a for a, b in pairwise(d)):
             raise ValueError("fastening curve: 'deflection' must increase strictly")
-        if any(b < a for a, b in zip(f, f[1:])):
+        if any(b < a for a, b in pairwise(f)):
             raise ValueError("fastening curve: 'force' must not decrease with deflection")
         if not any(abs(x) < 1e-12 for x in d):
             raise ValueError("fastening curve: needs a point at zero deflection")
@@ -188,13 +207,17 @@ class Fastening:
 
 # --- open types: sections, components, settlement laws ----------------------------------
 
+
 def _tag(field_name: str):
     def key(cls) -> str:
         f = getattr(cls, "__dataclass_fields__", {}).get(field_name)
         if f is None or not isinstance(f.default, str):
-            raise TypeError(f"{cls.__name__}: needs a '{field_name}' field with a string "
-                            "default, the tag files name it by")
+            raise TypeError(
+                f"{cls.__name__}: needs a '{field_name}' field with a string "
+                "default, the tag files name it by"
+            )
         return f.default
+
     return key
 
 
@@ -239,7 +262,8 @@ class Section:
         if abs(n - round(n)) > 1e-6 * max(1.0, n) or round(n) < 1:
             raise ValueError(
                 f"section '{self.name}': length {self.length:g} m is not a whole number (>= 1) "
-                f"of seat spacings {self.seat_spacing:g} m")
+                f"of seat spacings {self.seat_spacing:g} m"
+            )
         return self
 
     @property
@@ -312,7 +336,8 @@ class Design:
         for i, c in enumerate(self.components):
             if c.end <= c.start + POSITION_TOL:
                 raise ValueError(
-                    f"components[{i}] '{c.name}': end ({c.end:g} m) must lie after start ({c.start:g} m)"
+                    f"components[{i}] '{c.name}': end ({c.end:g} m) must lie after start "
+                    f"({c.start:g} m)"
                 )
             if c.start < -POSITION_TOL or c.end > x + POSITION_TOL:
                 raise ValueError(
@@ -347,5 +372,6 @@ for _registry in (SECTIONS, COMPONENTS, SETTLEMENT_LAWS):
 def fingerprint(obj) -> str:
     """Canonical JSON of an input object (a design, a vehicle, options): the text that
     cache keys and checkpoint keys hash. Two equal inputs give the same text."""
-    return json.dumps(TypeAdapter(type(obj)).dump_python(obj, mode="json"), sort_keys=True,
-                      default=str)
+    return json.dumps(
+        TypeAdapter(type(obj)).dump_python(obj, mode="json"), sort_keys=True, default=str
+    )

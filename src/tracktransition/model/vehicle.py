@@ -56,7 +56,9 @@ class Vehicle:
         if self.kind != "bogie":
             for f in ("car_body_mass", "car_body_pitch_inertia", "bogie_semi_spacing"):
                 if getattr(self, f) is None:
-                    raise ValueError(f"vehicle '{self.name}': '{f}' is required for kind '{self.kind}'")
+                    raise ValueError(
+                        f"vehicle '{self.name}': '{f}' is required for kind '{self.kind}'"
+                    )
         elif self.static_wheel_load is None:
             raise ValueError(f"vehicle '{self.name}': a bogie model needs 'static_wheel_load'")
         return self

@@ -21,9 +21,12 @@ def plot_calibration(res, out: Path) -> list[Path]:
     ax.plot(res.seats, res.measured * 1e3, "o", ms=3, label="measured")
     ax.plot(res.seats, res.computed * 1e3, "-", label="computed, calibrated")
     ax.invert_yaxis()
-    ax.set(xlabel="rail seat [-]", ylabel="rail deflection [mm]",
-           title=f"deflection under {res.wheel_load / 1e3:.1f} kN, RMS residual "
-                 f"{res.residual_rms * 1e3:.3f} mm")
+    ax.set(
+        xlabel="rail seat [-]",
+        ylabel="rail deflection [mm]",
+        title=f"deflection under {res.wheel_load / 1e3:.1f} kN, RMS residual "
+        f"{res.residual_rms * 1e3:.3f} mm",
+    )
     ax.grid(alpha=0.3)
     ax.legend()
     files = [save(fig, out / "calibration_deflection.png")]

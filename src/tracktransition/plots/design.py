@@ -17,8 +17,9 @@ def design_figure(design: Design):
     plt = pyplot()
     lay = resolve_layout(design)
     d = lay.in_design
-    fig, (ax, ax2) = plt.subplots(2, 1, figsize=(10, 4), sharex=True,
-                                  gridspec_kw={"height_ratios": [2, 1]})
+    fig, (ax, ax2) = plt.subplots(
+        2, 1, figsize=(10, 4), sharex=True, gridspec_kw={"height_ratios": [2, 1]}
+    )
     x0 = 0.0
     for s in design.sections:
         ax.axvspan(x0, x0 + s.length, 0.0, 0.35, color=_COLOURS.get(s.type, "#ddd"))

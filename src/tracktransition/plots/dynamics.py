@@ -4,8 +4,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
-
 from ..dynamics.run import PassResult
 from .figure import pyplot as _plt
 
@@ -21,8 +19,11 @@ def plot_pass(result: PassResult, out: Path) -> list[Path]:
     w = result.static_wheel_load / 1e3
     for name, values, label in (
         ("pass_force.png", result.force / 1e3, "wheel-rail contact force [kN]"),
-        ("pass_wheel_level.png", result.wheel_displacement * 1e3,
-         "vertical wheel position [mm] (down +)"),
+        (
+            "pass_wheel_level.png",
+            result.wheel_displacement * 1e3,
+            "vertical wheel position [mm] (down +)",
+        ),
     ):
         fig, ax = plt.subplots(figsize=(9, 3.8))
         for j in range(values.shape[1]):

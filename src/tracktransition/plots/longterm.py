@@ -30,8 +30,9 @@ def plot_longterm(res: LongTermResult, out: Path) -> list[Path]:
     for target in (0.1, 0.25, 0.5, 1.0):
         k = int(np.searchsorted(t, target * t[-1]))
         k = min(k, len(t) - 1)
-        ax.plot(seat, np.asarray(res.settlement[k]) * 1e3, lw=1,
-                label=f"{t[k] / 1e6:.2f} M axle loads")
+        ax.plot(
+            seat, np.asarray(res.settlement[k]) * 1e3, lw=1, label=f"{t[k] / 1e6:.2f} M axle loads"
+        )
     ax.invert_yaxis()
     ax.set(xlabel="rail seat [-]", ylabel="ballast settlement [mm]", title=res.case)
     ax.legend(fontsize=8)
@@ -39,8 +40,11 @@ def plot_longterm(res: LongTermResult, out: Path) -> list[Path]:
     save(fig, "settlement.png")
     for name, values, label in (
         ("gap.png", np.asarray(res.gap[-1]) * 1e3, "under-sleeper gap [mm]"),
-        ("loaded_level.png", np.asarray(res.level[-1]) * 1e3,
-         "loaded longitudinal level [mm] (down +)"),
+        (
+            "loaded_level.png",
+            np.asarray(res.level[-1]) * 1e3,
+            "loaded longitudinal level [mm] (down +)",
+        ),
         ("versine.png", np.asarray(res.versine[-1]) * 1e3, "chord measurement m(x) [mm]"),
         ("wrc_force.png", np.asarray(res.force[-1]) / 1e3, "largest wheel-rail force [kN]"),
     ):
@@ -48,8 +52,11 @@ def plot_longterm(res: LongTermResult, out: Path) -> list[Path]:
         ax.plot(seat, values, lw=1)
         if name == "loaded_level.png":
             ax.invert_yaxis()
-        ax.set(xlabel="rail seat [-]", ylabel=label,
-               title=f"{res.case} after {t[-1] / 1e6:.2f} M axle loads")
+        ax.set(
+            xlabel="rail seat [-]",
+            ylabel=label,
+            title=f"{res.case} after {t[-1] / 1e6:.2f} M axle loads",
+        )
         ax.grid(alpha=0.3)
         save(fig, name)
     fig, ax = plt.subplots(figsize=(6, 4))
@@ -58,8 +65,11 @@ def plot_longterm(res: LongTermResult, out: Path) -> list[Path]:
     for k, v in res.thresholds.items():
         ax.axhline(v * 1e3, ls="--", lw=0.8, color="0.4")
         ax.text(tt[0], v * 1e3, k, fontsize=8, va="bottom")
-    ax.set(xlabel="axle loads [-]", ylabel="largest SR value [mm]",
-           title=f"{res.case} ({t[-1] * AXLE_LOAD_TONNES / 1e6:.0f} MGT)")
+    ax.set(
+        xlabel="axle loads [-]",
+        ylabel="largest SR value [mm]",
+        title=f"{res.case} ({t[-1] * AXLE_LOAD_TONNES / 1e6:.0f} MGT)",
+    )
     ax.grid(alpha=0.3, which="both")
     save(fig, "sr_development.png")
     return files

@@ -47,8 +47,9 @@ def plot_static(system: TrackSystem, result: StiffnessResult, out: Path, title: 
     return files
 
 
-def plot_pad_curves(pads: np.ndarray, bedding: list[float], deflection: np.ndarray,
-                    path: Path) -> Path:
+def plot_pad_curves(
+    pads: np.ndarray, bedding: list[float], deflection: np.ndarray, path: Path
+) -> Path:
     """Static deflection against rail pad stiffness per bedding modulus (Fig. 6-23)."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(6, 4))

@@ -22,10 +22,12 @@ def _label(name: str) -> str:
 
 def _histories(ds, names, plt):
     out = []
-    for var, key in (("history_max_settlement_mm", "max_settlement_mm"),
-                     ("history_max_gap_mm", "max_gap_mm"),
-                     ("history_max_sr_mm", "max_sr_mm"),
-                     ("history_dynamic_factor_percent", "dynamic_factor_percent")):
+    for var, key in (
+        ("history_max_settlement_mm", "max_settlement_mm"),
+        ("history_max_gap_mm", "max_gap_mm"),
+        ("history_max_sr_mm", "max_sr_mm"),
+        ("history_dynamic_factor_percent", "dynamic_factor_percent"),
+    ):
         fig, ax = plt.subplots(figsize=(9, 4))
         for i, n in enumerate(names):
             ax.plot(ds["history_axle_loads"].values[i] / 1e6, ds[var].values[i], label=n)
@@ -49,12 +51,22 @@ def _minimum_length(ds, plt):
             if not m.any():
                 continue
             o = np.argsort(sp[m])
-            ax.plot(sp[m][o], ds["minimum_length_m"].values[m][o], style,
-                    color=f"C{j}", label=f"dH = {h:g} mm, ramp in the {r}")
+            ax.plot(
+                sp[m][o],
+                ds["minimum_length_m"].values[m][o],
+                style,
+                color=f"C{j}",
+                label=f"dH = {h:g} mm, ramp in the {r}",
+            )
         ref = sorted((s_, v) for (s_, h_), v in TABLE_6_10_MIN_LENGTH_M.items() if h_ == round(h))
         if ref:
-            ax.plot(*zip(*ref), "x--", color=f"C{j}", alpha=0.6,
-                    label=f"dH = {h:g} mm, dissertation (Table 6-10)")
+            ax.plot(
+                *zip(*ref),
+                "x--",
+                color=f"C{j}",
+                alpha=0.6,
+                label=f"dH = {h:g} mm, dissertation (Table 6-10)",
+            )
     o = np.argsort(sp)
     ax.plot(sp[o], ds["din_en_16432_2_m"].values[o], "k--", label="DIN EN 16432-2: 0.5 V")
     ax.set(xlabel="speed [km/h]", ylabel="minimum length [m]")

@@ -31,8 +31,14 @@ from pydantic.dataclasses import dataclass
 
 from ..model.design import CONFIG, SETTLEMENT_LAWS
 
-__all__ = ["SettlementLaw", "BlockSettlement", "SETTLEMENT_LAWS", "default_law", "make_law",
-           "law_fields"]
+__all__ = [
+    "SettlementLaw",
+    "BlockSettlement",
+    "SETTLEMENT_LAWS",
+    "default_law",
+    "make_law",
+    "law_fields",
+]
 
 
 class BlockSettlement(Protocol):
@@ -71,8 +77,9 @@ class SettlementLaw:
         """The state as named arrays, for a checkpoint."""
         raise NotImplementedError
 
-    def from_arrays(self, arrays: dict[str, np.ndarray], bedding: np.ndarray,
-                    factor: np.ndarray) -> Any:
+    def from_arrays(
+        self, arrays: dict[str, np.ndarray], bedding: np.ndarray, factor: np.ndarray
+    ) -> Any:
         """The state back from :meth:`to_arrays` for the same sleepers."""
         raise NotImplementedError
 
@@ -87,8 +94,7 @@ def law_fields(law: SettlementLaw) -> dict:
     return {f.name: getattr(law, f.name) for f in fields(law) if f.name != "law"}
 
 
-def make_law(name: str | None = None, base: SettlementLaw | None = None,
-             **params) -> SettlementLaw:
+def make_law(name: str | None = None, base: SettlementLaw | None = None, **params) -> SettlementLaw:
     """A law by name (None: the kind of ``base``) with ``params`` changed.
 
     Parameters keep ``base``'s values where the kind is the same, else the law's

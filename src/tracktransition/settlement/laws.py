@@ -18,10 +18,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["VarandasParameters", "generalized_harmonic", "varandas_normalisation",
-           "load_path_curves", "DEMHARTER_CONTACT_AREA",
-           "LoadHistogram", "BlockIncrements", "hettler_dietrich_settlement", "sato_dahlberg_rate",
-           "demharter_settlement", "DEMHARTER_CASES"]
+__all__ = [
+    "VarandasParameters",
+    "generalized_harmonic",
+    "varandas_normalisation",
+    "load_path_curves",
+    "DEMHARTER_CONTACT_AREA",
+    "LoadHistogram",
+    "BlockIncrements",
+    "hettler_dietrich_settlement",
+    "sato_dahlberg_rate",
+    "demharter_settlement",
+    "DEMHARTER_CASES",
+]
 
 _EXACT = 4096
 
@@ -64,8 +73,12 @@ def _tail(m, beta):
         main = np.log(m)
     else:
         main = m ** (1 - beta) / (1 - beta)
-    return (main + 0.5 * m**-beta - beta / 12.0 * m ** (-beta - 1)
-            + beta * (beta + 1) * (beta + 2) / 720.0 * m ** (-beta - 3))
+    return (
+        main
+        + 0.5 * m**-beta
+        - beta / 12.0 * m ** (-beta - 1)
+        + beta * (beta + 1) * (beta + 2) / 720.0 * m ** (-beta - 3)
+    )
 
 
 def generalized_harmonic(m, beta: float) -> np.ndarray:
@@ -83,8 +96,9 @@ def generalized_harmonic(m, beta: float) -> np.ndarray:
 
 def varandas_normalisation(par: VarandasParameters) -> float:
     """M_alpha_beta of eq. (13) [N^(alpha+1)]."""
-    return par.f0 ** (par.alpha + 1) / (par.alpha + 1) * float(
-        generalized_harmonic(par.n0, par.beta))
+    return (
+        par.f0 ** (par.alpha + 1) / (par.alpha + 1) * float(generalized_harmonic(par.n0, par.beta))
+    )
 
 
 class LoadHistogram:
@@ -95,11 +109,11 @@ class LoadHistogram:
 
     def __init__(self, par: VarandasParameters):
         self.par = par
-        self.levels = np.zeros(0)   # descending amplitudes [N]
-        self.counts = np.zeros(0)   # cycles at each level [-]
+        self.levels = np.zeros(0)  # descending amplitudes [N]
+        self.counts = np.zeros(0)  # cycles at each level [-]
         self._m = varandas_normalisation(par)
 
-    def copy(self) -> "LoadHistogram":
+    def copy(self) -> LoadHistogram:
         h = LoadHistogram(self.par)
         h.levels, h.counts = self.levels.copy(), self.counts.copy()
         return h
@@ -146,6 +160,7 @@ def _settlement(levels, counts, par: VarandasParameters, m_norm: float) -> float
 
 
 # --- the other laws of §4.1, for comparison --------------------------------------------
+
 
 def hettler_dietrich_settlement(n, u1: float, c: float) -> np.ndarray:
     """u_N = u_1 (1 + c ln N), eq. (9) [units of u1]."""
@@ -249,8 +264,13 @@ class BlockIncrements:
 DEMHARTER_CONTACT_AREA = 0.2826
 
 
-def load_path_curves(amplitudes, cycles, par: VarandasParameters = VarandasParameters(),
-                     area: float = DEMHARTER_CONTACT_AREA, points: int = 40) -> dict:
+def load_path_curves(
+    amplitudes,
+    cycles,
+    par: VarandasParameters = VarandasParameters(),
+    area: float = DEMHARTER_CONTACT_AREA,
+    points: int = 40,
+) -> dict:
     """Settlement against cycles for a load path under the laws of §4.1 (Fig. 4-1).
 
     Blocks of ``cycles[k]`` cycles at ``amplitudes[k]`` [N]. Varandas (eqs. 12-13),

@@ -54,13 +54,17 @@ class VarandasLaw(SettlementLaw):
 
     def gamma(self, bedding: np.ndarray, factor: np.ndarray) -> np.ndarray:
         """gamma per sleeper from its support (Table 4-3), times its factor [m]."""
-        g = np.where(bedding >= self.stiff_bedding, self.gamma_stiff,
-                     np.where(bedding < self.soft_bedding, self.gamma_soft, self.gamma_normal))
+        g = np.where(
+            bedding >= self.stiff_bedding,
+            self.gamma_stiff,
+            np.where(bedding < self.soft_bedding, self.gamma_soft, self.gamma_normal),
+        )
         return g * factor
 
     def parameters(self, gamma: float) -> VarandasParameters:
-        return VarandasParameters(gamma=float(gamma), f0=self.f0, n0=self.n0,
-                                  alpha=self.alpha, beta=self.beta)
+        return VarandasParameters(
+            gamma=float(gamma), f0=self.f0, n0=self.n0, alpha=self.alpha, beta=self.beta
+        )
 
     def start(self, bedding, factor) -> list[LoadHistogram]:
         return [LoadHistogram(self.parameters(g)) for g in self.gamma(bedding, factor)]
@@ -74,9 +78,11 @@ class VarandasLaw(SettlementLaw):
 
     def to_arrays(self, state) -> dict[str, np.ndarray]:
         levels = [h.levels for h in state]
-        return {"levels": np.concatenate(levels) if levels else np.zeros(0),
-                "counts": np.concatenate([h.counts for h in state]) if levels else np.zeros(0),
-                "offsets": np.cumsum([0] + [len(x) for x in levels])}
+        return {
+            "levels": np.concatenate(levels) if levels else np.zeros(0),
+            "counts": np.concatenate([h.counts for h in state]) if levels else np.zeros(0),
+            "offsets": np.cumsum([0] + [len(x) for x in levels]),
+        }
 
     def from_arrays(self, arrays, bedding, factor) -> list[LoadHistogram]:
         state = self.start(bedding, factor)
@@ -84,6 +90,6 @@ class VarandasLaw(SettlementLaw):
         if len(offs) != len(state) + 1:
             raise ValueError("the load histories do not match this track")
         for i, h in enumerate(state):
-            h.levels = np.asarray(arrays["levels"][offs[i]:offs[i + 1]], float).copy()
-            h.counts = np.asarray(arrays["counts"][offs[i]:offs[i + 1]], float).copy()
+            h.levels = np.asarray(arrays["levels"][offs[i] : offs[i + 1]], float).copy()
+            h.counts = np.asarray(arrays["counts"][offs[i] : offs[i + 1]], float).copy()
         return state

@@ -23,16 +23,16 @@ __all__ = ["StaticState", "self_weight_equilibrium", "loaded_equilibrium", "supp
 class StaticState:
     """A static equilibrium of the track (arrays per seat unless said otherwise)."""
 
-    u: np.ndarray                #: all DoFs [m, rad]
-    gap_input: np.ndarray        #: support offset delta of eq. (2) in the force law [m]
-    rail: np.ndarray             #: main-rail deflection above each seat [m]
-    sleeper: np.ndarray          #: sleeper deflection [m]
-    ballast: np.ndarray          #: ballast-mass deflection (0 where none) [m]
-    gap: np.ndarray              #: open gap between sleeper and support [m]
-    contact_force: np.ndarray    #: sleeper-support force, compression + [N]
-    pad_force: np.ndarray        #: rail pad force, compression + [N]
+    u: np.ndarray  #: all DoFs [m, rad]
+    gap_input: np.ndarray  #: support offset delta of eq. (2) in the force law [m]
+    rail: np.ndarray  #: main-rail deflection above each seat [m]
+    sleeper: np.ndarray  #: sleeper deflection [m]
+    ballast: np.ndarray  #: ballast-mass deflection (0 where none) [m]
+    gap: np.ndarray  #: open gap between sleeper and support [m]
+    contact_force: np.ndarray  #: sleeper-support force, compression + [N]
+    pad_force: np.ndarray  #: rail pad force, compression + [N]
     fastening_force: np.ndarray  #: auxiliary-rail fastening forces [N]
-    iterations: int              #: Newton iterations [-]
+    iterations: int  #: Newton iterations [-]
 
     @property
     def unsupported(self) -> np.ndarray:
@@ -46,8 +46,10 @@ def support_gap(system: TrackSystem, settlement: np.ndarray | None) -> np.ndarra
     if settlement is not None:
         s = np.asarray(settlement, float)
         if s.shape != gap.shape:
-            raise ValueError(f"settlement: expected {gap.size} values (one per rail seat, "
-                             f"boundary seats included), got {s.size}")
+            raise ValueError(
+                f"settlement: expected {gap.size} values (one per rail seat, "
+                f"boundary seats included), got {s.size}"
+            )
         if not np.all(np.isfinite(s)):
             raise ValueError("settlement: contains non-finite values")
         gap = gap + s
@@ -80,8 +82,10 @@ def _with_prescribed_gaps(system: TrackSystem, delta: np.ndarray, cache, max_ite
             return res, d
         d[where] += err
         res = solve_static(system, system.f_gravity, d, u0=res.u, cache=cache)
-    raise StaticConvergenceError("static equilibrium: the prescribed gaps could not be opened "
-                                 f"as given within {max_iter} iterations")
+    raise StaticConvergenceError(
+        "static equilibrium: the prescribed gaps could not be opened "
+        f"as given within {max_iter} iterations"
+    )
 
 
 def _state(system: TrackSystem, u: np.ndarray, gap: np.ndarray, iterations: int) -> StaticState:
@@ -92,14 +96,23 @@ def _state(system: TrackSystem, u: np.ndarray, gap: np.ndarray, iterations: int)
     sleeper = u[system.sleeper_dof]
     open_gap = np.maximum(0.0, gap - (sleeper - ballast))
     pad = system.layout.pad_k * (rail - sleeper)
-    return StaticState(u=u, gap_input=gap, rail=rail, sleeper=sleeper, ballast=ballast,
-                       gap=open_gap, contact_force=st.contact_force, pad_force=pad,
-                       fastening_force=st.fastening_force,
-                       iterations=iterations)
+    return StaticState(
+        u=u,
+        gap_input=gap,
+        rail=rail,
+        sleeper=sleeper,
+        ballast=ballast,
+        gap=open_gap,
+        contact_force=st.contact_force,
+        pad_force=pad,
+        fastening_force=st.fastening_force,
+        iterations=iterations,
+    )
 
 
-def self_weight_equilibrium(system: TrackSystem, settlement: np.ndarray | None = None,
-                            cache: dict | None = None) -> StaticState:
+def self_weight_equilibrium(
+    system: TrackSystem, settlement: np.ndarray | None = None, cache: dict | None = None
+) -> StaticState:
     """Equilibrium under self-weight with the given ballast settlement per seat [m].
 
     The design's prescribed gaps are open by their size in this state; settlement
@@ -109,8 +122,12 @@ def self_weight_equilibrium(system: TrackSystem, settlement: np.ndarray | None =
     return _state(system, res.u, gap, res.iterations)
 
 
-def loaded_equilibrium(system: TrackSystem, base: StaticState,
-                       loads: list[tuple[float, float]], cache: dict | None = None) -> StaticState:
+def loaded_equilibrium(
+    system: TrackSystem,
+    base: StaticState,
+    loads: list[tuple[float, float]],
+    cache: dict | None = None,
+) -> StaticState:
     """Equilibrium under self-weight plus vertical point loads [(x [m], force [N])].
 
     Starts from ``base`` (the self-weight state) with the same gaps.

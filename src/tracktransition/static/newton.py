@@ -23,8 +23,14 @@ from scipy.optimize import brentq
 from ..track.assembly import TrackSystem
 from ..track.elements import element_forces, spring_triplets
 
-__all__ = ["StaticConvergenceError", "NewtonResult", "ElementState", "solve_static",
-           "internal_forces", "tangent_stiffness"]
+__all__ = [
+    "StaticConvergenceError",
+    "NewtonResult",
+    "ElementState",
+    "solve_static",
+    "internal_forces",
+    "tangent_stiffness",
+]
 
 log = logging.getLogger(__name__)
 
@@ -42,22 +48,22 @@ class StaticConvergenceError(RuntimeError):
 class NewtonResult:
     """Converged static displacement and the work it took."""
 
-    u: np.ndarray          #: displacement [m, rad]
-    iterations: int        #: Newton iterations [-]
-    residual: float        #: final residual norm [N]
-    factorisations: int    #: distinct tangent factorisations [-]
+    u: np.ndarray  #: displacement [m, rad]
+    iterations: int  #: Newton iterations [-]
+    residual: float  #: final residual norm [N]
+    factorisations: int  #: distinct tangent factorisations [-]
 
 
 @dataclass(frozen=True)
 class ElementState:
     """Forces and state of the non-linear elements at a displacement."""
 
-    force: np.ndarray            #: internal force vector of the non-linear elements [N]
-    contact_force: np.ndarray    #: sleeper-support force per seat, compression + [N]
+    force: np.ndarray  #: internal force vector of the non-linear elements [N]
+    contact_force: np.ndarray  #: sleeper-support force per seat, compression + [N]
     fastening_force: np.ndarray  #: auxiliary fastening forces, compression + [N]
-    closed: np.ndarray           #: contact closed per seat [-]
-    slopes: np.ndarray           #: fastening slopes [N/m]
-    segments: np.ndarray         #: fastening curve segments [-]
+    closed: np.ndarray  #: contact closed per seat [-]
+    slopes: np.ndarray  #: fastening slopes [N/m]
+    segments: np.ndarray  #: fastening curve segments [-]
 
     @property
     def key(self) -> tuple[bytes, bytes]:
@@ -76,10 +82,27 @@ def internal_forces(system: TrackSystem, u: np.ndarray, gap: np.ndarray) -> Elem
     """
     el = system.with_gap(gap)
     nc, nf = len(el.c_s), len(el.f_r)
-    out = ElementState(np.zeros(system.n_dof), np.zeros(nc), np.zeros(nf),
-                       np.zeros(nc, np.int8), np.zeros(nf), np.zeros(nf, np.int64))
-    element_forces(np.asarray(u, float), np.zeros(system.n_dof), el, False, False, out.closed,
-                   out.force, out.contact_force, out.fastening_force, out.slopes, out.segments)
+    out = ElementState(
+        np.zeros(system.n_dof),
+        np.zeros(nc),
+        np.zeros(nf),
+        np.zeros(nc, np.int8),
+        np.zeros(nf),
+        np.zeros(nf, np.int64),
+    )
+    element_forces(
+        np.asarray(u, float),
+        np.zeros(system.n_dof),
+        el,
+        False,
+        False,
+        out.closed,
+        out.force,
+        out.contact_force,
+        out.fastening_force,
+        out.slopes,
+        out.segments,
+    )
     return out
 
 
@@ -87,9 +110,10 @@ def _tangent(system: TrackSystem, closed: np.ndarray, slopes: np.ndarray) -> sp.
     el = system.elements
     rows, cols, vals = spring_triplets(el.c_s, el.c_b, np.where(closed == 1, el.c_k, 0.0))
     r2, c2, v2 = spring_triplets(el.f_r, el.f_s, slopes)
-    kt = sp.csr_matrix((np.concatenate(vals + v2),
-                        (np.concatenate(rows + r2), np.concatenate(cols + c2))),
-                       shape=system.K.shape)
+    kt = sp.csr_matrix(
+        (np.concatenate(vals + v2), (np.concatenate(rows + r2), np.concatenate(cols + c2))),
+        shape=system.K.shape,
+    )
     return (system.K + kt).tocsc()
 
 
@@ -103,16 +127,23 @@ def _where(system: TrackSystem, r: np.ndarray) -> str:
     """Describe the location of the largest residual component."""
     i = int(np.argmax(np.abs(r)))
     lay = system.layout
-    hit = np.flatnonzero((system.sleeper_dof == i) | (system.ballast_dof == i)
-                         | (system.seat_rail_dof == i))
+    hit = np.flatnonzero(
+        (system.sleeper_dof == i) | (system.ballast_dof == i) | (system.seat_rail_dof == i)
+    )
     if hit.size:
         return f"rail seat {lay.number[hit[0]]} (x = {lay.x[hit[0]]:.2f} m)"
     return f"degree of freedom {i}"
 
 
-def solve_static(system: TrackSystem, f_ext: np.ndarray, gap: np.ndarray,
-                 u0: np.ndarray | None = None, rtol: float = 1e-10, max_iter: int = 60,
-                 cache: dict | None = None) -> NewtonResult:
+def solve_static(
+    system: TrackSystem,
+    f_ext: np.ndarray,
+    gap: np.ndarray,
+    u0: np.ndarray | None = None,
+    rtol: float = 1e-10,
+    max_iter: int = 60,
+    cache: dict | None = None,
+) -> NewtonResult:
     """Static equilibrium K u + f_nl(u) = f_ext by Newton-Raphson with line search.
 
     Parameters
@@ -151,14 +182,16 @@ def solve_static(system: TrackSystem, f_ext: np.ndarray, gap: np.ndarray,
                 raise StaticConvergenceError(
                     "static equilibrium: the tangent stiffness is singular, so part of the "
                     "track has no support (every sleeper around it hangs in a gap); "
-                    f"near {_where(system, r)} ({exc})") from None
+                    f"near {_where(system, r)} ({exc})"
+                ) from None
             cache[key] = lu
             n_fact += 1
         du = lu.solve(r)
         if not np.all(np.isfinite(du)):
             raise StaticConvergenceError(
-                f"static equilibrium: non-finite Newton step near {_where(system, r)}")
-        alpha = _line_search(lambda a: du @ residual(u + a * du)[0], du @ r)
+                f"static equilibrium: non-finite Newton step near {_where(system, r)}"
+            )
+        alpha = _line_search(_directional(residual, u, du), du @ r)
         u = u + alpha * du
         r, state = residual(u)
         rn = np.linalg.norm(r)
@@ -170,7 +203,13 @@ def solve_static(system: TrackSystem, f_ext: np.ndarray, gap: np.ndarray,
             return NewtonResult(u, it, float(rn), n_fact)
     raise StaticConvergenceError(
         f"static equilibrium did not converge in {max_iter} iterations: residual "
-        f"{rn:.3e} N (load {fnorm:.3e} N), largest at {_where(system, r)}")
+        f"{rn:.3e} N (load {fnorm:.3e} N), largest at {_where(system, r)}"
+    )
+
+
+def _directional(residual, u: np.ndarray, du: np.ndarray):
+    """g(a) = du . R(u + a du): the directional derivative of the potential, negated."""
+    return lambda a: du @ residual(u + a * du)[0]
 
 
 def _line_search(g, g0: float) -> float:

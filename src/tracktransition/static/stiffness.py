@@ -19,17 +19,20 @@ DEFAULT_POINT_LOAD = 95.6e3
 class StiffnessResult:
     """Elastic deflection and track stiffness with the load over each seat in turn."""
 
-    load: float                #: point load [N]
-    seats: np.ndarray          #: seat indices evaluated
-    deflection: np.ndarray     #: s_F - s_0 at the loaded seat [m]
-    stiffness: np.ndarray      #: F / (s_F - s_0) [N/m]
-    base: StaticState          #: the self-weight state
+    load: float  #: point load [N]
+    seats: np.ndarray  #: seat indices evaluated
+    deflection: np.ndarray  #: s_F - s_0 at the loaded seat [m]
+    stiffness: np.ndarray  #: F / (s_F - s_0) [N/m]
+    base: StaticState  #: the self-weight state
     newton_iterations: np.ndarray  #: per load case [-]
 
 
-def track_stiffness(system: TrackSystem, load: float = DEFAULT_POINT_LOAD,
-                    settlement: np.ndarray | None = None,
-                    seats: np.ndarray | None = None) -> StiffnessResult:
+def track_stiffness(
+    system: TrackSystem,
+    load: float = DEFAULT_POINT_LOAD,
+    settlement: np.ndarray | None = None,
+    seats: np.ndarray | None = None,
+) -> StiffnessResult:
     """Static track stiffness k = F / (s_F - s_0) of eq. (15), load over each seat.
 
     Parameters
@@ -56,5 +59,11 @@ def track_stiffness(system: TrackSystem, load: float = DEFAULT_POINT_LOAD,
         st = loaded_equilibrium(system, base, [(lay.x[i], load)], cache=cache)
         defl[k] = st.rail[i] - base.rail[i]
         iters[k] = st.iterations
-    return StiffnessResult(load=load, seats=idx, deflection=defl, stiffness=load / defl,
-                           base=base, newton_iterations=iters)
+    return StiffnessResult(
+        load=load,
+        seats=idx,
+        deflection=defl,
+        stiffness=load / defl,
+        base=base,
+        newton_iterations=iters,
+    )

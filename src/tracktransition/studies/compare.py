@@ -20,8 +20,11 @@ def reference_for(study: str, rec: dict) -> dict:
     if study == "chapter-5":
         return dict(ref.SHORT_TERM.get((rec["vehicle"], sp, rec["direction"], rec["design"]), {}))
     if study == "chapter-6":
-        return {k: v for k, v in ref.LONG_TERM.get((rec["design"], rec["direction"]), {}).items()
-                if k in _LONG_KEYS}
+        return {
+            k: v
+            for k, v in ref.LONG_TERM.get((rec["design"], rec["direction"]), {}).items()
+            if k in _LONG_KEYS
+        }
     if study == "scenarios":
         return dict(ref.SCENARIOS.get(rec["design"], {}))
     if study == "minimum-length":
@@ -45,27 +48,54 @@ def compare(study: str, records: list[dict]) -> tuple[list, str, dict[str, str]]
     for rec in records:
         theirs = reference_for(study, rec)
         s = rec.get("summary") or {}
-        keys = list(theirs) or [k for k in (
-            _PASS_KEYS if rec["kind"] == "pass" else
-            ("minimum_length_m",) if rec["kind"] == "minimum-length" else _LONG_KEYS) if k in s]
+        keys = list(theirs) or [
+            k
+            for k in (
+                _PASS_KEYS
+                if rec["kind"] == "pass"
+                else ("minimum_length_m",)
+                if rec["kind"] == "minimum-length"
+                else _LONG_KEYS
+            )
+            if k in s
+        ]
         if rec["kind"] == "minimum-length":
             keys += [k for k in ("din_en_16432_2_m",) if k not in keys]
         if study == "scenarios":
-            keys += [k for k in ("SR_A_exceeded_at_axle_loads", "SR_100_exceeded_at_axle_loads",
-                                 "max_sr_mm") if k not in keys]
+            keys += [
+                k
+                for k in (
+                    "SR_A_exceeded_at_axle_loads",
+                    "SR_100_exceeded_at_axle_loads",
+                    "max_sr_mm",
+                )
+                if k not in keys
+            ]
         for k in keys:
             ours, th = s.get(k), theirs.get(k)
-            dev = (100.0 * (ours - th) / th if isinstance(ours, (int, float)) and th
-                   else None)
-            rows.append({"case": rec["name"], "quantity": k, "ours": ours, "dissertation": th,
-                         "deviation_percent": dev, "error": rec.get("error")})
-    lines = [f"# {study}: ours beside the dissertation", "",
-             "| case | quantity | ours | dissertation | deviation |", "|---|---|---|---|---|"]
+            dev = 100.0 * (ours - th) / th if isinstance(ours, (int, float)) and th else None
+            rows.append(
+                {
+                    "case": rec["name"],
+                    "quantity": k,
+                    "ours": ours,
+                    "dissertation": th,
+                    "deviation_percent": dev,
+                    "error": rec.get("error"),
+                }
+            )
+    lines = [
+        f"# {study}: ours beside the dissertation",
+        "",
+        "| case | quantity | ours | dissertation | deviation |",
+        "|---|---|---|---|---|",
+    ]
     for r in rows:
         ours = "failed: " + r["error"] if r["error"] else _fmt(r["ours"])
         dev = "-" if r["deviation_percent"] is None else f"{r['deviation_percent']:+.1f} %"
-        lines.append(f"| {r['case']} | {r['quantity']} | {ours} | {_fmt(r['dissertation'])} "
-                     f"| {dev} |")
+        lines.append(
+            f"| {r['case']} | {r['quantity']} | {ours} | {_fmt(r['dissertation'])} | {dev} |"
+        )
     if study == "chapter-6":
         lines += ["", _ranking(records)]
     if study == "minimum-length":
@@ -78,21 +108,35 @@ def _ranking(records: list[dict]) -> str:
     ok = [r for r in records if r.get("summary") and r["direction"] == "S"]
     by_df = sorted(ok, key=lambda r: r["summary"]["dynamic_factor_percent"])
     theirs = " > ".join("/".join(t) for t in ref.RANKING["order"])
-    return ("Ranking, P-300-S, by dynamic factor (best first): ours "
-            + " > ".join(f"{r['design']} ({r['summary']['dynamic_factor_percent']:.1f} %)"
-                         for r in by_df)
-            + f"; the dissertation's (from its statements): {theirs}.")
+    return (
+        "Ranking, P-300-S, by dynamic factor (best first): ours "
+        + " > ".join(
+            f"{r['design']} ({r['summary']['dynamic_factor_percent']:.1f} %)" for r in by_df
+        )
+        + f"; the dissertation's (from its statements): {theirs}."
+    )
 
 
 def _minimum_length_csv(records: list[dict]) -> str:
-    lines = ["speed_kmh,settlement_difference_mm,minimum_length_m,dissertation_m,"
-             "din_en_16432_2_m,ramp"]
+    lines = [
+        "speed_kmh,settlement_difference_mm,minimum_length_m,dissertation_m,din_en_16432_2_m,ramp"
+    ]
     for r in records:
         s = r.get("summary") or {}
         sp = int(round(r["speed_kmh"]))
         dh = s.get("settlement_difference_mm")
         th = ref.TABLE_6_10_MIN_LENGTH_M.get((sp, int(round(dh)))) if dh is not None else None
-        lines.append(",".join(_fmt(x) if x is not None else "" for x in (
-            float(sp), dh, s.get("minimum_length_m"), None if th is None else float(th),
-            s.get("din_en_16432_2_m"), r.get("ramp", "ballast"))))
+        lines.append(
+            ",".join(
+                _fmt(x) if x is not None else ""
+                for x in (
+                    float(sp),
+                    dh,
+                    s.get("minimum_length_m"),
+                    None if th is None else float(th),
+                    s.get("din_en_16432_2_m"),
+                    r.get("ramp", "ballast"),
+                )
+            )
+        )
     return "\n".join(lines) + "\n"

@@ -26,8 +26,16 @@ from ..evaluation.limits import din_minimum_transition_length
 from ..evaluation.wheel_rail import pass_summary
 from ..track.layout import resolve_layout
 
-__all__ = ["ramp_settlement", "ramp_profile", "dynamic_factor_for_length", "minimum_length",
-           "MinimumLength", "din_en_16432_2_length", "RAMPS", "SHAPES"]
+__all__ = [
+    "ramp_settlement",
+    "ramp_profile",
+    "dynamic_factor_for_length",
+    "minimum_length",
+    "MinimumLength",
+    "din_en_16432_2_length",
+    "RAMPS",
+    "SHAPES",
+]
 
 #: where the ramp lies: under the sleepers (ballast settlement) or in the rail's top
 RAMPS = ("ballast", "rail")
@@ -68,8 +76,9 @@ def ramp_settlement(layout, depth: float, length: float, shape: str = "linear") 
     return np.where(ballasted, f(layout.x), 0.0)
 
 
-def ramp_profile(layout, depth: float, length: float, shape: str = "linear",
-                 dx: float = 0.05, pad: float = 100.0) -> tuple[np.ndarray, np.ndarray]:
+def ramp_profile(
+    layout, depth: float, length: float, shape: str = "linear", dx: float = 0.05, pad: float = 100.0
+) -> tuple[np.ndarray, np.ndarray]:
     """The same ramp as a rail irregularity (x [m], eta [m], downwards positive).
 
     Sampled every ``dx`` with a sample on each kink, so that the kinks stay sharp;
@@ -80,19 +89,30 @@ def ramp_profile(layout, depth: float, length: float, shape: str = "linear",
     return x, f(x)
 
 
-def dynamic_factor_for_length(design, vehicle, speed: float, depth: float, length: float,
-                              shape: str = "linear", options=None, cache=None,
-                              ramp: str = "ballast") -> float:
+def dynamic_factor_for_length(
+    design,
+    vehicle,
+    speed: float,
+    depth: float,
+    length: float,
+    shape: str = "linear",
+    options=None,
+    cache=None,
+    ramp: str = "ballast",
+) -> float:
     """Dynamic factor [%] of one run from the ballastless side over the ramp."""
     options = options or PassOptions()
     layout = resolve_layout(design)
     if ramp == "ballast":
-        sc = PassScenario(design, vehicle, speed, "S",
-                          settlement=ramp_settlement(layout, depth, length, shape))
+        sc = PassScenario(
+            design, vehicle, speed, "S", settlement=ramp_settlement(layout, depth, length, shape)
+        )
     elif ramp == "rail":
         if options.irregularity is not None:
-            raise ValueError("ramp: 'rail' puts the ramp into the rail irregularity, "
-                             "which the pass options already set")
+            raise ValueError(
+                "ramp: 'rail' puts the ramp into the rail irregularity, "
+                "which the pass options already set"
+            )
         x, eta = ramp_profile(layout, depth, length, shape)
         sc = PassScenario(design, vehicle, speed, "S")
         options = replace(options, irregularity=(x, eta))
@@ -104,24 +124,34 @@ def dynamic_factor_for_length(design, vehicle, speed: float, depth: float, lengt
 
 @dataclass
 class MinimumLength:
-    speed: float               # [m/s]
-    depth: float               # [m]
+    speed: float  # [m/s]
+    depth: float  # [m]
     limit_percent: float
-    length: float | None       # [m]; None when not bracketed
+    length: float | None  # [m]; None when not bracketed
     evaluations: list = field(default_factory=list)  # (L [m], DF [%])
     note: str = ""
 
 
-def minimum_length(design, vehicle, speed: float, depth: float, limit_percent: float = 25.0,
-                   shape: str = "linear", bounds: tuple[float, float] = (0.6, 90.0),
-                   xtol: float = 0.25, options=None, ramp: str = "ballast") -> MinimumLength:
+def minimum_length(
+    design,
+    vehicle,
+    speed: float,
+    depth: float,
+    limit_percent: float = 25.0,
+    shape: str = "linear",
+    bounds: tuple[float, float] = (0.6, 90.0),
+    xtol: float = 0.25,
+    options=None,
+    ramp: str = "ballast",
+) -> MinimumLength:
     """The L at which the dynamic factor falls to ``limit_percent`` (Brent on L)."""
     cache: dict = {}
     out = MinimumLength(speed, depth, limit_percent, None)
 
     def excess(length):
-        df = dynamic_factor_for_length(design, vehicle, speed, depth, length, shape, options,
-                                       cache, ramp)
+        df = dynamic_factor_for_length(
+            design, vehicle, speed, depth, length, shape, options, cache, ramp
+        )
         out.evaluations.append((float(length), df))
         return df - limit_percent
 

@@ -61,15 +61,30 @@ from .. import catalog
 
 __all__ = [
     "STATIC_WHEEL_LOAD_KN",
-    "SHORT_TERM", "SHORT_TERM_SOURCES", "NO_INTERVENTION_DYNAMIC_FACTOR_PERCENT",
-    "LIU_2015_DYNAMIC_FACTOR_PERCENT", "STANDARD_STATIC_5_3",
-    "TABLE_6_3_SR_THRESHOLDS_MM", "TABLE_6_4_SCENARIO_PADS", "TABLE_6_5_SCENARIO_STATIC",
-    "SCENARIO_SR_LIM_MM", "SCENARIOS", "SCENARIOS_SOURCES",
+    "SHORT_TERM",
+    "SHORT_TERM_SOURCES",
+    "NO_INTERVENTION_DYNAMIC_FACTOR_PERCENT",
+    "LIU_2015_DYNAMIC_FACTOR_PERCENT",
+    "STANDARD_STATIC_5_3",
+    "TABLE_6_3_SR_THRESHOLDS_MM",
+    "TABLE_6_4_SCENARIO_PADS",
+    "TABLE_6_5_SCENARIO_STATIC",
+    "SCENARIO_SR_LIM_MM",
+    "SCENARIOS",
+    "SCENARIOS_SOURCES",
     "TABLE_6_6_STATIC_DEFLECTION_MM",
-    "TABLE_6_9_WRC_STATISTICS", "TABLE_6_11", "TABLE_6_12",
-    "LONG_TERM", "LONG_TERM_SOURCES", "LONG_TERM_TEXT_VARIANTS", "LONG_TERM_NOT_GIVEN",
-    "MIN_LENGTH_DYNAMIC_FACTOR_LIMIT", "TABLE_6_10_MIN_LENGTH_M", "TABLE_7_1_MIN_LENGTH_M",
-    "TRANSITION_LENGTH_STUDY", "RANKING",
+    "TABLE_6_9_WRC_STATISTICS",
+    "TABLE_6_11",
+    "TABLE_6_12",
+    "LONG_TERM",
+    "LONG_TERM_SOURCES",
+    "LONG_TERM_TEXT_VARIANTS",
+    "LONG_TERM_NOT_GIVEN",
+    "MIN_LENGTH_DYNAMIC_FACTOR_LIMIT",
+    "TABLE_6_10_MIN_LENGTH_M",
+    "TABLE_7_1_MIN_LENGTH_M",
+    "TRANSITION_LENGTH_STUDY",
+    "RANKING",
 ]
 
 
@@ -79,20 +94,26 @@ def _read(name: str) -> dict:
 
 def _keyed(rows: list[dict], *fields: str) -> dict[tuple, dict]:
     """``[[rows]]`` -> {tuple of the ``fields``: the rest of the row}."""
-    return {tuple(r[f] for f in fields): {q: v for q, v in r.items() if q not in fields}
-            for r in rows}
+    return {
+        tuple(r[f] for f in fields): {q: v for q, v in r.items() if q not in fields} for r in rows
+    }
 
 
 def _split(table: dict) -> tuple[dict, dict]:
     """{key: {quantity: {value, source}}} -> ({key: {quantity: value}}, same with source)."""
-    return ({k: {q: e["value"] for q, e in row.items()} for k, row in table.items()},
-            {k: {q: e["source"] for q, e in row.items()} for k, row in table.items()})
+    return (
+        {k: {q: e["value"] for q, e in row.items()} for k, row in table.items()},
+        {k: {q: e["source"] for q, e in row.items()} for k, row in table.items()},
+    )
 
 
 def _grid(t: dict) -> dict[tuple[int, int], int]:
     """A speed [km/h] x ΔH [mm] table -> {(speed_kmh, dH_mm): min_length_m}."""
-    return {(v, dh): length for v, row in zip(t["speed_kmh"], t["min_length_m"])
-            for dh, length in zip(t["dH_mm"], row)}
+    return {
+        (v, dh): length
+        for v, row in zip(t["speed_kmh"], t["min_length_m"])
+        for dh, length in zip(t["dH_mm"], row)
+    }
 
 
 # -- chapter 5 -------------------------------------------------------------------
@@ -101,7 +122,8 @@ _short = _read("short-term")
 STATIC_WHEEL_LOAD_KN: float = _short["static_wheel_load_kN"]
 #: §5.4, §5.6: {(vehicle, speed_kmh, direction, design): {quantity: value}} and sources.
 SHORT_TERM, SHORT_TERM_SOURCES = _split(
-    _keyed(_short["short_term"], "vehicle", "speed_kmh", "direction", "design"))
+    _keyed(_short["short_term"], "vehicle", "speed_kmh", "direction", "design")
+)
 #: §5.6 l. 985: dynamic factor without countermeasures [%], case not stated.
 NO_INTERVENTION_DYNAMIC_FACTOR_PERCENT: float = _short["no_intervention_dynamic_factor_percent"]
 #: D. Liu (2015), measured open track [%] (§5.6 l. 985, §7 l. 1681).
@@ -113,9 +135,11 @@ STANDARD_STATIC_5_3: dict[str, float] = _short["standard_static_5_3"]
 #: SR_A, SR_100, SR_lim [mm] keyed by the band's upper speed [km/h] (inclusive;
 #: None = v > 230 km/h, "inf" in the file).
 TABLE_6_3_SR_THRESHOLDS_MM: dict[int | None, dict[str, float]] = {
-    (None if r["speed_kmh_max"] == "inf" else r["speed_kmh_max"]):
-        {q: r[q] for q in ("SR_A", "SR_100", "SR_lim")}
-    for r in _read("table-6-3")["rows"]}
+    (None if r["speed_kmh_max"] == "inf" else r["speed_kmh_max"]): {
+        q: r[q] for q in ("SR_A", "SR_100", "SR_lim")
+    }
+    for r in _read("table-6-3")["rows"]
+}
 
 # -- §6.5.1 scenarios 1-3 --------------------------------------------------------
 _scen = _read("scenarios")
@@ -133,7 +157,8 @@ SCENARIOS, SCENARIOS_SOURCES = _split(_scen["sr_lim_crossings"])
 #: (None: the table's "-").
 TABLE_6_6_STATIC_DEFLECTION_MM: dict[str, dict[str, float | None]] = {
     s: {q: (None if v == "-" else v) for q, v in row.items()}
-    for (s,), row in _keyed(_read("table-6-6")["rows"], "section").items()}
+    for (s,), row in _keyed(_read("table-6-6")["rows"], "section").items()
+}
 
 # -- chapter 6: long-term behaviour after 80 MGT ---------------------------------
 _long = _read("long-term")
@@ -146,9 +171,13 @@ TABLE_6_12: dict[str, dict[str, float]] = _long["table_6_12"]
 LONG_TERM, LONG_TERM_SOURCES = _split(_keyed(_long["long_term"], "design", "direction"))
 #: {(design, direction): {quantity: (value, source)}}: the text's other printed values.
 LONG_TERM_TEXT_VARIANTS: dict[tuple[str, str], dict[str, tuple[float, str]]] = {
-    k: {r["quantity"]: (r["value"], r["source"]) for r in _long["long_term_text_variants"]
-        if (r["design"], r["direction"]) == k}
-    for k in dict.fromkeys((r["design"], r["direction"]) for r in _long["long_term_text_variants"])}
+    k: {
+        r["quantity"]: (r["value"], r["source"])
+        for r in _long["long_term_text_variants"]
+        if (r["design"], r["direction"]) == k
+    }
+    for k in dict.fromkeys((r["design"], r["direction"]) for r in _long["long_term_text_variants"])
+}
 #: What the text gives for no chapter 6 case, or only in a lost figure.
 LONG_TERM_NOT_GIVEN: dict[str, str] = _long["long_term_not_given"]
 
@@ -161,14 +190,16 @@ TABLE_6_10_MIN_LENGTH_M: dict[tuple[int, int], float] = _grid(_min["table_6_10"]
 TABLE_7_1_MIN_LENGTH_M: dict[tuple[int, int], float] = _grid(_min["table_7_1"])
 #: §6.8 subsection-length study (lists as tuples).
 TRANSITION_LENGTH_STUDY: dict[str, object] = {
-    k: (tuple(v) if isinstance(v, list) else v)
-    for k, v in _min["transition_length_study"].items()}
+    k: (tuple(v) if isinstance(v, list) else v) for k, v in _min["transition_length_study"].items()
+}
 
 # -- ranking of the chapter 6 designs --------------------------------------------
 _rank = _read("ranking")
 #: ``best``, ``order`` (best-to-worst tiers, tuples of designs) and ``statements``.
-RANKING: dict[str, object] = {"best": _rank["best"],
-                              "order": tuple(tuple(t) for t in _rank["order"]),
-                              "statements": tuple(_rank["statements"])}
+RANKING: dict[str, object] = {
+    "best": _rank["best"],
+    "order": tuple(tuple(t) for t in _rank["order"]),
+    "statements": tuple(_rank["statements"]),
+}
 
 del _short, _scen, _long, _min, _rank

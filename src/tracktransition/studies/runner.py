@@ -15,18 +15,17 @@ import math
 import os
 import time
 import traceback
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 
-from .._version import __version__
+from .._atomic import atomic_write_text
 from ..dynamics.run import run_pass
 from ..dynamics.setup import PassScenario
 from ..evaluation.limits import din_minimum_transition_length
 from ..evaluation.summaries import STUDY_COLUMNS, MinimumLengthSummary
 from ..evaluation.wheel_rail import pass_summary
-from .._atomic import atomic_write_text
 from ..longterm.loop import run_longterm
 from .minimum_length import minimum_length
 from .spec import Case, StudyError
@@ -60,43 +59,83 @@ def run_case(case: Case) -> dict:
 
 def _record(case: Case, error: str | None = None) -> dict:
     """What identifies a case in its record."""
-    return {"key": case.key, "name": case.name, "kind": case.kind, "design": case.design_name,
-            "vehicle": case.vehicle_name, "speed_kmh": case.speed * 3.6,
-            "direction": case.direction, "params": dict(case.params), "error": error}
+    return {
+        "key": case.key,
+        "name": case.name,
+        "kind": case.kind,
+        "design": case.design_name,
+        "vehicle": case.vehicle_name,
+        "speed_kmh": case.speed * 3.6,
+        "direction": case.direction,
+        "params": dict(case.params),
+        "error": error,
+    }
 
 
 def _compute(case: Case) -> dict:
     if case.kind == "minimum-length":
         ex = dict(case.extra)
-        m = minimum_length(case.design, case.vehicle, case.speed, ex["depth"],
-                           ex["limit_percent"], ex["shape"], options=case.pass_options,
-                           ramp=ex["ramp"])
-        s = MinimumLengthSummary(minimum_length_m=m.length,
-                                 settlement_difference_mm=ex["depth"] * 1e3,
-                                 limit_percent=ex["limit_percent"],
-                                 din_en_16432_2_m=din_minimum_transition_length(case.speed),
-                                 evaluations=len(m.evaluations))
-        return {"ramp": ex["ramp"], "summary": s.to_dict(), "evaluations": m.evaluations,
-                "note": m.note}
+        m = minimum_length(
+            case.design,
+            case.vehicle,
+            case.speed,
+            ex["depth"],
+            ex["limit_percent"],
+            ex["shape"],
+            options=case.pass_options,
+            ramp=ex["ramp"],
+        )
+        s = MinimumLengthSummary(
+            minimum_length_m=m.length,
+            settlement_difference_mm=ex["depth"] * 1e3,
+            limit_percent=ex["limit_percent"],
+            din_en_16432_2_m=din_minimum_transition_length(case.speed),
+            evaluations=len(m.evaluations),
+        )
+        return {
+            "ramp": ex["ramp"],
+            "summary": s.to_dict(),
+            "evaluations": m.evaluations,
+            "note": m.note,
+        }
     if case.kind == "pass":
-        r = run_pass(PassScenario(case.design, case.vehicle, case.speed, case.direction),
-                     case.pass_options)
+        r = run_pass(
+            PassScenario(case.design, case.vehicle, case.speed, case.direction), case.pass_options
+        )
         s = {k: _finite(v) for k, v in pass_summary(r).to_dict().items()}
         peak = r.peak_contact_force.max(axis=1)
-        return {"summary": s, "profile": {"seat_x": r.seat_x.tolist(),
-                                          "peak_sleeper_force_kN": (peak / 1e3).tolist()}}
-    res = run_longterm(case.design, case.vehicle, case.speed, case.direction, case.options,
-                       case.pass_options, law=case.law)
+        return {
+            "summary": s,
+            "profile": {
+                "seat_x": r.seat_x.tolist(),
+                "peak_sleeper_force_kN": (peak / 1e3).tolist(),
+            },
+        }
+    res = run_longterm(
+        case.design,
+        case.vehicle,
+        case.speed,
+        case.direction,
+        case.options,
+        case.pass_options,
+        law=case.law,
+    )
     s = {k: _finite(v) for k, v in res.summary().to_dict().items()}
-    return {"summary": s,
-            "history": {"axle_loads": list(map(float, res.traffic)),
-                        "max_sr_mm": [1e3 * x for x in res.max_sr],
-                        "max_settlement_mm": [1e3 * x for x in res.max_settlement],
-                        "max_gap_mm": [1e3 * x for x in res.max_gap],
-                        "dynamic_factor_percent": list(map(float, res.dynamic_factor))},
-            "profile": {"seat_x": res.seat_x.tolist(),
-                        "settlement_mm": (1e3 * res.settlement[-1]).tolist(),
-                        "gap_mm": (1e3 * res.gap[-1]).tolist()}}
+    return {
+        "summary": s,
+        "history": {
+            "axle_loads": list(map(float, res.traffic)),
+            "max_sr_mm": [1e3 * x for x in res.max_sr],
+            "max_settlement_mm": [1e3 * x for x in res.max_settlement],
+            "max_gap_mm": [1e3 * x for x in res.max_gap],
+            "dynamic_factor_percent": list(map(float, res.dynamic_factor)),
+        },
+        "profile": {
+            "seat_x": res.seat_x.tolist(),
+            "settlement_mm": (1e3 * res.settlement[-1]).tolist(),
+            "gap_mm": (1e3 * res.gap[-1]).tolist(),
+        },
+    }
 
 
 def _write_json(path: Path, data: dict) -> None:
@@ -124,19 +163,29 @@ def _client(scheduler: str | None, workers: int | None):
         try:
             return Client(scheduler, timeout="10s"), None
         except (OSError, TimeoutError) as exc:
-            raise StudyError(f"--scheduler: cannot reach '{scheduler}' ({exc.__class__.__name__}: "
-                             f"{exc})") from None
+            raise StudyError(
+                f"--scheduler: cannot reach '{scheduler}' ({exc.__class__.__name__}: {exc})"
+            ) from None
         except ValueError as exc:
-            raise StudyError(f"--scheduler: '{scheduler}' is not a scheduler address ({exc})") from None
+            raise StudyError(
+                f"--scheduler: '{scheduler}' is not a scheduler address ({exc})"
+            ) from None
     n = workers or max(1, os.cpu_count() or 1)
-    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                           dashboard_address=None, silence_logs=40)
+    cluster = LocalCluster(
+        n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=40
+    )
     return Client(cluster), cluster
 
 
-def run_study(cases: list[Case], out: Path, *, scheduler: str | None = None,
-              workers: int | None = None, serial: bool = False,
-              progress: Callable[[dict], None] | None = None) -> list[dict]:
+def run_study(
+    cases: list[Case],
+    out: Path,
+    *,
+    scheduler: str | None = None,
+    workers: int | None = None,
+    serial: bool = False,
+    progress: Callable[[dict], None] | None = None,
+) -> list[dict]:
     """All cases' records, in the order of ``cases``; finished ones are reused."""
     out = Path(out)
     records: dict[str, dict] = {}
@@ -168,8 +217,10 @@ def run_study(cases: list[Case], out: Path, *, scheduler: str | None = None,
         from distributed import as_completed
 
         try:
-            futs = {client.submit(run_case, c, key=f"case-{c.key}", pure=False, retries=1): c
-                    for c in todo}
+            futs = {
+                client.submit(run_case, c, key=f"case-{c.key}", pure=False, retries=1): c
+                for c in todo
+            }
             for fut in as_completed(futs):
                 c = futs[fut]
                 try:

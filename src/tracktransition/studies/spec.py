@@ -31,7 +31,11 @@ from .._version import __version__
 from ..dynamics.setup import PassOptions
 from ..errors import InputError
 from ..inputs import (
-    design_from_dict, design_to_dict, format_validation_error, read_source, read_toml,
+    design_from_dict,
+    design_to_dict,
+    format_validation_error,
+    read_source,
+    read_toml,
     vehicle_from_dict,
 )
 from ..longterm.loop import LongTermOptions
@@ -48,9 +52,24 @@ KINDS = ("pass", "longterm", "minimum-length")
 #: SI unit of the loop and pass options that carry one (others are plain numbers or words)
 _LOOP_UNITS = {"delta_s": "m"}
 _PASS_UNITS = {"time_step": "s", "margin": "m", "rail_modes_hz": "Hz"}
-_KNOWN = {"name", "description", "kind", "designs", "vehicles", "speeds", "directions",
-          "traffic", "parameters", "settlement", "pass", "reference",
-          "settlement_differences", "limit_percent", "shape", "ramps"}
+_KNOWN = {
+    "name",
+    "description",
+    "kind",
+    "designs",
+    "vehicles",
+    "speeds",
+    "directions",
+    "traffic",
+    "parameters",
+    "settlement",
+    "pass",
+    "reference",
+    "settlement_differences",
+    "limit_percent",
+    "shape",
+    "ramps",
+}
 
 
 class StudyError(InputError):
@@ -67,24 +86,33 @@ class Case:
     design: Design
     vehicle_name: str
     vehicle: Vehicle
-    speed: float                       #: [m/s]
+    speed: float  #: [m/s]
     direction: str
     pass_options: PassOptions
-    options: LongTermOptions | None    #: longterm: the loop
-    law: SettlementLaw | None          #: longterm: the settlement law
-    params: tuple                      #: ((path, value as written), ...)
-    extra: tuple = ()                  #: minimum-length: depth [m], limit [%], shape, ramp
+    options: LongTermOptions | None  #: longterm: the loop
+    law: SettlementLaw | None  #: longterm: the settlement law
+    params: tuple  #: ((path, value as written), ...)
+    extra: tuple = ()  #: minimum-length: depth [m], limit [%], shape, ramp
 
     @property
     def key(self) -> str:
         """Hash of the full input and the package version: the cache key."""
-        blob = json.dumps({
-            "kind": self.kind, "design": fingerprint(self.design),
-            "vehicle": fingerprint(self.vehicle), "speed": self.speed,
-            "direction": self.direction, "pass": repr(self.pass_options),
-            "options": None if self.options is None else asdict(self.options),
-            "law": None if self.law is None else fingerprint(self.law),
-            "extra": self.extra, "version": __version__}, sort_keys=True, default=str)
+        blob = json.dumps(
+            {
+                "kind": self.kind,
+                "design": fingerprint(self.design),
+                "vehicle": fingerprint(self.vehicle),
+                "speed": self.speed,
+                "direction": self.direction,
+                "pass": repr(self.pass_options),
+                "options": None if self.options is None else asdict(self.options),
+                "law": None if self.law is None else fingerprint(self.law),
+                "extra": self.extra,
+                "version": __version__,
+            },
+            sort_keys=True,
+            default=str,
+        )
         return hashlib.sha256(blob.encode()).hexdigest()[:20]
 
 
@@ -98,13 +126,16 @@ def _resolve_segment(node, seg: str, path: str):
         hits = [i for i, x in enumerate(node) if isinstance(x, dict) and x.get("name") == seg]
         if len(hits) != 1:
             known = [x.get("name") for x in node if isinstance(x, dict)]
-            raise StudyError(f"parameters: '{path}': no single entry named '{seg}'; known: "
-                             f"{', '.join(map(str, known))}")
+            raise StudyError(
+                f"parameters: '{path}': no single entry named '{seg}'; known: "
+                f"{', '.join(map(str, known))}"
+            )
         return hits[0]
     if isinstance(node, dict):
         if seg not in node:
-            raise StudyError(f"parameters: '{path}': unknown field '{seg}'; known: "
-                             f"{', '.join(sorted(node))}")
+            raise StudyError(
+                f"parameters: '{path}': unknown field '{seg}'; known: {', '.join(sorted(node))}"
+            )
         return seg
     raise StudyError(f"parameters: '{path}': '{seg}' goes below a value")
 
@@ -144,7 +175,8 @@ def stretch_subsections(ddict: dict, value, path: str) -> dict:
         for k in ("start", "end"):
             if k in comp:
                 p = to_si(comp[k], "m")
-                comp[k] = f"{float(np.interp(p, b_old, b_new, left=p, right=p + b_new[-1] - b_old[-1])):.6g} m"
+                moved = np.interp(p, b_old, b_new, left=p, right=p + b_new[-1] - b_old[-1])
+                comp[k] = f"{float(moved):.6g} m"
     return data
 
 
@@ -171,8 +203,12 @@ def _parsed(parse, value, what: str):
 
 def _lists(study: dict) -> dict[str, list]:
     lists = {}
-    for key, default in (("designs", None), ("vehicles", ["P"]), ("speeds", [300]),
-                         ("directions", ["S"])):
+    for key, default in (
+        ("designs", None),
+        ("vehicles", ["P"]),
+        ("speeds", [300]),
+        ("directions", ["S"]),
+    ):
         v = study.get(key, default)
         if v is None:
             raise StudyError(f"{key}: missing")
@@ -194,13 +230,18 @@ def _parameters(study: dict) -> dict[str, list]:
     for path, vals in params.items():
         if not isinstance(vals, list) or not vals:
             raise StudyError(f"parameters: '{path}': expected a non-empty list of values")
-        if path.split(".", 1)[0] not in ("design", "vehicle", "settlement", "pass",
-                                         "layout") or "." not in path:
-            raise StudyError(f"parameters: '{path}': a path starts with design., vehicle., "
-                             "settlement., pass. or layout.")
+        if (
+            path.split(".", 1)[0] not in ("design", "vehicle", "settlement", "pass", "layout")
+            or "." not in path
+        ):
+            raise StudyError(
+                f"parameters: '{path}': a path starts with design., vehicle., "
+                "settlement., pass. or layout."
+            )
         if path.startswith("layout.") and path != "layout.subsection_length":
-            raise StudyError(f"parameters: '{path}': the only layout parameter is "
-                             "layout.subsection_length")
+            raise StudyError(
+                f"parameters: '{path}': the only layout parameter is layout.subsection_length"
+            )
     return params
 
 
@@ -245,8 +286,9 @@ def _sources(lists: dict):
 def _option(cls, units: dict, group: str, name: str, value, path: str):
     names = {f.name for f in fields(cls)}
     if name not in names:
-        raise StudyError(f"'{path}': unknown {group} option '{name}'; known: "
-                         f"{', '.join(sorted(names))}")
+        raise StudyError(
+            f"'{path}': unknown {group} option '{name}'; known: {', '.join(sorted(names))}"
+        )
     if units.get(name) and isinstance(value, str):
         return _parsed(lambda v: to_si(v, units[name]), value, f"'{path}'")
     return value
@@ -255,8 +297,11 @@ def _option(cls, units: dict, group: str, name: str, value, path: str):
 def _settlement(design: Design, values: dict, origin: str):
     """Loop options and the law from ``settlement.`` entries (law fields by name)."""
     loop_names = {f.name for f in fields(LongTermOptions)}
-    loop = {k: _option(LongTermOptions, _LOOP_UNITS, "settlement", k, v, f"settlement.{k}")
-            for k, v in values.items() if k in loop_names}
+    loop = {
+        k: _option(LongTermOptions, _LOOP_UNITS, "settlement", k, v, f"settlement.{k}")
+        for k, v in values.items()
+        if k in loop_names
+    }
     rest = {k: v for k, v in values.items() if k not in loop_names}
     name = rest.pop("law", None)
     try:
@@ -266,8 +311,10 @@ def _settlement(design: Design, values: dict, origin: str):
     law_names = {f.name for f in fields(cls)} - {"law"}
     for k in rest:
         if k not in law_names:
-            raise StudyError(f"'settlement.{k}': unknown settlement option '{k}'; known: "
-                             f"{', '.join(sorted(loop_names | law_names | {'law'}))}")
+            raise StudyError(
+                f"'settlement.{k}': unknown settlement option '{k}'; known: "
+                f"{', '.join(sorted(loop_names | law_names | {'law'}))}"
+            )
     try:
         law = make_law(name, design.settlement, **rest)
     except ValidationError as exc:
@@ -275,8 +322,22 @@ def _settlement(design: Design, values: dict, origin: str):
     return loop, law
 
 
-def _case(kind, dn, ddict, design, vn, vdict, speed, direction, ramp, pnames, pv, fixed_s,
-          fixed_p, traffic) -> Case:
+def _case(
+    kind,
+    dn,
+    ddict,
+    design,
+    vn,
+    vdict,
+    speed,
+    direction,
+    ramp,
+    pnames,
+    pv,
+    fixed_s,
+    fixed_p,
+    traffic,
+) -> Case:
     sopt, popt = dict(fixed_s), dict(fixed_p)
     for path, value in zip(pnames, pv):
         head, rest = path.split(".", 1)
@@ -292,8 +353,9 @@ def _case(kind, dn, ddict, design, vn, vdict, speed, direction, ramp, pnames, pv
             popt[rest] = value
     label = ", ".join(f"{p}={v}" for p, v in zip(pnames, pv))
     origin = f"design '{dn}'" + (f" with {label}" if label else "")
-    popt = {k: _option(PassOptions, _PASS_UNITS, "pass", k, v, f"pass.{k}")
-            for k, v in popt.items()}
+    popt = {
+        k: _option(PassOptions, _PASS_UNITS, "pass", k, v, f"pass.{k}") for k, v in popt.items()
+    }
     if ddict is not None:
         design = design_from_dict(ddict, origin)
     vehicle = vehicle_from_dict(vdict, f"vehicle '{vn}'")
@@ -309,10 +371,21 @@ def _case(kind, dn, ddict, design, vn, vdict, speed, direction, ramp, pnames, pv
         depth, r, limit, shape = ramp
         name += f" [dH={depth * 1e3:g} mm]" + ("" if r == "ballast" else f" [{r} ramp]")
         extra = (("depth", depth), ("limit_percent", limit), ("shape", shape), ("ramp", r))
-    return Case(name=name, kind=kind, design_name=dn, design=design, vehicle_name=vn,
-                vehicle=vehicle, speed=speed, direction=direction, pass_options=pass_options,
-                options=options, law=law, params=tuple((p, str(v)) for p, v in zip(pnames, pv)),
-                extra=extra)
+    return Case(
+        name=name,
+        kind=kind,
+        design_name=dn,
+        design=design,
+        vehicle_name=vn,
+        vehicle=vehicle,
+        speed=speed,
+        direction=direction,
+        pass_options=pass_options,
+        options=options,
+        law=law,
+        params=tuple((p, str(v)) for p, v in zip(pnames, pv)),
+        extra=extra,
+    )
 
 
 def _built(cls, values: dict, origin: str):
@@ -326,14 +399,19 @@ def expand(study: dict) -> list[Case]:
     """All cases of a study, validated; StudyError naming the field otherwise."""
     extra = set(study) - _KNOWN
     if extra:
-        raise StudyError(f"study: unknown field(s) {', '.join(sorted(extra))}; known: "
-                         f"{', '.join(sorted(_KNOWN))}")
+        raise StudyError(
+            f"study: unknown field(s) {', '.join(sorted(extra))}; known: "
+            f"{', '.join(sorted(_KNOWN))}"
+        )
     kind = study.get("kind", "pass")
     if kind not in KINDS:
         raise StudyError(f"kind: must be one of {', '.join(KINDS)}, not '{kind}'")
     lists, params = _lists(study), _parameters(study)
-    traffic = (_parsed(traffic_axles_from, study.get("traffic", 4.1e6), "traffic")
-               if kind == "longterm" else None)
+    traffic = (
+        _parsed(traffic_axles_from, study.get("traffic", 4.1e6), "traffic")
+        if kind == "longterm"
+        else None
+    )
     designs, vehicles = _sources(lists)
     # only a case that varies the design needs it as editable data
     edits = any(p.split(".", 1)[0] in ("design", "layout") for p in params)
@@ -341,13 +419,33 @@ def expand(study: dict) -> list[Case]:
     pnames = list(params)
     cases = []
     for dn, vn, sp, di, ramp, *pv in itertools.product(
-            lists["designs"], lists["vehicles"], lists["speeds"], lists["directions"],
-            _ramp_cases(study), *[params[p] for p in pnames]):
+        lists["designs"],
+        lists["vehicles"],
+        lists["speeds"],
+        lists["directions"],
+        _ramp_cases(study),
+        *[params[p] for p in pnames],
+    ):
         speed = _parsed(speed_from, sp, "speeds")
         try:
-            cases.append(_case(kind, dn, tables.get(dn), designs[dn], vn, vehicles[vn], speed,
-                               di, ramp, pnames, pv, study.get("settlement", {}),
-                               study.get("pass", {}), traffic))
+            cases.append(
+                _case(
+                    kind,
+                    dn,
+                    tables.get(dn),
+                    designs[dn],
+                    vn,
+                    vehicles[vn],
+                    speed,
+                    di,
+                    ramp,
+                    pnames,
+                    pv,
+                    study.get("settlement", {}),
+                    study.get("pass", {}),
+                    traffic,
+                )
+            )
         except InputError as exc:
             raise StudyError(str(exc)) from None
     names = [c.name for c in cases]

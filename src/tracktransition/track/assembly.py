@@ -47,18 +47,18 @@ class TrackSystem:
 
     layout: SeatLayout
     n_dof: int
-    K: sp.csr_matrix            #: linear stiffness [N/m]
-    C: sp.csr_matrix            #: linear damping [N s/m]
-    M: sp.csr_matrix            #: mass [kg]
-    f_gravity: np.ndarray       #: self-weight load [N]
-    rail_x: np.ndarray          #: main-rail node positions [m]
-    rail_ei: float              #: main-rail bending stiffness [N m^2]
+    K: sp.csr_matrix  #: linear stiffness [N/m]
+    C: sp.csr_matrix  #: linear damping [N s/m]
+    M: sp.csr_matrix  #: mass [kg]
+    f_gravity: np.ndarray  #: self-weight load [N]
+    rail_x: np.ndarray  #: main-rail node positions [m]
+    rail_ei: float  #: main-rail bending stiffness [N m^2]
     seat_rail_node: np.ndarray  #: main-rail node at each seat
-    sleeper_dof: np.ndarray     #: per seat
-    ballast_dof: np.ndarray     #: per seat, -1 where none
+    sleeper_dof: np.ndarray  #: per seat
+    ballast_dof: np.ndarray  #: per seat, -1 where none
     elements: NonlinearElements  #: contacts (one per seat) and fastenings, no gaps
-    aux_x: tuple[np.ndarray, ...]       #: node positions of each auxiliary rail [m]
-    aux_dof0: tuple[int, ...]           #: first DoF of each auxiliary rail
+    aux_x: tuple[np.ndarray, ...]  #: node positions of each auxiliary rail [m]
+    aux_dof0: tuple[int, ...]  #: first DoF of each auxiliary rail
 
     @property
     def seat_rail_dof(self) -> np.ndarray:
@@ -82,10 +82,11 @@ class TrackSystem:
     def rail_element(self, x: float) -> tuple[int, float, float]:
         """Element index, local coordinate xi in [0, 1] and length at position x."""
         if x < self.rail_x[0] - 1e-9 or x > self.rail_x[-1] + 1e-9:
-            raise ValueError(f"position {x:g} m lies outside the modelled rail "
-                             f"[{self.rail_x[0]:g}, {self.rail_x[-1]:g}] m")
-        e = int(np.clip(np.searchsorted(self.rail_x, x, side="right") - 1, 0,
-                        len(self.rail_x) - 2))
+            raise ValueError(
+                f"position {x:g} m lies outside the modelled rail "
+                f"[{self.rail_x[0]:g}, {self.rail_x[-1]:g}] m"
+            )
+        e = int(np.clip(np.searchsorted(self.rail_x, x, side="right") - 1, 0, len(self.rail_x) - 2))
         l = self.rail_x[e + 1] - self.rail_x[e]
         return e, float(np.clip((x - self.rail_x[e]) / l, 0.0, 1.0)), float(l)
 
@@ -93,13 +94,13 @@ class TrackSystem:
         """Consistent load vector of a vertical force on the main rail at x [N]."""
         e, xi, l = self.rail_element(x)
         f = np.zeros(self.n_dof)
-        f[2 * e:2 * e + 4] += force * hermite(xi, l)
+        f[2 * e : 2 * e + 4] += force * hermite(xi, l)
         return f
 
     def rail_deflection(self, u: np.ndarray, x: float) -> float:
         """Main-rail deflection at x interpolated by the beam shape functions [m]."""
         e, xi, l = self.rail_element(x)
-        return float(hermite(xi, l) @ u[2 * e:2 * e + 4])
+        return float(hermite(xi, l) @ u[2 * e : 2 * e + 4])
 
 
 def _add(target: tuple[list, list, list], triplets: tuple[list, list, list]) -> None:
@@ -121,8 +122,9 @@ def _aux_meshes(layout: SeatLayout, ne: int, dof: int):
     return aux_x, aux_dof0, dof
 
 
-def _element_table(layout: SeatLayout, aux_x, aux_dof0, sleeper_dof, contact_k, contact_c,
-                ballast_dof) -> NonlinearElements:
+def _element_table(
+    layout: SeatLayout, aux_x, aux_dof0, sleeper_dof, contact_k, contact_c, ballast_dof
+) -> NonlinearElements:
     """The element table: a contact under every sleeper, a curve at every fastening."""
     fr, fs, fcurve, curves = [], [], [], []
     for ia, (a, xa, d0) in enumerate(zip(layout.aux_rails, aux_x, aux_dof0)):
@@ -131,20 +133,37 @@ def _element_table(layout: SeatLayout, aux_x, aux_dof0, sleeper_dof, contact_k, 
         fs.append(sleeper_dof[a.seats])
         fcurve.append(np.full(len(a.seats), ia))
         curves.append((a.curve_deflection, a.curve_force))
-    cat = (lambda v: np.concatenate(v).astype(np.int64) if v else np.zeros(0, np.int64))
+
+    def cat(v):
+        return np.concatenate(v).astype(np.int64) if v else np.zeros(0, np.int64)
+
     cid = cat(fcurve)
     offs = np.cumsum([0] + [len(c[0]) for c in curves]).astype(np.int64)
     f = np.zeros(len(cid))
     return NonlinearElements(
-        c_s=sleeper_dof.astype(np.int64), c_b=ballast_dof.astype(np.int64),
-        c_k=contact_k.astype(float), c_c=contact_c.astype(float), c_gap=np.zeros(layout.n),
-        f_r=cat(fr), f_s=cat(fs), f_ref=f, f_c0=offs[cid], f_c1=offs[cid + 1],
+        c_s=sleeper_dof.astype(np.int64),
+        c_b=ballast_dof.astype(np.int64),
+        c_k=contact_k.astype(float),
+        c_c=contact_c.astype(float),
+        c_gap=np.zeros(layout.n),
+        f_r=cat(fr),
+        f_s=cat(fs),
+        f_ref=f,
+        f_c0=offs[cid],
+        f_c1=offs[cid + 1],
         cd=np.concatenate([c[0] for c in curves]) if curves else np.zeros(0),
-        cf=np.concatenate([c[1] for c in curves]) if curves else np.zeros(0))
+        cf=np.concatenate([c[1] for c in curves]) if curves else np.zeros(0),
+    )
 
 
-def assemble(layout: SeatLayout, rail_ei: float, rail_m: float, rayleigh: tuple[float, float],
-             gravity: float, options: ModelOptions = ModelOptions()) -> TrackSystem:
+def assemble(
+    layout: SeatLayout,
+    rail_ei: float,
+    rail_m: float,
+    rayleigh: tuple[float, float],
+    gravity: float,
+    options: ModelOptions = ModelOptions(),
+) -> TrackSystem:
     """Assemble the track model of a resolved layout."""
     ne = options.elements_per_bay
     n = layout.n
@@ -161,9 +180,16 @@ def assemble(layout: SeatLayout, rail_ei: float, rail_m: float, rayleigh: tuple[
     k_t, m_t, c_t = ([], [], []), ([], [], []), ([], [], [])
     f = np.zeros(n_dof)
     beams = [(0, rail_x, rail_ei, rail_m, rayleigh)]
-    beams += [(d0, xa, a.youngs_modulus * a.second_moment, a.mass_per_length,
-               (a.rayleigh_alpha, a.rayleigh_beta))
-              for d0, xa, a in zip(aux_dof0, aux_x, layout.aux_rails)]
+    beams += [
+        (
+            d0,
+            xa,
+            a.youngs_modulus * a.second_moment,
+            a.mass_per_length,
+            (a.rayleigh_alpha, a.rayleigh_beta),
+        )
+        for d0, xa, a in zip(aux_dof0, aux_x, layout.aux_rails)
+    ]
     for d0, xb, ei, m, (ra, rb) in beams:
         r, c, k_e, m_e, (fd, fv) = assemble_beam(xb, d0, ei, m, options.lumped_mass, gravity)
         _add(k_t, ([r], [c], [k_e]))
@@ -181,30 +207,52 @@ def assemble(layout: SeatLayout, rail_ei: float, rail_m: float, rayleigh: tuple[
     pair = np.flatnonzero(layout.shear_k > 0)
     _add(k_t, spring_triplets(ballast_dof[pair], ballast_dof[pair + 1], layout.shear_k[pair]))
     pair_c = np.flatnonzero(layout.shear_c > 0)
-    _add(c_t, spring_triplets(ballast_dof[pair_c], ballast_dof[pair_c + 1],
-                              layout.shear_c[pair_c]))
-    _add(m_t, ([sleeper_dof, ballast_dof[b]], [sleeper_dof, ballast_dof[b]],
-               [layout.sleeper_mass, layout.ballast_mass[b]]))
+    _add(c_t, spring_triplets(ballast_dof[pair_c], ballast_dof[pair_c + 1], layout.shear_c[pair_c]))
+    _add(
+        m_t,
+        (
+            [sleeper_dof, ballast_dof[b]],
+            [sleeper_dof, ballast_dof[b]],
+            [layout.sleeper_mass, layout.ballast_mass[b]],
+        ),
+    )
     f[sleeper_dof] += layout.sleeper_mass * gravity
     f[ballast_dof[b]] += layout.ballast_mass[b] * gravity
 
     def mat(t):
         r, c, v = t
-        return sp.csr_matrix((np.concatenate(v), (np.concatenate(r), np.concatenate(c))),
-                             shape=(n_dof, n_dof))
+        return sp.csr_matrix(
+            (np.concatenate(v), (np.concatenate(r), np.concatenate(c))), shape=(n_dof, n_dof)
+        )
 
     return TrackSystem(
-        layout=layout, n_dof=n_dof, K=mat(k_t), C=mat(c_t), M=mat(m_t), f_gravity=f,
-        rail_x=rail_x, rail_ei=rail_ei, seat_rail_node=seat_rail_node,
-        sleeper_dof=sleeper_dof, ballast_dof=ballast_dof,
-        elements=_element_table(layout, aux_x, aux_dof0, sleeper_dof, layout.contact_k,
-                             layout.contact_c, ballast_dof),
-        aux_x=tuple(aux_x), aux_dof0=tuple(aux_dof0),
+        layout=layout,
+        n_dof=n_dof,
+        K=mat(k_t),
+        C=mat(c_t),
+        M=mat(m_t),
+        f_gravity=f,
+        rail_x=rail_x,
+        rail_ei=rail_ei,
+        seat_rail_node=seat_rail_node,
+        sleeper_dof=sleeper_dof,
+        ballast_dof=ballast_dof,
+        elements=_element_table(
+            layout, aux_x, aux_dof0, sleeper_dof, layout.contact_k, layout.contact_c, ballast_dof
+        ),
+        aux_x=tuple(aux_x),
+        aux_dof0=tuple(aux_dof0),
     )
 
 
 def build_track(design: Design, options: ModelOptions = ModelOptions()) -> TrackSystem:
     """Resolve and assemble a design."""
     r = design.rail
-    return assemble(resolve_layout(design), r.bending_stiffness, r.mass_per_length,
-                    (r.rayleigh_alpha, r.rayleigh_beta), design.gravity, options)
+    return assemble(
+        resolve_layout(design),
+        r.bending_stiffness,
+        r.mass_per_length,
+        (r.rayleigh_alpha, r.rayleigh_beta),
+        design.gravity,
+        options,
+    )

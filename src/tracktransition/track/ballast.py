@@ -4,9 +4,15 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["zhai_overlap_height", "zhai_ballast_mass", "zhai_ballast_mass_as_printed",
-           "zhai_pyramid_base_width", "zhai_ballast_stiffness",
-           "zhai_subgrade_stiffness", "series"]
+__all__ = [
+    "zhai_overlap_height",
+    "zhai_ballast_mass",
+    "zhai_ballast_mass_as_printed",
+    "zhai_pyramid_base_width",
+    "zhai_ballast_stiffness",
+    "zhai_subgrade_stiffness",
+    "series",
+]
 
 
 def series(*k: float) -> float:
@@ -31,8 +37,9 @@ def zhai_overlap_height(l_s: float, l_b: float, h_b: float, alpha: float) -> flo
     return h_b - (l_s - l_b) / (2.0 * math.tan(alpha))
 
 
-def zhai_ballast_mass(l_s: float, l_e: float, l_b: float, h_b: float, alpha: float,
-                      rho_b: float) -> float:
+def zhai_ballast_mass(
+    l_s: float, l_e: float, l_b: float, h_b: float, alpha: float, rho_b: float
+) -> float:
     """Vibrating ballast mass under one rail seat M_b' [kg] (Zhai et al. 2004).
 
     Parameters
@@ -68,17 +75,22 @@ def zhai_ballast_mass(l_s: float, l_e: float, l_b: float, h_b: float, alpha: flo
     return rho_b * (frustum + below)
 
 
-def zhai_ballast_mass_as_printed(l_s: float, l_e: float, l_b: float, h_b: float,
-                                 alpha: float, rho_b: float) -> float:
+def zhai_ballast_mass_as_printed(
+    l_s: float, l_e: float, l_b: float, h_b: float, alpha: float, rho_b: float
+) -> float:
     """Eq. (30) exactly as printed [kg]; kept for the validation document only."""
     t = math.tan(alpha)
     h0 = zhai_overlap_height(l_s, l_b, h_b, alpha)
-    return rho_b * (l_e * h_b * (l_e + h_b * t) + l_e * (h_b**2 - h0**2) * t
-                    + 4.0 / 3.0 * (h_b**3 - h0**3) * t**2)
+    return rho_b * (
+        l_e * h_b * (l_e + h_b * t)
+        + l_e * (h_b**2 - h0**2) * t
+        + 4.0 / 3.0 * (h_b**3 - h0**3) * t**2
+    )
 
 
-def zhai_ballast_stiffness(l_s: float, l_e: float, l_b: float, h_b: float, alpha: float,
-                           e_b: float) -> float:
+def zhai_ballast_stiffness(
+    l_s: float, l_e: float, l_b: float, h_b: float, alpha: float, e_b: float
+) -> float:
     """Ballast stiffness under one rail seat K_b' [N/m], eqs. (31)-(33).
 
     Parameters
@@ -98,15 +110,21 @@ def zhai_ballast_stiffness(l_s: float, l_e: float, l_b: float, h_b: float, alpha
     t = math.tan(alpha)
     h0 = zhai_overlap_height(l_s, l_b, h_b, alpha)
     if h0 <= 0.0:
-        return (2.0 * (l_e - l_b) * t * e_b
-                / math.log(l_e * (l_b + 2 * h_b * t) / (l_b * (l_e + 2 * h_b * t))))
+        return (
+            2.0
+            * (l_e - l_b)
+            * t
+            * e_b
+            / math.log(l_e * (l_b + 2 * h_b * t) / (l_b * (l_e + 2 * h_b * t)))
+        )
     k1 = 2.0 * t * (l_e - l_b) / math.log(l_e * l_s / (l_b * (l_e + l_s - l_b))) * e_b
     k2 = t * l_s * (l_s - l_b + 2 * l_e + 2 * h_b * t) / (l_b - l_s + 2 * h_b * t) * e_b
     return series(k1, k2)
 
 
-def zhai_subgrade_stiffness(l_s: float, l_e: float, h_b: float, alpha: float,
-                            bedding_modulus: float) -> float:
+def zhai_subgrade_stiffness(
+    l_s: float, l_e: float, h_b: float, alpha: float, bedding_modulus: float
+) -> float:
     """Subgrade stiffness under one rail seat E_f' [N/m], eq. (34).
 
     Parameters

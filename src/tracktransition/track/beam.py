@@ -4,8 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["element_stiffness", "element_mass", "hermite", "hermite_slope", "mesh_between",
-           "assemble_beam"]
+__all__ = [
+    "element_stiffness",
+    "element_mass",
+    "hermite",
+    "hermite_slope",
+    "mesh_between",
+    "assemble_beam",
+]
 
 
 def element_stiffness(ei: float, l: np.ndarray) -> np.ndarray:
@@ -43,31 +49,50 @@ def element_mass(m: float, l: np.ndarray, lumped: bool = False) -> np.ndarray:
         # HRZ lumping: the diagonal of eq. (26) scaled to the element mass, which keeps
         # a small rotary inertia m l^3 / 78 so that explicit integration needs no solve.
         lv = l[:, 0, 0]
-        diag = m * lv[:, None] * np.stack([np.full_like(lv, 0.5), lv**2 / 78.0,
-                                           np.full_like(lv, 0.5), lv**2 / 78.0], axis=1)
+        diag = (
+            m
+            * lv[:, None]
+            * np.stack(
+                [np.full_like(lv, 0.5), lv**2 / 78.0, np.full_like(lv, 0.5), lv**2 / 78.0], axis=1
+            )
+        )
         return diag[:, :, None] * np.eye(4)[None]
-    base = np.array([[156, 22, 54, -13], [22, 4, 13, -3], [54, 13, 156, -22],
-                     [-13, -3, -22, 4]], float)
+    base = np.array(
+        [[156, 22, 54, -13], [22, 4, 13, -3], [54, 13, 156, -22], [-13, -3, -22, 4]], float
+    )
     powers = np.array([[0, 1, 0, 1], [1, 2, 1, 2], [0, 1, 0, 1], [1, 2, 1, 2]])
     return m * l / 420.0 * base * l**powers
 
 
 def hermite(xi: float, l: float) -> np.ndarray:
     """Cubic Hermite shape functions at xi in [0, 1] of an element of length l."""
-    return np.array([1 - 3 * xi**2 + 2 * xi**3, l * (xi - 2 * xi**2 + xi**3),
-                     3 * xi**2 - 2 * xi**3, l * (-xi**2 + xi**3)])
+    return np.array(
+        [
+            1 - 3 * xi**2 + 2 * xi**3,
+            l * (xi - 2 * xi**2 + xi**3),
+            3 * xi**2 - 2 * xi**3,
+            l * (-(xi**2) + xi**3),
+        ]
+    )
 
 
 def hermite_slope(xi: float, l: float) -> np.ndarray:
     """d/dx of the Hermite shape functions [1/m]."""
-    return np.array([(-6 * xi + 6 * xi**2) / l, 1 - 4 * xi + 3 * xi**2,
-                     (6 * xi - 6 * xi**2) / l, -2 * xi + 3 * xi**2])
+    return np.array(
+        [
+            (-6 * xi + 6 * xi**2) / l,
+            1 - 4 * xi + 3 * xi**2,
+            (6 * xi - 6 * xi**2) / l,
+            -2 * xi + 3 * xi**2,
+        ]
+    )
 
 
 def hermite_curvature(xi: float, l: float) -> np.ndarray:
     """d^2/dx^2 of the Hermite shape functions [1/m^2] (bending moment = -EI w'')."""
-    return np.array([(-6 + 12 * xi) / l**2, (-4 + 6 * xi) / l, (6 - 12 * xi) / l**2,
-                     (-2 + 6 * xi) / l])
+    return np.array(
+        [(-6 + 12 * xi) / l**2, (-4 + 6 * xi) / l, (6 - 12 * xi) / l**2, (-2 + 6 * xi) / l]
+    )
 
 
 def mesh_between(points: np.ndarray, per_interval: int | np.ndarray) -> np.ndarray:
@@ -80,8 +105,7 @@ def mesh_between(points: np.ndarray, per_interval: int | np.ndarray) -> np.ndarr
     return np.concatenate(parts)
 
 
-def assemble_beam(node_x: np.ndarray, dof0: int, ei: float, m: float, lumped: bool,
-                  gravity: float):
+def assemble_beam(node_x: np.ndarray, dof0: int, ei: float, m: float, lumped: bool, gravity: float):
     """COO triplets of one beam on nodes ``node_x`` with DoFs dof0 + (2i, 2i+1).
 
     Returns
@@ -90,8 +114,10 @@ def assemble_beam(node_x: np.ndarray, dof0: int, ei: float, m: float, lumped: bo
     """
     l = np.diff(node_x)
     ne = len(l)
-    dofs = dof0 + np.stack([2 * np.arange(ne), 2 * np.arange(ne) + 1,
-                            2 * np.arange(ne) + 2, 2 * np.arange(ne) + 3], axis=1)
+    dofs = dof0 + np.stack(
+        [2 * np.arange(ne), 2 * np.arange(ne) + 1, 2 * np.arange(ne) + 2, 2 * np.arange(ne) + 3],
+        axis=1,
+    )
     ke = element_stiffness(ei, l)
     me = element_mass(m, l, lumped)
     rows = np.repeat(dofs, 4, axis=1).ravel()

@@ -16,14 +16,29 @@ from pydantic import Field
 from pydantic.dataclasses import dataclass
 
 from ..model.design import (
-    COMPONENTS, CONFIG, Component, Damping, Fastening, PositiveBedding, PositiveLength,
-    PositiveModulus, Rail,
+    COMPONENTS,
+    CONFIG,
+    Component,
+    Damping,
+    Fastening,
+    PositiveBedding,
+    PositiveLength,
+    PositiveModulus,
+    Rail,
 )
 from ..units import Quantity
 from .layout import AuxRailLayout
 
-__all__ = ["AuxiliaryRail", "BoundLayer", "UnderSleeperPad", "GluedBallast",
-           "UnderBallastMat", "SubgradeSupport", "PrescribedGap", "hbl_bedding_modulus"]
+__all__ = [
+    "AuxiliaryRail",
+    "BoundLayer",
+    "UnderSleeperPad",
+    "GluedBallast",
+    "UnderBallastMat",
+    "SubgradeSupport",
+    "PrescribedGap",
+    "hbl_bedding_modulus",
+]
 
 
 def hbl_bedding_modulus(e1: float, e2: float, h1: float) -> float:
@@ -64,12 +79,21 @@ class AuxiliaryRail(Component):
         if idx.size < 2:
             seats.fail("an auxiliary rail must span at least two rail seats")
         r, f = self.rail, self.fastening
-        seats.add_aux_rail(AuxRailLayout(
-            name=self.name, start=self.start, end=self.end, seats=idx,
-            youngs_modulus=r.youngs_modulus, second_moment=r.second_moment,
-            mass_per_length=r.mass_per_length, rayleigh_alpha=r.rayleigh_alpha,
-            rayleigh_beta=r.rayleigh_beta, curve_deflection=np.asarray(f.deflection, float),
-            curve_force=np.asarray(f.force, float)))
+        seats.add_aux_rail(
+            AuxRailLayout(
+                name=self.name,
+                start=self.start,
+                end=self.end,
+                seats=idx,
+                youngs_modulus=r.youngs_modulus,
+                second_moment=r.second_moment,
+                mass_per_length=r.mass_per_length,
+                rayleigh_alpha=r.rayleigh_alpha,
+                rayleigh_beta=r.rayleigh_beta,
+                curve_deflection=np.asarray(f.deflection, float),
+                curve_force=np.asarray(f.force, float),
+            )
+        )
 
 
 @COMPONENTS.register
@@ -113,10 +137,10 @@ class UnderSleeperPad(Component):
 
     def apply(self, seats, mask) -> None:
         if (mask & ~seats.has_sleeper).any():
-            seats.fail("under-sleeper pads need sleepers, but the range covers ballastless "
-                       "track")
-        seats.contact_k[mask] = seats.series(seats.contact_k[mask],
-                                             self.bedding_modulus * seats.sleeper_area[mask])
+            seats.fail("under-sleeper pads need sleepers, but the range covers ballastless track")
+        seats.contact_k[mask] = seats.series(
+            seats.contact_k[mask], self.bedding_modulus * seats.sleeper_area[mask]
+        )
         seats.usp[mask] = True
         seats.settlement_load_factor[mask] *= self.settlement_load_factor
 
@@ -152,12 +176,11 @@ class UnderBallastMat(Component):
         ballast = mask & seats.has_ballast
         slab = mask & ~seats.has_ballast & (seats.slab_area > 0)
         if (mask & ~ballast & ~slab).any():
-            seats.fail("an under-ballast mat needs ballast or a slab, not a lumped spring "
-                       "support")
-        seats.mat_compliance[ballast] += 1.0 / (self.bedding_modulus
-                                                * seats.subgrade_area[ballast])
-        seats.contact_k[slab] = seats.series(seats.contact_k[slab],
-                                             self.bedding_modulus * seats.slab_area[slab])
+            seats.fail("an under-ballast mat needs ballast or a slab, not a lumped spring support")
+        seats.mat_compliance[ballast] += 1.0 / (self.bedding_modulus * seats.subgrade_area[ballast])
+        seats.contact_k[slab] = seats.series(
+            seats.contact_k[slab], self.bedding_modulus * seats.slab_area[slab]
+        )
 
 
 @COMPONENTS.register

@@ -17,9 +17,17 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-__all__ = ["spring_triplets", "NonlinearElements", "contact_force", "curve_force",
-           "element_forces", "update_element_forces", "element_states", "curve_slopes",
-           "no_elements"]
+__all__ = [
+    "spring_triplets",
+    "NonlinearElements",
+    "contact_force",
+    "curve_force",
+    "element_forces",
+    "update_element_forces",
+    "element_states",
+    "curve_slopes",
+    "no_elements",
+]
 
 
 def spring_triplets(a, b, k) -> tuple[list, list, list]:
@@ -63,7 +71,7 @@ class NonlinearElements(NamedTuple):
     cd: np.ndarray
     cf: np.ndarray
 
-    def renumbered(self, new: np.ndarray) -> "NonlinearElements":
+    def renumbered(self, new: np.ndarray) -> NonlinearElements:
         """The same elements with every DoF d replaced by ``new[d]`` (-1 stays -1)."""
         new = np.asarray(new, np.int64)
         m = lambda d: np.where(d >= 0, new[np.maximum(d, 0)], -1).astype(np.int64)  # noqa: E731

@@ -18,8 +18,16 @@ import numpy as np
 
 from ..model.design import POSITION_TOL, Design
 
-__all__ = ["SeatLayout", "AuxRailLayout", "SeatEditor", "resolve_layout",
-           "with_subgrade_bedding", "subgrade_spring", "in_range", "LayoutError"]
+__all__ = [
+    "SeatLayout",
+    "AuxRailLayout",
+    "SeatEditor",
+    "resolve_layout",
+    "with_subgrade_bedding",
+    "subgrade_spring",
+    "in_range",
+    "LayoutError",
+]
 
 
 class LayoutError(ValueError):
@@ -31,16 +39,16 @@ class AuxRailLayout:
     """An auxiliary rail: its extent, the seats it is fastened to, beam and curve."""
 
     name: str
-    start: float                 #: [m]
-    end: float                   #: [m]
-    seats: np.ndarray            #: indices into the seat arrays
-    youngs_modulus: float        #: [Pa]
-    second_moment: float         #: [m^4]
-    mass_per_length: float       #: [kg/m]
-    rayleigh_alpha: float        #: [1/s]
-    rayleigh_beta: float         #: [s]
+    start: float  #: [m]
+    end: float  #: [m]
+    seats: np.ndarray  #: indices into the seat arrays
+    youngs_modulus: float  #: [Pa]
+    second_moment: float  #: [m^4]
+    mass_per_length: float  #: [kg/m]
+    rayleigh_alpha: float  #: [1/s]
+    rayleigh_beta: float  #: [s]
     curve_deflection: np.ndarray  #: fastening curve, rail relative to sleeper, down + [m]
-    curve_force: np.ndarray       #: fastening force, compression + [N]
+    curve_force: np.ndarray  #: fastening force, compression + [N]
 
 
 @dataclass(frozen=True)
@@ -51,34 +59,34 @@ class SeatLayout:
     it and N+1, ... after it.
     """
 
-    number: np.ndarray           #: seat number [-]
-    x: np.ndarray                #: position [m]
-    in_design: np.ndarray        #: False for boundary seats
-    section: np.ndarray          #: section index [-]
+    number: np.ndarray  #: seat number [-]
+    x: np.ndarray  #: position [m]
+    in_design: np.ndarray  #: False for boundary seats
+    section: np.ndarray  #: section index [-]
     section_names: tuple[str, ...]
-    pad_k: np.ndarray            #: rail pad stiffness [N/m]
-    pad_c: np.ndarray            #: rail pad damping [N s/m]
-    sleeper_mass: np.ndarray     #: half sleeper / rail-seat mass [kg]
-    contact_k: np.ndarray        #: sleeper-support contact stiffness, USP in series [N/m]
-    contact_c: np.ndarray        #: its damping [N s/m]
-    has_ballast: np.ndarray      #: True where a ballast mass on a subgrade sits below the sleeper
-    has_sleeper: np.ndarray      #: True where a sleeper (not a slab) carries the rail seat
-    ballast_mass: np.ndarray     #: [kg] (0 without ballast)
-    subgrade_k: np.ndarray       #: ballast-subgrade stiffness, UBM in series [N/m]
-    subgrade_c: np.ndarray       #: [N s/m]
+    pad_k: np.ndarray  #: rail pad stiffness [N/m]
+    pad_c: np.ndarray  #: rail pad damping [N s/m]
+    sleeper_mass: np.ndarray  #: half sleeper / rail-seat mass [kg]
+    contact_k: np.ndarray  #: sleeper-support contact stiffness, USP in series [N/m]
+    contact_c: np.ndarray  #: its damping [N s/m]
+    has_ballast: np.ndarray  #: True where a ballast mass on a subgrade sits below the sleeper
+    has_sleeper: np.ndarray  #: True where a sleeper (not a slab) carries the rail seat
+    ballast_mass: np.ndarray  #: [kg] (0 without ballast)
+    subgrade_k: np.ndarray  #: ballast-subgrade stiffness, UBM in series [N/m]
+    subgrade_c: np.ndarray  #: [N s/m]
     support_bedding: np.ndarray  #: bedding modulus below the ballast or slab [N/m^3]
-    subgrade_area: np.ndarray    #: area the bedding acts on, eq. (34) (0 without ballast) [m^2]
-    sleeper_area: np.ndarray     #: bottom area of the half sleeper (0 without sleeper) [m^2]
-    slab_area: np.ndarray        #: area of the slab layer under the seat (0 without slab) [m^2]
-    mat_compliance: np.ndarray   #: under-ballast mats in series with the subgrade [m/N]
-    shear_k: np.ndarray          #: ballast shear spring to the next seat (n-1) [N/m]
-    shear_c: np.ndarray          #: [N s/m] (n-1)
-    initial_gap: np.ndarray      #: prescribed under-sleeper gap, open under self-weight [m]
-    settlement_factor: np.ndarray      #: glued ballast factor on settlement [-]
+    subgrade_area: np.ndarray  #: area the bedding acts on, eq. (34) (0 without ballast) [m^2]
+    sleeper_area: np.ndarray  #: bottom area of the half sleeper (0 without sleeper) [m^2]
+    slab_area: np.ndarray  #: area of the slab layer under the seat (0 without slab) [m^2]
+    mat_compliance: np.ndarray  #: under-ballast mats in series with the subgrade [m/N]
+    shear_k: np.ndarray  #: ballast shear spring to the next seat (n-1) [N/m]
+    shear_c: np.ndarray  #: [N s/m] (n-1)
+    initial_gap: np.ndarray  #: prescribed under-sleeper gap, open under self-weight [m]
+    settlement_factor: np.ndarray  #: glued ballast factor on settlement [-]
     settlement_load_factor: np.ndarray  #: USP factor on the settling load [-]
-    usp: np.ndarray              #: True where an under-sleeper pad is fitted
+    usp: np.ndarray  #: True where an under-sleeper pad is fitted
     aux_rails: tuple[AuxRailLayout, ...]
-    design_length: float         #: [m]
+    design_length: float  #: [m]
 
     @property
     def n(self) -> int:
@@ -93,8 +101,10 @@ class SeatLayout:
         ok[ok] &= self.in_design[idx[ok]]
         if not ok.all():
             bad = numbers[~ok][0]
-            raise KeyError(f"rail seat {bad:g} is not on the design track (seats {first}.."
-                           f"{int(self.number[self.in_design][-1])})")
+            raise KeyError(
+                f"rail seat {bad:g} is not on the design track (seats {first}.."
+                f"{int(self.number[self.in_design][-1])})"
+            )
         return idx
 
     def seat_index(self, number: int) -> int:
@@ -108,11 +118,26 @@ class SeatLayout:
 #: Per-seat arrays a section sets and components change, with their initial values
 #: (before any section); the boolean ones are flags.
 _SEAT_ARRAYS = {
-    "pad_k": 0.0, "pad_c": 0.0, "sleeper_mass": 0.0, "contact_k": 0.0, "contact_c": 0.0,
-    "has_ballast": False, "has_sleeper": False, "ballast_mass": 0.0, "subgrade_c": 0.0,
-    "support_bedding": np.nan, "subgrade_area": 0.0, "sleeper_area": 0.0, "slab_area": 0.0,
-    "shear_k": 0.0, "shear_c": 0.0, "mat_compliance": 0.0, "initial_gap": 0.0,
-    "settlement_factor": 1.0, "settlement_load_factor": 1.0, "usp": False,
+    "pad_k": 0.0,
+    "pad_c": 0.0,
+    "sleeper_mass": 0.0,
+    "contact_k": 0.0,
+    "contact_c": 0.0,
+    "has_ballast": False,
+    "has_sleeper": False,
+    "ballast_mass": 0.0,
+    "subgrade_c": 0.0,
+    "support_bedding": np.nan,
+    "subgrade_area": 0.0,
+    "sleeper_area": 0.0,
+    "slab_area": 0.0,
+    "shear_k": 0.0,
+    "shear_c": 0.0,
+    "mat_compliance": 0.0,
+    "initial_gap": 0.0,
+    "settlement_factor": 1.0,
+    "settlement_load_factor": 1.0,
+    "usp": False,
 }
 
 
@@ -140,8 +165,7 @@ class SeatEditor:
         """Set per-seat properties (scalars) at the seats ``mask``."""
         for name, value in values.items():
             if name not in _SEAT_ARRAYS:
-                raise AttributeError(f"no seat property '{name}'; known: "
-                                     f"{', '.join(_SEAT_ARRAYS)}")
+                raise AttributeError(f"no seat property '{name}'; known: {', '.join(_SEAT_ARRAYS)}")
             getattr(self, name)[mask] = value
 
     def fail(self, message: str) -> None:
@@ -180,11 +204,12 @@ def resolve_layout(design: Design) -> SeatLayout:
     nb = design.boundary_seats
     s_first = design.sections[0].seat_spacing
     s_last = design.sections[-1].seat_spacing
-    x = np.concatenate([x_d[0] - s_first * np.arange(nb, 0, -1), x_d,
-                        x_d[-1] + s_last * np.arange(1, nb + 1)])
+    x = np.concatenate(
+        [x_d[0] - s_first * np.arange(nb, 0, -1), x_d, x_d[-1] + s_last * np.arange(1, nb + 1)]
+    )
     sec = np.concatenate([np.zeros(nb, int), sec_d, np.full(nb, len(design.sections) - 1)])
     in_design = np.zeros(len(x), bool)
-    in_design[nb:nb + len(x_d)] = True
+    in_design[nb : nb + len(x_d)] = True
 
     seats = SeatEditor(x, in_design)
     for i, s in enumerate(design.sections):
@@ -202,18 +227,24 @@ def _finished(design, seats: SeatEditor, x, sec, in_design, nb: int, n_design: i
     """The layout once every section and component is applied: subgrade springs of
     eq. (34) with mats in series, ballast shear springs between ballasted neighbours."""
     b = seats.has_ballast
-    subgrade_k = np.where(b, subgrade_spring(seats.subgrade_area, seats.support_bedding,
-                                             seats.mat_compliance), 0.0)
+    subgrade_k = np.where(
+        b, subgrade_spring(seats.subgrade_area, seats.support_bedding, seats.mat_compliance), 0.0
+    )
     both = b[:-1] & b[1:]
     shear_k = np.where(both, 0.5 * (seats.shear_k[:-1] + seats.shear_k[1:]), 0.0)
     shear_c = np.where(both, 0.5 * (seats.shear_c[:-1] + seats.shear_c[1:]), 0.0)
-    arrays = {f.name: getattr(seats, f.name) for f in fields(SeatLayout)
-              if f.name in _SEAT_ARRAYS}
+    arrays = {f.name: getattr(seats, f.name) for f in fields(SeatLayout) if f.name in _SEAT_ARRAYS}
     arrays.update(subgrade_k=subgrade_k, shear_k=shear_k, shear_c=shear_c)
     return SeatLayout(
-        number=np.arange(1 - nb, n_design + nb + 1), x=x, in_design=in_design, section=sec,
-        section_names=tuple(s.name for s in design.sections), aux_rails=tuple(seats.aux_rails),
-        design_length=design.length, **arrays)
+        number=np.arange(1 - nb, n_design + nb + 1),
+        x=x,
+        in_design=in_design,
+        section=sec,
+        section_names=tuple(s.name for s in design.sections),
+        aux_rails=tuple(seats.aux_rails),
+        design_length=design.length,
+        **arrays,
+    )
 
 
 def subgrade_spring(area, bedding, mat_compliance):
@@ -235,8 +266,7 @@ def subgrade_spring(area, bedding, mat_compliance):
         return np.where(k > 0, 1.0 / (1.0 / np.where(k > 0, k, 1.0) + mat_compliance), 0.0)
 
 
-def with_subgrade_bedding(layout: SeatLayout, index: np.ndarray,
-                          bedding: np.ndarray) -> SeatLayout:
+def with_subgrade_bedding(layout: SeatLayout, index: np.ndarray, bedding: np.ndarray) -> SeatLayout:
     """The layout with the subgrade bedding modulus of ballasted seats ``index`` replaced.
 
     The same change as a ``subgrade`` component of the design over those seats
@@ -254,6 +284,5 @@ def with_subgrade_bedding(layout: SeatLayout, index: np.ndarray,
     sb = layout.support_bedding.copy()
     sb[index] = bedding
     k = layout.subgrade_k.copy()
-    k[index] = subgrade_spring(layout.subgrade_area[index], sb[index],
-                               layout.mat_compliance[index])
+    k[index] = subgrade_spring(layout.subgrade_area[index], sb[index], layout.mat_compliance[index])
     return replace(layout, support_bedding=sb, subgrade_k=k)

@@ -10,12 +10,21 @@ from __future__ import annotations
 
 from typing import Literal
 
-from ..model.design import (
-    CONFIG, SECTIONS, Ballast, Length, Pad, PositiveLength, Section, SlabSupport,
-    Sleeper, SpringSupport, Subgrade,
-)
 from pydantic.dataclasses import dataclass
 
+from ..model.design import (
+    CONFIG,
+    SECTIONS,
+    Ballast,
+    Length,
+    Pad,
+    PositiveLength,
+    Section,
+    SlabSupport,
+    Sleeper,
+    SpringSupport,
+    Subgrade,
+)
 from .ballast import zhai_ballast_mass, zhai_ballast_stiffness, zhai_pyramid_base_width
 
 __all__ = ["BallastedSection", "BallastlessSection", "SpringSection"]
@@ -45,16 +54,26 @@ class BallastedSection(Section):
     def apply(self, seats, mask) -> None:
         sl, b, ls = self.sleeper, self.ballast, self.seat_spacing
         seats.set(
-            mask, pad_k=self.pad.stiffness, pad_c=self.pad.damping, sleeper_mass=sl.mass,
-            contact_k=zhai_ballast_stiffness(ls, sl.effective_length, sl.width, b.thickness,
-                                             b.angle, b.youngs_modulus),
-            contact_c=b.damping, has_ballast=True, has_sleeper=True,
-            ballast_mass=zhai_ballast_mass(ls, sl.effective_length, sl.width, b.thickness,
-                                           b.angle, b.density),
-            subgrade_area=ls * zhai_pyramid_base_width(sl.effective_length, b.thickness,
-                                                       b.angle),
-            subgrade_c=self.subgrade.damping, support_bedding=self.subgrade.bedding_modulus,
-            sleeper_area=sl.contact_area, shear_k=b.shear_stiffness, shear_c=b.shear_damping)
+            mask,
+            pad_k=self.pad.stiffness,
+            pad_c=self.pad.damping,
+            sleeper_mass=sl.mass,
+            contact_k=zhai_ballast_stiffness(
+                ls, sl.effective_length, sl.width, b.thickness, b.angle, b.youngs_modulus
+            ),
+            contact_c=b.damping,
+            has_ballast=True,
+            has_sleeper=True,
+            ballast_mass=zhai_ballast_mass(
+                ls, sl.effective_length, sl.width, b.thickness, b.angle, b.density
+            ),
+            subgrade_area=ls * zhai_pyramid_base_width(sl.effective_length, b.thickness, b.angle),
+            subgrade_c=self.subgrade.damping,
+            support_bedding=self.subgrade.bedding_modulus,
+            sleeper_area=sl.contact_area,
+            shear_k=b.shear_stiffness,
+            shear_c=b.shear_damping,
+        )
 
 
 @SECTIONS.register
@@ -77,10 +96,16 @@ class BallastlessSection(Section):
     def apply(self, seats, mask) -> None:
         sup, ls = self.support, self.seat_spacing
         area = ls * sup.width
-        seats.set(mask, pad_k=self.pad.stiffness, pad_c=self.pad.damping,
-                  sleeper_mass=sup.mass_per_length * ls,
-                  contact_k=sup.bedding_modulus * sup.width * ls, contact_c=sup.damping,
-                  support_bedding=sup.bedding_modulus, slab_area=area)
+        seats.set(
+            mask,
+            pad_k=self.pad.stiffness,
+            pad_c=self.pad.damping,
+            sleeper_mass=sup.mass_per_length * ls,
+            contact_k=sup.bedding_modulus * sup.width * ls,
+            contact_c=sup.damping,
+            support_bedding=sup.bedding_modulus,
+            slab_area=area,
+        )
 
 
 @SECTIONS.register
@@ -98,7 +123,13 @@ class SpringSection(Section):
     sleeper: Sleeper = Sleeper()
 
     def apply(self, seats, mask) -> None:
-        seats.set(mask, pad_k=self.pad.stiffness, pad_c=self.pad.damping,
-                  sleeper_mass=self.sleeper.mass, contact_k=self.support.stiffness,
-                  contact_c=self.support.damping, has_sleeper=True,
-                  sleeper_area=self.sleeper.contact_area)
+        seats.set(
+            mask,
+            pad_k=self.pad.stiffness,
+            pad_c=self.pad.damping,
+            sleeper_mass=self.sleeper.mass,
+            contact_k=self.support.stiffness,
+            contact_c=self.support.damping,
+            has_sleeper=True,
+            sleeper_area=self.sleeper.contact_area,
+        )

@@ -29,15 +29,15 @@ class VehicleModel:
 
     name: str
     dof_names: tuple[str, ...]
-    M: np.ndarray            #: mass (n_v, n_v) [kg, kg m^2]
-    C: np.ndarray            #: damping [N s/m]
-    K: np.ndarray            #: stiffness [N/m]
-    f: np.ndarray            #: constant load: gravity and, for the bogie model, the car body [N]
-    B: np.ndarray            #: wheel map (n_w, n_v)
+    M: np.ndarray  #: mass (n_v, n_v) [kg, kg m^2]
+    C: np.ndarray  #: damping [N s/m]
+    K: np.ndarray  #: stiffness [N/m]
+    f: np.ndarray  #: constant load: gravity and, for the bogie model, the car body [N]
+    B: np.ndarray  #: wheel map (n_w, n_v)
     wheel_offset: np.ndarray  #: distance of each wheel behind the leading wheel [m]
-    hertz_g: float           #: G of eq. (38) [m/N^(2/3)]
+    hertz_g: float  #: G of eq. (38) [m/N^(2/3)]
     static_wheel_load: float  #: [N]
-    wheel_mass: float        #: unsprung mass per wheel [kg]
+    wheel_mass: float  #: unsprung mass per wheel [kg]
 
     @property
     def n_wheels(self) -> int:
@@ -64,8 +64,13 @@ def _spring(K, i, j, k, ai=0.0, aj=0.0, pi=None, pj=None):
 def _two_stage(v: Vehicle, g: float):
     """10 DoF: car body, two bogies (bounce, pitch), four wheels (eqs. 18-22)."""
     names = ("u_c", "phi_c", "u_t1", "phi_t1", "u_t2", "phi_t2", "u_w1", "u_w2", "u_w3", "u_w4")
-    mc, jc, mb, jb, mw = (v.car_body_mass / 2, v.car_body_pitch_inertia / 2, v.bogie_mass / 2,
-                          v.bogie_pitch_inertia / 2, v.wheelset_mass / 2)
+    mc, jc, mb, jb, mw = (
+        v.car_body_mass / 2,
+        v.car_body_pitch_inertia / 2,
+        v.bogie_mass / 2,
+        v.bogie_pitch_inertia / 2,
+        v.wheelset_mass / 2,
+    )
     M = np.diag([mc, jc, mb, jb, mb, jb, mw, mw, mw, mw])
     K, C = np.zeros((10, 10)), np.zeros((10, 10))
     l2, l1 = v.bogie_semi_spacing, v.wheelset_semi_spacing
@@ -141,12 +146,24 @@ def build_vehicle(vehicle: Vehicle, gravity: float = 9.81) -> VehicleModel:
     names, M, C, K, f, B, offsets, mw = _BUILDERS[vehicle.kind](vehicle, gravity)
     # statically determinate: every wheel carries an equal share of the weight
     w = float(f.sum() / B.shape[0])
-    return VehicleModel(name=vehicle.name, dof_names=names, M=M, C=C, K=K, f=f, B=B,
-                        wheel_offset=offsets, hertz_g=hertz_constant(vehicle.wheel_radius),
-                        static_wheel_load=w, wheel_mass=mw)
+    return VehicleModel(
+        name=vehicle.name,
+        dof_names=names,
+        M=M,
+        C=C,
+        K=K,
+        f=f,
+        B=B,
+        wheel_offset=offsets,
+        hertz_g=hertz_constant(vehicle.wheel_radius),
+        static_wheel_load=w,
+        wheel_mass=mw,
+    )
 
 
-def vehicle_static_state(model: VehicleModel, wheel_disp: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def vehicle_static_state(
+    model: VehicleModel, wheel_disp: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """Vehicle displacements and wheel loads with the wheels at ``wheel_disp`` [m].
 
     Solves [K B^T; B 0] [u; P] = [f; u_w], i.e. K u = f - B^T P with B u = u_w: the
