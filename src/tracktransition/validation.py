@@ -327,14 +327,14 @@ def convergence_study() -> dict:
     }
 
 
-def dynamic_checks() -> list[Check]:
-    """Module II against §3.3 and §5.4."""
-    out = []
+def _section_3_3() -> list[Check]:
+    """§3.3: the stiffness step and the gaps, bogie model at 180 km/h."""
     g = "§3.3 stiffness step 20 -> 200 kN/mm (bogie model, 180 km/h)"
     r = _pass("step-20-200", "SIMPACK-coach", 180.0, "B")
     front = r.force[r.evaluated[:, 0], 0].max() / 1e3
-    out.append(Check(g, "largest front-wheel force", "kN", front, 100.9, 0.02))
-    out.append(
+    below = {"mode": "below", "note": "limit 3 %"}
+    out = [
+        Check(g, "largest front-wheel force", "kN", front, 100.9, 0.02),
         Check(
             g,
             "algorithms 1 and 2: largest difference of the force histories",
@@ -342,11 +342,8 @@ def dynamic_checks() -> list[Check]:
             100 * algorithm_agreement(),
             3.0,
             0.0,
-            mode="below",
-            note="limit 3 %",
-        )
-    )
-    out.append(
+            **below,
+        ),
         Check(
             g,
             "algorithm 1 with the rail by its modes to 1000 Hz, against 2",
@@ -354,10 +351,9 @@ def dynamic_checks() -> list[Check]:
             100 * algorithm_agreement(modal=True),
             3.0,
             0.0,
-            mode="below",
-            note="limit 3 %",
-        )
-    )
+            **below,
+        ),
+    ]
     g = "§3.3 gaps of 1 / 2 / 1 mm under seats 25-27 (bogie model, 180 km/h)"
     r = _pass("gaps-25-27", "SIMPACK-coach", 180.0, "B", monitor=(31, 25, 26))
     out.append(Check(g, "largest dynamic factor", "-", 1 + _df(r) / 100, 1.08, 0.02, mode="abs"))
@@ -379,60 +375,39 @@ def dynamic_checks() -> list[Check]:
                 known_miss="" if dev <= 0.05 else miss,
             )
         )
+    return out
+
+
+def _section_5_4() -> list[Check]:
+    """§5.4-5.5: the standard design and the track without intervention."""
     g = "§5.4 standard design"
+    out = []
     for kmh, ref in ((300.0, 2.6), (230.0, 1.8), (160.0, 0.8)):
         r = _pass("standard", "P", kmh, "B")
         out.append(Check(g, f"P-{kmh:.0f}-B-S dynamic factor", "%", _df(r), ref, 0.6, mode="abs"))
     r = _pass("standard", "P", 300.0, "B")
-    out.append(
-        Check(g, "P-300-B-S smallest force", "kN", pass_summary(r).min_wrc_force_kN, 93.1, None)
-    )
-    out.append(
-        Check(
-            g,
-            "P-300-B-S dynamic loss factor",
-            "%",
-            pass_summary(r).dynamic_loss_factor_percent,
-            2.6,
-            0.6,
-            mode="abs",
-        )
-    )
-    gr = _pass("standard", "G", 160.0, "B")
-    out.append(
-        Check(g, "G-160-B-S dynamic factor (below 1.5 %)", "%", _df(gr), 1.5, 0.0, mode="below")
-    )
-    s_ = _pass("standard", "P", 300.0, "S")
-    out.append(
-        Check(
-            g,
-            "P-300-S-S dynamic factor, beside P-300-B-S",
-            "%",
-            _df(s_),
-            _df(r),
-            0.5,
-            mode="abs",
-            note="the dissertation: the same 2.6 %",
-        )
-    )
+    s = pass_summary(r)
+    gr, s_ = _pass("standard", "G", 160.0, "B"), _pass("standard", "P", 300.0, "S")
     n = _pass("no-intervention", "P", 300.0, "B")
-    out.append(
-        Check(g, "no intervention, P-300-B dynamic factor", "%", _df(n), 3.9, 0.7, mode="abs")
-    )
     na = _pass("standard", "P", 300.0, "B", without_aux=True)
-    out.append(
-        Check(
-            "§5.5 auxiliary rail on new track",
-            "largest force without / with the auxiliary rail - 1",
-            "%",
-            100 * (na.force[na.evaluated].max() / r.force[r.evaluated].max() - 1),
-            0.0,
-            0.3,
-            mode="abs",
-            note="the dissertation: nearly no influence",
-        )
-    )
-    return out
+    return out + [
+        Check(g, "P-300-B-S smallest force", "kN", s.min_wrc_force_kN, 93.1, None),
+        Check(g, "P-300-B-S dynamic loss factor", "%", s.dynamic_loss_factor_percent, 2.6, 0.6,
+              mode="abs"),
+        Check(g, "G-160-B-S dynamic factor (below 1.5 %)", "%", _df(gr), 1.5, 0.0, mode="below"),
+        Check(g, "P-300-S-S dynamic factor, beside P-300-B-S", "%", _df(s_), _df(r), 0.5,
+              mode="abs", note="the dissertation: the same 2.6 %"),
+        Check(g, "no intervention, P-300-B dynamic factor", "%", _df(n), 3.9, 0.7, mode="abs"),
+        Check("§5.5 auxiliary rail on new track",
+              "largest force without / with the auxiliary rail - 1", "%",
+              100 * (na.force[na.evaluated].max() / r.force[r.evaluated].max() - 1), 0.0, 0.3,
+              mode="abs", note="the dissertation: nearly no influence"),
+    ]  # fmt: skip
+
+
+def dynamic_checks() -> list[Check]:
+    """Module II against §3.3 and §5.4."""
+    return _section_3_3() + _section_5_4()
 
 
 def gaps_as_settlement_variant() -> list[Check]:

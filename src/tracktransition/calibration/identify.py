@@ -12,6 +12,22 @@ existence of under sleeper gap was not considered"), and a gap shows as an
 extremely low bedding modulus ("determined subgrade bedding modulus at 40th and
 41st rail seat are extremely low ... which indicates the existence of under-sleeper
 gap there").
+
+Only the measured ballasted seats are calibrated; the others keep the design's
+support. Deflections over slab or lumped-spring seats enter the least-squares
+fit (they constrain their ballasted neighbours), not the fixed point, whose
+update pairs each modulus with the deflection over its own seat.
+
+How well a modulus can be identified: a measurement error sigma in s_i gives an
+error of about sigma / (s_i S_i) in ln E_f when the moduli around change alike
+(S_i the row sum of the sensitivity, ~0.2-0.5) and several times more for
+changes from seat to seat, which the rail averages out. With sigma = 0.02 mm and
+s = 1-1.5 mm that is 3-10 % per seat; the neighbour term trades that noise for
+smoothing, and the exact fit (regularization 0) scatters by tens of per cent and
+flags noise as hanging sleepers. The neighbour term would smear a hanging
+sleeper over its neighbours, so seats whose own deflection calls for a modulus
+far below the neighbours' are freed from it and fitted again
+(:func:`_with_release`). ``iterations`` counts the model evaluations of all runs.
 """
 
 from __future__ import annotations
@@ -259,40 +275,14 @@ def calibrate(
 
     Notes
     -----
-    §3.4, eq. (8) and Fig. 3-15. Measurement semantics: see the module docstring.
-    Only the measured ballasted seats are calibrated; the others keep the design's
-    support. Deflections over slab or lumped-spring seats enter the least-squares
-    fit (they constrain their ballasted neighbours), not the fixed point, whose
-    update pairs each modulus with the deflection over its own seat.
-
-    How well a modulus can be identified: a measurement error sigma in s_i gives an
-    error of about sigma / (s_i S_i) in ln E_f when the moduli around change alike
-    (S_i the row sum of the sensitivity, ~0.2-0.5) and several times more for
-    changes from seat to seat, which the rail averages out. With sigma = 0.02 mm and
-    s = 1-1.5 mm that is 3-10 % per seat; the neighbour term trades that noise for
-    smoothing, and the exact fit (regularization 0) scatters by tens of per cent and
-    flags noise as hanging sleepers. The neighbour term would smear a hanging
-    sleeper over its neighbours, so seats whose own deflection calls for a modulus
-    far below the neighbours' are freed from it and fitted again
-    (:func:`_with_release`). ``iterations`` counts the model evaluations of all runs.
+    §3.4, eq. (8) and Fig. 3-15; what is measured, and how well a modulus can be
+    identified from it, is set out in the module text.
 
     References
     ----------
     Chen, Lechner (2018) and D. Liu (2015), cited in §3.4.1 of the dissertation.
     """
-    if method not in METHODS:
-        raise ValueError(f"method: expected one of {', '.join(METHODS)}, got {method!r}")
-    if np.asarray(measured).size == 0:
-        raise ValueError("measured: empty measurement (no rail seat given)")
-    lo, hi = float(bounds[0]), float(bounds[1])
-    if not (0 < lo < hi and np.isfinite(hi)):
-        raise ValueError(f"bounds: need 0 < lower < upper, got {bounds!r}")
-    mu = DEFAULT_REGULARIZATION[method] if regularization is None else float(regularization)
-    if not (mu >= 0 and np.isfinite(mu)):
-        raise ValueError("regularization: must be a non-negative number")
-    if not (isinstance(max_iter, (int, np.integer)) and max_iter >= 1):
-        raise ValueError("max_iter: must be a positive integer")
-
+    lo, hi, mu = _checked_options(method, measured, bounds, regularization, max_iter)
     layout = resolve_layout(design)
     idx = _measured_index(layout, measured, by, x_tol)
     wm = _check_inputs(layout, idx, deflection, wheel_load)
@@ -300,23 +290,9 @@ def calibrate(
     idx, wm = idx[order], wm[order]
     rows = np.flatnonzero(layout.has_ballast[idx])
     params = idx[rows]
-    rail = design.rail
-
-    def forward(x: np.ndarray):
-        lay = with_subgrade_bedding(layout, params, np.exp(x))
-        system = assemble(
-            lay,
-            rail.bending_stiffness,
-            rail.mass_per_length,
-            (rail.rayleigh_alpha, rail.rayleigh_beta),
-            design.gravity,
-            options,
-        )
-        return moving_load_deflection(system, idx, wheel_load, params)
-
     pairs = _pairs(layout, params, _support_group(design, layout))
     problem = Problem(
-        forward=forward,
+        forward=_forward(design, layout, idx, params, wheel_load, options),
         x0=np.clip(np.log(layout.support_bedding[params]), np.log(lo), np.log(hi)),
         measured=wm,
         rows=rows,
@@ -332,19 +308,40 @@ def calibrate(
         METHODS[method], problem, layout.number[params], hanging_ratio, hanging_window, max_rounds
     )
     log.info("calibration (%s): %s after %d model evaluations", method, res.message, res.iterations)
-    return _result(
-        method,
-        float(wheel_load),
-        layout,
-        idx,
-        rows,
-        wm,
-        res,
-        mu,
-        (lo, hi),
-        hanging_ratio,
-        hanging_window,
-    )
+    hanging = (hanging_ratio, hanging_window)
+    return _result(method, float(wheel_load), layout, idx, rows, wm, res, mu, (lo, hi), *hanging)
+
+
+def _checked_options(method, measured, bounds, regularization, max_iter):
+    """(lower, upper bound [N/m^3], regularization weight); ValueError naming the option."""
+    if method not in METHODS:
+        raise ValueError(f"method: expected one of {', '.join(METHODS)}, got {method!r}")
+    if np.asarray(measured).size == 0:
+        raise ValueError("measured: empty measurement (no rail seat given)")
+    lo, hi = float(bounds[0]), float(bounds[1])
+    if not (0 < lo < hi and np.isfinite(hi)):
+        raise ValueError(f"bounds: need 0 < lower < upper, got {bounds!r}")
+    mu = DEFAULT_REGULARIZATION[method] if regularization is None else float(regularization)
+    if not (mu >= 0 and np.isfinite(mu)):
+        raise ValueError("regularization: must be a non-negative number")
+    if not (isinstance(max_iter, (int, np.integer)) and max_iter >= 1):
+        raise ValueError("max_iter: must be a positive integer")
+    return lo, hi, mu
+
+
+def _forward(design: Design, layout: SeatLayout, idx, params, wheel_load, options):
+    """The model as the schemes see it: ln E_f of the parameter seats to the deflections."""
+    rail = design.rail
+
+    def forward(x: np.ndarray):
+        lay = with_subgrade_bedding(layout, params, np.exp(x))
+        rayleigh = (rail.rayleigh_alpha, rail.rayleigh_beta)
+        system = assemble(
+            lay, rail.bending_stiffness, rail.mass_per_length, rayleigh, design.gravity, options
+        )
+        return moving_load_deflection(system, idx, wheel_load, params)
+
+    return forward
 
 
 def _local_modulus(problem: Problem, res) -> np.ndarray:

@@ -5,7 +5,8 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from typing import Any
+from pathlib import Path
+from typing import Annotated, Any
 
 import typer
 from rich.console import Console
@@ -15,6 +16,28 @@ from .. import api
 from ..errors import InputError
 from ..evaluation.summaries import Summary, describe
 from ..units import speed_from, to_si, traffic_axles_from
+
+#: Arguments and options that several commands share.
+DesignArg = Annotated[str, typer.Argument(help="catalogue design name or TOML file")]
+VehicleOpt = Annotated[
+    str, typer.Option(help="catalogue vehicle (P, G, SIMPACK-coach) or TOML file")
+]
+SpeedOpt = Annotated[
+    str, typer.Option("--speed", help="speed: km/h as a bare number, or e.g. '83.3 m/s'")
+]
+DirectionOpt = Annotated[
+    str, typer.Option("--direction", help="start side: B (ballasted) or S (ballastless)")
+]
+OutOpt = Annotated[Path, typer.Option(help="output folder")]
+PlotsOpt = Annotated[bool, typer.Option(help="write the figures")]
+IrregularityOpt = Annotated[
+    Path | None, typer.Option(help="rail irregularity: CSV with columns x_m, eta_mm (down +)")
+]
+SpectrumOpt = Annotated[
+    str | None,
+    typer.Option(help="random irregularity from a PSD: german-low, german-high, fra-1 .. fra-6"),
+]
+SeedOpt = Annotated[int, typer.Option(help="seed of the random irregularity")]
 
 app = typer.Typer(
     add_completion=False,

@@ -10,8 +10,32 @@ from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
 from .. import api
 from ..dynamics.setup import PassInputError, PassOptions
-from .app import Fail, app, err_console, out_console, quantity, speed, summary_table, written
+from .app import (
+    DesignArg,
+    DirectionOpt,
+    Fail,
+    IrregularityOpt,
+    OutOpt,
+    PlotsOpt,
+    SeedOpt,
+    SpectrumOpt,
+    SpeedOpt,
+    VehicleOpt,
+    app,
+    err_console,
+    out_console,
+    quantity,
+    speed,
+    summary_table,
+    written,
+)
 from .app import irregularity as irregularity_option
+
+_ALGORITHM = "newmark (algorithm 2) or zhai (algorithm 1)"
+_TIME_STEP = "time step, e.g. '0.2 ms'; default from accuracy / stability"
+_MONITOR = "seats with sleeper histories, e.g. 25,26,31"
+_MODES = "zhai only: the rail by its modes up to this frequency, e.g. '1000 Hz'"
+_SCALE = "factor on the irregularity amplitude"
 
 #: What the console shows of a run's summary.
 SHOWN = (
@@ -38,47 +62,21 @@ def monitor_seats(value: str | None):
 
 @app.command("pass")
 def pass_cmd(
-    design: Annotated[str, typer.Argument(help="catalogue design name or TOML file")] = "standard",
-    vehicle: Annotated[
-        str, typer.Option(help="catalogue vehicle (P, G, SIMPACK-coach) or TOML file")
-    ] = "P",
-    speed_: Annotated[
-        str, typer.Option("--speed", help="speed: km/h as a bare number, or e.g. '83.3 m/s'")
-    ] = "300",
-    direction_: Annotated[
-        str, typer.Option("--direction", help="start side: B (ballasted) or S (ballastless)")
-    ] = "B",
-    algorithm: Annotated[
-        str, typer.Option(help="newmark (algorithm 2) or zhai (algorithm 1)")
-    ] = "newmark",
-    time_step: Annotated[
-        str | None,
-        typer.Option(help="time step, e.g. '0.2 ms'; default from accuracy / stability"),
-    ] = None,
+    design: DesignArg = "standard",
+    vehicle: VehicleOpt = "P",
+    speed_: SpeedOpt = "300",
+    direction_: DirectionOpt = "B",
+    algorithm: Annotated[str, typer.Option(help=_ALGORITHM)] = "newmark",
+    time_step: Annotated[str | None, typer.Option(help=_TIME_STEP)] = None,
     elements_per_bay: Annotated[int, typer.Option(help="rail elements per seat bay")] = 1,
-    monitor: Annotated[
-        str | None, typer.Option(help="seats with sleeper histories, e.g. 25,26,31")
-    ] = None,
-    rail_modes: Annotated[
-        str | None,
-        typer.Option(help="zhai only: the rail by its modes up to this frequency, e.g. '1000 Hz'"),
-    ] = None,
-    irregularity: Annotated[
-        Path | None,
-        typer.Option(help="rail irregularity: CSV with columns x_m, eta_mm (down +)"),
-    ] = None,
-    spectrum: Annotated[
-        str | None,
-        typer.Option(
-            help="random irregularity from a PSD: german-low, german-high, fra-1 .. fra-6"
-        ),
-    ] = None,
-    seed: Annotated[int, typer.Option(help="seed of the random irregularity")] = 1,
-    irregularity_scale: Annotated[
-        float, typer.Option(help="factor on the irregularity amplitude")
-    ] = 1.0,
-    out: Annotated[Path, typer.Option(help="output folder")] = Path("results/pass"),
-    plots: Annotated[bool, typer.Option(help="write the figures")] = True,
+    monitor: Annotated[str | None, typer.Option(help=_MONITOR)] = None,
+    rail_modes: Annotated[str | None, typer.Option(help=_MODES)] = None,
+    irregularity: IrregularityOpt = None,
+    spectrum: SpectrumOpt = None,
+    seed: SeedOpt = 1,
+    irregularity_scale: Annotated[float, typer.Option(help=_SCALE)] = 1.0,
+    out: OutOpt = Path("results/pass"),
+    plots: PlotsOpt = True,
 ) -> None:
     """One train run (Module II): wheel-rail forces, wheel level, sleeper forces."""
     d = api.load_design(design)

@@ -19,7 +19,16 @@ from ..plots.settlement import plot_settlement_laws
 from ..registry import RegistryError
 from ..settlement.contract import make_law
 from .app import (
+    DesignArg,
+    DirectionOpt,
     Fail,
+    IrregularityOpt,
+    OutOpt,
+    PlotsOpt,
+    SeedOpt,
+    SpectrumOpt,
+    SpeedOpt,
+    VehicleOpt,
     app,
     direction,
     err_console,
@@ -31,6 +40,12 @@ from .app import (
     written,
 )
 from .app import irregularity as irregularity_option
+
+_TRAFFIC = "axle loads, or a mass such as '80 MGT' (19.5 t per axle)"
+_LAW = "settlement law (default: the design's, else varandas)"
+_N0 = "reference cycles N0 of the Varandas law (default 1e6)"
+_RESUME = "continue from the checkpoint in --out"
+_RULE = "re-evaluation rule: settlement (largest increment reaches --delta-s) or adaptive"
 
 
 def _law(design, name: str | None, n0: float | None):
@@ -111,43 +126,21 @@ def _longterm(
 
 @app.command()
 def longterm(
-    design: Annotated[str, typer.Argument(help="catalogue design name or TOML file")] = "benchmark",
-    vehicle: Annotated[str, typer.Option(help="catalogue vehicle or TOML file")] = "P",
-    speed_: Annotated[
-        str, typer.Option("--speed", help="speed: km/h as a bare number, or e.g. '83.3 m/s'")
-    ] = "300",
-    direction_: Annotated[str, typer.Option("--direction", help="start side: B or S")] = "S",
-    traffic_: Annotated[
-        str,
-        typer.Option("--traffic", help="axle loads, or a mass such as '80 MGT' (19.5 t per axle)"),
-    ] = "80 MGT",
+    design: DesignArg = "benchmark",
+    vehicle: VehicleOpt = "P",
+    speed_: SpeedOpt = "300",
+    direction_: DirectionOpt = "S",
+    traffic_: Annotated[str, typer.Option("--traffic", help=_TRAFFIC)] = "80 MGT",
     delta_s: Annotated[str, typer.Option(help="settlement step between train runs")] = "0.2 mm",
-    law: Annotated[
-        str | None, typer.Option(help="settlement law (default: the design's, else varandas)")
-    ] = None,
-    n0: Annotated[
-        float | None, typer.Option(help="reference cycles N0 of the Varandas law (default 1e6)")
-    ] = None,
-    out: Annotated[Path, typer.Option(help="output folder")] = Path("results/longterm"),
-    resume: Annotated[bool, typer.Option(help="continue from the checkpoint in --out")] = False,
-    plots: Annotated[bool, typer.Option(help="write the figures")] = True,
-    irregularity: Annotated[
-        Path | None,
-        typer.Option(help="initial rail geometry: CSV with columns x_m, eta_mm (down +)"),
-    ] = None,
-    spectrum: Annotated[
-        str | None,
-        typer.Option(
-            help="initial rail geometry drawn from a PSD (german-low, german-high, fra-1 .. fra-6)"
-        ),
-    ] = None,
-    seed: Annotated[int, typer.Option(help="seed of the random geometry")] = 1,
-    rule: Annotated[
-        str,
-        typer.Option(
-            help="re-evaluation rule: settlement (largest increment reaches --delta-s) or adaptive"
-        ),
-    ] = "settlement",
+    law: Annotated[str | None, typer.Option(help=_LAW)] = None,
+    n0: Annotated[float | None, typer.Option(help=_N0)] = None,
+    out: OutOpt = Path("results/longterm"),
+    resume: Annotated[bool, typer.Option(help=_RESUME)] = False,
+    plots: PlotsOpt = True,
+    irregularity: IrregularityOpt = None,
+    spectrum: SpectrumOpt = None,
+    seed: SeedOpt = 1,
+    rule: Annotated[str, typer.Option(help=_RULE)] = "settlement",
 ) -> None:
     """Long-term analysis (Modules I-IV): settlement, gaps, SR values, maintenance interval."""
     _longterm(
@@ -172,7 +165,7 @@ def longterm(
 @app.command()
 def run(
     out: Annotated[Path, typer.Option(help="output folder")] = Path("results/benchmark-P-300-S"),
-    resume: Annotated[bool, typer.Option(help="continue from the checkpoint in --out")] = False,
+    resume: Annotated[bool, typer.Option(help=_RESUME)] = False,
 ) -> None:
     """The main job: long-term analysis of `benchmark`, P-300-S, 80 MGT."""
     _longterm("benchmark", "P", "300", "S", "80 MGT", "0.2 mm", None, out, resume, True)

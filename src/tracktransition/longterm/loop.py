@@ -417,7 +417,6 @@ def run_longterm(
     layout = resolve_layout(design)
     settles = settling_seats(layout)
     bedding, factor = layout.support_bedding[settles], layout.settlement_factor[settles]
-    load_factor = layout.settlement_load_factor[settles]
     res = LongTermResult(
         case=case_name(design, vehicle, speed, direction),
         seat_number=layout.number[layout.in_design],
@@ -428,52 +427,71 @@ def run_longterm(
     loop = (_restore(store, key, law, res, bedding, factor) if resume and store else None) or _Loop(
         np.zeros(layout.n), law.start(bedding, factor), 0, opt.delta_s
     )
-    solver_cache: dict = {}  # the implicit matrix does not change with settlement
-
-    def evaluate_state(traffic):
-        try:
-            r = run_pass(
-                PassScenario(design, vehicle, speed, direction, settlement=loop.settlement.copy()),
-                pass_options,
-                cache=solver_cache,
-            )
-        except (DynamicsError, StaticConvergenceError) as exc:
-            kept = (
-                f"; the checkpoint {store} of {res.traffic[-1]:.0f} axle loads is intact"
-                if store is not None and res.traffic
-                else ""
-            )
-            raise type(exc)(f"long-term run at {traffic:.0f} axle loads: {exc}{kept}") from exc
-        if not res.traffic or traffic > res.traffic[-1]:
-            _evaluate(res, r, loop.settlement, _design_gap(r, layout), layout, traffic)
-        return r
-
-    r = evaluate_state(res.traffic[-1] if res.traffic else 0.0)
+    run = _Run(PassScenario(design, vehicle, speed, direction), pass_options, layout, settles,
+               store, res, loop)  # fmt: skip
+    r = run.evaluate(res.traffic[-1] if res.traffic else 0.0)
     n_axles = r.force.shape[1]
-    design_idx = np.flatnonzero(layout.in_design)
     while True:
-        traffic = res.traffic[-1]
         if progress:
-            progress(traffic, opt.traffic_axles)
-        remaining = int(round((opt.traffic_axles - traffic) / n_axles))
+            progress(res.traffic[-1], opt.traffic_axles)
+        remaining = int(round((opt.traffic_axles - res.traffic[-1]) / n_axles))
         if opt.stop_at is not None and res.max_sr[-1] > res.thresholds[opt.stop_at]:
             remaining = 0  # the maintenance point is reached: the run is complete
         if remaining <= 0 or res.reevaluations >= opt.max_reevaluations:
             res.completed = remaining <= 0
             break
-        peaks = np.zeros((layout.n, n_axles))
-        peaks[design_idx] = r.peak_contact_force
-        loads = [peaks[i] * load_factor[j] for j, i in enumerate(settles)]
-        block = law.block(loop.law_state, loads)
-        k = _passes_until(block, loop.step, remaining)
-        loop.settlement[settles] += block.increments(k)
-        _continue_into_boundary(loop.settlement, layout)
-        law.add(loop.law_state, loads, k)
-        loop.passes_done += k
-        previous = r.peak_contact_force
-        r = evaluate_state(traffic + k * n_axles)
-        if opt.reevaluation == "adaptive":
-            loop.step = _next_step(loop.step, previous, r.peak_contact_force, opt)
+        r = run.advance(r, law, opt, remaining)
         if store is not None:
             store.save(_checkpoint(key, law, res, loop))
     return res
+
+
+@dataclass
+class _Run:
+    """A long-term run under way: its fixed inputs, its result so far and its state."""
+
+    scenario: PassScenario  #: design, vehicle, speed, direction (no settlement)
+    pass_options: PassOptions
+    layout: SeatLayout
+    settles: np.ndarray  #: the settling seats
+    store: CheckpointStore | None
+    res: LongTermResult
+    loop: _Loop
+    cache: dict = field(default_factory=dict)  # the implicit matrix: unchanged by settlement
+
+    def evaluate(self, traffic: float) -> PassResult:
+        """A train run over the settled track; Module IV on it when it is a new state."""
+        res, loop = self.res, self.loop
+        try:
+            r = run_pass(replace(self.scenario, settlement=loop.settlement.copy()),
+                         self.pass_options, cache=self.cache)  # fmt: skip
+        except (DynamicsError, StaticConvergenceError) as exc:
+            kept = (
+                f"; the checkpoint {self.store} of {res.traffic[-1]:.0f} axle loads is intact"
+                if self.store is not None and res.traffic
+                else ""
+            )
+            raise type(exc)(f"long-term run at {traffic:.0f} axle loads: {exc}{kept}") from exc
+        if not res.traffic or traffic > res.traffic[-1]:
+            _evaluate(res, r, loop.settlement, _design_gap(r, self.layout), self.layout, traffic)
+        return r
+
+    def advance(
+        self, r: PassResult, law: SettlementLaw, opt: LongTermOptions, remaining: int
+    ) -> PassResult:
+        """Settle under the loads of run ``r`` until the step is reached, run again."""
+        lay, loop, n_axles = self.layout, self.loop, r.force.shape[1]
+        peaks = np.zeros((lay.n, n_axles))
+        peaks[lay.in_design] = r.peak_contact_force
+        load_factor = lay.settlement_load_factor[self.settles]
+        loads = [peaks[i] * load_factor[j] for j, i in enumerate(self.settles)]
+        block = law.block(loop.law_state, loads)
+        k = _passes_until(block, loop.step, remaining)
+        loop.settlement[self.settles] += block.increments(k)
+        _continue_into_boundary(loop.settlement, lay)
+        law.add(loop.law_state, loads, k)
+        loop.passes_done += k
+        new = self.evaluate(self.res.traffic[-1] + k * n_axles)
+        if opt.reevaluation == "adaptive":
+            loop.step = _next_step(loop.step, r.peak_contact_force, new.peak_contact_force, opt)
+        return new

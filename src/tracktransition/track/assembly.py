@@ -156,6 +156,36 @@ def _element_table(
     )
 
 
+def _beam_triplets(beams, lumped: bool, gravity: float, k_t, m_t, c_t, f) -> None:
+    """Add the beams (dof0, node x, EI, m, Rayleigh (a, b)) to the triplets and loads."""
+    for d0, xb, ei, m, (ra, rb) in beams:
+        r, c, k_e, m_e, (fd, fv) = assemble_beam(xb, d0, ei, m, lumped, gravity)
+        _add(k_t, ([r], [c], [k_e]))
+        _add(m_t, ([r], [c], [m_e]))
+        _add(c_t, ([r], [c], [ra * m_e + rb * k_e]))
+        np.add.at(f, fd, fv)
+
+
+def _seat_triplets(
+    layout: SeatLayout, rail_dof, sleeper_dof, ballast_dof, gravity: float, k_t, m_t, c_t, f
+) -> None:
+    """Add the rail pads, subgrade and ballast shear springs and the seat masses."""
+    b = layout.has_ballast
+    ground = np.full(int(b.sum()), -1)
+    _add(k_t, spring_triplets(rail_dof, sleeper_dof, layout.pad_k))
+    _add(c_t, spring_triplets(rail_dof, sleeper_dof, layout.pad_c))
+    _add(k_t, spring_triplets(ballast_dof[b], ground, layout.subgrade_k[b]))
+    _add(c_t, spring_triplets(ballast_dof[b], ground, layout.subgrade_c[b]))
+    pair = np.flatnonzero(layout.shear_k > 0)
+    _add(k_t, spring_triplets(ballast_dof[pair], ballast_dof[pair + 1], layout.shear_k[pair]))
+    pair_c = np.flatnonzero(layout.shear_c > 0)
+    _add(c_t, spring_triplets(ballast_dof[pair_c], ballast_dof[pair_c + 1], layout.shear_c[pair_c]))
+    masses = [sleeper_dof, ballast_dof[b]]
+    _add(m_t, (masses, masses, [layout.sleeper_mass, layout.ballast_mass[b]]))
+    f[sleeper_dof] += layout.sleeper_mass * gravity
+    f[ballast_dof[b]] += layout.ballast_mass[b] * gravity
+
+
 def assemble(
     layout: SeatLayout,
     rail_ei: float,
@@ -164,7 +194,17 @@ def assemble(
     gravity: float,
     options: ModelOptions = ModelOptions(),
 ) -> TrackSystem:
-    """Assemble the track model of a resolved layout."""
+    """Assemble the track model of a resolved layout.
+
+    Parameters
+    ----------
+    layout : per-seat properties
+    rail_ei : main-rail bending stiffness EI [N m^2]
+    rail_m : main-rail mass per length [kg/m]
+    rayleigh : Rayleigh coefficients (alpha [1/s], beta [s]) of the main rail, eq. (27)
+    gravity : [m/s^2]
+    options : discretisation
+    """
     ne = options.elements_per_bay
     n = layout.n
     rail_x = mesh_between(layout.x, ne)
@@ -179,45 +219,13 @@ def assemble(
 
     k_t, m_t, c_t = ([], [], []), ([], [], []), ([], [], [])
     f = np.zeros(n_dof)
-    beams = [(0, rail_x, rail_ei, rail_m, rayleigh)]
-    beams += [
-        (
-            d0,
-            xa,
-            a.youngs_modulus * a.second_moment,
-            a.mass_per_length,
-            (a.rayleigh_alpha, a.rayleigh_beta),
-        )
+    beams = [(0, rail_x, rail_ei, rail_m, rayleigh)] + [
+        (d0, xa, a.youngs_modulus * a.second_moment, a.mass_per_length,
+         (a.rayleigh_alpha, a.rayleigh_beta))
         for d0, xa, a in zip(aux_dof0, aux_x, layout.aux_rails)
-    ]
-    for d0, xb, ei, m, (ra, rb) in beams:
-        r, c, k_e, m_e, (fd, fv) = assemble_beam(xb, d0, ei, m, options.lumped_mass, gravity)
-        _add(k_t, ([r], [c], [k_e]))
-        _add(m_t, ([r], [c], [m_e]))
-        _add(c_t, ([r], [c], [ra * m_e + rb * k_e]))
-        np.add.at(f, fd, fv)
-
-    rail_dof = 2 * seat_rail_node
-    b = layout.has_ballast
-    ground = np.full(nbal, -1)
-    _add(k_t, spring_triplets(rail_dof, sleeper_dof, layout.pad_k))
-    _add(c_t, spring_triplets(rail_dof, sleeper_dof, layout.pad_c))
-    _add(k_t, spring_triplets(ballast_dof[b], ground, layout.subgrade_k[b]))
-    _add(c_t, spring_triplets(ballast_dof[b], ground, layout.subgrade_c[b]))
-    pair = np.flatnonzero(layout.shear_k > 0)
-    _add(k_t, spring_triplets(ballast_dof[pair], ballast_dof[pair + 1], layout.shear_k[pair]))
-    pair_c = np.flatnonzero(layout.shear_c > 0)
-    _add(c_t, spring_triplets(ballast_dof[pair_c], ballast_dof[pair_c + 1], layout.shear_c[pair_c]))
-    _add(
-        m_t,
-        (
-            [sleeper_dof, ballast_dof[b]],
-            [sleeper_dof, ballast_dof[b]],
-            [layout.sleeper_mass, layout.ballast_mass[b]],
-        ),
-    )
-    f[sleeper_dof] += layout.sleeper_mass * gravity
-    f[ballast_dof[b]] += layout.ballast_mass[b] * gravity
+    ]  # fmt: skip
+    _beam_triplets(beams, options.lumped_mass, gravity, k_t, m_t, c_t, f)
+    _seat_triplets(layout, 2 * seat_rail_node, sleeper_dof, ballast_dof, gravity, k_t, m_t, c_t, f)
 
     def mat(t):
         r, c, v = t
@@ -225,24 +233,14 @@ def assemble(
             (np.concatenate(v), (np.concatenate(r), np.concatenate(c))), shape=(n_dof, n_dof)
         )
 
-    return TrackSystem(
-        layout=layout,
-        n_dof=n_dof,
-        K=mat(k_t),
-        C=mat(c_t),
-        M=mat(m_t),
-        f_gravity=f,
-        rail_x=rail_x,
-        rail_ei=rail_ei,
-        seat_rail_node=seat_rail_node,
-        sleeper_dof=sleeper_dof,
-        ballast_dof=ballast_dof,
-        elements=_element_table(
-            layout, aux_x, aux_dof0, sleeper_dof, layout.contact_k, layout.contact_c, ballast_dof
-        ),
-        aux_x=tuple(aux_x),
-        aux_dof0=tuple(aux_dof0),
+    elements = _element_table(
+        layout, aux_x, aux_dof0, sleeper_dof, layout.contact_k, layout.contact_c, ballast_dof
     )
+    return TrackSystem(
+        layout=layout, n_dof=n_dof, K=mat(k_t), C=mat(c_t), M=mat(m_t), f_gravity=f,
+        rail_x=rail_x, rail_ei=rail_ei, seat_rail_node=seat_rail_node, sleeper_dof=sleeper_dof,
+        ballast_dof=ballast_dof, elements=elements, aux_x=tuple(aux_x), aux_dof0=tuple(aux_dof0),
+    )  # fmt: skip
 
 
 def build_track(design: Design, options: ModelOptions = ModelOptions()) -> TrackSystem:
