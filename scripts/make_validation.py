@@ -81,7 +81,7 @@ DEVIATIONS = """\
 - **Table 6-8, USP designs.** The dissertation chose pads 45/32 (L123_U) and 45/38
   (L123_U2) with USP to keep the Table 6-6 deflections (1.30 / 1.44 mm). With the USP as
   a spring of bedding modulus times the half-sleeper contact area l_e l_b = 0.296 m^2
-  in series with the ballast (SPEC-NOTES), those pads give markedly larger
+  in series with the ballast (docs/model.md, reading the dissertation), those pads give markedly larger
   deflections (table below). Meeting the aim at the middle of subsection 2 of
   L123_U would need every USP {f2:.1f} times stiffer (an effective area of {a2:.2f} m^2
   per rail seat); at the middle of its subsection 1 (seat 153), {f1:.1f} times
@@ -97,7 +97,7 @@ Newmark-beta (average acceleration, algorithm 2) unless stated, at the defaults:
 rail element per seat bay, time step 0.4 ms (at most 1/15 of the seat-passing time).
 The vehicle starts in static equilibrium (Module I) with its rear wheel 3.6 m before
 the first seat; forces count where a wheel is on the design track after the first
-3.6 m of travel. Half vehicles (half masses, SPEC-NOTES) for P and G; the bogie model of
+3.6 m of travel. Half vehicles (half masses, docs/model.md) for P and G; the bogie model of
 §3.3 with the masses of Table 3-3 as they stand (its 95 kN wheel load is given, not
 total mass x g / 8 = 26.8 kN). A wheel between two rail nodes feels the element's
 local flexibility a^3 b^3 / (3 EI l^3) besides the cubic interpolation of its nodes;
@@ -126,7 +126,7 @@ Varandas law (eqs. 12-13) per sleeper on its load histogram, one load cycle per 
 stiff (bound layer, bridge: bedding >= 0.15 N/mm^3) / normal / soft (< 0.10 N/mm^3)
 support, F0 = 50 kN, alpha = 0.6, beta = 0.82; a new train run whenever the largest
 settlement increment reaches 0.2 mm. N0 = 1e6 by default: Table 4-3 prints 1e5, but the
-chapter 6 magnitudes are those of 1e6 (SPEC-NOTES); both are shown. Chapter 6 long-term
+chapter 6 magnitudes are those of 1e6 (docs/model.md, reading the dissertation); both are shown. Chapter 6 long-term
 cases run P-300-S (ballastless to ballasted) to 80 MGT (4.1 million axle loads).
 Numbers from `scripts/run_chapter6.py` ({data_note}).
 
@@ -138,7 +138,7 @@ which settled them less and opened gaps of up to 3.8 mm there, a pure edge effec
 The boundary track beyond the design carries no load cycles of its own and settles as
 the design's end seat, as the open line continues. Known differences: the open track
 settles about 8.8 mm (the dissertation's loaded level there is about 7.9 mm, its largest
-settlement 8.1 mm). An independent implementation quoted in SPEC-NOTES finds a largest
+settlement 8.1 mm). An independent implementation (docs/model.md) finds a largest
 settlement of about 9 mm with N0 = 1e6 and 14.5 mm with 1e5; ours: 9.08 and 14.56 mm.
 The differential settlement near the transition, which drives gaps, SR and the dynamic
 factor, is smaller here than in the dissertation's benchmark, so our dynamic factor
@@ -342,7 +342,7 @@ REPRODUCE = """\
 ## Studies: `tracktransition reproduce`
 
 Written by `tracktransition reproduce` into `docs/data/reproduce/` ({note}); each row is
-one case and quantity, ours beside the dissertation's (`studies/reference.py` cites the
+one case and quantity, ours beside the dissertation's (`catalog/reference/` cites the
 line of each number). Quantities the dissertation gives no number for show '-'.
 
 §6.8 minimum length: the final state of the ideal transition is a linear ramp of depth
@@ -453,7 +453,7 @@ def reproduce_tables(folder: Path) -> list[str]:
             ours = "failed: " + r["error"] if r.get("error") else _fmt(r["ours"])
             dev = "-" if r["deviation_percent"] is None else f"{r['deviation_percent']:+.1f} %"
             lines.append(
-                f"| {r['case']} | {r['quantity']} | {ours} | {_fmt(r['dissertation'])} | {dev} |"
+                f"| {_md(r['case'])} | {r['quantity']} | {ours} | {_fmt(r['dissertation'])} | {dev} |"
             )
         lines.append("")
     return lines
@@ -555,6 +555,11 @@ def kink_criterion(folder: Path) -> list[str]:
         dev_p1=100 * abs(dF / z_p1 - rm) / rm,
     )
     return [head.rstrip("\n")] + rows + [""]
+
+
+def _md(text: str) -> str:
+    """Square brackets of case names escaped, so that Markdown does not read links."""
+    return text.replace("[", "\\[").replace("]", "\\]")
 
 
 def _fmt(x) -> str:

@@ -66,6 +66,7 @@ def test_longterm_writes_history_summary_and_figures(cli, tmp_path):
         assert (tmp_path / png).stat().st_size > 1000
 
 
+@pytest.mark.slow
 def test_traffic_in_mgt_equals_axle_loads(cli, tmp_path):
     a, b = tmp_path / "a", tmp_path / "b"
     assert (

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from tracktransition.dynamics.integrators import SCHEMES
+from tracktransition.dynamics.linear import SCHEMES
 
 M, C, K = 2.0, 0.8, 200.0
 

@@ -152,6 +152,7 @@ def test_bad_rule_options(kw):
         LongTermOptions(**kw)
 
 
+@pytest.mark.slow
 def test_stop_at_a_threshold_ends_the_run_there():
     opt = LongTermOptions(traffic_axles=1.5e6, stop_at="SR_A")
     r = run_longterm(load_design("scenario-3"), load_vehicle("P"), 300 / 3.6, "S", opt)

@@ -120,6 +120,7 @@ def test_distributed_equals_serial(tmp_path, cluster):
         assert x["profile"] == y["profile"]
 
 
+@pytest.mark.slow
 def test_a_killed_worker_does_not_stop_the_study(tmp_path, cluster):
     from distributed import Client
 

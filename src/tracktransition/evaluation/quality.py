@@ -27,7 +27,8 @@ def chord_versine(
 
     h3 = g(x); h2 = g(x - a) at distance a behind, h1 = g(x + b) at distance b ahead, so
     that the weights interpolate the chord at x and m vanishes on any straight line
-    (SPEC-NOTES). Returns (x, m) where the whole chord lies on the profile.
+    (docs/model.md, reading the dissertation). Returns (x, m) where the whole chord
+    lies on the profile.
 
     Parameters
     ----------

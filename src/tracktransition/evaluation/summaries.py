@@ -11,7 +11,7 @@ Inside the model everything stays SI; these are the figures as reported.
 
 from __future__ import annotations
 
-from dataclasses import MISSING, dataclass, field, fields, is_dataclass
+from dataclasses import MISSING, dataclass, field, fields
 from typing import Any
 
 __all__ = [
@@ -245,8 +245,3 @@ LONG_TERM_COMPARED = select(
     "unsupported_sleepers",
     "max_wrc_force_kN",
 )
-
-
-def is_summary(obj) -> bool:
-    """True for a summary instance."""
-    return is_dataclass(obj) and isinstance(obj, Summary)

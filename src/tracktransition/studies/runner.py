@@ -11,6 +11,7 @@ of every case's key figures (``summary.csv``).
 from __future__ import annotations
 
 import json
+import logging
 import math
 import os
 import time
@@ -153,12 +154,22 @@ def cached(out: Path, case: Case) -> dict | None:
     return rec if rec.get("key") == case.key and rec.get("error") is None else None
 
 
-def _client(scheduler: str | None, workers: int | None):
-    import logging
-
-    from distributed import Client, LocalCluster
-
+def _distributed():
+    """dask.distributed, imported when a study runs in parallel (an optional extra)."""
+    try:
+        import distributed
+    except ImportError:
+        raise StudyError(
+            "running cases in parallel needs dask.distributed: "
+            "pip install 'tracktransition[studies]', or run with --serial"
+        ) from None
     logging.getLogger("distributed").setLevel(logging.ERROR)
+    return distributed
+
+
+def _client(scheduler: str | None, workers: int | None):
+    distributed = _distributed()
+    Client, LocalCluster = distributed.Client, distributed.LocalCluster
     if scheduler:
         try:
             return Client(scheduler, timeout="10s"), None
@@ -214,7 +225,7 @@ def run_study(
         for c in todo:
             done(run_case(c))
     elif todo:
-        from distributed import as_completed
+        as_completed = _distributed().as_completed
 
         try:
             futs = {

@@ -88,13 +88,6 @@ def hermite_slope(xi: float, l: float) -> np.ndarray:
     )
 
 
-def hermite_curvature(xi: float, l: float) -> np.ndarray:
-    """d^2/dx^2 of the Hermite shape functions [1/m^2] (bending moment = -EI w'')."""
-    return np.array(
-        [(-6 + 12 * xi) / l**2, (-4 + 6 * xi) / l, (6 - 12 * xi) / l**2, (-2 + 6 * xi) / l]
-    )
-
-
 def mesh_between(points: np.ndarray, per_interval: int | np.ndarray) -> np.ndarray:
     """Node positions: the given points, each interval split into equal elements."""
     points = np.asarray(points, float)

@@ -86,7 +86,6 @@ class SeatLayout:
     settlement_load_factor: np.ndarray  #: USP factor on the settling load [-]
     usp: np.ndarray  #: True where an under-sleeper pad is fitted
     aux_rails: tuple[AuxRailLayout, ...]
-    design_length: float  #: [m]
 
     @property
     def n(self) -> int:
@@ -242,7 +241,6 @@ def _finished(design, seats: SeatEditor, x, sec, in_design, nb: int, n_design: i
         section=sec,
         section_names=tuple(s.name for s in design.sections),
         aux_rails=tuple(seats.aux_rails),
-        design_length=design.length,
         **arrays,
     )
 

@@ -28,8 +28,8 @@ def hertz_force(compression: np.ndarray | float, g: float):
 
     Notes
     -----
-    Eq. (37) is garbled in print (SPEC-NOTES): P = (delta / G)^(3/2) for delta > 0,
-    zero otherwise (the wheel loses contact).
+    Eq. (37) is garbled in print (docs/model.md, reading the dissertation):
+    P = (delta / G)^(3/2) for delta > 0, zero otherwise (the wheel loses contact).
     """
     d = np.maximum(np.asarray(compression, float), 0.0)
     return (d / g) ** 1.5

@@ -4,7 +4,7 @@ z positive downwards, x positive in the travel direction, pitch angles positive 
 the front goes down, so that a point at offset a ahead of a body's centre moves by
 u + a phi. The passenger car and the freight wagon are half vehicles: half the
 whole-vehicle masses and inertias of Appendix 3, one primary spring per wheel and one
-secondary spring per bogie (SPEC-NOTES).
+secondary spring per bogie (docs/model.md, reading the dissertation).
 """
 
 from __future__ import annotations
@@ -166,7 +166,7 @@ def vehicle_static_state(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Vehicle displacements and wheel loads with the wheels at ``wheel_disp`` [m].
 
-    Solves [K B^T; B 0] [u; P] = [f; u_w], i.e. K u = f - B^T P with B u = u_w: the
+    Solves ``[K B^T; B 0] [u; P] = [f; u_w]``, i.e. K u = f - B^T P with B u = u_w: the
     equilibrium of the vehicle with its wheels held at the given positions; P are the
     wheel-rail forces that hold them.
     """
