@@ -31,7 +31,12 @@ from ..dynamics.setup import (
     case_name,
 )
 from ..evaluation.limits import sr_thresholds
-from ..evaluation.quality import chord_versine, first_exceedance, sr_profile
+from ..evaluation.quality import (
+    chord_versine,
+    first_exceedance,
+    sr_profile,
+    unsupported_sleepers,
+)
 from ..evaluation.summaries import LongTermSummary
 from ..evaluation.wheel_rail import pass_summary
 from ..model.design import Design, fingerprint
@@ -79,6 +84,8 @@ class CheckpointError(ValueError):
 class LongTermOptions:
     """Loop parameters (§6.2.1).
 
+    Parameters
+    ----------
     traffic_axles : traffic to run [axle loads]
     delta_s : settlement step between train runs [m]
     max_reevaluations : limit of train runs after the first [-]
@@ -90,6 +97,14 @@ class LongTermOptions:
         delta_s) while the peak sleeper-ballast loads change by less than
         load_tolerance between runs, and falls back to delta_s when they change by more
         (docs/validation.md compares)
+    load_tolerance : relative change of the peak sleeper-ballast loads between runs
+        that the "adaptive" re-evaluation tolerates [-]
+    max_step_factor : largest "adaptive" settlement step, in multiples of delta_s [-]
+
+    Raises
+    ------
+    ValueError
+        For a value out of its range, naming the field.
     """
 
     traffic_axles: float = 4.1e6
@@ -142,6 +157,7 @@ class LongTermResult:
 
     @property
     def reevaluations(self) -> int:
+        """Number of train runs after the first [-]."""
         return max(0, len(self.traffic) - 1)
 
     def summary(self) -> LongTermSummary:
@@ -188,12 +204,26 @@ class CheckpointStore(Protocol):
         ...
 
     def save(self, checkpoint: Checkpoint) -> None:
-        """Store a checkpoint so that it is either complete or absent."""
+        """Store a checkpoint so that it is either complete or absent.
+
+        Parameters
+        ----------
+        checkpoint : the state after the latest re-evaluation
+        """
         ...
 
 
 def settling_seats(layout: SeatLayout) -> np.ndarray:
-    """Indices of the design seats whose ballast settles (ballast, factor > 0)."""
+    """Indices of the design seats whose ballast settles (ballast, factor > 0).
+
+    Parameters
+    ----------
+    layout : the per-seat properties of the track
+
+    Returns
+    -------
+    index : array indices into the layout's seats [-]
+    """
     return np.flatnonzero(layout.has_ballast & layout.in_design & (layout.settlement_factor > 0))
 
 
@@ -222,7 +252,7 @@ def _evaluate(
     res.traffic.append(float(traffic))
     res.max_settlement.append(float(settlement[d].max()))
     res.max_gap.append(float(gap[d].max()))
-    res.unsupported.append(int((gap[d] > 1e-6).sum()))
+    res.unsupported.append(unsupported_sleepers(gap[d]))
     res.dynamic_factor.append(s.dynamic_factor_percent)
     res.cv.append(s.cv_percent)
     res.max_sr.append(float(sr.max()) if sr.size else 0.0)
@@ -388,7 +418,7 @@ def run_longterm(
     Parameters
     ----------
     design, vehicle : the track and the train
-    speed : [m/s]
+    speed : train speed [m/s]
     direction : "B" or "S" (start side)
     opt : loop parameters
     pass_options : numerical options of the train runs (``full_passage`` is set)
