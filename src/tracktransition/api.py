@@ -154,6 +154,25 @@ def rail_irregularity(
     A measured profile (CSV with columns ``x_m``, ``eta_mm``) or one drawn from a PSD
     (:data:`~tracktransition.geometry.irregularity.SPECTRA`, with a seed) over the whole
     modelled track; ``scale`` multiplies its amplitude.
+
+    Parameters
+    ----------
+    design : a design, or its catalogue name or TOML file
+    profile : CSV file of a measured profile; excludes ``spectrum``
+    spectrum : name of a PSD to draw the profile from; excludes ``profile``
+    seed : seed of the random phases of the drawn profile
+    scale : factor on the amplitude [-]
+
+    Returns
+    -------
+    x, eta : positions [m] and irregularity [m], downwards positive; None when
+        neither ``profile`` nor ``spectrum`` is given
+
+    Raises
+    ------
+    InputError
+        For both sources at once, a negative or non-finite ``scale``, or a spectrum
+        that :func:`~tracktransition.geometry.irregularity.generate` rejects.
     """
     if profile is not None and spectrum is not None:
         raise InputError("irregularity and spectrum: give one of them")
@@ -183,13 +202,25 @@ class StaticAnalysis:
 
     @property
     def summary(self) -> StaticSummary:
+        """The key figures of the static analysis."""
         return static_summary(self.design.name, self.system, self.result)
 
     def to_xarray(self):
+        """The static analysis as an xarray Dataset along ``seat`` (SI units)."""
         return static_dataset(self.system, self.result, self.design, self.summary)
 
     def save(self, out: str | Path, plots: bool = True) -> list[Path]:
-        """static.csv, summary.json, design.toml and (plots) Figs. 5-3, 5-4."""
+        """Write static.csv, summary.json and design.toml into ``out``.
+
+        Parameters
+        ----------
+        out : output folder
+        plots : also write Figs. 5-3 and 5-4
+
+        Returns
+        -------
+        files : the paths of the files written
+        """
         out = Path(out)
         write_static_results(out, self.design, self.system, self.result, self.summary)
         files = [out / "static.csv", out / "summary.json", out / "design.toml"]
@@ -225,13 +256,25 @@ class TrainRun:
 
     @property
     def summary(self) -> PassSummary:
+        """The key figures of the run (dynamic factor, CV, extremes)."""
         return pass_summary(self.result)
 
     def to_xarray(self):
+        """The histories of the run as an xarray Dataset (SI units in the attributes)."""
         return pass_dataset(self.result, self.design, self.summary)
 
     def save(self, out: str | Path, plots: bool = True) -> list[Path]:
-        """pass.nc, summary.json, design.toml and (plots) Figs. 5-5 to 5-10."""
+        """Write pass.nc, summary.json and design.toml into ``out``.
+
+        Parameters
+        ----------
+        out : output folder
+        plots : also write Figs. 5-5 to 5-10
+
+        Returns
+        -------
+        files : the paths of the files written
+        """
         out = Path(out)
         write_pass_results(out, self.result, self.design, self.summary)
         files = [out / "pass.nc", out / "summary.json", out / "design.toml"]
@@ -274,13 +317,25 @@ class LongTerm:
 
     @property
     def summary(self) -> LongTermSummary:
+        """The key figures at the end of the long-term loop."""
         return self.result.summary()
 
     def to_xarray(self):
+        """The long-term histories as an xarray Dataset (SI units)."""
         return longterm_dataset(self.result, self.design)
 
     def save(self, out: str | Path, plots: bool = True) -> list[Path]:
-        """longterm.nc, summary.json, design.toml and (plots) Figs. 6-3 to 6-9."""
+        """Write longterm.nc, summary.json and design.toml into ``out``.
+
+        Parameters
+        ----------
+        out : output folder
+        plots : also write Figs. 6-3 to 6-9
+
+        Returns
+        -------
+        files : the paths of the files written
+        """
         out = Path(out)
         write_longterm_results(out, self.result, self.design)
         files = [out / "longterm.nc", out / "summary.json", out / "design.toml"]
@@ -380,9 +435,14 @@ class Study:
 
     @property
     def failed(self) -> list[dict]:
+        """The records of the cases that ended in an error."""
         return [r for r in self.records if r.get("error")]
 
     def to_xarray(self):
+        """The records as one xarray Dataset along ``case``.
+
+        Writes ``study.nc`` and ``summary.csv`` into ``out`` as well.
+        """
         return gather(self.records, self.out, self.spec)
 
 
@@ -399,6 +459,15 @@ def study(
 
     Finished cases are kept under ``out/cases``; ``study.nc`` and ``summary.csv`` are
     written when the study ends. See :mod:`tracktransition.studies.spec`.
+
+    Parameters
+    ----------
+    source : a study file, a built-in study's name, or the study table itself
+    out : output folder
+    scheduler : address of a running dask.distributed scheduler; None: a local cluster
+    workers : number of local worker processes; None: one per CPU
+    serial : compute the cases one after another in this process
+    progress : called with each case's record as it is finished or found
     """
     spec = source if isinstance(source, dict) else load_study(source)
     cases = expand(spec)
@@ -425,6 +494,21 @@ def reproduce(
     Writes, besides the study's files, ``comparison.md`` and ``comparison.json`` (and
     ``minimum_length.csv`` for Table 6-10) into ``out``, and the comparison into
     ``docs/data/reproduce/NAME.json`` when ``docs`` holds the validation document.
+
+    Parameters
+    ----------
+    name : the study, one of :data:`REPRODUCIBLE`
+    out : output folder
+    docs : the documentation folder (holding ``validation.md``); None: not updated
+    scheduler : address of a running dask.distributed scheduler; None: a local cluster
+    workers : number of local worker processes; None: one per CPU
+    serial : compute the cases one after another in this process
+    progress : called with each case's record as it is finished or found
+
+    Raises
+    ------
+    InputError
+        For an unknown study name.
     """
     if name not in REPRODUCIBLE:
         raise InputError(f"reproduce: unknown study '{name}'; known: {', '.join(REPRODUCIBLE)}")
@@ -463,6 +547,7 @@ class Calibration:
 
     @property
     def summary(self) -> CalibrationSummary:
+        """The key figures of the calibration."""
         r = self.result
         return CalibrationSummary(
             design=self.design.name,
@@ -479,7 +564,17 @@ class Calibration:
         )
 
     def save(self, out: str | Path, plots: bool = True) -> list[Path]:
-        """calibrated.csv, calibrated.toml, summary.json and (plots) Figs. 3-16, 3-17."""
+        """Write calibrated.csv, calibrated.toml and summary.json into ``out``.
+
+        Parameters
+        ----------
+        out : output folder
+        plots : also write Figs. 3-16 and 3-17
+
+        Returns
+        -------
+        files : the paths of the files written
+        """
         out = Path(out)
         out.mkdir(parents=True, exist_ok=True)
         write_calibration_csv(out / "calibrated.csv", self.result)
@@ -501,9 +596,16 @@ def calibrate(
 ) -> Calibration:
     """Identify the subgrade bedding modulus of every measured ballasted seat (§3.4).
 
-    ``measured`` are seat numbers (integers) or positions [m], ``deflection`` the rail
-    deflection with the wheel over each [m]; further options as
-    :func:`tracktransition.calibration.calibrate`.
+    Parameters
+    ----------
+    design : a design, or its catalogue name or TOML file
+    measured : seat numbers (integers) or positions [m]
+    deflection : rail deflection with the wheel over each measured seat [m]
+    wheel_load : static wheel load [N], or a string with a unit
+    method : identification scheme, a key of
+        :data:`~tracktransition.calibration.schemes.METHODS`
+    **kwargs
+        Further options as :func:`tracktransition.calibration.calibrate`.
     """
     d = _design(design)
     return Calibration(

@@ -68,7 +68,16 @@ def uniform_track(
     template: BallastedSection | None = None,
     n_bays: int = 60,
 ) -> Design:
-    """A long uniform ballasted track for the point-load model of §5.3 / §6.5.2."""
+    """A long uniform ballasted track for the point-load model of §5.3 / §6.5.2.
+
+    Parameters
+    ----------
+    pad_stiffness : rail pad stiffness [N/m]
+    bedding_modulus : subgrade bedding modulus [N/m^3]
+    template : ballasted section giving every property but the pad stiffness and the
+        bedding modulus; None: the defaults of :class:`BallastedSection`, 65 kN/mm pads
+    n_bays : length of the track in seat spacings [-]
+    """
     t = template or BallastedSection(pad=Pad(65e6), length=36.0)
     sec = replace(
         t,
@@ -91,6 +100,18 @@ def point_load_deflection(
 
     Self-weight first, then the point load over the seat in the middle of the track;
     the deflection is the difference (eq. 15).
+
+    Parameters
+    ----------
+    pad_stiffness : rail pad stiffness [N/m]
+    bedding_modulus : subgrade bedding modulus [N/m^3]
+    load : point load [N]
+    template : ballasted section giving every property but the pad stiffness and the
+        bedding modulus; None: the defaults of :class:`BallastedSection`, 65 kN/mm pads
+
+    Notes
+    -----
+    The track stiffness of eq. (15) is the load over this deflection.
     """
     system = build_track(
         uniform_track(pad_stiffness, bedding_modulus, template), ModelOptions(elements_per_bay=1)
@@ -112,6 +133,15 @@ def pad_stiffness_for_deflection(
     """Rail pad stiffness [N/m] giving a target static deflection [m] (§6.5.2, step 3).
 
     A root search (Brent) on the point-load model replaces reading Fig. 6-23.
+
+    Parameters
+    ----------
+    target : target static deflection [m]
+    bedding_modulus : subgrade bedding modulus [N/m^3]
+    load : point load [N]
+    template : ballasted section giving every property but the pad stiffness and the
+        bedding modulus; None: the defaults of :class:`BallastedSection`, 65 kN/mm pads
+    bracket : lowest and highest pad stiffness searched [N/m]
 
     Raises
     ------
@@ -153,8 +183,20 @@ def design_pads(
 ) -> PadDesign:
     """Pad stiffness of each of n subsections for a uniform deflection change (§6.5.2).
 
-    ``bedding_modulus`` lists the subgrade bedding modulus of each subsection from the
-    ballasted side (one value for all, or n values).
+    Parameters
+    ----------
+    n : number of subsections [-]
+    bedding_modulus : subgrade bedding modulus of each subsection from the ballasted
+        side, one value for all or n values [N/m^3]
+    s_ballasted, s_ballastless : static deflections of the two track forms [m]
+    load : point load [N]
+    template : ballasted section giving every property but the pad stiffness and the
+        bedding modulus; None: the defaults of :class:`BallastedSection`, 65 kN/mm pads
+
+    Notes
+    -----
+    The target deflections are those of eq. (17), see :func:`eq17_target_deflections`;
+    each pad stiffness comes from :func:`pad_stiffness_for_deflection`.
     """
     k = np.broadcast_to(np.asarray(bedding_modulus, float), (n,)).copy()
     if np.any(k <= 0):
@@ -170,9 +212,21 @@ def pad_deflection_curves(
     load: float = 95.6e3,
     template: BallastedSection | None = None,
 ) -> np.ndarray:
-    """Static deflection [m] for each bedding modulus (rows) and pad stiffness (cols).
+    """Static deflection for each bedding modulus (rows) and pad stiffness (cols).
 
     The curves of Fig. 6-23.
+
+    Parameters
+    ----------
+    pads : rail pad stiffnesses [N/m]
+    bedding_moduli : subgrade bedding moduli [N/m^3]
+    load : point load [N]
+    template : ballasted section giving every property but the pad stiffness and the
+        bedding modulus; None: the defaults of :class:`BallastedSection`, 65 kN/mm pads
+
+    Returns
+    -------
+    deflection : static deflection, shape (len(bedding_moduli), len(pads)) [m]
     """
     return np.array(
         [[point_load_deflection(p, b, load, template) for p in pads] for b in bedding_moduli]

@@ -57,7 +57,17 @@ def _loc(loc: tuple) -> str:
 
 
 def format_validation_error(exc: ValidationError, origin: str) -> str:
-    """One line per problem: ``field: message``."""
+    """A pydantic validation error as one line per problem: ``field: message``.
+
+    Parameters
+    ----------
+    exc : the validation error
+    origin : where the input came from, for the first line (a file, a catalogue entry)
+
+    Returns
+    -------
+    message : a header line, then one indented line per problem
+    """
     lines = [f"invalid input in {origin}:"]
     for e in exc.errors():
         msg = e["msg"].removeprefix("Value error, ")
@@ -71,7 +81,21 @@ def format_validation_error(exc: ValidationError, origin: str) -> str:
 
 
 def read_toml(path: str | Path) -> dict:
-    """Read a TOML file; InputError for a missing or malformed file."""
+    """Read a TOML file.
+
+    Parameters
+    ----------
+    path : the file
+
+    Returns
+    -------
+    table : the file's content as a plain dict
+
+    Raises
+    ------
+    InputError
+        For a missing or malformed file.
+    """
     p = Path(path)
     if not p.is_file():
         raise InputError(f"{p}: no such file")
@@ -109,7 +133,22 @@ def _resolve_references(data: dict) -> dict:
 
 
 def design_from_dict(data: dict, origin: str = "design") -> Design:
-    """Validate a design given as a dict (catalogue references allowed)."""
+    """Validate a design given as a dict (catalogue references allowed).
+
+    The design is validated field by field and then laid out, so that a design that
+    cannot be built is refused here.
+
+    Parameters
+    ----------
+    data : the design's fields; ``rail`` and the components' ``rail`` and
+        ``fastening`` may be catalogue names
+    origin : where the input came from, for the messages
+
+    Raises
+    ------
+    InputError
+        Naming the field, for a design that is invalid or cannot be laid out.
+    """
     if not isinstance(data, dict):
         raise InputError(f"{origin}: expected a table of design fields")
     try:
@@ -126,7 +165,18 @@ def design_from_dict(data: dict, origin: str = "design") -> Design:
 
 
 def vehicle_from_dict(data: dict, origin: str = "vehicle") -> Vehicle:
-    """Validate a vehicle given as a dict."""
+    """Validate a vehicle given as a dict.
+
+    Parameters
+    ----------
+    data : the vehicle's fields
+    origin : where the input came from, for the messages
+
+    Raises
+    ------
+    InputError
+        Naming the field, for an invalid vehicle.
+    """
     try:
         return Vehicle(**data)
     except ValidationError as exc:
@@ -136,7 +186,23 @@ def vehicle_from_dict(data: dict, origin: str = "vehicle") -> Vehicle:
 
 
 def read_source(kind: str, source: str | Path) -> tuple[dict, str]:
-    """A catalogue entry by name, or a TOML file by path: (table, where it came from)."""
+    """A catalogue entry by name, or a TOML file by path.
+
+    Parameters
+    ----------
+    kind : catalogue kind, e.g. ``"designs"`` or ``"vehicles"``
+    source : an entry's name, or a path (taken as a file when it ends in ``.toml``
+        or exists)
+
+    Returns
+    -------
+    table, origin : the entry as a plain dict, and where it came from (for messages)
+
+    Raises
+    ------
+    InputError
+        When the source is neither a catalogue entry nor a readable TOML file.
+    """
     p = Path(source)
     if p.suffix == ".toml" or p.exists():
         return read_toml(p), str(p)
@@ -147,12 +213,32 @@ def read_source(kind: str, source: str | Path) -> tuple[dict, str]:
 
 
 def load_design(source: str | Path) -> Design:
-    """A design from the catalogue by name, or from a TOML file."""
+    """A design from the catalogue by name, or from a TOML file.
+
+    Parameters
+    ----------
+    source : a catalogue design's name, or a path to a TOML file
+
+    Raises
+    ------
+    InputError
+        Naming the field, for a missing or invalid design.
+    """
     return design_from_dict(*read_source("designs", source))
 
 
 def load_vehicle(source: str | Path) -> Vehicle:
-    """A vehicle from the catalogue by name, or from a TOML file."""
+    """A vehicle from the catalogue by name, or from a TOML file.
+
+    Parameters
+    ----------
+    source : a catalogue vehicle's name, or a path to a TOML file
+
+    Raises
+    ------
+    InputError
+        Naming the field, for a missing or invalid vehicle.
+    """
     return vehicle_from_dict(*read_source("vehicles", source))
 
 
@@ -167,5 +253,15 @@ def _order(obj):
 
 
 def design_to_dict(design: Design) -> dict:
-    """The full design as plain data, every quantity a string with its unit."""
+    """The full design as plain data, every quantity a string with its unit.
+
+    Parameters
+    ----------
+    design : the design
+
+    Returns
+    -------
+    table : nested dicts and lists, ``type`` and ``name`` first in each table and
+        fields that are None left out
+    """
     return _order(TypeAdapter(Design).dump_python(design, mode="json"))

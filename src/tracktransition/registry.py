@@ -46,7 +46,22 @@ class Registry(Generic[T]):
         self._listeners: list[Callable[[], None]] = []
 
     def register(self, entry: T | None = None, *, name: str | None = None):
-        """Register ``entry`` under ``name`` (or its own key); usable as a decorator."""
+        """Register ``entry`` under ``name`` (or its own key); usable as a decorator.
+
+        Parameters
+        ----------
+        entry : the object to register; None: return a decorator that registers
+        name : the name; None: the registry's ``key`` of the entry
+
+        Returns
+        -------
+        entry : the entry (or, with ``entry`` None, the decorator)
+
+        Raises
+        ------
+        ValueError
+            When the entry ends up without a name.
+        """
 
         def add(obj: T) -> T:
             n = name if name is not None else (self._key(obj) if self._key else None)
@@ -60,11 +75,26 @@ class Registry(Generic[T]):
         return add if entry is None else add(entry)
 
     def on_change(self, listener: Callable[[], None]) -> None:
-        """Call ``listener`` after every registration."""
+        """Call ``listener`` after every registration.
+
+        Parameters
+        ----------
+        listener : called without arguments
+        """
         self._listeners.append(listener)
 
     def get(self, name: str) -> T:
-        """The entry called ``name``; :class:`RegistryError` naming the known ones."""
+        """The entry called ``name``.
+
+        Parameters
+        ----------
+        name : the entry's name
+
+        Raises
+        ------
+        RegistryError
+            For an unknown name; the message lists the known ones.
+        """
         try:
             return self._entries[name]
         except (KeyError, TypeError):
@@ -77,6 +107,7 @@ class Registry(Generic[T]):
         return list(self._entries)
 
     def items(self) -> list[tuple[str, T]]:
+        """The (name, entry) pairs, in registration order."""
         return list(self._entries.items())
 
     def __contains__(self, name: object) -> bool:

@@ -83,7 +83,25 @@ def _key_figures(folder: Path) -> tuple[str, list[str]]:
 
 
 def write_report(folder: Path, out: Path | None = None) -> Path:
-    """report.html in ``folder`` (or ``out``) from what the folder holds."""
+    """Write report.html in ``folder`` (or ``out``) from what the folder holds.
+
+    The key figures (summary.json of a run, summary.csv of a study), the design, the
+    figures and the comparison with the dissertation, all inlined.
+
+    Parameters
+    ----------
+    folder : a result folder (a run, a long-term run or a study)
+    out : the HTML file; None: ``folder/report.html``
+
+    Returns
+    -------
+    path : the file written
+
+    Raises
+    ------
+    InputError
+        For a missing folder, or one with neither summary.json nor summary.csv.
+    """
     folder = Path(folder)
     if not folder.is_dir():
         raise InputError(f"{folder}: no such folder")

@@ -54,6 +54,11 @@ class QuantitySpec:
 def to_si(value: Any, si_unit: str) -> float:
     """Convert a number (SI) or a string with a unit to a float in ``si_unit``.
 
+    Parameters
+    ----------
+    value : a number (taken as SI) or a string with a unit, e.g. ``"65 kN/mm"``
+    si_unit : the SI unit of the result, e.g. ``"N/m"``
+
     Raises
     ------
     ValueError
@@ -93,7 +98,14 @@ def to_si(value: Any, si_unit: str) -> float:
 def speed_from(value: Any) -> float:
     """A speed [m/s]: a bare number is km/h (railway usage), else a quantity ('83.3 m/s').
 
-    ValueError when it is not a positive speed.
+    Parameters
+    ----------
+    value : a number or numeric string [km/h], or a string with a unit
+
+    Raises
+    ------
+    ValueError
+        When it is not a positive speed.
     """
     try:
         v = float(value) / 3.6 if not isinstance(value, bool) else None
@@ -110,8 +122,19 @@ def speed_from(value: Any) -> float:
 
 
 def traffic_axles_from(value) -> float:
-    """Traffic [axle loads]: a bare number is axle loads, else a mass ('80 MGT') at
-    :data:`AXLE_LOAD_TONNES` per axle. ValueError when it is not positive."""
+    """Traffic [axle loads]: a bare number is axle loads, else a mass ('80 MGT').
+
+    A mass counts :data:`AXLE_LOAD_TONNES` per axle.
+
+    Parameters
+    ----------
+    value : a number or numeric string [axle loads], or a mass with a unit
+
+    Raises
+    ------
+    ValueError
+        When it is not positive.
+    """
     try:
         n = float(value) if not isinstance(value, bool) else None
     except (TypeError, ValueError):
@@ -124,12 +147,29 @@ def traffic_axles_from(value) -> float:
 
 
 def format_quantity(value: float, spec: QuantitySpec) -> str:
-    """Write an SI value in the field's display unit, e.g. ``"65 kN/mm"``."""
+    """Write an SI value in the field's display unit, e.g. ``"65 kN/mm"``.
+
+    Parameters
+    ----------
+    value : the value in SI units
+    spec : the field's SI and display units
+    """
     return f"{value / spec.scale():.12g} {spec.display_unit}"
 
 
 def Quantity(si_unit: str, display_unit: str | None = None):
-    """Annotation for a float field given in SI or as a string with a unit."""
+    """Annotation for a float field given in SI or as a string with a unit.
+
+    Parameters
+    ----------
+    si_unit : the SI unit the value is stored in, e.g. ``"N/m"``
+    display_unit : the unit it is written in (JSON, TOML); None: ``si_unit``
+
+    Returns
+    -------
+    annotation : ``Annotated[float, ...]`` that converts on validation and writes the
+        display unit on JSON serialisation
+    """
     spec = QuantitySpec(si_unit, display_unit or si_unit)
     return Annotated[
         float,
@@ -140,7 +180,16 @@ def Quantity(si_unit: str, display_unit: str | None = None):
 
 
 def quantity_spec(metadata: tuple | list) -> QuantitySpec | None:
-    """The :class:`QuantitySpec` among a field's metadata, if any."""
+    """The :class:`QuantitySpec` among a field's metadata, if any.
+
+    Parameters
+    ----------
+    metadata : the field's annotation metadata
+
+    Returns
+    -------
+    spec : the first :class:`QuantitySpec`, or None
+    """
     for m in metadata:
         if isinstance(m, QuantitySpec):
             return m

@@ -60,6 +60,7 @@ class Check:
 
     @property
     def ok(self) -> bool | None:
+        """Whether the check passes; None when it has no tolerance (shown only)."""
         if self.tolerance is None:
             return None
         if self.mode == "below":
@@ -240,10 +241,20 @@ def noted_deviations() -> list[Check]:
 
 
 def implied_usp_factor(design_name: str, seat: int, aim: float) -> float:
-    """Factor on every USP stiffness of a design that gives deflection ``aim`` [m] at a seat.
+    """Factor on every USP stiffness of a design that gives deflection ``aim`` at a seat.
 
     Shows how far the USP model of the dissertation must have differed from
     bedding modulus x half-sleeper area for its Table 6-8 pads to meet their aim.
+
+    Parameters
+    ----------
+    design_name : a catalogue design with under-sleeper pads
+    seat : the array index of the seat is looked up from this seat number [-]
+    aim : the static deflection aimed at [m]
+
+    Returns
+    -------
+    factor : the factor on the USP bedding moduli, searched in 1..1000 [-]
     """
     design = load_design(design_name)
 
@@ -299,10 +310,21 @@ def _df(r) -> float:
 
 
 def algorithm_agreement(design_name: str = "step-20-200", modal: bool = False) -> float:
-    """Largest difference of the wheel-rail force histories of algorithms 1 and 2,
-    over all wheels along the track, relative to the static wheel load [-].
+    """Largest difference of the wheel-rail force histories of algorithms 1 and 2.
 
-    ``modal``: algorithm 1 with the rail by its modes up to 1000 Hz (§3.3)."""
+    Over all wheels along the track, relative to the static wheel load [-]; the
+    §3.3 comparison run at 180 km/h.
+
+    Parameters
+    ----------
+    design_name : a catalogue design of the §3.3 comparison
+    modal : algorithm 1 with the rail by its modes up to 1000 Hz (§3.3)
+
+    Notes
+    -----
+    Algorithm 1 is the method of Zhai, algorithm 2 Newmark-beta with iteration, as the
+    dissertation names them in §3.3.
+    """
     a = _pass(design_name, "SIMPACK-coach", 180.0, "B", "newmark")
     b = _pass(design_name, "SIMPACK-coach", 180.0, "B", "zhai", modes=1000.0 if modal else None)
     worst = 0.0

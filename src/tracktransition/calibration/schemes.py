@@ -73,7 +73,17 @@ class SchemeResult:
 
 
 def difference_matrix(pairs: np.ndarray, q: int) -> np.ndarray:
-    """D with (D x)_p = x_j - x_i for each pair (i, j) [-], shape (p, q)."""
+    """Difference matrix D with (D x)_p = x_j - x_i for each pair (i, j) [-].
+
+    Parameters
+    ----------
+    pairs : (p, 2) index pairs (i, j) into x
+    q : number of parameters (length of x)
+
+    Returns
+    -------
+    d : (p, q) array of -1, 0 and 1 [-]
+    """
     d = np.zeros((len(pairs), q))
     if len(pairs):
         d[np.arange(len(pairs)), pairs[:, 0]] = -1.0
@@ -119,6 +129,11 @@ def fixed_point(p: Problem, preconditioner: str = "newton") -> SchemeResult:
       this is the per-seat form k_i <- k_i (s_i / s_tar,i)^(1 / S_i) of eq. (8).
       It converges too (below) but linearly, slowly where a seat is weakly
       determined (hundreds of evaluations at a hanging sleeper).
+
+    Parameters
+    ----------
+    p : the model, the measurements and the settings
+    preconditioner : ``"newton"`` or ``"row-sum"``, the matrix P above
 
     Notes
     -----
@@ -231,6 +246,11 @@ def regularised_least_squares(p: Problem) -> SchemeResult:
     :func:`~tracktransition.calibration.forward.moving_load_deflection`. With noise
     of standard deviation sigma, lambda = (sigma / 1 mm)^2 / tau^2 for neighbouring
     log-moduli expected to differ by about tau.
+
+    Parameters
+    ----------
+    p : the model, the measurements and the settings (``regularization`` is lambda,
+        ``pair_weights`` are w_p)
     """
     d = difference_matrix(p.pairs, len(p.x0)) * np.sqrt(p.regularization * p.pair_weights)[:, None]
     memo: dict = {}

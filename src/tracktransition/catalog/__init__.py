@@ -31,12 +31,32 @@ def _folder(kind: str):
 
 
 def names(kind: str) -> list[str]:
-    """Names of the entries of one kind, sorted."""
+    """Names of the entries of one kind, sorted.
+
+    Parameters
+    ----------
+    kind : catalogue kind, one of :data:`KINDS`
+
+    Returns
+    -------
+    names : the entry names (file names without ``.toml``)
+    """
     return sorted(p.name[:-5] for p in _folder(kind).iterdir() if p.name.endswith(".toml"))
 
 
 def text(kind: str, name: str) -> str:
-    """The TOML text of an entry; KeyError naming the known entries if absent."""
+    """The TOML text of a catalogue entry.
+
+    Parameters
+    ----------
+    kind : catalogue kind, one of :data:`KINDS`
+    name : entry name (the file name without ``.toml``)
+
+    Raises
+    ------
+    KeyError
+        If there is no such entry; the message names the known entries.
+    """
     f = _folder(kind) / f"{name}.toml"
     if not f.is_file():
         raise KeyError(f"unknown {ENTRY[kind]} {name!r}; known: {', '.join(names(kind))}")
@@ -44,5 +64,11 @@ def text(kind: str, name: str) -> str:
 
 
 def read(kind: str, name: str) -> dict:
-    """An entry as a plain dict."""
+    """A catalogue entry as a plain dict.
+
+    Parameters
+    ----------
+    kind : catalogue kind, one of :data:`KINDS`
+    name : entry name (the file name without ``.toml``)
+    """
     return tomllib.loads(text(kind, name))

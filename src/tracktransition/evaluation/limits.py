@@ -27,11 +27,15 @@ SR_THRESHOLD_NAMES = ("SR_A", "SR_100", "SR_lim")
 
 
 def din_minimum_transition_length(speed: float) -> float:
-    """Minimal length of a transition section L = 0.5 V [m], eq. (1), DIN EN 16432-2.
+    """Minimal length of a transition section L = 0.5 V [m], DIN EN 16432-2.
 
     Parameters
     ----------
     speed : maximal line speed V [m/s]
+
+    Notes
+    -----
+    Eq. (1) of the dissertation.
     """
     if not speed > 0:
         raise ValueError("speed: must be positive")
@@ -51,7 +55,15 @@ def _table_6_3() -> tuple:
 
 
 def sr_thresholds(line_speed: float) -> dict[str, float]:
-    """SR_A, SR_100, SR_lim of Table 6-3 (Ril 821.2001) for a line speed [m/s]; [m].
+    """SR thresholds SR_A, SR_100, SR_lim of Table 6-3 (Ril 821.2001) for a line speed.
+
+    Parameters
+    ----------
+    line_speed : line speed [m/s]
+
+    Returns
+    -------
+    thresholds : ``{"SR_A": ..., "SR_100": ..., "SR_lim": ...}`` [m]
 
     Notes
     -----

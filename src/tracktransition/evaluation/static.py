@@ -31,7 +31,9 @@ def static_summary(
     result: StiffnessResult,
     limit: float = DIN_EN_16432_2_MAX_DEFLECTION_DIFFERENCE,
 ) -> StaticSummary:
-    """Deflection and stiffness at the middle seat of each section, the largest
+    """Key figures of the static analysis per section, with the DIN EN 16432-2 check.
+
+    Deflection and stiffness at the middle seat of each section, the largest
     deflection difference of adjacent sections against DIN EN 16432-2, and the gaps
     under self-weight.
 
@@ -41,6 +43,10 @@ def static_summary(
     system : assembled track
     result : the stiffness analysis (eq. 15) of it
     limit : largest adjacent-section deflection difference allowed [m]
+
+    Notes
+    -----
+    §5.3; the track stiffness is that of eq. (15).
     """
     lay = system.layout
     mids = _middle_seats(system, result)

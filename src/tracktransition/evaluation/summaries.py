@@ -46,7 +46,18 @@ UNIT_SUFFIX = {
 
 
 def figure(unit: str = "", description: str = "", default: Any = MISSING):
-    """A summary field with its unit ("" for none) and a one-line description."""
+    """A summary field with its unit ("" for none) and a one-line description.
+
+    Parameters
+    ----------
+    unit : the unit the value is reported in, e.g. "mm" or "%" ("" for none)
+    description : one line saying what the figure is
+    default : the field's default; none by default (a required field)
+
+    Returns
+    -------
+    field : a dataclass field carrying ``unit`` and ``description`` in its metadata
+    """
     meta = {"unit": unit, "description": description}
     if default is MISSING:
         return field(metadata=meta)
@@ -74,7 +85,18 @@ class Summary:
 
 
 def describe(cls: type[Summary], name: str) -> tuple[str, str]:
-    """(unit, description) of a field; KeyError when the summary has no such field."""
+    """(unit, description) of a field of a summary.
+
+    Parameters
+    ----------
+    cls : the summary class
+    name : the field's name
+
+    Raises
+    ------
+    KeyError
+        When the summary has no such field.
+    """
     for f in fields(cls):
         if f.name == name:
             return f.metadata.get("unit", ""), f.metadata.get("description", "")
@@ -82,7 +104,19 @@ def describe(cls: type[Summary], name: str) -> tuple[str, str]:
 
 
 def select(classes: tuple[type[Summary], ...], *names: str) -> tuple[str, ...]:
-    """The given field names, each checked to exist in one of ``classes``."""
+    """The given field names, each checked to exist in one of ``classes``.
+
+    Parameters
+    ----------
+    classes : the summary classes
+    *names
+        Field names.
+
+    Raises
+    ------
+    KeyError
+        Naming the fields that none of ``classes`` has.
+    """
     known = {f.name for c in classes for f in fields(c)}
     bad = [n for n in names if n not in known]
     if bad:

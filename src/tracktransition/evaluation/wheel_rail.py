@@ -17,13 +17,17 @@ def dynamic_factor_percent(force: np.ndarray, static_wheel_load: float) -> float
     Parameters
     ----------
     force : wheel-rail forces [N]
-    static_wheel_load : [N]
+    static_wheel_load : static wheel load [N]
     """
     return float(100 * (np.max(force) / static_wheel_load - 1))
 
 
 def pass_summary(r: PassResult) -> PassSummary:
     """Key figures of a run over the forces where a wheel is on the design track.
+
+    Parameters
+    ----------
+    r : the histories of one train run
 
     Notes
     -----

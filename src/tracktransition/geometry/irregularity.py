@@ -274,7 +274,7 @@ def generate(
 
     Returns
     -------
-    x : positions [m], shape (n,)
+    x : positions along the track [m], shape (n,)
     eta : irregularity [m], downwards positive, shape (n,); its ensemble variance is
         ``amplitude_scale**2 * band_variance(name_or_callable, wavelength_min,
         wavelength_max)`` at every x.
@@ -331,7 +331,7 @@ def periodogram(x, eta, segment_length: float | None = None) -> tuple[np.ndarray
     Parameters
     ----------
     x : equally spaced positions [m], shape (n,)
-    eta : profile [m], shape (n,)
+    eta : the profile [m], shape (n,)
     segment_length : Welch segment length [m]; None takes the whole profile (a single
         Hann-windowed periodogram). Shorter segments average more and resolve less
         (resolution 2 pi / segment_length [rad/m]).

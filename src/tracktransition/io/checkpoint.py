@@ -19,7 +19,12 @@ __all__ = ["NpzCheckpoint"]
 
 
 class NpzCheckpoint:
-    """A checkpoint kept in one ``.npz`` file (no pickles)."""
+    """A checkpoint kept in one ``.npz`` file (no pickles).
+
+    Parameters
+    ----------
+    path : the ``.npz`` file (missing parent folders are created on saving)
+    """
 
     def __init__(self, path: str | Path):
         self.path = Path(path)
@@ -28,9 +33,16 @@ class NpzCheckpoint:
         return str(self.path)
 
     def exists(self) -> bool:
+        """Whether the checkpoint file exists."""
         return self.path.exists()
 
     def save(self, cp: Checkpoint) -> None:
+        """Write a checkpoint, replacing the file atomically.
+
+        Parameters
+        ----------
+        cp : the state of the long-term run after a re-evaluation
+        """
         self.path.parent.mkdir(parents=True, exist_ok=True)
         arrays = {f"law_{k}": np.asarray(v) for k, v in cp.law_state.items()}
         arrays |= {f"history_{k}": np.asarray(cp.history[k], float) for k in HISTORY}
@@ -48,6 +60,13 @@ class NpzCheckpoint:
         os.replace(tmp, self.path)
 
     def load(self) -> Checkpoint | None:
+        """The stored checkpoint, or None when there is no file.
+
+        Raises
+        ------
+        CheckpointError
+            For a truncated or foreign file.
+        """
         if not self.path.exists():
             return None
         try:

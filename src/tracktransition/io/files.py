@@ -11,7 +11,17 @@ __all__ = ["design_to_toml"]
 
 
 def design_to_toml(design: Design) -> str:
-    """The full design as TOML, every quantity written with its unit."""
+    """The full design as TOML, every quantity written with its unit.
+
+    Parameters
+    ----------
+    design : the design
+
+    Returns
+    -------
+    text : the TOML text (``components`` and ``settlement`` only where the design has
+        them)
+    """
     data = design_to_dict(design)
     top = {k: data[k] for k in ("name", "description", "boundary_seats", "gravity", "rail")}
     top["sections"] = data["sections"]

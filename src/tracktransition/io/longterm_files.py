@@ -18,6 +18,18 @@ __all__ = ["write_longterm_results"]
 
 
 def longterm_dataset(res: LongTermResult, design: Design):
+    """The long-term histories and profiles as an xarray Dataset (SI units).
+
+    Parameters
+    ----------
+    res : the result of the long-term loop
+    design : the design it ran on (kept as TOML in the attributes)
+
+    Returns
+    -------
+    dataset : scalars along ``reevaluation``, profiles along ``reevaluation`` and
+        ``seat``; units in the variables' attributes
+    """
     import xarray as xr
 
     r = np.arange(len(res.traffic))
@@ -62,6 +74,18 @@ def longterm_dataset(res: LongTermResult, design: Design):
 
 
 def write_longterm_results(out: Path, res: LongTermResult, design: Design) -> dict:
+    """Write longterm.nc, summary.json and design.toml into ``out``.
+
+    Parameters
+    ----------
+    out : output folder (created if missing)
+    res : the result of the long-term loop
+    design : the design it ran on
+
+    Returns
+    -------
+    summary : the summary as written to summary.json
+    """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     tmp = out / ".longterm.nc.part"

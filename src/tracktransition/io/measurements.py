@@ -3,7 +3,7 @@
 Input: one row per rail seat, a column ``seat`` (seat number, 1 = first seat of the
 design) or ``x_m`` (position [m] from the first seat), and ``deflection_mm``, the
 static rail deflection with the wheel over that seat [mm]. Lines starting with
-``#`` are comments. Every problem is an :class:`~tracktransition.io.files.InputError`
+``#`` are comments. Every problem is an :class:`~tracktransition.errors.InputError`
 that names the file and, for a bad value, its line.
 """
 
@@ -119,6 +119,15 @@ def write_calibration_csv(path: str | Path, result: CalibrationResult) -> Path:
     Columns: ``seat, x_m, bedding_modulus_N_per_mm3, measured_mm, computed_mm,
     hanging_suspected`` (bedding modulus empty where the seat has none: a lumped
     spring support).
+
+    Parameters
+    ----------
+    path : the CSV file
+    result : the calibration
+
+    Returns
+    -------
+    path : the file written
     """
     p = Path(path)
     with p.open("w", newline="", encoding="utf-8") as f:

@@ -18,7 +18,19 @@ __all__ = ["pass_dataset", "write_pass_results"]
 
 
 def pass_dataset(result: PassResult, design: Design, summary: PassSummary):
-    """The histories of a run as an xarray Dataset (SI units in the attributes)."""
+    """The histories of a run as an xarray Dataset (SI units in the attributes).
+
+    Parameters
+    ----------
+    result : the histories of the train run
+    design : the design it ran on (kept as TOML in the attributes)
+    summary : its key figures (kept as JSON in the attributes)
+
+    Returns
+    -------
+    dataset : histories along ``time`` and ``wheelset`` or ``monitor_seat``, peak
+        forces along ``seat``
+    """
     import xarray as xr
 
     wheel = np.arange(1, result.force.shape[1] + 1)
@@ -94,7 +106,19 @@ def pass_dataset(result: PassResult, design: Design, summary: PassSummary):
 
 
 def write_pass_results(out: Path, result: PassResult, design: Design, summary: PassSummary) -> dict:
-    """Write pass.nc, summary.json and design.toml; return the summary as written."""
+    """Write pass.nc, summary.json and design.toml into ``out``.
+
+    Parameters
+    ----------
+    out : output folder (created if missing)
+    result : the histories of the train run
+    design : the design it ran on
+    summary : its key figures
+
+    Returns
+    -------
+    summary : the summary as written to summary.json
+    """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     ds = pass_dataset(result, design, summary)

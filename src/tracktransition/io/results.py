@@ -35,7 +35,17 @@ STATIC_COLUMNS = ("seat", "x_m", "section", "deflection_mm", "track_stiffness_kN
 
 
 def write_summary_json(path: Path, summary: Summary | dict) -> dict:
-    """summary.json: the key figures and the package version; returns the dict."""
+    """Write summary.json: the key figures and the package version.
+
+    Parameters
+    ----------
+    path : the JSON file
+    summary : the key figures, as a summary object or a dict
+
+    Returns
+    -------
+    data : the dict as written
+    """
     data = (summary.to_dict() if isinstance(summary, Summary) else dict(summary)) | {
         "tracktransition_version": __version__
     }
@@ -44,7 +54,14 @@ def write_summary_json(path: Path, summary: Summary | dict) -> dict:
 
 
 def write_csv(path: Path, header, rows) -> None:
-    """A CSV table (floats written with 6 significant digits)."""
+    """Write a CSV table (floats written with 6 significant digits).
+
+    Parameters
+    ----------
+    path : the CSV file
+    header : column names
+    rows : rows of values, in the order of ``header``
+    """
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(header)
@@ -54,7 +71,18 @@ def write_csv(path: Path, header, rows) -> None:
 
 
 def static_rows(system: TrackSystem, result: StiffnessResult) -> list[dict]:
-    """One row per loaded seat: seat, x, section, deflection, stiffness, gap."""
+    """One row per loaded seat: seat, x, section, deflection, stiffness, gap.
+
+    Parameters
+    ----------
+    system : the assembled track
+    result : the static track stiffness
+
+    Returns
+    -------
+    rows : dicts keyed by :data:`STATIC_COLUMNS` (deflection and gap in mm, stiffness
+        in kN/mm, x in m)
+    """
     lay = system.layout
     rows = []
     for j, i in enumerate(result.seats):
@@ -74,7 +102,20 @@ def static_rows(system: TrackSystem, result: StiffnessResult) -> list[dict]:
 def write_static_results(
     out: Path, design: Design, system: TrackSystem, result: StiffnessResult, summary: Summary
 ) -> dict:
-    """Write static.csv, summary.json and design.toml into ``out``; return the summary."""
+    """Write static.csv, summary.json and design.toml into ``out``.
+
+    Parameters
+    ----------
+    out : output folder
+    design : the design analysed
+    system : its assembled track
+    result : the static track stiffness
+    summary : its key figures
+
+    Returns
+    -------
+    summary : the summary as written to summary.json
+    """
     out = Path(out)
     rows = static_rows(system, result)
     buf = io.StringIO()
@@ -91,9 +132,24 @@ def write_static_results(
 
 
 def read_settlement_csv(path: Path, system: TrackSystem) -> np.ndarray:
-    """Ballast settlement per seat from a CSV with columns ``seat, settlement_mm`` [m].
+    """Ballast settlement per seat from a CSV with columns ``seat, settlement_mm``.
 
     Seats not listed have no settlement.
+
+    Parameters
+    ----------
+    path : the CSV file (settlement in mm)
+    system : the assembled track the seat numbers refer to
+
+    Returns
+    -------
+    settlement : per seat of the track, boundary seats included [m]
+
+    Raises
+    ------
+    InputError
+        For a missing file or column, a value that is not a number, or a seat that is
+        not on the track (with its line).
     """
     path = Path(path)
     if not path.is_file():
@@ -127,7 +183,21 @@ def read_settlement_csv(path: Path, system: TrackSystem) -> np.ndarray:
 def read_profile_csv(path: Path, value_column: str = "eta_mm") -> tuple[np.ndarray, np.ndarray]:
     """A longitudinal profile from a CSV with columns ``x_m`` and ``value_column`` (mm).
 
-    Returns (x [m], value [m]); positions must increase strictly.
+    Parameters
+    ----------
+    path : the CSV file
+    value_column : name of the column of values [mm]
+
+    Returns
+    -------
+    x : positions, strictly increasing [m]
+    value : the values [m]
+
+    Raises
+    ------
+    InputError
+        For a missing file or column, a value that is not a finite number, fewer than
+        two rows, or positions that do not increase strictly.
     """
     path = Path(path)
     if not path.is_file():
@@ -158,7 +228,15 @@ def read_profile_csv(path: Path, value_column: str = "eta_mm") -> tuple[np.ndarr
 
 
 def static_dataset(system: TrackSystem, result: StiffnessResult, design: Design, summary: Summary):
-    """The static analysis as an xarray Dataset along ``seat`` (SI units)."""
+    """The static analysis as an xarray Dataset along ``seat`` (SI units).
+
+    Parameters
+    ----------
+    system : the assembled track
+    result : the static track stiffness
+    design : the design analysed (kept as TOML in the attributes)
+    summary : its key figures (kept as JSON in the attributes)
+    """
     import xarray as xr  # heavy: imported when a dataset is made
 
     lay = system.layout

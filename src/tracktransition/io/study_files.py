@@ -16,7 +16,19 @@ __all__ = ["gather"]
 
 
 def gather(records: list[dict], out: Path, study: dict | None = None):
-    """study.nc (xarray along ``case``) and summary.csv from the records."""
+    """Write study.nc (xarray along ``case``) and summary.csv from the records.
+
+    Parameters
+    ----------
+    records : one record per case, as :func:`tracktransition.studies.runner.run_study`
+        returns them
+    out : output folder
+    study : the study table, kept as JSON in the attributes
+
+    Returns
+    -------
+    dataset : the key figures (and long-term histories) along ``case``
+    """
     import xarray as xr  # heavy: imported when a study is gathered
 
     out = Path(out)

@@ -14,8 +14,20 @@ __all__ = ["write_pad_design", "write_pad_curves", "write_settlement_curves"]
 
 
 def write_pad_design(path: Path, res: PadDesign) -> Path:
-    """pad_design.csv: per subsection from the ballasted side, eq. (17) target, bedding
-    modulus and pad stiffness."""
+    """Write pad_design.csv: the rail-seat stiffness design, one row per subsection.
+
+    Subsections from the ballasted side, each with its eq. (17) target deflection,
+    bedding modulus and pad stiffness.
+
+    Parameters
+    ----------
+    path : the CSV file
+    res : the rail-seat stiffness design
+
+    Returns
+    -------
+    path : the file written
+    """
     write_csv(
         path,
         (
@@ -37,7 +49,19 @@ def write_pad_design(path: Path, res: PadDesign) -> Path:
 def write_pad_curves(
     path: Path, pads: np.ndarray, bedding: list[float], deflection: np.ndarray
 ) -> Path:
-    """pad_curves.csv: static deflection per bedding modulus and pad stiffness (Fig. 6-23)."""
+    """Write pad_curves.csv: deflection per bedding modulus and pad stiffness (Fig. 6-23).
+
+    Parameters
+    ----------
+    path : the CSV file
+    pads : rail pad stiffnesses [N/m]
+    bedding : subgrade bedding moduli [N/m^3]
+    deflection : static deflection per bedding modulus (rows) and pad (cols) [m]
+
+    Returns
+    -------
+    path : the file written
+    """
     write_csv(
         path,
         ("bedding_modulus_N_per_mm3", "pad_stiffness_kN_per_mm", "deflection_mm"),
@@ -51,7 +75,18 @@ def write_pad_curves(
 
 
 def write_settlement_curves(path: Path, curves: dict) -> Path:
-    """settlement_laws.csv: cycles, then the settlement of each law [mm]."""
+    """Write settlement_laws.csv: cycles, then the settlement of each law [mm].
+
+    Parameters
+    ----------
+    path : the CSV file
+    curves : ``"cycles"`` and one settlement curve [m] per law, as
+        :func:`~tracktransition.settlement.laws.load_path_curves` returns them
+
+    Returns
+    -------
+    path : the file written
+    """
     keys = [k for k in curves if k != "cycles"]
     rows = [
         [f"{curves['cycles'][i]:.0f}"] + [float(curves[k][i] * 1e3) for k in keys]

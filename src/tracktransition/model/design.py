@@ -272,8 +272,14 @@ class Section:
         return int(round(self.length / self.seat_spacing))
 
     def apply(self, seats, mask) -> None:
-        """Set the properties of the seats ``mask`` of a
-        :class:`~tracktransition.track.layout.SeatEditor`."""
+        """Set the properties of the seats ``mask`` of a SeatEditor.
+
+        Parameters
+        ----------
+        seats : the per-seat arrays of the design being resolved
+            (:class:`~tracktransition.track.layout.SeatEditor`)
+        mask : True at the rail seats of this section (boolean, one per seat)
+        """
         raise NotImplementedError(f"{type(self).__name__}: a section type defines apply()")
 
 
@@ -293,7 +299,14 @@ class Component:
     requires_seats = True
 
     def apply(self, seats, mask) -> None:
-        """Change the seats ``mask`` of a :class:`~tracktransition.track.layout.SeatEditor`."""
+        """Change the seats ``mask`` of a :class:`~tracktransition.track.layout.SeatEditor`.
+
+        Parameters
+        ----------
+        seats : the per-seat arrays of the design being resolved
+            (:class:`~tracktransition.track.layout.SeatEditor`)
+        mask : True at the design's rail seats in (start, end] (boolean, one per seat)
+        """
         raise NotImplementedError(f"{type(self).__name__}: a component type defines apply()")
 
 
@@ -370,8 +383,19 @@ for _registry in (SECTIONS, COMPONENTS, SETTLEMENT_LAWS):
 
 
 def fingerprint(obj) -> str:
-    """Canonical JSON of an input object (a design, a vehicle, options): the text that
-    cache keys and checkpoint keys hash. Two equal inputs give the same text."""
+    """Canonical JSON of an input object (a design, a vehicle, options).
+
+    The text that cache keys and checkpoint keys hash. Two equal inputs give the same
+    text.
+
+    Parameters
+    ----------
+    obj : the input object (a dataclass pydantic can dump)
+
+    Returns
+    -------
+    text : JSON with sorted keys
+    """
     return json.dumps(
         TypeAdapter(type(obj)).dump_python(obj, mode="json"), sort_keys=True, default=str
     )

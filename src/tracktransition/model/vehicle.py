@@ -71,7 +71,12 @@ class Vehicle:
         return self.car_body_mass + 2 * self.bogie_mass + 4 * self.wheelset_mass
 
     def wheel_load(self, gravity: float = 9.81) -> float:
-        """Static wheel load [N]: given, or total mass * g / 8 for a full vehicle."""
+        """Static wheel load [N]: given, or total mass * g / 8 for a full vehicle.
+
+        Parameters
+        ----------
+        gravity : gravitational acceleration g [m/s^2]
+        """
         if self.static_wheel_load is not None:
             return self.static_wheel_load
         return self.total_mass * gravity / 8.0

@@ -14,7 +14,20 @@ __all__ = ["plot_calibration"]
 
 
 def plot_calibration(res, out: Path) -> list[Path]:
-    """The figures of a :class:`~tracktransition.calibration.CalibrationResult`; their paths."""
+    """The figures of a :class:`~tracktransition.calibration.CalibrationResult`.
+
+    Measured and computed deflection (Fig. 3-16) and the identified bedding modulus
+    with the suspected hanging sleepers (Fig. 3-17).
+
+    Parameters
+    ----------
+    res : the calibration
+    out : output folder
+
+    Returns
+    -------
+    files : the paths of the PNG files written
+    """
     plt = _plt()
     out = Path(out)
     fig, ax = plt.subplots(figsize=(9, 3.5))

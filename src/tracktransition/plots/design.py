@@ -13,7 +13,18 @@ _COLOURS = {"ballasted": "#c8b48c", "ballastless": "#9aa4ad", "spring": "#8fb996
 
 
 def design_figure(design: Design):
-    """The figure (sections as bands, components as bars, pads below); close it after use."""
+    """The figure of a design (sections as bands, components as bars, pads below).
+
+    Close it after use.
+
+    Parameters
+    ----------
+    design : the design
+
+    Returns
+    -------
+    fig : the matplotlib figure
+    """
     plt = pyplot()
     lay = resolve_layout(design)
     d = lay.in_design

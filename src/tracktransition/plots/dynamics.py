@@ -11,8 +11,20 @@ __all__ = ["plot_pass"]
 
 
 def plot_pass(result: PassResult, out: Path) -> list[Path]:
-    """Wheel-rail force and wheel level of every wheelset against its seat position,
-    and the monitored sleeper deflections."""
+    """Figures of a train run: wheel-rail force, wheel level and sleeper deflections.
+
+    Wheel-rail force and wheel level of every wheelset against its seat position, and
+    the monitored sleeper deflections.
+
+    Parameters
+    ----------
+    result : the histories of the train run
+    out : output folder
+
+    Returns
+    -------
+    files : the paths of the PNG files written
+    """
     plt = _plt()
     out = Path(out)
     files = []

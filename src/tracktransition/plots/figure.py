@@ -17,7 +17,18 @@ def pyplot():
 
 
 def save(fig, path, dpi: int = 120):
-    """Lay out, write and close a figure; returns its path."""
+    """Lay out, write and close a figure.
+
+    Parameters
+    ----------
+    fig : the matplotlib figure
+    path : the image file
+    dpi : resolution [dots per inch]
+
+    Returns
+    -------
+    path : ``path``, as given
+    """
     fig.tight_layout()
     fig.savefig(path, dpi=dpi)
     pyplot().close(fig)

@@ -14,6 +14,21 @@ __all__ = ["plot_longterm"]
 
 
 def plot_longterm(res: LongTermResult, out: Path) -> list[Path]:
+    """Figures of a long-term run, like Figs. 6-3, 6-4 and 6-6 to 6-9.
+
+    Settlement profiles at four stages of the traffic, the final gap, loaded level,
+    chord measurement and wheel-rail force profiles, and the largest SR value against
+    traffic with the thresholds of Table 6-3.
+
+    Parameters
+    ----------
+    res : the result of the long-term loop
+    out : output folder
+
+    Returns
+    -------
+    files : the paths of the PNG files written
+    """
     plt = _plt()
     out = Path(out)
     seat = res.seat_number

@@ -10,8 +10,19 @@ __all__ = ["plot_settlement_laws"]
 
 
 def plot_settlement_laws(curves: dict, title: str, path: Path) -> Path:
-    """One curve per law; ``curves`` as :func:`~tracktransition.settlement.laws.load_path_curves`
-    returns them (cycles [-], settlement [m])."""
+    """Settlement against load cycles, one curve per law (Fig. 4-1).
+
+    Parameters
+    ----------
+    curves : ``"cycles"`` [-] and one settlement curve [m] per law, as
+        :func:`~tracktransition.settlement.laws.load_path_curves` returns them
+    title : the figure's title
+    path : the image file
+
+    Returns
+    -------
+    path : the file written
+    """
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(7, 4))
     for k, v in curves.items():

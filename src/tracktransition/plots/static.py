@@ -21,7 +21,19 @@ def _section_lines(ax, system: TrackSystem, seats: np.ndarray):
 
 
 def plot_static(system: TrackSystem, result: StiffnessResult, out: Path, title: str) -> list[Path]:
-    """Elastic rail deflection (Fig. 5-3) and track stiffness (Fig. 5-4) per seat."""
+    """Elastic rail deflection (Fig. 5-3) and track stiffness (Fig. 5-4) per seat.
+
+    Parameters
+    ----------
+    system : the assembled track
+    result : the static track stiffness
+    out : output folder
+    title : the figures' title (the design's name)
+
+    Returns
+    -------
+    files : the paths of the PNG files written
+    """
     plt = _plt()
     lay = system.layout
     seats = result.seats
@@ -50,7 +62,19 @@ def plot_static(system: TrackSystem, result: StiffnessResult, out: Path, title: 
 def plot_pad_curves(
     pads: np.ndarray, bedding: list[float], deflection: np.ndarray, path: Path
 ) -> Path:
-    """Static deflection against rail pad stiffness per bedding modulus (Fig. 6-23)."""
+    """Static deflection against rail pad stiffness per bedding modulus (Fig. 6-23).
+
+    Parameters
+    ----------
+    pads : rail pad stiffnesses [N/m]
+    bedding : subgrade bedding moduli [N/m^3]
+    deflection : static deflection per bedding modulus (rows) and pad (cols) [m]
+    path : the image file
+
+    Returns
+    -------
+    path : the file written
+    """
     plt = _plt()
     fig, ax = plt.subplots(figsize=(6, 4))
     for b, d in zip(bedding, deflection):

@@ -77,7 +77,17 @@ def _minimum_length(ds, plt):
 
 
 def study_figures(path: Path) -> list[tuple[object, str]]:
-    """(figure, caption) pairs for a study; close the figures after use."""
+    """(figure, caption) pairs for a study; close the figures after use.
+
+    Parameters
+    ----------
+    path : the study's ``study.nc``
+
+    Returns
+    -------
+    figures : (matplotlib figure, caption) pairs: histories against traffic, the
+        minimum length against speed, or the dynamic factor per case
+    """
     import xarray as xr  # heavy: imported when a study is drawn
 
     plt = pyplot()

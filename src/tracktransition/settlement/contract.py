@@ -45,7 +45,12 @@ class BlockSettlement(Protocol):
     """Settlement increments of the sleepers for k repetitions of a block of loads."""
 
     def increments(self, k: float) -> np.ndarray:
-        """Increment of every settling sleeper after k repetitions [m]."""
+        """Increment of every settling sleeper after k repetitions [m].
+
+        Parameters
+        ----------
+        k : number of repetitions of the block [-]
+        """
         ...
 
 
@@ -65,22 +70,51 @@ class SettlementLaw:
         raise NotImplementedError
 
     def block(self, state: Any, loads: list[np.ndarray]) -> BlockSettlement:
-        """Increments for repetitions of one block: ``loads[j]`` are the load amplitudes
-        of sleeper j in one block (one per axle of a pass) [N]."""
+        """Increments for repetitions of one block of loads.
+
+        Parameters
+        ----------
+        state : the sleepers' state (from :meth:`start`), left unchanged
+        loads : ``loads[j]`` are the load amplitudes of sleeper j in one block (one per
+            axle of a pass) [N]
+
+        Returns
+        -------
+        block : answers the increments for k repetitions
+        """
         raise NotImplementedError
 
     def add(self, state: Any, loads: list[np.ndarray], k: float) -> None:
-        """Add k repetitions of the block to the history (in place)."""
+        """Add k repetitions of the block to the history (in place).
+
+        Parameters
+        ----------
+        state : the sleepers' state (from :meth:`start`)
+        loads : ``loads[j]`` are the load amplitudes of sleeper j in one block [N]
+        k : number of repetitions [-]
+        """
         raise NotImplementedError
 
     def to_arrays(self, state: Any) -> dict[str, np.ndarray]:
-        """The state as named arrays, for a checkpoint."""
+        """The state as named arrays, for a checkpoint.
+
+        Parameters
+        ----------
+        state : the sleepers' state (from :meth:`start`)
+        """
         raise NotImplementedError
 
     def from_arrays(
         self, arrays: dict[str, np.ndarray], bedding: np.ndarray, factor: np.ndarray
     ) -> Any:
-        """The state back from :meth:`to_arrays` for the same sleepers."""
+        """The state back from :meth:`to_arrays` for the same sleepers.
+
+        Parameters
+        ----------
+        arrays : the named arrays of :meth:`to_arrays`
+        bedding : bedding modulus below the ballast of each settling sleeper [N/m^3]
+        factor : factor on each sleeper's settlement (glued ballast) [-]
+        """
         raise NotImplementedError
 
 
@@ -90,7 +124,16 @@ def default_law() -> SettlementLaw:
 
 
 def law_fields(law: SettlementLaw) -> dict:
-    """The parameters of a law (without its tag)."""
+    """The parameters of a law (without its tag).
+
+    Parameters
+    ----------
+    law : the settlement law
+
+    Returns
+    -------
+    params : field name to value, in SI units
+    """
     return {f.name: getattr(law, f.name) for f in fields(law) if f.name != "law"}
 
 
@@ -99,6 +142,13 @@ def make_law(name: str | None = None, base: SettlementLaw | None = None, **param
 
     Parameters keep ``base``'s values where the kind is the same, else the law's
     defaults; values may carry units as in design files.
+
+    Parameters
+    ----------
+    name : a registered law's name; None: the kind of ``base``
+    base : the law to start from; None: the default law
+    **params
+        Parameters to change; values may carry units as in design files.
 
     Raises
     ------

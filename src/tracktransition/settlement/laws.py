@@ -39,8 +39,17 @@ _EXACT = 4096
 class VarandasParameters:
     """Parameters of eqs. (12)-(13) (Table 4-3).
 
-    f0 : reference load amplitude [N]; n0 : reference number of cycles [-];
-    alpha, beta [-]; gamma : settlement after n0 cycles at f0 [m].
+    Parameters
+    ----------
+    gamma : settlement after n0 cycles at f0 [m]
+    f0 : reference load amplitude [N]
+    n0 : reference number of cycles [-]
+    alpha, beta : exponents [-]
+
+    Raises
+    ------
+    ValueError
+        For a parameter that is not positive.
     """
 
     gamma: float = 10e-3
@@ -82,7 +91,22 @@ def _tail(m, beta):
 
 
 def generalized_harmonic(m, beta: float) -> np.ndarray:
-    """H_beta(m) = sum_{n=1}^{m} n^-beta for (non-integer m rounded down) m >= 0."""
+    """H_beta(m) = sum_{n=1}^{m} n^-beta for (non-integer m rounded down) m >= 0.
+
+    Parameters
+    ----------
+    m : number of terms, scalar or array, m >= 0 [-]
+    beta : exponent [-]
+
+    Returns
+    -------
+    h : H_beta(m), an array of the shape of ``m`` [-]
+
+    Notes
+    -----
+    Exact partial sums up to 4096 terms, the Euler-Maclaurin expansion beyond
+    (see the module text).
+    """
     m = np.floor(np.asarray(m, float))
     p = _prefix(beta)
     small = m <= _EXACT
@@ -95,7 +119,16 @@ def generalized_harmonic(m, beta: float) -> np.ndarray:
 
 
 def varandas_normalisation(par: VarandasParameters) -> float:
-    """M_alpha_beta of eq. (13) [N^(alpha+1)]."""
+    """M_alpha_beta of eq. (13) [N^(alpha+1)].
+
+    Parameters
+    ----------
+    par : the law's parameters (f0, n0, alpha, beta are used)
+
+    Notes
+    -----
+    Eq. (13): M = f0^(alpha+1) / (alpha+1) H_beta(n0).
+    """
     return (
         par.f0 ** (par.alpha + 1) / (par.alpha + 1) * float(generalized_harmonic(par.n0, par.beta))
     )
@@ -105,6 +138,18 @@ class LoadHistogram:
     """Inverted cumulative load histogram of one sleeper, and its Varandas settlement.
 
     Levels are kept as the distinct amplitudes seen, with their cycle counts.
+
+    Parameters
+    ----------
+    par : the law's parameters for this sleeper
+
+    Notes
+    -----
+    Eqs. (12)-(13), in the closed form of the module text.
+
+    References
+    ----------
+    Varandas et al. (2010), as cited in §4.1 of the dissertation.
     """
 
     def __init__(self, par: VarandasParameters):
@@ -114,6 +159,7 @@ class LoadHistogram:
         self._m = varandas_normalisation(par)
 
     def copy(self) -> LoadHistogram:
+        """An independent copy of the histogram."""
         h = LoadHistogram(self.par)
         h.levels, h.counts = self.levels.copy(), self.counts.copy()
         return h
@@ -123,12 +169,31 @@ class LoadHistogram:
         return _settlement(self.levels, self.counts, self.par, self._m)
 
     def increment(self, amplitudes, cycles) -> float:
-        """Settlement caused by adding ``cycles[k]`` cycles of ``amplitudes[k]`` [m]."""
+        """Settlement caused by adding ``cycles[k]`` cycles of ``amplitudes[k]`` [m].
+
+        The history itself is left unchanged.
+
+        Parameters
+        ----------
+        amplitudes : load amplitudes [N]
+        cycles : cycles at each amplitude, or one count for all [-]
+        """
         lv, ct = _merged(self.levels, self.counts, amplitudes, cycles)
         return _settlement(lv, ct, self.par, self._m) - self.settlement()
 
     def add(self, amplitudes, cycles) -> None:
-        """Add cycles to the history."""
+        """Add cycles to the history.
+
+        Parameters
+        ----------
+        amplitudes : load amplitudes [N]
+        cycles : cycles at each amplitude, or one count for all [-]
+
+        Raises
+        ------
+        ValueError
+            For a negative or non-finite amplitude or a negative count.
+        """
         self.levels, self.counts = _merged(self.levels, self.counts, amplitudes, cycles)
 
 
@@ -163,7 +228,22 @@ def _settlement(levels, counts, par: VarandasParameters, m_norm: float) -> float
 
 
 def hettler_dietrich_settlement(n, u1: float, c: float) -> np.ndarray:
-    """u_N = u_1 (1 + c ln N), eq. (9) [units of u1]."""
+    """u_N = u_1 (1 + c ln N), eq. (9) [units of u1].
+
+    Parameters
+    ----------
+    n : number of load cycles N, scalar or array (N < 1 counts as 1) [-]
+    u1 : settlement after the first cycle (any unit; the result has the same)
+    c : constant parameter [-]
+
+    Notes
+    -----
+    Eq. (9) of the dissertation (Hettler / Dietrich); it has no load in it.
+
+    References
+    ----------
+    Dietrich (1978); Hettler (1984), as cited in §4.1 of the dissertation.
+    """
     n = np.asarray(n, float)
     return u1 * (1 + c * np.log(np.maximum(n, 1.0)))
 
@@ -172,6 +252,19 @@ def sato_dahlberg_rate(force) -> np.ndarray:
     """Settlement per cycle [m] for a ballast force [N], eq. (10).
 
     y = 4.365e-12 p^5.276 mm per 10 000 cycles with p in kN.
+
+    Parameters
+    ----------
+    force : ballast force p, scalar or array [N]
+
+    Notes
+    -----
+    Eq. (10) of the dissertation (Sato, via Dahlberg).
+
+    References
+    ----------
+    Dahlberg (2001), a regression of the measurements of Sato (1995), as cited in §4.1
+    of the dissertation.
     """
     p = np.asarray(force, float) / 1e3
     return 4.365e-12 * p**5.276 * 1e-3 / 1e4
@@ -192,7 +285,30 @@ def demharter_settlement(pressures, cycles, case: str = "neutral") -> np.ndarray
     Each block k applies ``cycles[k]`` cycles of pressure ``pressures[k]`` [Pa]; the
     increment from N1 to N2 cycles is a p^b ln(N2/N1) (the printed ln(N1/N2) with the
     cycles in increasing order), with the coefficients switching at N = 1e4.
-    Returns the settlement after each block.
+
+    Parameters
+    ----------
+    pressures : pressure of each block [Pa]
+    cycles : cycles of each block [-]
+    case : coefficient set of :data:`DEMHARTER_CASES`: "optimal", "neutral" or
+        "pessimistic"
+
+    Returns
+    -------
+    settlement : the settlement after each block [m]
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``case``.
+
+    Notes
+    -----
+    Eq. (11) of the dissertation, read with the cycles in increasing order.
+
+    References
+    ----------
+    Demharter (1982), as cited in §4.1 of the dissertation.
     """
     if case not in DEMHARTER_CASES:
         raise ValueError(f"case: one of {', '.join(DEMHARTER_CASES)}")
@@ -216,6 +332,11 @@ class BlockIncrements:
     built once; the increment after k repetitions is then a vectorised sum, so that
     the number of repetitions until a settlement step can be found by bisection
     cheaply (all sleepers share gamma-free work; gamma enters per sleeper).
+
+    Parameters
+    ----------
+    hists : load histogram of each settling sleeper (left unchanged)
+    loads : load amplitudes of each sleeper in one block [N]
     """
 
     def __init__(self, hists: list[LoadHistogram], loads: list[np.ndarray]):
@@ -253,7 +374,12 @@ class BlockIncrements:
             self.seg = np.zeros(0, int)
 
     def increments(self, k: float) -> np.ndarray:
-        """Settlement increment of every sleeper after k repetitions [m]."""
+        """Settlement increment of every sleeper after k repetitions [m].
+
+        Parameters
+        ----------
+        k : number of repetitions of the block [-]
+        """
         d = self.w * (generalized_harmonic(self.old + k * self.unit, self.beta) - self.base)
         out = np.zeros(self.n)
         np.add.at(out, self.seg, d)
@@ -276,7 +402,24 @@ def load_path_curves(
     Blocks of ``cycles[k]`` cycles at ``amplitudes[k]`` [N]. Varandas (eqs. 12-13),
     Sato via Dahlberg (eq. 10, linear in cycles) and Demharter (eq. 11, optimal /
     neutral / pessimistic; pressure = force / ``area``). Eq. (9) has no load in it and
-    is left out. Returns a dict of arrays: "cycles" and one settlement curve [m] per law.
+    is left out.
+
+    Parameters
+    ----------
+    amplitudes : load amplitude of each block [N]
+    cycles : cycles of each block [-]
+    par : parameters of the Varandas law
+    area : contact area that turns a force into Demharter's pressure [m^2]
+    points : points per block, spaced geometrically in cycles [-]
+
+    Returns
+    -------
+    curves : a dict of arrays: "cycles" [-] and one settlement curve [m] per law
+        ("varandas", "sato_dahlberg", "demharter_optimal", ...)
+
+    Notes
+    -----
+    §4.1, Fig. 4-1: eqs. (10), (11) and (12)-(13) on the same load path.
     """
     amplitudes = np.atleast_1d(np.asarray(amplitudes, float))
     cycles = np.atleast_1d(np.asarray(cycles, float))

@@ -34,11 +34,26 @@ class VarandasLaw(SettlementLaw):
     that applies the law to transitions, Varandas, Holscher & Silva 2014) it comes
     close; docs/validation.md shows both.
 
-    f0 : reference load amplitude [N]; n0 : reference number of cycles [-];
-    alpha, beta : exponents [-]; gamma_stiff, gamma_normal, gamma_soft : settlement
-    after n0 cycles at f0 on stiff (bound layer, bridge, culvert), normal and soft
-    support [m]; stiff_bedding : bedding modulus below the ballast from which the
-    support counts as stiff, soft_bedding : below which it counts as soft [N/m^3].
+    Attributes
+    ----------
+    law : the tag, ``"varandas"``
+    f0 : reference load amplitude [N]
+    n0 : reference number of cycles [-]
+    alpha, beta : exponents [-]
+    gamma_stiff, gamma_normal, gamma_soft : settlement after n0 cycles at f0 on stiff
+        (bound layer, bridge, culvert), normal and soft support [m]
+    stiff_bedding : bedding modulus below the ballast from which the support counts
+        as stiff [N/m^3]
+    soft_bedding : bedding modulus below the ballast below which the support counts
+        as soft [N/m^3]
+
+    Notes
+    -----
+    Eqs. (12)-(13) and Table 4-3 of the dissertation.
+
+    References
+    ----------
+    Varandas, Holscher & Silva (2014), for the default of n0.
     """
 
     law: Literal["varandas"] = "varandas"
@@ -53,7 +68,13 @@ class VarandasLaw(SettlementLaw):
     soft_bedding: Annotated[Quantity("N/m^3", "N/mm^3"), Field(gt=0)] = 0.1e9 - 1.0
 
     def gamma(self, bedding: np.ndarray, factor: np.ndarray) -> np.ndarray:
-        """gamma per sleeper from its support (Table 4-3), times its factor [m]."""
+        """gamma per sleeper from its support (Table 4-3), times its factor [m].
+
+        Parameters
+        ----------
+        bedding : bedding modulus below the ballast of each settling sleeper [N/m^3]
+        factor : factor on each sleeper's settlement (glued ballast) [-]
+        """
         g = np.where(
             bedding >= self.stiff_bedding,
             self.gamma_stiff,
@@ -62,21 +83,55 @@ class VarandasLaw(SettlementLaw):
         return g * factor
 
     def parameters(self, gamma: float) -> VarandasParameters:
+        """The parameters of eqs. (12)-(13) for one sleeper.
+
+        Parameters
+        ----------
+        gamma : the sleeper's gamma [m]
+        """
         return VarandasParameters(
             gamma=float(gamma), f0=self.f0, n0=self.n0, alpha=self.alpha, beta=self.beta
         )
 
     def start(self, bedding, factor) -> list[LoadHistogram]:
+        """One empty load histogram per settling sleeper.
+
+        Parameters
+        ----------
+        bedding : bedding modulus below the ballast of each settling sleeper [N/m^3]
+        factor : factor on each sleeper's settlement (glued ballast) [-]
+        """
         return [LoadHistogram(self.parameters(g)) for g in self.gamma(bedding, factor)]
 
     def block(self, state, loads) -> BlockIncrements:
+        """Closed-form increments for repetitions of one block of loads.
+
+        Parameters
+        ----------
+        state : the sleepers' load histograms, left unchanged
+        loads : ``loads[j]`` are the load amplitudes of sleeper j in one block [N]
+        """
         return BlockIncrements(state, loads)
 
     def add(self, state, loads, k) -> None:
+        """Add k repetitions of the block to each sleeper's histogram (in place).
+
+        Parameters
+        ----------
+        state : the sleepers' load histograms
+        loads : ``loads[j]`` are the load amplitudes of sleeper j in one block [N]
+        k : number of repetitions [-]
+        """
         for h, ld in zip(state, loads):
             h.add(ld, k)
 
     def to_arrays(self, state) -> dict[str, np.ndarray]:
+        """The histograms as flat arrays: ``levels``, ``counts`` and per-sleeper ``offsets``.
+
+        Parameters
+        ----------
+        state : the sleepers' load histograms
+        """
         levels = [h.levels for h in state]
         return {
             "levels": np.concatenate(levels) if levels else np.zeros(0),
@@ -85,6 +140,19 @@ class VarandasLaw(SettlementLaw):
         }
 
     def from_arrays(self, arrays, bedding, factor) -> list[LoadHistogram]:
+        """The histograms back from :meth:`to_arrays` for the same sleepers.
+
+        Parameters
+        ----------
+        arrays : ``levels`` [N], ``counts`` [-] and ``offsets`` [-] of :meth:`to_arrays`
+        bedding : bedding modulus below the ballast of each settling sleeper [N/m^3]
+        factor : factor on each sleeper's settlement (glued ballast) [-]
+
+        Raises
+        ------
+        ValueError
+            When the arrays hold another number of sleepers.
+        """
         state = self.start(bedding, factor)
         offs = arrays["offsets"]
         if len(offs) != len(state) + 1:

@@ -41,7 +41,22 @@ class StaticState:
 
 
 def support_gap(system: TrackSystem, settlement: np.ndarray | None) -> np.ndarray:
-    """delta_sb per seat from the ballast settlement alone [m] (no prescribed gaps)."""
+    """delta_sb per seat from the ballast settlement alone [m] (no prescribed gaps).
+
+    Parameters
+    ----------
+    system : assembled track
+    settlement : ballast settlement per seat, boundary seats included [m]; None: none
+
+    Raises
+    ------
+    ValueError
+        For a settlement of the wrong length or with non-finite values.
+
+    Notes
+    -----
+    The support offset delta_sb of the sleeper-ballast contact, eq. (2).
+    """
     gap = np.zeros(system.layout.n)
     if settlement is not None:
         s = np.asarray(settlement, float)
@@ -117,6 +132,17 @@ def self_weight_equilibrium(
 
     The design's prescribed gaps are open by their size in this state; settlement
     lowers the ballast surface further.
+
+    Parameters
+    ----------
+    system : assembled track
+    settlement : ballast settlement per seat, boundary seats included [m]; None: none
+    cache : optional dict reused across calls for factorisations by contact state
+
+    Raises
+    ------
+    StaticConvergenceError
+        When the equilibrium, or the prescribed gaps, cannot be found.
     """
     res, gap = _with_prescribed_gaps(system, support_gap(system, settlement), cache)
     return _state(system, res.u, gap, res.iterations)
@@ -128,9 +154,21 @@ def loaded_equilibrium(
     loads: list[tuple[float, float]],
     cache: dict | None = None,
 ) -> StaticState:
-    """Equilibrium under self-weight plus vertical point loads [(x [m], force [N])].
+    """Equilibrium under self-weight plus vertical point loads on the main rail.
 
     Starts from ``base`` (the self-weight state) with the same gaps.
+
+    Parameters
+    ----------
+    system : assembled track
+    base : the self-weight state
+    loads : point loads as (x [m], force [N]) pairs, force downwards positive
+    cache : optional dict reused across calls for factorisations by contact state
+
+    Raises
+    ------
+    StaticConvergenceError
+        When the equilibrium cannot be found.
     """
     f = system.f_gravity.copy()
     for x, p in loads:

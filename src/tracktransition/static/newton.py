@@ -77,8 +77,12 @@ def internal_forces(system: TrackSystem, u: np.ndarray, gap: np.ndarray) -> Elem
     Parameters
     ----------
     system : assembled track
-    u : displacement [m, rad]
+    u : displacement of all DoFs [m, rad]
     gap : support offset delta_sb per seat [m]
+
+    Notes
+    -----
+    The sleeper-support contact law of eq. (2), evaluated with no rates.
     """
     el = system.with_gap(gap)
     nc, nf = len(el.c_s), len(el.f_r)
@@ -118,7 +122,18 @@ def _tangent(system: TrackSystem, closed: np.ndarray, slopes: np.ndarray) -> sp.
 
 
 def tangent_stiffness(system: TrackSystem, u: np.ndarray, gap: np.ndarray) -> sp.csc_matrix:
-    """Tangent stiffness at the state u with gaps ``gap`` [N/m, N, N m]."""
+    """Tangent stiffness at the state u with gaps ``gap`` [N/m, N, N m].
+
+    Parameters
+    ----------
+    system : assembled track
+    u : displacement of all DoFs [m, rad]
+    gap : support offset delta_sb per seat [m]
+
+    Returns
+    -------
+    k : sparse tangent: K plus the closed contacts and the fastening slopes at ``u``
+    """
     st = internal_forces(system, u, gap)
     return _tangent(system, st.closed, st.slopes)
 
@@ -161,6 +176,11 @@ def solve_static(
     StaticConvergenceError
         When the tangent is singular (part of the track unsupported) or the
         iteration does not converge.
+
+    Notes
+    -----
+    Appendix 2 of the dissertation: Newton-Raphson with the line search of eq. (44);
+    see the module text.
     """
     u = np.zeros(system.n_dof) if u0 is None else np.array(u0, float)
     cache = {} if cache is None else cache

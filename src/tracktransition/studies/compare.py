@@ -15,7 +15,17 @@ REPRODUCIBLE = ("chapter-5", "chapter-6", "scenarios", "transition-length", "min
 
 
 def reference_for(study: str, rec: dict) -> dict:
-    """The dissertation's numbers for one case (empty where it gives none)."""
+    """The dissertation's numbers for one case (empty where it gives none).
+
+    Parameters
+    ----------
+    study : the study's name, one of :data:`REPRODUCIBLE`
+    rec : the case's record, as the study runner returns it
+
+    Returns
+    -------
+    numbers : quantity name to the dissertation's value
+    """
     sp = int(round(rec["speed_kmh"]))
     if study == "chapter-5":
         return dict(ref.SHORT_TERM.get((rec["vehicle"], sp, rec["direction"], rec["design"]), {}))
@@ -41,8 +51,21 @@ def _fmt(x) -> str:
 
 
 def compare(study: str, records: list[dict]) -> tuple[list, str, dict[str, str]]:
-    """Rows (case, quantity, ours, theirs, deviation), a Markdown table, and the text of
-    any extra table by file name (minimum-length: ``minimum_length.csv``)."""
+    """Our numbers beside the dissertation's, as rows, a Markdown table and extra tables.
+
+    Parameters
+    ----------
+    study : the study's name, one of :data:`REPRODUCIBLE`
+    records : the cases' records, as the study runner returns them
+
+    Returns
+    -------
+    rows : one dict per case and quantity: case, quantity, ours, dissertation,
+        deviation_percent, error
+    markdown : the comparison as a Markdown document
+    files : the text of any extra table by file name (minimum-length:
+        ``minimum_length.csv``)
+    """
     files = {}
     rows = []
     for rec in records:

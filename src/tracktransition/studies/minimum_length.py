@@ -44,7 +44,17 @@ SHAPES = ("linear", "cosine")
 
 
 def din_en_16432_2_length(speed: float) -> float:
-    """Eq. (1) of DIN EN 16432-2: L = 0.5 V, V in m/s, L in m."""
+    """Eq. (1) of DIN EN 16432-2: L = 0.5 V, V in m/s, L in m.
+
+    Parameters
+    ----------
+    speed : maximal line speed V [m/s]
+
+    Notes
+    -----
+    Eq. (1) of the dissertation; see
+    :func:`~tracktransition.evaluation.limits.din_minimum_transition_length`.
+    """
     return din_minimum_transition_length(speed)
 
 
@@ -71,7 +81,28 @@ def _ramp(layout, depth: float, length: float, shape: str):
 
 
 def ramp_settlement(layout, depth: float, length: float, shape: str = "linear") -> np.ndarray:
-    """Settlement per seat [m]: 0 at the ballastless track, ``depth`` beyond ``length``."""
+    """Settlement per seat [m]: 0 at the ballastless track, ``depth`` beyond ``length``.
+
+    Parameters
+    ----------
+    layout : the per-seat properties of the track (ballasted and ballastless seats)
+    depth : settlement difference dH at the end of the ramp [m]
+    length : length L of the ramp [m]
+    shape : ``"linear"`` or ``"cosine"`` (:data:`SHAPES`)
+
+    Returns
+    -------
+    settlement : per seat, boundary seats included, 0 off the ballast [m]
+
+    Raises
+    ------
+    ValueError
+        For an unknown shape, or a design without both ballasted and ballastless track.
+
+    Notes
+    -----
+    The final state of the ideal transition of §6.8 (Fig. 6-41).
+    """
     f, ballasted, _ = _ramp(layout, depth, length, shape)
     return np.where(ballasted, f(layout.x), 0.0)
 
@@ -83,6 +114,19 @@ def ramp_profile(
 
     Sampled every ``dx`` with a sample on each kink, so that the kinks stay sharp;
     it reaches ``pad`` beyond the outermost seats, for the vehicle's overhang.
+
+    Parameters
+    ----------
+    layout : the per-seat properties of the track (ballasted and ballastless seats)
+    depth : settlement difference dH at the end of the ramp [m]
+    length : length L of the ramp [m]
+    shape : ``"linear"`` or ``"cosine"`` (:data:`SHAPES`)
+    dx : sample spacing [m]
+    pad : length the profile reaches beyond the outermost seats [m]
+
+    Returns
+    -------
+    x, eta : positions [m] and irregularity, downwards positive [m]
     """
     f, _, kinks = _ramp(layout, depth, length, shape)
     x = np.union1d(np.arange(layout.x[0] - pad, layout.x[-1] + pad + dx, dx), kinks)
@@ -100,7 +144,29 @@ def dynamic_factor_for_length(
     cache=None,
     ramp: str = "ballast",
 ) -> float:
-    """Dynamic factor [%] of one run from the ballastless side over the ramp."""
+    """Dynamic factor [%] of one run from the ballastless side over the ramp.
+
+    Parameters
+    ----------
+    design, vehicle : the track and the train
+    speed : train speed [m/s]
+    depth : settlement difference dH [m]
+    length : length L of the ramp [m]
+    shape : ``"linear"`` or ``"cosine"`` (:data:`SHAPES`)
+    options : numerical options of the run; None: the defaults
+    cache : dict reused across runs on the same track (the implicit matrix)
+    ramp : ``"ballast"`` or ``"rail"`` (:data:`RAMPS`): where the ramp lies
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``ramp``, or ``"rail"`` with an irregularity already in
+        ``options``.
+
+    Notes
+    -----
+    §6.8: Modules I and II on the final state of the ideal transition.
+    """
     options = options or PassOptions()
     layout = resolve_layout(design)
     if ramp == "ballast":
@@ -124,6 +190,18 @@ def dynamic_factor_for_length(
 
 @dataclass
 class MinimumLength:
+    """Result of :func:`minimum_length`.
+
+    Parameters
+    ----------
+    speed : train speed [m/s]
+    depth : settlement difference dH [m]
+    limit_percent : limit of the dynamic factor [%]
+    length : the minimum length [m]; None when not bracketed
+    evaluations : the runs made, as (L [m], dynamic factor [%]) pairs
+    note : why the search ended at a bound, if it did
+    """
+
     speed: float  # [m/s]
     depth: float  # [m]
     limit_percent: float
@@ -144,7 +222,25 @@ def minimum_length(
     options=None,
     ramp: str = "ballast",
 ) -> MinimumLength:
-    """The L at which the dynamic factor falls to ``limit_percent`` (Brent on L)."""
+    """The L at which the dynamic factor falls to ``limit_percent`` (Brent on L).
+
+    Parameters
+    ----------
+    design, vehicle : the track and the train
+    speed : train speed [m/s]
+    depth : settlement difference dH [m]
+    limit_percent : limit of the dynamic factor [%] (25: a factor of 1.25)
+    shape : ``"linear"`` or ``"cosine"`` (:data:`SHAPES`)
+    bounds : shortest and longest L searched [m]
+    xtol : tolerance on L [m]
+    options : numerical options of the runs; None: the defaults
+    ramp : ``"ballast"`` or ``"rail"`` (:data:`RAMPS`): where the ramp lies
+
+    Notes
+    -----
+    §6.8, Table 6-10. Returns ``bounds[0]`` when the limit already holds there, and
+    no length (with a note) when it does not hold at ``bounds[1]``.
+    """
     cache: dict = {}
     out = MinimumLength(speed, depth, limit_percent, None)
 

@@ -46,7 +46,17 @@ def _finite(x):
 
 
 def run_case(case: Case) -> dict:
-    """Compute one case; never raises: an error is returned in the record."""
+    """Compute one case; never raises: an error is returned in the record.
+
+    Parameters
+    ----------
+    case : the case
+
+    Returns
+    -------
+    record : what identifies the case, its key figures (and histories or profiles),
+        or ``error`` and ``traceback``, and ``wall_s``
+    """
     t0 = time.perf_counter()
     rec = _record(case)
     try:
@@ -144,6 +154,16 @@ def _write_json(path: Path, data: dict) -> None:
 
 
 def cached(out: Path, case: Case) -> dict | None:
+    """The finished record of ``case`` under ``out/cases``, or None.
+
+    A missing, damaged or failed record, or one of another key, gives None, so the
+    case is computed again.
+
+    Parameters
+    ----------
+    out : the study's output folder
+    case : the case
+    """
     f = Path(out) / "cases" / f"{case.key}.json"
     if not f.exists():
         return None
@@ -197,7 +217,23 @@ def run_study(
     serial: bool = False,
     progress: Callable[[dict], None] | None = None,
 ) -> list[dict]:
-    """All cases' records, in the order of ``cases``; finished ones are reused."""
+    """All cases' records, in the order of ``cases``; finished ones are reused.
+
+    Parameters
+    ----------
+    cases : the cases of the study
+    out : output folder; records go to ``out/cases``
+    scheduler : address of a running dask.distributed scheduler; None: a local cluster
+    workers : number of local worker processes; None: one per CPU
+    serial : compute the cases one after another in this process
+    progress : called with each case's record as it is finished or found
+
+    Raises
+    ------
+    StudyError
+        When the cases should run in parallel but dask.distributed is missing or the
+        scheduler cannot be reached.
+    """
     out = Path(out)
     records: dict[str, dict] = {}
     todo = []

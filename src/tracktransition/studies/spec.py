@@ -141,7 +141,20 @@ def _resolve_segment(node, seg: str, path: str):
 
 
 def set_path(data: dict, path: str, segments: list[str], value) -> dict:
-    """A copy of ``data`` with the entry at ``segments`` replaced by ``value``."""
+    """A copy of ``data`` with the entry at ``segments`` replaced by ``value``.
+
+    Parameters
+    ----------
+    data : nested tables (dicts and lists)
+    path : the dotted path as written, for messages
+    segments : the path's segments: field names, list indices or entry names
+    value : the new value
+
+    Raises
+    ------
+    StudyError
+        For a segment that names no entry.
+    """
     out = copy.deepcopy(data)
     node = out
     for seg in segments[:-1]:
@@ -151,10 +164,22 @@ def set_path(data: dict, path: str, segments: list[str], value) -> dict:
 
 
 def stretch_subsections(ddict: dict, value, path: str) -> dict:
-    """A copy of the complete design table ``ddict`` with every section named
-    'subsection ...' at the length ``value``, the components moved with the track:
-    positions map piecewise linearly from the old section boundaries to the new ones
-    (§6.8, Fig. 6-39)."""
+    """A copy of the design table with every 'subsection ...' at the length ``value``.
+
+    The components move with the track: positions map piecewise linearly from the old
+    section boundaries to the new ones (§6.8, Fig. 6-39).
+
+    Parameters
+    ----------
+    ddict : the complete design table (:func:`~tracktransition.inputs.design_to_dict`)
+    value : the new length [m], or a string with a unit
+    path : the parameter's path as written, for messages
+
+    Raises
+    ------
+    StudyError
+        For a value that is not a length, or a design without a 'subsection ...'.
+    """
     data = copy.deepcopy(ddict)
     try:
         x = to_si(value, "m")
@@ -181,7 +206,17 @@ def stretch_subsections(ddict: dict, value, path: str) -> dict:
 
 
 def load_study(source: str | Path) -> dict:
-    """A study file's table: a path, or a built-in study by name."""
+    """A study file's table: a path, or a built-in study by name.
+
+    Parameters
+    ----------
+    source : a path to a TOML file, or a built-in study's name
+
+    Raises
+    ------
+    StudyError
+        For a missing or malformed file, or an unknown name.
+    """
     p = Path(source)
     if p.suffix == ".toml" or p.exists():
         try:
@@ -396,7 +431,22 @@ def _built(cls, values: dict, origin: str):
 
 
 def expand(study: dict) -> list[Case]:
-    """All cases of a study, validated; StudyError naming the field otherwise."""
+    """All cases of a study, validated.
+
+    Parameters
+    ----------
+    study : the study table
+
+    Returns
+    -------
+    cases : the product of designs, vehicles, speeds, directions (ramps) and
+        parameter values, each fully specified
+
+    Raises
+    ------
+    StudyError
+        Naming the field, for anything that cannot be expanded as written.
+    """
     extra = set(study) - _KNOWN
     if extra:
         raise StudyError(

@@ -27,10 +27,17 @@ __all__ = ["ModelOptions", "TrackSystem", "assemble", "build_track"]
 class ModelOptions:
     """Discretisation choices.
 
+    Parameters
+    ----------
     elements_per_bay : rail beam elements between two rail seats [-]; one is exact for
         static loads at the seats, and the dynamics adds the element's local flexibility
         under a wheel between nodes
     lumped_mass : diagonal rail mass (for explicit integration) instead of eq. (26)
+
+    Raises
+    ------
+    ValueError
+        For ``elements_per_bay`` that is not an integer between 1 and 64.
     """
 
     elements_per_bay: int = 1
@@ -76,11 +83,30 @@ class TrackSystem:
         return self.elements.c_c
 
     def with_gap(self, gap: np.ndarray) -> NonlinearElements:
-        """The element table with support offsets ``gap`` per seat [m]."""
+        """The element table with support offsets ``gap`` per seat [m].
+
+        Parameters
+        ----------
+        gap : support offset delta_sb of eq. (2) per seat [m]
+        """
         return self.elements._replace(c_gap=np.asarray(gap, float))
 
     def rail_element(self, x: float) -> tuple[int, float, float]:
-        """Element index, local coordinate xi in [0, 1] and length at position x."""
+        """Element index, local coordinate xi in [0, 1] and length at position x.
+
+        Parameters
+        ----------
+        x : position along the track [m]
+
+        Returns
+        -------
+        e, xi, l : main-rail element index [-], local coordinate [-] and element length [m]
+
+        Raises
+        ------
+        ValueError
+            For a position outside the modelled rail.
+        """
         if x < self.rail_x[0] - 1e-9 or x > self.rail_x[-1] + 1e-9:
             raise ValueError(
                 f"position {x:g} m lies outside the modelled rail "
@@ -91,14 +117,26 @@ class TrackSystem:
         return e, float(np.clip((x - self.rail_x[e]) / l, 0.0, 1.0)), float(l)
 
     def rail_load(self, x: float, force: float) -> np.ndarray:
-        """Consistent load vector of a vertical force on the main rail at x [N]."""
+        """Consistent load vector of a vertical force on the main rail at x [N].
+
+        Parameters
+        ----------
+        x : position of the force [m]
+        force : the force, downwards positive [N]
+        """
         e, xi, l = self.rail_element(x)
         f = np.zeros(self.n_dof)
         f[2 * e : 2 * e + 4] += force * hermite(xi, l)
         return f
 
     def rail_deflection(self, u: np.ndarray, x: float) -> float:
-        """Main-rail deflection at x interpolated by the beam shape functions [m]."""
+        """Main-rail deflection at x interpolated by the beam shape functions [m].
+
+        Parameters
+        ----------
+        u : displacement of all DoFs [m, rad]
+        x : position along the track [m]
+        """
         e, xi, l = self.rail_element(x)
         return float(hermite(xi, l) @ u[2 * e : 2 * e + 4])
 
@@ -202,8 +240,13 @@ def assemble(
     rail_ei : main-rail bending stiffness EI [N m^2]
     rail_m : main-rail mass per length [kg/m]
     rayleigh : Rayleigh coefficients (alpha [1/s], beta [s]) of the main rail, eq. (27)
-    gravity : [m/s^2]
-    options : discretisation
+    gravity : gravitational acceleration [m/s^2]
+    options : discretisation choices
+
+    Notes
+    -----
+    The half-track model of Appendix 1 (§3.1, §5.2): the rails as Euler-Bernoulli beam
+    elements (eqs. 25-26, lumped mass on request), Rayleigh damping of eq. (27).
     """
     ne = options.elements_per_bay
     n = layout.n
@@ -244,7 +287,19 @@ def assemble(
 
 
 def build_track(design: Design, options: ModelOptions = ModelOptions()) -> TrackSystem:
-    """Resolve and assemble a design."""
+    """Resolve and assemble a design.
+
+    Parameters
+    ----------
+    design : the design
+    options : discretisation choices
+
+    Raises
+    ------
+    LayoutError
+        For a design that cannot be laid out (see
+        :func:`~tracktransition.track.layout.resolve_layout`).
+    """
     r = design.rail
     return assemble(
         resolve_layout(design),

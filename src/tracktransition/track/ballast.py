@@ -16,7 +16,13 @@ __all__ = [
 
 
 def series(*k: float) -> float:
-    """Stiffness of springs in series [N/m]."""
+    """Stiffness of springs in series [N/m].
+
+    Parameters
+    ----------
+    *k
+        Stiffnesses of the springs [N/m].
+    """
     return 1.0 / sum(1.0 / x for x in k)
 
 
@@ -78,7 +84,20 @@ def zhai_ballast_mass(
 def zhai_ballast_mass_as_printed(
     l_s: float, l_e: float, l_b: float, h_b: float, alpha: float, rho_b: float
 ) -> float:
-    """Eq. (30) exactly as printed [kg]; kept for the validation document only."""
+    """Eq. (30) exactly as printed [kg]; kept for the validation document only.
+
+    Parameters
+    ----------
+    l_s, l_e, l_b : sleeper spacing, effective half-sleeper length, sleeper width [m]
+    h_b : ballast thickness [m]
+    alpha : stress distribution angle [rad]
+    rho_b : ballast density [kg/m^3]
+
+    Notes
+    -----
+    Eq. (30) as printed cannot be read literally (it gives more than the whole
+    ballast prism under one bay); see :func:`zhai_ballast_mass`.
+    """
     t = math.tan(alpha)
     h0 = zhai_overlap_height(l_s, l_b, h_b, alpha)
     return rho_b * (
@@ -143,5 +162,16 @@ def zhai_subgrade_stiffness(
 
 
 def zhai_pyramid_base_width(l_e: float, h_b: float, alpha: float) -> float:
-    """Width of the pyramid base across the track l_e + 2 h_b tan(alpha) [m]."""
+    """Width of the pyramid base across the track l_e + 2 h_b tan(alpha) [m].
+
+    Parameters
+    ----------
+    l_e : effective half-sleeper length [m]
+    h_b : ballast thickness [m]
+    alpha : stress distribution angle [rad]
+
+    Notes
+    -----
+    The base of the load pyramid in eq. (34).
+    """
     return l_e + 2.0 * h_b * math.tan(alpha)

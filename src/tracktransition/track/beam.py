@@ -25,6 +25,10 @@ def element_stiffness(ei: float, l: np.ndarray) -> np.ndarray:
     Returns
     -------
     (ne, 4, 4) array [N/m, N, N m]
+
+    Notes
+    -----
+    Eq. (25) of the dissertation, DoFs as in eq. (24).
     """
     l = np.asarray(l, float)[:, None, None]
     base = np.array([[12, 6, -12, 6], [6, 4, -6, 2], [-12, -6, 12, -6], [6, 2, -6, 4]], float)
@@ -43,6 +47,11 @@ def element_mass(m: float, l: np.ndarray, lumped: bool = False) -> np.ndarray:
     m : mass per length rho*A [kg/m]
     l : element lengths [m], shape (ne,)
     lumped : diagonal (HRZ) mass: m l / 2 on each deflection, m l^3 / 78 on each slope
+
+    Notes
+    -----
+    Eq. (26) of the dissertation with the slope sign of eq. (25); the lumped matrix
+    is HRZ lumping of it.
     """
     l = np.asarray(l, float)[:, None, None]
     if lumped:
@@ -65,7 +74,18 @@ def element_mass(m: float, l: np.ndarray, lumped: bool = False) -> np.ndarray:
 
 
 def hermite(xi: float, l: float) -> np.ndarray:
-    """Cubic Hermite shape functions at xi in [0, 1] of an element of length l."""
+    """Cubic Hermite shape functions at xi in [0, 1] of an element of length l.
+
+    Parameters
+    ----------
+    xi : local coordinate, 0 at the first node and 1 at the second [-]
+    l : element length [m]
+
+    Returns
+    -------
+    n : the four shape functions for the DoFs (w1, phi1, w2, phi2) of eq. (24)
+        [-, m, -, m]
+    """
     return np.array(
         [
             1 - 3 * xi**2 + 2 * xi**3,
@@ -77,7 +97,17 @@ def hermite(xi: float, l: float) -> np.ndarray:
 
 
 def hermite_slope(xi: float, l: float) -> np.ndarray:
-    """d/dx of the Hermite shape functions [1/m]."""
+    """d/dx of the Hermite shape functions [1/m].
+
+    Parameters
+    ----------
+    xi : local coordinate, 0 at the first node and 1 at the second [-]
+    l : element length [m]
+
+    Returns
+    -------
+    dn : the slopes of the four shape functions of :func:`hermite` [1/m, -, 1/m, -]
+    """
     return np.array(
         [
             (-6 * xi + 6 * xi**2) / l,
@@ -89,7 +119,17 @@ def hermite_slope(xi: float, l: float) -> np.ndarray:
 
 
 def mesh_between(points: np.ndarray, per_interval: int | np.ndarray) -> np.ndarray:
-    """Node positions: the given points, each interval split into equal elements."""
+    """Node positions: the given points, each interval split into equal elements.
+
+    Parameters
+    ----------
+    points : positions that become nodes, increasing [m]
+    per_interval : elements in each interval, one number for all or one per interval [-]
+
+    Returns
+    -------
+    x : node positions [m]
+    """
     points = np.asarray(points, float)
     per = np.broadcast_to(np.asarray(per_interval, int), (len(points) - 1,))
     parts = [points[:1]]
@@ -101,9 +141,26 @@ def mesh_between(points: np.ndarray, per_interval: int | np.ndarray) -> np.ndarr
 def assemble_beam(node_x: np.ndarray, dof0: int, ei: float, m: float, lumped: bool, gravity: float):
     """COO triplets of one beam on nodes ``node_x`` with DoFs dof0 + (2i, 2i+1).
 
+    Parameters
+    ----------
+    node_x : node positions [m]
+    dof0 : DoF of the first node's deflection [-]
+    ei : bending stiffness [N m^2]
+    m : mass per length [kg/m]
+    lumped : diagonal (HRZ) instead of consistent mass
+    gravity : gravitational acceleration [m/s^2]
+
     Returns
     -------
-    rows, cols, k_vals, m_vals, f_gravity (dof, value) pairs
+    rows, cols, k_vals, m_vals, f_gravity : the triplets of the stiffness (eq. 25) and
+        mass (eq. 26) matrices, and the consistent self-weight load as (dof, value)
+        pairs [N, N m]
+
+    Notes
+    -----
+    Element matrices of eqs. (25)-(26) (:func:`element_stiffness`,
+    :func:`element_mass`); the self-weight m g is the consistent load of a uniform
+    line load.
     """
     l = np.diff(node_x)
     ne = len(l)

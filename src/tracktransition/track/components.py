@@ -75,6 +75,19 @@ class AuxiliaryRail(Component):
     requires_seats = False
 
     def apply(self, seats, mask) -> None:
+        """Add the auxiliary rail, fastened to the seats ``mask``.
+
+        Parameters
+        ----------
+        seats : the per-seat arrays of the design being resolved
+            (:class:`~tracktransition.track.layout.SeatEditor`)
+        mask : True at the design's rail seats in (start, end] (boolean, one per seat)
+
+        Notes
+        -----
+        Fails (:class:`~tracktransition.track.layout.LayoutError`) when fewer than two
+        rail seats lie in the range.
+        """
         idx = np.flatnonzero(mask)
         if idx.size < 2:
             seats.fail("an auxiliary rail must span at least two rail seats")
@@ -115,12 +128,25 @@ class BoundLayer(Component):
 
     @property
     def equivalent_bedding_modulus(self) -> float:
-        """Bedding modulus used [N/m^3]: given, or eq. (14)."""
+        """Bedding modulus used [N/m^3]: given, or eq. (14).
+
+        Notes
+        -----
+        Eq. (14), see :func:`hbl_bedding_modulus`.
+        """
         if self.bedding_modulus is not None:
             return self.bedding_modulus
         return hbl_bedding_modulus(self.layer_modulus, self.subgrade_modulus, self.thickness)
 
     def apply(self, seats, mask) -> None:
+        """Set the bedding modulus of the ballasted seats ``mask`` (given, or eq. 14).
+
+        Parameters
+        ----------
+        seats : the per-seat arrays of the design being resolved
+            (:class:`~tracktransition.track.layout.SeatEditor`)
+        mask : True at the design's rail seats in (start, end] (boolean, one per seat)
+        """
         seats.support_bedding[mask & seats.has_ballast] = self.equivalent_bedding_modulus
 
 
@@ -136,6 +162,22 @@ class UnderSleeperPad(Component):
     settlement_load_factor: Annotated[float, Field(gt=0, le=1)] = 0.75
 
     def apply(self, seats, mask) -> None:
+        """Put the pad in series with the sleeper contact of the seats ``mask``.
+
+        The settlement load factor of those seats is multiplied by
+        ``settlement_load_factor``.
+
+        Parameters
+        ----------
+        seats : the per-seat arrays of the design being resolved
+            (:class:`~tracktransition.track.layout.SeatEditor`)
+        mask : True at the design's rail seats in (start, end] (boolean, one per seat)
+
+        Notes
+        -----
+        Fails (:class:`~tracktransition.track.layout.LayoutError`) when the range covers
+        seats without sleepers.
+        """
         if (mask & ~seats.has_sleeper).any():
             seats.fail("under-sleeper pads need sleepers, but the range covers ballastless track")
         seats.contact_k[mask] = seats.series(
@@ -155,6 +197,14 @@ class GluedBallast(Component):
     settlement_factor: Annotated[float, Field(ge=0)] = 0.0
 
     def apply(self, seats, mask) -> None:
+        """Scale the settlement factor of the ballasted seats ``mask``.
+
+        Parameters
+        ----------
+        seats : the per-seat arrays of the design being resolved
+            (:class:`~tracktransition.track.layout.SeatEditor`)
+        mask : True at the design's rail seats in (start, end] (boolean, one per seat)
+        """
         seats.settlement_factor[mask & seats.has_ballast] *= self.settlement_factor
 
 
@@ -173,6 +223,19 @@ class UnderBallastMat(Component):
     name: str = "UBM"
 
     def apply(self, seats, mask) -> None:
+        """Put the mat in series with the subgrade (ballast) or slab layer of the seats ``mask``.
+
+        Parameters
+        ----------
+        seats : the per-seat arrays of the design being resolved
+            (:class:`~tracktransition.track.layout.SeatEditor`)
+        mask : True at the design's rail seats in (start, end] (boolean, one per seat)
+
+        Notes
+        -----
+        Fails (:class:`~tracktransition.track.layout.LayoutError`) when the range covers
+        a lumped spring support.
+        """
         ballast = mask & seats.has_ballast
         slab = mask & ~seats.has_ballast & (seats.slab_area > 0)
         if (mask & ~ballast & ~slab).any():
@@ -203,6 +266,14 @@ class SubgradeSupport(Component):
     damping: Damping | None = None
 
     def apply(self, seats, mask) -> None:
+        """Set the bedding modulus (and damping, if given) of the ballasted seats ``mask``.
+
+        Parameters
+        ----------
+        seats : the per-seat arrays of the design being resolved
+            (:class:`~tracktransition.track.layout.SeatEditor`)
+        mask : True at the design's rail seats in (start, end] (boolean, one per seat)
+        """
         m = mask & seats.has_ballast
         seats.support_bedding[m] = self.bedding_modulus
         if self.damping is not None:
@@ -212,12 +283,23 @@ class SubgradeSupport(Component):
 @COMPONENTS.register
 @dataclass(frozen=True, config=CONFIG)
 class PrescribedGap(Component):
-    """Prescribed under-sleeper gap at the seats in range: the opening between sleeper
-    and support in the self-weight equilibrium (delta_sb of eq. 2), as in §3.3."""
+    """Prescribed under-sleeper gap at the seats in range.
+
+    The opening between sleeper and support in the self-weight equilibrium (delta_sb
+    of eq. 2), as in §3.3.
+    """
 
     size: Annotated[Quantity("m", "mm"), Field(ge=0)]
     type: Literal["gap"] = "gap"
     name: str = "gap"
 
     def apply(self, seats, mask) -> None:
+        """Add the gap to the prescribed gap of the seats ``mask``.
+
+        Parameters
+        ----------
+        seats : the per-seat arrays of the design being resolved
+            (:class:`~tracktransition.track.layout.SeatEditor`)
+        mask : True at the design's rail seats in (start, end] (boolean, one per seat)
+        """
         seats.initial_gap[mask] += self.size

@@ -72,7 +72,12 @@ class NonlinearElements(NamedTuple):
     cf: np.ndarray
 
     def renumbered(self, new: np.ndarray) -> NonlinearElements:
-        """The same elements with every DoF d replaced by ``new[d]`` (-1 stays -1)."""
+        """The same elements with every DoF d replaced by ``new[d]`` (-1 stays -1).
+
+        Parameters
+        ----------
+        new : new index of every old DoF [-]
+        """
         new = np.asarray(new, np.int64)
         m = lambda d: np.where(d >= 0, new[np.maximum(d, 0)], -1).astype(np.int64)  # noqa: E731
         return self._replace(c_s=m(self.c_s), c_b=m(self.c_b), f_r=m(self.f_r), f_s=m(self.f_s))
@@ -98,6 +103,10 @@ def contact_force(d, dv, k, c, gap):
     dv : its rate [m/s]
     k, c : contact stiffness [N/m] and damping [N s/m]
     gap : support offset delta_sb [m]
+
+    Notes
+    -----
+    Eq. (2) of the dissertation.
     """
     f = k * (d - gap) + c * dv
     closed = d >= gap and f >= 0.0
@@ -108,7 +117,16 @@ def contact_force(d, dv, k, c, gap):
 def curve_force(d, cd, cf, c0, c1):
     """Piecewise-linear curve (points c0..c1-1 of cd, cf), end segments extended.
 
-    Returns (force [N], slope [N/m], segment index j from c0).
+    Parameters
+    ----------
+    d : deformation, rail relative to sleeper, downwards positive [m]
+    cd : deflections of the curve points of all curves [m]
+    cf : forces of the curve points of all curves, compression positive [N]
+    c0, c1 : this curve's points are ``cd[c0:c1]``, ``cf[c0:c1]`` [-]
+
+    Returns
+    -------
+    force, slope, segment : force [N], slope [N/m] and segment index j from c0 [-]
     """
     j = c0
     while j < c1 - 2 and d >= cd[j + 1]:
@@ -126,8 +144,25 @@ def element_forces(u, v, el, subtract_reference, freeze, state, g, fc, ff, fslop
     the damping force where the gap closes; a frozen closed contact keeps its linear
     law. With ``subtract_reference`` the linear part an implicit matrix holds
     (contact closed: k d + c d'; fastening: f_ref d) is taken off, so that ``g`` is the
-    pseudo-force correcting it. ``fc`` gets the contact forces (>= 0), ``ff`` the
-    fastening forces, ``fslope`` and ``fseg`` the fastening slopes and curve segments.
+    pseudo-force correcting it.
+
+    Parameters
+    ----------
+    u : displacement of all DoFs [m, rad]
+    v : velocity of all DoFs [m/s, rad/s]
+    el : the element tables
+    subtract_reference : take off the linear part an implicit matrix holds
+    freeze : take the contact states ``state`` as given instead of setting them
+    state : contact state per seat, 1 closed, 0 open (int8, in and out)
+    g : internal force vector, overwritten [N]
+    fc : contact forces (>= 0), overwritten [N]
+    ff : fastening forces, overwritten [N]
+    fslope : fastening slopes, overwritten [N/m]
+    fseg : fastening curve segments, overwritten [-]
+
+    Notes
+    -----
+    The contact law of eq. (2), see :func:`contact_force`.
     """
     g[:] = 0.0
     for i in range(el.c_s.shape[0]):
@@ -167,8 +202,25 @@ def update_element_forces(u, v, el, s0, s1, q0, q1, freeze, state, gc, gf, g, fc
 
     The same elements as :func:`element_forces` with the reference part taken off;
     ``gc``, ``gf`` hold each element's last pseudo-force and only its change is added
-    to ``g``, so that a step works on the moving stretch of track alone. Returns the
-    largest change [N].
+    to ``g``, so that a step works on the moving stretch of track alone.
+
+    Parameters
+    ----------
+    u : displacement of all DoFs [m, rad]
+    v : velocity of all DoFs [m/s, rad/s]
+    el : the element tables
+    s0, s1 : the contacts updated are s0..s1-1 [-]
+    q0, q1 : the fastenings updated are q0..q1-1 [-]
+    freeze : take the contact states ``state`` as given instead of setting them
+    state : contact state per seat, 1 closed, 0 open (int8, in and out)
+    gc, gf : last pseudo-force of each contact and fastening (in and out) [N]
+    g : pseudo-force vector, changed in place [N]
+    fc : contact forces (>= 0), updated [N]
+    ff : fastening forces, updated [N]
+
+    Returns
+    -------
+    dmax : the largest change of a pseudo-force [N]
     """
     dmax = 0.0
     for i in range(s0, s1):
@@ -211,8 +263,17 @@ def update_element_forces(u, v, el, s0, s1, q0, q1, freeze, state, gc, gf, g, fc
 
 @njit(cache=True)
 def element_states(u, el, closed, segment):
-    """At rest (no rates): which contacts are closed and on which segment of its curve
-    each fastening lies, for each column of ``u`` (n_dof, m)."""
+    """Which contacts are closed and on which curve segment each fastening lies, at rest.
+
+    No rates: for each column of ``u`` (n_dof, m).
+
+    Parameters
+    ----------
+    u : displacements, one state per column, shape (n_dof, m) [m, rad]
+    el : the element tables
+    closed : whether each contact is closed, shape (contacts, m), overwritten
+    segment : curve segment of each fastening, shape (fastenings, m), overwritten [-]
+    """
     for col in range(u.shape[1]):
         for i in range(el.c_s.shape[0]):
             s, b = el.c_s[i], el.c_b[i]
@@ -229,7 +290,14 @@ def element_states(u, el, closed, segment):
 
 @njit(cache=True)
 def curve_slopes(u, el, out):
-    """Slope of each fastening curve at the state u [N/m]."""
+    """Slope of each fastening curve at the state u [N/m].
+
+    Parameters
+    ----------
+    u : displacement of all DoFs [m, rad]
+    el : the element tables
+    out : slope of each fastening, overwritten [N/m]
+    """
     for i in range(el.f_r.shape[0]):
         d = u[el.f_r[i]] - u[el.f_s[i]]
         _, slope, _ = curve_force(d, el.cd, el.cf, el.f_c0[i], el.f_c1[i])

@@ -89,10 +89,25 @@ class SeatLayout:
 
     @property
     def n(self) -> int:
+        """Number of rail seats, boundary seats included [-]."""
         return len(self.x)
 
     def seat_indices(self, numbers) -> np.ndarray:
-        """Array indices of design seats ``numbers``; KeyError naming the first absent."""
+        """Array indices of design seats ``numbers``.
+
+        Parameters
+        ----------
+        numbers : seat numbers on the design track (1..N), any shape [-]
+
+        Returns
+        -------
+        index : array indices, flattened [-]
+
+        Raises
+        ------
+        KeyError
+            Naming the first number that is not a design seat.
+        """
         numbers = np.asarray(numbers).ravel()
         first = int(self.number[self.in_design][0])
         idx = numbers.astype(int) - int(self.number[0])
@@ -107,7 +122,17 @@ class SeatLayout:
         return idx
 
     def seat_index(self, number: int) -> int:
-        """Array index of seat ``number``."""
+        """Array index of seat ``number``.
+
+        Parameters
+        ----------
+        number : seat number, boundary seats included [-]
+
+        Raises
+        ------
+        KeyError
+            When there is no seat of that number.
+        """
         idx = np.flatnonzero(self.number == number)
         if idx.size == 0:
             raise KeyError(f"no rail seat number {number}")
@@ -149,6 +174,11 @@ class SeatEditor:
     add an auxiliary rail with :meth:`add_aux_rail`. ``label`` names the component
     being applied, for messages; raise :class:`LayoutError` for a placement that
     cannot work.
+
+    Parameters
+    ----------
+    x : seat positions, boundary seats included [m]
+    in_design : False for boundary seats
     """
 
     def __init__(self, x: np.ndarray, in_design: np.ndarray):
@@ -161,28 +191,65 @@ class SeatEditor:
             setattr(self, name, np.full(n, init, dtype=bool if isinstance(init, bool) else float))
 
     def set(self, mask: np.ndarray, **values) -> None:
-        """Set per-seat properties (scalars) at the seats ``mask``."""
+        """Set per-seat properties (scalars) at the seats ``mask``.
+
+        Parameters
+        ----------
+        mask : True at the seats to set (boolean, one per seat)
+        **values
+            Property names (fields of :class:`SeatLayout`) and their values, in SI units.
+
+        Raises
+        ------
+        AttributeError
+            For a name that is not a seat property.
+        """
         for name, value in values.items():
             if name not in _SEAT_ARRAYS:
                 raise AttributeError(f"no seat property '{name}'; known: {', '.join(_SEAT_ARRAYS)}")
             getattr(self, name)[mask] = value
 
     def fail(self, message: str) -> None:
-        """Raise :class:`LayoutError` for the component being applied."""
+        """Raise :class:`LayoutError` for the component being applied.
+
+        Parameters
+        ----------
+        message : what cannot work; prefixed with ``label`` when one is set
+        """
         raise LayoutError(f"{self.label}: {message}" if self.label else message)
 
     def add_aux_rail(self, rail: AuxRailLayout) -> None:
-        """Add a beam fastened to the seats ``rail.seats`` by its fastening curve."""
+        """Add a beam fastened to the seats ``rail.seats`` by its fastening curve.
+
+        Parameters
+        ----------
+        rail : the auxiliary rail's extent, seats, beam properties and curve
+        """
         self.aux_rails.append(rail)
 
     @staticmethod
     def series(a, b):
-        """Two springs in series [N/m] (elementwise)."""
+        """Two springs in series [N/m] (elementwise).
+
+        Parameters
+        ----------
+        a, b : the two spring stiffnesses [N/m]
+        """
         return 1.0 / (1.0 / np.asarray(a, float) + 1.0 / np.asarray(b, float))
 
 
 def in_range(x: np.ndarray, start: float, end: float) -> np.ndarray:
-    """Seats in (start, end]; a range starting at the track start includes x = 0."""
+    """Seats in (start, end]; a range starting at the track start includes x = 0.
+
+    Parameters
+    ----------
+    x : seat positions [m]
+    start, end : the range [m]
+
+    Returns
+    -------
+    mask : True at the seats in the range (within ``POSITION_TOL``)
+    """
     lo = start + POSITION_TOL if start > POSITION_TOL else -POSITION_TOL
     return (x > lo) & (x <= end + POSITION_TOL)
 
@@ -198,7 +265,18 @@ def _seat_positions(design: Design) -> tuple[np.ndarray, np.ndarray]:
 
 
 def resolve_layout(design: Design) -> SeatLayout:
-    """Per-seat properties of a design: sections first, then components by position."""
+    """Per-seat properties of a design: sections first, then components by position.
+
+    Parameters
+    ----------
+    design : the design
+
+    Raises
+    ------
+    LayoutError
+        For a component that cannot be placed (no seat in its range, or one its
+        ``apply`` refuses).
+    """
     x_d, sec_d = _seat_positions(design)
     nb = design.boundary_seats
     s_first = design.sections[0].seat_spacing

@@ -52,6 +52,14 @@ class BallastedSection(Section):
     subgrade: Subgrade = Subgrade()
 
     def apply(self, seats, mask) -> None:
+        """Set pad, sleeper, ballast pyramid and subgrade of the seats ``mask``.
+
+        Parameters
+        ----------
+        seats : the per-seat arrays of the design being resolved
+            (:class:`~tracktransition.track.layout.SeatEditor`)
+        mask : True at the rail seats of this section (boolean, one per seat)
+        """
         sl, b, ls = self.sleeper, self.ballast, self.seat_spacing
         seats.set(
             mask,
@@ -94,6 +102,14 @@ class BallastlessSection(Section):
     support: SlabSupport = SlabSupport()
 
     def apply(self, seats, mask) -> None:
+        """Set pad and slab support of the seats ``mask``.
+
+        Parameters
+        ----------
+        seats : the per-seat arrays of the design being resolved
+            (:class:`~tracktransition.track.layout.SeatEditor`)
+        mask : True at the rail seats of this section (boolean, one per seat)
+        """
         sup, ls = self.support, self.seat_spacing
         area = ls * sup.width
         seats.set(
@@ -123,6 +139,14 @@ class SpringSection(Section):
     sleeper: Sleeper = Sleeper()
 
     def apply(self, seats, mask) -> None:
+        """Set pad, sleeper and lumped support spring of the seats ``mask``.
+
+        Parameters
+        ----------
+        seats : the per-seat arrays of the design being resolved
+            (:class:`~tracktransition.track.layout.SeatEditor`)
+        mask : True at the rail seats of this section (boolean, one per seat)
+        """
         seats.set(
             mask,
             pad_k=self.pad.stiffness,

@@ -12,7 +12,11 @@ def hertz_constant(wheel_radius: float) -> float:
 
     Parameters
     ----------
-    wheel_radius : R [m]
+    wheel_radius : wheel radius R [m]
+
+    Notes
+    -----
+    Eq. (38) of the dissertation.
 
     References
     ----------
@@ -26,6 +30,11 @@ def hertz_constant(wheel_radius: float) -> float:
 def hertz_force(compression: np.ndarray | float, g: float):
     """Contact force [N] for a compression delta = u_w - u_r - eta [m], eq. (37).
 
+    Parameters
+    ----------
+    compression : compression delta of the contact, scalar or array [m]
+    g : Hertz contact constant G [m/N^(2/3)]
+
     Notes
     -----
     Eq. (37) is garbled in print (docs/model.md, reading the dissertation):
@@ -36,5 +45,15 @@ def hertz_force(compression: np.ndarray | float, g: float):
 
 
 def hertz_deflection(force: float, g: float) -> float:
-    """Compression delta = G P^(2/3) [m] under a contact force P [N]."""
+    """Compression delta = G P^(2/3) [m] under a contact force P [N].
+
+    Parameters
+    ----------
+    force : contact force P; a negative force counts as 0 [N]
+    g : Hertz contact constant G [m/N^(2/3)]
+
+    Notes
+    -----
+    The inverse of eq. (37), see :func:`hertz_force`.
+    """
     return g * max(force, 0.0) ** (2.0 / 3.0)

@@ -41,6 +41,7 @@ class VehicleModel:
 
     @property
     def n_wheels(self) -> int:
+        """Number of wheels of the half vehicle [-]."""
         return self.B.shape[0]
 
     @property
@@ -142,7 +143,20 @@ _BUILDERS = {"passenger": _two_stage, "freight": _freight, "bogie": _bogie}
 
 
 def build_vehicle(vehicle: Vehicle, gravity: float = 9.81) -> VehicleModel:
-    """Matrices of the half vehicle."""
+    """Matrices of the half vehicle.
+
+    Parameters
+    ----------
+    vehicle : the vehicle's parameters (whole-vehicle values)
+    gravity : gravitational acceleration g [m/s^2]
+
+    Notes
+    -----
+    Passenger vehicles: the 10-DoF model of eqs. (18)-(22); freight wagons: the wheels
+    follow the bogie rigidly (eq. 23); the bogie model of §3.3. The static wheel load
+    is the vehicle's weight shared equally by its wheels; the Hertz constant is that
+    of eq. (38).
+    """
     names, M, C, K, f, B, offsets, mw = _BUILDERS[vehicle.kind](vehicle, gravity)
     # statically determinate: every wheel carries an equal share of the weight
     w = float(f.sum() / B.shape[0])
@@ -169,6 +183,15 @@ def vehicle_static_state(
     Solves ``[K B^T; B 0] [u; P] = [f; u_w]``, i.e. K u = f - B^T P with B u = u_w: the
     equilibrium of the vehicle with its wheels held at the given positions; P are the
     wheel-rail forces that hold them.
+
+    Parameters
+    ----------
+    model : the vehicle's matrices
+    wheel_disp : displacement u_w of each wheel, downwards positive [m]
+
+    Returns
+    -------
+    u, P : vehicle displacements [m, rad] and wheel-rail forces [N]
     """
     n, nw = model.K.shape[0], model.n_wheels
     A = np.zeros((n + nw, n + nw))
