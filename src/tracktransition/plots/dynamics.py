@@ -6,6 +6,7 @@ from pathlib import Path
 
 from ..dynamics.run import PassResult
 from .figure import pyplot as _plt
+from .figure import save
 
 __all__ = ["plot_pass"]
 
@@ -50,10 +51,7 @@ def plot_pass(result: PassResult, out: Path) -> list[Path]:
         ax.set_title(f"{result.case} ({result.algorithm}, dt = {result.time_step * 1e3:.3g} ms)")
         ax.legend(fontsize=8, ncol=4)
         ax.grid(alpha=0.3)
-        fig.tight_layout()
-        fig.savefig(out / name, dpi=120)
-        plt.close(fig)
-        files.append(out / name)
+        files.append(save(fig, out / name))
     fig, ax = plt.subplots(figsize=(9, 3.8))
     lead = result.wheel_seat[:, 0]
     for k, seat in enumerate(result.monitor_seats):
@@ -64,8 +62,5 @@ def plot_pass(result: PassResult, out: Path) -> list[Path]:
     ax.set_title(f"{result.case}: sleeper deflection from the self-weight state")
     ax.legend(fontsize=8, ncol=3)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(out / "pass_sleepers.png", dpi=120)
-    plt.close(fig)
-    files.append(out / "pass_sleepers.png")
+    files.append(save(fig, out / "pass_sleepers.png"))
     return files

@@ -9,6 +9,7 @@ import numpy as np
 from ..longterm.loop import LongTermResult
 from ..units import AXLE_LOAD_TONNES
 from .figure import pyplot as _plt
+from .figure import save
 
 __all__ = ["plot_longterm"]
 
@@ -34,11 +35,8 @@ def plot_longterm(res: LongTermResult, out: Path) -> list[Path]:
     seat = res.seat_number
     files = []
 
-    def save(fig, name):
-        fig.tight_layout()
-        fig.savefig(out / name, dpi=120)
-        plt.close(fig)
-        files.append(out / name)
+    def keep(fig, name):
+        files.append(save(fig, out / name))
 
     fig, ax = plt.subplots(figsize=(9, 3.8))
     t = np.asarray(res.traffic)
@@ -52,7 +50,7 @@ def plot_longterm(res: LongTermResult, out: Path) -> list[Path]:
     ax.set(xlabel="rail seat [-]", ylabel="ballast settlement [mm]", title=res.case)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
-    save(fig, "settlement.png")
+    keep(fig, "settlement.png")
     for name, values, label in (
         ("gap.png", np.asarray(res.gap[-1]) * 1e3, "under-sleeper gap [mm]"),
         (
@@ -73,7 +71,7 @@ def plot_longterm(res: LongTermResult, out: Path) -> list[Path]:
             title=f"{res.case} after {t[-1] / 1e6:.2f} M axle loads",
         )
         ax.grid(alpha=0.3)
-        save(fig, name)
+        keep(fig, name)
     fig, ax = plt.subplots(figsize=(6, 4))
     tt = np.maximum(t, 1.0)
     ax.semilogx(tt, np.asarray(res.max_sr) * 1e3, marker=".", lw=1)
@@ -86,5 +84,5 @@ def plot_longterm(res: LongTermResult, out: Path) -> list[Path]:
         title=f"{res.case} ({t[-1] * AXLE_LOAD_TONNES / 1e6:.0f} MGT)",
     )
     ax.grid(alpha=0.3, which="both")
-    save(fig, "sr_development.png")
+    keep(fig, "sr_development.png")
     return files

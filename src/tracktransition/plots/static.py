@@ -9,6 +9,7 @@ import numpy as np
 from ..static.stiffness import StiffnessResult
 from ..track.assembly import TrackSystem
 from .figure import pyplot as _plt
+from .figure import save
 
 __all__ = ["plot_static", "plot_pad_curves"]
 
@@ -51,11 +52,7 @@ def plot_static(system: TrackSystem, result: StiffnessResult, out: Path, title: 
         ax.set_ylabel(label)
         ax.set_title(f"{title}: point load {result.load / 1e3:g} kN over each seat")
         ax.grid(alpha=0.3)
-        fig.tight_layout()
-        path = Path(out) / name
-        fig.savefig(path, dpi=120)
-        plt.close(fig)
-        files.append(path)
+        files.append(save(fig, Path(out) / name))
     return files
 
 
@@ -83,7 +80,4 @@ def plot_pad_curves(
     ax.set_ylabel("static track deflection [mm]")
     ax.legend(title="bedding modulus")
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return Path(path)
+    return Path(save(fig, path))
