@@ -175,12 +175,41 @@ def solve_contact(d0, A, G, p):
                 err = abs(r[j])
         if err < 1e-7:
             return True
-        dp = np.linalg.solve(J, r)
+        gauss_solve(J, r)
         for j in range(nw):
-            p[j] -= dp[j]
+            p[j] -= r[j]
             if p[j] < 0.0:
                 p[j] = 0.0
     return False
+
+
+@njit(cache=True)
+def gauss_solve(J, r):
+    """Solve J x = r in place (x in r, J overwritten) by Gaussian elimination with
+    partial pivoting: the few wheels' Newton system, without allocating."""
+    n = r.shape[0]
+    for c in range(n):
+        piv = c
+        big = abs(J[c, c])
+        for i in range(c + 1, n):
+            if abs(J[i, c]) > big:
+                big = abs(J[i, c])
+                piv = i
+        if piv != c:
+            for k in range(n):
+                J[c, k], J[piv, k] = J[piv, k], J[c, k]
+            r[c], r[piv] = r[piv], r[c]
+        for i in range(c + 1, n):
+            f = J[i, c] / J[c, c]
+            if f != 0.0:
+                for k in range(c, n):
+                    J[i, k] -= f * J[c, k]
+                r[i] -= f * r[c]
+    for c in range(n - 1, -1, -1):
+        s = r[c]
+        for k in range(c + 1, n):
+            s -= J[c, k] * r[k]
+        r[c] = s / J[c, c]
 
 
 @njit(cache=True)

@@ -8,7 +8,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from ..track.elements import update_element_forces
+from ..track.elements import curve_force, update_element_forces
 from ._kernels import (
     CONTACT_FAILED,
     DIVERGED,
@@ -23,7 +23,14 @@ from ._kernels import (
     wheel_positions,
 )
 
-__all__ = ["Implicit", "VehicleImplicit", "NewmarkState", "Tolerances", "newmark_run"]
+__all__ = [
+    "Implicit",
+    "VehicleImplicit",
+    "NewmarkState",
+    "Tolerances",
+    "newmark_run",
+    "element_compliances",
+]
 
 
 class Implicit(NamedTuple):
@@ -39,6 +46,9 @@ class Implicit(NamedTuple):
     M: np.ndarray  #: values of M [kg]
     C: np.ndarray  #: values of C [N s/m]
     fg: np.ndarray  #: self-weight [N]
+    dof_x: np.ndarray  #: position of each unknown along the track [m]
+    comp_c: np.ndarray  #: compliance of each contact's compression under K^ [m/N]
+    comp_f: np.ndarray  #: the same for each fastening [m/N]
 
 
 class VehicleImplicit(NamedTuple):
@@ -72,16 +82,174 @@ class NewmarkState(NamedTuple):
     ff: np.ndarray
     cstate: np.ndarray
     active: np.ndarray
+    gc_last: np.ndarray  #: each contact's pseudo-force one step before its last update
+    gf_last: np.ndarray  #: the same for each fastening
+    c_step: np.ndarray  #: the step of each contact's last update
+    f_step: np.ndarray  #: the same for each fastening
+    gc_prev: np.ndarray  #: each contact's pseudo-force before the iteration's update
+    gf_prev: np.ndarray  #: the same for each fastening
 
 
 class Tolerances(NamedTuple):
     """tol_g: pseudo-force change accepted in a step [N]; eps: band-solve truncation;
-    eps_rest: increment below which the track is at rest; max_iter per step."""
+    eps_rest: increment below which the track is at rest; max_iter per step; wake:
+    distance beyond the outermost wheels from which the track is held at rest [m]."""
 
     tol_g: float
     eps: float
     eps_rest: float
     max_iter: int
+    wake: float
+
+
+@njit(cache=True)
+def predict_pseudo_forces(step, s0, s1, q0, q1, el, st):
+    """Extrapolate the pseudo-forces of the elements s0..s1, q0..q1 to this step.
+
+    An element updated in the last step moves on by its last change, so that the
+    first solve of the step starts near its fixed point; one not updated then keeps
+    its value. The iteration of the step corrects the guess.
+    """
+    g, gc, gf = st.g, st.gc, st.gf
+    for i in range(s0, s1):
+        d = gc[i] - st.gc_last[i] if st.c_step[i] == step - 1 else 0.0
+        st.gc_last[i] = gc[i]
+        st.c_step[i] = step
+        if d != 0.0:
+            gc[i] += d
+            g[el.c_s[i]] += d
+            if el.c_b[i] >= 0:
+                g[el.c_b[i]] -= d
+    for i in range(q0, q1):
+        d = gf[i] - st.gf_last[i] if st.f_step[i] == step - 1 else 0.0
+        st.gf_last[i] = gf[i]
+        st.f_step[i] = step
+        if d != 0.0:
+            gf[i] += d
+            g[el.f_r[i]] += d
+            g[el.f_s[i]] -= d
+
+
+@njit(cache=True)
+def element_compliances(lrow, lcol, a, b, eps):
+    """e^T K^-1 e for the relative displacement e = u[a] - u[b] of each element
+    (b < 0: u[a] alone), from the band factor of K^ [m/N]."""
+    n = lrow.shape[0]
+    out = np.empty(a.shape[0])
+    rhs = np.zeros(n)
+    x = np.zeros(n)
+    for i in range(a.shape[0]):
+        lo = a[i] if b[i] < 0 or a[i] < b[i] else b[i]
+        hi = (a[i] if b[i] < 0 or a[i] > b[i] else b[i]) + 1
+        rhs[a[i]] = 1.0
+        if b[i] >= 0:
+            rhs[b[i]] = -1.0
+        s0, s1 = band_solve_local(lrow, lcol, rhs, x, lo, hi, 1e-3 * eps)
+        out[i] = x[a[i]] - (x[b[i]] if b[i] >= 0 else 0.0)
+        for k in range(s0, s1):
+            x[k] = 0.0
+        rhs[a[i]] = 0.0
+        if b[i] >= 0:
+            rhs[b[i]] = 0.0
+    return out
+
+
+@njit(cache=True)
+def newton_scaling(u, el, s0, s1, q0, q1, c1, mat, st):
+    """Scale each element's pseudo-force change of the iteration by 1 / (1 + g' c).
+
+    g' is the derivative of the element's pseudo-force by its deformation (an open
+    contact: -(k + 2/dt c), since the matrix holds its closed law; a fastening: its
+    curve's slope less the reference slope) and c its compliance under K^: the
+    Newton step of each element's own fixed point, so that a hanging sleeper or a
+    fastening off its reference slope converges in a few iterations, not tens.
+    """
+    g, gc, gf = st.g, st.gc, st.gf
+    for i in range(s0, s1):
+        d = gc[i] - st.gc_prev[i]
+        if d == 0.0 or st.cstate[i] == 1:
+            continue
+        den = 1.0 - (el.c_k[i] + c1 * el.c_c[i]) * mat.comp_c[i]
+        extra = d * (1.0 / max(den, 0.05) - 1.0)
+        gc[i] += extra
+        g[el.c_s[i]] += extra
+        if el.c_b[i] >= 0:
+            g[el.c_b[i]] -= extra
+    for i in range(q0, q1):
+        d = gf[i] - st.gf_prev[i]
+        if d == 0.0:
+            continue
+        _, slope, _ = curve_force(u[el.f_r[i]] - u[el.f_s[i]], el.cd, el.cf, el.f_c0[i], el.f_c1[i])
+        den = 1.0 + (slope - el.f_ref[i]) * mat.comp_f[i]
+        extra = d * (1.0 / max(den, 0.05) - 1.0)
+        gf[i] += extra
+        g[el.f_r[i]] += extra
+        g[el.f_s[i]] -= extra
+
+
+@njit(cache=True)
+def resolve_changes(lrow, lcol, el, s0, s1, q0, q1, st, rhs, du, x, slo, shi, eps):
+    """du -= K^-1 dg for the change dg of the pseudo-forces of contacts s0..s1 and
+    fastenings q0..q1 in the last update (against ``st.gc_prev``, ``st.gf_prev``), by a
+    local solve around the elements that changed. Returns the range of du, widened
+    where the correction reaches beyond it."""
+    clo, chi = rhs.shape[0], 0
+    for i in range(s0, s1):
+        if st.gc[i] != st.gc_prev[i]:
+            for k in (el.c_s[i], el.c_b[i]):
+                if k >= 0:
+                    clo, chi = min(clo, k), max(chi, k + 1)
+    for i in range(q0, q1):
+        if st.gf[i] != st.gf_prev[i]:
+            clo = min(clo, el.f_r[i], el.f_s[i])
+            chi = max(chi, el.f_r[i] + 1, el.f_s[i] + 1)
+    if chi <= clo:
+        return slo, shi
+    rhs[clo:chi] = 0.0
+    for i in range(s0, s1):
+        d = st.gc[i] - st.gc_prev[i]
+        rhs[el.c_s[i]] -= d
+        if el.c_b[i] >= 0:
+            rhs[el.c_b[i]] += d
+    for i in range(q0, q1):
+        d = st.gf[i] - st.gf_prev[i]
+        rhs[el.f_r[i]] -= d
+        rhs[el.f_s[i]] += d
+    a, b = band_solve_local(lrow, lcol, rhs, x, clo, chi, eps)
+    if a < slo:
+        du[a:slo] = 0.0
+        slo = a
+    if b > shi:
+        du[shi:b] = 0.0
+        shi = b
+    for k in range(a, b):
+        du[k] += x[k]
+        x[k] = 0.0
+    return slo, shi
+
+
+@njit(cache=True)
+def rest_range(du, slo, shi, lo, hi, dmax, eps_rest, dof_x, xw, wake):
+    """The unknowns that keep moving after a step: where the increment exceeds
+    ``eps_rest`` of its largest, and no farther than ``wake`` from the outermost
+    wheels (the far wake and the track far ahead are held at rest)."""
+    new_lo, new_hi = shi, slo
+    for k in range(slo, shi):
+        if abs(du[k]) > eps_rest * dmax:
+            new_lo = k
+            break
+    for k in range(shi - 1, slo - 1, -1):
+        if abs(du[k]) > eps_rest * dmax:
+            new_hi = k + 1
+            break
+    if new_hi <= new_lo:
+        new_lo, new_hi = lo, hi
+    x_rear, x_front = xw.min() - wake, xw.max() + wake
+    while new_lo < new_hi and dof_x[new_lo] < x_rear:
+        new_lo += 1
+    while new_hi > new_lo and dof_x[new_hi - 1] > x_front:
+        new_hi -= 1
+    return new_lo, new_hi
 
 
 @njit(cache=True)
@@ -129,6 +297,7 @@ def newmark_run(i0, i1, dt, motion, mat, el, wheels, veh, tol, st, mon, out):
     uv0 = np.empty(nv)
     w0 = np.empty(nw)
     uvn = np.empty(nv)
+    x = np.zeros(n)
     for i in range(i0, i1):
         t1 = (i + 1) * dt
         wheel_positions(t1, motion, xw)
@@ -168,19 +337,27 @@ def newmark_run(i0, i1, dt, motion, mat, el, wheels, veh, tol, st, mon, out):
             for k in range(nw):
                 A[j, k] = Cw[j, k] + crail[j, k]
             A[j, j] += cloc[j]
+        s0, s1 = seat_range(c_s, lo, hi)
+        q0, q1 = seat_range(f_s, lo, hi)
+        predict_pseudo_forces(i, s0, s1, q0, q1, el, st)
         it = 0
         converged = False
         slo, shi = lo, hi
         while it < tol.max_iter:
             it += 1
-            for k in range(slo, shi):
-                du[k] = 0.0
-            for r in range(lo, hi):
-                rhs[r] = rt[r] - g[r]
-            for j in range(nw):
-                for q in range(4):
-                    rhs[dofs[j, q]] += shape[j, q] * P[j]
-            slo, shi = band_solve_local(lrow, lcol, rhs, du, lo, hi, tol.eps)
+            if it == 1:
+                for k in range(slo, shi):
+                    du[k] = 0.0
+                for r in range(lo, hi):
+                    rhs[r] = rt[r] - g[r]
+                for j in range(nw):
+                    for q in range(4):
+                        rhs[dofs[j, q]] += shape[j, q] * P[j]
+                slo, shi = band_solve_local(lrow, lcol, rhs, du, lo, hi, tol.eps)
+            else:
+                # only the pseudo-forces that moved: solve for their change alone
+                slo, shi = resolve_changes(lrow, lcol, el, s0, s1, q0, q1, st, rhs, du, x, slo, shi,
+                                           tol.eps)  # fmt: skip
             for j in range(nw):
                 r = 0.0
                 for q in range(4):
@@ -212,9 +389,12 @@ def newmark_run(i0, i1, dt, motion, mat, el, wheels, veh, tol, st, mon, out):
                 vt[k] = c1 * du[k] - v[k]
             s0, s1 = seat_range(c_s, slo, shi)
             q0, q1 = seat_range(f_s, slo, shi)
+            st.gc_prev[s0:s1] = st.gc[s0:s1]
+            st.gf_prev[q0:q1] = st.gf[q0:q1]
             dg = update_element_forces(
                 u, vt, el, s0, s1, q0, q1, it > 1, st.cstate, st.gc, st.gf, g, st.fc, st.ff
             )
+            newton_scaling(u, el, s0, s1, q0, q1, c1, mat, st)
             if dg <= tol.tol_g:
                 converged = True
                 break
@@ -234,19 +414,9 @@ def newmark_run(i0, i1, dt, motion, mat, el, wheels, veh, tol, st, mon, out):
                 dmax = abs(du[k])
         if not np.isfinite(chk) or chk > 1e3 * n:
             return DIVERGED, i
-        # the track moves where the increment is above eps_rest of its largest; the
-        # rest comes to rest (the range follows the vehicle and leaves the wake behind)
-        new_lo, new_hi = shi, slo
-        for k in range(slo, shi):
-            if abs(du[k]) > tol.eps_rest * dmax:
-                new_lo = k
-                break
-        for k in range(shi - 1, slo - 1, -1):
-            if abs(du[k]) > tol.eps_rest * dmax:
-                new_hi = k + 1
-                break
-        if new_hi <= new_lo:
-            new_lo, new_hi = lo, hi
+        # the range follows the vehicle and leaves the wake behind
+        new_lo, new_hi = rest_range(du, slo, shi, lo, hi, dmax, tol.eps_rest, mat.dof_x, xw,
+                                    tol.wake)  # fmt: skip
         for k in range(min(active[0], slo), max(active[1], shi)):
             if k < new_lo or k >= new_hi:
                 v[k] = 0.0

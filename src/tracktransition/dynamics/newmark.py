@@ -8,7 +8,14 @@ import numpy as np
 
 from ..track.elements import update_element_forces
 from . import _kernels as kern
-from ._newmark_kernel import Implicit, NewmarkState, Tolerances, VehicleImplicit, newmark_run
+from ._newmark_kernel import (
+    Implicit,
+    NewmarkState,
+    Tolerances,
+    VehicleImplicit,
+    element_compliances,
+    newmark_run,
+)
 from .contract import INTEGRATORS, Histories, monitor, motion, run_in_chunks
 from .setup import PassInputError, PassOptions, PassSetup
 from .system import DynamicArrays, band_factor, prepare, rail_columns, shared_pattern
@@ -18,7 +25,7 @@ __all__ = ["Newmark", "SOLVE_EPS", "TOL_G"]
 #: Relative size below which the local band solve treats the increment as zero [-].
 SOLVE_EPS = 1e-10
 #: Pseudo-force change accepted within a Newmark step, relative to the wheel load [-].
-TOL_G = 1e-3
+TOL_G = 1e-4
 #: Iterations on the non-linear elements within one step [-].
 MAX_ITER = 60
 
@@ -30,10 +37,11 @@ class Newmark:
     Unconditionally stable; the non-linear elements enter as pseudo-forces against
     their reference linearisation, iterated within each step until they settle.
 
-    rest_tolerance : see :class:`~tracktransition.dynamics.setup.PassOptions`
+    rest_tolerance, wake_length : see :class:`~tracktransition.dynamics.setup.PassOptions`
     """
 
     rest_tolerance: float = 1e-3
+    wake_length: float = 20.0
     name = "newmark"
     lumped_mass = False
 
@@ -41,7 +49,8 @@ class Newmark:
     def from_options(cls, options: PassOptions) -> Newmark:
         if options.rail_modes_hz is not None:
             raise PassInputError("rail_modes: a modal rail is an option of algorithm 1 (zhai)")
-        return cls(rest_tolerance=float(options.rest_tolerance))
+        return cls(rest_tolerance=float(options.rest_tolerance),
+                   wake_length=float(options.wake_length))  # fmt: skip
 
     def prepare(self, setup: PassSetup) -> DynamicArrays:
         return prepare(setup.track, setup.u0, setup.gap)
@@ -67,15 +76,19 @@ class Newmark:
         if hit is None:
             khat = (arrays.K + c1 * arrays.C + c0 * arrays.M).tocsr()
             factor = band_factor(khat)
+            el = arrays.elements
             hit = (
                 factor,
                 *rail_columns(factor, arrays.rail_dof),
                 shared_pattern(arrays.K, arrays.M, arrays.C),
+                element_compliances(*factor, el.c_s, el.c_b, SOLVE_EPS),
+                element_compliances(*factor, el.f_r, el.f_s, SOLVE_EPS),
             )
             if cache is not None:
                 cache["newmark"] = (key, hit)  # the latest only
-        (lrow, lcol), cols, col_lo, (ip, ix, k, m, c) = hit
-        return Implicit(lrow, lcol, cols, col_lo, ip, ix, k, m, c, arrays.fg)
+        (lrow, lcol), cols, col_lo, (ip, ix, k, m, c), comp_c, comp_f = hit
+        return Implicit(lrow, lcol, cols, col_lo, ip, ix, k, m, c, arrays.fg, arrays.dof_x,
+                        comp_c, comp_f)  # fmt: skip
 
     def run(
         self,
@@ -108,6 +121,12 @@ class Newmark:
             ff=np.zeros(nq),
             cstate=np.zeros(nc, np.int8),
             active=np.zeros(2, np.int64),
+            gc_last=np.zeros(nc),
+            gf_last=np.zeros(nq),
+            c_step=np.full(nc, -2, np.int64),
+            f_step=np.full(nq, -2, np.int64),
+            gc_prev=np.zeros(nc),
+            gf_prev=np.zeros(nq),
         )
         update_element_forces(
             st.u, st.v, el, 0, nc, 0, nq, False, st.cstate, st.gc, st.gf, st.g, st.fc, st.ff
@@ -121,7 +140,8 @@ class Newmark:
             np.minimum(track.seat_rail_node[idx], len(track.rail_x) - 2),
         )
         wheels = kern.Wheels(track.rail_x, arrays.rail_dof, track.rail_ei, *setup.irregularity)
-        tol = Tolerances(TOL_G * veh.static_wheel_load, SOLVE_EPS, self.rest_tolerance, MAX_ITER)
+        tol = Tolerances(TOL_G * veh.static_wheel_load, SOLVE_EPS, self.rest_tolerance, MAX_ITER,
+                         self.wake_length)  # fmt: skip
         mo = motion(setup)
         return run_in_chunks(
             setup,

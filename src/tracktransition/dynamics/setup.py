@@ -67,6 +67,9 @@ class PassOptions:
     rest_tolerance : Newmark only: track DoFs whose increment in a step is below this
         fraction of the step's largest are taken to be at rest, so that each step
         works only on the stretch of track that moves (0: the whole track every step)
+    wake_length : Newmark only: the track farther than this from the outermost wheels
+        is held at rest [m]; without it an undamped auxiliary rail keeps the wake
+        moving and the stretch that is solved grows behind the vehicle
     rail_modes_hz : Zhai only: represent the main rail by its modes up to this
         frequency (the dissertation: 1000 Hz) instead of its nodal DoFs
     full_passage : every wheel passes every design seat: the run starts with the
@@ -86,6 +89,7 @@ class PassOptions:
     safety: float = 0.7
     chunk: int = 2000
     rest_tolerance: float = 1e-3
+    wake_length: float = 20.0
     rail_modes_hz: float | None = None
     full_passage: bool = False
 

@@ -48,6 +48,7 @@ class DynamicArrays:
     rail_dof: np.ndarray  #: new index of main-rail DoF 2k (deflection), 2k+1 (slope)
     sleeper_dof: np.ndarray  #: new index per seat
     ballast_dof: np.ndarray  #: new index per seat, -1 where none
+    dof_x: np.ndarray  #: position of each DoF in this order [m]
 
 
 def band_factor(a: sp.spmatrix) -> tuple[np.ndarray, np.ndarray]:
@@ -99,8 +100,8 @@ def _springs(n: int, a, b, k) -> sp.csr_matrix:
     )
 
 
-def position_order(track: TrackSystem) -> np.ndarray:
-    """DoFs sorted by position, then by kind (rail, auxiliary rail, sleeper, ballast)."""
+def dof_positions(track: TrackSystem) -> tuple[np.ndarray, np.ndarray]:
+    """Position [m] and kind (0 rail, 1 auxiliary rail, 2 sleeper, 3 ballast) of each DoF."""
     n = track.n_dof
     x, kind = np.zeros(n), np.zeros(n)
     nr = len(track.rail_x)
@@ -113,7 +114,13 @@ def position_order(track: TrackSystem) -> np.ndarray:
     b = track.ballast_dof >= 0
     x[track.ballast_dof[b]] = track.layout.x[b]
     kind[track.ballast_dof[b]] = 3
-    return np.lexsort((np.arange(n), kind, x)).astype(np.int64)
+    return x, kind
+
+
+def position_order(track: TrackSystem) -> np.ndarray:
+    """DoFs sorted by position, then by kind (rail, auxiliary rail, sleeper, ballast)."""
+    x, kind = dof_positions(track)
+    return np.lexsort((np.arange(track.n_dof), kind, x)).astype(np.int64)
 
 
 def prepare(track: TrackSystem, u0: np.ndarray, gap: np.ndarray) -> DynamicArrays:
@@ -151,6 +158,7 @@ def prepare(track: TrackSystem, u0: np.ndarray, gap: np.ndarray) -> DynamicArray
         rail_dof=iperm[np.arange(2 * len(track.rail_x))].astype(np.int64),
         sleeper_dof=new.c_s,
         ballast_dof=new.c_b,
+        dof_x=dof_positions(track)[0][perm],
     )
 
 
