@@ -13,6 +13,7 @@ from tracktransition.settlement import VarandasLaw
 from tracktransition.track.layout import resolve_layout
 
 SHORT = LongTermOptions(traffic_axles=2000.0)
+LITERAL = LongTermOptions(traffic_axles=2000.0, reevaluation="literal")
 
 
 def _gamma(design):
@@ -36,14 +37,23 @@ def uninterrupted():
     return run_longterm(load_design("scenario-2"), load_vehicle("P"), 300 / 3.6, "S", SHORT)
 
 
-def test_settles_in_steps_of_delta_s(uninterrupted):
-    r = uninterrupted
+def test_the_literal_rule_settles_in_steps_of_delta_s():
+    r = run_longterm(load_design("scenario-2"), load_vehicle("P"), 300 / 3.6, "S", LITERAL)
     assert r.completed and r.traffic[-1] == pytest.approx(2000.0, abs=4)
     steps = np.diff(r.max_settlement)
     # whole passes: on fresh ballast one or a few passes already overshoot delta_s
-    assert np.all(steps <= 2 * SHORT.delta_s)
-    assert np.all(steps[3:-1] <= SHORT.delta_s * 1.05)
+    assert np.all(steps <= 2 * LITERAL.delta_s)
+    assert np.all(steps[3:-1] <= LITERAL.delta_s * 1.05)
     assert r.max_settlement[-1] > 0 and r.reevaluations >= 3
+    assert LongTermOptions(reevaluation="settlement").reevaluation == "literal"  # older name
+
+
+def test_the_controlled_rule_grows_its_step_within_the_largest(uninterrupted):
+    r = uninterrupted
+    assert r.completed and r.traffic[-1] == pytest.approx(2000.0, abs=4)
+    steps = np.diff(r.max_settlement)
+    assert np.all(steps > 0) and np.all(steps <= SHORT.max_step * 1.01)
+    assert steps.max() > 1.5 * SHORT.delta_s  # it does not stay at the literal step
 
 
 def test_resume_gives_the_uninterrupted_result(tmp_path, uninterrupted):
@@ -133,19 +143,21 @@ def test_a_failing_run_keeps_the_last_checkpoint(tmp_path, monkeypatch, uninterr
     assert before != ck.path.read_bytes()
 
 
-def test_adaptive_rule_fewer_runs_close_result():
+def test_controlled_rule_fewer_runs_close_to_a_fine_literal_run():
+    """Against the literal rule with a step fine enough to be converged."""
     d, v = load_design("scenario-2"), load_vehicle("P")
-    lit = run_longterm(d, v, 300 / 3.6, "S", LongTermOptions(traffic_axles=2e4))
-    ada = run_longterm(
-        d, v, 300 / 3.6, "S", LongTermOptions(traffic_axles=2e4, reevaluation="adaptive")
-    )
-    assert ada.reevaluations <= lit.reevaluations
-    assert ada.max_settlement[-1] == pytest.approx(lit.max_settlement[-1], rel=0.05)
-    assert ada.traffic[-1] == lit.traffic[-1]
+    opt = LongTermOptions(traffic_axles=2e4, reevaluation="literal", delta_s=0.05e-3)
+    fine = run_longterm(d, v, 300 / 3.6, "S", opt)
+    ctl = run_longterm(d, v, 300 / 3.6, "S", LongTermOptions(traffic_axles=2e4))
+    assert ctl.reevaluations + ctl.rejected < fine.reevaluations / 3
+    assert ctl.max_settlement[-1] == pytest.approx(fine.max_settlement[-1], rel=0.01)
+    assert ctl.max_gap[-1] == pytest.approx(fine.max_gap[-1], abs=0.02e-3)
+    assert ctl.traffic[-1] == fine.traffic[-1]
 
 
 @pytest.mark.parametrize(
-    "kw", [{"reevaluation": "sometimes"}, {"max_step_factor": 0.5}, {"load_tolerance": 0.0}]
+    "kw",
+    [{"reevaluation": "sometimes"}, {"tolerance": 0.0}, {"substep": -1.0}, {"max_step": 0.0}],
 )
 def test_bad_rule_options(kw):
     with pytest.raises(ValueError, match=next(iter(kw))):

@@ -46,6 +46,7 @@ class NpzCheckpoint:
         self.path.parent.mkdir(parents=True, exist_ok=True)
         arrays = {f"law_{k}": np.asarray(v) for k, v in cp.law_state.items()}
         arrays |= {f"history_{k}": np.asarray(cp.history[k], float) for k in HISTORY}
+        arrays |= {f"rule_{k}": np.asarray(v) for k, v in cp.rule_state.items()}
         fd, tmp = tempfile.mkstemp(dir=self.path.parent, prefix=".checkpoint.", suffix=".npz")
         os.close(fd)
         np.savez(
@@ -55,6 +56,7 @@ class NpzCheckpoint:
             settlement=cp.settlement,
             passes_done=np.array(cp.passes_done),
             step=np.array(cp.step),
+            next_stop=np.array(cp.next_stop),
             **arrays,
         )
         os.replace(tmp, self.path)
@@ -79,6 +81,8 @@ class NpzCheckpoint:
                     passes_done=int(z["passes_done"]),
                     step=float(z["step"]),
                     history={k: z[f"history_{k}"].copy() for k in HISTORY},
+                    next_stop=float(z["next_stop"]),
+                    rule_state={k[5:]: z[k].copy() for k in z.files if k.startswith("rule_")},
                 )
         except Exception as exc:  # a truncated or foreign file
             raise CheckpointError(

@@ -15,11 +15,13 @@ from __future__ import annotations
 import hashlib
 import json
 import logging
+import math
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field, replace
 from typing import Protocol
 
 import numpy as np
+import scipy.sparse as sp
 
 from .._version import __version__
 from ..dynamics.run import PassResult, run_pass
@@ -43,8 +45,11 @@ from ..model.design import Design, fingerprint
 from ..model.vehicle import Vehicle
 from ..settlement.contract import SettlementLaw, default_law
 from ..static.newton import StaticConvergenceError
+from ..static.sensitivity import settlement_sensitivity
+from ..track.assembly import build_track
 from ..track.layout import SeatLayout, resolve_layout
 from ..units import AXLE_LOAD_TONNES
+from .controlled import ControlledRule, passes_until
 
 __all__ = [
     "LongTermOptions",
@@ -54,7 +59,9 @@ __all__ = [
     "CheckpointError",
     "run_longterm",
     "settling_seats",
+    "module_iv",
     "HISTORY",
+    "RULES",
 ]
 
 log = logging.getLogger(__name__)
@@ -80,6 +87,10 @@ class CheckpointError(ValueError):
     """A checkpoint that cannot be read or belongs to other inputs."""
 
 
+#: The re-evaluation rules; "settlement" is the older name of "literal".
+RULES = ("controlled", "literal")
+
+
 @dataclass(frozen=True)
 class LongTermOptions:
     """Loop parameters (§6.2.1).
@@ -87,19 +98,19 @@ class LongTermOptions:
     Parameters
     ----------
     traffic_axles : traffic to run [axle loads]
-    delta_s : settlement step between train runs [m]
+    delta_s : "literal": the settlement step between train runs; "controlled": the
+        first step [m]
     max_reevaluations : limit of train runs after the first [-]
     stop_at : end the run early once the largest SR value exceeds this threshold of
         Table 6-3 ("SR_A", "SR_100" or "SR_lim"): the maintenance point (§6.5.1)
-    reevaluation : "settlement": a new train run when the largest settlement
-        increment since the last reaches delta_s (§6.2.1 read literally);
-        "adaptive": the step starts at delta_s and doubles (up to max_step_factor x
-        delta_s) while the peak sleeper-ballast loads change by less than
-        load_tolerance between runs, and falls back to delta_s when they change by more
-        (docs/validation.md compares)
-    load_tolerance : relative change of the peak sleeper-ballast loads between runs
-        that the "adaptive" re-evaluation tolerates [-]
-    max_step_factor : largest "adaptive" settlement step, in multiples of delta_s [-]
+    reevaluation : "controlled" (default): the loads of each train run are carried
+        forward with the track's linear response to settlement, the step between
+        runs follows an estimate of its error (:mod:`~.controlled`); "literal": a new
+        train run whenever the largest settlement increment since the last reaches
+        delta_s (§6.2.1 read literally; "settlement" is accepted for it)
+    tolerance : "controlled": local error of the settlement accepted per step [m]
+    substep : "controlled": settlement step of the integration between train runs [m]
+    max_step : "controlled": largest settlement step between train runs [m]
 
     Raises
     ------
@@ -111,25 +122,25 @@ class LongTermOptions:
     delta_s: float = 0.2e-3
     max_reevaluations: int = 5000
     stop_at: str | None = None
-    reevaluation: str = "settlement"
-    load_tolerance: float = 0.05
-    max_step_factor: float = 8.0
+    reevaluation: str = "controlled"
+    tolerance: float = 0.02e-3
+    substep: float = 0.02e-3
+    max_step: float = 2e-3
 
     def __post_init__(self):
+        if self.reevaluation == "settlement":
+            object.__setattr__(self, "reevaluation", "literal")
         if not self.traffic_axles > 0:
             raise ValueError("traffic: must be positive")
-        if not self.delta_s > 0:
-            raise ValueError("delta_s: must be positive")
+        for name in ("delta_s", "tolerance", "substep", "max_step"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"{name}: must be positive")
         if self.stop_at not in (None, "SR_A", "SR_100", "SR_lim"):
             raise ValueError("stop_at: must be SR_A, SR_100 or SR_lim")
-        if self.reevaluation not in ("settlement", "adaptive"):
-            raise ValueError("reevaluation: must be 'settlement' or 'adaptive'")
-        if not self.max_step_factor >= 1:
-            raise ValueError("max_step_factor: must be at least 1")
+        if self.reevaluation not in RULES:
+            raise ValueError("reevaluation: must be 'controlled' or 'literal'")
         if not (isinstance(self.max_reevaluations, int) and self.max_reevaluations >= 1):
             raise ValueError("max_reevaluations: must be a whole number >= 1")
-        if not self.load_tolerance > 0:
-            raise ValueError("load_tolerance: must be positive")
 
 
 @dataclass
@@ -154,6 +165,7 @@ class LongTermResult:
     versine: list = field(default_factory=list)  # [m]
     thresholds: dict = field(default_factory=dict)  # [m]
     completed: bool = False
+    rejected: int = 0  # train runs the controlled rule discarded
 
     @property
     def reevaluations(self) -> int:
@@ -194,6 +206,8 @@ class Checkpoint:
     passes_done: int  #: train passes of the traffic so far [-]
     step: float  #: the current settlement step [m]
     history: dict  #: the result's histories (HISTORY) as arrays
+    next_stop: float = math.inf  #: traffic the next step must not pass [axle loads]
+    rule_state: dict = field(default_factory=dict)  #: the rule's learnt arrays
 
 
 class CheckpointStore(Protocol):
@@ -227,15 +241,20 @@ def settling_seats(layout: SeatLayout) -> np.ndarray:
     return np.flatnonzero(layout.has_ballast & layout.in_design & (layout.settlement_factor > 0))
 
 
-def _evaluate(
-    res: LongTermResult,
-    r: PassResult,
-    settlement: np.ndarray,
-    gap: np.ndarray,
-    layout: SeatLayout,
-    traffic: float,
-) -> None:
-    """Module IV on one state: loaded level, chord versine, SR, forces, gaps."""
+def module_iv(r: PassResult, settlement: np.ndarray, gap: np.ndarray, layout: SeatLayout) -> dict:
+    """Module IV on one state: loaded level, chord versine, SR, forces, gaps.
+
+    Parameters
+    ----------
+    r : the train run over the state
+    settlement : per seat, boundary seats included [m]
+    gap : open gap per seat, boundary seats included [m]
+    layout : the per-seat properties of the track
+
+    Returns
+    -------
+    values : one value of each :data:`HISTORY` entry but the traffic
+    """
     d = layout.in_design
     xs = layout.x[d]
     lead = r.evaluated[:, 0]
@@ -244,44 +263,23 @@ def _evaluate(
     lvl = np.interp(xs, xw, r.wheel_displacement[lead, 0][order])
     xv, m = chord_versine(xs, lvl)
     sr = sr_profile(xv, m)
-    versine = np.interp(xs, xv, m, left=np.nan, right=np.nan)
     f = np.full(len(xs), np.nan)
     bins = np.searchsorted(xs, r.wheel_x[r.evaluated], side="left").clip(0, len(xs) - 1)
     np.fmax.at(f, bins, r.force[r.evaluated])
     s = pass_summary(r)
-    res.traffic.append(float(traffic))
-    res.max_settlement.append(float(settlement[d].max()))
-    res.max_gap.append(float(gap[d].max()))
-    res.unsupported.append(unsupported_sleepers(gap[d]))
-    res.dynamic_factor.append(s.dynamic_factor_percent)
-    res.cv.append(s.cv_percent)
-    res.max_sr.append(float(sr.max()) if sr.size else 0.0)
-    res.settlement.append(settlement[d].copy())
-    res.gap.append(gap[d].copy())
-    res.force.append(f)
-    res.level.append(lvl)
-    res.versine.append(versine)
-
-
-def _passes_until(block, delta_s: float, remaining_passes: int) -> int:
-    """Number of passes after which the largest settlement increment reaches delta_s."""
-
-    def largest(k):
-        inc = block.increments(k)
-        return float(np.max(inc)) if inc.size else 0.0
-
-    if remaining_passes <= 1 or largest(remaining_passes) <= delta_s:
-        return max(1, remaining_passes)
-    lo, hi = 0, 1
-    while largest(hi) < delta_s:
-        lo, hi = hi, min(remaining_passes, hi * 4)
-    while hi - lo > max(1, lo // 1000):
-        mid = (lo + hi) // 2
-        if largest(mid) < delta_s:
-            lo = mid
-        else:
-            hi = mid
-    return max(1, hi)
+    return {
+        "max_settlement": float(settlement[d].max()),
+        "max_gap": float(gap[d].max()),
+        "unsupported": unsupported_sleepers(gap[d]),
+        "dynamic_factor": s.dynamic_factor_percent,
+        "cv": s.cv_percent,
+        "max_sr": float(sr.max()) if sr.size else 0.0,
+        "settlement": settlement[d].copy(),
+        "gap": gap[d].copy(),
+        "force": f,
+        "level": lvl,
+        "versine": np.interp(xs, xv, m, left=np.nan, right=np.nan),
+    }
 
 
 def _input_key(
@@ -307,17 +305,6 @@ def _input_key(
         sort_keys=True,
     )
     return hashlib.sha256(blob.encode()).hexdigest()
-
-
-def _next_step(step: float, before: np.ndarray, after: np.ndarray, opt: LongTermOptions) -> float:
-    """Adaptive settlement step: doubled while the loads hardly change, else delta_s."""
-    scale = float(np.max(np.abs(before))) or 1.0
-    change = float(np.max(np.abs(after - before))) / scale
-    if change <= 0.5 * opt.load_tolerance:
-        return min(2.0 * step, opt.max_step_factor * opt.delta_s)
-    if change > opt.load_tolerance:
-        return max(0.5 * step, opt.delta_s)
-    return step
 
 
 def _continue_into_boundary(settlement: np.ndarray, layout: SeatLayout) -> None:
@@ -347,6 +334,8 @@ class _Loop:
     law_state: object
     passes_done: int
     step: float
+    next_stop: float = math.inf  #: traffic the next step must not pass [axle loads]
+    rule_state: dict = field(default_factory=dict)  #: what the rule has learnt
 
 
 def _restore(
@@ -383,7 +372,8 @@ def _restore(
             else [row.copy() for row in a],
         )
     log.info("resumed at %.0f axle loads", res.traffic[-1])
-    return _Loop(cp.settlement.copy(), state, cp.passes_done, cp.step)
+    return _Loop(cp.settlement.copy(), state, cp.passes_done, cp.step, cp.next_stop,
+                 cp.rule_state)  # fmt: skip
 
 
 def _checkpoint(key: str, law: SettlementLaw, res: LongTermResult, loop: _Loop) -> Checkpoint:
@@ -395,6 +385,8 @@ def _checkpoint(key: str, law: SettlementLaw, res: LongTermResult, loop: _Loop) 
         passes_done=loop.passes_done,
         step=loop.step,
         history={k: np.asarray(getattr(res, k), float) for k in HISTORY},
+        next_stop=loop.next_stop,
+        rule_state=loop.rule_state,
     )
 
 
@@ -459,6 +451,14 @@ def run_longterm(
     )
     run = _Run(PassScenario(design, vehicle, speed, direction), pass_options, layout, settles,
                store, res, loop)  # fmt: skip
+    rule = _controlled_rule(run, law, opt) if opt.reevaluation == "controlled" else None
+    if rule is not None and loop.rule_state:
+        try:
+            rule.restore(loop.rule_state)
+        except (ValueError, KeyError) as exc:
+            raise CheckpointError(
+                f"{store}: the checkpoint does not match this track ({exc})"
+            ) from None
     r = run.evaluate(res.traffic[-1] if res.traffic else 0.0)
     n_axles = r.force.shape[1]
     while True:
@@ -470,10 +470,40 @@ def run_longterm(
         if remaining <= 0 or res.reevaluations >= opt.max_reevaluations:
             res.completed = remaining <= 0
             break
-        r = run.advance(r, law, opt, remaining)
+        if rule is None:
+            r = run.advance(r, law, opt, remaining)
+        else:
+            r = rule.advance(run, r, remaining)
+            loop.rule_state = rule.state()
         if store is not None:
             store.save(_checkpoint(key, law, res, loop))
+    res.rejected = rule.rejected if rule is not None else 0
     return res
+
+
+def _controlled_rule(run: _Run, law: SettlementLaw, opt: LongTermOptions) -> ControlledRule:
+    """The controlled rule with the load sensitivity of this track (load factors in)."""
+    lay, settles = run.layout, run.settles
+    system = build_track(run.scenario.design)
+    jac = settlement_sensitivity(system)
+    # settling sleepers -> every seat: the boundary seats follow the design's end seats
+    d = np.flatnonzero(lay.in_design)
+    src = np.arange(lay.n).clip(d[0], d[-1])
+    where = {int(i): j for j, i in enumerate(settles)}
+    rows = [i for i in range(lay.n) if int(src[i]) in where]
+    spread = sp.csr_matrix(
+        (np.ones(len(rows)), (rows, [where[int(src[i])] for i in rows])),
+        shape=(lay.n, len(settles)),
+    )
+    factor = lay.settlement_load_factor[settles]
+    return ControlledRule(
+        law=law,
+        jac=(sp.diags(factor) @ jac[settles] @ spread).tocsr(),
+        tolerance=opt.tolerance,
+        substep=opt.substep,
+        max_step=opt.max_step,
+        min_step=min(opt.substep, opt.delta_s),
+    )
 
 
 @dataclass
@@ -489,12 +519,12 @@ class _Run:
     loop: _Loop
     cache: dict = field(default_factory=dict)  # the implicit matrix: unchanged by settlement
 
-    def evaluate(self, traffic: float) -> PassResult:
-        """A train run over the settled track; Module IV on it when it is a new state."""
-        res, loop = self.res, self.loop
+    def train_run(self, settlement: np.ndarray, traffic: float) -> PassResult:
+        """A train run over the track with this settlement (boundary seats included)."""
+        res = self.res
         try:
-            r = run_pass(replace(self.scenario, settlement=loop.settlement.copy()),
-                         self.pass_options, cache=self.cache)  # fmt: skip
+            return run_pass(replace(self.scenario, settlement=settlement.copy()),
+                            self.pass_options, cache=self.cache)  # fmt: skip
         except (DynamicsError, StaticConvergenceError) as exc:
             kept = (
                 f"; the checkpoint {self.store} of {res.traffic[-1]:.0f} axle loads is intact"
@@ -502,26 +532,49 @@ class _Run:
                 else ""
             )
             raise type(exc)(f"long-term run at {traffic:.0f} axle loads: {exc}{kept}") from exc
-        if not res.traffic or traffic > res.traffic[-1]:
-            _evaluate(res, r, loop.settlement, _design_gap(r, self.layout), self.layout, traffic)
+
+    def values(self, r: PassResult, settlement: np.ndarray) -> dict:
+        """Module IV on the state of run ``r`` (see :func:`module_iv`)."""
+        return module_iv(r, settlement, _design_gap(r, self.layout), self.layout)
+
+    def record(self, values: dict, traffic: float) -> None:
+        """Append a state to the result's histories."""
+        self.res.traffic.append(float(traffic))
+        for k, v in values.items():
+            getattr(self.res, k).append(v)
+
+    def evaluate(self, traffic: float) -> PassResult:
+        """A train run over the settled track; Module IV on it when it is a new state."""
+        r = self.train_run(self.loop.settlement, traffic)
+        if not self.res.traffic or traffic > self.res.traffic[-1]:
+            self.record(self.values(r, self.loop.settlement), traffic)
         return r
+
+    def loads(self, r: PassResult) -> np.ndarray:
+        """The load cycles of run ``r`` on the settling sleepers, load factors in [N]
+        (sleepers, axles): each axle's peak sleeper-support force."""
+        lay = self.layout
+        peaks = np.zeros((lay.n, r.force.shape[1]))
+        peaks[lay.in_design] = r.peak_contact_force
+        return peaks[self.settles] * lay.settlement_load_factor[self.settles][:, None]
+
+    def spread(self, settling: np.ndarray) -> np.ndarray:
+        """The settlement of every seat from that of the settling sleepers [m]."""
+        out = self.loop.settlement.copy()
+        out[self.settles] = settling
+        _continue_into_boundary(out, self.layout)
+        return out
 
     def advance(
         self, r: PassResult, law: SettlementLaw, opt: LongTermOptions, remaining: int
     ) -> PassResult:
-        """Settle under the loads of run ``r`` until the step is reached, run again."""
-        lay, loop, n_axles = self.layout, self.loop, r.force.shape[1]
-        peaks = np.zeros((lay.n, n_axles))
-        peaks[lay.in_design] = r.peak_contact_force
-        load_factor = lay.settlement_load_factor[self.settles]
-        loads = [peaks[i] * load_factor[j] for j, i in enumerate(self.settles)]
+        """The literal rule: settle under the loads of run ``r`` until the largest
+        increment reaches delta_s, run again."""
+        loop, n_axles = self.loop, r.force.shape[1]
+        loads = self.loads(r)
         block = law.block(loop.law_state, loads)
-        k = _passes_until(block, loop.step, remaining)
-        loop.settlement[self.settles] += block.increments(k)
-        _continue_into_boundary(loop.settlement, lay)
+        k = passes_until(block, opt.delta_s, remaining)
+        loop.settlement = self.spread(loop.settlement[self.settles] + block.increments(k))
         law.add(loop.law_state, loads, k)
         loop.passes_done += k
-        new = self.evaluate(self.res.traffic[-1] + k * n_axles)
-        if opt.reevaluation == "adaptive":
-            loop.step = _next_step(loop.step, r.peak_contact_force, new.peak_contact_force, opt)
-        return new
+        return self.evaluate(self.res.traffic[-1] + k * n_axles)

@@ -14,6 +14,7 @@ The loop calls, per long-term run::
     block = law.block(state, loads)             # loads[j]: amplitudes of one pass [N]
     block.increments(k)                         # [m] per sleeper, for k passes
     law.add(state, loads, k)                    # the history grows (in place)
+    law.copy(state)                             # an independent copy (a step retried)
     law.to_arrays(state) / law.from_arrays(a)   # the checkpoint
 
 A new law is one file with such a class, decorated ``@SETTLEMENT_LAWS.register``; it
@@ -23,6 +24,7 @@ is then selectable by name from a design file (``[settlement] law = "..."``), a 
 
 from __future__ import annotations
 
+import copy
 from dataclasses import fields
 from typing import Any, Protocol
 
@@ -94,6 +96,15 @@ class SettlementLaw:
         k : number of repetitions [-]
         """
         raise NotImplementedError
+
+    def copy(self, state: Any) -> Any:
+        """An independent copy of the state (the default: a deep copy).
+
+        Parameters
+        ----------
+        state : the sleepers' state (from :meth:`start`)
+        """
+        return copy.deepcopy(state)
 
     def to_arrays(self, state: Any) -> dict[str, np.ndarray]:
         """The state as named arrays, for a checkpoint.

@@ -25,7 +25,7 @@ __all__ = [
     "load_path_curves",
     "DEMHARTER_CONTACT_AREA",
     "LoadHistogram",
-    "BlockIncrements",
+    "harmonic_prefix",
     "hettler_dietrich_settlement",
     "sato_dahlberg_rate",
     "demharter_settlement",
@@ -67,7 +67,13 @@ class VarandasParameters:
 _prefix_cache: dict[float, np.ndarray] = {}
 
 
-def _prefix(beta: float) -> np.ndarray:
+def harmonic_prefix(beta: float) -> np.ndarray:
+    """The exact partial sums H_beta(0..4096) [-] (kept per beta).
+
+    Parameters
+    ----------
+    beta : exponent [-]
+    """
     p = _prefix_cache.get(beta)
     if p is None:
         p = np.concatenate([[0.0], np.cumsum(np.arange(1, _EXACT + 1, dtype=float) ** -beta)])
@@ -108,7 +114,7 @@ def generalized_harmonic(m, beta: float) -> np.ndarray:
     (see the module text).
     """
     m = np.floor(np.asarray(m, float))
-    p = _prefix(beta)
+    p = harmonic_prefix(beta)
     small = m <= _EXACT
     out = np.empty_like(m)
     out[small] = p[m[small].astype(np.int64)]
@@ -323,67 +329,6 @@ def demharter_settlement(pressures, cycles, case: str = "neutral") -> np.ndarray
         n = n2
         out.append(s)
     return np.array(out)
-
-
-class BlockIncrements:
-    """Settlement increments of many sleepers for k repetitions of a block of loads.
-
-    For every sleeper the merged level structure of its history and the new loads is
-    built once; the increment after k repetitions is then a vectorised sum, so that
-    the number of repetitions until a settlement step can be found by bisection
-    cheaply (all sleepers share gamma-free work; gamma enters per sleeper).
-
-    Parameters
-    ----------
-    hists : load histogram of each settling sleeper (left unchanged)
-    loads : load amplitudes of each sleeper in one block [N]
-    """
-
-    def __init__(self, hists: list[LoadHistogram], loads: list[np.ndarray]):
-        w_all, old_all, unit_all, seg = [], [], [], []
-        self.scale = np.array([h.par.gamma / h._m for h in hists])
-        self.beta = hists[0].par.beta if hists else 0.82
-        for i, (h, ld) in enumerate(zip(hists, loads)):
-            ld = np.asarray(ld, float)
-            ld = ld[ld > 0]
-            lv = np.unique(np.concatenate([h.levels, ld]))[::-1]
-            if lv.size == 0:
-                continue
-            old = np.zeros(len(lv))
-            unit = np.zeros(len(lv))
-            pos = {float(v): j for j, v in enumerate(lv)}
-            for v, c in zip(h.levels, h.counts):
-                old[pos[float(v)]] += c
-            for v in ld:
-                unit[pos[float(v)]] += 1.0
-            a1 = h.par.alpha + 1
-            lower = np.concatenate([lv[1:], [0.0]])
-            w_all.append((lv**a1 - lower**a1) / a1)
-            old_all.append(np.cumsum(old))
-            unit_all.append(np.cumsum(unit))
-            seg.append(np.full(len(lv), i))
-        self.n = len(hists)
-        if w_all:
-            self.w = np.concatenate(w_all)
-            self.old = np.concatenate(old_all)
-            self.unit = np.concatenate(unit_all)
-            self.seg = np.concatenate(seg)
-            self.base = generalized_harmonic(self.old, self.beta)
-        else:
-            self.w = self.old = self.unit = self.base = np.zeros(0)
-            self.seg = np.zeros(0, int)
-
-    def increments(self, k: float) -> np.ndarray:
-        """Settlement increment of every sleeper after k repetitions [m].
-
-        Parameters
-        ----------
-        k : number of repetitions of the block [-]
-        """
-        d = self.w * (generalized_harmonic(self.old + k * self.unit, self.beta) - self.base)
-        out = np.zeros(self.n)
-        np.add.at(out, self.seg, d)
-        return out * self.scale
 
 
 #: Half the contact area of a B70 sleeper, Demharter's laboratory test (§4.2) [m^2].

@@ -1,9 +1,10 @@
 """The Varandas settlement law (eqs. 12-13) behind the settlement-law contract.
 
-One load histogram per settling sleeper (:class:`~.laws.LoadHistogram`); gamma by the
-support's bedding modulus (Table 4-3: stiff / normal / soft), times the sleeper's
+The load histories of all settling sleepers in arrays (:class:`VarandasState`); gamma by
+the support's bedding modulus (Table 4-3: stiff / normal / soft), times the sleeper's
 factor (glued ballast). Increments for k repetitions of a block come in closed form
-(:class:`~.laws.BlockIncrements`).
+from a numba kernel (:class:`VarandasBlock`), the same closed form as the one-sleeper
+:class:`~.laws.LoadHistogram`.
 """
 
 from __future__ import annotations
@@ -16,10 +17,11 @@ from pydantic.dataclasses import dataclass
 
 from ..model.design import CONFIG, SETTLEMENT_LAWS
 from ..units import Quantity
+from . import _varandas_kernel as kernel
 from .contract import SettlementLaw
-from .laws import BlockIncrements, LoadHistogram, VarandasParameters
+from .laws import VarandasParameters, harmonic_prefix, varandas_normalisation
 
-__all__ = ["VarandasLaw"]
+__all__ = ["VarandasLaw", "VarandasState", "VarandasBlock"]
 
 _Positive = Annotated[float, Field(gt=0)]
 
@@ -46,6 +48,10 @@ class VarandasLaw(SettlementLaw):
         as stiff [N/m^3]
     soft_bedding : bedding modulus below the ballast below which the support counts
         as soft [N/m^3]
+    level_resolution : a numerical choice, not a parameter of the law: the histories
+        record each amplitude at the next level up of a fixed geometric grid of this
+        relative spacing, which bounds their size (0: every distinct amplitude is
+        kept); the increments of a block are computed with its exact loads [-]
 
     Notes
     -----
@@ -66,6 +72,7 @@ class VarandasLaw(SettlementLaw):
     gamma_soft: Annotated[Quantity("m", "mm"), Field(gt=0)] = 15e-3
     stiff_bedding: Annotated[Quantity("N/m^3", "N/mm^3"), Field(gt=0)] = 0.15e9
     soft_bedding: Annotated[Quantity("N/m^3", "N/mm^3"), Field(gt=0)] = 0.1e9 - 1.0
+    level_resolution: Annotated[float, Field(ge=0, lt=0.1)] = 3e-3
 
     def gamma(self, bedding: np.ndarray, factor: np.ndarray) -> np.ndarray:
         """gamma per sleeper from its support (Table 4-3), times its factor [m].
@@ -93,54 +100,69 @@ class VarandasLaw(SettlementLaw):
             gamma=float(gamma), f0=self.f0, n0=self.n0, alpha=self.alpha, beta=self.beta
         )
 
-    def start(self, bedding, factor) -> list[LoadHistogram]:
-        """One empty load histogram per settling sleeper.
+    def start(self, bedding, factor) -> VarandasState:
+        """Empty load histories for the settling sleepers.
 
         Parameters
         ----------
         bedding : bedding modulus below the ballast of each settling sleeper [N/m^3]
         factor : factor on each sleeper's settlement (glued ballast) [-]
         """
-        return [LoadHistogram(self.parameters(g)) for g in self.gamma(bedding, factor)]
+        gamma = self.gamma(np.asarray(bedding, float), np.asarray(factor, float))
+        m_norm = varandas_normalisation(self.parameters(1.0))
+        n = len(gamma)
+        return VarandasState(np.zeros((n, 8)), np.zeros((n, 8)), np.zeros(n, np.int64),
+                             gamma / m_norm)  # fmt: skip
 
-    def block(self, state, loads) -> BlockIncrements:
+    def block(self, state, loads) -> VarandasBlock:
         """Closed-form increments for repetitions of one block of loads.
 
         Parameters
         ----------
-        state : the sleepers' load histograms, left unchanged
+        state : the sleepers' load histories, left unchanged
         loads : ``loads[j]`` are the load amplitudes of sleeper j in one block [N]
         """
-        return BlockIncrements(state, loads)
+        return VarandasBlock(self, state, _loads(loads, state))
 
     def add(self, state, loads, k) -> None:
-        """Add k repetitions of the block to each sleeper's histogram (in place).
+        """Add k repetitions of the block to each sleeper's history (in place).
 
         Parameters
         ----------
-        state : the sleepers' load histograms
+        state : the sleepers' load histories
         loads : ``loads[j]`` are the load amplitudes of sleeper j in one block [N]
         k : number of repetitions [-]
         """
-        for h, ld in zip(state, loads):
-            h.add(ld, k)
+        loads = _loads(loads, state)
+        while not kernel.add_block(state.levels, state.counts, state.nlev, loads, float(k),
+                                   self.level_resolution):  # fmt: skip
+            state.grow(loads.shape[1])
 
-    def to_arrays(self, state) -> dict[str, np.ndarray]:
-        """The histograms as flat arrays: ``levels``, ``counts`` and per-sleeper ``offsets``.
+    def copy(self, state) -> VarandasState:
+        """An independent copy of the histories.
 
         Parameters
         ----------
-        state : the sleepers' load histograms
+        state : the sleepers' load histories
         """
-        levels = [h.levels for h in state]
+        return state.copy()
+
+    def to_arrays(self, state) -> dict[str, np.ndarray]:
+        """The histories as flat arrays: ``levels``, ``counts`` and per-sleeper ``offsets``.
+
+        Parameters
+        ----------
+        state : the sleepers' load histories
+        """
+        keep = np.arange(state.levels.shape[1])[None, :] < state.nlev[:, None]
         return {
-            "levels": np.concatenate(levels) if levels else np.zeros(0),
-            "counts": np.concatenate([h.counts for h in state]) if levels else np.zeros(0),
-            "offsets": np.cumsum([0] + [len(x) for x in levels]),
+            "levels": state.levels[keep],
+            "counts": state.counts[keep],
+            "offsets": np.concatenate([[0], np.cumsum(state.nlev)]),
         }
 
-    def from_arrays(self, arrays, bedding, factor) -> list[LoadHistogram]:
-        """The histograms back from :meth:`to_arrays` for the same sleepers.
+    def from_arrays(self, arrays, bedding, factor) -> VarandasState:
+        """The histories back from :meth:`to_arrays` for the same sleepers.
 
         Parameters
         ----------
@@ -154,10 +176,95 @@ class VarandasLaw(SettlementLaw):
             When the arrays hold another number of sleepers.
         """
         state = self.start(bedding, factor)
-        offs = arrays["offsets"]
-        if len(offs) != len(state) + 1:
+        offs = np.asarray(arrays["offsets"], np.int64)
+        if len(offs) != len(state.nlev) + 1:
             raise ValueError("the load histories do not match this track")
-        for i, h in enumerate(state):
-            h.levels = np.asarray(arrays["levels"][offs[i] : offs[i + 1]], float).copy()
-            h.counts = np.asarray(arrays["counts"][offs[i] : offs[i + 1]], float).copy()
+        nlev = np.diff(offs)
+        if np.any(nlev < 0) or offs[-1] != len(arrays["levels"]):
+            raise ValueError("the load histories are inconsistent")
+        state.grow(int(nlev.max(initial=0)))
+        for i in range(len(nlev)):
+            state.levels[i, : nlev[i]] = arrays["levels"][offs[i] : offs[i + 1]]
+            state.counts[i, : nlev[i]] = arrays["counts"][offs[i] : offs[i + 1]]
+        state.nlev[:] = nlev
         return state
+
+
+class VarandasState:
+    """Load histories of many sleepers: the distinct amplitudes each has seen, in
+    descending order, with the cycles at each.
+
+    Parameters
+    ----------
+    levels : amplitudes, row i's first ``nlev[i]`` entries (sleepers, capacity) [N]
+    counts : cycles at each amplitude, the same shape [-]
+    nlev : number of levels of each sleeper [-]
+    scale : gamma / M of each sleeper, eq. (13) [m / N^(alpha+1)]
+    """
+
+    def __init__(self, levels, counts, nlev, scale):
+        self.levels, self.counts, self.nlev, self.scale = levels, counts, nlev, scale
+
+    def copy(self) -> VarandasState:
+        """An independent copy."""
+        return VarandasState(self.levels.copy(), self.counts.copy(), self.nlev.copy(), self.scale)
+
+    def grow(self, extra: int) -> None:
+        """Make room for ``extra`` more levels in every row (doubling the capacity).
+
+        Parameters
+        ----------
+        extra : levels to make room for [-]
+        """
+        need = int(self.nlev.max(initial=0)) + extra
+        cap = self.levels.shape[1]
+        if need <= cap:
+            return
+        cap = max(need, 2 * cap)
+        n = len(self.nlev)
+        for name in ("levels", "counts"):
+            a = np.zeros((n, cap))
+            a[:, : getattr(self, name).shape[1]] = getattr(self, name)
+            setattr(self, name, a)
+
+
+class VarandasBlock:
+    """Increments of every sleeper for k repetitions of one block of loads (kernel
+    :func:`~._varandas_kernel.block_increments`).
+
+    Parameters
+    ----------
+    law : the law (exponents)
+    state : the histories, left unchanged
+    loads : load amplitudes of one block, per sleeper and axle [N]
+    """
+
+    def __init__(self, law: VarandasLaw, state: VarandasState, loads: np.ndarray):
+        self.prefix = harmonic_prefix(law.beta)
+        self.beta, self.scale = law.beta, state.scale
+        self.arrays = kernel.prepare_block(state.levels, state.counts, state.nlev, loads,
+                                           law.alpha, law.beta, self.prefix)  # fmt: skip
+
+    subsets = True  #: answers increments(k, rows)
+
+    def increments(self, k: float, rows: np.ndarray | None = None) -> np.ndarray:
+        """Settlement increment of every sleeper (or of ``rows``) after k repetitions [m].
+
+        Parameters
+        ----------
+        k : number of repetitions of the block [-]
+        rows : the sleepers to answer for; None: all
+        """
+        rows = np.arange(len(self.scale)) if rows is None else np.asarray(rows, np.int64)
+        out = np.empty(len(rows))
+        kernel.evaluate_block(*self.arrays, rows, self.scale, float(k), self.beta, self.prefix,
+                              out)  # fmt: skip
+        return out
+
+
+def _loads(loads, state: VarandasState) -> np.ndarray:
+    """Loads as a (sleepers, axles) array of finite amplitudes >= 0."""
+    a = np.ascontiguousarray(np.asarray(loads, float).reshape(len(state.nlev), -1))
+    if not np.all(np.isfinite(a)) or np.any(a < 0):
+        raise ValueError("load cycles: amplitudes must be finite and >= 0")
+    return a

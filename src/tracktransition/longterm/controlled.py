@@ -1,0 +1,309 @@
+"""The long-term loop as an ODE with error control: the "controlled" re-evaluation rule.
+
+The settlement s of the sleepers grows with the traffic N at a rate set by the law and
+by the loads, and the loads depend on s: ds/dN = f(s, history, L(s)). A train run
+gives L at one state and is the expensive part. The literal rule of §6.2.1 holds L
+fixed until the largest increment reaches delta_s; this rule instead
+
+1. carries the loads of the last run forward with the linear map of
+   :mod:`tracktransition.static.sensitivity`: L(s) = max(0, L_n + J (s - s_n)), which
+   holds the fast part of the coupling (a settling sleeper sheds load to its
+   neighbours, which settle in turn), and integrates the law under these loads in
+   small settlement substeps (cheap: no train run) until the largest settlement
+   since the last run reaches the step h, or the traffic ends;
+2. makes a train run at the state reached: the actual loads L_a. Their difference to
+   the carried-forward loads, E = L_a - L(s_{n+1}), is the error of the carried loads at
+   the end of the step;
+3. integrates the step again with the loads corrected by E in proportion to the
+   progress through the step (E grows from nothing at the start to E at the end).
+   The largest difference of the two end states is the estimate of the local error
+   of the settlement; the step is accepted when it is within ``tolerance``, else the
+   train run is discarded and the step retried from s_n with a smaller h;
+4. chooses the next h from the error, h * min(2, 0.9 sqrt(tolerance / error)), up to
+   ``max_step``, as an ODE solver chooses its step.
+
+Every state in the result is one a train run was made at, so the loads, gaps and
+dynamic factors reported are those of that run. Where an SR threshold is crossed
+within a step wider than 2 % of the traffic, the step is retried to end just before
+and just after the crossing, so that the traffic of the first exceedance
+(interpolated between the two states) is resolved to about 1 %.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..settlement.contract import SettlementLaw
+
+__all__ = ["ControlledRule", "passes_until", "BRACKET"]
+
+#: Relative width of the traffic interval that brackets an SR threshold crossing [-].
+BRACKET = 0.02
+
+
+def passes_until(block, delta_s: float, remaining: int, guess: int = 1) -> int:
+    """Number of passes (at least 1) after which the largest increment reaches delta_s.
+
+    The root of largest(k) = delta_s on the law's closed form for repetitions of one
+    block of loads, bracketed from ``guess`` and refined by the Illinois variant of
+    regula falsi to a relative precision of 1e-3 in the passes; all ``remaining`` when
+    the increment stays below delta_s.
+
+    Parameters
+    ----------
+    block : the law's increments for repetitions of one block of loads; one with a
+        true ``subsets`` attribute also answers ``increments(k, rows)`` for some rows
+    delta_s : settlement step [m]
+    remaining : passes left [-]
+    guess : a first estimate of the passes [-]
+    """
+
+    rows = None  # once bracketed: the sleepers that can reach delta_s first
+    last = {}
+
+    def f(k):
+        inc = block.increments(k) if rows is None else block.increments(k, rows)
+        last["k"], last["inc"] = k, inc
+        return (float(np.max(inc)) if inc.size else 0.0) - delta_s
+
+    lo, flo = 0, -delta_s
+    hi = int(min(remaining, max(1, guess)))
+    fhi = f(hi)
+    while fhi < 0:
+        if hi >= remaining:
+            return max(1, remaining)
+        lo, flo = hi, fhi
+        hi = min(remaining, hi * 4)
+        fhi = f(hi)
+    if hi <= 1:
+        return 1
+    if getattr(block, "subsets", False):
+        # the increments grow with k: a sleeper below delta_s at hi stays below it
+        rows = np.flatnonzero(last["inc"] >= delta_s)
+    side = 0
+    while hi - lo > max(1, lo // 1000):
+        k = lo + (hi - lo) * (-flo) / (fhi - flo)
+        mid = min(hi - 1, max(lo + 1, int(round(k))))
+        if side != 0 and (hi - lo) > 8:  # keep at least a bisection's pace
+            mid = min(mid, lo + (hi - lo) * 7 // 8) if side < 0 else max(mid, lo + (hi - lo) // 8)
+        fm = f(mid)
+        if fm < 0:
+            lo, flo = mid, fm
+            if side < 0:
+                fhi *= 0.5
+            side = -1
+        else:
+            hi, fhi = mid, fm
+            if side > 0:
+                flo *= 0.5
+            side = 1
+    return max(1, hi)
+
+
+@dataclass
+class _Path:
+    """The end of an integration under carried-forward loads."""
+
+    settlement: np.ndarray  #: of the settling sleepers [m]
+    state: object  #: the law's state
+    passes: int  #: train passes integrated [-]
+
+
+@dataclass
+class ControlledRule:
+    """The controlled re-evaluation rule of one long-term run (see the module text).
+
+    Parameters
+    ----------
+    law : the settlement law
+    jac : change of each settling sleeper's load per settlement of each, load factors
+        included, shape (sleepers, sleepers) [N/m]
+    tolerance : local error of the settlement accepted per step [m]
+    substep : settlement step of the integration between train runs [m]
+    max_step : largest settlement step between train runs [m]
+    min_step : smallest; a step this small is accepted whatever its error [m]
+    """
+
+    law: SettlementLaw
+    jac: np.ndarray | sp.csr_matrix
+    tolerance: float
+    substep: float
+    max_step: float
+    min_step: float
+    rejected: int = 0  #: train runs discarded so far [-]
+
+    def carried(self, base: np.ndarray, s0: np.ndarray, s: np.ndarray) -> np.ndarray:
+        """Loads at settlement s carried forward from ``base`` at s0 [N] (sleepers, axles)."""
+        return np.maximum(0.0, base + (self.jac @ (s - s0))[:, None])
+
+    def integrate(self, base, s0, state, step, passes, error=None, rise=1.0) -> _Path:
+        """Settle from s0 under the carried-forward loads.
+
+        Parameters
+        ----------
+        base : loads of the last train run at s0 [N] (sleepers, axles)
+        s0 : settlement of the settling sleepers at the start [m]
+        state : the law's state at the start (left unchanged)
+        step : stop once the largest increment reaches this [m]; None: run ``passes``
+        passes : the most passes to integrate [-]
+        error : load error at the end of the step, grown in proportion to the
+            progress (the largest increment so far relative to ``rise``) [N]; None: none
+        rise : the largest increment of the whole step [m]
+        """
+        law = self.law
+        state = law.copy(state)
+        s = s0.copy()
+        done, k = 0, 1
+        reach = step if step is not None else np.inf
+
+        def loads_at(x):
+            loads = self.carried(base, s0, x)
+            if error is None:
+                return loads
+            progress = float(np.max(x - s0, initial=0.0))
+            return np.maximum(0.0, loads + error * min(1.0, progress / rise))
+
+        while done < passes:
+            progress = float(np.max(s - s0, initial=0.0))
+            if progress >= reach * (1 - 1e-9):
+                break
+            loads = loads_at(s)
+            block = law.block(state, loads)
+            k = passes_until(block, min(self.substep, reach - progress), passes - done, k)
+            s += block.increments(k)
+            law.add(state, loads, k)
+            done += k
+        return _Path(s, state, done)
+
+    def state(self) -> dict[str, np.ndarray]:
+        """What the rule has learnt, as arrays for a checkpoint."""
+        jac = self.jac.toarray() if sp.issparse(self.jac) else self.jac
+        return {"jac": jac.copy(), "rejected": np.array(self.rejected)}
+
+    def restore(self, arrays: dict[str, np.ndarray]) -> None:
+        """Continue from :meth:`state` of an earlier run.
+
+        Parameters
+        ----------
+        arrays : the arrays of :meth:`state`
+
+        Raises
+        ------
+        ValueError
+            When the arrays belong to another track.
+        """
+        jac = np.asarray(arrays["jac"], float)
+        if jac.shape != self.jac.shape:
+            raise ValueError("the load sensitivity does not match this track")
+        self.jac, self.rejected = jac.copy(), int(arrays["rejected"])
+
+    def learn(self, ds: np.ndarray, dp: np.ndarray) -> None:
+        """Broyden's update of J from a settlement change and the load change it made.
+
+        Parameters
+        ----------
+        ds : settlement change of the settling sleepers [m]
+        dp : the change of their loads (mean over the axles) [N]
+        """
+        nn = float(ds @ ds)
+        if nn > 0.0:
+            if sp.issparse(self.jac):
+                self.jac = self.jac.toarray()
+            self.jac += np.outer(dp - self.jac @ ds, ds / nn)
+
+    def local_error(self, base, s0, state, path: _Path, actual: np.ndarray) -> float:
+        """Estimated local error of the settlement at the end of ``path`` [m].
+
+        Parameters
+        ----------
+        base : loads of the train run at s0 [N]
+        s0 : settlement at the start of the step [m]
+        state : the law's state at the start
+        path : the step as integrated under the carried-forward loads
+        actual : the loads of the train run at the end of the step [N]
+        """
+        error = actual - self.carried(base, s0, path.settlement)
+        rise = float(np.max(path.settlement - s0, initial=0.0))
+        if rise <= 0.0:
+            return 0.0
+        again = self.integrate(base, s0, state, None, path.passes, error, rise)
+        return float(np.max(np.abs(again.settlement - path.settlement), initial=0.0))
+
+    def next_step(self, step: float, err: float, accepted: bool) -> float:
+        """The settlement step after a step of size ``step`` with local error ``err`` [m].
+
+        Parameters
+        ----------
+        step : the step just tried [m]
+        err : its estimated local error [m]
+        accepted : whether it was accepted
+        """
+        factor = 0.9 * math.sqrt(self.tolerance / err) if err > 0 else 2.0
+        factor = min(2.0, factor) if accepted else min(0.7, max(0.2, factor))
+        return min(self.max_step, max(self.min_step, step * factor))
+
+    def bracket(self, thresholds: dict, n0: float, sr0: float, n1: float, sr1: float):
+        """Where to end a retried step when it crosses an SR threshold too coarsely.
+
+        Parameters
+        ----------
+        thresholds : the SR thresholds [m]
+        n0, sr0 : traffic [axle loads] and largest SR [m] at the start of the step
+        n1, sr1 : the same at its end
+
+        Returns
+        -------
+        stop : the traffic to end the retried step at (just before the estimated
+            crossing, or within ``BRACKET`` after the start when the start is that
+            close already) [axle loads]; None when no crossing needs it
+        """
+        for thr in sorted(thresholds.values()):
+            if sr0 <= thr < sr1 and n1 - n0 > BRACKET * n1:
+                est = n0 + (thr - sr0) / (sr1 - sr0) * (n1 - n0)
+                return 0.995 * est if n0 < (1 - BRACKET) * est else (1 + BRACKET) * n0
+        return None
+
+    def advance(self, run, r, remaining: int):
+        """One accepted step from the state of run ``r``; returns the run at its end.
+
+        Parameters
+        ----------
+        run : the long-term run under way (:class:`~.loop._Run`): its state, result,
+            train runs and Module IV
+        r : the train run at the current state
+        remaining : passes of the traffic left [-]
+        """
+        loop, res = run.loop, run.res
+        n_axles = r.force.shape[1]
+        base, s0, n0 = run.loads(r), loop.settlement[run.settles], res.traffic[-1]
+        while True:
+            cap = remaining
+            if math.isfinite(loop.next_stop):
+                cap = max(1, min(cap, int(round((loop.next_stop - n0) / n_axles))))
+            path = self.integrate(base, s0, loop.law_state, loop.step, cap)
+            n1 = n0 + path.passes * n_axles
+            settlement = run.spread(path.settlement)
+            new = run.train_run(settlement, n1)
+            actual = run.loads(new)
+            err = self.local_error(base, s0, loop.law_state, path, actual)
+            self.learn(path.settlement - s0, (actual - base).mean(axis=1))
+            if err > self.tolerance and loop.step > self.min_step:
+                self.rejected += 1
+                loop.step = self.next_step(loop.step, err, accepted=False)
+                continue
+            values = run.values(new, settlement)
+            stop = self.bracket(res.thresholds, n0, res.max_sr[-1], n1, values["max_sr"])
+            if stop is not None:
+                self.rejected += 1
+                loop.next_stop = stop
+                continue
+            loop.settlement, loop.law_state = settlement, path.state
+            loop.passes_done += path.passes
+            loop.step = self.next_step(loop.step, err, accepted=True)
+            loop.next_stop = math.inf
+            run.record(values, n1)
+            return new
