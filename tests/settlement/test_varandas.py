@@ -71,3 +71,31 @@ def test_bad_loads_are_refused():
         LAW.add(state, np.full((4, 2), -1.0), 3)
     with pytest.raises(ValueError, match="amplitudes"):
         LAW.block(state, np.full((4, 2), np.nan))
+
+
+@pytest.mark.parametrize("kind", ["walk", "noise"])
+def test_merged_levels_keep_the_settlement(kind):
+    """Histories with levels merged (the default resolution) against exact ones, for
+    loads that drift or scatter from pass to pass: the settlement after 2e6 cycles."""
+    from tracktransition.longterm.controlled import passes_until
+
+    out = []
+    for law in (LAW, VarandasLaw()):
+        rng = np.random.default_rng(5)
+        state, s, n = law.start(BEDDING, FACTOR), np.zeros(len(BEDDING)), 0
+        base, fac = np.array([58.2e3, 58.9e3, 60.1e3, 60.5e3]), np.ones((len(BEDDING), 1))
+        while n < 2e6:
+            if kind == "walk":
+                fac = fac * (1 + 3e-3 * rng.standard_normal(fac.shape))
+            else:
+                fac = 1 + 0.02 * rng.standard_normal(fac.shape)
+            loads = base * fac
+            block = law.block(state, loads)
+            k = passes_until(block, 0.02e-3, int(2e6 - n))
+            s += block.increments(k)
+            law.add(state, loads, k)
+            n += k
+        out.append((s, state.nlev.max()))
+    (exact, n_exact), (merged, n_merged) = out
+    np.testing.assert_allclose(merged, exact, rtol=5e-4)
+    assert n_merged < 150 < n_exact

@@ -45,7 +45,12 @@ _TRAFFIC = "axle loads, or a mass such as '80 MGT' (19.5 t per axle)"
 _LAW = "settlement law (default: the design's, else varandas)"
 _N0 = "reference cycles N0 of the Varandas law (default 1e6)"
 _RESUME = "continue from the checkpoint in --out"
-_RULE = "re-evaluation rule: settlement (largest increment reaches --delta-s) or adaptive"
+_RULE = (
+    "re-evaluation rule: controlled (steps by an error estimate, --tolerance) or literal "
+    "(a train run whenever the largest increment reaches --delta-s, 6.2.1)"
+)
+_TOL = "controlled rule: settlement error accepted per step between train runs"
+_DS = "literal rule: settlement step between train runs (controlled: the first step)"
 
 
 def _law(design, name: str | None, n0: float | None):
@@ -75,17 +80,22 @@ def _longterm(
     irregularity: Path | None = None,
     spectrum: str | None = None,
     seed: int = 1,
-    rule: str = "settlement",
+    rule: str = "controlled",
     law: str | None = None,
+    tolerance: str = "0.02 mm",
 ) -> None:
     d = api.load_design(design)
     v = api.load_vehicle(vehicle)
     sp, di = speed(speed_), direction(direction_)
     ds = quantity(delta_s, "m", "--delta-s")
+    tol = quantity(tolerance, "m", "--tolerance")
     try:
-        opt = LongTermOptions(traffic_axles=traffic(traffic_), delta_s=ds, reevaluation=rule)
+        opt = LongTermOptions(
+            traffic_axles=traffic(traffic_), delta_s=ds, reevaluation=rule, tolerance=tol
+        )
     except ValueError as exc:
-        raise Fail(str(exc).replace("reevaluation:", "--rule:")) from None
+        msg = str(exc).replace("reevaluation:", "--rule:").replace("delta_s:", "--delta-s:")
+        raise Fail(msg.replace("tolerance:", "--tolerance:")) from None
     settlement_law = _law(d, law, n0)
     irr = irregularity_option(d, irregularity, spectrum, seed, 1.0)
     out.mkdir(parents=True, exist_ok=True)
@@ -131,7 +141,7 @@ def longterm(
     speed_: SpeedOpt = "300",
     direction_: DirectionOpt = "S",
     traffic_: Annotated[str, typer.Option("--traffic", help=_TRAFFIC)] = "80 MGT",
-    delta_s: Annotated[str, typer.Option(help="settlement step between train runs")] = "0.2 mm",
+    delta_s: Annotated[str, typer.Option(help=_DS)] = "0.2 mm",
     law: Annotated[str | None, typer.Option(help=_LAW)] = None,
     n0: Annotated[float | None, typer.Option(help=_N0)] = None,
     out: OutOpt = Path("results/longterm"),
@@ -140,7 +150,8 @@ def longterm(
     irregularity: IrregularityOpt = None,
     spectrum: SpectrumOpt = None,
     seed: SeedOpt = 1,
-    rule: Annotated[str, typer.Option(help=_RULE)] = "settlement",
+    rule: Annotated[str, typer.Option(help=_RULE)] = "controlled",
+    tolerance: Annotated[str, typer.Option(help=_TOL)] = "0.02 mm",
 ) -> None:
     """Long-term analysis (Modules I-IV): settlement, gaps, SR values, maintenance interval."""
     _longterm(
@@ -159,6 +170,7 @@ def longterm(
         seed,
         rule,
         law,
+        tolerance,
     )
 
 

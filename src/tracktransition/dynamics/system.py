@@ -170,28 +170,11 @@ def rail_columns(
     The implicit matrix is dominated by mass / dt^2, so its inverse decays within a
     few rail elements; entries below ``rel_tol`` of a column's largest are dropped.
     Returns (cols (n_rail, w), col_lo (n_rail,)): column r lives on DoFs
-    col_lo[r] .. col_lo[r] + w - 1.
+    col_lo[r] .. col_lo[r] + w - 1. Each column comes from a local solve, so that
+    time and memory grow with the track's length, not its square.
     """
     lrow, lcol = factor
-    n = lrow.shape[0]
-    nr = len(rail_dof)
-    full = np.zeros((nr, n))
-    e = np.zeros(n)
-    for r in range(nr):
-        e[:] = 0.0
-        e[rail_dof[r]] = 1.0
-        kern.band_solve(lrow, lcol, e, full[r])
-    lo = np.empty(nr, np.int64)
-    hi = np.empty(nr, np.int64)
-    for r in range(nr):
-        big = np.flatnonzero(np.abs(full[r]) > rel_tol * np.abs(full[r]).max())
-        lo[r], hi[r] = big[0], big[-1]
-    w = int(np.max(hi - lo)) + 1
-    lo = np.minimum(lo, max(0, n - w))
-    cols = np.zeros((nr, w))
-    for r in range(nr):
-        cols[r] = full[r, lo[r] : lo[r] + w]
-    return cols, lo
+    return kern.rail_columns(lrow, lcol, np.asarray(rail_dof, np.int64), rel_tol)
 
 
 def largest_eigenvalue(arrays: DynamicArrays, extra_k: float = 0.0) -> float:

@@ -43,6 +43,10 @@ __all__ = ["ControlledRule", "passes_until", "BRACKET"]
 
 #: Relative width of the traffic interval that brackets an SR threshold crossing [-].
 BRACKET = 0.02
+#: Largest growth of the settlement step from one train run to the next [-].
+GROWTH = 1.5
+#: Largest change of a sleeper's load, relative to it, that a step may carry forward [-].
+TRUST = 0.25
 
 
 def passes_until(block, delta_s: float, remaining: int, guess: int = 1) -> int:
@@ -111,6 +115,7 @@ class _Path:
     settlement: np.ndarray  #: of the settling sleepers [m]
     state: object  #: the law's state
     passes: int  #: train passes integrated [-]
+    substeps: list  #: passes of each substep [-]
 
 
 @dataclass
@@ -135,24 +140,38 @@ class ControlledRule:
     max_step: float
     min_step: float
     rejected: int = 0  #: train runs discarded so far [-]
+    clipped: bool = False  #: the last integration left the trusted range of the loads
 
     def carried(self, base: np.ndarray, s0: np.ndarray, s: np.ndarray) -> np.ndarray:
-        """Loads at settlement s carried forward from ``base`` at s0 [N] (sleepers, axles)."""
-        return np.maximum(0.0, base + (self.jac @ (s - s0))[:, None])
+        """Loads at settlement s carried forward from ``base`` at s0 [N] (sleepers, axles).
 
-    def integrate(self, base, s0, state, step, passes, error=None, rise=1.0) -> _Path:
-        """Settle from s0 under the carried-forward loads.
+        The change is trusted up to ``TRUST`` of a sleeper's load (or of the typical
+        load, for a sleeper that carried little); beyond, it is cut there and the step
+        marked as too large (``self.clipped``).
+        """
+        change = self.jac @ (s - s0)
+        peak = base.max(axis=1)
+        bound = TRUST * np.maximum(peak, np.median(peak))
+        if np.any(np.abs(change) > bound):
+            self.clipped = True
+            change = np.clip(change, -bound, bound)
+        return np.maximum(0.0, base + change[:, None])
+
+    def integrate(self, base, s0, state, step, passes, error=None, rise=1.0, substeps=None):
+        """Settle from s0 under the carried-forward loads; returns the end (a _Path).
 
         Parameters
         ----------
         base : loads of the last train run at s0 [N] (sleepers, axles)
         s0 : settlement of the settling sleepers at the start [m]
         state : the law's state at the start (left unchanged)
-        step : stop once the largest increment reaches this [m]; None: run ``passes``
+        step : stop once the largest increment reaches this [m]
         passes : the most passes to integrate [-]
         error : load error at the end of the step, grown in proportion to the
             progress (the largest increment so far relative to ``rise``) [N]; None: none
         rise : the largest increment of the whole step [m]
+        substeps : the passes of each substep, as an earlier integration found them;
+            None: each substep ends where the largest increment reaches ``substep``
         """
         law = self.law
         state = law.copy(state)
@@ -167,17 +186,24 @@ class ControlledRule:
             progress = float(np.max(x - s0, initial=0.0))
             return np.maximum(0.0, loads + error * min(1.0, progress / rise))
 
+        taken = []
         while done < passes:
             progress = float(np.max(s - s0, initial=0.0))
-            if progress >= reach * (1 - 1e-9):
+            if substeps is None and progress >= reach * (1 - 1e-9):
+                break
+            if substeps is not None and len(taken) == len(substeps):
                 break
             loads = loads_at(s)
             block = law.block(state, loads)
-            k = passes_until(block, min(self.substep, reach - progress), passes - done, k)
+            if substeps is None:
+                k = passes_until(block, min(self.substep, reach - progress), passes - done, k)
+            else:
+                k = substeps[len(taken)]
             s += block.increments(k)
             law.add(state, loads, k)
             done += k
-        return _Path(s, state, done)
+            taken.append(k)
+        return _Path(s, state, done, taken)
 
     def state(self) -> dict[str, np.ndarray]:
         """What the rule has learnt, as arrays for a checkpoint."""
@@ -210,7 +236,7 @@ class ControlledRule:
         dp : the change of their loads (mean over the axles) [N]
         """
         nn = float(ds @ ds)
-        if nn > 0.0:
+        if nn > 1e-18:
             if sp.issparse(self.jac):
                 self.jac = self.jac.toarray()
             self.jac += np.outer(dp - self.jac @ ds, ds / nn)
@@ -230,7 +256,7 @@ class ControlledRule:
         rise = float(np.max(path.settlement - s0, initial=0.0))
         if rise <= 0.0:
             return 0.0
-        again = self.integrate(base, s0, state, None, path.passes, error, rise)
+        again = self.integrate(base, s0, state, None, path.passes, error, rise, path.substeps)
         return float(np.max(np.abs(again.settlement - path.settlement), initial=0.0))
 
     def next_step(self, step: float, err: float, accepted: bool) -> float:
@@ -243,7 +269,7 @@ class ControlledRule:
         accepted : whether it was accepted
         """
         factor = 0.9 * math.sqrt(self.tolerance / err) if err > 0 else 2.0
-        factor = min(2.0, factor) if accepted else min(0.7, max(0.2, factor))
+        factor = min(GROWTH, factor) if accepted else min(0.7, max(0.2, factor))
         return min(self.max_step, max(self.min_step, step * factor))
 
     def bracket(self, thresholds: dict, n0: float, sr0: float, n1: float, sr1: float):
@@ -284,16 +310,22 @@ class ControlledRule:
             cap = remaining
             if math.isfinite(loop.next_stop):
                 cap = max(1, min(cap, int(round((loop.next_stop - n0) / n_axles))))
+            self.clipped = False
             path = self.integrate(base, s0, loop.law_state, loop.step, cap)
+            if self.clipped and loop.step > self.min_step:
+                loop.step = max(self.min_step, 0.5 * loop.step)  # beyond the trusted loads
+                continue
             n1 = n0 + path.passes * n_axles
             settlement = run.spread(path.settlement)
             new = run.train_run(settlement, n1)
             actual = run.loads(new)
+            self.clipped = False
             err = self.local_error(base, s0, loop.law_state, path, actual)
             self.learn(path.settlement - s0, (actual - base).mean(axis=1))
-            if err > self.tolerance and loop.step > self.min_step:
+            if (err > self.tolerance or self.clipped) and loop.step > self.min_step:
                 self.rejected += 1
-                loop.step = self.next_step(loop.step, err, accepted=False)
+                loop.step = (max(self.min_step, 0.5 * loop.step) if self.clipped
+                             else self.next_step(loop.step, err, accepted=False))  # fmt: skip
                 continue
             values = run.values(new, settlement)
             stop = self.bracket(res.thresholds, n0, res.max_sr[-1], n1, values["max_sr"])

@@ -502,7 +502,7 @@ def _controlled_rule(run: _Run, law: SettlementLaw, opt: LongTermOptions) -> Con
         tolerance=opt.tolerance,
         substep=opt.substep,
         max_step=opt.max_step,
-        min_step=min(opt.substep, opt.delta_s),
+        min_step=opt.delta_s,
     )
 
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["harmonic", "prepare_block", "evaluate_block", "add_block"]
+__all__ = ["harmonic", "prepare_block", "evaluate_block", "add_block", "refresh"]
 
 
 @njit(cache=True)
@@ -43,9 +43,15 @@ def harmonic(m, beta, prefix):
 
 
 @njit(cache=True)
-def _merge(levels, counts, n_old, loads, lv, old, unit):
-    """Merge a sleeper's levels with a block's loads (> 0), descending; returns the
-    number of merged levels, with the cycles of the history and of one block at each."""
+def _merge(st, s, loads, a1, lv, old, unit, pwm, hm):
+    """Merge sleeper s's levels with a block's loads (> 0), descending.
+
+    Returns the number of merged levels; fills, for each, the level, the cycles of the
+    history and of one block at it, level^(alpha+1) and H_beta of the history's
+    cycles at or above it (both from the history's caches, a power for a new level).
+    """
+    levels, counts, pw, hc = st[0][s], st[1][s], st[2][s], st[3][s]
+    n_old = st[4][s]
     na = loads.shape[0]
     new = np.sort(loads)[::-1]
     i, j, m = 0, 0, 0
@@ -53,29 +59,32 @@ def _merge(levels, counts, n_old, loads, lv, old, unit):
         take_old = j >= na or new[j] <= 0.0 or (i < n_old and levels[i] >= new[j])
         if take_old:
             x, c_old, c_unit = levels[i], counts[i], 0.0
+            p_, h_ = pw[i], hc[i]
             i += 1
         else:
             x, c_old, c_unit = new[j], 0.0, 1.0
+            p_, h_ = x**a1, (hc[i - 1] if i > 0 else 0.0)
             j += 1
         if m > 0 and lv[m - 1] == x:
             old[m - 1] += c_old
             unit[m - 1] += c_unit
+            hm[m - 1] = max(hm[m - 1], h_)
         else:
-            lv[m], old[m], unit[m] = x, c_old, c_unit
+            lv[m], old[m], unit[m], pwm[m], hm[m] = x, c_old, c_unit, p_, h_
             m += 1
     return m
 
 
 @njit(cache=True)
-def prepare_block(levels, counts, nlev, loads, alpha, beta, prefix):
+def prepare_block(st, loads, alpha):
     """The merged levels of every sleeper's history and one block of loads, once.
 
     Parameters
     ----------
-    levels, counts, nlev : the histories (descending levels [N], cycles [-], lengths)
+    st : the histories (levels [N], counts [-], levels^(alpha+1), H_beta of the
+        cumulative counts, number of levels), see :func:`refresh`
     loads : load amplitudes of one block, per sleeper and axle [N]
-    alpha, beta : exponents [-]
-    prefix : exact partial sums of n^-beta [-]
+    alpha : exponent [-]
 
     Returns
     -------
@@ -85,34 +94,29 @@ def prepare_block(levels, counts, nlev, loads, alpha, beta, prefix):
     h_old : H_beta(old) [-]
     offsets : sleeper i owns entries offsets[i]..offsets[i+1]-1
     """
+    levels, nlev = st[0], st[4]
     ns = levels.shape[0]
     cap = levels.shape[1] + loads.shape[1]
-    lv = np.empty(cap)
-    o = np.empty(cap)
-    u = np.empty(cap)
+    lv, o, u, pwm, hm = np.empty(cap), np.empty(cap), np.empty(cap), np.empty(cap), np.empty(cap)
     total = 0
     for s in range(ns):
         total += nlev[s] + loads.shape[1]
-    w = np.empty(total)
-    old = np.empty(total)
-    unit = np.empty(total)
-    h_old = np.empty(total)
+    w, old, unit, h_old = np.empty(total), np.empty(total), np.empty(total), np.empty(total)
     offsets = np.zeros(ns + 1, np.int64)
     a1 = alpha + 1.0
     e = 0
     for s in range(ns):
-        m = _merge(levels[s], counts[s], nlev[s], loads[s], lv, o, u)
+        m = _merge(st, s, loads[s], a1, lv, o, u, pwm, hm)
         n_old, n_unit = 0.0, 0.0
         for q in range(m):
             n_old += o[q]
             n_unit += u[q]
             if n_unit == 0.0:
                 continue  # above every new load: the block adds nothing here
-            lower = lv[q + 1] if q + 1 < m else 0.0
-            w[e] = (lv[q] ** a1 - lower**a1) / a1
+            w[e] = (pwm[q] - (pwm[q + 1] if q + 1 < m else 0.0)) / a1
             old[e] = n_old
             unit[e] = n_unit
-            h_old[e] = harmonic(n_old, beta, prefix)
+            h_old[e] = hm[q]
             e += 1
         offsets[s + 1] = e
     return w[:e], old[:e], unit[:e], h_old[:e], offsets
@@ -141,48 +145,90 @@ def evaluate_block(w, old, unit, h_old, offsets, rows, scale, k, beta, prefix, o
 
 
 @njit(cache=True)
-def add_block(levels, counts, nlev, loads, k, resolution):
-    """Add k cycles of each load of ``loads[i]`` to the history of sleeper i, in place.
-
-    A level whose cycles are at most ``resolution`` times the cycles above it is
-    counted at the next level up: the number of cycles n(F) reaching any force F then
-    changes by that fraction at most (and the increments, which depend on F only
-    through n(F), by about beta times it), while the history stays short.
+def refresh(st, s, alpha, beta, prefix):
+    """Recompute the caches of sleeper s's history: level^(alpha+1) and H_beta of the
+    cycles at or above each level.
 
     Parameters
     ----------
-    levels, counts, nlev : the histories (descending levels [N], cycles [-], lengths)
+    st : the histories, see :func:`prepare_block`
+    s : the sleeper [-]
+    alpha, beta : exponents [-]
+    prefix : exact partial sums of n^-beta [-]
+    """
+    levels, counts, pw, hc = st[0][s], st[1][s], st[2][s], st[3][s]
+    n = 0.0
+    for q in range(st[4][s]):
+        n += counts[q]
+        pw[q] = levels[q] ** (alpha + 1.0)
+        hc[q] = harmonic(n, beta, prefix)
+
+
+@njit(cache=True)
+def add_block(st, loads, k, resolution, alpha, beta, prefix):
+    """Add k cycles of each load of ``loads[i]`` to the history of sleeper i, in place.
+
+    Two adjacent levels below the highest whose cycles together are at most
+    ``resolution`` times the cycles at or above the upper one become one level, with
+    level^(alpha+1) the count-weighted mean of theirs: n(F) then changes by that
+    fraction at most, only between the two, and in opposite directions on either
+    side of the new level, so that the increments of later loads keep their
+    first-order value; the highest level (the history's maximum) is never moved.
+
+    Parameters
+    ----------
+    st : the histories, see :func:`prepare_block`
     loads : load amplitudes of one block, per sleeper and axle [N]
     k : repetitions [-]
     resolution : relative change of n(F) accepted in merging levels (0: exact) [-]
+    alpha, beta : exponents [-]
+    prefix : exact partial sums of n^-beta [-]
 
     Returns
     -------
     done : False when a history would outgrow the arrays (the caller then enlarges
         them and calls again; nothing has been changed)
     """
+    levels, counts, pw, hc, nlev = st
     cap = levels.shape[1]
     for s in range(levels.shape[0]):
         if nlev[s] + loads.shape[1] > cap:
             return False
-    lv = np.empty(cap)
-    old = np.empty(cap)
-    unit = np.empty(cap)
+    lv, old, unit, pwm, hm = (
+        np.empty(cap),
+        np.empty(cap),
+        np.empty(cap),
+        np.empty(cap),
+        np.empty(cap),
+    )
+    a1 = alpha + 1.0
     for s in range(levels.shape[0]):
-        m = _merge(levels[s], counts[s], nlev[s], loads[s], lv, old, unit)
+        m = _merge(st, s, loads[s], a1, lv, old, unit, pwm, hm)
         kept = 0
-        above = 0.0
+        above = 0.0  # cycles at the kept levels above the last one
         for q in range(m):
             c = old[q] + k * unit[q]
-            if kept > 0 and c <= resolution * above:
-                counts[s, kept - 1] += c
+            a = kept - 1
+            if kept > 1 and counts[s, a] + c <= resolution * (above + counts[s, a]):
+                # one level for both, where the work of the cycles in the band between
+                # them is kept: level^(alpha+1) their count-weighted mean
+                ca = counts[s, a]
+                pw[s, a] = (ca * pw[s, a] + c * pwm[q]) / (ca + c)
+                levels[s, a] = pw[s, a] ** (1.0 / a1)
+                counts[s, a] = ca + c
             else:
+                if kept > 0:
+                    above += counts[s, a]
                 levels[s, kept] = lv[q]
                 counts[s, kept] = c
+                pw[s, kept] = pwm[q]
                 kept += 1
-            above += c
         for q in range(kept, nlev[s]):
             levels[s, q] = 0.0
             counts[s, q] = 0.0
         nlev[s] = kept
+        n = 0.0
+        for q in range(kept):
+            n += counts[s, q]
+            hc[s, q] = harmonic(n, beta, prefix)
     return True

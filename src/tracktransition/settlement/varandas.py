@@ -48,10 +48,13 @@ class VarandasLaw(SettlementLaw):
         as stiff [N/m^3]
     soft_bedding : bedding modulus below the ballast below which the support counts
         as soft [N/m^3]
-    level_resolution : a numerical choice, not a parameter of the law: the histories
-        record each amplitude at the next level up of a fixed geometric grid of this
-        relative spacing, which bounds their size (0: every distinct amplitude is
-        kept); the increments of a block are computed with its exact loads [-]
+    level_resolution : a numerical choice, not a parameter of the law: two adjacent
+        levels of a history (below its highest) whose cycles together are at most
+        this fraction of the cycles at or above the upper one are kept as one
+        (:func:`~._varandas_kernel.add_block`), which bounds the histories to about a
+        hundred levels; against exact histories (0) the settlement after 2 million
+        cycles of drifting, noisy or cyclic loads moved by at most 0.03 %
+        (tests/settlement/test_varandas.py) [-]
 
     Notes
     -----
@@ -72,7 +75,7 @@ class VarandasLaw(SettlementLaw):
     gamma_soft: Annotated[Quantity("m", "mm"), Field(gt=0)] = 15e-3
     stiff_bedding: Annotated[Quantity("N/m^3", "N/mm^3"), Field(gt=0)] = 0.15e9
     soft_bedding: Annotated[Quantity("N/m^3", "N/mm^3"), Field(gt=0)] = 0.1e9 - 1.0
-    level_resolution: Annotated[float, Field(ge=0, lt=0.1)] = 3e-3
+    level_resolution: Annotated[float, Field(ge=0, le=0.5)] = 0.1
 
     def gamma(self, bedding: np.ndarray, factor: np.ndarray) -> np.ndarray:
         """gamma per sleeper from its support (Table 4-3), times its factor [m].
@@ -110,9 +113,7 @@ class VarandasLaw(SettlementLaw):
         """
         gamma = self.gamma(np.asarray(bedding, float), np.asarray(factor, float))
         m_norm = varandas_normalisation(self.parameters(1.0))
-        n = len(gamma)
-        return VarandasState(np.zeros((n, 8)), np.zeros((n, 8)), np.zeros(n, np.int64),
-                             gamma / m_norm)  # fmt: skip
+        return VarandasState.empty(gamma / m_norm)
 
     def block(self, state, loads) -> VarandasBlock:
         """Closed-form increments for repetitions of one block of loads.
@@ -134,8 +135,9 @@ class VarandasLaw(SettlementLaw):
         k : number of repetitions [-]
         """
         loads = _loads(loads, state)
-        while not kernel.add_block(state.levels, state.counts, state.nlev, loads, float(k),
-                                   self.level_resolution):  # fmt: skip
+        prefix = harmonic_prefix(self.beta)
+        while not kernel.add_block(state.arrays, loads, float(k), self.level_resolution,
+                                   self.alpha, self.beta, prefix):  # fmt: skip
             state.grow(loads.shape[1])
 
     def copy(self, state) -> VarandasState:
@@ -148,7 +150,8 @@ class VarandasLaw(SettlementLaw):
         return state.copy()
 
     def to_arrays(self, state) -> dict[str, np.ndarray]:
-        """The histories as flat arrays: ``levels``, ``counts`` and per-sleeper ``offsets``.
+        """The histories as flat arrays: ``levels``, ``counts``, ``work`` (level^(alpha+1),
+        kept as computed where levels were merged) and per-sleeper ``offsets``.
 
         Parameters
         ----------
@@ -158,6 +161,7 @@ class VarandasLaw(SettlementLaw):
         return {
             "levels": state.levels[keep],
             "counts": state.counts[keep],
+            "work": state.pw[keep],
             "offsets": np.concatenate([[0], np.cumsum(state.nlev)]),
         }
 
@@ -166,7 +170,8 @@ class VarandasLaw(SettlementLaw):
 
         Parameters
         ----------
-        arrays : ``levels`` [N], ``counts`` [-] and ``offsets`` [-] of :meth:`to_arrays`
+        arrays : ``levels`` [N], ``counts`` [-], ``work`` and ``offsets`` [-] of
+            :meth:`to_arrays` (``work`` may be missing: it is recomputed)
         bedding : bedding modulus below the ballast of each settling sleeper [N/m^3]
         factor : factor on each sleeper's settlement (glued ballast) [-]
 
@@ -187,27 +192,55 @@ class VarandasLaw(SettlementLaw):
             state.levels[i, : nlev[i]] = arrays["levels"][offs[i] : offs[i + 1]]
             state.counts[i, : nlev[i]] = arrays["counts"][offs[i] : offs[i + 1]]
         state.nlev[:] = nlev
+        prefix = harmonic_prefix(self.beta)
+        for i in range(len(nlev)):
+            kernel.refresh(state.arrays, i, self.alpha, self.beta, prefix)
+        if "work" in arrays:  # level^(alpha+1) as the merging computed it, to the bit
+            for i in range(len(nlev)):
+                state.pw[i, : nlev[i]] = arrays["work"][offs[i] : offs[i + 1]]
         return state
 
 
 class VarandasState:
     """Load histories of many sleepers: the distinct amplitudes each has seen, in
-    descending order, with the cycles at each.
+    descending order, with the cycles at each, and two caches of the closed form.
 
     Parameters
     ----------
     levels : amplitudes, row i's first ``nlev[i]`` entries (sleepers, capacity) [N]
     counts : cycles at each amplitude, the same shape [-]
+    pw : level^(alpha+1) [N^(alpha+1)]
+    hc : H_beta of the cycles at or above each level [-]
     nlev : number of levels of each sleeper [-]
     scale : gamma / M of each sleeper, eq. (13) [m / N^(alpha+1)]
     """
 
-    def __init__(self, levels, counts, nlev, scale):
-        self.levels, self.counts, self.nlev, self.scale = levels, counts, nlev, scale
+    def __init__(self, levels, counts, pw, hc, nlev, scale):
+        self.levels, self.counts, self.pw, self.hc = levels, counts, pw, hc
+        self.nlev, self.scale = nlev, scale
+
+    @classmethod
+    def empty(cls, scale: np.ndarray, capacity: int = 8) -> VarandasState:
+        """Histories with no cycles yet.
+
+        Parameters
+        ----------
+        scale : gamma / M of each sleeper [m / N^(alpha+1)]
+        capacity : levels per sleeper to start with [-]
+        """
+        n = len(scale)
+        z = [np.zeros((n, capacity)) for _ in range(4)]
+        return cls(*z, np.zeros(n, np.int64), np.asarray(scale, float))
+
+    @property
+    def arrays(self) -> tuple:
+        """(levels, counts, pw, hc, nlev), the form the kernels take."""
+        return self.levels, self.counts, self.pw, self.hc, self.nlev
 
     def copy(self) -> VarandasState:
         """An independent copy."""
-        return VarandasState(self.levels.copy(), self.counts.copy(), self.nlev.copy(), self.scale)
+        a = [x.copy() for x in self.arrays]
+        return VarandasState(*a, self.scale)
 
     def grow(self, extra: int) -> None:
         """Make room for ``extra`` more levels in every row (doubling the capacity).
@@ -222,7 +255,7 @@ class VarandasState:
             return
         cap = max(need, 2 * cap)
         n = len(self.nlev)
-        for name in ("levels", "counts"):
+        for name in ("levels", "counts", "pw", "hc"):
             a = np.zeros((n, cap))
             a[:, : getattr(self, name).shape[1]] = getattr(self, name)
             setattr(self, name, a)
@@ -242,8 +275,7 @@ class VarandasBlock:
     def __init__(self, law: VarandasLaw, state: VarandasState, loads: np.ndarray):
         self.prefix = harmonic_prefix(law.beta)
         self.beta, self.scale = law.beta, state.scale
-        self.arrays = kernel.prepare_block(state.levels, state.counts, state.nlev, loads,
-                                           law.alpha, law.beta, self.prefix)  # fmt: skip
+        self.arrays = kernel.prepare_block(state.arrays, loads, law.alpha)
 
     subsets = True  #: answers increments(k, rows)
 
