@@ -5,7 +5,6 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.optimize import brentq
 
 from .evaluation.limits import din_minimum_transition_length
 from .model.design import Design, Pad
@@ -160,6 +159,8 @@ def pad_stiffness_for_deflection(
             f"{lo / 1e6:g} and {hi / 1e6:g} kN/mm on {bedding_modulus / 1e9:g} N/mm^3 "
             f"(deflections {(f_hi + target) * 1e3:.3f} to {(f_lo + target) * 1e3:.3f} mm)"
         )
+    from scipy.optimize import brentq  # here: scipy.optimize imports slowly
+
     return brentq(f, lo, hi, xtol=1.0, rtol=1e-8)
 
 

@@ -12,7 +12,6 @@ from dataclasses import dataclass, replace
 from functools import cache
 
 import numpy as np
-from scipy.optimize import brentq
 
 from .design_rules import hbl_bedding_modulus, pad_stiffness_for_deflection, point_load_deflection
 from .dynamics.run import run_pass
@@ -268,6 +267,8 @@ def implied_usp_factor(design_name: str, seat: int, aim: float) -> float:
         system = build_track(replace(design, components=comps))
         i = system.layout.seat_index(seat)
         return track_stiffness(system, seats=[i]).deflection[0] - aim
+
+    from scipy.optimize import brentq  # here: scipy.optimize imports slowly
 
     return brentq(deflection, 1.0, 1e3, rtol=1e-4)
 

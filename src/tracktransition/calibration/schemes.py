@@ -16,7 +16,6 @@ from functools import partial
 
 import numpy as np
 from scipy.linalg import solve_banded
-from scipy.optimize import least_squares
 
 from .forward import MovingLoadDeflection
 
@@ -269,6 +268,8 @@ def regularised_least_squares(p: Problem) -> SchemeResult:
 
     def jac(x):
         return np.vstack([state(x).jacobian / MM, d])
+
+    from scipy.optimize import least_squares  # here: scipy.optimize imports slowly
 
     sol = least_squares(
         fun,

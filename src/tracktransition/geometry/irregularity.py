@@ -61,7 +61,6 @@ from dataclasses import dataclass
 from types import MappingProxyType
 
 import numpy as np
-from scipy import fft, integrate, signal
 
 __all__ = [
     "GermanSpectrum",
@@ -230,6 +229,8 @@ def band_variance(
     s = _spectrum(name_or_callable, "name_or_callable")
     lo, hi = _band(wavelength_min, wavelength_max)
     # In log Omega the integrand S * Omega is smooth over the decades of the band.
+    from scipy import integrate  # imported where used: scipy.signal imports slowly
+
     val, _ = integrate.quad(
         lambda u: float(s(np.asarray(np.exp(u))) * np.exp(u)),
         math.log(lo),
@@ -307,6 +308,8 @@ def generate(
     if scale < 0:
         raise ValueError(f"amplitude_scale must be >= 0, got {scale}")
 
+    from scipy import fft
+
     n = int(math.floor(length / dx * (1 + 1e-12))) + 1
     m = fft.next_fast_len(max(n, math.ceil(_MIN_PERIODS * 2 * np.pi / (lo * dx))), real=True)
     m += m % 2
@@ -362,6 +365,8 @@ def periodogram(x, eta, segment_length: float | None = None) -> tuple[np.ndarray
                 f"segment_length must lie between 4 dx and the profile length "
                 f"({x[-1] - x[0] + dx} m), got {segment_length}"
             )
+    from scipy import signal
+
     # welch works in cycles/m: omega = 2 pi f and S_omega = S_f / (2 pi) keep the integral.
     f, s_f = signal.welch(
         eta,

@@ -18,7 +18,6 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
-from scipy.optimize import brentq
 
 from ..track.assembly import TrackSystem
 from ..track.elements import element_forces, spring_triplets
@@ -242,4 +241,6 @@ def _line_search(g, g0: float) -> float:
     g1 = g(1.0)
     if g0 <= 0.0 or g1 >= -LINE_SEARCH_TOL * g0:
         return 1.0
+    from scipy.optimize import brentq  # here: scipy.optimize imports slowly
+
     return brentq(g, 0.0, 1.0, xtol=1e-10, rtol=1e-10)

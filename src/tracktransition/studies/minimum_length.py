@@ -18,7 +18,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-from scipy.optimize import brentq
 
 from ..dynamics.run import run_pass
 from ..dynamics.setup import PassOptions, PassScenario
@@ -261,5 +260,7 @@ def minimum_length(
         out.length = lo
         out.note = f"the limit holds already at L = {lo:g} m"
         return out
+    from scipy.optimize import brentq  # here: scipy.optimize imports slowly
+
     out.length = float(brentq(excess, lo, hi, xtol=xtol))
     return out
