@@ -36,6 +36,7 @@ nav:
   - Home: index.md
   - The model: model.md
   - Validation: validation.md
+  - Speed: speed.md
   - API reference:
       - Overview: api/index.md
       - Python API: api/api.md

@@ -1,6 +1,6 @@
 """Benchmark (not a test): the 80 MGT long-term run of `benchmark`, P-300-S, default settings.
 
-Run: python benchmarks/bench_longterm.py [--rule settlement|adaptive] [--traffic 4.1e6]
+Run: python benchmarks/bench_longterm.py [--rule controlled|literal] [--traffic 4.1e6]
 Prints the wall time after compilation (the numba cache is warmed by a short run
 first), the number of re-evaluations, the time per re-evaluation and where it goes
 (train run, settlement law, the rest).
@@ -17,7 +17,7 @@ from tracktransition.inputs import load_design, load_vehicle
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--rule", default="settlement", choices=["settlement", "adaptive"])
+    ap.add_argument("--rule", default="controlled", choices=["controlled", "literal"])
     ap.add_argument("--traffic", type=float, default=4.1e6)
     args = ap.parse_args()
     d, v = load_design("benchmark"), load_vehicle("P")
@@ -40,11 +40,12 @@ def main() -> None:
     )
     wall = time.perf_counter() - t0
     lt.run_pass = real
-    n = res.reevaluations
+    n = res.reevaluations + res.rejected  # train runs after the first, discarded ones in
     s = res.summary().to_dict()
     print(
         f"benchmark P-300-S, {res.traffic[-1]:.3g} axle loads, rule '{args.rule}': "
-        f"{wall:.1f} s wall, {n} re-evaluations ({n + 1} train runs)"
+        f"{wall:.1f} s wall, {res.reevaluations} re-evaluations, {res.rejected} discarded "
+        f"({n + 1} train runs)"
     )
     print(
         f"  {wall / (n + 1):.3f} s per train run and re-evaluation: train run "

@@ -124,11 +124,16 @@ LONGTERM = """\
 Varandas law (eqs. 12-13) per sleeper on its load histogram, one load cycle per axle
 (the axle's peak sleeper-ballast force, x 0.75 under USP), gamma 5 / 10 / 15 mm for
 stiff (bound layer, bridge: bedding >= 0.15 N/mm^3) / normal / soft (< 0.10 N/mm^3)
-support, F0 = 50 kN, alpha = 0.6, beta = 0.82; a new train run whenever the largest
-settlement increment reaches 0.2 mm. N0 = 1e6 by default: Table 4-3 prints 1e5, but the
-chapter 6 magnitudes are those of 1e6 (docs/model.md, reading the dissertation); both are shown. Chapter 6 long-term
-cases run P-300-S (ballastless to ballasted) to 80 MGT (4.1 million axle loads).
-Numbers from `scripts/run_chapter6.py` ({data_note}).
+support, F0 = 50 kN, alpha = 0.6, beta = 0.82. The train runs follow the default,
+"controlled" re-evaluation rule (docs/model.md: the loads carried between runs by the
+track's response to settlement, the steps chosen from an estimate of their error); the
+section "re-evaluation rules" below compares it, on every chapter 6 design, with the
+literal rule of §6.2.1 (a new train run whenever the largest settlement increment
+reaches 0.2 mm) and with a literal run fine enough to be converged. N0 = 1e6 by
+default: Table 4-3 prints 1e5, but the chapter 6 magnitudes are those of 1e6
+(docs/model.md, reading the dissertation); both are shown. Chapter 6 long-term cases
+run P-300-S (ballastless to ballasted) to 80 MGT (4.1 million axle loads). Numbers
+from `scripts/run_chapter6.py` ({data_note}).
 
 Two choices at the ends of the finite model matter here. Each train run of the loop
 starts with the whole vehicle before the design and ends with it beyond, so that every
@@ -139,11 +144,151 @@ The boundary track beyond the design carries no load cycles of its own and settl
 the design's end seat, as the open line continues. Known differences: the open track
 settles about 8.8 mm (the dissertation's loaded level there is about 7.9 mm, its largest
 settlement 8.1 mm). An independent implementation (docs/model.md) finds a largest
-settlement of about 9 mm with N0 = 1e6 and 14.5 mm with 1e5; ours: 9.08 and 14.56 mm.
+settlement of about 9 mm with N0 = 1e6 and 14.5 mm with 1e5 (its rule: the literal one).
 The differential settlement near the transition, which drives gaps, SR and the dynamic
 factor, is smaller here than in the dissertation's benchmark, so our dynamic factor
 (one vehicle, perfect rail) stays well below its 38.9 %. N0 = 1e5 raises the
 settlements by about 1.6 times.
+"""
+
+
+#: The bounds of the re-evaluation comparison: quantity: (bound, relative?).
+REEVALUATION_BOUNDS = {
+    "max_settlement_mm": (0.01, True),
+    "max_gap_mm": (0.02, False),
+    "dynamic_factor_percent": (0.3, False),
+    "cv_percent": (0.1, False),
+    "max_sr_mm": (0.02, True),
+    "SR_A_exceeded_at_axle_loads": (0.03, True),
+    "SR_100_exceeded_at_axle_loads": (0.03, True),
+    "SR_lim_exceeded_at_axle_loads": (0.03, True),
+}
+
+
+def _within(x, ref, bound: float, relative: bool) -> tuple[str, bool]:
+    """The deviation of x from ref as text, and whether it is within the bound."""
+    if x is None or ref is None:
+        return ("both never" if x is None and ref is None else "one never"), x is ref
+    dev = (x - ref) / ref if relative else x - ref
+    text = f"{100 * dev:+.2f} %" if relative else f"{dev:+.3f}"
+    return text, abs(dev) <= bound
+
+
+def reevaluation_rows(path: Path) -> list[str]:
+    """The controlled rule beside the literal one and the converged reference."""
+    if not path.exists():
+        return ["Re-evaluation comparison not computed: run scripts/run_reevaluation.py.", ""]
+    data = json.loads(path.read_text())
+    full = {n: d for n, d in data.items() if {"literal", "controlled", "reference"} <= set(d)}
+    tally = {"literal": [0, 0], "reference": [0, 0], "literal vs reference": [0, 0]}
+    body = []
+    for key, (bound, rel) in REEVALUATION_BOUNDS.items():
+        body += [f"#### {key.replace('_', ' ')} (bound {100 * bound:g} %)" if rel else
+                 f"#### {key.replace('_', ' ')} (bound {bound:g})", "",
+                 "| case | literal 0.2 mm | controlled | reference 0.05 mm | controlled - "
+                 "literal | controlled - reference | literal - reference |",
+                 "|---|---|---|---|---|---|---|"]  # fmt: skip
+        for name, d in full.items():
+            v = {r: d[r]["summary"].get(key) for r in ("literal", "controlled", "reference")}
+            cells = []
+            for a, b, t in (("controlled", "literal", "literal"),
+                            ("controlled", "reference", "reference"),
+                            ("literal", "reference", "literal vs reference")):  # fmt: skip
+                text, ok = _within(v[a], v[b], bound, rel)
+                tally[t][0] += ok
+                tally[t][1] += 1
+                cells.append(text if ok else f"**{text}**")
+            body.append(f"| {name} | {_fmt(v['literal'])} | {_fmt(v['controlled'])} | "
+                        f"{_fmt(v['reference'])} | " + " | ".join(cells) + " |")  # fmt: skip
+        body.append("")
+    body += ["#### cost", "",
+             "| case | literal: train runs, wall | controlled: train runs (discarded), wall "
+             "| reference: train runs, wall | controlled / literal wall |",
+             "|---|---|---|---|---|"]  # fmt: skip
+    for name, d in full.items():
+        lit, ctl, ref = d["literal"], d["controlled"], d["reference"]
+        body.append(
+            f"| {name} | {lit['train_runs']}, {lit['wall_s']:.1f} s | {ctl['train_runs']} "
+            f"({ctl['rejected']}), {ctl['wall_s']:.1f} s | {ref['train_runs']}, "
+            f"{ref['wall_s']:.1f} s | {ctl['wall_s'] / lit['wall_s']:.2f} |"
+        )
+    body.append("")
+    summary = (
+        f"Within the bounds, bold where not: controlled against literal "
+        f"{tally['literal'][0]} of {tally['literal'][1]}, controlled against the reference "
+        f"{tally['reference'][0]} of {tally['reference'][1]}, and the literal rule against "
+        f"the reference {tally['literal vs reference'][0]} of "
+        f"{tally['literal vs reference'][1]}, over {len(full)} cases."
+    )
+    version = next(iter(full.values()))["controlled"]["version"] if full else "-"
+    return [REEVALUATION.format(note=f"generated {version}", summary=summary), ""] + body
+
+
+_CELL = re.compile(r"\s*\([^)]*\)")
+
+
+def _rows(lines) -> dict:
+    """(heading, row) -> our number, from the tables of a validation document."""
+    out, head, cols = {}, "", []
+    for line in lines:
+        if line.startswith("#"):
+            head = _CELL.sub("", line.lstrip("# ").strip())
+            cols = []
+        elif line.startswith("|") and not line.startswith("|---"):
+            cells = [c.strip() for c in line.strip().strip("|").split("|")]
+            if "ours" in cells:
+                cols = cells
+                continue
+            if not cols or len(cells) != len(cols):
+                continue
+            i = cols.index("ours")
+            key = " / ".join(_CELL.sub("", c) for c in cells[: cols.index("ours")] if c)
+            try:
+                out[(head, key)] = float(cells[i])
+            except ValueError:
+                continue
+    return out
+
+
+def moved_rows(previous: Path, new: list[str]) -> list[str]:
+    """Every number of ours that this version moved against the previous document."""
+    if not previous.exists():
+        return []
+    old, now = _rows(previous.read_text().splitlines()), _rows(new)
+    same = [k for k in old if k in now and old[k] == now[k]]
+    moved = [k for k in old if k in now and old[k] != now[k]]
+    counts = {
+        "same": len(same),
+        "moved": len(moved),
+        "gone": len([k for k in old if k not in now]),
+        "new": len([k for k in now if k not in old]),
+    }
+    lines = [
+        MOVED.format(previous=previous.name, **counts),
+        "",
+        "| section | row | previous | now | change |",
+        "|---|---|---|---|---|",
+    ]
+    for head, key in moved:
+        a, b = old[(head, key)], now[(head, key)]
+        change = f"{100 * (b - a) / a:+.2f} %" if a else f"{b - a:+.3g}"
+        lines.append(f"| {head} | {key} | {_fmt(a)} | {_fmt(b)} | {change} |")
+    return lines + [""]
+
+
+MOVED = """\
+## What moved since the previous version
+
+Our numbers in the tables above against those of the previous document
+(`docs/data/previous/{previous}`, matched by section and row): {same} unchanged,
+{moved} moved (listed here), {gone} rows no longer shown, {new} new. Known causes: the
+train run iterates its non-linear elements to 1e-4 of the wheel load instead of 1e-3
+(docs/model.md; over gaps the dynamic factor of one run moved by up to 0.2 points,
+on track without gaps by about 0.02), the rail's influence columns come from local
+solves (entries below 1e-12 of a column's largest are dropped either way), and the
+long-term cases follow the controlled rule instead of the literal one (see
+"re-evaluation rules" for what that does on every chapter 6 design). Re-evaluation
+counts and wall times are expected to move.
 """
 
 
@@ -224,10 +369,13 @@ def chapter6_checks(path):
         },
     }
     for name, d in data.items():
-        if d.get("design") not in ref or d.get("rule", "settlement") != "settlement":
+        if d.get("design") not in ref or d.get("rule", "controlled") != "controlled":
             continue
         s = d["summary"]
-        g = f"§6 {name}, P-300-S, 80 MGT ({d['wall_s']:.0f} s, {s['reevaluations']} re-evaluations)"
+        g = (
+            f"§6 {name}, P-300-S, 80 MGT ({d['wall_s']:.0f} s, {s['reevaluations']} "
+            f"re-evaluations, {d.get('rejected', 0)} train runs discarded)"
+        )
         for key, theirs in ref[d["design"]].items():
             out.append(Check(g, key.replace("_", " "), "", s[key], theirs, None))
         if "settlement_final" in d:
@@ -303,40 +451,28 @@ def chapter6_checks(path):
                     "not reached within 1.5e6" if t is None else "",
                 )
             )
-    g = (
-        "re-evaluation rules: 'adaptive' (doubling the settlement step while the loads "
-        "change < 2.5 %, load_tolerance 0.05) beside the literal delta_s rule"
-    )
-    for name, d in data.items():
-        lit = data.get(name.replace(" adaptive", ""))
-        if d.get("rule") != "adaptive" or not lit:
-            continue
-        a, b = d["summary"], lit["summary"]
-        for key in ("max_settlement_mm", "max_gap_mm", "dynamic_factor_percent", "max_sr_mm"):
-            out.append(
-                Check(
-                    g,
-                    f"{d['design']}: {key.replace('_', ' ')}",
-                    "",
-                    a[key],
-                    b[key],
-                    0.05,
-                    "dissertation column: the literal rule",
-                )
-            )
-        out.append(
-            Check(
-                g,
-                f"{d['design']}: re-evaluations (wall time {d['wall_s']:.0f} s "
-                f"against {lit['wall_s']:.0f} s)",
-                "-",
-                a["reevaluations"],
-                b["reevaluations"],
-                None,
-            )
-        )
     return out, f"generated {data and next(iter(data.values()))['version']}"
 
+
+REEVALUATION = """\
+### Re-evaluation rules on every chapter 6 design
+
+`scripts/run_reevaluation.py` ({note}) runs every chapter 6 design in both
+directions (P, 300 km/h, 80 MGT) and the three §6.5.1 scenarios (from the ballastless
+side, to SR_lim or 1.5 million axle loads) three times: with the literal rule of §6.2.1
+(a train run whenever the largest increment reaches 0.2 mm), with the default
+controlled rule, and with the literal rule at 0.05 mm, the reference: on the benchmark
+and L123_U2 (P-300-S) the literal rule at 0.05, 0.025 and 0.0125 mm agrees to 0.01 % in
+the largest settlement and 0.03 points in the dynamic factor, while 0.2 mm lies 1.7 %
+and 2.1 % above in the settlement. The bounds are those the controlled rule was asked
+to keep against the literal one: largest settlement 1 %, largest gap 0.02 mm, dynamic
+factor 0.3 points, CV 0.1 points, largest SR 2 %, traffic of the first exceedance of
+SR_A / SR_100 / SR_lim 3 %. Where the literal rule at 0.2 mm is itself farther than a
+bound from the reference, no rule that converges can keep that bound against it; the
+last column says how the literal rule fares against the reference.
+
+{summary}
+"""
 
 REPRODUCE = """\
 ## Studies: `tracktransition reproduce`
@@ -647,6 +783,7 @@ def main() -> None:
     text += table(gaps_as_settlement_variant())
     c6, note = chapter6_checks(Path("docs/data/chapter6.json"))
     text += [LONGTERM.format(data_note=note), ""] + table(law_checks()) + table(c6)
+    text += reevaluation_rows(Path("docs/data/reevaluation.json"))
     text += reproduce_tables(Path("docs/data/reproduce"))
     text += kink_criterion(Path("docs/data/reproduce"))
     text += geometry_rows() + calibration_rows()
@@ -655,6 +792,7 @@ def main() -> None:
     area = 1.04 * 0.285
     text += [DEVIATIONS.format(f2=f2, a2=f2 * area, f1=f1, a1=f1 * area), ""]
     text += table(noted_deviations())
+    text += moved_rows(Path("docs/data/previous/validation-8250b73.md"), text)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text("\n".join(text), encoding="utf-8")
     print(f"wrote {args.out}: {n_ok}/{n_asserted} checks within tolerance")

@@ -18,15 +18,12 @@ from tracktransition.longterm import LongTermOptions, run_longterm
 from tracktransition.settlement import VarandasLaw
 
 CASES = {  # name: (design, N0, traffic [axle loads], re-evaluation rule)
-    "benchmark N0=1e6": ("benchmark", 1e6, 4.1e6, "settlement"),
-    "benchmark N0=1e5": ("benchmark", 1e5, 4.1e6, "settlement"),
-    "L123_U2 N0=1e6": ("L123_U2", 1e6, 4.1e6, "settlement"),
-    "scenario-1 N0=1e6": ("scenario-1", 1e6, 1.5e6, "settlement"),
-    "scenario-2 N0=1e6": ("scenario-2", 1e6, 1.5e6, "settlement"),
-    "scenario-3 N0=1e6": ("scenario-3", 1e6, 1.5e6, "settlement"),
-    "benchmark N0=1e6 adaptive": ("benchmark", 1e6, 4.1e6, "adaptive"),
-    "L123_U2 N0=1e6 adaptive": ("L123_U2", 1e6, 4.1e6, "adaptive"),
-    "scenario-3 N0=1e6 adaptive": ("scenario-3", 1e6, 1.5e6, "adaptive"),
+    "benchmark N0=1e6": ("benchmark", 1e6, 4.1e6, "controlled"),
+    "benchmark N0=1e5": ("benchmark", 1e5, 4.1e6, "controlled"),
+    "L123_U2 N0=1e6": ("L123_U2", 1e6, 4.1e6, "controlled"),
+    "scenario-1 N0=1e6": ("scenario-1", 1e6, 1.5e6, "controlled"),
+    "scenario-2 N0=1e6": ("scenario-2", 1e6, 1.5e6, "controlled"),
+    "scenario-3 N0=1e6": ("scenario-3", 1e6, 1.5e6, "controlled"),
 }
 
 
@@ -59,6 +56,7 @@ def main() -> None:
             "max_settlement": res.max_settlement,
             "design": design,
             "rule": rule,
+            "rejected": res.rejected,
             "seat_number": [int(x) for x in res.seat_number],
             "settlement_final": [float(x) for x in res.settlement[-1]],
             "gap_final": [float(x) for x in res.gap[-1]],

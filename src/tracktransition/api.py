@@ -488,6 +488,7 @@ def reproduce(
     workers: int | None = None,
     serial: bool = False,
     progress: Callable[[dict], None] | None = None,
+    rule: str | None = None,
 ) -> Study:
     """Run one of the dissertation's studies and put our numbers beside its numbers.
 
@@ -504,6 +505,8 @@ def reproduce(
     workers : number of local worker processes; None: one per CPU
     serial : compute the cases one after another in this process
     progress : called with each case's record as it is finished or found
+    rule : the long-term re-evaluation rule ("controlled" or "literal"); None: the
+        study's (the default rule unless it names one)
 
     Raises
     ------
@@ -513,7 +516,10 @@ def reproduce(
     if name not in REPRODUCIBLE:
         raise InputError(f"reproduce: unknown study '{name}'; known: {', '.join(REPRODUCIBLE)}")
     out = Path(out)
-    s = study(name, out, scheduler=scheduler, workers=workers, serial=serial, progress=progress)
+    spec = load_study(name)
+    if rule is not None and spec.get("kind") == "longterm":
+        spec = {**spec, "settlement": {**spec.get("settlement", {}), "reevaluation": rule}}
+    s = study(spec, out, scheduler=scheduler, workers=workers, serial=serial, progress=progress)
     rows, md, files = compare(name, s.records)
     atomic_write_text(out / "comparison.md", md)
     for fname, text in files.items():

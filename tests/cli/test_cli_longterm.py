@@ -92,6 +92,8 @@ def test_traffic_in_mgt_equals_axle_loads(cli, tmp_path):
         (("longterm", "benchmark", "--traffic", "-2 MGT"), "--traffic: must be positive"),
         (("longterm", "benchmark", "--traffic", "80 m"), "--traffic"),
         (("longterm", "benchmark", "--delta-s", "0 mm"), "--delta-s: must be positive"),
+        (("longterm", "benchmark", "--tolerance", "0 mm"), "--tolerance: must be positive"),
+        (("longterm", "benchmark", "--rule", "sometimes"), "--rule: must be 'controlled'"),
         (("longterm", "benchmark", "--direction", "X"), "--direction"),
         (("settlement-laws", "--load-path", "nope"), "nope"),
         (("settlement-laws", "--gamma", "-1 mm"), "--gamma"),

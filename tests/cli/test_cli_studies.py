@@ -44,6 +44,8 @@ def test_study_unreachable_scheduler_and_unknown_reproduction(cli, tmp_path):
     assert not (tmp_path / "o").exists()
     r = cli("reproduce", "chapter-9", "--out", str(tmp_path / "o"))
     assert r.returncode == 2 and "unknown study 'chapter-9'" in r.stderr
+    r = cli("reproduce", "scenarios", "--rule", "sometimes", "--out", str(tmp_path / "o"))
+    assert r.returncode == 2 and "--rule: must be 'controlled' or 'literal'" in r.stderr
 
 
 def test_study_serial_run_writes_dataset_and_table(cli, tmp_path):

@@ -101,15 +101,28 @@ def reproduce(
             "DOCS/data/reproduce/NAME.json when it exists"
         ),
     ] = Path("docs"),
+    rule: Annotated[
+        str | None,
+        typer.Option(help="long-term re-evaluation rule: controlled or literal (default: study's)"),
+    ] = None,
 ) -> None:
     """Run the dissertation's studies and compare with its numbers."""
+    if rule not in (None, "controlled", "literal", "settlement"):
+        raise Fail("--rule: must be 'controlled' or 'literal'")
     if name is not None and name not in api.REPRODUCIBLE:
         raise Fail(f"reproduce: unknown study '{name}'; known: {', '.join(api.REPRODUCIBLE)}")
     for n in [name] if name else api.REPRODUCIBLE:
         _, cases = _cases(n)
         s = _run(
             lambda p, n=n: api.reproduce(
-                n, out / n, docs, scheduler=scheduler, workers=workers, serial=serial, progress=p
+                n,
+                out / n,
+                docs,
+                scheduler=scheduler,
+                workers=workers,
+                serial=serial,
+                progress=p,
+                rule=rule,
             ),
             n,
             len(cases),

@@ -50,7 +50,7 @@ __all__ = ["Case", "StudyError", "load_study", "expand", "set_path", "KINDS"]
 
 KINDS = ("pass", "longterm", "minimum-length")
 #: SI unit of the loop and pass options that carry one (others are plain numbers or words)
-_LOOP_UNITS = {"delta_s": "m"}
+_LOOP_UNITS = {"delta_s": "m", "tolerance": "m", "substep": "m", "max_step": "m"}
 _PASS_UNITS = {"time_step": "s", "margin": "m", "rail_modes_hz": "Hz"}
 _KNOWN = {
     "name",

@@ -1,0 +1,264 @@
+"""Benchmark (not a test): the speed figures of the long-term loop and the train run,
+this checkout beside a baseline commit, measured in the same run on the same machine.
+
+Run: python benchmarks/bench_speed.py [--baseline 8250b73] [--quick] [--skip-baseline]
+                                      [--out docs/data/speed.json] [--markdown docs/speed.md]
+
+The baseline (by default the last commit before the faster loop) is checked out into
+a temporary git worktree; every figure is measured in a fresh subprocess with either
+source tree on its path, warm (numba cache filled by a first run) unless it says cold:
+
+- one P-300 pass over `standard` (wall, best of 5; DoF-steps per CPU second),
+- the 80 MGT long-term run of `benchmark`, P-300-S (wall, CPU, train runs, peak RSS),
+  and its cold time (an empty numba cache: what a new user's first run pays),
+- the pass over `standard` lengthened 1, 2, 4 and 8 times (open track added at both
+  ends) and the long-term run of the lengthened track to 10 MGT,
+- the long-term run to 10, 80 and 320 MGT,
+- `tracktransition pass standard --no-plots`: wall, and the share of it spent
+  importing.
+
+Absolute times on shared machines drift: compare the two columns of one run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+PRELUDE = r"""
+import json, resource, sys, time, dataclasses
+import numpy as np
+from tracktransition.inputs import load_design, load_vehicle
+from tracktransition.dynamics.run import run_pass
+from tracktransition.dynamics.setup import PassOptions, PassScenario
+import tracktransition.longterm.loop as lt
+
+def lengthened(name, m):
+    d = load_design(name)
+    if m == 1:
+        return d
+    total = sum(s.length for s in d.sections)
+    first, last = d.sections[0], d.sections[-1]
+    add1 = round((m - 1) * total / 2 / first.seat_spacing) * first.seat_spacing
+    add2 = round((m - 1) * total / 2 / last.seat_spacing) * last.seat_spacing
+    secs = [dataclasses.replace(first, length=first.length + add1), *d.sections[1:-1],
+            dataclasses.replace(last, length=last.length + add2)]
+    comps = [dataclasses.replace(c, start=c.start + add1, end=c.end + add1) for c in d.components]
+    return dataclasses.replace(d, name=f"{name}-x{m}", sections=secs, components=comps)
+
+def rss():
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+def emit(**kw):
+    print("RESULT " + json.dumps(kw))
+"""
+
+PASS = r"""
+sc = PassScenario(lengthened("standard", M), load_vehicle("P"), 300 / 3.6, "B")
+run_pass(sc)
+best, cpu = 1e9, 1e9
+for _ in range(REPEAT):
+    t, c = time.perf_counter(), time.process_time()
+    r = run_pass(sc)
+    best, cpu = min(best, time.perf_counter() - t), min(cpu, time.process_time() - c)
+from tracktransition.track.assembly import build_track
+n_dof = build_track(sc.design).n_dof
+emit(wall=best, cpu=cpu, steps=len(r.time), n_dof=n_dof, seats=int(r.seat_number.size),
+     us_per_step=1e6 * best / len(r.time), dof_steps_per_cpu_s=n_dof * len(r.time) / cpu,
+     rss_mb=rss())
+"""
+
+LONGTERM = r"""
+d, v = lengthened("benchmark", M), load_vehicle("P")
+if WARM:
+    lt.run_longterm(d, v, 300 / 3.6, "S", lt.LongTermOptions(traffic_axles=2e3, **RULE))
+t, c = time.perf_counter(), time.process_time()
+res = lt.run_longterm(d, v, 300 / 3.6, "S", lt.LongTermOptions(traffic_axles=TRAFFIC, **RULE))
+s = res.summary()
+emit(wall=time.perf_counter() - t, cpu=time.process_time() - c,
+     train_runs=res.reevaluations + 1 + getattr(res, "rejected", 0),
+     reevaluations=res.reevaluations, rss_mb=rss(), max_settlement_mm=s.max_settlement_mm,
+     dynamic_factor_percent=s.dynamic_factor_percent, max_gap_mm=s.max_gap_mm)
+"""
+
+
+def _measure(src: Path, code: str, env: dict | None = None, timeout: float = 3600) -> dict:
+    """Run ``code`` in a fresh interpreter with ``src`` first on its path."""
+    e = dict(os.environ, PYTHONPATH=str(src), **(env or {}))
+    out = subprocess.run([sys.executable, "-c", PRELUDE + code], env=e, capture_output=True,
+                         text=True, timeout=timeout, check=False)  # fmt: skip
+    for line in out.stdout.splitlines():
+        if line.startswith("RESULT "):
+            return json.loads(line[7:])
+    raise RuntimeError(f"measurement failed:\n{out.stderr[-3000:]}")
+
+
+def _code(template: str, **values) -> str:
+    return "".join(f"{k} = {v!r}\n" for k, v in values.items()) + template
+
+
+def _cli(src: Path) -> dict:
+    """`tracktransition pass standard --no-plots`: wall, and the import share."""
+    env = dict(os.environ, PYTHONPATH=str(src))
+    with tempfile.TemporaryDirectory() as tmp:
+        cmd = [sys.executable, "-m", "tracktransition", "pass", "standard", "--no-plots",
+               "--out", tmp]  # fmt: skip
+        subprocess.run(cmd, env=env, capture_output=True, check=True)  # warm the cache
+        t = time.perf_counter()
+        subprocess.run(cmd, env=env, capture_output=True, check=True)
+        wall = time.perf_counter() - t
+    imp = subprocess.run([sys.executable, "-X", "importtime", "-c", "import tracktransition.cli"],
+                         env=env, capture_output=True, text=True, check=True)  # fmt: skip
+    total = sum(
+        int(p[1]) for p in (line.split("|") for line in imp.stderr.splitlines())
+        if len(p) == 3 and p[1].strip().isdigit() and not p[2].startswith("  ")
+    )  # fmt: skip
+    return {"wall": wall, "import_s": total / 1e6, "import_share": total / 1e6 / wall}
+
+
+def _worktree(rev: str) -> Path:
+    path = Path(tempfile.gettempdir()) / f"tracktransition-baseline-{rev}"
+    if not path.exists():
+        subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", str(path), rev],
+                       check=True, capture_output=True)  # fmt: skip
+    return path / "src"
+
+
+#: The targets of the speed work, for the table.
+TARGETS = {
+    "pass standard": "wall <= 0.08 s",
+    "80 MGT": "wall <= 6 s warm, peak RSS <= 300 MB",
+    "80 MGT cold": "compilation <= 10 s",
+    "cli pass --no-plots": "dominated by the computation",
+}
+#: ROSE's throughput on the same problem, as recorded in turns on one machine [DoF-steps/s].
+ROSE = (0.29e6, 0.39e6)
+
+
+def _cells(v: dict | None, keys: list[str]) -> str:
+    if not v:
+        return "-"
+    fmt = {
+        "wall": "{:.3g} s",
+        "cpu": "{:.3g} s CPU",
+        "rss_mb": "{:.0f} MB",
+        "us_per_step": "{:.3g} us/step",
+        "train_runs": "{} runs",
+        "dof_steps_per_cpu_s": "{:.3g} DoF-steps/s",
+        "import_s": "{:.2f} s import",
+        "import_share": "{:.0%} importing",
+        "seats": "{} seats",
+    }
+    return ", ".join(fmt[k].format(v[k]) for k in keys if k in v)
+
+
+def render(out: dict) -> str:
+    """docs/speed.md from the figures."""
+    fig = out["figures"]
+    keys = {
+        "pass": ["wall", "cpu", "us_per_step", "dof_steps_per_cpu_s", "seats", "rss_mb"],
+        "long": ["wall", "cpu", "train_runs", "rss_mb"],
+        "cli": ["wall", "import_s", "import_share"],
+    }
+    lines = [
+        "# Speed",
+        "",
+        f"Written by `benchmarks/bench_speed.py` on `{out['machine']}`; baseline: commit "
+        f"`{out['baseline']}` (before the faster loop), measured in the same run, each figure "
+        "in a fresh process, warm (numba cache filled) unless it says cold. Absolute times "
+        "on shared machines drift; compare within a row.",
+        "",
+        "| figure | target | baseline | new | baseline / new (wall) |",
+        "|---|---|---|---|---|",
+    ]
+    for name, row in fig.items():
+        kind = "cli" if name.startswith("cli") else "pass" if name.startswith("pass") else "long"
+        b, n = row.get("baseline"), row.get("new")
+        ratio = f"{b['wall'] / n['wall']:.1f}" if b and n else "-"
+        lines.append(f"| {name} | {TARGETS.get(name, '')} | {_cells(b, keys[kind])} | "
+                     f"{_cells(n, keys[kind])} | {ratio} |")  # fmt: skip
+    p = fig.get("pass standard", {}).get("new")
+    if p:
+        lines += ["", f"Throughput of one pass: {p['dof_steps_per_cpu_s'] / ROSE[1]:.0f} to "
+                  f"{p['dof_steps_per_cpu_s'] / ROSE[0]:.0f} times ROSE's 0.29-0.39 M DoF-steps "
+                  "per CPU second (recorded on the same problem in turns on one machine; ROSE "
+                  "is not installed here)."]  # fmt: skip
+    return "\n".join(lines) + "\n"
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--baseline", default="8250b73", help="commit to compare with")
+    ap.add_argument("--skip-baseline", action="store_true")
+    ap.add_argument("--quick", action="store_true", help="no 8x length, no 320 MGT baseline")
+    ap.add_argument("--out", type=Path, default=ROOT / "docs/data/speed.json")
+    ap.add_argument("--markdown", type=Path, default=ROOT / "docs/speed.md")
+    ap.add_argument("--render", action="store_true", help="only write --markdown from --out")
+    args = ap.parse_args()
+    if args.render:
+        args.markdown.write_text(render(json.loads(args.out.read_text())))
+        return
+    trees = {"new": ROOT / "src"}
+    if not args.skip_baseline:
+        trees["baseline"] = _worktree(args.baseline)
+    rules = {"new": {}, "baseline": {"reevaluation": "settlement"}}
+    out: dict = {"baseline": args.baseline, "machine": os.uname().nodename, "figures": {}}
+    fig = out["figures"]
+
+    def record(key, name, value):
+        fig.setdefault(key, {})[name] = value
+        args.out.parent.mkdir(parents=True, exist_ok=True)
+        args.out.write_text(json.dumps(out, indent=1))
+        args.markdown.write_text(render(out))
+        print(f"{key} [{name}]: {json.dumps(value)}", flush=True)
+
+    lengths = (1, 2, 4) if args.quick else (1, 2, 4, 8)
+    for name, src in trees.items():
+        rule = rules[name]
+        record("pass standard", name, _measure(src, _code(PASS, M=1, REPEAT=5)))
+        record("80 MGT", name, _measure(src, _code(LONGTERM, M=1, WARM=True, TRAFFIC=4.1e6,
+                                                   RULE=rule)))  # fmt: skip
+        if name == "new":
+            record(
+                "80 MGT literal rule",
+                name,
+                _measure(
+                    src,
+                    _code(
+                        LONGTERM, M=1, WARM=True, TRAFFIC=4.1e6, RULE={"reevaluation": "literal"}
+                    ),
+                ),
+            )
+            with tempfile.TemporaryDirectory() as cache:
+                record("80 MGT cold", name, _measure(
+                    src, _code(LONGTERM, M=1, WARM=False, TRAFFIC=4.1e6, RULE=rule),
+                    env={"NUMBA_CACHE_DIR": cache}))  # fmt: skip
+        for m in lengths:
+            record(f"pass x{m}", name, _measure(src, _code(PASS, M=m, REPEAT=2)))
+        for m in lengths if name == "new" else ():
+            record(
+                f"10 MGT x{m}",
+                name,
+                _measure(src, _code(LONGTERM, M=m, WARM=True, TRAFFIC=10 / 80 * 4.1e6, RULE=rule)),
+            )
+        for mgt in (10, 80, 320):
+            if mgt == 80 or (args.quick and name == "baseline" and mgt == 320):
+                continue
+            record(
+                f"{mgt} MGT",
+                name,
+                _measure(src, _code(LONGTERM, M=1, WARM=True, TRAFFIC=mgt / 80 * 4.1e6, RULE=rule)),
+            )
+        record("cli pass --no-plots", name, _cli(src))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,87 @@
+"""The re-evaluation rules side by side on every chapter 6 design (long, ~1 hour).
+
+Run: python scripts/run_reevaluation.py [--out docs/data/reevaluation.json]
+                                        [--only CASE ...] [--workers 2]
+
+For every chapter 6 design in both directions (P, 300 km/h, 80 MGT) and the three
+scenarios of §6.5.1 (from the ballastless side, to SR_lim or 1.5 million axle loads,
+as the `scenarios` study runs them) three runs:
+
+- ``literal``: a train run whenever the largest increment reaches 0.2 mm (§6.2.1),
+- ``controlled``: the default rule,
+- ``reference``: the literal rule with a step of 0.05 mm, which is converged: on the
+  benchmark and L123_U2 it agrees with 0.025 and 0.0125 mm to 0.01 % in the largest
+  settlement and 0.03 points in the dynamic factor.
+
+`scripts/make_validation.py` tabulates them. Each finished run is written at once, so
+an interrupted run keeps what it has (``--only`` reruns some).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import resource
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from pathlib import Path
+
+from tracktransition import __version__
+
+DESIGNS = ["benchmark", "SS", "SL", "FS", "L12", "L123", "L1234", "L123_U", "L123_U2"]
+SCENARIOS = ["scenario-1", "scenario-2", "scenario-3"]
+RULES = {
+    "literal": {"reevaluation": "literal"},
+    "controlled": {},
+    "reference": {"reevaluation": "literal", "delta_s": 0.05e-3},
+}
+
+
+def cases() -> dict[str, tuple[str, str, float, str | None]]:
+    """name: (design, direction, traffic [axle loads], stop_at)."""
+    out = {f"{d}-{di}": (d, di, 4.1e6, None) for d in DESIGNS for di in ("S", "B")}
+    out |= {f"{d}-S": (d, "S", 1.5e6, "SR_lim") for d in SCENARIOS}
+    return out
+
+
+def run_one(name: str, rule: str) -> dict:
+    """One long-term run; its summary, wall and CPU time."""
+    from tracktransition.inputs import load_design, load_vehicle
+    from tracktransition.longterm import LongTermOptions, run_longterm
+
+    design, direction, traffic, stop = cases()[name]
+    opt = LongTermOptions(traffic_axles=traffic, stop_at=stop, **RULES[rule])
+    t, c = time.perf_counter(), time.process_time()
+    res = run_longterm(load_design(design), load_vehicle("P"), 300 / 3.6, direction, opt)
+    return {
+        "summary": res.summary().to_dict(),
+        "wall_s": time.perf_counter() - t,
+        "cpu_s": time.process_time() - c,
+        "train_runs": res.reevaluations + 1 + res.rejected,
+        "rejected": res.rejected,
+        "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+        "version": __version__,
+    }
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--out", type=Path, default=Path("docs/data/reevaluation.json"))
+    ap.add_argument("--only", nargs="*", default=None, help="case names, e.g. benchmark-S")
+    ap.add_argument("--rules", nargs="*", default=list(RULES))
+    ap.add_argument("--workers", type=int, default=1)
+    args = ap.parse_args()
+    data = json.loads(args.out.read_text()) if args.out.exists() else {}
+    todo = [(n, r) for r in args.rules for n in cases() if not args.only or n in args.only]
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    with ProcessPoolExecutor(args.workers) as pool:
+        jobs = {pool.submit(run_one, n, r): (n, r) for n, r in todo}
+        for job in as_completed(jobs):
+            n, r = jobs[job]
+            data.setdefault(n, {})[r] = job.result()
+            args.out.write_text(json.dumps(data, indent=1, sort_keys=True))
+            print(f"{n} {r}: {data[n][r]['wall_s']:.0f} s", flush=True)
+
+
+if __name__ == "__main__":
+    main()
