@@ -29,6 +29,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from functools import partial
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -98,7 +99,8 @@ def _measure(src: Path, code: str, env: dict | None = None, timeout: float = 360
     for line in out.stdout.splitlines():
         if line.startswith("RESULT "):
             return json.loads(line[7:])
-    raise RuntimeError(f"measurement failed:\n{out.stderr[-3000:]}")
+    lines = [ln for ln in out.stderr.strip().splitlines() if ln.strip()]
+    return {"error": lines[-1][-300:] if lines else f"exit code {out.returncode}"}
 
 
 def _code(template: str, **values) -> str:
@@ -146,6 +148,8 @@ ROSE = (0.29e6, 0.39e6)
 def _cells(v: dict | None, keys: list[str]) -> str:
     if not v:
         return "-"
+    if "error" in v:
+        return f"failed: {v['error']}"
     fmt = {
         "wall": "{:.3g} s",
         "cpu": "{:.3g} s CPU",
@@ -202,6 +206,7 @@ def main() -> None:
     ap.add_argument("--out", type=Path, default=ROOT / "docs/data/speed.json")
     ap.add_argument("--markdown", type=Path, default=ROOT / "docs/speed.md")
     ap.add_argument("--render", action="store_true", help="only write --markdown from --out")
+    ap.add_argument("--resume", action="store_true", help="keep the figures already in --out")
     args = ap.parse_args()
     if args.render:
         args.markdown.write_text(render(json.loads(args.out.read_text())))
@@ -211,53 +216,43 @@ def main() -> None:
         trees["baseline"] = _worktree(args.baseline)
     rules = {"new": {}, "baseline": {"reevaluation": "settlement"}}
     out: dict = {"baseline": args.baseline, "machine": os.uname().nodename, "figures": {}}
+    if args.resume and args.out.exists():
+        out = json.loads(args.out.read_text())
     fig = out["figures"]
 
-    def record(key, name, value):
-        fig.setdefault(key, {})[name] = value
+    def record(key, name, measure):
+        if args.resume and "error" not in fig.get(key, {}).get(name, {"error": 1}):
+            return  # measured already
+        fig.setdefault(key, {})[name] = value = measure()
         args.out.parent.mkdir(parents=True, exist_ok=True)
         args.out.write_text(json.dumps(out, indent=1))
         args.markdown.write_text(render(out))
         print(f"{key} [{name}]: {json.dumps(value)}", flush=True)
 
+    def longterm(src, m, traffic, rule, warm=True, env=None):
+        code = _code(LONGTERM, M=m, WARM=warm, TRAFFIC=traffic, RULE=rule)
+        return lambda: _measure(src, code, env=env)
+
     lengths = (1, 2, 4) if args.quick else (1, 2, 4, 8)
     for name, src in trees.items():
         rule = rules[name]
-        record("pass standard", name, _measure(src, _code(PASS, M=1, REPEAT=5)))
-        record("80 MGT", name, _measure(src, _code(LONGTERM, M=1, WARM=True, TRAFFIC=4.1e6,
-                                                   RULE=rule)))  # fmt: skip
+        record("pass standard", name, partial(_measure, src, _code(PASS, M=1, REPEAT=5)))
+        record("80 MGT", name, longterm(src, 1, 4.1e6, rule))
         if name == "new":
-            record(
-                "80 MGT literal rule",
-                name,
-                _measure(
-                    src,
-                    _code(
-                        LONGTERM, M=1, WARM=True, TRAFFIC=4.1e6, RULE={"reevaluation": "literal"}
-                    ),
-                ),
-            )
+            literal = {"reevaluation": "literal"}
+            record("80 MGT literal rule", name, longterm(src, 1, 4.1e6, literal))
             with tempfile.TemporaryDirectory() as cache:
-                record("80 MGT cold", name, _measure(
-                    src, _code(LONGTERM, M=1, WARM=False, TRAFFIC=4.1e6, RULE=rule),
-                    env={"NUMBA_CACHE_DIR": cache}))  # fmt: skip
+                cold = longterm(src, 1, 4.1e6, rule, warm=False, env={"NUMBA_CACHE_DIR": cache})
+                record("80 MGT cold", name, cold)
         for m in lengths:
-            record(f"pass x{m}", name, _measure(src, _code(PASS, M=m, REPEAT=2)))
+            record(f"pass x{m}", name, partial(_measure, src, _code(PASS, M=m, REPEAT=2)))
         for m in lengths if name == "new" else ():
-            record(
-                f"10 MGT x{m}",
-                name,
-                _measure(src, _code(LONGTERM, M=m, WARM=True, TRAFFIC=10 / 80 * 4.1e6, RULE=rule)),
-            )
+            record(f"10 MGT x{m}", name, longterm(src, m, 10 / 80 * 4.1e6, rule))
         for mgt in (10, 80, 320):
             if mgt == 80 or (args.quick and name == "baseline" and mgt == 320):
                 continue
-            record(
-                f"{mgt} MGT",
-                name,
-                _measure(src, _code(LONGTERM, M=1, WARM=True, TRAFFIC=mgt / 80 * 4.1e6, RULE=rule)),
-            )
-        record("cli pass --no-plots", name, _cli(src))
+            record(f"{mgt} MGT", name, longterm(src, 1, mgt / 80 * 4.1e6, rule))
+        record("cli pass --no-plots", name, partial(_cli, src))
 
 
 if __name__ == "__main__":

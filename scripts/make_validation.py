@@ -221,7 +221,53 @@ def reevaluation_rows(path: Path) -> list[str]:
         f"{tally['literal vs reference'][1]}, over {len(full)} cases."
     )
     version = next(iter(full.values()))["controlled"]["version"] if full else "-"
-    return [REEVALUATION.format(note=f"generated {version}", summary=summary), ""] + body
+    return ([REEVALUATION.format(note=f"generated {version}", summary=summary), ""] + body
+            + _misses(full))  # fmt: skip
+
+
+def _misses(full: dict) -> list[str]:
+    """Where the controlled rule misses a bound: a finer reference and a tighter tolerance."""
+    rows = []
+    for name, d in full.items():
+        if not {"reference-0.025", "controlled-0.01"} <= set(d):
+            continue
+        for key, (bound, rel) in REEVALUATION_BOUNDS.items():
+            v = {r: d[r]["summary"].get(key) for r in
+                 ("controlled", "controlled-0.01", "reference", "reference-0.025")}  # fmt: skip
+            if _within(v["controlled"], v["reference"], bound, rel)[1]:
+                continue
+            ref_ok = _within(v["reference"], v["reference-0.025"], bound, rel)
+            rows.append(
+                f"| {name} | {key.replace('_', ' ')} | {_fmt(v['controlled'])} | "
+                f"{_fmt(v['controlled-0.01'])} ({d['controlled-0.01']['train_runs']} runs) | "
+                f"{_fmt(v['reference'])} | {_fmt(v['reference-0.025'])} | "
+                + (ref_ok[0] if ref_ok[1] else f"**{ref_ok[0]}**")
+                + " |"
+            )
+    if not rows:
+        return []
+    return [MISSES, "",
+            "| case | quantity | controlled (0.02 mm) | controlled at 0.01 mm | reference "
+            "0.05 mm | literal 0.025 mm | reference - literal 0.025 |",
+            "|---|---|---|---|---|---|---|", *rows, ""]  # fmt: skip
+
+
+MISSES = """#### Where the controlled rule misses a bound against the reference
+
+Each quantity where the controlled rule lies outside a bound from the reference, with
+the controlled rule at half the tolerance and the literal rule at half the reference's
+step (`run_reevaluation.py --rules reference-0.025 controlled-0.01 --only ...`). Bold in
+the last column: the reference itself moves by more than the bound when its step is
+halved, so it is not converged there and the miss is not a measured error of the
+controlled rule. What the table shows: on SL-S the dynamic factor comes within the bound
+at half the tolerance; on SS-B the controlled gap lies within 0.02 mm of the finer
+reference; in scenarios 1 and 2 (gaps of about 3 mm near SR_lim) the controlled rule's
+largest gap lies 0.04-0.07 mm (1.5-2 %) above a converged reference and half the
+tolerance does not remove it: the error estimate controls the settlement, not the gap
+(a likely cause, not verified: where a gap opens, the loads carried forward by the
+linear map miss the sleeper that lifts off). Where the largest gap of a gapped track must be known to 0.02 mm, the literal
+rule at 0.05 mm (`reevaluation = "literal"`, `delta_s`) is the remedy; in scenario 3 the
+reference is not converged in the gap and the dynamic factor at all."""
 
 
 _CELL = re.compile(r"\s*\([^)]*\)")

@@ -13,6 +13,10 @@ as the `scenarios` study runs them) three runs:
   benchmark and L123_U2 it agrees with 0.025 and 0.0125 mm to 0.01 % in the largest
   settlement and 0.03 points in the dynamic factor.
 
+Where the controlled rule misses a bound against the reference, ``--rules
+reference-0.025 controlled-0.01 --only CASE ...`` adds the literal rule at 0.025 mm (is
+the reference converged there?) and the controlled rule at a tolerance of 0.01 mm.
+
 `scripts/make_validation.py` tabulates them. Each finished run is written at once, so
 an interrupted run keeps what it has (``--only`` reruns some).
 """
@@ -34,7 +38,13 @@ RULES = {
     "literal": {"reevaluation": "literal"},
     "controlled": {},
     "reference": {"reevaluation": "literal", "delta_s": 0.05e-3},
+    # where the controlled rule misses a bound: is the reference converged there, and
+    # does a tighter tolerance help? (run with --only on those cases)
+    "reference-0.025": {"reevaluation": "literal", "delta_s": 0.025e-3},
+    "controlled-0.01": {"tolerance": 0.01e-3},
 }
+#: The rules run on every case; the others with --only.
+DEFAULT_RULES = ["literal", "controlled", "reference"]
 
 
 def cases() -> dict[str, tuple[str, str, float, str | None]]:
@@ -68,7 +78,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--out", type=Path, default=Path("docs/data/reevaluation.json"))
     ap.add_argument("--only", nargs="*", default=None, help="case names, e.g. benchmark-S")
-    ap.add_argument("--rules", nargs="*", default=list(RULES))
+    ap.add_argument("--rules", nargs="*", default=DEFAULT_RULES, choices=list(RULES))
     ap.add_argument("--workers", type=int, default=1)
     args = ap.parse_args()
     data = json.loads(args.out.read_text()) if args.out.exists() else {}

@@ -181,8 +181,38 @@ def solve_static(
     Appendix 2 of the dissertation: Newton-Raphson with the line search of eq. (44);
     see the module text.
     """
-    u = np.zeros(system.n_dof) if u0 is None else np.array(u0, float)
     cache = {} if cache is None else cache
+    if u0 is not None:
+        return _newton(system, f_ext, gap, np.array(u0, float), rtol, max_iter, cache)
+    try:
+        return _newton(system, f_ext, gap, np.zeros(system.n_dof), rtol, max_iter, cache)
+    except StaticConvergenceError as first:
+        # From rest, a long stretch of settled sleepers hangs in its gaps and the first
+        # tangent holds it by its ends only; start instead with the track resting on
+        # the settled support (sleepers and rail lowered by each seat's gap).
+        if not np.any(gap > 0):
+            raise
+        try:
+            return _newton(system, f_ext, gap, settled_start(system, gap), rtol, max_iter, cache)
+        except StaticConvergenceError:
+            raise first from None
+
+
+def settled_start(system: TrackSystem, gap: np.ndarray) -> np.ndarray:
+    """A start for Newton: sleepers and their rail nodes lowered by the seat's gap [m].
+
+    Parameters
+    ----------
+    system : assembled track
+    gap : sleeper-support gap per seat delta_sb of eq. (2) [m]
+    """
+    u = np.zeros(system.n_dof)
+    u[system.seat_rail_dof] = gap
+    u[system.sleeper_dof] = gap
+    return u
+
+
+def _newton(system, f_ext, gap, u, rtol, max_iter, cache) -> NewtonResult:
     fnorm = max(np.linalg.norm(f_ext), 1.0)
     n_fact = 0
 
