@@ -47,6 +47,7 @@ class NpzCheckpoint:
         arrays = {f"law_{k}": np.asarray(v) for k, v in cp.law_state.items()}
         arrays |= {f"history_{k}": np.asarray(cp.history[k], float) for k in HISTORY}
         arrays |= {f"rule_{k}": np.asarray(v) for k, v in cp.rule_state.items()}
+        arrays |= {f"event_{k}": np.asarray(v, float) for k, v in cp.events.items()}
         fd, tmp = tempfile.mkstemp(dir=self.path.parent, prefix=".checkpoint.", suffix=".npz")
         os.close(fd)
         np.savez(
@@ -57,6 +58,7 @@ class NpzCheckpoint:
             passes_done=np.array(cp.passes_done),
             step=np.array(cp.step),
             next_stop=np.array(cp.next_stop),
+            cycle_start=np.array(cp.cycle_start),
             **arrays,
         )
         os.replace(tmp, self.path)
@@ -83,6 +85,8 @@ class NpzCheckpoint:
                     history={k: z[f"history_{k}"].copy() for k in HISTORY},
                     next_stop=float(z["next_stop"]),
                     rule_state={k[5:]: z[k].copy() for k in z.files if k.startswith("rule_")},
+                    events={k[6:]: z[k].copy() for k in z.files if k.startswith("event_")},
+                    cycle_start=float(z["cycle_start"]) if "cycle_start" in z.files else 0.0,
                 )
         except Exception as exc:  # a truncated or foreign file
             raise CheckpointError(

@@ -141,6 +141,8 @@ class ControlledRule:
     min_step: float
     rejected: int = 0  #: train runs discarded so far [-]
     clipped: bool = False  #: the last integration left the trusted range of the loads
+    thresholds: dict | None = None  #: SR values to bracket [m]; None: the run's (Table 6-3)
+    origin: float = 0.0  #: traffic the bracket's relative width counts from [axle loads]
 
     def carried(self, base: np.ndarray, s0: np.ndarray, s: np.ndarray) -> np.ndarray:
         """Loads at settlement s carried forward from ``base`` at s0 [N] (sleepers, axles).
@@ -287,10 +289,13 @@ class ControlledRule:
             crossing, or within ``BRACKET`` after the start when the start is that
             close already) [axle loads]; None when no crossing needs it
         """
-        for thr in sorted(thresholds.values()):
-            if sr0 <= thr < sr1 and n1 - n0 > BRACKET * n1:
+        o = self.origin  # the last tamping: the crossing is resolved within its cycle
+        for thr in sorted((self.thresholds or thresholds).values()):
+            if sr0 <= thr < sr1 and n1 - n0 > BRACKET * (n1 - o):
                 est = n0 + (thr - sr0) / (sr1 - sr0) * (n1 - n0)
-                return 0.995 * est if n0 < (1 - BRACKET) * est else (1 + BRACKET) * n0
+                if n0 - o < (1 - BRACKET) * (est - o):
+                    return o + 0.995 * (est - o)
+                return o + (1 + BRACKET) * (n0 - o)
         return None
 
     def advance(self, run, r, remaining: int):

@@ -50,6 +50,13 @@ from ..track.assembly import build_track
 from ..track.layout import SeatLayout, resolve_layout
 from ..units import AXLE_LOAD_TONNES
 from .controlled import ControlledRule, passes_until
+from .maintenance import (
+    NEVER,
+    MaintenanceEvent,
+    MaintenancePolicy,
+    events_from_arrays,
+    events_to_arrays,
+)
 
 __all__ = [
     "LongTermOptions",
@@ -57,6 +64,7 @@ __all__ = [
     "Checkpoint",
     "CheckpointStore",
     "CheckpointError",
+    "MaintenanceError",
     "run_longterm",
     "settling_seats",
     "module_iv",
@@ -85,6 +93,10 @@ HISTORY = (
 
 class CheckpointError(ValueError):
     """A checkpoint that cannot be read or belongs to other inputs."""
+
+
+class MaintenanceError(ValueError):
+    """A maintenance policy that cannot work on this track (the message says why)."""
 
 
 #: The re-evaluation rules; "settlement" is the older name of "literal".
@@ -166,6 +178,7 @@ class LongTermResult:
     thresholds: dict = field(default_factory=dict)  # [m]
     completed: bool = False
     rejected: int = 0  # train runs the controlled rule discarded
+    events: list = field(default_factory=list)  # MaintenanceEvent, in order
 
     @property
     def reevaluations(self) -> int:
@@ -208,6 +221,8 @@ class Checkpoint:
     history: dict  #: the result's histories (HISTORY) as arrays
     next_stop: float = math.inf  #: traffic the next step must not pass [axle loads]
     rule_state: dict = field(default_factory=dict)  #: the rule's learnt arrays
+    events: dict = field(default_factory=dict)  #: the maintenance events as arrays
+    cycle_start: float = 0.0  #: traffic of the last tamping (0: none yet) [axle loads]
 
 
 class CheckpointStore(Protocol):
@@ -290,9 +305,12 @@ def _input_key(
     pass_opt: PassOptions,
     opt: LongTermOptions,
     law: SettlementLaw,
+    maintenance: MaintenancePolicy = NEVER,
 ) -> str:
+    extra = {} if maintenance == NEVER else {"maintenance": repr(maintenance)}
     blob = json.dumps(
-        {
+        extra
+        | {
             "design": fingerprint(design),
             "vehicle": fingerprint(vehicle),
             "speed": speed,
@@ -336,6 +354,7 @@ class _Loop:
     step: float
     next_stop: float = math.inf  #: traffic the next step must not pass [axle loads]
     rule_state: dict = field(default_factory=dict)  #: what the rule has learnt
+    cycle_start: float = 0.0  #: traffic of the last tamping [axle loads]
 
 
 def _restore(
@@ -371,9 +390,10 @@ def _restore(
             if a.ndim == 1
             else [row.copy() for row in a],
         )
+    res.events = events_from_arrays(cp.events)
     log.info("resumed at %.0f axle loads", res.traffic[-1])
     return _Loop(cp.settlement.copy(), state, cp.passes_done, cp.step, cp.next_stop,
-                 cp.rule_state)  # fmt: skip
+                 cp.rule_state, cp.cycle_start)  # fmt: skip
 
 
 def _checkpoint(key: str, law: SettlementLaw, res: LongTermResult, loop: _Loop) -> Checkpoint:
@@ -387,6 +407,8 @@ def _checkpoint(key: str, law: SettlementLaw, res: LongTermResult, loop: _Loop) 
         history={k: np.asarray(getattr(res, k), float) for k in HISTORY},
         next_stop=loop.next_stop,
         rule_state=loop.rule_state,
+        events=events_to_arrays(res.events) if res.events else {},
+        cycle_start=loop.cycle_start,
     )
 
 
@@ -401,6 +423,7 @@ def run_longterm(
     store: CheckpointStore | None = None,
     resume: bool = False,
     progress: Callable[[float, float], None] | None = None,
+    maintenance: MaintenancePolicy = NEVER,
 ) -> LongTermResult:
     """Settlement, gaps and track quality after ``opt.traffic_axles`` axle loads.
 
@@ -419,17 +442,25 @@ def run_longterm(
     store : where each re-evaluation's checkpoint goes (None: nowhere)
     resume : continue from the checkpoint in ``store`` if there is one
     progress : called with (traffic done, traffic) [axle loads] at every re-evaluation
+    maintenance : when and where the track is tamped (:mod:`~.maintenance`); the run
+        carries on through every tamping to the traffic (default: never)
 
     Raises
     ------
     CheckpointError
         A checkpoint of other inputs, or one that does not fit the track.
+    MaintenanceError
+        A policy that cannot work here: no settling sleeper in its extent, a trigger
+        the track exceeds from the start or right after tamping, or ``stop_at``
+        together with a policy.
     DynamicsError, StaticConvergenceError
         A train run or a static solve that failed; the message says at which traffic,
         and that the checkpoint of the last re-evaluation is intact.
     """
     law = law or design.settlement or default_law()
-    key = _input_key(design, vehicle, speed, direction, pass_options, opt, law)
+    key = _input_key(design, vehicle, speed, direction, pass_options, opt, law, maintenance)
+    if maintenance.active and opt.stop_at is not None:
+        raise MaintenanceError("stop_at: a run with a maintenance policy does not stop at SR")
     # every axle passes every design seat (one load cycle per axle and seat): the run
     # needs the whole vehicle off the design at both ends, on a longer boundary track
     pass_options = replace(pass_options, full_passage=True)
@@ -450,16 +481,15 @@ def run_longterm(
         np.zeros(layout.n), law.start(bedding, factor), 0, opt.delta_s
     )
     run = _Run(PassScenario(design, vehicle, speed, direction), pass_options, layout, settles,
-               store, res, loop)  # fmt: skip
-    rule = _controlled_rule(run, law, opt) if opt.reevaluation == "controlled" else None
-    if rule is not None and loop.rule_state:
-        try:
-            rule.restore(loop.rule_state)
-        except (ValueError, KeyError) as exc:
-            raise CheckpointError(
-                f"{store}: the checkpoint does not match this track ({exc})"
-            ) from None
+               store, res, loop, maintenance=maintenance)  # fmt: skip
+    trigger = run.check_maintenance()
+    rule = _rule(run, law, opt, trigger)
     r = run.evaluate(res.traffic[-1] if res.traffic else 0.0)
+    if not res.events and len(res.traffic) == 1 and res.max_sr[0] >= trigger:
+        raise MaintenanceError(
+            f"maintenance.trigger: the track starts at an SR of {res.max_sr[0] * 1e3:.3f} mm, "
+            f"at or above the trigger ({trigger * 1e3:.3f} mm)"
+        )
     n_axles = r.force.shape[1]
     while True:
         if progress:
@@ -470,6 +500,14 @@ def run_longterm(
         if remaining <= 0 or res.reevaluations >= opt.max_reevaluations:
             res.completed = remaining <= 0
             break
+        due = run.tamping_due(trigger, n_axles)  # never at the end: the life is over
+        if due:
+            r = run.tamp(law, due, trigger, rule, opt)
+            if store is not None:
+                store.save(_checkpoint(key, law, res, loop))
+        if maintenance.interval is not None:  # end the step at the next scheduled tamping
+            due_at = loop.cycle_start + maintenance.interval
+            remaining = max(1, min(remaining, int(round((due_at - res.traffic[-1]) / n_axles))))
         if rule is None:
             r = run.advance(r, law, opt, remaining)
         else:
@@ -479,6 +517,25 @@ def run_longterm(
             store.save(_checkpoint(key, law, res, loop))
     res.rejected = rule.rejected if rule is not None else 0
     return res
+
+
+def _rule(run: _Run, law: SettlementLaw, opt: LongTermOptions, trigger: float):
+    """The controlled rule (None for the literal one), restored from the checkpoint's
+    state, bracketing the maintenance trigger where there is one."""
+    if opt.reevaluation != "controlled":
+        return None
+    rule = _controlled_rule(run, law, opt)
+    if math.isfinite(trigger):
+        rule.thresholds = {"trigger": trigger}  # the tamping point is what must be resolved
+        rule.origin = run.loop.cycle_start
+    if run.loop.rule_state:
+        try:
+            rule.restore(run.loop.rule_state)
+        except (ValueError, KeyError) as exc:
+            raise CheckpointError(
+                f"{run.store}: the checkpoint does not match this track ({exc})"
+            ) from None
+    return rule
 
 
 def _controlled_rule(run: _Run, law: SettlementLaw, opt: LongTermOptions) -> ControlledRule:
@@ -518,6 +575,69 @@ class _Run:
     res: LongTermResult
     loop: _Loop
     cache: dict = field(default_factory=dict)  # the implicit matrix: unchanged by settlement
+    maintenance: MaintenancePolicy = NEVER
+
+    def check_maintenance(self) -> float:
+        """The policy's trigger [m] (inf: none), after checking it can tamp here."""
+        pol = self.maintenance
+        if not pol.active:
+            return math.inf
+        if not pol.tamped(self.layout.x[self.settles]).any():
+            raise MaintenanceError(
+                "maintenance: no settling (ballasted, not glued) sleeper in the tamped extent"
+            )
+        return pol.trigger_value(self.res.thresholds)
+
+    def tamping_due(self, trigger: float, n_axles: int) -> str | None:
+        """Why the track is tamped now ("trigger", "interval"), None when it is not.
+
+        Parameters
+        ----------
+        trigger : the SR trigger [m] (inf: none)
+        n_axles : axles of one train pass (the resolution of the traffic) [-]
+        """
+        res, pol = self.res, self.maintenance
+        if res.events and res.events[-1].axle_loads == res.traffic[-1]:
+            return None  # just tamped
+        if res.max_sr[-1] > trigger:
+            return "trigger"
+        due_at = self.loop.cycle_start + (pol.interval or math.inf)
+        if res.traffic[-1] >= due_at - 0.5 * n_axles:
+            return "interval"
+        return None
+
+    def tamp(self, law: SettlementLaw, reason: str, trigger: float, rule, opt) -> PassResult:
+        """Tamp the extent: settlement back to the design level (plus the policy's
+        extra settlement), load histories restarted; a train run at the new state."""
+        res, loop, pol, lay = self.res, self.loop, self.maintenance, self.layout
+        traffic = res.traffic[-1]
+        x = lay.x[self.settles]
+        rows = np.flatnonzero(pol.tamped(x))
+        s = loop.settlement[self.settles].copy()
+        s[rows] = pol.extra_settlement
+        before = (res.max_sr[-1], res.max_settlement[-1])
+        loop.settlement = self.spread(s)
+        law.reset(loop.law_state, rows)
+        r = self.train_run(loop.settlement, traffic)
+        self.record(self.values(r, loop.settlement), traffic)
+        spacing = np.gradient(lay.x)[self.settles][rows]
+        res.events.append(MaintenanceEvent(
+            axle_loads=traffic, reason=reason,
+            trigger=trigger if reason == "trigger" else math.nan,
+            sr_before=before[0], sr_after=res.max_sr[-1], settlement_before=before[1],
+            start=float(x[rows].min()), end=float(x[rows].max()), sleepers=len(rows),
+            length=float(spacing.sum()),
+        ))  # fmt: skip
+        if res.max_sr[-1] >= trigger:
+            raise MaintenanceError(
+                f"maintenance: right after tamping at {traffic:.0f} axle loads the SR is "
+                f"{res.max_sr[-1] * 1e3:.3f} mm, still at or above the trigger "
+                f"({trigger * 1e3:.3f} mm): widen the tamped extent or raise the trigger"
+            )
+        loop.cycle_start, loop.step, loop.next_stop = traffic, opt.delta_s, math.inf
+        if rule is not None:
+            rule.origin = traffic
+        return r
 
     def train_run(self, settlement: np.ndarray, traffic: float) -> PassResult:
         """A train run over the track with this settlement (boundary seats included)."""

@@ -15,6 +15,7 @@ The loop calls, per long-term run::
     block.increments(k)                         # [m] per sleeper, for k passes
     law.add(state, loads, k)                    # the history grows (in place)
     law.copy(state)                             # an independent copy (a step retried)
+    law.reset(state, rows)                      # tamping: those sleepers start afresh
     law.to_arrays(state) / law.from_arrays(a)   # the checkpoint
 
 A new law is one file with such a class, decorated ``@SETTLEMENT_LAWS.register``; it
@@ -105,6 +106,25 @@ class SettlementLaw:
         state : the sleepers' state (from :meth:`start`)
         """
         return copy.deepcopy(state)
+
+    def reset(self, state: Any, rows: np.ndarray) -> None:
+        """Restart the load history of some sleepers (in place): after tamping, the
+        ballast below them is loosened and its fast initial settlement comes back.
+
+        Parameters
+        ----------
+        state : the sleepers' state (from :meth:`start`)
+        rows : indices of the sleepers to restart [-]
+
+        Raises
+        ------
+        NotImplementedError
+            A law that cannot restart a history (it cannot model maintenance).
+        """
+        raise NotImplementedError(
+            f"the settlement law '{getattr(self, 'law', type(self).__name__)}' cannot "
+            "restart a sleeper's load history, so it cannot model tamping"
+        )
 
     def to_arrays(self, state: Any) -> dict[str, np.ndarray]:
         """The state as named arrays, for a checkpoint.

@@ -48,6 +48,17 @@ class VarandasLaw(SettlementLaw):
         as stiff [N/m^3]
     soft_bedding : bedding modulus below the ballast below which the support counts
         as soft [N/m^3]
+    gamma_rule : how gamma follows the support: ``"classes"`` (default, Table 4-3 as
+        the dissertation uses it: three steps at ``soft_bedding`` and
+        ``stiff_bedding``) or ``"log-linear"`` (a modelling choice of this tool for
+        supports whose modulus changes seat by seat, §6.8: gamma linear in the
+        logarithm of the modulus between the class anchors, constant beyond them)
+    soft_anchor, normal_anchor, stiff_anchor : the moduli at which the log-linear
+        rule takes gamma_soft, gamma_normal and gamma_stiff [N/m^3]. Defaults: 0.075
+        N/mm^3, the middle of "subgrade in poor condition" (50-100 MN/m^3, Table 3-1);
+        0.10 N/mm^3, the normal open track of chapters 5 and 6; 0.16 N/mm^3, the
+        bound layer of eq. (14), the dissertation's stiff support. At the two moduli
+        the chapter 6 designs use (0.10 and 0.16) both rules give the same gamma.
     level_resolution : a numerical choice, not a parameter of the law: two adjacent
         levels of a history (below its highest) whose cycles together are at most
         this fraction of the cycles at or above the upper one are kept as one
@@ -76,6 +87,17 @@ class VarandasLaw(SettlementLaw):
     stiff_bedding: Annotated[Quantity("N/m^3", "N/mm^3"), Field(gt=0)] = 0.15e9
     soft_bedding: Annotated[Quantity("N/m^3", "N/mm^3"), Field(gt=0)] = 0.1e9 - 1.0
     level_resolution: Annotated[float, Field(ge=0, le=0.5)] = 0.1
+    gamma_rule: Literal["classes", "log-linear"] = "classes"
+    soft_anchor: Annotated[Quantity("N/m^3", "N/mm^3"), Field(gt=0)] = 0.075e9
+    normal_anchor: Annotated[Quantity("N/m^3", "N/mm^3"), Field(gt=0)] = 0.10e9
+    stiff_anchor: Annotated[Quantity("N/m^3", "N/mm^3"), Field(gt=0)] = 0.16e9
+
+    def __post_init__(self):
+        if not self.soft_anchor < self.normal_anchor < self.stiff_anchor:
+            raise ValueError(
+                "soft_anchor, normal_anchor, stiff_anchor: must increase "
+                f"(got {self.soft_anchor:g}, {self.normal_anchor:g}, {self.stiff_anchor:g} N/m^3)"
+            )
 
     def gamma(self, bedding: np.ndarray, factor: np.ndarray) -> np.ndarray:
         """gamma per sleeper from its support (Table 4-3), times its factor [m].
@@ -85,11 +107,17 @@ class VarandasLaw(SettlementLaw):
         bedding : bedding modulus below the ballast of each settling sleeper [N/m^3]
         factor : factor on each sleeper's settlement (glued ballast) [-]
         """
-        g = np.where(
-            bedding >= self.stiff_bedding,
-            self.gamma_stiff,
-            np.where(bedding < self.soft_bedding, self.gamma_soft, self.gamma_normal),
-        )
+        bedding = np.asarray(bedding, float)
+        if self.gamma_rule == "log-linear":
+            anchors = np.log([self.soft_anchor, self.normal_anchor, self.stiff_anchor])
+            values = [self.gamma_soft, self.gamma_normal, self.gamma_stiff]
+            g = np.interp(np.log(bedding), anchors, values)
+        else:
+            g = np.where(
+                bedding >= self.stiff_bedding,
+                self.gamma_stiff,
+                np.where(bedding < self.soft_bedding, self.gamma_soft, self.gamma_normal),
+            )
         return g * factor
 
     def parameters(self, gamma: float) -> VarandasParameters:
@@ -148,6 +176,16 @@ class VarandasLaw(SettlementLaw):
         state : the sleepers' load histories
         """
         return state.copy()
+
+    def reset(self, state, rows) -> None:
+        """Empty the load histories of the sleepers ``rows`` (tamping; in place).
+
+        Parameters
+        ----------
+        state : the sleepers' load histories
+        rows : indices of the sleepers to restart [-]
+        """
+        state.reset(np.asarray(rows, np.int64))
 
     def to_arrays(self, state) -> dict[str, np.ndarray]:
         """The histories as flat arrays: ``levels``, ``counts``, ``work`` (level^(alpha+1),
@@ -241,6 +279,17 @@ class VarandasState:
         """An independent copy."""
         a = [x.copy() for x in self.arrays]
         return VarandasState(*a, self.scale)
+
+    def reset(self, rows: np.ndarray) -> None:
+        """Empty the histories of ``rows`` (their gamma / M stays).
+
+        Parameters
+        ----------
+        rows : indices of the sleepers [-]
+        """
+        for a in (self.levels, self.counts, self.pw, self.hc):
+            a[rows] = 0.0
+        self.nlev[rows] = 0
 
     def grow(self, extra: int) -> None:
         """Make room for ``extra`` more levels in every row (doubling the capacity).

@@ -1,0 +1,254 @@
+"""Maintenance during a long-term run: when to tamp, where, and what tamping does.
+
+A :class:`MaintenancePolicy` says when the ballasted track is tamped: when the largest
+SR value reaches a trigger (a threshold of Table 6-3, ``"SR_A"``, ``"SR_100"``,
+``"SR_lim"``, or a value in m), at fixed traffic intervals, or never. Tamping acts on
+the settling sleepers over the policy's extent (the whole ballasted part of the design,
+or a range of x):
+
+- it lifts the track back to its design level: the settlement there becomes zero
+  (plus ``extra_settlement``, an optional settlement of the loosened ballast right
+  after tamping), so the gaps close;
+- it restarts the ballast's load history there (:meth:`SettlementLaw.reset`): the fast
+  initial settlement after tamping comes back, as field data show.
+
+The ballastless part, the glued ballast (which does not settle) and every component
+stay as they are. Each event is recorded (:class:`MaintenanceEvent`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Annotated
+
+import numpy as np
+from pydantic import BeforeValidator, Field, model_validator
+from pydantic.dataclasses import dataclass as pydantic_dataclass
+
+from ..errors import InputError
+from ..model.design import CONFIG
+from ..units import SECONDS_PER_YEAR, Quantity, to_si, traffic_axles_from
+
+__all__ = ["MaintenancePolicy", "MaintenanceEvent", "NEVER", "TRIGGERS", "policy_from_text"]
+
+#: Triggers by name: the SR thresholds of Table 6-3.
+TRIGGERS = ("SR_A", "SR_100", "SR_lim")
+
+
+def _trigger(value):
+    """A trigger: None, a name of :data:`TRIGGERS`, or an SR value (a number in m or a
+    length with a unit) that must be positive and finite."""
+    if value is None or (isinstance(value, str) and value in TRIGGERS):
+        return value
+    if isinstance(value, str) and value.startswith("SR"):
+        raise ValueError(f"must be one of {', '.join(TRIGGERS)} or an SR value in mm")
+    v = to_si(value, "m")
+    if not (v > 0 and math.isfinite(v)):
+        raise ValueError("an SR value must be positive and finite")
+    return v
+
+
+@pydantic_dataclass(frozen=True, config=CONFIG)
+class MaintenancePolicy:
+    """When and where the ballasted track is tamped.
+
+    Attributes
+    ----------
+    trigger : tamp when the largest SR value exceeds this: ``"SR_A"``, ``"SR_100"``,
+        ``"SR_lim"`` (Table 6-3, at the run's speed) or a value [m]; None: no trigger
+    interval : tamp every so many axle loads after the last tamping (or the start)
+        [axle loads]; None: no fixed interval
+    start, end : the tamped extent, x in (start, end] [m]; None: the whole design
+        (only the settling, ballasted sleepers are tamped)
+    extra_settlement : settlement of the tamped sleepers right after tamping
+        (loosened ballast) [m]
+    """
+
+    trigger: Annotated[str | float | None, BeforeValidator(_trigger)] = None
+    interval: Annotated[float, Field(gt=0, allow_inf_nan=False)] | None = None
+    start: Annotated[Quantity("m", "m"), Field(allow_inf_nan=False)] | None = None
+    end: Annotated[Quantity("m", "m"), Field(allow_inf_nan=False)] | None = None
+    extra_settlement: Annotated[Quantity("m", "mm"), Field(ge=0, lt=0.05)] = 0.0
+
+    @model_validator(mode="after")
+    def _check(self):
+        if self.start is not None and self.end is not None and not self.end > self.start:
+            raise ValueError("end: the tamped extent must end after its start")
+        return self
+
+    @property
+    def active(self) -> bool:
+        """Whether the policy ever tamps."""
+        return self.trigger is not None or self.interval is not None
+
+    def trigger_value(self, thresholds: dict) -> float:
+        """The trigger in m (inf for none).
+
+        Parameters
+        ----------
+        thresholds : the SR thresholds of the run (Table 6-3) [m]
+        """
+        if self.trigger is None:
+            return math.inf
+        if isinstance(self.trigger, str):
+            return float(thresholds[self.trigger])
+        return float(self.trigger)
+
+    def tamped(self, x: np.ndarray) -> np.ndarray:
+        """Which of the sleepers at ``x`` lie in the tamped extent (boolean).
+
+        Parameters
+        ----------
+        x : positions of the settling sleepers [m]
+        """
+        lo = -math.inf if self.start is None else self.start
+        hi = math.inf if self.end is None else self.end
+        return (x > lo) & (x <= hi)
+
+
+#: The policy that never tamps.
+NEVER = MaintenancePolicy()
+
+
+@dataclass(frozen=True)
+class MaintenanceEvent:
+    """One tamping.
+
+    Attributes
+    ----------
+    axle_loads : traffic at the tamping [axle loads]
+    reason : "trigger" or "interval"
+    trigger : the trigger value [m] (nan for a fixed interval)
+    sr_before, sr_after : largest SR value before and after [m]
+    settlement_before : largest settlement before [m]
+    start, end : x of the first and last tamped sleeper [m]
+    sleepers : number of tamped sleepers [-]
+    length : tamped length of track [m] (sleepers times their spacing)
+    """
+
+    axle_loads: float
+    reason: str
+    trigger: float
+    sr_before: float
+    sr_after: float
+    settlement_before: float
+    start: float
+    end: float
+    sleepers: int
+    length: float
+
+    def to_dict(self) -> dict:
+        """The event with its units in the field names (for summary.json)."""
+        return {
+            "axle_loads": self.axle_loads,
+            "reason": self.reason,
+            "trigger_mm": None if math.isnan(self.trigger) else self.trigger * 1e3,
+            "sr_before_mm": self.sr_before * 1e3,
+            "sr_after_mm": self.sr_after * 1e3,
+            "max_settlement_before_mm": self.settlement_before * 1e3,
+            "start_m": self.start,
+            "end_m": self.end,
+            "sleepers": self.sleepers,
+            "length_m": self.length,
+        }
+
+
+#: The fields of an event as arrays in a checkpoint (reason: 1 trigger, 0 interval).
+EVENT_FIELDS = ("axle_loads", "reason", "trigger", "sr_before", "sr_after",
+                "settlement_before", "start", "end", "sleepers", "length")  # fmt: skip
+
+
+def events_to_arrays(events: list[MaintenanceEvent]) -> dict[str, np.ndarray]:
+    """Events as named float arrays (for the checkpoint).
+
+    Parameters
+    ----------
+    events : the events so far
+    """
+    out = {}
+    for f in EVENT_FIELDS:
+        vals = [getattr(e, f) for e in events]
+        if f == "reason":
+            vals = [1.0 if v == "trigger" else 0.0 for v in vals]
+        out[f] = np.asarray(vals, float)
+    return out
+
+
+def events_from_arrays(arrays: dict[str, np.ndarray]) -> list[MaintenanceEvent]:
+    """Events back from :func:`events_to_arrays`.
+
+    Parameters
+    ----------
+    arrays : named arrays, one entry per event
+    """
+    if not arrays:
+        return []
+    n = len(arrays["axle_loads"])
+    out = []
+    for i in range(n):
+        v = {f: float(arrays[f][i]) for f in EVENT_FIELDS}
+        v["reason"] = "trigger" if v["reason"] > 0.5 else "interval"
+        v["sleepers"] = int(v["sleepers"])
+        out.append(MaintenanceEvent(**v))
+    return out
+
+
+def policy_from_text(
+    maintenance: str | float = "SR_100", rate: float | None = None, **extent
+) -> MaintenancePolicy:
+    """A maintenance policy from a short text (command line, study files).
+
+    Parameters
+    ----------
+    maintenance : "never"; "SR_A", "SR_100", "SR_lim" (tamp when the largest SR exceeds
+        it); a length ("3 mm": an SR trigger); a traffic interval ("50 MGT") or a
+        time interval ("4 years", needs ``rate``)
+    rate : traffic rate [axle loads per year], for an interval in time
+    **extent
+        ``start``, ``end`` [m] and ``extra_settlement`` [m] of :class:`MaintenancePolicy`
+
+    Raises
+    ------
+    InputError
+        A text that is none of these, or a policy field out of range.
+    """
+    from pydantic import ValidationError
+
+    text = str(maintenance).strip()
+    kw: dict = {}
+    if text.lower() == "never":
+        pass
+    elif text in TRIGGERS:
+        kw["trigger"] = text
+    else:
+        kw = _interval_or_trigger(text, rate)
+    try:
+        return MaintenancePolicy(**kw, **extent)
+    except ValidationError as exc:
+        msgs = "; ".join(
+            f"maintenance.{'.'.join(map(str, e['loc'])) or 'policy'}: {e['msg']}"
+            for e in exc.errors()
+        )
+        raise InputError(msgs) from None
+
+
+def _interval_or_trigger(text: str, rate: float | None) -> dict:
+    for unit, key in (("m", "trigger"), ("kg", "interval"), ("s", "years")):
+        try:
+            v = to_si(text, unit)
+        except ValueError:
+            continue
+        if not (v > 0 and math.isfinite(v)):
+            raise InputError(f"maintenance: {text!r} must be positive and finite")
+        if key == "interval":
+            return {"interval": traffic_axles_from(text)}
+        if key == "years":
+            if rate is None:
+                raise InputError("maintenance: an interval in time needs a traffic rate")
+            return {"interval": v / SECONDS_PER_YEAR * rate}
+        return {"trigger": v}
+    raise InputError(
+        f"maintenance: cannot read {text!r}: give never, SR_A, SR_100, SR_lim, an SR value "
+        "('3 mm'), a traffic interval ('50 MGT') or a time interval ('4 years')"
+    )
