@@ -22,8 +22,13 @@ __all__ = [
     "quantity_spec",
     "speed_from",
     "traffic_axles_from",
+    "traffic_rate_from",
     "AXLE_LOAD_TONNES",
+    "SECONDS_PER_YEAR",
 ]
+
+#: The year of traffic rates and service lives (Julian year, pint's ``year``) [s].
+SECONDS_PER_YEAR = 365.25 * 86400.0
 
 #: Axle load that converts axle loads to gross tonnes (§6.1.2) [t].
 AXLE_LOAD_TONNES = 19.5
@@ -146,6 +151,37 @@ def traffic_axles_from(value) -> float:
     return n
 
 
+def traffic_rate_from(value, axle_load_tonnes: float = AXLE_LOAD_TONNES) -> float:
+    """A traffic rate [axle loads per year]: a mass per time ('25 MGT/year') at
+    ``axle_load_tonnes`` per axle, or axle loads per time ('3000 / day').
+
+    Parameters
+    ----------
+    value : a string with a unit of mass / time or 1 / time
+    axle_load_tonnes : the axle load that converts a mass to axle loads [t]
+
+    Raises
+    ------
+    ValueError
+        When it is not a positive, finite rate of either kind.
+    """
+    if not isinstance(value, str):
+        raise ValueError(f"expected a rate such as '25 MGT/year' or '3000 / day', got {value!r}")
+    try:
+        n = to_si(value, "kg/s") * SECONDS_PER_YEAR / (axle_load_tonnes * 1e3)
+    except ValueError:
+        try:
+            n = to_si(value, "1/s") * SECONDS_PER_YEAR
+        except ValueError:
+            raise ValueError(
+                f"cannot read {value!r} as a traffic rate: give a mass per time "
+                "('25 MGT/year') or axle loads per time ('3000 / day')"
+            ) from None
+    if not (n > 0 and n < float("inf")):
+        raise ValueError("must be positive and finite")
+    return n
+
+
 def format_quantity(value: float, spec: QuantitySpec) -> str:
     """Write an SI value in the field's display unit, e.g. ``"65 kN/mm"``.
 
@@ -153,8 +189,17 @@ def format_quantity(value: float, spec: QuantitySpec) -> str:
     ----------
     value : the value in SI units
     spec : the field's SI and display units
+
+    Notes
+    -----
+    The text reads back to the same float: 12 significant digits where they do
+    (almost always), else all 17, else the value in the SI unit.
     """
-    return f"{value / spec.scale():.12g} {spec.display_unit}"
+    x = value / spec.scale()
+    for text in (f"{x:.12g} {spec.display_unit}", f"{x!r} {spec.display_unit}"):
+        if to_si(text, spec.si_unit) == value:
+            return text
+    return f"{value!r} {spec.si_unit}"
 
 
 def Quantity(si_unit: str, display_unit: str | None = None):

@@ -27,12 +27,16 @@ EXPECTED = {
 }
 
 
+#: Designs of this tool beyond the dissertation.
+OURS = {"graded"}
+
+
 def test_catalogue_holds_the_dissertation_designs():
-    assert set(catalog.names("designs")) == EXPECTED
+    assert set(catalog.names("designs")) == EXPECTED | OURS
     assert catalog.names("rails") == ["60E1"]
 
 
-@pytest.mark.parametrize("name", sorted(EXPECTED))
+@pytest.mark.parametrize("name", sorted(EXPECTED | OURS))
 def test_show_round_trips(name):
     d = load_design(name)
     assert design_from_dict(tomllib.loads(design_to_toml(d))) == d

@@ -24,6 +24,7 @@ from ..model.design import (
     PositiveBedding,
     PositiveLength,
     PositiveModulus,
+    PositiveStiffness,
     Rail,
 )
 from ..units import Quantity
@@ -37,8 +38,27 @@ __all__ = [
     "UnderBallastMat",
     "SubgradeSupport",
     "PrescribedGap",
+    "GradedSubgrade",
+    "GradedPads",
     "hbl_bedding_modulus",
+    "graded",
 ]
+
+
+def graded(x: np.ndarray, start: float, end: float, a: float, b: float, shape: str) -> np.ndarray:
+    """A value graded from ``a`` at ``start`` to ``b`` at ``end``, seat by seat.
+
+    Parameters
+    ----------
+    x : seat positions [m]
+    start, end : the range [m]
+    a, b : the values at its ends
+    shape : "linear", or "cosine" (a half cosine: no kink at either end)
+    """
+    xi = np.clip((x - start) / (end - start), 0.0, 1.0)
+    if shape == "cosine":
+        xi = 0.5 * (1.0 - np.cos(np.pi * xi))
+    return a + (b - a) * xi
 
 
 def hbl_bedding_modulus(e1: float, e2: float, h1: float) -> float:
@@ -303,3 +323,71 @@ class PrescribedGap(Component):
         mask : True at the design's rail seats in (start, end] (boolean, one per seat)
         """
         seats.initial_gap[mask] += self.size
+
+
+_Shape = Literal["linear", "cosine"]
+
+
+@COMPONENTS.register
+@dataclass(frozen=True, config=CONFIG)
+class GradedSubgrade(Component):
+    """Subgrade whose bedding modulus changes seat by seat over a range (§6.8).
+
+    The "subgrade with gradually increasing stiffness" that §6.8 suggests (after
+    Freudenstein et al. 2015): the bedding modulus below the ballast goes from
+    ``bedding_start`` at ``start`` to ``bedding_end`` at ``end``, linearly or as a
+    half cosine, and replaces the section's at the ballasted seats in range. The
+    settlement law then sees each seat's own modulus (with the log-linear gamma rule
+    of :class:`~tracktransition.settlement.VarandasLaw` it settles accordingly).
+    """
+
+    bedding_start: PositiveBedding
+    bedding_end: PositiveBedding
+    type: Literal["graded_subgrade"] = "graded_subgrade"
+    name: str = "graded subgrade"
+    shape: _Shape = "linear"
+
+    def apply(self, seats, mask) -> None:
+        """Set the graded bedding modulus at the ballasted seats ``mask``.
+
+        Parameters
+        ----------
+        seats : the per-seat arrays of the design being resolved
+            (:class:`~tracktransition.track.layout.SeatEditor`)
+        mask : True at the design's rail seats in (start, end] (boolean, one per seat)
+        """
+        m = mask & seats.has_ballast
+        k = graded(seats.x[m], self.start, self.end, self.bedding_start, self.bedding_end,
+                   self.shape)  # fmt: skip
+        seats.support_bedding[m] = k
+
+
+@COMPONENTS.register
+@dataclass(frozen=True, config=CONFIG)
+class GradedPads(Component):
+    """Rail pads whose stiffness changes seat by seat over a range.
+
+    The continuous counterpart of the three pad steps of the standard transition:
+    the static pad stiffness goes from ``stiffness_start`` at ``start`` to
+    ``stiffness_end`` at ``end`` (linearly or as a half cosine) at every seat in range;
+    the pad damping stays the section's.
+    """
+
+    stiffness_start: PositiveStiffness
+    stiffness_end: PositiveStiffness
+    type: Literal["graded_pads"] = "graded_pads"
+    name: str = "graded rail pads"
+    shape: _Shape = "linear"
+
+    def apply(self, seats, mask) -> None:
+        """Set the graded pad stiffness at the seats ``mask``.
+
+        Parameters
+        ----------
+        seats : the per-seat arrays of the design being resolved
+            (:class:`~tracktransition.track.layout.SeatEditor`)
+        mask : True at the design's rail seats in (start, end] (boolean, one per seat)
+        """
+        k = graded(seats.x[mask], self.start, self.end, self.stiffness_start,
+                   self.stiffness_end, self.shape)  # fmt: skip
+        seats.pad_k[mask] = k
