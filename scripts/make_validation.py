@@ -225,6 +225,80 @@ def reevaluation_rows(path: Path) -> list[str]:
             + _misses(full))  # fmt: skip
 
 
+LIFECYCLE = """## Graded transitions and the life-cycle cost (beyond the dissertation)
+
+`scripts/run_lifecycle.py` ({note}). The dissertation stops at the first maintenance
+threshold and leaves graded transitions without a long-term answer (§6.8: its law
+"cannot describe the settlement of ballast supported by layer with continuously changed
+bedding modulus"). Two modelling choices of this tool, not of the dissertation, make
+both possible; neither changes a number above.
+
+- gamma of the Varandas law follows the bedding modulus seat by seat in `graded`
+  (`gamma_rule = "log-linear"`): linear in log k through 15 / 10 / 5 mm at 0.075 / 0.10 /
+  0.16 N/mm^3 (the middle of "poor" in Table 3-1, the dissertation's open track, its bound
+  layer), constant beyond. At 0.10 and 0.16 N/mm^3, the moduli of every chapter 6
+  design, it equals the class steps of Table 4-3, which stay the default.
+- Tamping, when the largest SR value exceeds the trigger, lifts every ballasted,
+  settling sleeper back to its design level and restarts its load history (the fast
+  initial settlement returns). The example costs are illustrative, not from a source
+  (`catalog/costs/example.toml`).
+
+`graded` has the length of `standard` and free ballast as `benchmark`: over the 45 m
+ballasted transition the subgrade goes from 0.10 to 0.16 N/mm^3 and the pads from 60 to
+27 kN/mm, both as a half cosine seat by seat, in place of the three steps and the HBL
+extension; auxiliary rail as in `standard`."""
+
+
+def lifecycle_rows(path: Path) -> list[str]:
+    """The graded design beside the 3-step designs: 80 MGT, and 30 years with tamping."""
+    if not path.exists():
+        return ["Life-cycle runs not computed: run scripts/run_lifecycle.py.", ""]
+    data = json.loads(path.read_text())
+    version = next(iter(data.values()))["version"] if data else "-"
+    lines = [LIFECYCLE.format(note=f"generated {version}"), "",
+             "### Long term to 80 MGT, P-300", "",
+             "| design | direction | largest settlement / mm | largest gap / mm | dynamic "
+             "factor / % | CV / % | largest SR / mm | train runs |",
+             "|---|---|---|---|---|---|---|---|"]  # fmt: skip
+    designs = sorted({k.split()[1].rsplit("-", 1)[0] for k in data})
+    for d in designs:
+        for di in ("S", "B"):
+            r = data.get(f"longterm {d}-{di}")
+            if r is None:
+                continue
+            s = r["summary"]
+            lines.append(
+                f"| {d} | {di} | {_fmt(s['max_settlement_mm'])} | {_fmt(s['max_gap_mm'])} | "
+                f"{_fmt(s['dynamic_factor_percent'])} | {_fmt(s['cv_percent'])} | "
+                f"{_fmt(s['max_sr_mm'])} | {r['train_runs']} |"
+            )
+    std = [data[k]["train_runs"] for k in data if k.startswith("longterm standard-")]
+    if std:
+        lines += ["", f"`standard` glues its ballast over 45 m; in front of the glued ballast "
+                  "the free ballast forms a trough whose sleepers settle fast, so the "
+                  "controlled rule stays at its smallest step there "
+                  f"({min(std)}-{max(std)} train runs to 80 MGT against "
+                  f"{data['longterm benchmark-S']['train_runs']} for `benchmark`), and its "
+                  "30-year life is not run here (tens of minutes)."]  # fmt: skip
+    for trig in ("SR_100", "SR_A"):
+        lines += ["", f"### 30 years at 25 MGT a year, tamping at {trig}, example costs", "",
+                  "| design | direction | tampings | mean interval / years | largest SR at "
+                  "the end / mm | construction / EUR | maintenance, discounted / EUR | "
+                  "NPV / EUR |", "|---|---|---|---|---|---|---|---|"]  # fmt: skip
+        for d in designs:
+            for di in ("S", "B"):
+                r = data.get(f"lifecycle {d}-{di} {trig}")
+                if r is None:
+                    continue
+                s = r["summary"]
+                lines.append(
+                    f"| {d} | {di} | {s['interventions']} | {_fmt(s['mean_interval_years'])} "
+                    f"| {_fmt(s['final']['max_sr_mm'])} | {s['construction_cost']:,.0f} | "
+                    f"{s['maintenance_cost_discounted']:,.0f} | {s['npv']:,.0f} |"
+                )
+    return lines + [""]
+
+
 def _misses(full: dict) -> list[str]:
     """Where the controlled rule misses a bound: a finer reference and a tighter tolerance."""
     rows = []
@@ -830,6 +904,7 @@ def main() -> None:
     c6, note = chapter6_checks(Path("docs/data/chapter6.json"))
     text += [LONGTERM.format(data_note=note), ""] + table(law_checks()) + table(c6)
     text += reevaluation_rows(Path("docs/data/reevaluation.json"))
+    text += lifecycle_rows(Path("docs/data/lifecycle.json"))
     text += reproduce_tables(Path("docs/data/reproduce"))
     text += kink_criterion(Path("docs/data/reproduce"))
     text += geometry_rows() + calibration_rows()

@@ -33,7 +33,7 @@ LAYERS = [
     {"dynamics"},
     {"settlement"},
     {"evaluation"},
-    {"longterm", "calibration", "design_rules"},
+    {"longterm", "calibration", "design_rules", "lcc"},
     {"studies"},
     {"io"},
     {"plots", "report"},

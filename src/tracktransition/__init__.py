@@ -19,10 +19,12 @@ from .track import sections as _sections  # noqa: F401
 _MODULES = {
     "api": (
         "designs", "vehicles", "load_design", "load_vehicle", "static_analysis", "train_run",
-        "long_term", "settlement_curves", "study", "reproduce", "calibrate", "design_pads",
+        "long_term", "lifecycle", "maintenance_policy", "settlement_curves", "study",
+        "reproduce", "calibrate", "design_pads",
         "pad_deflection_curves", "rail_irregularity", "StaticAnalysis", "TrainRun", "LongTerm",
-        "Study", "Calibration",
+        "Study", "Calibration", "Lifecycle",
     ),
+    "longterm.maintenance": ("MaintenancePolicy",),
     "model.design": (
         "Design", "Rail", "Pad", "Sleeper", "Ballast", "Subgrade", "SlabSupport",
         "SpringSupport", "Fastening", "Section", "Component", "SECTIONS", "COMPONENTS",
@@ -32,7 +34,7 @@ _MODULES = {
     "track.sections": ("BallastedSection", "BallastlessSection", "SpringSection"),
     "track.components": (
         "AuxiliaryRail", "BoundLayer", "UnderSleeperPad", "GluedBallast", "UnderBallastMat",
-        "SubgradeSupport", "PrescribedGap",
+        "SubgradeSupport", "PrescribedGap", "GradedSubgrade", "GradedPads",
     ),
     "settlement": ("SettlementLaw", "VarandasLaw"),
     "dynamics.setup": ("PassOptions",),

@@ -48,16 +48,20 @@ from .geometry.irregularity import generate
 from .inputs import load_design, load_vehicle
 from .io.checkpoint import NpzCheckpoint
 from .io.files import design_to_toml
+from .io.lifecycle_files import lifecycle_dataset, write_lifecycle_results
 from .io.longterm_files import longterm_dataset, write_longterm_results
 from .io.measurements import write_calibration_csv
 from .io.pass_files import pass_dataset, write_pass_results
 from .io.results import read_profile_csv, static_dataset, write_static_results, write_summary_json
 from .io.study_files import gather
+from .lcc import CostModel, LifecycleOptions, LifecycleResult, read_costs, run_lifecycle
 from .longterm.loop import LongTermOptions, LongTermResult, run_longterm
+from .longterm.maintenance import MaintenancePolicy, policy_from_text
 from .model.design import Design
 from .model.vehicle import Vehicle
 from .plots.calibration import plot_calibration
 from .plots.dynamics import plot_pass
+from .plots.lifecycle import plot_lifecycle
 from .plots.longterm import plot_longterm
 from .plots.static import plot_static
 from .settlement.contract import SettlementLaw, make_law
@@ -68,7 +72,7 @@ from .studies.runner import run_study
 from .studies.spec import Case, expand, load_study
 from .track.assembly import TrackSystem, build_track
 from .track.layout import resolve_layout
-from .units import speed_from, to_si, traffic_axles_from
+from .units import speed_from, to_si, traffic_axles_from, traffic_rate_from
 
 __all__ = [
     "designs",
@@ -78,6 +82,10 @@ __all__ = [
     "static_analysis",
     "train_run",
     "long_term",
+    "lifecycle",
+    "maintenance_policy",
+    "read_costs",
+    "traffic_rate_from",
     "settlement_curves",
     "study",
     "reproduce",
@@ -90,6 +98,7 @@ __all__ = [
     "StaticAnalysis",
     "TrainRun",
     "LongTerm",
+    "Lifecycle",
     "Study",
     "Calibration",
 ]
@@ -394,6 +403,123 @@ def long_term(
         progress=progress,
     )
     return LongTerm(d, res)
+
+
+@dataclass(frozen=True)
+class Lifecycle:
+    """A long-term run over a service life with maintenance, and its cost."""
+
+    design: Design
+    result: LifecycleResult
+
+    @property
+    def summary(self) -> dict:
+        """Events, intervals, costs and NPV (units in the names)."""
+        return self.result.summary()
+
+    def to_xarray(self):
+        """The history with years, the events and the cost by year (SI units)."""
+        return lifecycle_dataset(self.result, self.design)
+
+    def save(self, out: str | Path, plots: bool = True) -> list[Path]:
+        """Write lifecycle.nc, summary.json and design.toml into ``out``.
+
+        Parameters
+        ----------
+        out : output folder
+        plots : also write the SR / settlement and cost figures
+
+        Returns
+        -------
+        files : the paths of the files written
+        """
+        out = Path(out)
+        write_lifecycle_results(out, self.result, self.design)
+        files = [out / "lifecycle.nc", out / "summary.json", out / "design.toml"]
+        if plots:
+            files += plot_lifecycle(self.result, out)
+        return files
+
+
+def maintenance_policy(
+    maintenance: str | float = "SR_100", rate: float | None = None, **extent
+) -> MaintenancePolicy:
+    """A maintenance policy from a short text, as on the command line.
+
+    Parameters
+    ----------
+    maintenance : "never"; "SR_A", "SR_100", "SR_lim" (tamp when the largest SR exceeds
+        it); a length ("3 mm": an SR trigger); a traffic interval ("50 MGT") or a
+        time interval ("4 years", needs ``rate``)
+    rate : traffic rate [axle loads per year], for an interval in years
+    **extent
+        ``start``, ``end`` [m] and ``extra_settlement`` [m] of :class:`MaintenancePolicy`
+
+    Raises
+    ------
+    InputError
+        A text that is none of these.
+    """
+    return policy_from_text(maintenance, rate, **extent)
+
+
+def lifecycle(
+    design: Design | str,
+    vehicle: Vehicle | str = "P",
+    speed: float | str = "300 km/h",
+    direction: str = "S",
+    traffic_rate: float | str = "25 MGT/year",
+    years: float = 30.0,
+    maintenance: MaintenancePolicy | str = "SR_100",
+    costs: CostModel | str | Path | None = "example",
+    options: LongTermOptions | None = None,
+    pass_options: PassOptions = PassOptions(),
+    law: SettlementLaw | str | None = None,
+    checkpoint: str | Path | None = None,
+    resume: bool = False,
+    progress: Callable[[float, float], None] | None = None,
+) -> Lifecycle:
+    """A long-term run over a service life, tamping by a policy, and its cost.
+
+    Parameters
+    ----------
+    design, vehicle : objects, or catalogue names or TOML files
+    speed : [m/s], or a string with a unit
+    direction : start side, "B" or "S"
+    traffic_rate : axle loads per year, or a rate such as "25 MGT/year", "3000 / day"
+    years : the horizon [years]
+    maintenance : a policy, or a text for :func:`maintenance_policy`
+    costs : a cost model, a cost file or a shipped one ("example"); None: no cost
+    options : loop options (their traffic is the life's)
+    pass_options : numerical options of the train runs
+    law : a settlement law object or name; None: the design's, else Varandas
+    checkpoint : a checkpoint file written at every re-evaluation and tamping
+    resume : continue from ``checkpoint``
+    progress : called with (axle loads done, axle loads)
+    """
+    d = _design(design)
+    try:
+        rate = (
+            traffic_rate_from(traffic_rate)
+            if isinstance(traffic_rate, str)
+            else float(traffic_rate)
+        )
+    except ValueError as exc:
+        raise InputError(f"traffic_rate: {exc}") from None
+    if not isinstance(maintenance, MaintenancePolicy):
+        maintenance = maintenance_policy(maintenance, rate)
+    try:
+        life = LifecycleOptions(rate, float(years), maintenance)
+    except ValueError as exc:
+        raise InputError(str(exc)) from None
+    cost = costs if isinstance(costs, CostModel) or costs is None else read_costs(costs)
+    if isinstance(law, str):
+        law = make_law(law, d.settlement)
+    store = NpzCheckpoint(checkpoint) if checkpoint is not None else None
+    res = run_lifecycle(d, _vehicle(vehicle), _speed(speed), direction, life, cost,
+                        options or LongTermOptions(), pass_options, law=law, store=store,
+                        resume=resume, progress=progress)  # fmt: skip
+    return Lifecycle(d, res)
 
 
 def settlement_curves(amplitudes, cycles, gamma: float | str = 5e-3, n0: float = 1e5) -> dict:

@@ -73,6 +73,8 @@ def _key_figures(folder: Path) -> tuple[str, list[str]]:
         with study.open(newline="") as f:
             rows = list(csv.reader(f))
         parts = ["<h2>Cases</h2>" + _table(rows[1:], rows[0])] if rows else []
+        if rows and "npv" in rows[0]:
+            parts.insert(0, _ranking(rows))
         if (folder / "study.nc").exists():
             parts.append(
                 "<h2>Study figures</h2>"
@@ -80,6 +82,28 @@ def _key_figures(folder: Path) -> tuple[str, list[str]]:
             )
         return folder.name, parts
     raise InputError(f"{folder}: neither summary.json (a run) nor summary.csv (a study)")
+
+
+def _ranking(rows: list[list[str]]) -> str:
+    """Lifecycle studies: the cases ranked by the NPV of their life-cycle cost."""
+    head = rows[0]
+    col = {k: head.index(k) for k in head}
+    keys = ["construction_cost", "maintenance_cost_discounted", "npv", "interventions",
+            "mean_interval_years"]  # fmt: skip
+
+    def npv(r):
+        try:
+            return float(r[col["npv"]])
+        except ValueError:
+            return float("inf")
+
+    ranked = sorted(rows[1:], key=npv)
+    name = col.get("case", 0)
+    body = [[str(i + 1), r[name], *[r[col[k]] if k in col else "" for k in keys]]
+            for i, r in enumerate(ranked)]  # fmt: skip
+    head = ["rank", "case", "construction", "maintenance (discounted)", "NPV", "tampings",
+            "mean interval [years]"]  # fmt: skip
+    return "<h2>Ranking by life-cycle cost</h2>" + _table(body, head)
 
 
 def write_report(folder: Path, out: Path | None = None) -> Path:

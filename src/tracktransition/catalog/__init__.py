@@ -11,7 +11,8 @@ from importlib import resources
 
 __all__ = ["KINDS", "names", "read", "text"]
 
-KINDS = ("designs", "vehicles", "rails", "fastenings", "load_paths", "studies", "reference")
+KINDS = ("designs", "vehicles", "rails", "fastenings", "load_paths", "studies", "reference",
+         "costs")  # fmt: skip
 #: What one entry of each kind is called in messages.
 ENTRY = {
     "designs": "design",
@@ -21,6 +22,7 @@ ENTRY = {
     "load_paths": "load path",
     "studies": "study",
     "reference": "reference table",
+    "costs": "cost file",
 }
 
 

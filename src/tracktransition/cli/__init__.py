@@ -16,7 +16,7 @@ from .._version import __version__
 from ..dynamics.setup import DynamicsError, PassInputError
 from ..errors import InputError
 from ..static.newton import StaticConvergenceError
-from . import calibrate, catalogue, dynamics, longterm, static, studies  # noqa: F401
+from . import calibrate, catalogue, dynamics, lifecycle, longterm, static, studies  # noqa: F401
 from .app import EXIT_INPUT, EXIT_SOLVER, Fail, app, err_console, out_console
 
 __all__ = ["app", "main"]

@@ -26,6 +26,7 @@ __all__ = [
     "MinimumLengthSummary",
     "CalibrationSummary",
     "select",
+    "LifecycleSummary",
     "STUDY_COLUMNS",
     "PASS_COMPARED",
     "LONG_TERM_COMPARED",
@@ -208,6 +209,22 @@ class LongTermSummary(Summary):
 
 
 @dataclass(frozen=True)
+class LifecycleSummary(Summary):
+    """A service life with maintenance: interventions and the life-cycle cost."""
+
+    years: float = figure("years", "service life")
+    traffic_rate_mgt_per_year: float = figure("MGT/year", "traffic rate")
+    interventions: int = figure("", "tampings in the life")
+    mean_interval_years: float | None = figure("years", "mean interval between tampings")
+    mean_interval_mgt: float | None = figure("MGT", "the same in MGT")
+    first_intervention_years: float | None = figure("years", "year of the first tamping")
+    currency: str = figure("", "currency of the costs")
+    construction_cost: float | None = figure("currency", "construction of the components")
+    maintenance_cost_discounted: float | None = figure("currency", "tampings, discounted")
+    npv: float | None = figure("currency", "net present value of the life-cycle cost")
+
+
+@dataclass(frozen=True)
 class MinimumLengthSummary(Summary):
     """Minimum length of an ideal transition (§6.8, Table 6-10)."""
 
@@ -239,7 +256,7 @@ class CalibrationSummary(Summary):
 
 #: Columns of a study's summary.csv and study.nc (those a case kind has), in order.
 STUDY_COLUMNS = select(
-    (PassSummary, LongTermSummary, MinimumLengthSummary),
+    (PassSummary, LongTermSummary, MinimumLengthSummary, LifecycleSummary),
     "dynamic_factor_percent",
     "cv_percent",
     "dynamic_loss_factor_percent",
@@ -258,6 +275,11 @@ STUDY_COLUMNS = select(
     "minimum_length_m",
     "din_en_16432_2_m",
     "evaluations",
+    "interventions",
+    "mean_interval_years",
+    "construction_cost",
+    "maintenance_cost_discounted",
+    "npv",
 )
 
 #: Quantities compared with the dissertation where it gives none for a case.

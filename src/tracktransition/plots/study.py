@@ -76,6 +76,27 @@ def _minimum_length(ds, plt):
     return [(fig, "minimum transition length (Table 6-10, Fig. 6-43)")]
 
 
+def _lifecycle(ds, names, plt):
+    """Life-cycle cost per case, ranked: construction and discounted maintenance."""
+    npv = ds["npv"].values
+    order = [i for i in np.argsort(npv) if np.isfinite(npv[i])][::-1]
+    if not order:
+        return []
+    build = ds["construction_cost"].values[order]
+    maint = ds["maintenance_cost_discounted"].values[order]
+    labels = [names[i] for i in order]
+    fig, ax = plt.subplots(figsize=(9, 0.35 * len(order) + 1.6))
+    ax.barh(labels, build, label="construction")
+    ax.barh(labels, maint, left=build, label="maintenance (discounted)")
+    for y, (b, m, n) in enumerate(zip(build, maint, ds["interventions"].values[order])):
+        ax.text(b + m, y, f" {b + m:,.0f} ({n:.0f} tampings)", va="center", fontsize=7)
+    ax.set(xlabel="life-cycle cost, net present value")
+    ax.legend(fontsize=8, loc="lower right")
+    ax.tick_params(axis="y", labelsize=7)
+    fig.tight_layout()
+    return [(fig, "life-cycle cost per case, the cheapest at the top")]
+
+
 def study_figures(path: Path) -> list[tuple[object, str]]:
     """(figure, caption) pairs for a study; close the figures after use.
 
@@ -96,6 +117,8 @@ def study_figures(path: Path) -> list[tuple[object, str]]:
         names = [str(c) for c in ds["case"].values]
         if "history_axle_loads" in ds:
             out += _histories(ds, names, plt)
+        if "npv" in ds:
+            out += _lifecycle(ds, names, plt)
         if "minimum_length_m" in ds:
             out += _minimum_length(ds, plt)
         elif "dynamic_factor_percent" in ds and "history_axle_loads" not in ds:

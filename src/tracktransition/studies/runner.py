@@ -27,6 +27,7 @@ from ..dynamics.setup import PassScenario
 from ..evaluation.limits import din_minimum_transition_length
 from ..evaluation.summaries import STUDY_COLUMNS, MinimumLengthSummary
 from ..evaluation.wheel_rail import pass_summary
+from ..lcc.run import run_lifecycle
 from ..longterm.loop import run_longterm
 from .minimum_length import minimum_length
 from .spec import Case, StudyError
@@ -122,17 +123,22 @@ def _compute(case: Case) -> dict:
                 "peak_sleeper_force_kN": (peak / 1e3).tolist(),
             },
         }
-    res = run_longterm(
-        case.design,
-        case.vehicle,
-        case.speed,
-        case.direction,
-        case.options,
-        case.pass_options,
-        law=case.law,
-    )
-    s = {k: _finite(v) for k, v in res.summary().to_dict().items()}
-    return {
+    if case.kind == "lifecycle":
+        ex = dict(case.extra)
+        lc = run_lifecycle(case.design, case.vehicle, case.speed, case.direction, ex["life"],
+                           ex["costs"], case.options, case.pass_options, law=case.law)  # fmt: skip
+        res = lc.longterm
+        figures = lc.figures().to_dict()
+        extra = {
+            "lifecycle": lc.summary(),
+            "years": lc.years(res.traffic).tolist(),
+        }
+    else:
+        res = run_longterm(case.design, case.vehicle, case.speed, case.direction,
+                           case.options, case.pass_options, law=case.law)  # fmt: skip
+        figures, extra = {}, {}
+    s = {k: _finite(v) for k, v in (res.summary().to_dict() | figures).items()}
+    return extra | {
         "summary": s,
         "history": {
             "axle_loads": list(map(float, res.traffic)),

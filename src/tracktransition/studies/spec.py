@@ -48,7 +48,11 @@ from .minimum_length import RAMPS, SHAPES
 
 __all__ = ["Case", "StudyError", "load_study", "expand", "set_path", "KINDS"]
 
-KINDS = ("pass", "longterm", "minimum-length")
+KINDS = ("pass", "longterm", "minimum-length", "lifecycle")
+#: The fields of a lifecycle study's [lifecycle] table, with their defaults.
+_LIFE = {"traffic_rate": "25 MGT/year", "years": 30.0, "maintenance": "SR_100",
+         "costs": "example", "tamp_start": None, "tamp_end": None,
+         "extra_settlement": "0 mm"}  # fmt: skip
 #: SI unit of the loop and pass options that carry one (others are plain numbers or words)
 _LOOP_UNITS = {"delta_s": "m", "tolerance": "m", "substep": "m", "max_step": "m"}
 _PASS_UNITS = {"time_step": "s", "margin": "m", "rail_modes_hz": "Hz"}
@@ -69,6 +73,7 @@ _KNOWN = {
     "limit_percent",
     "shape",
     "ramps",
+    "lifecycle",
 }
 
 
@@ -303,6 +308,36 @@ def _ramp_cases(study: dict) -> list:
     return [(dh, r, limit, shape) for r in ramps for dh in depths]
 
 
+def _life(study: dict):
+    """lifecycle: the service life and the costs from the study's [lifecycle] table."""
+    from ..lcc import LifecycleOptions, read_costs
+    from ..longterm.maintenance import policy_from_text
+    from ..units import traffic_rate_from
+
+    table = study.get("lifecycle", {})
+    if not isinstance(table, dict):
+        raise StudyError("lifecycle: expected a table")
+    unknown = set(table) - set(_LIFE)
+    if unknown:
+        raise StudyError(f"lifecycle: unknown field(s) {', '.join(sorted(unknown))}; known: "
+                         f"{', '.join(_LIFE)}")  # fmt: skip
+    v = _LIFE | table
+    rate = _parsed(traffic_rate_from, v["traffic_rate"], "lifecycle.traffic_rate")
+    years = v["years"]
+    if isinstance(years, bool) or not isinstance(years, (int, float)) or not 0 < years < 1e3:
+        raise StudyError("lifecycle.years: the horizon must be a number of years, > 0")
+    extent = {"extra_settlement": _parsed(lambda x: to_si(x, "m"), v["extra_settlement"],
+                                          "lifecycle.extra_settlement")}  # fmt: skip
+    for k in ("start", "end"):
+        if v[f"tamp_{k}"] is not None:
+            extent[k] = _parsed(lambda x: to_si(x, "m"), v[f"tamp_{k}"], f"lifecycle.tamp_{k}")
+    try:
+        policy = policy_from_text(v["maintenance"], rate, **extent)
+        return LifecycleOptions(rate, float(years), policy), read_costs(v["costs"])
+    except InputError as exc:
+        raise StudyError(f"lifecycle: {exc}") from None
+
+
 def _sources(lists: dict):
     designs, vehicles = {}, {}
     for name in lists["designs"]:
@@ -372,6 +407,7 @@ def _case(
     fixed_s,
     fixed_p,
     traffic,
+    life=None,
 ) -> Case:
     sopt, popt = dict(fixed_s), dict(fixed_p)
     for path, value in zip(pnames, pv):
@@ -396,12 +432,12 @@ def _case(
     vehicle = vehicle_from_dict(vdict, f"vehicle '{vn}'")
     options = law = None
     loop, settlement_law = _settlement(design, sopt, origin)  # checked whatever the kind
-    if kind == "longterm":
+    if kind in ("longterm", "lifecycle"):
         options = _built(LongTermOptions, dict(loop, traffic_axles=traffic), origin)
         law = settlement_law
     pass_options = _built(PassOptions, popt, origin)
     name = f"{vn}-{speed * 3.6:.0f}-{direction}-{dn}" + (f" [{label}]" if label else "")
-    extra = ()
+    extra = () if life is None else (("life", life[0]), ("costs", life[1]))
     if ramp is not None:
         depth, r, limit, shape = ramp
         name += f" [dH={depth * 1e3:g} mm]" + ("" if r == "ballast" else f" [{r} ramp]")
@@ -462,6 +498,9 @@ def expand(study: dict) -> list[Case]:
         if kind == "longterm"
         else None
     )
+    life = _life(study) if kind == "lifecycle" else None
+    if life is not None:
+        traffic = life[0].traffic_axles
     designs, vehicles = _sources(lists)
     # only a case that varies the design needs it as editable data
     edits = any(p.split(".", 1)[0] in ("design", "layout") for p in params)
@@ -494,6 +533,7 @@ def expand(study: dict) -> list[Case]:
                     study.get("settlement", {}),
                     study.get("pass", {}),
                     traffic,
+                    life,
                 )
             )
         except InputError as exc:

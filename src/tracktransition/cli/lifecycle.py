@@ -1,0 +1,119 @@
+"""The lifecycle command: a service life with maintenance, and its cost."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+from rich.table import Table
+
+from .. import api
+from ..dynamics.setup import PassInputError, PassOptions
+from ..longterm.loop import CheckpointError, LongTermOptions, MaintenanceError
+from .app import (
+    DesignArg,
+    DirectionOpt,
+    Fail,
+    OutOpt,
+    PlotsOpt,
+    SpeedOpt,
+    VehicleOpt,
+    app,
+    direction,
+    err_console,
+    out_console,
+    quantity,
+    speed,
+    written,
+)
+
+_MAINT = (
+    "when to tamp: never, SR_A, SR_100, SR_lim (the largest SR exceeds it), an SR value "
+    "('3 mm'), or an interval ('50 MGT', '4 years')"
+)
+_RATE = "traffic rate: a mass per time ('25 MGT/year') or axle loads per time ('3000 / day')"
+
+
+def _policy(maintenance: str, rate: float, start: str | None, end: str | None, extra: str):
+    extent = {}
+    for name, value in (("start", start), ("end", end)):
+        if value is not None:
+            extent[name] = quantity(value, "m", f"--tamp-{name}", positive=False)
+    extent["extra_settlement"] = quantity(extra, "m", "--extra-settlement", positive=False)
+    return api.maintenance_policy(maintenance, rate, **extent)
+
+
+@app.command()
+def lifecycle(
+    design: DesignArg = "benchmark",
+    costs: Annotated[str, typer.Option(help="cost file (TOML) or a shipped one")] = "example",
+    traffic_rate: Annotated[str, typer.Option(help=_RATE)] = "25 MGT/year",
+    years: Annotated[float, typer.Option(help="service life [years]")] = 30.0,
+    maintenance: Annotated[str, typer.Option(help=_MAINT)] = "SR_100",
+    tamp_start: Annotated[str | None, typer.Option(help="tamped extent from x")] = None,
+    tamp_end: Annotated[str | None, typer.Option(help="tamped extent to x")] = None,
+    extra_settlement: Annotated[
+        str, typer.Option(help="settlement of the loosened ballast right after tamping")
+    ] = "0 mm",
+    vehicle: VehicleOpt = "P",
+    speed_: SpeedOpt = "300",
+    direction_: DirectionOpt = "S",
+    out: OutOpt = Path("results/lifecycle"),
+    resume: Annotated[bool, typer.Option(help="continue from the checkpoint in --out")] = False,
+    plots: PlotsOpt = True,
+) -> None:
+    """Life-cycle cost: the long term over a service life, tamping by a policy."""
+    d, v = api.load_design(design), api.load_vehicle(vehicle)
+    sp, di = speed(speed_), direction(direction_)
+    try:
+        rate = api.traffic_rate_from(traffic_rate)
+    except ValueError as exc:
+        raise Fail(f"--traffic-rate: {exc}") from None
+    if not (years > 0 and years < 1e3):
+        raise Fail("--years: the horizon must be positive (and below 1000 years)")
+    policy = _policy(maintenance, rate, tamp_start, tamp_end, extra_settlement)
+    cost = api.read_costs(costs)
+    ckpt = out / "checkpoint.npz"
+    if ckpt.exists() and not resume:
+        raise Fail(f"{ckpt}: a checkpoint of an earlier run is there: give --resume, or "
+                   "another --out")  # fmt: skip
+    try:
+        with Progress(TextColumn("{task.description}"), BarColumn(),
+                      TextColumn("{task.completed:,.0f} / {task.total:,.0f} axle loads"),
+                      TimeElapsedColumn(), console=err_console, transient=True) as bar:  # fmt: skip
+            task = bar.add_task(f"{d.name}: {years:g} years", total=rate * years)
+            lc = api.lifecycle(d, v, sp, di, rate, years, policy, cost, LongTermOptions(),
+                               PassOptions(), checkpoint=ckpt, resume=resume,
+                               progress=lambda a, b: bar.update(task, completed=a))  # fmt: skip
+    except (PassInputError, CheckpointError, MaintenanceError) as exc:
+        raise Fail(str(exc)) from None
+    files = lc.save(out, plots=plots)
+    out_console.print(_table(lc.summary))
+    written(out, files + [ckpt])
+
+
+def _table(s: dict) -> Table:
+    t = Table("quantity", "value", title=f"{s['case']}: {s['maintenance']}")
+    cur = s.get("currency", "")
+    rows = [
+        ("years", f"{s['years']:g}"),
+        ("traffic", f"{s['traffic_rate_mgt_per_year']:g} MGT/year"),
+        ("interventions", str(s["interventions"])),
+        ("mean interval", "-" if s["mean_interval_years"] is None
+         else f"{s['mean_interval_years']:.2f} years ({s['mean_interval_mgt']:.0f} MGT)"),
+        ("largest SR at the end", f"{s['final']['max_sr_mm']:.3f} mm"),
+    ]  # fmt: skip
+    if cur:
+        rows += [
+            ("construction", f"{s['construction_cost']:,.0f} {cur}"),
+            ("maintenance (discounted)", f"{s['maintenance_cost_discounted']:,.0f} {cur}"),
+            ("NPV of the life-cycle cost", f"{s['npv']:,.0f} {cur}"),
+        ]
+    for k, v in rows:
+        t.add_row(k, v)
+    return t
+
+
+__all__ = ["lifecycle"]

@@ -1,0 +1,72 @@
+"""Result files of a life-cycle run: lifecycle.nc (history with the maintenance events),
+summary.json (events, intervals, costs, NPV)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from ..lcc.run import LifecycleResult
+from ..model.design import Design
+from .files import design_to_toml
+from .longterm_files import longterm_dataset
+from .results import atomic_write_text, write_summary_json
+
+__all__ = ["lifecycle_dataset", "write_lifecycle_results"]
+
+
+def lifecycle_dataset(lc: LifecycleResult, design: Design):
+    """The long-term history with years, the events and the cost as a Dataset.
+
+    Parameters
+    ----------
+    lc : the life-cycle result
+    design : the design it ran on
+
+    Returns
+    -------
+    dataset : the long-term dataset (:func:`~.longterm_files.longterm_dataset`) plus
+        ``years`` along ``reevaluation``, the events along ``event`` and the cost by
+        year along ``year``; units in the attributes
+    """
+    ds = longterm_dataset(lc.longterm, design)
+    res = lc.longterm
+    ev = res.events
+    ds["years"] = (("reevaluation",), lc.years(res.traffic), {"units": "year"})
+    ds["event_axle_loads"] = (("event",), np.array([e.axle_loads for e in ev], float))
+    ds["event_years"] = (("event",), lc.years([e.axle_loads for e in ev]), {"units": "year"})
+    for name in ("sr_before", "sr_after", "settlement_before", "length"):
+        unit = "m"
+        ds[f"event_{name}"] = (("event",), np.array([getattr(e, name) for e in ev], float),
+                               {"units": unit})  # fmt: skip
+    if lc.cost is not None:
+        c = lc.cost
+        ds["cost_discounted"] = (("year",), c.by_year, {"units": c.currency})
+        ds["cost_undiscounted"] = (("year",), c.undiscounted_by_year, {"units": c.currency})
+    ds.attrs["lifecycle_summary_json"] = json.dumps(lc.summary())
+    return ds
+
+
+def write_lifecycle_results(out: Path, lc: LifecycleResult, design: Design) -> dict:
+    """Write lifecycle.nc, summary.json and design.toml into ``out``.
+
+    Parameters
+    ----------
+    out : output folder (created if missing)
+    lc : the life-cycle result
+    design : the design it ran on
+
+    Returns
+    -------
+    summary : the summary as written to summary.json
+    """
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    tmp = out / ".lifecycle.nc.part"
+    lifecycle_dataset(lc, design).to_netcdf(tmp, engine="h5netcdf")
+    tmp.replace(out / "lifecycle.nc")
+    data = write_summary_json(out / "summary.json", lc.summary())
+    atomic_write_text(out / "design.toml", design_to_toml(design))
+    return data

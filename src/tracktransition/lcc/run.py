@@ -1,0 +1,163 @@
+"""A long-term run over a service life with a maintenance policy, and its cost.
+
+The traffic of the life is the rate times the horizon; the long-term loop carries on
+through every tamping the policy calls for (:mod:`~tracktransition.longterm.maintenance`);
+the tamping events, with the year at which each falls, and the prices of a
+:class:`~.costs.CostModel` give the discounted life-cycle cost.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ..dynamics.setup import PassOptions
+from ..evaluation.summaries import LifecycleSummary
+from ..longterm.loop import CheckpointStore, LongTermOptions, LongTermResult, run_longterm
+from ..longterm.maintenance import MaintenancePolicy
+from ..model.design import Design
+from ..model.vehicle import Vehicle
+from ..settlement.contract import SettlementLaw
+from ..units import AXLE_LOAD_TONNES
+from .costs import CostBreakdown, CostModel, construction_cost, life_cost
+
+__all__ = ["LifecycleOptions", "LifecycleResult", "run_lifecycle"]
+
+
+@dataclass(frozen=True)
+class LifecycleOptions:
+    """The service life.
+
+    Attributes
+    ----------
+    rate : traffic rate [axle loads per year]
+    years : horizon [years]
+    maintenance : when and where to tamp
+    """
+
+    rate: float
+    years: float
+    maintenance: MaintenancePolicy
+
+    def __post_init__(self):
+        if not (self.rate > 0 and math.isfinite(self.rate)):
+            raise ValueError("traffic_rate: must be positive and finite")
+        if not (self.years > 0 and math.isfinite(self.years)):
+            raise ValueError("years: the horizon must be positive and finite")
+
+    @property
+    def traffic_axles(self) -> float:
+        """The traffic of the whole life [axle loads]."""
+        return self.rate * self.years
+
+
+@dataclass
+class LifecycleResult:
+    """The long-term history through the maintenance, the events and the cost."""
+
+    longterm: LongTermResult
+    options: LifecycleOptions
+    cost: CostBreakdown | None
+
+    def years(self, axle_loads) -> np.ndarray:
+        """Traffic as years of service [years].
+
+        Parameters
+        ----------
+        axle_loads : traffic [axle loads]
+        """
+        return np.asarray(axle_loads, float) / self.options.rate
+
+    def figures(self) -> LifecycleSummary:
+        """The key figures: interventions, intervals and costs."""
+        res, opt = self.longterm, self.options
+        t = [e.axle_loads for e in res.events]
+        mean = float(np.diff([0.0, *t]).mean()) if t else None
+        c = self.cost
+        return LifecycleSummary(
+            years=opt.years,
+            traffic_rate_mgt_per_year=opt.rate * AXLE_LOAD_TONNES / 1e6,
+            interventions=len(t),
+            mean_interval_years=None if mean is None else mean / opt.rate,
+            mean_interval_mgt=None if mean is None else mean * AXLE_LOAD_TONNES / 1e6,
+            first_intervention_years=t[0] / opt.rate if t else None,
+            currency=c.currency if c else "",
+            construction_cost=float(sum(c.construction.values())) if c else None,
+            maintenance_cost_discounted=float(sum(c.maintenance.values())) if c else None,
+            npv=c.npv if c else None,
+        )
+
+    def summary(self) -> dict:
+        """Events, intervals, costs and NPV, units in the names (summary.json)."""
+        res, opt = self.longterm, self.options
+        out = {
+            "case": res.case,
+            **self.figures().to_dict(),
+            "axle_loads": float(res.traffic[-1]),
+            "completed": res.completed,
+            "maintenance": _policy_text(opt.maintenance),
+            "events": [e.to_dict() | {"year": e.axle_loads / opt.rate} for e in res.events],
+            "final": res.summary().to_dict(),
+        }
+        c = self.cost
+        if c is not None:
+            out |= {
+                "construction_items": c.construction,
+                "maintenance_items_discounted": c.maintenance,
+                "cost_by_year_discounted": [float(v) for v in c.by_year],
+            }
+        return out
+
+
+def _policy_text(p: MaintenancePolicy) -> str:
+    parts = []
+    if p.trigger is not None:
+        trig = p.trigger if isinstance(p.trigger, str) else f"{p.trigger * 1e3:g} mm"
+        parts.append(f"tamping when the largest SR exceeds {trig}")
+    if p.interval is not None:
+        parts.append(f"tamping every {p.interval * AXLE_LOAD_TONNES / 1e6:g} MGT")
+    return "; ".join(parts) or "never"
+
+
+def run_lifecycle(
+    design: Design,
+    vehicle: Vehicle,
+    speed: float,
+    direction: str,
+    life: LifecycleOptions,
+    costs: CostModel | None = None,
+    opt: LongTermOptions = LongTermOptions(),
+    pass_options: PassOptions = PassOptions(),
+    law: SettlementLaw | None = None,
+    store: CheckpointStore | None = None,
+    resume: bool = False,
+    progress: Callable[[float, float], None] | None = None,
+) -> LifecycleResult:
+    """The long term of a design over its life, with maintenance, and what it costs.
+
+    Parameters
+    ----------
+    design, vehicle : the track and the train
+    speed : train speed [m/s]
+    direction : "B" or "S" (start side)
+    life : traffic rate, horizon and maintenance policy
+    costs : the prices; None: no cost
+    opt : loop parameters (their traffic is the life's)
+    pass_options : numerical options of the train runs
+    law : the settlement law (None: the design's, else the default)
+    store : where each re-evaluation's checkpoint goes
+    resume : continue from the checkpoint in ``store``
+    progress : called with (traffic done, traffic) [axle loads]
+    """
+    res = run_longterm(design, vehicle, speed, direction,
+                       replace(opt, traffic_axles=life.traffic_axles), pass_options, law=law,
+                       store=store, resume=resume, progress=progress,
+                       maintenance=life.maintenance)  # fmt: skip
+    cost = None
+    if costs is not None:
+        events = [(e.axle_loads / life.rate, e.length) for e in res.events]
+        cost = life_cost(construction_cost(design, costs), events, costs, life.years)
+    return LifecycleResult(res, life, cost)
