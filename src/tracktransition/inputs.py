@@ -103,6 +103,8 @@ def read_toml(path: str | Path) -> dict:
         return tomllib.loads(p.read_text(encoding="utf-8"))
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
         raise InputError(f"{p}: not a valid TOML file ({exc})") from None
+    except RecursionError:
+        raise InputError(f"{p}: not a valid TOML file (nested too deeply)") from None
 
 
 def _reference(kind: str, value: Any, field: str) -> Any:

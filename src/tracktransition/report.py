@@ -57,7 +57,12 @@ def _key_figures(folder: Path) -> tuple[str, list[str]]:
     """The title and the parts from a run's summary.json or a study's summary.csv."""
     summary, study = folder / "summary.json", folder / "summary.csv"
     if summary.exists():
-        s = json.loads(summary.read_text())
+        try:
+            s = json.loads(summary.read_text(encoding="utf-8"))
+        except (ValueError, UnicodeDecodeError) as exc:
+            raise InputError(f"{summary}: not a readable summary ({exc})") from None
+        if not isinstance(s, dict):
+            raise InputError(f"{summary}: not a readable summary (expected a JSON object)")
         return str(s.get("case", folder.name)), [
             "<h2>Key figures</h2>"
             + _table(
@@ -70,8 +75,11 @@ def _key_figures(folder: Path) -> tuple[str, list[str]]:
             )
         ]
     if study.exists():
-        with study.open(newline="") as f:
-            rows = list(csv.reader(f))
+        try:
+            with study.open(newline="", encoding="utf-8") as f:
+                rows = list(csv.reader(f))
+        except (UnicodeDecodeError, csv.Error) as exc:
+            raise InputError(f"{study}: not a readable table ({exc})") from None
         parts = ["<h2>Cases</h2>" + _table(rows[1:], rows[0])] if rows else []
         if rows and "npv" in rows[0]:
             parts.insert(0, _ranking(rows))

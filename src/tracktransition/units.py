@@ -8,10 +8,14 @@ validation. Inside the package every number is SI (m, s, kg, N, Pa, N/m, N/m^3).
 
 from __future__ import annotations
 
+import math
+import numbers
+import re
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import Annotated, Any
 
+import numpy as np
 from pydantic import BeforeValidator, PlainSerializer
 
 __all__ = [
@@ -23,6 +27,7 @@ __all__ = [
     "speed_from",
     "traffic_axles_from",
     "traffic_rate_from",
+    "split_quantity",
     "AXLE_LOAD_TONNES",
     "SECONDS_PER_YEAR",
 ]
@@ -32,6 +37,8 @@ SECONDS_PER_YEAR = 365.25 * 86400.0
 
 #: Axle load that converts axle loads to gross tonnes (§6.1.2) [t].
 AXLE_LOAD_TONNES = 19.5
+#: Most traffic a run accepts [axle loads] (about 2 000 MGT: 80 years at 25 MGT a year).
+MAX_TRAFFIC_AXLES = 1e8
 
 
 @lru_cache(maxsize=1)
@@ -69,35 +76,72 @@ def to_si(value: Any, si_unit: str) -> float:
     ValueError
         With a message naming the expected dimension when the unit does not fit.
     """
-    if isinstance(value, bool):
+    if isinstance(value, (bool, np.bool_)):
         raise ValueError(f"expected a number or a quantity in {si_unit}, got a boolean")
-    if isinstance(value, (int, float)):
-        return float(value)
+    if isinstance(value, numbers.Real):
+        v = float(value)
+        if not math.isfinite(v):
+            raise ValueError(f"must be a finite number, not {value!r}")
+        return v
     if not isinstance(value, str):
         raise ValueError(f"expected a number or a quantity such as '1 {si_unit}', got {value!r}")
+    number, unit = split_quantity(value)
     ureg = _registry()
-    import pint
-
     try:
-        q = ureg.Quantity(value.strip())
-    except (
-        pint.errors.UndefinedUnitError,
-        pint.errors.DefinitionSyntaxError,
-        ValueError,
-        AttributeError,
-        TypeError,
-        SyntaxError,
-    ) as exc:
+        q = ureg.Quantity(number, unit)
+        target = ureg.Quantity(1.0, si_unit)
+    except Exception as exc:  # pint's unit parser: any failure is a bad unit
         raise ValueError(f"cannot read {value!r} as a quantity ({exc})") from None
-    target = ureg.Quantity(1.0, si_unit)
-    if not isinstance(q, ureg.Quantity):  # a bare number written as a string
-        q = ureg.Quantity(float(q), "")
     if q.dimensionality != target.dimensionality:
         raise ValueError(
             f"{value!r} has dimension {q.dimensionality}, expected {target.dimensionality} "
             f"(for example '1 {si_unit}')"
         )
-    return float(q.to(si_unit).magnitude)
+    out = float(q.to(si_unit).magnitude)
+    if not math.isfinite(out):
+        raise ValueError(f"{value!r} is out of the range of numbers")
+    return out
+
+
+#: A number as written in input files: no thousands separators, one sign, no NaN/inf.
+_NUMBER = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?"
+#: A unit: words (with an integer exponent of at most two digits) joined by '*', '/' or
+#: spaces, optionally starting with '/' or '1/' ('3000 / day', '1 1/s'); no other
+#: arithmetic.
+_WORD = r"[A-Za-zµμ°Ω]+(?:\s*(?:\^|\*\*)\s*[+-]?\d{1,2})?"
+_UNIT = rf"(?:1?\s*/\s*)?{_WORD}(?:\s*[*/]?\s*{_WORD})*"
+_QUANTITY = re.compile(rf"^\s*({_NUMBER})\s*({_UNIT})?\s*$")
+
+
+def split_quantity(text: str) -> tuple[float, str]:
+    """A quantity as written, '65 kN/mm', split into its number and its unit.
+
+    Parameters
+    ----------
+    text : a number, optionally followed by a unit
+
+    Returns
+    -------
+    number, unit : the finite number and the unit ('' for none)
+
+    Raises
+    ------
+    ValueError
+        For anything but a plain number and a unit: arithmetic ('6 m / 0', '9**9**9 m'),
+        a decimal comma ('1,5 m'), a doubled or Unicode sign ('--3 m', '\u22123 m'),
+        two numbers ('65 65 kN/mm'), trailing text ('0.6 m; 1'), brackets, NaN or inf.
+    """
+    m = _QUANTITY.match(text)
+    if not m:
+        raise ValueError(
+            f"cannot read {text!r} as a quantity: write a number and a unit, e.g. "
+            "'65 kN/mm' or '0.6 m' (a point for decimals, no arithmetic)"
+        )
+    number = float(m.group(1))
+    if not math.isfinite(number):
+        raise ValueError(f"{text!r} is out of the range of numbers")
+    unit = (m.group(2) or "").strip()
+    return number, ("1 " + unit if unit.startswith("/") else unit)
 
 
 def speed_from(value: Any) -> float:
@@ -123,6 +167,11 @@ def speed_from(value: Any) -> float:
         v = to_si(value, "m/s")
     if not v > 0:
         raise ValueError("must be positive")
+    if not v <= 600 / 3.6:
+        raise ValueError(
+            f"{v * 3.6:.4g} km/h is beyond 600 km/h, the bound of this tool (the fastest "
+            "run on rail so far: 574.8 km/h)"
+        )
     return v
 
 
@@ -148,6 +197,11 @@ def traffic_axles_from(value) -> float:
         n = to_si(value, "kg") / (AXLE_LOAD_TONNES * 1e3)
     if not n > 0:
         raise ValueError("must be positive")
+    if not n <= MAX_TRAFFIC_AXLES:
+        raise ValueError(
+            f"{n:.3g} axle loads is beyond {MAX_TRAFFIC_AXLES:.0e} "
+            f"({MAX_TRAFFIC_AXLES * AXLE_LOAD_TONNES / 1e6:,.0f} MGT), the bound of this tool"
+        )
     return n
 
 

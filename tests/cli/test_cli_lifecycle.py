@@ -22,9 +22,9 @@ def test_lifecycle_writes_history_summary_and_figures(cli, tmp_path):
     with xr.open_dataset(tmp_path / "lifecycle.nc", engine="h5netcdf") as ds:
         assert ds.sizes["event"] == 1 and "years" in ds
     assert "NPV" in r.stdout
-    # a second run into the same folder needs --resume (the finished run resumes at once)
+    # over a finished run's checkpoint a new run needs no flag; --resume returns at once
     again = cli("lifecycle", "benchmark", *FAST, "--out", tmp_path, "--no-plots")
-    again.assert_input_error("--resume")
+    assert again.returncode == 0, again.stderr
     resumed = cli("lifecycle", "benchmark", *FAST, "--out", tmp_path, "--no-plots", "--resume")
     assert resumed.returncode == 0, resumed.stderr
     assert json.loads((tmp_path / "summary.json").read_text())["npv"] == pytest.approx(s["npv"])

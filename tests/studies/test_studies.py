@@ -77,7 +77,7 @@ def test_bad_studies_name_the_field(change, words):
 
 
 def test_finished_cases_are_reused_and_failures_recorded(tmp_path, monkeypatch):
-    st = dict(SMALL, speeds=[300], parameters={"pass.time_step": ["0.4 ms", "1 s"]})
+    st = dict(SMALL, speeds=[300], parameters={"pass.time_step": ["0.4 ms", "10 ms"]})
     cases = expand(st)
     recs = run_study(cases, tmp_path, serial=True)
     assert recs[0]["error"] is None and recs[0]["summary"]["dynamic_factor_percent"] > 0

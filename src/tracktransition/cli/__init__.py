@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import logging
 import sys
+import warnings
 
 import typer
 
@@ -33,10 +34,16 @@ def _exit(message: str, code: int):
     sys.exit(code)
 
 
+def _warning(message, category, filename, lineno, file=None, line=None) -> None:
+    """A warning of the model as one line on stderr (no source location)."""
+    err_console.print(f"warning: {message}", markup=False, highlight=False)
+
+
 def main(argv: list[str] | None = None) -> None:
     """Entry point: run the app on ``argv`` (default: the command line), turning known
     errors into messages and exit codes."""
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
+    warnings.showwarning = _warning
     try:
         app(args=argv, standalone_mode=False)
     except Fail as exc:

@@ -122,6 +122,35 @@ def summary_table(summary: Summary, title: str, names=None) -> Table:
     return t
 
 
+def guard_checkpoint(ckpt: Path, resume: bool, restart: bool) -> None:
+    """Refuse to start over an unfinished run's checkpoint without --resume or --restart.
+
+    Nothing is deleted here: with --restart the new run replaces the checkpoint when it
+    writes its own, so a run that fails before that leaves the old one intact.
+    """
+    from ..io.checkpoint import NpzCheckpoint
+    from ..longterm.loop import CheckpointError
+
+    if resume and restart:
+        raise Fail("--resume, --restart: give one of them, not both")
+    if resume or restart or not ckpt.exists():
+        return
+    try:
+        cp = NpzCheckpoint(ckpt).load()
+    except CheckpointError:
+        raise Fail(
+            f"{ckpt}: a checkpoint that cannot be read is there: give --restart to start "
+            "afresh (it is replaced once the new run has written its own)"
+        ) from None
+    if cp is None or cp.completed:
+        return
+    done = cp.history["traffic"][-1] if len(cp.history["traffic"]) else 0.0
+    raise Fail(
+        f"{ckpt}: the checkpoint of an unfinished run (at {done:,.0f} axle loads) is there: "
+        "give --resume to continue it, or --restart to start afresh"
+    )
+
+
 def written(out, files) -> None:
     """Say which files a command wrote."""
     out_console.print(f"written: {out}/" + ", ".join(p.name for p in files))
@@ -132,6 +161,7 @@ __all__ = [
     "out_console",
     "err_console",
     "Fail",
+    "guard_checkpoint",
     "EXIT_INPUT",
     "EXIT_SOLVER",
     "parsed",

@@ -117,6 +117,13 @@ def pass_cmd(
         raise Fail(str(exc).strip("'\"")) from None
     files = run.save(out, plots=plots)
     out_console.print(summary_table(run.summary, run.summary.case, SHOWN))
+    s = run.summary
+    if s.contact_lost_ms > 0:
+        err_console.print(
+            f"warning: a wheel lost contact with the rail for {s.contact_lost_ms:.1f} ms "
+            f"between x = {s.contact_lost_from_m:.1f} and {s.contact_lost_to_m:.1f} m; the "
+            "dynamic factor includes the impact on landing"
+        )
     written(out, files)
 
 

@@ -23,6 +23,7 @@ from .app import (
     app,
     direction,
     err_console,
+    guard_checkpoint,
     out_console,
     quantity,
     speed,
@@ -62,6 +63,9 @@ def lifecycle(
     direction_: DirectionOpt = "S",
     out: OutOpt = Path("results/lifecycle"),
     resume: Annotated[bool, typer.Option(help="continue from the checkpoint in --out")] = False,
+    restart: Annotated[
+        bool, typer.Option(help="start afresh over an unfinished run's checkpoint")
+    ] = False,
     plots: PlotsOpt = True,
 ) -> None:
     """Life-cycle cost: the long term over a service life, tamping by a policy."""
@@ -76,9 +80,7 @@ def lifecycle(
     policy = _policy(maintenance, rate, tamp_start, tamp_end, extra_settlement)
     cost = api.read_costs(costs)
     ckpt = out / "checkpoint.npz"
-    if ckpt.exists() and not resume:
-        raise Fail(f"{ckpt}: a checkpoint of an earlier run is there: give --resume, or "
-                   "another --out")  # fmt: skip
+    guard_checkpoint(ckpt, resume, restart)
     try:
         with Progress(TextColumn("{task.description}"), BarColumn(),
                       TextColumn("{task.completed:,.0f} / {task.total:,.0f} axle loads"),

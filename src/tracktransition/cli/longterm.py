@@ -32,6 +32,7 @@ from .app import (
     app,
     direction,
     err_console,
+    guard_checkpoint,
     out_console,
     quantity,
     speed,
@@ -45,6 +46,7 @@ _TRAFFIC = "axle loads, or a mass such as '80 MGT' (19.5 t per axle)"
 _LAW = "settlement law (default: the design's, else varandas)"
 _N0 = "reference cycles N0 of the Varandas law (default 1e6)"
 _RESUME = "continue from the checkpoint in --out"
+_RESTART = "start afresh over an unfinished run's checkpoint (replaced once this run saves)"
 _RULE = (
     "re-evaluation rule: controlled (steps by an error estimate, --tolerance) or literal "
     "(a train run whenever the largest increment reaches --delta-s, 6.2.1)"
@@ -83,6 +85,7 @@ def _longterm(
     rule: str = "controlled",
     law: str | None = None,
     tolerance: str = "0.02 mm",
+    restart: bool = False,
 ) -> None:
     d = api.load_design(design)
     v = api.load_vehicle(vehicle)
@@ -98,10 +101,9 @@ def _longterm(
         raise Fail(msg.replace("tolerance:", "--tolerance:")) from None
     settlement_law = _law(d, law, n0)
     irr = irregularity_option(d, irregularity, spectrum, seed, 1.0)
-    out.mkdir(parents=True, exist_ok=True)
     ckpt = out / "checkpoint.npz"
-    if ckpt.exists() and not resume:
-        ckpt.unlink()
+    guard_checkpoint(ckpt, resume, restart)
+    out.mkdir(parents=True, exist_ok=True)
     try:
         with Progress(
             TextColumn("{task.description}"),
@@ -146,6 +148,7 @@ def longterm(
     n0: Annotated[float | None, typer.Option(help=_N0)] = None,
     out: OutOpt = Path("results/longterm"),
     resume: Annotated[bool, typer.Option(help=_RESUME)] = False,
+    restart: Annotated[bool, typer.Option(help=_RESTART)] = False,
     plots: PlotsOpt = True,
     irregularity: IrregularityOpt = None,
     spectrum: SpectrumOpt = None,
@@ -171,6 +174,7 @@ def longterm(
         rule,
         law,
         tolerance,
+        restart,
     )
 
 
@@ -178,9 +182,11 @@ def longterm(
 def run(
     out: Annotated[Path, typer.Option(help="output folder")] = Path("results/benchmark-P-300-S"),
     resume: Annotated[bool, typer.Option(help=_RESUME)] = False,
+    restart: Annotated[bool, typer.Option(help=_RESTART)] = False,
 ) -> None:
     """The main job: long-term analysis of `benchmark`, P-300-S, 80 MGT."""
-    _longterm("benchmark", "P", "300", "S", "80 MGT", "0.2 mm", None, out, resume, True)
+    _longterm("benchmark", "P", "300", "S", "80 MGT", "0.2 mm", None, out, resume, True,
+              restart=restart)  # fmt: skip
 
 
 @app.command("settlement-laws")

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import logging
 import math
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -81,13 +82,42 @@ def _integrator(options: PassOptions):
     return factory(options)
 
 
+class ResolutionWarning(UserWarning):
+    """A time step too coarse for a mode of the track: the result may depend on it."""
+
+
+#: Steps per period of the stiffest rail-on-pad mode below which a run warns [-].
+STEPS_PER_PAD_PERIOD = 8.0
+
+
+def pad_mode_hz(setup: PassSetup) -> float:
+    """Highest rail-on-pad frequency of the track: sqrt(k (1/m_rail + 1/m_sleeper)) / 2 pi,
+    the rail over one seat spacing on the pad against its half sleeper [Hz]."""
+    lay = setup.track.layout
+    m_rail = setup.scenario.design.rail.mass_per_length * np.gradient(lay.x)
+    m_s = lay.sleeper_mass
+    inv = 1.0 / m_rail + np.where(m_s > 0, 1.0 / np.where(m_s > 0, m_s, 1.0), 0.0)
+    return float(np.sqrt(np.max(lay.pad_k * inv)) / (2 * np.pi))
+
+
 def _time_step(integ, setup: PassSetup, plan, options: PassOptions) -> float:
     if options.time_step is None:
-        return integ.default_dt(setup, plan)
-    dt = float(options.time_step)
-    if not dt > 0:
-        raise PassInputError("time_step: must be positive")
-    integ.check_dt(setup, plan, dt)
+        dt = integ.default_dt(setup, plan)
+    else:
+        dt = float(options.time_step)
+        if not dt > 0:
+            raise PassInputError("time_step: must be positive")
+        integ.check_dt(setup, plan, dt)
+    f = pad_mode_hz(setup)
+    if dt * f > 1.0 / STEPS_PER_PAD_PERIOD:
+        warnings.warn(
+            f"the time step {dt * 1e3:.3g} ms resolves the stiffest rail-on-pad mode "
+            f"({f:.0f} Hz) with {1 / (dt * f):.1f} steps per period, fewer than "
+            f"{STEPS_PER_PAD_PERIOD:g}: the result may depend on the step; compare with half "
+            f"the step (time_step <= {1e3 / (STEPS_PER_PAD_PERIOD * f):.3g} ms resolves it)",
+            ResolutionWarning,
+            stacklevel=3,
+        )
     return dt
 
 

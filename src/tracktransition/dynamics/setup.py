@@ -40,6 +40,11 @@ class DynamicsError(RuntimeError):
     """A run that diverged or failed in contact; the message says when and where."""
 
 
+#: Lowest cut-off of the modal rail [Hz]: the rail-on-pad resonance, a few hundred Hz,
+#: must be among the modes (the dissertation takes 1000 Hz).
+MIN_RAIL_MODES_HZ = 500.0
+
+
 class PassInputError(ValueError):
     """A run that cannot be set up as asked (the message names the field)."""
 
@@ -92,6 +97,30 @@ class PassOptions:
     wake_length: float = 20.0
     rail_modes_hz: float | None = None
     full_passage: bool = False
+
+    def __post_init__(self):
+        def bad(name, what):
+            raise PassInputError(f"{name}: {what} (got {getattr(self, name)!r})")
+
+        def number(name, lo, hi, lo_open=True, allow_none=False):
+            v = getattr(self, name)
+            if v is None and allow_none:
+                return
+            if isinstance(v, bool) or not isinstance(v, (int, float, np.number)):
+                bad(name, "must be a number")
+            if not (math.isfinite(v) and (v > lo if lo_open else v >= lo) and v <= hi):
+                bad(name, f"must lie in {'(' if lo_open else '['}{lo:g}, {hi:g}]")
+
+        number("time_step", 0.0, 0.01, allow_none=True)
+        number("margin", 0.0, 1e3, lo_open=False)
+        number("safety", 0.0, 1.0)
+        number("rest_tolerance", 0.0, 0.5, lo_open=False)
+        number("wake_length", 0.0, 1e4)
+        number("rail_modes_hz", MIN_RAIL_MODES_HZ, 1e5, lo_open=False, allow_none=True)
+        for name, hi in (("elements_per_bay", 8), ("chunk", 10**7)):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or not 1 <= v <= hi:
+                bad(name, f"must be a whole number from 1 to {hi}")
 
 
 @dataclass(frozen=True)

@@ -38,6 +38,7 @@ UNIT_SUFFIX = {
     "mm": "_mm",
     "%": "_percent",
     "s": "_s",
+    "ms": "_ms",
     "m": "_m",
     "kN/mm": "_kN_per_mm",
     "N/mm^3": "_N_per_mm3",
@@ -147,6 +148,11 @@ class PassSummary(Summary):
     max_wheelset: int = figure("", "wheelset with the largest force (1 = leading)")
     min_at_seat: float = figure("", "rail seat where the smallest force occurs")
     min_wheelset: int = figure("", "wheelset with the smallest force")
+    contact_lost_ms: float = figure(
+        "ms", "time during which a wheel was off the rail (contact force 0)", 0.0
+    )
+    contact_lost_from_m: float | None = figure("m", "first x of a wheel off the rail", None)
+    contact_lost_to_m: float | None = figure("m", "last x of a wheel off the rail", None)
 
 
 @dataclass(frozen=True)

@@ -53,4 +53,18 @@ def pass_summary(r: PassResult) -> PassSummary:
         max_wheelset=int(imax[1]) + 1,
         min_at_seat=float(round(r.wheel_seat[imin], 1)),
         min_wheelset=int(imin[1]) + 1,
+        **_contact_lost(r),
     )
+
+
+def _contact_lost(r: PassResult) -> dict:
+    """How long and where a wheel was off the rail (force 0) on the design track."""
+    off = r.evaluated & (r.force <= 0.0)
+    if not off.any():
+        return {}
+    x = r.wheel_x[off]
+    return {
+        "contact_lost_ms": float(off.any(axis=1).sum() * r.time_step * 1e3),
+        "contact_lost_from_m": float(x.min()),
+        "contact_lost_to_m": float(x.max()),
+    }

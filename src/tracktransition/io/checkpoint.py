@@ -18,6 +18,12 @@ from ..longterm.loop import HISTORY, Checkpoint, CheckpointError
 __all__ = ["NpzCheckpoint"]
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 class NpzCheckpoint:
     """A checkpoint kept in one ``.npz`` file (no pickles).
 
@@ -48,6 +54,8 @@ class NpzCheckpoint:
         arrays |= {f"history_{k}": np.asarray(cp.history[k], float) for k in HISTORY}
         arrays |= {f"rule_{k}": np.asarray(v) for k, v in cp.rule_state.items()}
         arrays |= {f"event_{k}": np.asarray(v, float) for k, v in cp.events.items()}
+        for stale in self.path.parent.glob(".checkpoint.*.npz"):  # left by a killed write
+            stale.unlink(missing_ok=True)
         fd, tmp = tempfile.mkstemp(dir=self.path.parent, prefix=".checkpoint.", suffix=".npz")
         os.close(fd)
         np.savez(
@@ -59,8 +67,10 @@ class NpzCheckpoint:
             step=np.array(cp.step),
             next_stop=np.array(cp.next_stop),
             cycle_start=np.array(cp.cycle_start),
+            completed=np.array(cp.completed),
             **arrays,
         )
+        os.chmod(tmp, 0o666 & ~_umask())  # as the other results (mkstemp makes it 0600)
         os.replace(tmp, self.path)
 
     def load(self) -> Checkpoint | None:
@@ -87,6 +97,7 @@ class NpzCheckpoint:
                     rule_state={k[5:]: z[k].copy() for k in z.files if k.startswith("rule_")},
                     events={k[6:]: z[k].copy() for k in z.files if k.startswith("event_")},
                     cycle_start=float(z["cycle_start"]) if "cycle_start" in z.files else 0.0,
+                    completed=bool(z["completed"]) if "completed" in z.files else False,
                 )
         except Exception as exc:  # a truncated or foreign file
             raise CheckpointError(

@@ -53,6 +53,16 @@ def write_summary_json(path: Path, summary: Summary | dict) -> dict:
     return data
 
 
+def _utf8(path: Path):
+    """The file as UTF-8 text for csv, or InputError naming it (a Latin-1 file, say)."""
+    try:
+        return io.StringIO(path.read_text(encoding="utf-8-sig"), newline="")
+    except UnicodeDecodeError as exc:
+        raise InputError(
+            f"{path}: not UTF-8 text (byte {exc.start}: {exc.reason}); save it as UTF-8"
+        ) from None
+
+
 def write_csv(path: Path, header, rows) -> None:
     """Write a CSV table (floats written with 6 significant digits).
 
@@ -156,7 +166,7 @@ def read_settlement_csv(path: Path, system: TrackSystem) -> np.ndarray:
         raise InputError(f"{path}: no such file")
     lay = system.layout
     s = np.zeros(lay.n)
-    with path.open(newline="", encoding="utf-8") as f:
+    with _utf8(path) as f:
         reader = csv.DictReader(f)
         missing = {"seat", "settlement_mm"} - set(reader.fieldnames or [])
         if missing:
@@ -203,7 +213,7 @@ def read_profile_csv(path: Path, value_column: str = "eta_mm") -> tuple[np.ndarr
     if not path.is_file():
         raise InputError(f"{path}: no such file")
     xs, ys = [], []
-    with path.open(newline="", encoding="utf-8") as f:
+    with _utf8(path) as f:
         reader = csv.DictReader(f)
         missing = {"x_m", value_column} - set(reader.fieldnames or [])
         if missing:

@@ -142,8 +142,11 @@ class LongTermOptions:
     def __post_init__(self):
         if self.reevaluation == "settlement":
             object.__setattr__(self, "reevaluation", "literal")
-        if not self.traffic_axles > 0:
-            raise ValueError("traffic: must be positive")
+        if not (self.traffic_axles > 0 and math.isfinite(self.traffic_axles)):
+            raise ValueError("traffic: must be positive and finite")
+        for name in ("delta_s", "tolerance", "substep", "max_step"):
+            if not math.isfinite(getattr(self, name)):
+                raise ValueError(f"{name}: must be finite")
         for name in ("delta_s", "tolerance", "substep", "max_step"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name}: must be positive")
@@ -223,6 +226,7 @@ class Checkpoint:
     rule_state: dict = field(default_factory=dict)  #: the rule's learnt arrays
     events: dict = field(default_factory=dict)  #: the maintenance events as arrays
     cycle_start: float = 0.0  #: traffic of the last tamping (0: none yet) [axle loads]
+    completed: bool = False  #: the run reached its traffic (nothing left to resume)
 
 
 class CheckpointStore(Protocol):
@@ -396,7 +400,9 @@ def _restore(
                  cp.rule_state, cp.cycle_start)  # fmt: skip
 
 
-def _checkpoint(key: str, law: SettlementLaw, res: LongTermResult, loop: _Loop) -> Checkpoint:
+def _checkpoint(
+    key: str, law: SettlementLaw, res: LongTermResult, loop: _Loop, completed: bool = False
+) -> Checkpoint:
     return Checkpoint(
         key=key,
         law=fingerprint(law),
@@ -409,6 +415,7 @@ def _checkpoint(key: str, law: SettlementLaw, res: LongTermResult, loop: _Loop) 
         rule_state=loop.rule_state,
         events=events_to_arrays(res.events) if res.events else {},
         cycle_start=loop.cycle_start,
+        completed=completed,
     )
 
 
@@ -516,6 +523,8 @@ def run_longterm(
         if store is not None:
             store.save(_checkpoint(key, law, res, loop))
     res.rejected = rule.rejected if rule is not None else 0
+    if store is not None and res.completed:
+        store.save(_checkpoint(key, law, res, loop, completed=True))
     return res
 
 

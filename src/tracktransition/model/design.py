@@ -62,6 +62,8 @@ CONFIG = ConfigDict(extra="forbid")
 _CFG = CONFIG
 #: Tolerance for comparing positions along the track [m].
 POSITION_TOL = 1e-6
+#: Longest name of a design, section or component [characters].
+MAX_NAME = 200
 
 Length = Quantity("m")
 PositiveLength = Annotated[Quantity("m"), Field(gt=0)]
@@ -329,6 +331,17 @@ class Design:
     boundary_seats: Annotated[int, Field(ge=0, le=1000)] = 20
     gravity: Annotated[Quantity("m/s^2"), Field(gt=0)] = 9.81
     settlement: Annotated[Any, _OneOf(SETTLEMENT_LAWS, "law")] | None = None
+
+    @model_validator(mode="after")
+    def _names(self):
+        for where, name in [("name", self.name)] + [
+            (f"{kind}[{i}].name", e.name)
+            for kind in ("sections", "components")
+            for i, e in enumerate(getattr(self, kind))
+        ]:
+            if len(name) > MAX_NAME:
+                raise ValueError(f"{where}: a name of {len(name)} characters; at most {MAX_NAME}")
+        return self
 
     @model_validator(mode="after")
     def _layout(self):

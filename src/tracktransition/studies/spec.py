@@ -256,6 +256,12 @@ def _lists(study: dict) -> dict[str, list]:
             v = [v]
         if not v:
             raise StudyError(f"{key}: empty, so the study has no cases")
+        if key in ("designs", "vehicles", "directions"):
+            for x in v:
+                if not isinstance(x, str) or not x.strip() or len(x) > 1000:
+                    raise StudyError(f"{key}: expected names (strings), got {x!r}"[:300])
+        elif any(isinstance(x, bool) or not isinstance(x, (int, float, str)) for x in v):
+            raise StudyError(f"{key}: expected speeds such as 300 or '83.3 m/s'")
         lists[key] = v
     for d in lists["directions"]:
         if d not in ("B", "S"):
@@ -295,7 +301,10 @@ def _ramp_cases(study: dict) -> list:
     depths = [_parsed(lambda x: to_si(x, "m"), x, "settlement_differences") for x in raw]
     if min(depths) <= 0:
         raise StudyError("settlement_differences: must be positive")
-    limit = float(study.get("limit_percent", 25.0))
+    limit = study.get("limit_percent", 25.0)
+    if isinstance(limit, bool) or not isinstance(limit, (int, float)) or not 0 < limit < 1e4:
+        raise StudyError(f"limit_percent: expected a positive number of percent, not {limit!r}")
+    limit = float(limit)
     shape = study.get("shape", "linear")
     if shape not in SHAPES:
         raise StudyError(f"shape: must be 'linear' or 'cosine', not '{shape}'")

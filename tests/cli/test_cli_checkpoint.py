@@ -1,0 +1,70 @@
+"""A long run is never thrown away: a forgotten --resume or a failed new run leaves the
+checkpoint as it was; a killed write leaves no debris; the file follows the umask."""
+
+import os
+import stat
+
+import pytest
+
+from tracktransition.inputs import load_design, load_vehicle
+from tracktransition.io.checkpoint import NpzCheckpoint
+from tracktransition.longterm import LongTermOptions, run_longterm
+
+ARGS = ("longterm", "benchmark", "--traffic", "3e4")
+
+
+@pytest.fixture
+def unfinished(tmp_path):
+    """A checkpoint of a run stopped after two re-evaluations."""
+    store = NpzCheckpoint(tmp_path / "checkpoint.npz")
+    opt = LongTermOptions(traffic_axles=3e4, max_reevaluations=2)
+    res = run_longterm(load_design("benchmark"), load_vehicle("P"), 300 / 3.6, "S", opt,
+                       store=store)  # fmt: skip
+    assert not res.completed and not store.load().completed
+    return tmp_path / "checkpoint.npz"
+
+
+def test_a_forgotten_resume_is_refused_and_the_checkpoint_kept(cli, unfinished):
+    before = unfinished.read_bytes()
+    r = cli(*ARGS, "--out", unfinished.parent)
+    r.assert_input_error("unfinished run")
+    assert "--resume" in r.stderr and "--restart" in r.stderr
+    assert unfinished.read_bytes() == before
+    cli(*ARGS, "--out", unfinished.parent, "--resume", "--restart").assert_input_error("not both")
+
+
+def test_a_failed_restart_leaves_the_old_checkpoint(cli, unfinished, monkeypatch):
+    import tracktransition.longterm.loop as loop
+    from tracktransition.dynamics.setup import DynamicsError
+
+    def fail(*a, **k):
+        raise DynamicsError("the train run failed (test)")
+
+    before = unfinished.read_bytes()
+    monkeypatch.setattr(loop, "run_pass", fail)
+    r = cli(*ARGS, "--out", unfinished.parent, "--restart")
+    assert r.returncode == 1 and "failed (test)" in r.stderr and "Traceback" not in r.stderr
+    assert unfinished.read_bytes() == before
+
+
+def test_restart_and_resume_both_finish(cli, unfinished):
+    r = cli(*ARGS, "--out", unfinished.parent, "--resume", "--no-plots")
+    assert r.returncode == 0, r.stderr
+    assert NpzCheckpoint(unfinished).load().completed
+    # over a finished run's checkpoint a new run needs no flag
+    again = cli(*ARGS, "--out", unfinished.parent, "--no-plots")
+    assert again.returncode == 0, again.stderr
+
+
+def test_no_debris_and_the_umask_is_followed(unfinished):
+    debris = unfinished.parent / ".checkpoint.killed.npz"
+    debris.write_bytes(b"")  # what a kill during a write leaves
+    store = NpzCheckpoint(unfinished)
+    old = os.umask(0o022)
+    try:
+        store.save(store.load())
+    finally:
+        os.umask(old)
+    assert not debris.exists()
+    assert not list(unfinished.parent.glob(".checkpoint.*.npz"))
+    assert stat.S_IMODE(unfinished.stat().st_mode) == 0o644

@@ -1,0 +1,112 @@
+"""Numbers read as written, files that cannot be read, results that need a warning:
+each example of the reliability issue, with its message and exit code."""
+
+import json
+
+import pytest
+
+from tracktransition.inputs import load_design
+from tracktransition.io.files import design_to_toml
+
+
+@pytest.fixture(scope="module")
+def benchmark_toml():
+    return design_to_toml(load_design("benchmark"))
+
+
+def _file(tmp_path, name, text):
+    p = tmp_path / name
+    p.write_text(text, encoding="utf-8")
+    return p
+
+
+@pytest.mark.parametrize(
+    "old, new, words",
+    [
+        ('length = "51 m"', 'length = "(65 kN/mm"', "cannot read '(65 kN/mm'"),
+        ('length = "51 m"', 'length = "1,5 m"', "cannot read '1,5 m'"),
+        ('length = "51 m"', 'length = "9**9**9 m"', "cannot read '9**9**9 m'"),
+        ('length = "51 m"', 'length = "Infinity m"', "cannot read 'Infinity m'"),
+        ('length = "51 m"', "length = nan", "finite"),
+        ('start = "86 m"', "start = nan", "finite"),
+        ('stiffness = "65 kN/mm"', 'stiffness = "65 65 kN/mm"', "cannot read '65 65 kN/mm'"),
+        ('seat_spacing = "0.6 m"', 'seat_spacing = "0.6 m; 1"', "cannot read '0.6 m; 1'"),
+        ('name = "ballasted track"', 'name = "' + "x" * 100_000 + '"', "at most 200"),
+    ],
+)
+def test_design_values_are_read_as_written(cli, tmp_path, benchmark_toml, old, new, words):
+    assert old in benchmark_toml
+    f = _file(tmp_path, "d.toml", benchmark_toml.replace(old, new, 1))
+    out = tmp_path / "out"
+    cli("static", f, "--out", out).assert_input_error(words)
+    assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (("--load", "95 kN / 0"), "cannot read '95 kN / 0'"),
+        (("--load", "95,6 kN"), "cannot read '95,6 kN'"),
+        (("--load", "\u221295 kN"), "cannot read"),
+    ],
+)
+def test_command_line_values_are_read_as_written(cli, tmp_path, args, words):
+    cli("static", "benchmark", *args, "--out", tmp_path / "o").assert_input_error(words)
+
+
+def test_files_that_cannot_be_read(cli, tmp_path):
+    deep = _file(tmp_path, "deep.toml", 'name = "x"\nrail = ' + "[" * 5000 + "]" * 5000 + "\n")
+    cli("static", deep, "--out", tmp_path / "a").assert_input_error("nested too deeply")
+    latin = tmp_path / "s.csv"
+    latin.write_bytes("x_m,settlement_mm\n1,0.5\n2,0.3\xe9\n".encode("latin-1"))
+    cli("static", "benchmark", "--settlement", latin, "--out", tmp_path / "b").assert_input_error(
+        "not UTF-8"
+    )
+    (tmp_path / "c").mkdir()
+    (tmp_path / "c" / "summary.json").write_text("{not json")
+    cli("report", tmp_path / "c").assert_input_error("not a readable summary")
+
+
+def test_speeds_and_modal_cut_offs_beyond_the_bounds(cli, tmp_path):
+    cli("pass", "benchmark", "--speed", "1e9 km/h", "--out", tmp_path).assert_input_error(
+        "beyond 600 km/h"
+    )
+    r = cli("pass", "benchmark", "--algorithm", "zhai", "--rail-modes", "1 Hz", "--out", tmp_path)
+    r.assert_input_error("rail_modes_hz")
+
+
+def test_wheel_lift_off_is_reported(cli, tmp_path, benchmark_toml):
+    gap = '\n[[components]]\ntype = "gap"\nstart = "30 m"\nend = "36 m"\nsize = "20 mm"\n'
+    f = _file(tmp_path, "gap.toml", benchmark_toml + gap)
+    r = cli("pass", f, "--no-plots", "--out", tmp_path / "o")
+    assert r.returncode == 0, r.stderr
+    assert "lost contact" in r.stderr
+    s = json.loads((tmp_path / "o" / "summary.json").read_text())
+    assert s["contact_lost_ms"] > 0 and 25 < s["contact_lost_from_m"] < 45
+
+
+def test_a_coarse_step_for_very_stiff_pads_is_reported(cli, tmp_path, benchmark_toml):
+    stiff = benchmark_toml.replace('stiffness = "65 kN/mm"', 'stiffness = "1000000 kN/mm"', 1)
+    f = _file(tmp_path, "stiff.toml", stiff)
+    r = cli("pass", f, "--no-plots", "--out", tmp_path / "o")
+    assert r.returncode == 0, r.stderr
+    assert "rail-on-pad mode" in r.stderr and "half" in r.stderr
+    ok = cli("pass", "benchmark", "--no-plots", "--out", tmp_path / "p")
+    assert "warning" not in ok.stderr
+
+
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (("--traffic", "inf"), "--traffic"),
+        (("--traffic", "nan"), "--traffic"),
+        (("--traffic", "1e30"), "beyond"),
+        (("--n0", "nan"), "n0"),
+        (("--delta-s", "nan mm"), "--delta-s"),
+        (("--tolerance", "inf mm"), "--tolerance"),
+    ],
+)
+def test_long_term_options_are_finite(cli, tmp_path, args, words):
+    out = tmp_path / "o"
+    cli("longterm", "benchmark", *args, "--out", out).assert_input_error(words)
+    assert not out.exists()
