@@ -32,6 +32,9 @@ def _file(tmp_path, name, text):
         ('stiffness = "65 kN/mm"', 'stiffness = "65 65 kN/mm"', "cannot read '65 65 kN/mm'"),
         ('seat_spacing = "0.6 m"', 'seat_spacing = "0.6 m; 1"', "cannot read '0.6 m; 1'"),
         ('name = "ballasted track"', 'name = "' + "x" * 100_000 + '"', "at most 200"),
+        ('damping = "75 kN*s/m"', "damping = inf", "finite"),
+        ('bedding_modulus = "0.1 N/mm^3"', 'bedding_modulus = "nan N/mm^3"', "cannot read"),
+        ('width = "1.6 m"', "width = -inf", "finite"),
     ],
 )
 def test_design_values_are_read_as_written(cli, tmp_path, benchmark_toml, old, new, words):
@@ -110,3 +113,12 @@ def test_long_term_options_are_finite(cli, tmp_path, args, words):
     out = tmp_path / "o"
     cli("longterm", "benchmark", *args, "--out", out).assert_input_error(words)
     assert not out.exists()
+
+
+def test_pass_and_law_options_are_finite(cli, tmp_path):
+    cli("pass", "benchmark", "--time-step", "nan ms", "--out", tmp_path / "a").assert_input_error(
+        "--time-step"
+    )
+    cli("settlement-laws", "--gamma", "inf mm", "--out", tmp_path / "b").assert_input_error(
+        "--gamma"
+    )
