@@ -37,6 +37,7 @@ nav:
   - The model: model.md
   - Validation: validation.md
   - Speed: speed.md
+  - Input bounds: bounds.md
   - API reference:
       - Overview: api/index.md
       - Python API: api/api.md

@@ -16,6 +16,7 @@ import typer
 from .._version import __version__
 from ..dynamics.setup import DynamicsError, PassInputError
 from ..errors import InputError
+from ..model.bounds import BoundsWarning
 from ..static.newton import StaticConvergenceError
 from . import calibrate, catalogue, dynamics, lifecycle, longterm, static, studies  # noqa: F401
 from .app import EXIT_INPUT, EXIT_SOLVER, Fail, app, err_console, out_console
@@ -43,13 +44,16 @@ def main(argv: list[str] | None = None) -> None:
     """Entry point: run the app on ``argv`` (default: the command line), turning known
     errors into messages and exit codes."""
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
-    warnings.showwarning = _warning
     try:
-        app(args=argv, standalone_mode=False)
+        with warnings.catch_warnings():  # --strict and the one-line form last one command
+            warnings.showwarning = _warning
+            app(args=argv, standalone_mode=False)
     except Fail as exc:
         _exit(str(exc), exc.code)
     except (InputError, PassInputError) as exc:
         _exit(str(exc), EXIT_INPUT)
+    except BoundsWarning as exc:  # --strict
+        _exit(f"{exc}; --strict makes an unusual value an error", EXIT_INPUT)
     except (StaticConvergenceError, DynamicsError) as exc:
         _exit(str(exc), EXIT_SOLVER)
     except (typer.Exit, SystemExit) as exc:

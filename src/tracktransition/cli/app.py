@@ -45,6 +45,23 @@ app = typer.Typer(
     pretty_exceptions_enable=False,
     help="Design and assess railway track transitions.",
 )
+
+
+@app.callback()
+def _options(
+    strict: Annotated[
+        bool, typer.Option(help="unusual values (outside the usual range) are errors")
+    ] = False,
+) -> None:
+    """Design and assess railway track transitions."""
+    import warnings
+
+    from ..model.bounds import BoundsWarning
+
+    if strict:
+        warnings.simplefilter("error", BoundsWarning)
+
+
 out_console = Console()
 err_console = Console(stderr=True)
 

@@ -344,6 +344,13 @@ class Design:
         return self
 
     @model_validator(mode="after")
+    def _bounds(self):
+        from .bounds import check_bounds  # the table of what exists in track engineering
+
+        check_bounds(self)
+        return self
+
+    @model_validator(mode="after")
     def _layout(self):
         x = 0.0
         for i, s in enumerate(self.sections):
