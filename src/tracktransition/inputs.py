@@ -18,6 +18,7 @@ from pydantic import TypeAdapter, ValidationError
 
 from . import catalog
 from .errors import InputError
+from .model.bounds import check_bounds
 from .model.design import COMPONENTS, SECTIONS, SETTLEMENT_LAWS, Design
 from .model.vehicle import Vehicle
 from .track.layout import LayoutError, resolve_layout
@@ -163,6 +164,7 @@ def design_from_dict(data: dict, origin: str = "design") -> Design:
         resolve_layout(design)
     except LayoutError as exc:
         raise InputError(f"invalid input in {origin}:\n  {exc}") from None
+    check_bounds(design, warn=True)  # unusual values of a design from outside
     return design
 
 

@@ -109,12 +109,18 @@ def _walk(obj, path: str):
                     yield from _walk(x, f"{here}[{i}]")
 
 
-def check_bounds(design) -> None:
-    """Refuse impossible values (ValueError) and warn of unusual ones (BoundsWarning).
+def check_bounds(design, warn: bool = False) -> None:
+    """Refuse impossible values (ValueError) and, with ``warn``, warn of unusual ones.
+
+    Every Design checks the hard ranges when it is made; the usual ranges are checked
+    where a design enters from outside (files, the catalogue, studies:
+    :func:`tracktransition.inputs.design_from_dict`), so that a root search or a
+    calibration that passes through unusual values on its way does not warn.
 
     Parameters
     ----------
     design : the design (a :class:`~tracktransition.model.design.Design`)
+    warn : also give a :class:`BoundsWarning` for each value outside its usual range
 
     Raises
     ------
@@ -132,12 +138,12 @@ def check_bounds(design) -> None:
                 f"{_fmt(lo, b)} to {_fmt(hi, b)})"
             )
         ulo, uhi = b.usual
-        if not ulo <= v <= uhi:
+        if warn and not ulo <= v <= uhi:
             warnings.warn(
                 f"{path}: {_fmt(v, b)} is outside the usual range {_fmt(ulo, b)} to "
                 f"{_fmt(uhi, b)} ({b.note})",
                 BoundsWarning,
-                stacklevel=2,
+                stacklevel=3,
             )
     for i, s in enumerate(design.sections):
         if s.seat_spacing > s.length + 1e-9:
