@@ -43,7 +43,9 @@ def test_a_failed_restart_leaves_the_old_checkpoint(cli, unfinished, monkeypatch
     before = unfinished.read_bytes()
     monkeypatch.setattr(loop, "run_pass", fail)
     r = cli(*ARGS, "--out", unfinished.parent, "--restart")
-    assert r.returncode == 1 and "failed (test)" in r.stderr and "Traceback" not in r.stderr
+    text = " ".join(r.stderr.split())
+    assert r.returncode == 3 and "failed (test)" in text and "Traceback" not in text
+    assert "numerical failure" in text
     assert unfinished.read_bytes() == before
 
 

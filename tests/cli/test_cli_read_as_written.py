@@ -122,3 +122,25 @@ def test_pass_and_law_options_are_finite(cli, tmp_path):
     cli("settlement-laws", "--gamma", "inf mm", "--out", tmp_path / "b").assert_input_error(
         "--gamma"
     )
+
+
+def test_numerical_failures_exit_3_without_numpy_noise(cli, tmp_path, monkeypatch):
+    import warnings
+
+    import numpy as np
+
+    import tracktransition.dynamics.run as run
+    from tracktransition.static.newton import StaticConvergenceError
+
+    def fail(*a, **k):
+        np.array([1.0]) / np.array([0.0])  # numpy's "divide by zero" RuntimeWarning
+        warnings.warn("invalid value encountered in multiply", RuntimeWarning, stacklevel=1)
+        raise StaticConvergenceError("static equilibrium did not converge (test) at seat 12")
+
+    monkeypatch.setattr(run, "build_setup", fail)
+    r = cli("pass", "benchmark", "--out", tmp_path / "o")
+    assert r.returncode == 3, r.stderr
+    text = " ".join(r.stderr.split())
+    assert "numerical failure" in text and "seat 12" in text
+    assert "RuntimeWarning" not in r.stderr and "invalid value" not in r.stderr
+    assert "Traceback" not in r.stderr and not (tmp_path / "o").exists()

@@ -36,7 +36,11 @@ def _exit(message: str, code: int):
 
 
 def _warning(message, category, filename, lineno, file=None, line=None) -> None:
-    """A warning of the model as one line on stderr (no source location)."""
+    """A warning of the model as one line on stderr (no source location); numpy's
+    floating-point warnings (RuntimeWarning) go to the log, not the terminal."""
+    if issubclass(category, RuntimeWarning):
+        logging.getLogger("tracktransition").debug("%s:%s: %s", filename, lineno, message)
+        return
     err_console.print(f"warning: {message}", markup=False, highlight=False)
 
 
@@ -55,7 +59,7 @@ def main(argv: list[str] | None = None) -> None:
     except BoundsWarning as exc:  # --strict
         _exit(f"{exc}; --strict makes an unusual value an error", EXIT_INPUT)
     except (StaticConvergenceError, DynamicsError) as exc:
-        _exit(str(exc), EXIT_SOLVER)
+        _exit(f"numerical failure: {exc}", EXIT_SOLVER)
     except (typer.Exit, SystemExit) as exc:
         sys.exit(getattr(exc, "exit_code", getattr(exc, "code", 0)))
     except typer.Abort:

@@ -65,8 +65,9 @@ def _options(
 out_console = Console()
 err_console = Console(stderr=True)
 
-#: Exit codes: bad input, solver failure.
-EXIT_INPUT, EXIT_SOLVER = 2, 1
+#: Exit codes: bad input (2), a numerical failure of the model (3); 1 is left to
+#: unexpected errors (a bug: please report the traceback).
+EXIT_INPUT, EXIT_SOLVER = 2, 3
 
 
 class Fail(Exception):
