@@ -144,3 +144,10 @@ def test_numerical_failures_exit_3_without_numpy_noise(cli, tmp_path, monkeypatc
     assert "numerical failure" in text and "seat 12" in text
     assert "RuntimeWarning" not in r.stderr and "invalid value" not in r.stderr
     assert "Traceback" not in r.stderr and not (tmp_path / "o").exists()
+
+
+def test_a_run_too_long_for_its_step_is_refused_before_it_starts(cli, tmp_path, monkeypatch):
+    monkeypatch.setenv("TRACKTRANSITION_MAX_STEPS", "1000")
+    r = cli("pass", "benchmark", "--out", tmp_path / "o")
+    r.assert_input_error("TRACKTRANSITION_MAX_STEPS")
+    assert not (tmp_path / "o").exists()

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import logging
 import math
+import os
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -80,6 +81,35 @@ def _integrator(options: PassOptions):
             f"algorithm: unknown '{options.algorithm}'; known: {', '.join(INTEGRATORS)}"
         ) from None
     return factory(options)
+
+
+#: Largest number of time steps of one run (``TRACKTRANSITION_MAX_STEPS``) [-].
+DEFAULT_MAX_STEPS = 2_000_000
+#: Largest memory the histories of one run may take (``TRACKTRANSITION_MAX_MEMORY_GB``).
+DEFAULT_MAX_MEMORY_GB = 4.0
+
+
+def _limit(name: str, default: float) -> float:
+    try:
+        return float(os.environ.get(name, default))
+    except ValueError:
+        return default
+
+
+def _check_size(setup: PassSetup, n_steps: int, dt: float) -> None:
+    """Refuse a run whose step count or history memory exceeds the limits, before any
+    history is allocated."""
+    max_steps = _limit("TRACKTRANSITION_MAX_STEPS", DEFAULT_MAX_STEPS)
+    per_step = 8 * (8 * setup.n_wheels + 4 * len(setup.monitor_seats) + 4)
+    gb = n_steps * per_step / 1e9
+    if n_steps > max_steps or gb > _limit("TRACKTRANSITION_MAX_MEMORY_GB", DEFAULT_MAX_MEMORY_GB):
+        raise PassInputError(
+            f"time_step: {n_steps:,} steps of {dt * 1e3:.3g} ms over {setup.distance:,.0f} m "
+            f"(histories about {gb:.2g} GB) exceed the limits of {max_steps:,.0f} steps and "
+            f"{_limit('TRACKTRANSITION_MAX_MEMORY_GB', DEFAULT_MAX_MEMORY_GB):g} GB "
+            "(TRACKTRANSITION_MAX_STEPS, TRACKTRANSITION_MAX_MEMORY_GB): a longer step, a "
+            "shorter design or a higher speed"
+        )
 
 
 class ResolutionWarning(UserWarning):
@@ -187,6 +217,7 @@ def run_pass(
     plan = integ.prepare(setup)
     dt = _time_step(integ, setup, plan, options)
     n_steps = int(math.ceil(setup.distance / (sc.speed * dt)))
+    _check_size(setup, n_steps, dt)
     log.info("%s: %d steps of %.3g s, %d DoFs", integ.name, n_steps, dt, setup.track.n_dof)
     hist = integ.run(
         setup,
