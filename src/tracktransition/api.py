@@ -441,26 +441,9 @@ class Lifecycle:
         return files
 
 
-def maintenance_policy(
-    maintenance: str | float = "SR_100", rate: float | None = None, **extent
-) -> MaintenancePolicy:
-    """A maintenance policy from a short text, as on the command line.
-
-    Parameters
-    ----------
-    maintenance : "never"; "SR_A", "SR_100", "SR_lim" (tamp when the largest SR exceeds
-        it); a length ("3 mm": an SR trigger); a traffic interval ("50 MGT") or a
-        time interval ("4 years", needs ``rate``)
-    rate : traffic rate [axle loads per year], for an interval in years
-    **extent
-        ``start``, ``end`` [m] and ``extra_settlement`` [m] of :class:`MaintenancePolicy`
-
-    Raises
-    ------
-    InputError
-        A text that is none of these.
-    """
-    return policy_from_text(maintenance, rate, **extent)
+#: A maintenance policy from a short text, as on the command line (see
+#: :func:`~tracktransition.longterm.maintenance.policy_from_text`).
+maintenance_policy = policy_from_text
 
 
 def lifecycle(

@@ -10,9 +10,7 @@ import numpy as np
 
 from ..lcc.run import LifecycleResult
 from ..model.design import Design
-from .files import design_to_toml
-from .longterm_files import longterm_dataset
-from .results import atomic_write_text, write_summary_json
+from .longterm_files import longterm_dataset, write_run_folder
 
 __all__ = ["lifecycle_dataset", "write_lifecycle_results"]
 
@@ -62,11 +60,5 @@ def write_lifecycle_results(out: Path, lc: LifecycleResult, design: Design) -> d
     -------
     summary : the summary as written to summary.json
     """
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    tmp = out / ".lifecycle.nc.part"
-    lifecycle_dataset(lc, design).to_netcdf(tmp, engine="h5netcdf")
-    tmp.replace(out / "lifecycle.nc")
-    data = write_summary_json(out / "summary.json", lc.summary())
-    atomic_write_text(out / "design.toml", design_to_toml(design))
-    return data
+    return write_run_folder(out, "lifecycle.nc", lifecycle_dataset(lc, design), lc.summary(),
+                            design)  # fmt: skip

@@ -14,7 +14,7 @@ from ..units import AXLE_LOAD_TONNES
 from .files import design_to_toml
 from .results import atomic_write_text, write_summary_json
 
-__all__ = ["write_longterm_results"]
+__all__ = ["write_longterm_results", "write_run_folder"]
 
 
 def longterm_dataset(res: LongTermResult, design: Design):
@@ -86,11 +86,30 @@ def write_longterm_results(out: Path, res: LongTermResult, design: Design) -> di
     -------
     summary : the summary as written to summary.json
     """
+    return write_run_folder(out, "longterm.nc", longterm_dataset(res, design), res.summary(),
+                            design)  # fmt: skip
+
+
+def write_run_folder(out: Path, nc_name: str, dataset, summary, design: Design) -> dict:
+    """Write a run's NetCDF file (atomically), summary.json and design.toml into ``out``.
+
+    Parameters
+    ----------
+    out : output folder (created if missing)
+    nc_name : the NetCDF file's name
+    dataset : the xarray Dataset to write
+    summary : the key figures (a summary object or a dict)
+    design : the design the run was made on
+
+    Returns
+    -------
+    summary : the summary as written to summary.json
+    """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    tmp = out / ".longterm.nc.part"
-    longterm_dataset(res, design).to_netcdf(tmp, engine="h5netcdf")
-    tmp.replace(out / "longterm.nc")
-    data = write_summary_json(out / "summary.json", res.summary())
+    tmp = out / f".{nc_name}.part"
+    dataset.to_netcdf(tmp, engine="h5netcdf")
+    tmp.replace(out / nc_name)
+    data = write_summary_json(out / "summary.json", summary)
     atomic_write_text(out / "design.toml", design_to_toml(design))
     return data
