@@ -36,6 +36,7 @@ nav:
   - Home: index.md
   - The model: model.md
   - Validation: validation.md
+  - Which design, how sure: search.md
   - Speed: speed.md
   - Input bounds: bounds.md
   - API reference:

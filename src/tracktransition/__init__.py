@@ -22,8 +22,10 @@ _MODULES = {
         "long_term", "lifecycle", "maintenance_policy", "settlement_curves", "study",
         "reproduce", "calibrate", "design_pads",
         "pad_deflection_curves", "rail_irregularity", "StaticAnalysis", "TrainRun", "LongTerm",
-        "Study", "Calibration", "Lifecycle",
+        "Study", "Calibration", "Lifecycle", "optimise", "sensitivity", "uncertainty",
+        "Optimisation", "Sensitivity", "Uncertainty",
     ),
+    "studies.search": ("OUTPUTS",),
     "longterm.maintenance": ("MaintenancePolicy",),
     "model.design": (
         "Design", "Rail", "Pad", "Sleeper", "Ballast", "Subgrade", "SlabSupport",
@@ -34,7 +36,7 @@ _MODULES = {
     "track.sections": ("BallastedSection", "BallastlessSection", "SpringSection"),
     "track.components": (
         "AuxiliaryRail", "BoundLayer", "UnderSleeperPad", "GluedBallast", "UnderBallastMat",
-        "SubgradeSupport", "PrescribedGap", "GradedSubgrade", "GradedPads",
+        "SubgradeSupport", "PrescribedGap", "GradedSubgrade", "GradedPads", "SeatScatter",
     ),
     "settlement": ("SettlementLaw", "VarandasLaw"),
     "dynamics.setup": ("PassOptions",),

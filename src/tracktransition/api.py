@@ -44,7 +44,7 @@ from .evaluation.summaries import (
     StaticSummary,
 )
 from .evaluation.wheel_rail import pass_summary
-from .geometry.irregularity import generate
+from .geometry.irregularity import track_profile
 from .inputs import load_design, load_vehicle
 from .io.checkpoint import NpzCheckpoint
 from .io.files import design_to_toml
@@ -53,23 +53,37 @@ from .io.longterm_files import longterm_dataset, write_longterm_results
 from .io.measurements import write_calibration_csv
 from .io.pass_files import pass_dataset, write_pass_results
 from .io.results import read_profile_csv, static_dataset, write_static_results, write_summary_json
+from .io.search_files import write_optimisation, write_sensitivity, write_uncertainty
 from .io.study_files import gather
 from .lcc import CostModel, LifecycleOptions, LifecycleResult, read_costs, run_lifecycle
 from .longterm.loop import LongTermOptions, LongTermResult, run_longterm
 from .longterm.maintenance import MaintenancePolicy, policy_from_text
 from .model.design import Design
 from .model.vehicle import Vehicle
+from .plausibility import check_static
 from .plots.calibration import plot_calibration
 from .plots.dynamics import plot_pass
 from .plots.lifecycle import plot_lifecycle
 from .plots.longterm import plot_longterm
+from .plots.search import plot_optimisation, plot_sensitivity, plot_uncertainty
 from .plots.static import plot_static
 from .settlement.contract import SettlementLaw, make_law
 from .settlement.laws import VarandasParameters, load_path_curves
 from .static.stiffness import StiffnessResult, track_stiffness
 from .studies.compare import REPRODUCIBLE, compare
+from .studies.optimise import (
+    OptimisationSpec,
+    achievement,
+    pareto,
+    read_optimisation,
+    run_optimisation,
+)
 from .studies.runner import run_study
+from .studies.search import load_search, trial_case
+from .studies.sensitivity import SensitivitySpec, read_sensitivity, run_sensitivity
 from .studies.spec import Case, expand, load_study
+from .studies.uncertainty import UncertaintySpec, read_uncertainty, run_uncertainty
+from .studies.uncertainty import statistics as uncertainty_statistics
 from .track.assembly import TrackSystem, build_track
 from .track.layout import resolve_layout
 from .units import speed_from, to_si, traffic_axles_from, traffic_rate_from
@@ -101,6 +115,12 @@ __all__ = [
     "Lifecycle",
     "Study",
     "Calibration",
+    "optimise",
+    "sensitivity",
+    "uncertainty",
+    "Optimisation",
+    "Sensitivity",
+    "Uncertainty",
 ]
 
 #: A speed given as a bare number above this is surely not in m/s [m/s].
@@ -162,7 +182,8 @@ def rail_irregularity(
 
     A measured profile (CSV with columns ``x_m``, ``eta_mm``) or one drawn from a PSD
     (:data:`~tracktransition.geometry.irregularity.SPECTRA`, with a seed) over the whole
-    modelled track; ``scale`` multiplies its amplitude.
+    modelled track and 60 m beyond each end, where the train's wheels start and end;
+    ``scale`` multiplies its amplitude.
 
     Parameters
     ----------
@@ -193,12 +214,10 @@ def rail_irregularity(
     if spectrum is None:
         return None
     lay = resolve_layout(_design(design))
-    x0, x1 = lay.x[0] - 1.0, lay.x[-1] + 1.0
     try:
-        x, eta = generate(spectrum, x1 - x0, 0.05, seed, amplitude_scale=scale)
+        return track_profile(lay.x[0], lay.x[-1], spectrum, seed, scale)
     except ValueError as exc:
         raise InputError(f"spectrum: {exc}") from None
-    return x + x0, eta
 
 
 @dataclass(frozen=True)
@@ -251,9 +270,9 @@ def static_analysis(
     """
     d = _design(design)
     system = build_track(d)
-    return StaticAnalysis(
-        d, system, track_stiffness(system, _quantity(load, "N", "load"), settlement=settlement)
-    )
+    res = track_stiffness(system, _quantity(load, "N", "load"), settlement=settlement)
+    check_static(res.deflection, res.stiffness, system.layout.x[res.seats])
+    return StaticAnalysis(d, system, res)
 
 
 @dataclass(frozen=True)
@@ -729,3 +748,155 @@ def calibrate(
             d, measured, deflection, _quantity(wheel_load, "N", "wheel_load"), method, **kwargs
         ),
     )
+
+
+@dataclass(frozen=True)
+class Optimisation:
+    """An optimisation's trials, its Pareto front (the best trial for one objective), and
+    the reference designs' outputs."""
+
+    spec: OptimisationSpec
+    trials: list
+    front: list
+    references: dict
+    out: Path
+
+    @property
+    def best(self):
+        """The best feasible trial (for several objectives, the first of the front)."""
+        return self.front[0] if self.front else None
+
+    def design(self, trial) -> Design:
+        """The complete design of a trial (a :class:`~tracktransition.studies.optimise.Trial`)."""
+        return trial_case(self.spec.base, self.spec.components, self.spec.variables,
+                          trial.values, f"trial {trial.number}").design  # fmt: skip
+
+
+def _search_table(source, kind: str) -> dict:
+    return source if isinstance(source, dict) else load_search(source, kind)
+
+
+def optimise(
+    source: str | Path | dict,
+    out: str | Path,
+    *,
+    trials: int | None = None,
+    scheduler: str | None = None,
+    workers: int | None = None,
+    serial: bool = False,
+    progress: Callable[[dict], None] | None = None,
+) -> Optimisation:
+    """Search the design space (an optimisation file, see :mod:`~tracktransition.studies.optimise`).
+
+    Run again into the same ``out``, it continues: finished trials are kept and only
+    the missing ones run. Writes trials.csv, trials.nc, summary.json, the best design
+    (best/design.toml), the Pareto designs (pareto/) and the figures into ``out``.
+
+    Parameters
+    ----------
+    source : an optimisation file, a built-in one's name, or its table
+    out : output folder
+    trials : the number of trials; None: the file's
+    scheduler, workers, serial, progress : as for :func:`study`
+    """
+    spec = read_optimisation(_search_table(source, "optimise"), trials)
+    out = Path(out)
+    done, refs = run_optimisation(
+        spec, out, scheduler=scheduler, workers=workers, serial=serial, progress=progress
+    )
+    front = pareto(done, spec.objectives)
+    if spec.scalarise:  # the best: the smallest achievement against the first reference
+        ref = refs[spec.references[0]]
+        front = sorted(front, key=lambda t: achievement(t.outputs, ref, spec.objectives))
+    elif len(spec.objectives) == 1:
+        sign = 1.0 if spec.objectives[0].direction == "minimize" else -1.0
+        front = sorted(front, key=lambda t: sign * t.outputs[spec.objectives[0].output])[:1]
+    result = Optimisation(spec, done, front, refs, out)
+    designs = {t.number: result.design(t) for t in front}
+    write_optimisation(out, spec, done, front, designs, refs)
+    plot_optimisation(out, spec, done, front, refs)
+    return result
+
+
+@dataclass(frozen=True)
+class Sensitivity:
+    """Sobol indices per output, with the points and the outputs' values at them."""
+
+    spec: SensitivitySpec
+    points: np.ndarray
+    values: dict
+    indices: list
+    out: Path
+
+
+def sensitivity(
+    source: str | Path | dict,
+    out: str | Path,
+    *,
+    samples: int | None = None,
+    scheduler: str | None = None,
+    workers: int | None = None,
+    serial: bool = False,
+    progress: Callable[[dict], None] | None = None,
+) -> Sensitivity:
+    """Global sensitivity (Sobol indices with SALib) of a sensitivity file's outputs.
+
+    Writes indices.csv, sensitivity.nc, summary.json and sobol_indices.png into ``out``.
+
+    Parameters
+    ----------
+    source : a sensitivity file, a built-in one's name, or its table
+    out : output folder
+    samples : N of the Sobol' design (N (D + 2) cases); None: the file's
+    scheduler, workers, serial, progress : as for :func:`study`
+    """
+    spec = read_sensitivity(_search_table(source, "sensitivity"), samples)
+    out = Path(out)
+    x, values, indices, _ = run_sensitivity(spec, out, scheduler=scheduler, workers=workers,
+                                            serial=serial, progress=progress)  # fmt: skip
+    write_sensitivity(out, spec, x, values, indices)
+    plot_sensitivity(out, indices)
+    return Sensitivity(spec, x, values, indices, out)
+
+
+@dataclass(frozen=True)
+class Uncertainty:
+    """Per design: its sample records and their statistics."""
+
+    spec: UncertaintySpec
+    records: dict
+    stats: dict
+    out: Path
+
+
+def uncertainty(
+    source: str | Path | dict,
+    out: str | Path,
+    *,
+    samples: int | None = None,
+    scheduler: str | None = None,
+    workers: int | None = None,
+    serial: bool = False,
+    progress: Callable[[dict], None] | None = None,
+) -> Uncertainty:
+    """Monte Carlo over a design's scatter (an uncertainty file, see
+    :mod:`~tracktransition.studies.uncertainty`).
+
+    Writes uncertainty.csv, uncertainty.nc, summary.json and the figures (fan chart,
+    probability of exceedance, convergence) into ``out``.
+
+    Parameters
+    ----------
+    source : an uncertainty file, a built-in one's name, or its table
+    out : output folder
+    samples : samples per design; None: the file's
+    scheduler, workers, serial, progress : as for :func:`study`
+    """
+    spec = read_uncertainty(_search_table(source, "uncertainty"), samples)
+    out = Path(out)
+    records = run_uncertainty(spec, out, scheduler=scheduler, workers=workers, serial=serial,
+                              progress=progress)  # fmt: skip
+    stats = {d: uncertainty_statistics(spec, recs) for d, recs in records.items()}
+    write_uncertainty(out, spec, stats)
+    plot_uncertainty(out, stats)
+    return Uncertainty(spec, records, stats, out)

@@ -92,6 +92,26 @@ def _key_figures(folder: Path) -> tuple[str, list[str]]:
     raise InputError(f"{folder}: neither summary.json (a run) nor summary.csv (a study)")
 
 
+#: Tables of optimisation, sensitivity and uncertainty folders, with their headings.
+_SEARCH_TABLES = (
+    ("uncertainty.csv", "Traffic to each SR threshold (percentiles over the samples)"),
+    ("indices.csv", "Sobol indices (first order S1, total ST, confidence half-widths)"),
+    ("trials.csv", "Trials"),
+)
+
+
+def _search_tables(folder: Path) -> list[str]:
+    parts = []
+    for name, heading in _SEARCH_TABLES:
+        f = folder / name
+        if f.exists():
+            with f.open(newline="", encoding="utf-8") as fh:
+                rows = list(csv.reader(fh))
+            if rows:
+                parts.append(f"<h2>{html.escape(heading)}</h2>" + _table(rows[1:], rows[0]))
+    return parts
+
+
 def _ranking(rows: list[list[str]]) -> str:
     """Lifecycle studies: the cases ranked by the NPV of their life-cycle cost."""
     head = rows[0]
@@ -138,6 +158,7 @@ def write_report(folder: Path, out: Path | None = None) -> Path:
     if not folder.is_dir():
         raise InputError(f"{folder}: no such folder")
     title, parts = _key_figures(folder)
+    parts += _search_tables(folder)
     dfile = folder / "design.toml"
     if dfile.exists():
         design = design_from_dict(read_toml(dfile), str(dfile))

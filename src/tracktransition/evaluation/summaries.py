@@ -262,7 +262,7 @@ class CalibrationSummary(Summary):
 
 #: Columns of a study's summary.csv and study.nc (those a case kind has), in order.
 STUDY_COLUMNS = select(
-    (PassSummary, LongTermSummary, MinimumLengthSummary, LifecycleSummary),
+    (PassSummary, LongTermSummary, MinimumLengthSummary, LifecycleSummary, StaticSummary),
     "dynamic_factor_percent",
     "cv_percent",
     "dynamic_loss_factor_percent",
@@ -286,6 +286,7 @@ STUDY_COLUMNS = select(
     "construction_cost",
     "maintenance_cost_discounted",
     "npv",
+    "max_adjacent_deflection_difference_mm",
 )
 
 #: Quantities compared with the dissertation where it gives none for a case.

@@ -66,6 +66,8 @@ __all__ = [
     "GermanSpectrum",
     "FRASpectrum",
     "SPECTRA",
+    "PROFILE_MARGIN",
+    "track_profile",
     "psd",
     "band_variance",
     "generate",
@@ -326,6 +328,33 @@ def generate(
     eta = fft.irfft(half, n=m)[:n] * (0.5 * m)
     log.debug("irregularity: %d components, dOmega = %.3g rad/m, %d samples", k.size, d_omega, n)
     return dx * np.arange(n), scale * eta
+
+
+#: A profile drawn for a run reaches this far beyond the outer seats [m]: the wheels of
+#: a train start and end a vehicle's length outside the track model.
+PROFILE_MARGIN = 60.0
+
+
+def track_profile(
+    x_first: float, x_last: float, spectrum: SpectrumLike, seed, scale: float = 1.0
+) -> tuple[np.ndarray, np.ndarray]:
+    """A profile drawn from ``spectrum`` over a track's seats and :data:`PROFILE_MARGIN`.
+
+    Parameters
+    ----------
+    x_first, x_last : positions of the first and last rail seat (boundary seats
+        included) [m]
+    spectrum : key of ``SPECTRA`` or a callable S(Omega)
+    seed : seed of the random phases
+    scale : factor on the amplitude [-]
+
+    Returns
+    -------
+    x, eta : positions [m] (every 0.05 m) and irregularity [m], downwards positive
+    """
+    x0 = x_first - PROFILE_MARGIN
+    x, eta = generate(spectrum, x_last + PROFILE_MARGIN - x0, 0.05, seed, amplitude_scale=scale)
+    return x + x0, eta
 
 
 def periodogram(x, eta, segment_length: float | None = None) -> tuple[np.ndarray, np.ndarray]:

@@ -10,6 +10,7 @@ of every case's key figures (``summary.csv``).
 
 from __future__ import annotations
 
+import contextlib
 import json
 import logging
 import math
@@ -25,14 +26,18 @@ from .._atomic import atomic_write_text
 from ..dynamics.run import run_pass
 from ..dynamics.setup import PassScenario
 from ..evaluation.limits import din_minimum_transition_length
+from ..evaluation.static import static_summary
 from ..evaluation.summaries import STUDY_COLUMNS, MinimumLengthSummary
 from ..evaluation.wheel_rail import pass_summary
 from ..lcc.run import run_lifecycle
 from ..longterm.loop import run_longterm
+from ..plausibility import check_static
+from ..static.stiffness import track_stiffness
+from ..track.assembly import build_track
 from .minimum_length import minimum_length
 from .spec import Case, StudyError
 
-__all__ = ["run_case", "run_study", "SUMMARY_COLUMNS"]
+__all__ = ["run_case", "run_study", "open_cluster", "SUMMARY_COLUMNS"]
 
 #: key figures in summary.csv, in this order (those a case kind has)
 SUMMARY_COLUMNS = STUDY_COLUMNS
@@ -84,7 +89,24 @@ def _record(case: Case, error: str | None = None) -> dict:
     }
 
 
+def _static(case: Case) -> dict:
+    """A static case: the track stiffness analysis (Module I) and its summary."""
+    system = build_track(case.design)
+    res = track_stiffness(system, dict(case.extra)["load"])
+    check_static(res.deflection, res.stiffness, system.layout.x[res.seats])
+    s = static_summary(case.design.name, system, res).to_dict()
+    return {
+        "summary": {k: _finite(v) for k, v in s.items() if not isinstance(v, list)},
+        "profile": {
+            "seat_x": system.layout.x.tolist(),
+            "deflection_mm": (1e3 * np.asarray(res.deflection)).tolist(),
+        },
+    }
+
+
 def _compute(case: Case) -> dict:
+    if case.kind == "static":
+        return _static(case)
     if case.kind == "minimum-length":
         ex = dict(case.extra)
         m = minimum_length(
@@ -214,6 +236,38 @@ def _client(scheduler: str | None, workers: int | None):
     return Client(cluster), cluster
 
 
+@contextlib.contextmanager
+def open_cluster(scheduler: str | None, workers: int | None, serial: bool):
+    """A Dask client held over many calls of :func:`run_study` (None when serial).
+
+    Optimisation runs its trials in batches; one cluster for all of them saves
+    starting a local one per batch.
+
+    Parameters
+    ----------
+    scheduler : address of a running dask.distributed scheduler; None: a local cluster
+    workers : number of local worker processes; None: one per CPU
+    serial : no cluster at all (yields None)
+    """
+    if serial:
+        yield None
+        return
+    client, cluster = _client(scheduler, workers)
+    try:
+        yield client
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def workers_of(client) -> int:
+    """The number of workers of a client (1 for None: serial)."""
+    if client is None:
+        return 1
+    return max(1, len(client.scheduler_info().get("workers", {})))
+
+
 def run_study(
     cases: list[Case],
     out: Path,
@@ -222,6 +276,7 @@ def run_study(
     workers: int | None = None,
     serial: bool = False,
     progress: Callable[[dict], None] | None = None,
+    client=None,
 ) -> list[dict]:
     """All cases' records, in the order of ``cases``; finished ones are reused.
 
@@ -233,6 +288,8 @@ def run_study(
     workers : number of local worker processes; None: one per CPU
     serial : compute the cases one after another in this process
     progress : called with each case's record as it is finished or found
+    client : a client from :func:`open_cluster` to use (and leave open); it overrides
+        ``scheduler``, ``workers`` and ``serial``
 
     Raises
     ------
@@ -252,8 +309,11 @@ def run_study(
         else:
             todo.append(c)
 
-    client = cluster = None
-    if todo and not serial:
+    own = client is None
+    cluster = None
+    if client is not None:
+        serial = False
+    elif todo and not serial:
         client, cluster = _client(scheduler, workers)  # an unreachable one: nothing written
     (out / "cases").mkdir(parents=True, exist_ok=True)
 
@@ -282,7 +342,8 @@ def run_study(
                     rec = _record(c, f"{exc.__class__.__name__}: {exc}")
                 done(rec)
         finally:
-            client.close()
+            if own:
+                client.close()
             if cluster is not None:
                 cluster.close()
     return [records[c.key] for c in cases]

@@ -20,7 +20,7 @@ import hashlib
 import itertools
 import json
 import tomllib
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass, fields, replace
 from pathlib import Path
 
 import numpy as np
@@ -46,9 +46,21 @@ from ..settlement.contract import SETTLEMENT_LAWS, SettlementLaw, default_law, m
 from ..units import speed_from, to_si, traffic_axles_from
 from .minimum_length import RAMPS, SHAPES
 
-__all__ = ["Case", "StudyError", "load_study", "expand", "set_path", "KINDS"]
+__all__ = [
+    "Case",
+    "StudyError",
+    "load_study",
+    "expand",
+    "single_case",
+    "set_path",
+    "check_path",
+    "KINDS",
+    "HEADS",
+]
 
-KINDS = ("pass", "longterm", "minimum-length", "lifecycle")
+KINDS = ("pass", "longterm", "minimum-length", "lifecycle", "static")
+#: The fields of a study's [irregularity] table (a rail profile drawn from a PSD).
+_IRREGULARITY = {"spectrum": None, "seed": 1, "scale": 1.0}
 #: The fields of a lifecycle study's [lifecycle] table, with their defaults.
 _LIFE = {"traffic_rate": "25 MGT/year", "years": 30.0, "maintenance": "SR_100",
          "costs": "example", "tamp_start": None, "tamp_end": None,
@@ -74,7 +86,11 @@ _KNOWN = {
     "shape",
     "ramps",
     "lifecycle",
+    "irregularity",
+    "load",
 }
+#: Heads of the parameter paths.
+HEADS = ("design", "vehicle", "settlement", "pass", "layout", "irregularity")
 
 
 class StudyError(InputError):
@@ -276,19 +292,74 @@ def _parameters(study: dict) -> dict[str, list]:
     for path, vals in params.items():
         if not isinstance(vals, list) or not vals:
             raise StudyError(f"parameters: '{path}': expected a non-empty list of values")
-        if (
-            path.split(".", 1)[0] not in ("design", "vehicle", "settlement", "pass", "layout")
-            or "." not in path
-        ):
-            raise StudyError(
-                f"parameters: '{path}': a path starts with design., vehicle., "
-                "settlement., pass. or layout."
-            )
-        if path.startswith("layout.") and path != "layout.subsection_length":
-            raise StudyError(
-                f"parameters: '{path}': the only layout parameter is layout.subsection_length"
-            )
+        check_path(path, "parameters")
     return params
+
+
+def check_path(path, where: str) -> None:
+    """Refuse a parameter path that starts with no known head.
+
+    Parameters
+    ----------
+    path : the dotted path as written
+    where : the field it was given in, for messages
+
+    Raises
+    ------
+    StudyError
+        For a path that is not a string, has no head, or an unknown one.
+    """
+    if not isinstance(path, str) or path.split(".", 1)[0] not in HEADS or "." not in path:
+        raise StudyError(
+            f"{where}: '{path}': a path starts with {', '.join(h + '.' for h in HEADS)}"
+        )
+    if path.startswith("layout.") and path != "layout.subsection_length":
+        raise StudyError(
+            f"{where}: '{path}': the only layout parameter is layout.subsection_length"
+        )
+    if path.startswith("irregularity.") and path.split(".", 1)[1] not in ("seed", "scale"):
+        raise StudyError(f"{where}: '{path}': irregularity parameters are seed and scale")
+
+
+def _irregularity_table(study: dict) -> dict | None:
+    """The study's [irregularity] table with its defaults, checked; None without one."""
+    table = study.get("irregularity")
+    if table is None:
+        return None
+    if not isinstance(table, dict):
+        raise StudyError("irregularity: expected a table such as { spectrum = 'german-low' }")
+    unknown = set(table) - set(_IRREGULARITY)
+    if unknown:
+        raise StudyError(f"irregularity: unknown field(s) {', '.join(sorted(unknown))}; "
+                         f"known: {', '.join(_IRREGULARITY)}")  # fmt: skip
+    v = _IRREGULARITY | table
+    if not isinstance(v["spectrum"], str):
+        raise StudyError("irregularity.spectrum: the name of a PSD, e.g. 'german-low'")
+    return v
+
+
+def _irregularity(design: Design, table: dict | None, values: dict, origin: str):
+    """(x, eta) drawn over the design's track, and its source for the cache key."""
+    if table is None:
+        if values:
+            raise StudyError(f"{origin}: irregularity.{next(iter(values))} needs an "
+                             "[irregularity] table naming the spectrum")  # fmt: skip
+        return None, None
+    from ..geometry.irregularity import track_profile
+    from ..track.layout import resolve_layout
+
+    v = table | values
+    seed, scale = v["seed"], v["scale"]
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise StudyError(f"{origin}: irregularity.seed: expected a whole number >= 0")
+    if isinstance(scale, bool) or not isinstance(scale, (int, float)) or not 0 <= scale < 1e3:
+        raise StudyError(f"{origin}: irregularity.scale: expected a number >= 0")
+    lay = resolve_layout(design)
+    try:
+        profile = track_profile(lay.x[0], lay.x[-1], v["spectrum"], seed, float(scale))
+    except ValueError as exc:
+        raise StudyError(f"irregularity: {exc}") from None
+    return profile, (v["spectrum"], seed, float(scale))
 
 
 def _ramp_cases(study: dict) -> list:
@@ -401,24 +472,40 @@ def _settlement(design: Design, values: dict, origin: str):
     return loop, law
 
 
-def _case(
-    kind,
-    dn,
-    ddict,
-    design,
-    vn,
-    vdict,
-    speed,
-    direction,
-    ramp,
-    pnames,
-    pv,
-    fixed_s,
-    fixed_p,
-    traffic,
-    life=None,
-) -> Case:
-    sopt, popt = dict(fixed_s), dict(fixed_p)
+@dataclass(frozen=True)
+class _Common:
+    """What every case of a study shares: its kind and the study-wide tables."""
+
+    kind: str
+    settlement: dict
+    passes: dict
+    traffic: float | None
+    life: tuple | None
+    irregularity: dict | None
+    load: float
+
+
+def _common(study: dict, kind: str) -> _Common:
+    traffic = None
+    if kind == "longterm":
+        traffic = _parsed(traffic_axles_from, study.get("traffic", 4.1e6), "traffic")
+    life = _life(study) if kind == "lifecycle" else None
+    if life is not None:
+        traffic = life[0].traffic_axles
+    load = _parsed(lambda v: to_si(v, "N"), study.get("load", "95.6 kN"), "load")
+    if not 0 < load < 1e7:
+        raise StudyError("load: the static point load must be > 0 and below 10 MN")
+    for key in ("settlement", "pass"):
+        if not isinstance(study.get(key, {}), dict):
+            raise StudyError(f"{key}: expected a table of options")
+    return _Common(kind, study.get("settlement", {}), study.get("pass", {}), traffic, life,
+                   _irregularity_table(study), load)  # fmt: skip
+
+
+def _case(common: _Common, dn, ddict, design, vn, vdict, speed, direction, ramp, pnames,
+          pv) -> Case:  # fmt: skip
+    kind = common.kind
+    sopt, popt, irr = dict(common.settlement), dict(common.passes), {}
     for path, value in zip(pnames, pv):
         head, rest = path.split(".", 1)
         if head == "layout":
@@ -429,6 +516,8 @@ def _case(
             vdict = set_path(vdict, path, rest.split("."), value)
         elif head == "settlement":
             sopt[rest] = value
+        elif head == "irregularity":
+            irr[rest] = value
         else:
             popt[rest] = value
     label = ", ".join(f"{p}={v}" for p, v in zip(pnames, pv))
@@ -438,19 +527,26 @@ def _case(
     }
     if ddict is not None:
         design = design_from_dict(ddict, origin)
+    profile, source = _irregularity(design, common.irregularity, irr, origin)
+    if profile is not None:
+        popt["irregularity"] = profile
     vehicle = vehicle_from_dict(vdict, f"vehicle '{vn}'")
     options = law = None
     loop, settlement_law = _settlement(design, sopt, origin)  # checked whatever the kind
     if kind in ("longterm", "lifecycle"):
-        options = _built(LongTermOptions, dict(loop, traffic_axles=traffic), origin)
+        options = _built(LongTermOptions, dict(loop, traffic_axles=common.traffic), origin)
         law = settlement_law
     pass_options = _built(PassOptions, popt, origin)
     name = f"{vn}-{speed * 3.6:.0f}-{direction}-{dn}" + (f" [{label}]" if label else "")
-    extra = () if life is None else (("life", life[0]), ("costs", life[1]))
+    extra = () if source is None else (("irregularity", source),)
+    if common.life is not None:
+        extra += (("life", common.life[0]), ("costs", common.life[1]))
+    if kind == "static":
+        extra += (("load", common.load),)
     if ramp is not None:
         depth, r, limit, shape = ramp
         name += f" [dH={depth * 1e3:g} mm]" + ("" if r == "ballast" else f" [{r} ramp]")
-        extra = (("depth", depth), ("limit_percent", limit), ("shape", shape), ("ramp", r))
+        extra += (("depth", depth), ("limit_percent", limit), ("shape", shape), ("ramp", r))
     return Case(
         name=name,
         kind=kind,
@@ -492,24 +588,10 @@ def expand(study: dict) -> list[Case]:
     StudyError
         Naming the field, for anything that cannot be expanded as written.
     """
-    extra = set(study) - _KNOWN
-    if extra:
-        raise StudyError(
-            f"study: unknown field(s) {', '.join(sorted(extra))}; known: "
-            f"{', '.join(sorted(_KNOWN))}"
-        )
+    _check_fields(study)
     kind = study.get("kind", "pass")
-    if kind not in KINDS:
-        raise StudyError(f"kind: must be one of {', '.join(KINDS)}, not '{kind}'")
     lists, params = _lists(study), _parameters(study)
-    traffic = (
-        _parsed(traffic_axles_from, study.get("traffic", 4.1e6), "traffic")
-        if kind == "longterm"
-        else None
-    )
-    life = _life(study) if kind == "lifecycle" else None
-    if life is not None:
-        traffic = life[0].traffic_axles
+    common = _common(study, kind)
     designs, vehicles = _sources(lists)
     # only a case that varies the design needs it as editable data
     edits = any(p.split(".", 1)[0] in ("design", "layout") for p in params)
@@ -526,28 +608,80 @@ def expand(study: dict) -> list[Case]:
     ):
         speed = _parsed(speed_from, sp, "speeds")
         try:
-            cases.append(
-                _case(
-                    kind,
-                    dn,
-                    tables.get(dn),
-                    designs[dn],
-                    vn,
-                    vehicles[vn],
-                    speed,
-                    di,
-                    ramp,
-                    pnames,
-                    pv,
-                    study.get("settlement", {}),
-                    study.get("pass", {}),
-                    traffic,
-                    life,
-                )
-            )
+            cases.append(_case(common, dn, tables.get(dn), designs[dn], vn, vehicles[vn], speed,
+                               di, ramp, pnames, pv))  # fmt: skip
         except InputError as exc:
             raise StudyError(str(exc)) from None
     names = [c.name for c in cases]
     if len(set(names)) != len(names):
         raise StudyError("study: two cases have the same name (a list repeats a value)")
     return cases
+
+
+def _check_fields(study: dict) -> None:
+    extra = set(study) - _KNOWN
+    if extra:
+        raise StudyError(
+            f"study: unknown field(s) {', '.join(sorted(extra))}; known: "
+            f"{', '.join(sorted(_KNOWN))}"
+        )
+    kind = study.get("kind", "pass")
+    if kind not in KINDS:
+        raise StudyError(f"kind: must be one of {', '.join(KINDS)}, not '{kind}'")
+
+
+def single_case(base: dict, values: dict, components: tuple = (), name: str | None = None) -> Case:
+    """One case: the base study's single design, vehicle, speed and direction, with values.
+
+    The shared step of optimisation, sensitivity and uncertainty, which make their
+    cases one at a time rather than as a product of lists.
+
+    Parameters
+    ----------
+    base : a study table with one design, vehicle, speed and direction
+    values : parameter path -> value as written (the paths of study files; ``speed``
+        for the speed; ``design.components.<name>.present = false`` leaves a component out)
+    components : component tables added to the design's (after its own)
+    name : the case's name; None: from the values
+
+    Raises
+    ------
+    StudyError
+        Naming the field, for anything that cannot be built as written.
+    """
+    _check_fields(base)
+    lists = _lists(base)
+    for key, v in lists.items():
+        if len(v) != 1:
+            raise StudyError(f"{key}: give exactly one, not {len(v)}")
+    common = _common(base, base.get("kind", "pass"))
+    designs, vehicles = _sources(lists)
+    (dn, design), (vn, vdict) = next(iter(designs.items())), next(iter(vehicles.items()))
+    values = dict(values)
+    speed = _parsed(speed_from, values.pop("speed", lists["speeds"][0]), "speed")
+    edits = components or any(p.split(".", 1)[0] in ("design", "layout") for p in values)
+    ddict = design_to_dict(design) if edits else None  # as written only when it changes
+    if edits:
+        ddict["components"] = list(ddict.get("components", [])) + [dict(c) for c in components]
+    for path in [p for p in values if p.endswith(".present")]:
+        if path not in values:
+            continue
+        keep = values.pop(path)
+        if not isinstance(keep, bool):
+            raise StudyError(f"'{path}': expected true or false")
+        segs = path.split(".")
+        if segs[:2] != ["design", "components"] or len(segs) != 4:
+            raise StudyError(f"'{path}': .present is a field of design.components.<name>")
+        i = _resolve_segment(ddict["components"], segs[2], path)
+        if not keep:  # the component's other values go with it
+            del ddict["components"][i]
+            gone = f"design.components.{segs[2]}."
+            values = {p: v for p, v in values.items() if not p.startswith(gone)}
+    for path in values:
+        check_path(path, "values")
+    try:
+        case = _case(common, dn, ddict, design, vn, vdict, speed, lists["directions"][0],
+                     None, list(values), list(values.values()))  # fmt: skip
+    except InputError as exc:
+        raise StudyError(str(exc)) from None
+    return case if name is None else replace(case, name=name)

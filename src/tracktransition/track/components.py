@@ -12,7 +12,7 @@ from __future__ import annotations
 from typing import Annotated, Literal
 
 import numpy as np
-from pydantic import Field
+from pydantic import Field, model_validator
 from pydantic.dataclasses import dataclass
 
 from ..model.design import (
@@ -21,6 +21,7 @@ from ..model.design import (
     Component,
     Damping,
     Fastening,
+    Length,
     PositiveBedding,
     PositiveLength,
     PositiveModulus,
@@ -40,6 +41,7 @@ __all__ = [
     "PrescribedGap",
     "GradedSubgrade",
     "GradedPads",
+    "SeatScatter",
     "hbl_bedding_modulus",
     "graded",
 ]
@@ -391,3 +393,49 @@ class GradedPads(Component):
         k = graded(seats.x[mask], self.start, self.end, self.stiffness_start,
                    self.stiffness_end, self.shape)  # fmt: skip
         seats.pad_k[mask] = k
+
+
+@COMPONENTS.register
+@dataclass(frozen=True, config=CONFIG)
+class SeatScatter(Component):
+    """Seat-by-seat factors on the subgrade bedding modulus and on the settlement.
+
+    What the uncertainty analysis draws for one sample: a random field of the bedding
+    modulus along the track (``bedding_factor`` at positions ``x``) and the scatter of
+    Varandas's gamma from sleeper to sleeper (``settlement_factor``, which multiplies
+    gamma as glued ballast does). Each factor is interpolated linearly to the
+    ballasted seats in range and multiplies what the sections and the components
+    before this one set. An empty list leaves that quantity alone.
+    """
+
+    x: tuple[Length, ...]
+    bedding_factor: tuple[Annotated[float, Field(gt=0, lt=1e3)], ...] = ()
+    settlement_factor: tuple[Annotated[float, Field(ge=0, lt=1e3)], ...] = ()
+    type: Literal["seat_scatter"] = "seat_scatter"
+    name: str = "seat scatter"
+
+    @model_validator(mode="after")
+    def _lengths(self):
+        n = len(self.x)
+        if n < 2 or np.any(np.diff(self.x) <= 0):
+            raise ValueError("x: at least two positions, increasing")
+        for k in ("bedding_factor", "settlement_factor"):
+            if getattr(self, k) and len(getattr(self, k)) != n:
+                raise ValueError(f"{k}: one value per position in x ({n}), or none")
+        return self
+
+    def apply(self, seats, mask) -> None:
+        """Multiply the bedding modulus and the settlement factor of the ballasted seats.
+
+        Parameters
+        ----------
+        seats : the per-seat arrays of the design being resolved
+            (:class:`~tracktransition.track.layout.SeatEditor`)
+        mask : True at the design's rail seats in (start, end] (boolean, one per seat)
+        """
+        m = mask & seats.has_ballast
+        x = np.asarray(self.x, float)
+        if self.bedding_factor:
+            seats.support_bedding[m] *= np.interp(seats.x[m], x, self.bedding_factor)
+        if self.settlement_factor:
+            seats.settlement_factor[m] *= np.interp(seats.x[m], x, self.settlement_factor)

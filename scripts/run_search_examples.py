@@ -1,0 +1,112 @@
+"""Run the shipped optimisation and uncertainty examples; write docs/data/search.json.
+
+    python scripts/run_search_examples.py [--only optimise|uncertainty] [--workers 2]
+        [--out results/examples]
+
+Each example runs into its own folder under --out (run again to continue an
+interrupted one: finished cases and trials are kept). The JSON holds what the
+validation document and the closing note report: the best designs and the
+references, the percentiles, and the wall time on this machine.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import time
+from pathlib import Path
+
+import numpy as np
+
+import tracktransition as tt
+
+DOCS = Path(__file__).resolve().parents[1] / "docs" / "data" / "search.json"
+
+
+def _clean(x):
+    if isinstance(x, dict):
+        return {str(k): _clean(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_clean(v) for v in x]
+    if isinstance(x, np.ndarray):
+        return _clean(x.tolist())
+    if isinstance(x, (float, np.floating)):
+        return None if not math.isfinite(x) else float(x)
+    if isinstance(x, np.integer):
+        return int(x)
+    return x
+
+
+def optimise(out: Path, workers: int) -> dict:
+    t0 = time.perf_counter()
+    r = tt.optimise("optimise-transition", out, workers=workers)
+    wall = time.perf_counter() - t0
+    ref = r.references.get("L123_U2", {})
+    keys = ("dynamic_factor_percent", "max_sr_mm")
+    better = [t for t in r.trials if t.feasible and all(t.outputs[k] < ref[k] for k in keys)]
+    best = r.best
+    return {
+        "wall_s": wall,
+        "workers": workers,
+        "trials": len(r.trials),
+        "failed": sum(t.state == "FAIL" for t in r.trials),
+        "feasible": sum(t.feasible for t in r.trials),
+        "reference_L123_U2": ref,
+        "start_trial": {"values": r.trials[0].values, "outputs": r.trials[0].outputs},
+        "front": [{"trial": t.number, "values": t.values, "outputs": t.outputs} for t in r.front],
+        "best": None
+        if best is None
+        else {"trial": best.number, "values": best.values, "outputs": best.outputs},
+        "better_than_L123_U2": [t.number for t in better],
+        "first_trial_better_than_L123_U2": better[0].number if better else None,
+    }
+
+
+def uncertainty(out: Path, workers: int) -> dict:
+    t0 = time.perf_counter()
+    r = tt.uncertainty("uncertainty-transition", out, workers=workers)
+    wall = time.perf_counter() - t0
+    res = {"wall_s": wall, "workers": workers, "samples": r.spec.samples, "designs": {}}
+    for d, st in r.stats.items():
+        final = st["final_max_sr_mm"]
+        res["designs"][d] = {
+            "n": st["n"],
+            "failed": st["failed"],
+            "final_max_sr_mm": {f"P{q}": float(np.percentile(final, q)) for q in (10, 50, 90)},
+            "final_max_sr_mm_P90_se": st["P90_final_max_sr_mm_se"],
+            "final_max_sr_mm_mean": float(final.mean()),
+            "final_max_sr_mm_mean_se": float(final.std(ddof=1) / math.sqrt(final.size)),
+            "to_threshold": st["to_threshold"],
+            "p_exceed_at_end": {k: float(v[-1]) for k, v in st["p_exceed"].items()},
+            "p_exceed_at_end_se": {k: float(v[-1]) for k, v in st["p_exceed_se"].items()},
+        }
+    a = r.stats["benchmark"]["final_max_sr_mm"]
+    b = r.stats["L123_U2"]["final_max_sr_mm"]
+    diff = a - b  # common random numbers: paired by sample
+    res["paired_difference_mm"] = {
+        "mean": float(diff.mean()),
+        "se": float(diff.std(ddof=1) / math.sqrt(diff.size)),
+        "share_of_samples_L123_U2_lower": float(np.mean(diff > 0)),
+    }
+    return res
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--only", choices=("optimise", "uncertainty"))
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--out", type=Path, default=Path("results/examples"))
+    a = ap.parse_args()
+    data = json.loads(DOCS.read_text()) if DOCS.exists() else {}
+    data["machine"] = f"{os.cpu_count()} cores"
+    for name, run in (("optimise", optimise), ("uncertainty", uncertainty)):
+        if a.only in (None, name):
+            data[name] = _clean(run(a.out / name, a.workers))
+            DOCS.write_text(json.dumps(data, indent=1) + "\n")
+            print(name, "done:", json.dumps(data[name])[:400])
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,281 @@
+"""Result files of optimisation, sensitivity and uncertainty: tables, NetCDF, designs.
+
+Each folder holds a ``summary.json`` (the key figures, read by ``report``), a CSV table
+(``trials.csv``, ``indices.csv`` or ``uncertainty.csv``), a NetCDF file of the same
+numbers with units in the attributes, and the figures; optimisation also writes the
+best design (``best/design.toml``) and each Pareto design (``pareto/trial-N.toml``).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from .._atomic import atomic_write_text
+from .._version import __version__
+from ..studies.search import OUTPUTS
+from .files import design_to_toml
+from .results import write_summary_json
+
+__all__ = ["write_table", "write_optimisation", "write_sensitivity", "write_uncertainty"]
+
+
+def _cell(v):
+    if v is None:
+        return ""
+    if isinstance(v, float):
+        return "inf" if math.isinf(v) else ("" if math.isnan(v) else f"{v:.6g}")
+    return v
+
+
+def write_table(path: Path, rows: list[dict]) -> None:
+    """A CSV table of ``rows`` (the union of their keys, in first-seen order).
+
+    Parameters
+    ----------
+    path : the CSV file
+    rows : one dict per row; a missing key is an empty cell, inf is written "inf"
+    """
+    head = list(dict.fromkeys(k for r in rows for k in r))
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(head)
+    for r in rows:
+        w.writerow([_cell(r.get(k)) for k in head])
+    atomic_write_text(Path(path), buf.getvalue())
+
+
+def _units(names) -> dict:
+    out = {}
+    for n in names:
+        try:
+            o = OUTPUTS.get(n)
+            out[n] = {"units": o.unit, "description": o.description}
+        except KeyError:
+            pass
+    return out
+
+
+def write_optimisation(out: Path, spec, trials, front, designs: dict, references: dict) -> dict:
+    """trials.csv, trials.nc, summary.json, best/design.toml and pareto/trial-N.toml.
+
+    Parameters
+    ----------
+    out : the folder
+    spec : the optimisation (:class:`~tracktransition.studies.optimise.OptimisationSpec`)
+    trials : every finished trial (:class:`~tracktransition.studies.optimise.Trial`)
+    front : the Pareto trials (the best one, for one objective)
+    designs : trial number -> its design, for the trials in ``front``
+    references : reference design name -> its outputs
+
+    Returns
+    -------
+    summary : what summary.json holds
+    """
+    import xarray as xr
+
+    out = Path(out)
+    on_front = {t.number for t in front}
+    rows = [
+        {
+            "trial": t.number,
+            "state": t.state,
+            **t.values,
+            **t.outputs,
+            "constraint_violation": t.violation,
+            "feasible": t.feasible,
+            "pareto": t.number in on_front,
+            "case": t.case,
+            "error": t.error or "",
+        }
+        for t in trials
+    ]
+    write_table(out / "trials.csv", rows)
+    data = {}
+    for k in [*[v.label for v in spec.variables], *[o.output for o in spec.objectives]]:
+        col = [r.get(k) for r in rows]
+        if all((isinstance(x, (int, float)) and not isinstance(x, bool)) or x is None for x in col):
+            data[k] = ("trial", np.array([np.nan if x is None else float(x) for x in col]))
+        else:
+            data[k] = ("trial", np.array([str(x) for x in col]))
+    for k in ("constraint_violation",):
+        data[k] = ("trial", np.array([r[k] for r in rows], float))
+    data["pareto"] = ("trial", np.array([r["pareto"] for r in rows], bool))
+    ds = xr.Dataset(
+        data,
+        coords={"trial": [t.number for t in trials]},
+        attrs={
+            "tracktransition_version": __version__,
+            "optimisation": json.dumps(spec.table, default=str),
+        },
+    )
+    for k, a in _units(o.output for o in spec.objectives).items():
+        ds[k].attrs.update(a)
+    ds.to_netcdf(out / "trials.nc", engine="h5netcdf")
+    for n, d in designs.items():
+        folder = out / ("best" if n == front[0].number else "pareto")
+        name = "design.toml" if folder.name == "best" else f"trial-{n}.toml"
+        folder.mkdir(exist_ok=True)
+        atomic_write_text(folder / name, design_to_toml(d))
+    best = front[0] if front else None
+    summary = {
+        "case": f"optimisation {spec.name}",
+        "trials": len(trials),
+        "failed": sum(t.state == "FAIL" for t in trials),
+        "feasible": sum(t.feasible for t in trials),
+        "sampler": spec.sampler,
+        "objectives": [f"{o.direction} {o.output}" for o in spec.objectives],
+        "best_trial": None if best is None else best.number,
+        **({} if best is None else {f"best {k}": v for k, v in best.outputs.items()}),
+        **({} if best is None else {f"best {k}": v for k, v in best.values.items()}),
+        "pareto_trials": [t.number for t in front],
+        "references": references,
+    }
+    write_summary_json(out / "summary.json", summary)
+    return summary
+
+
+def write_sensitivity(out: Path, spec, points: np.ndarray, values: dict, indices) -> dict:
+    """indices.csv, sensitivity.nc (points, outputs, indices) and summary.json.
+
+    Parameters
+    ----------
+    out : the folder
+    spec : the analysis (:class:`~tracktransition.studies.sensitivity.SensitivitySpec`)
+    points : the Sobol' design, one row per point
+    values : output name -> its value at each point
+    indices : the indices per output (:class:`~tracktransition.studies.sensitivity.Indices`)
+    """
+    import xarray as xr
+
+    out = Path(out)
+    rows = [r for ix in indices for r in ix.rows()]
+    write_table(out / "indices.csv", rows)
+    names = [v.label for v in spec.inputs]
+    ds = xr.Dataset(
+        {
+            "points": (("point", "input"), points),
+            **{f"value_{o}": ("point", values[o]) for o in spec.outputs},
+            **{
+                f"{k}_{ix.output}": ("input", getattr(ix, k))
+                for ix in indices
+                for k in ("S1", "S1_conf", "ST", "ST_conf")
+            },
+        },
+        coords={"input": names, "point": np.arange(points.shape[0])},
+        attrs={
+            "tracktransition_version": __version__,
+            "samples": spec.samples,
+            "confidence": spec.confidence,
+            "units": json.dumps({v.label: v.unit for v in spec.inputs}),
+        },
+    )
+    ds.to_netcdf(out / "sensitivity.nc", engine="h5netcdf")
+    summary = {
+        "case": f"sensitivity {spec.name}",
+        "inputs": len(names),
+        "samples": spec.samples,
+        "points": int(points.shape[0]),
+        "outputs": list(spec.outputs),
+        **{f"largest ST of {ix.output}": _largest(ix) for ix in indices},
+    }
+    write_summary_json(out / "summary.json", summary)
+    return summary
+
+
+def _largest(ix) -> str:
+    if not np.isfinite(ix.ST).any():
+        return f"not computed ({ix.n_failed} points failed)" if ix.n_failed else "no variation"
+    j = int(np.nanargmax(ix.ST))
+    return f"{ix.inputs[j]} ({ix.ST[j]:.3f} +/- {ix.ST_conf[j]:.3f})"
+
+
+def _threshold_rows(spec, stats: dict) -> list[dict]:
+    rows = []
+    for d, st in stats.items():
+        for k, row in st["to_threshold"].items():
+            p = st["p_exceed"][k][-1]
+            rows.append(
+                {
+                    "design": d,
+                    "threshold": k,
+                    "threshold_mm": st["thresholds_mm"][k],
+                    "samples": st["n"],
+                    "failed": st["failed"],
+                    "p_exceeded_at_end": float(p),
+                    "p_exceeded_at_end_se": float(st["p_exceed_se"][k][-1]),
+                    **row,
+                }
+            )
+        final = st["final_max_sr_mm"]
+        rows.append(
+            {
+                "design": d,
+                "threshold": "final largest SR [mm]",
+                "samples": st["n"],
+                "P10_mgt": None,
+                "P50_mgt": None,
+                "P90_mgt": None,
+                "P10_value": float(np.percentile(final, 10)) if final.size else None,
+                "P50_value": float(np.percentile(final, 50)) if final.size else None,
+                "P90_value": float(np.percentile(final, 90)) if final.size else None,
+                "P90_value_se": st["P90_final_max_sr_mm_se"],
+            }
+        )
+    return rows
+
+
+def write_uncertainty(out: Path, spec, stats: dict) -> dict:
+    """uncertainty.csv (per design and threshold), uncertainty.nc and summary.json.
+
+    Parameters
+    ----------
+    out : the folder
+    spec : the analysis (:class:`~tracktransition.studies.uncertainty.UncertaintySpec`)
+    stats : design -> :func:`~tracktransition.studies.uncertainty.statistics`
+    """
+    import xarray as xr
+
+    out = Path(out)
+    write_table(out / "uncertainty.csv", _threshold_rows(spec, stats))
+    designs = list(stats)
+    first = stats[designs[0]]
+    data = {}
+    for key in ("max_sr_mm", "max_gap_mm"):
+        for q in ("P10", "P50", "P90"):
+            data[f"{key}_{q}"] = (("design", "mgt"), np.array([stats[d][key][q] for d in designs]))
+    for k in first["p_exceed"]:
+        data[f"p_exceed_{k}"] = (
+            ("design", "mgt"),
+            np.array([stats[d]["p_exceed"][k] for d in designs]),
+        )
+        data[f"p_exceed_{k}_se"] = (
+            ("design", "mgt"),
+            np.array([stats[d]["p_exceed_se"][k] for d in designs]),
+        )
+    ds = xr.Dataset(
+        data,
+        coords={"design": designs, "mgt": first["grid_mgt"]},
+        attrs={"tracktransition_version": __version__, "samples": spec.samples, "seed": spec.seed},
+    )
+    ds.to_netcdf(out / "uncertainty.nc", engine="h5netcdf")
+    summary = {"case": f"uncertainty {spec.name}", "samples": spec.samples, "designs": designs}
+    for d in designs:
+        st = stats[d]
+        final = st["final_max_sr_mm"]
+        summary[f"{d}: P90 of the final largest SR [mm]"] = (
+            float(np.percentile(final, 90)) if final.size else None
+        )
+        for k, row in st["to_threshold"].items():
+            summary[f"{d}: P10 traffic to {k} [MGT]"] = row["P10_mgt"]
+            summary[f"{d}: probability of {k} within the run"] = row["p_reached"]
+    write_summary_json(
+        out / "summary.json",
+        {k: (None if isinstance(v, float) and math.isinf(v) else v) for k, v in summary.items()},
+    )
+    return summary

@@ -1,0 +1,205 @@
+"""Figures of optimisation, sensitivity and uncertainty (PNG files in the result folder)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from .figure import pyplot, save
+
+__all__ = ["plot_optimisation", "plot_sensitivity", "plot_uncertainty"]
+
+
+def _sign(o) -> float:
+    return 1.0 if o.direction == "minimize" else -1.0
+
+
+def _convergence(plt, spec, trials, references):
+    from ..studies.optimise import Objective, achievement
+
+    fig, ax = plt.subplots(figsize=(7, 4))
+    n = [t.number for t in trials if t.feasible]
+    if spec.scalarise:
+        name = spec.references[0]
+        ref = references[name]
+        o = Objective(f"largest ratio to {name} (below 1: better in every objective)")
+        y = [achievement(t.outputs, ref, spec.objectives) for t in trials if t.feasible]
+        ax.axhline(1.0, color="k", ls=":", lw=0.8)
+    else:
+        o = spec.objectives[0]
+        y = [t.outputs[o.output] for t in trials if t.feasible]
+    ax.plot(n, y, "o", ms=4, alpha=0.6, label="feasible trial")
+    if y:
+        best = np.minimum.accumulate(_sign(o) * np.asarray(y)) * _sign(o)
+        ax.step(n, best, where="post", color="C3", label="best so far")
+    bad = [t.number for t in trials if not t.feasible]
+    if bad:
+        ax.plot(bad, [ax.get_ylim()[1]] * len(bad), "x", color="0.5", label="infeasible or failed")
+    ax.set_xlabel("trial")
+    ax.set_ylabel(o.output)
+    ax.set_title(f"Convergence: {o.direction} {o.output}")
+    ax.legend()
+    return fig
+
+
+def _pareto(plt, spec, trials, front, references):
+    a, b = spec.objectives[0].output, spec.objectives[1].output
+    fig, ax = plt.subplots(figsize=(7, 5))
+    ok = [t for t in trials if t.feasible]
+    ax.plot(
+        [t.outputs[a] for t in ok],
+        [t.outputs[b] for t in ok],
+        "o",
+        color="0.6",
+        ms=4,
+        label="feasible trials",
+    )
+    f = sorted(front, key=lambda t: t.outputs[a])
+    ax.plot(
+        [t.outputs[a] for t in f], [t.outputs[b] for t in f], "o-", color="C3", label="Pareto front"
+    )
+    for name, outs in references.items():
+        if outs.get(a) is not None and outs.get(b) is not None:
+            ax.plot(outs[a], outs[b], "*", ms=14, label=f"reference {name}")
+    ax.set_xlabel(a)
+    ax.set_ylabel(b)
+    ax.set_title("Pareto front of the feasible trials")
+    ax.legend()
+    return fig
+
+
+def _parallel(plt, spec, trials):
+    nums = [v for v in spec.variables if v.choices is None]
+    ok = [t for t in trials if t.feasible]
+    if not nums or not ok:
+        return None
+    o = spec.objectives[0]
+    fig, ax = plt.subplots(figsize=(max(6, 1.4 * len(nums)), 4.5))
+    score = np.array([t.outputs[o.output] for t in ok])
+    cmap = pyplot().get_cmap("viridis_r" if o.direction == "minimize" else "viridis")
+    norm = (score - score.min()) / (np.ptp(score) or 1.0)
+    for t, c in zip(ok, norm):
+        y = [(t.values[v.label] - v.low) / (v.high - v.low) for v in nums]
+        ax.plot(range(len(nums)), y, color=cmap(c), alpha=0.7, lw=1)
+    ax.set_xticks(range(len(nums)))
+    ax.set_xticklabels(
+        [
+            f"{v.label.split('.')[-2] if '.' in v.label else v.label}\n"
+            f"[{v.low:g}, {v.high:g}] {v.unit}"
+            for v in nums
+        ],
+        fontsize=7,
+        rotation=20,
+    )
+    ax.set_ylabel("position in the range (0 = low, 1 = high)")
+    ax.set_title(f"Parallel coordinates, coloured by {o.output} (dark = better)")
+    return fig
+
+
+def plot_optimisation(out: Path, spec, trials, front, references: dict) -> list[Path]:
+    """convergence.png, pareto_front.png (two or more objectives), parallel_coordinates.png.
+
+    Parameters
+    ----------
+    out : the folder
+    spec : the optimisation
+    trials : its finished trials
+    front : the Pareto trials
+    references : reference design -> its outputs (stars on the Pareto front)
+    """
+    plt = pyplot()
+    out = Path(out)
+    paths = [save(_convergence(plt, spec, trials, references), out / "convergence.png")]
+    if len(spec.objectives) > 1 and front:
+        paths.append(save(_pareto(plt, spec, trials, front, references), out / "pareto_front.png"))
+    fig = _parallel(plt, spec, trials)
+    if fig is not None:
+        paths.append(save(fig, out / "parallel_coordinates.png"))
+    return paths
+
+
+def plot_sensitivity(out: Path, indices) -> list[Path]:
+    """sobol_indices.png: S1 and ST per input with their confidence intervals.
+
+    Parameters
+    ----------
+    out : the folder
+    indices : per output (:class:`~tracktransition.studies.sensitivity.Indices`)
+    """
+    plt = pyplot()
+    fig, axes = plt.subplots(len(indices), 1, figsize=(8, 2.6 * len(indices) + 0.6), squeeze=False)
+    for ax, ix in zip(axes[:, 0], indices):
+        x = np.arange(len(ix.inputs))
+        ax.bar(x - 0.2, ix.S1, 0.4, yerr=ix.S1_conf, capsize=3, label="first order S1")
+        ax.bar(x + 0.2, ix.ST, 0.4, yerr=ix.ST_conf, capsize=3, label="total ST")
+        ax.set_xticks(x)
+        ax.set_xticklabels(ix.inputs, fontsize=7, rotation=15)
+        ax.set_ylabel("Sobol index")
+        ax.set_title(f"{ix.output}" + (f" ({ix.n_failed} points failed)" if ix.n_failed else ""))
+        ax.axhline(0, color="k", lw=0.5)
+        ax.legend(fontsize=8)
+    return [save(fig, Path(out) / "sobol_indices.png")]
+
+
+def plot_uncertainty(out: Path, stats: dict) -> list[Path]:
+    """fan_chart.png, exceedance_probability.png and mc_convergence.png.
+
+    Parameters
+    ----------
+    out : the folder
+    stats : design -> :func:`~tracktransition.studies.uncertainty.statistics`
+    """
+    plt = pyplot()
+    out = Path(out)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    for k, (d, st) in enumerate(stats.items()):
+        x = st["grid_mgt"]
+        for ax, key, label in (
+            (axes[0], "max_sr_mm", "largest SR value [mm]"),
+            (axes[1], "max_gap_mm", "largest gap [mm]"),
+        ):
+            ax.fill_between(
+                x, st[key]["P10"], st[key]["P90"], color=f"C{k}", alpha=0.25, label=f"{d}: P10-P90"
+            )
+            ax.plot(x, st[key]["P50"], color=f"C{k}", label=f"{d}: P50")
+            ax.set_xlabel("traffic [MGT]")
+            ax.set_ylabel(label)
+    first = next(iter(stats.values()))
+    for name, v in first["thresholds_mm"].items():
+        axes[0].axhline(v, color="k", ls=":", lw=0.8)
+        axes[0].text(0, v, f" {name}", va="bottom", fontsize=7)
+    axes[0].legend(fontsize=7)
+    axes[0].set_title("Percentile fan of the largest SR value")
+    axes[1].set_title("Percentile fan of the largest gap")
+    paths = [save(fig, out / "fan_chart.png")]
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    for k, (d, st) in enumerate(stats.items()):
+        for j, (name, p) in enumerate(st["p_exceed"].items()):
+            se = st["p_exceed_se"][name]
+            ax.plot(st["grid_mgt"], p, color=f"C{k}", ls=["-", "--", ":"][j], label=f"{d}: {name}")
+            ax.fill_between(st["grid_mgt"], p - 2 * se, p + 2 * se, color=f"C{k}", alpha=0.1)
+    ax.set_xlabel("traffic [MGT]")
+    ax.set_ylabel("probability of exceedance")
+    ax.set_ylim(-0.02, 1.02)
+    ax.set_title("Probability that the largest SR value exceeds each threshold (band: 2 SE)")
+    ax.legend(fontsize=7)
+    paths.append(save(fig, out / "exceedance_probability.png"))
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    for k, (d, st) in enumerate(stats.items()):
+        c = st["convergence"]
+        ax.plot(c["n"], c["mean"], color=f"C{k}", label=f"{d}: mean")
+        ax.fill_between(
+            c["n"],
+            c["mean"] - 2 * c["se_mean"],
+            c["mean"] + 2 * c["se_mean"],
+            color=f"C{k}",
+            alpha=0.15,
+        )
+        ax.plot(c["n"], c["P90"], color=f"C{k}", ls="--", label=f"{d}: P90")
+    ax.set_xlabel("number of samples")
+    ax.set_ylabel("final largest SR value [mm]")
+    ax.set_title("Monte Carlo convergence (band: mean +/- 2 standard errors)")
+    ax.legend(fontsize=7)
+    paths.append(save(fig, out / "mc_convergence.png"))
+    return paths

@@ -1,0 +1,375 @@
+"""What optimisation, sensitivity and uncertainty share: inputs, outputs and their files.
+
+A search file (``optimise``, ``sensitivity``, ``uncertainty``) has a ``[base]`` table:
+a study table with one design, vehicle, speed and direction (and the study's
+``kind``, ``traffic``, ``settlement``, ``pass``, ``lifecycle``, ``irregularity``
+tables, optionally ``[[base.components]]`` added to the design). Every case it makes is
+that base with some parameter paths set (:func:`~tracktransition.studies.spec.single_case`)
+and runs through the study runner, so it is cached under ``OUT/cases`` by its key
+like any study case, runs on the same Dask cluster and records a failure instead of
+stopping.
+
+Inputs are parameter paths with a range (``low``, ``high``, optionally ``log``) or
+``choices``; several ``paths`` may share one input (every ballasted section's subgrade
+modulus, say). Outputs are named figures of a case's record (:data:`OUTPUTS`): every
+numeric field of the summaries, and the traffic to each SR threshold.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, fields
+
+from .. import catalog
+from ..errors import InputError
+from ..evaluation.summaries import (
+    LifecycleSummary,
+    LongTermSummary,
+    PassSummary,
+    StaticSummary,
+    describe,
+)
+from ..inputs import read_toml
+from ..registry import Registry, RegistryError
+from ..units import split_quantity, to_si
+from .spec import StudyError, check_path, single_case
+
+__all__ = [
+    "Output",
+    "OUTPUTS",
+    "output_value",
+    "Variable",
+    "parse_variables",
+    "load_search",
+    "base_table",
+    "check_count",
+]
+
+
+@dataclass(frozen=True)
+class Output:
+    """A named figure of a case: its unit, what it is, and how to read it from a record."""
+
+    name: str
+    unit: str
+    description: str
+    read: Callable[[dict], float | None]
+    #: the better direction when an objective does not say: "minimize" or "maximize"
+    better: str = "minimize"
+
+
+#: The outputs objectives, constraints and analyses may name (a new one: one ``register``).
+OUTPUTS: Registry[Output] = Registry("output", key=lambda o: o.name)
+
+
+def _field(name: str) -> Callable[[dict], float | None]:
+    def read(rec: dict):
+        v = (rec.get("summary") or {}).get(name)
+        return None if v is None or isinstance(v, (str, bool)) else float(v)
+
+    return read
+
+
+def _to_threshold(level: str) -> Callable[[dict], float | None]:
+    """Traffic [MGT] to a threshold; censored at the run's traffic when never reached."""
+
+    def read(rec: dict):
+        s = rec.get("summary") or {}
+        v = s.get(f"{level}_exceeded_at_mgt")
+        return float(v) if v is not None else (None if s.get("mgt") is None else float(s["mgt"]))
+
+    return read
+
+
+def _register_summary_fields() -> None:
+    done = set()
+    for cls in (PassSummary, LongTermSummary, LifecycleSummary, StaticSummary):
+        for f in fields(cls):
+            numeric = str(f.type).split(" |")[0] in ("float", "int")
+            if not numeric or f.name in done or f.name.endswith("_at_axle_loads"):
+                continue
+            unit, text = describe(cls, f.name)
+            OUTPUTS.register(Output(f.name, unit, text, _field(f.name)))
+            done.add(f.name)
+
+
+_register_summary_fields()
+for _level in ("SR_A", "SR_100", "SR_lim"):
+    OUTPUTS.register(
+        Output(
+            f"mgt_to_{_level}",
+            "MGT",
+            f"traffic until the largest SR value exceeds {_level} (the run's traffic when "
+            "it never does: a lower bound)",
+            _to_threshold(_level),
+            better="maximize",
+        )
+    )
+
+
+def output_value(rec: dict, name: str) -> float | None:
+    """The output ``name`` of a case's record; None for a failed case or a missing figure.
+
+    Parameters
+    ----------
+    rec : a case's record (:func:`~tracktransition.studies.runner.run_case`)
+    name : a key of :data:`OUTPUTS`
+    """
+    if rec.get("error"):
+        return None
+    v = OUTPUTS.get(name).read(rec)
+    return v if v is None or math.isfinite(v) else None
+
+
+def check_output(name, where: str) -> str:
+    """``name`` if it is a known output, else a :class:`StudyError` naming the field."""
+    try:
+        OUTPUTS.get(name)
+    except (RegistryError, TypeError):
+        raise StudyError(
+            f"{where}: unknown output {name!r}; known: {', '.join(OUTPUTS.names())}"
+        ) from None
+    return name
+
+
+@dataclass(frozen=True)
+class Variable:
+    """An input: the parameter paths it sets, and its range or its choices.
+
+    A range is in the unit of ``low`` and ``high`` as written (``unit``); a value is
+    passed to the paths as a string in that unit, so the design files' own parsing
+    and checks apply.
+    """
+
+    label: str
+    paths: tuple[str, ...]
+    low: float | None = None
+    high: float | None = None
+    unit: str = ""
+    log: bool = False
+    integer: bool = False
+    choices: tuple | None = None
+
+    def written(self, x):
+        """The value ``x`` (a number in ``unit``, or a choice) as the paths take it."""
+        if self.choices is not None:
+            return x
+        if self.integer:
+            return int(round(x))
+        return f"{float(x):.6g} {self.unit}".strip() if self.unit else float(x)
+
+    def values(self, x) -> dict:
+        """Path -> value for the value ``x`` of this input."""
+        return {p: self.written(x) for p in self.paths}
+
+    @property
+    def middle(self):
+        """The middle of the range (the geometric one for ``log``), or the first choice."""
+        if self.choices is not None:
+            return self.choices[0]
+        if self.log:
+            return math.sqrt(self.low * self.high)
+        return 0.5 * (self.low + self.high)
+
+
+def _magnitude(text, where: str) -> tuple[float, str]:
+    if isinstance(text, bool) or not isinstance(text, (int, float, str)):
+        raise StudyError(f"{where}: expected a number or a quantity such as '40 kN/mm'")
+    if isinstance(text, str):
+        try:
+            return split_quantity(text)
+        except ValueError as exc:
+            raise StudyError(f"{where}: {exc}") from None
+    if not math.isfinite(text):
+        raise StudyError(f"{where}: must be a finite number")
+    return float(text), ""
+
+
+def _variable(label: str, entry, where: str) -> Variable:
+    at = f"{where}.{label}"
+    if not isinstance(entry, dict):
+        raise StudyError(
+            f"{at}: expected a table such as {{ low = '20 kN/mm', high = "
+            "'80 kN/mm' }} or {{ choices = [...] }}"
+        )
+    unknown = set(entry) - {"low", "high", "log", "integer", "choices", "paths"}
+    if unknown:
+        raise StudyError(
+            f"{at}: unknown field(s) {', '.join(sorted(unknown))}; known: "
+            "low, high, log, integer, choices, paths"
+        )
+    paths = entry.get("paths", [label])
+    if isinstance(paths, str):
+        paths = [paths]
+    if not isinstance(paths, list) or not paths:
+        raise StudyError(f"{at}.paths: expected a non-empty list of parameter paths")
+    for p in paths:
+        if p != "speed":
+            check_path(p, f"{at}.paths")
+    if "choices" in entry:
+        ch = entry["choices"]
+        if set(entry) - {"choices", "paths"}:
+            raise StudyError(f"{at}: give either choices or low and high, not both")
+        if not isinstance(ch, list) or not ch:
+            raise StudyError(f"{at}.choices: expected a non-empty list")
+        return Variable(label, tuple(paths), choices=tuple(ch))
+    if "low" not in entry or "high" not in entry:
+        raise StudyError(f"{at}: needs low and high (or choices)")
+    lo, u1 = _magnitude(entry["low"], f"{at}.low")
+    hi, u2 = _magnitude(entry["high"], f"{at}.high")
+    if u1 != u2:
+        raise StudyError(f"{at}: write low and high in the same unit ('{u1}' and '{u2}')")
+    if not lo < hi:
+        raise StudyError(f"{at}: low ({entry['low']}) must be below high ({entry['high']})")
+    log, integer = entry.get("log", False), entry.get("integer", False)
+    if not isinstance(log, bool) or not isinstance(integer, bool):
+        raise StudyError(f"{at}: log and integer are true or false")
+    if log and lo <= 0:
+        raise StudyError(f"{at}: a log range needs low > 0")
+    return Variable(label, tuple(paths), lo, hi, u1, log, integer)
+
+
+def parse_variables(table, where: str, allow_choices: bool = True) -> list[Variable]:
+    """The inputs of a search file's table (``[variables]`` or ``[inputs]``), checked.
+
+    Parameters
+    ----------
+    table : label (or path) -> range or choices
+    where : the table's name, for messages
+    allow_choices : whether a discrete input is allowed (not for Sobol indices)
+
+    Raises
+    ------
+    StudyError
+        Naming the input, for a reversed or malformed range, an unknown path head, or
+        an empty table.
+    """
+    if not isinstance(table, dict) or not table:
+        raise StudyError(f"{where}: expected a table of inputs (path = {{ low, high }})")
+    out = [_variable(label, entry, where) for label, entry in table.items()]
+    if not allow_choices:
+        for v in out:
+            if v.choices is not None:
+                raise StudyError(f"{where}.{v.label}: needs a range (low, high), not choices")
+    return out
+
+
+def load_search(source, kind: str) -> dict:
+    """A search file's table: a path, or a built-in one (catalogue ``studies``) by name.
+
+    Parameters
+    ----------
+    source : a TOML file, or a built-in file's name
+    kind : "optimise", "sensitivity" or "uncertainty", checked against the file's
+        ``search`` field
+    """
+    from pathlib import Path
+
+    p = Path(str(source))
+    try:
+        table = (
+            read_toml(p)
+            if (p.suffix == ".toml" or p.exists())
+            else catalog.read("studies", str(source))
+        )
+    except (InputError, KeyError) as exc:
+        raise StudyError(str(exc.args[0] if exc.args else exc)) from None
+    if table.get("search") != kind:
+        raise StudyError(
+            f"search: this is not a {kind} file (its field search = {table.get('search')!r}; "
+            f"expected '{kind}')"
+        )
+    return table
+
+
+def base_table(table: dict) -> tuple[dict, tuple]:
+    """The ``[base]`` study table and its added components.
+
+    Parameters
+    ----------
+    table : the search file's table; ``design``, ``vehicle``, ``speed`` and
+        ``direction`` in its ``[base]`` may be written singly
+
+    Raises
+    ------
+    StudyError
+        For a missing or malformed base.
+    """
+    base = table.get("base")
+    if not isinstance(base, dict):
+        raise StudyError("base: missing (a table with design, vehicle, speed, direction)")
+    base = dict(base)
+    comps = base.pop("components", [])
+    if not isinstance(comps, list) or not all(isinstance(c, dict) for c in comps):
+        raise StudyError("base.components: expected [[base.components]] tables")
+    for key, plural in (
+        ("design", "designs"),
+        ("vehicle", "vehicles"),
+        ("speed", "speeds"),
+        ("direction", "directions"),
+    ):
+        if key in base:
+            base[plural] = [base.pop(key)]
+    base.setdefault("kind", "longterm")
+    return base, tuple(comps)
+
+
+def check_count(value, where: str, low: int = 1, high: int = 100_000) -> int:
+    """A whole number in [low, high], or a :class:`StudyError` naming the field.
+
+    Parameters
+    ----------
+    value : the value as written
+    where : the field, for messages
+    low, high : the range
+    """
+    if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
+        raise StudyError(f"{where}: expected a whole number from {low} to {high}, not {value!r}")
+    return value
+
+
+def trial_case(base: dict, components: tuple, variables, x: dict, name: str):
+    """The case of one point: each input's value ``x[label]`` set at its paths."""
+    values = {}
+    for v in variables:
+        values.update(v.values(x[v.label]))
+    return single_case(base, values, components, name)
+
+
+def base_value(base: dict, components: tuple, var: Variable):
+    """The base design's value of an input (in its unit), or None if it is not a plain one.
+
+    Used to start a search from the design as it is.
+    """
+    from ..inputs import design_to_dict
+
+    case = single_case(base, {}, components)
+    ddict = design_to_dict(case.design)
+    path = var.paths[0]
+    if not path.startswith("design."):
+        return None
+    if path.endswith(".present"):  # in the design as it is, not added by [[base.components]]
+        return path.split(".")[2] not in {c.get("name") for c in components}
+    node = ddict
+    try:
+        for seg in path.split(".")[1:]:
+            if isinstance(node, list):
+                node = (
+                    node[int(seg)]
+                    if seg.isdigit()
+                    else next(e for e in node if e.get("name") == seg)
+                )
+            else:
+                node = node[seg]
+    except (KeyError, StopIteration, IndexError, TypeError, ValueError):
+        return None
+    if var.choices is not None:
+        if isinstance(node, dict):  # a catalogue entry written out in full: its name
+            node = node.get("name")
+        return node if node in var.choices else None
+    try:
+        x = to_si(node, var.unit) if var.unit else float(node)
+    except (ValueError, TypeError):
+        return None
+    return min(max(x, var.low), var.high)

@@ -1,0 +1,228 @@
+"""Optimisation: a cheap objective with a known optimum, resuming, and bad input."""
+
+import json
+from pathlib import Path
+
+import pytest
+import tomli_w
+
+import tracktransition as tt
+from tracktransition.studies import runner
+from tracktransition.studies.optimise import Constraint, Objective, dominates, read_optimisation
+from tracktransition.studies.spec import StudyError
+
+#: Two ballasted sections on the same subgrade: the adjacent-section deflection
+#: difference vanishes when section b's pad equals section a's (60 kN/mm), and grows
+#: with the distance from it either way; nothing else changes.
+TWO_SECTIONS = """
+name = "two-sections"
+rail = "60E1"
+boundary_seats = 10
+
+[[sections]]
+type = "ballasted"
+name = "a"
+length = "9 m"
+seat_spacing = "0.6 m"
+pad = { stiffness = "60 kN/mm", damping = "75 kN*s/m" }
+subgrade = { bedding_modulus = "0.1 N/mm^3" }
+
+[[sections]]
+type = "ballasted"
+name = "b"
+length = "9 m"
+seat_spacing = "0.6 m"
+pad = { stiffness = "20 kN/mm", damping = "75 kN*s/m" }
+subgrade = { bedding_modulus = "0.1 N/mm^3" }
+"""
+
+
+@pytest.fixture
+def design_file(tmp_path):
+    f = tmp_path / "two.toml"
+    f.write_text(TWO_SECTIONS)
+    return f
+
+
+def _table(design_file, trials=20, **extra):
+    return {
+        "search": "optimise",
+        "name": "pad-b",
+        "trials": trials,
+        "seed": 3,
+        "startup_trials": 5,
+        "base": {"kind": "static", "design": str(design_file)},
+        "variables": {
+            "design.sections.b.pad.stiffness": {"low": "20 kN/mm", "high": "200 kN/mm", "log": True}
+        },
+        "objectives": [{"output": "max_adjacent_deflection_difference_mm"}],
+    } | extra
+
+
+def test_finds_the_known_optimum(design_file, tmp_path):
+    r = tt.optimise(_table(design_file), tmp_path / "o", serial=True)
+    assert len(r.trials) == 20
+    k = r.best.values["design.sections.b.pad.stiffness"]
+    assert k == pytest.approx(60.0, rel=0.1)  # the equal pad
+    assert r.best.outputs["max_adjacent_deflection_difference_mm"] < 0.02
+    # the search started from the design as it is (20 kN/mm)
+    assert r.trials[0].values["design.sections.b.pad.stiffness"] == pytest.approx(20.0)
+    best = tt.load_design(tmp_path / "o" / "best" / "design.toml")
+    assert best.sections[1].pad.stiffness == pytest.approx(k * 1e6, rel=1e-5)
+    for f in ("trials.csv", "trials.nc", "summary.json", "convergence.png"):
+        assert (tmp_path / "o" / f).exists(), f
+    s = json.loads((tmp_path / "o" / "summary.json").read_text())
+    assert s["best_trial"] == r.best.number
+
+
+def test_an_interrupted_optimisation_resumes_without_repeating_trials(
+    design_file, tmp_path, monkeypatch
+):
+    computed = []
+    real = runner.run_case
+
+    def counting(case):
+        computed.append(case.key)
+        return real(case)
+
+    monkeypatch.setattr(runner, "run_case", counting)
+    out = tmp_path / "o"
+
+    def interrupt(rec):
+        if len(computed) == 4:
+            raise KeyboardInterrupt  # after the 4th trial's case was written
+
+    with pytest.raises(KeyboardInterrupt):
+        tt.optimise(_table(design_file, trials=6), out, serial=True, progress=interrupt)
+    assert len(computed) == 4
+    r = tt.optimise(_table(design_file, trials=6), out, serial=True)
+    assert [t.number for t in r.trials] == list(range(6))
+    # nothing computed twice (the interrupted trial's case came from the cache), and
+    # every trial's case is one that was computed (two trials at one point share it)
+    assert len(computed) == len(set(computed))
+    assert {t.case for t in r.trials} == set(computed)
+    before = {t.number: t.values for t in r.trials}
+    r2 = tt.optimise(_table(design_file, trials=8), out, serial=True)
+    assert len(r2.trials) == 8 and len(computed) == len(set(computed))
+    assert {t.number: t.values for t in r2.trials[:6]} == before
+
+
+def test_constraints_and_dominance():
+    c = Constraint("max_sr_mm", max=5.0)
+    assert c.violation(4.0) == 0.0 and c.violation(6.5) == 1.5 and c.violation(None) > 1e300
+    objs = (Objective("a"), Objective("b", "maximize"))
+    assert dominates({"a": 1, "b": 2}, {"a": 2, "b": 2}, objs)
+    assert not dominates({"a": 1, "b": 1}, {"a": 2, "b": 2}, objs)
+    assert not dominates({"a": 1, "b": 2}, {"a": 1, "b": 2}, objs)
+
+
+def test_a_component_can_be_left_out(design_file, tmp_path):
+    t = _table(design_file, trials=1, start_from_base=False)
+    t["base"]["components"] = [
+        {
+            "type": "under_sleeper_pad",
+            "name": "usp",
+            "start": "9 m",
+            "end": "18 m",
+            "bedding_modulus": "0.2 N/mm^3",
+        }
+    ]
+    t["variables"] = {
+        "design.components.usp.present": {"choices": [False]},
+        "design.components.usp.bedding_modulus": {"low": "0.1 N/mm^3", "high": "0.3 N/mm^3"},
+    }
+    r = tt.optimise(t, tmp_path / "o", serial=True)
+    assert len(r.design(r.trials[0]).components) == 0
+
+
+@pytest.mark.parametrize(
+    "change, words",
+    [
+        (
+            {
+                "variables": {
+                    "design.sections.b.pad.stiffness": {"low": "90 kN/mm", "high": "20 kN/mm"}
+                }
+            },
+            "low (90 kN/mm) must be below high",
+        ),
+        (
+            {
+                "variables": {
+                    "design.sections.c.pad.stiffness": {"low": "20 kN/mm", "high": "90 kN/mm"}
+                }
+            },
+            "no single entry named 'c'",
+        ),
+        ({"variables": {"wheel.radius": {"low": 1, "high": 2}}}, "a path starts with"),
+        ({"objectives": [{"output": "comfort"}]}, "unknown output 'comfort'"),
+        ({"constraints": [{"output": "max_srr_mm", "max": 5}]}, "constraints[0].output"),
+        ({"trials": 0}, "trials: expected a whole number from 1"),
+        ({"sampler": "bayes"}, "sampler: one of"),
+        (
+            {"variables": {"design.sections.b.pad.stiffness": {"low": "20 kN/mm", "high": "9 m"}}},
+            "same unit",
+        ),
+    ],
+)
+def test_bad_input_names_the_field(design_file, change, words):
+    with pytest.raises(StudyError, match=None) as e:
+        read_optimisation(_table(design_file) | change)
+    assert words in str(e.value)
+
+
+def test_cli_bad_input_exits_2(design_file, tmp_path, cli):
+    t = _table(design_file)
+    t["variables"]["design.sections.b.pad.stiffness"]["low"] = "500 kN/mm"
+    f = tmp_path / "o.toml"
+    f.write_text(tomli_w.dumps(t))
+    cli("optimise", f, "--out", tmp_path / "o", "--serial").assert_input_error("must be below high")
+    assert not (tmp_path / "o").exists()
+    cli("optimise", f, "--trials", "0").assert_input_error("--trials: must be at least 1")
+
+
+def test_cli_runs_and_continues(design_file, tmp_path, cli):
+    f = tmp_path / "o.toml"
+    f.write_text(tomli_w.dumps(_table(design_file, trials=3)))
+    r = cli("optimise", f, "--out", tmp_path / "o", "--serial")
+    assert r.returncode == 0, r.stderr
+    assert "3 trials (0 failed, 3 feasible)" in " ".join(r.stdout.split())
+    r = cli("optimise", f, "--out", tmp_path / "o", "--serial", "--trials", "4")
+    assert "4 trials" in r.stdout
+    assert cli("report", tmp_path / "o").returncode == 0
+    html = Path(tmp_path / "o" / "report.html").read_text()
+    assert "Trials" in html and "convergence" in html
+
+
+def test_the_shipped_optimisation_file_reads():
+    from tracktransition.studies.search import load_search
+
+    spec = read_optimisation(load_search("optimise-transition", "optimise"))
+    assert spec.references == ("L123_U2",)
+    assert [o.output for o in spec.objectives] == ["dynamic_factor_percent", "max_sr_mm"]
+    assert len(spec.variables) == 10
+
+
+def test_achievement_is_below_one_only_when_better_in_every_objective():
+    from tracktransition.studies.optimise import achievement
+
+    objs = (Objective("a"), Objective("b", "maximize"))
+    ref = {"a": 2.0, "b": 4.0}
+    assert achievement({"a": 1.0, "b": 8.0}, ref, objs) == pytest.approx(0.5)
+    assert achievement({"a": 1.0, "b": 2.0}, ref, objs) == pytest.approx(2.0)
+    assert achievement(ref, ref, objs) == pytest.approx(1.0)
+
+
+def test_reference_point_search_with_a_sobol_start(design_file, tmp_path):
+    ref = tmp_path / "ref.toml"
+    ref.write_text(TWO_SECTIONS.replace('name = "two-sections"', 'name = "ref"').replace(
+        '"20 kN/mm", damping', '"40 kN/mm", damping'))  # fmt: skip
+    t = _table(design_file, trials=8, startup="qmc", startup_trials=4, scalarise="reference",
+               references=[str(ref)])  # fmt: skip
+    t["objectives"].append({"output": "max_gap_mm"})  # 0 in both: the ratio falls back
+    r = tt.optimise(t, tmp_path / "o", serial=True)
+    assert len(r.trials) == 8
+    d_ref = r.references[str(ref)]["max_adjacent_deflection_difference_mm"]
+    assert r.best.outputs["max_adjacent_deflection_difference_mm"] < d_ref
+    with pytest.raises(StudyError, match="needs a design in references"):
+        read_optimisation(_table(design_file, scalarise="reference"))
