@@ -8,6 +8,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from tracktransition.dynamics.run import DEFAULT_MAX_MEMORY_GB, DEFAULT_MAX_STEPS
+from tracktransition.dynamics.setup import DEFAULT_MAX_DOF
 from tracktransition.model.bounds import BOUNDS, DEFAULT_MAX_SEATS
 
 
@@ -23,6 +25,17 @@ def render() -> str:
         f"{DEFAULT_MAX_SEATS:,} rail seats (boundary seats included) is refused before anything",
         "is allocated (`TRACKTRANSITION_MAX_SEATS` changes the limit). Speeds above 600 km/h,",
         "traffic above 1e8 axle loads and a modal rail below 500 Hz are refused as well.",
+        "",
+        "Size limits of one train run, checked before anything is allocated (each changed by",
+        "its environment variable):",
+        "",
+        "| limit | default | variable |",
+        "|---|---|---|",
+        f"| degrees of freedom of the track model (estimate) | {DEFAULT_MAX_DOF:,} | "
+        "`TRACKTRANSITION_MAX_DOF` |",
+        f"| time steps | {DEFAULT_MAX_STEPS:,} | `TRACKTRANSITION_MAX_STEPS` |",
+        f"| memory of the histories | {DEFAULT_MAX_MEMORY_GB:g} GB | "
+        "`TRACKTRANSITION_MAX_MEMORY_GB` |",
         "",
         "| parameter | unit | hard range | usual range | the usual range after |",
         "|---|---|---|---|---|",

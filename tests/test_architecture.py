@@ -3,7 +3,7 @@
 The layers, lowest first (a module may import its own layer and those below, never
 one above; the stages of the pipeline, then the edges):
 
-0. foundation: version, units, errors, registries, catalogue, atomic writes
+0. foundation: version, units, errors, registries, catalogue, atomic writes, result checks
 1. model: input dataclasses
 2. track, vehicle, geometry, inputs (designs from data, laid out)
 3. static (Module I)
@@ -26,7 +26,7 @@ import pytest
 SRC = Path(__file__).resolve().parents[1] / "src" / "tracktransition"
 
 LAYERS = [
-    {"_version", "_atomic", "errors", "units", "registry", "catalog"},
+    {"_version", "_atomic", "errors", "units", "registry", "catalog", "plausibility"},
     {"model"},
     {"track", "vehicle", "geometry", "inputs"},
     {"static"},

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InputError
 from ..static.stiffness import track_stiffness
 from ..track.assembly import build_track
 from ..vehicle.contact import hertz_constant
@@ -43,13 +44,30 @@ class KinkImpedance:
 
 
 def kink_impedance(design, vehicle, seat: int | None = None) -> KinkImpedance:
-    """The impedances at seat index ``seat`` (default: the middle ballasted design seat)."""
+    """The impedances at seat index ``seat``.
+
+    Parameters
+    ----------
+    design : the design
+    vehicle : the vehicle (its wheel load, unsprung mass and wheel radius)
+    seat : seat index; None: the middle ballasted design seat, or the middle design seat
+        of a design without ballast
+
+    Raises
+    ------
+    InputError
+        For a seat index outside the track.
+    """
     q = vehicle.wheel_load(design.gravity)
     system = build_track(design)
+    lay = system.layout
     if seat is None:
-        lay = system.layout
         idx = np.flatnonzero(lay.in_design & lay.has_ballast)
+        if idx.size == 0:  # no ballast: the middle of the design track
+            idx = np.flatnonzero(lay.in_design)
         seat = int(idx[len(idx) // 2])
+    elif not 0 <= seat < lay.n:
+        raise InputError(f"seat: index {seat} outside the track's seats 0..{lay.n - 1}")
     k = float(track_stiffness(system, q, seats=[seat]).stiffness[0])
     rail = design.rail
     beta = (k / (8 * rail.youngs_modulus * rail.second_moment)) ** (1 / 3)

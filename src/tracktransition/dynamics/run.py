@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..plausibility import check_pass
 from ..registry import RegistryError
 from .contract import INTEGRATORS, Histories
 from .newmark import Newmark
@@ -210,6 +211,8 @@ def run_pass(
         Options or a scenario the run cannot take (the message names the field).
     DynamicsError
         A run that diverged or whose contact iteration failed (says when and where).
+    ImplausibleResult
+        A wheel-rail force that is not finite or above 20 static wheel loads.
     """
     integ = _integrator(options)
     lumped = integ.lumped_mass if options.lumped_mass is None else bool(options.lumped_mass)
@@ -227,4 +230,6 @@ def run_pass(
         (lambda i: progress(i, n_steps)) if progress else (lambda i: None),
         cache,
     )
-    return _result(setup, hist, integ.name, dt, n_steps)
+    result = _result(setup, hist, integ.name, dt, n_steps)
+    check_pass(result.force, result.static_wheel_load, result.time)
+    return result

@@ -9,6 +9,7 @@ read it and never change it (its arrays are read-only).
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -313,6 +314,39 @@ def _frozen(*arrays: np.ndarray) -> None:
         a.flags.writeable = False
 
 
+#: Largest number of degrees of freedom of a dynamic track model
+#: (``TRACKTRANSITION_MAX_DOF``) [-]; the standard design has about 1 100.
+DEFAULT_MAX_DOF = 200_000
+
+
+def max_dof() -> int:
+    """The DoF limit: ``TRACKTRANSITION_MAX_DOF`` if set, else :data:`DEFAULT_MAX_DOF`."""
+    try:
+        return int(os.environ.get("TRACKTRANSITION_MAX_DOF", DEFAULT_MAX_DOF))
+    except ValueError:
+        return DEFAULT_MAX_DOF
+
+
+def _check_dof(design: Design, elements_per_bay: int) -> None:
+    """Refuse a model whose DoF estimate exceeds the limit, before it is assembled.
+
+    Per rail seat: two per node of the rail and of an auxiliary rail (``elements_per_bay``
+    nodes per bay each), the sleeper and the ballast mass: an upper estimate of the
+    assembled count (the standard design: 1 446 against 1 106).
+    """
+    from ..track.layout import resolve_layout
+
+    seats = resolve_layout(design).n
+    estimate = seats * (4 * elements_per_bay + 2)
+    if estimate > max_dof():
+        raise PassInputError(
+            f"elements_per_bay: the model would have about {estimate:,} degrees of freedom "
+            f"({seats:,} rail seats, {elements_per_bay} elements per bay), more than the limit "
+            f"of {max_dof():,} (TRACKTRANSITION_MAX_DOF); fewer elements per bay or a "
+            "shorter design"
+        )
+
+
 def build_setup(sc: PassScenario, options: PassOptions, lumped_mass: bool) -> PassSetup:
     """Track and vehicle in static equilibrium at the start position (Module I).
 
@@ -322,6 +356,7 @@ def build_setup(sc: PassScenario, options: PassOptions, lumped_mass: bool) -> Pa
         A vehicle longer than the track, wheels off the modelled rail, a profile
         shorter than the run, an unknown monitored seat.
     """
+    _check_dof(sc.design, options.elements_per_bay)
     track = build_track(sc.design, ModelOptions(options.elements_per_bay, lumped_mass))
     veh = build_vehicle(sc.vehicle, sc.design.gravity)
     sgn, x_lead0, distance = _geometry(track, veh, sc, options.margin, options.full_passage)

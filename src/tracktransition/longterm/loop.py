@@ -43,6 +43,7 @@ from ..evaluation.summaries import LongTermSummary
 from ..evaluation.wheel_rail import pass_summary
 from ..model.design import Design, fingerprint
 from ..model.vehicle import Vehicle
+from ..plausibility import check_longterm
 from ..settlement.contract import SettlementLaw, default_law
 from ..static.newton import StaticConvergenceError
 from ..static.sensitivity import settlement_sensitivity
@@ -523,6 +524,7 @@ def run_longterm(
         if store is not None:
             store.save(_checkpoint(key, law, res, loop))
     res.rejected = rule.rejected if rule is not None else 0
+    check_longterm(res.settlement[-1], res.gap[-1], res.seat_x)  # before it is kept
     if store is not None and res.completed:
         store.save(_checkpoint(key, law, res, loop, completed=True))
     return res

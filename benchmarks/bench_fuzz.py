@@ -1,0 +1,79 @@
+"""Ten thousand fuzzed inputs (tests/cli/fuzz.py), counted by outcome class.
+
+    python benchmarks/bench_fuzz.py [--cases 10000] [--processes 2]
+        [--out docs/data/fuzz.json]
+
+Each process draws its share of the cases with its own seed; the JSON holds the count
+of every outcome class (ok, refused, and the defect classes: traceback, hang,
+accepted-nonfinite, nonphysical-written, bad-exit, written-on-failure), per kind of
+case (design file, study file, command line), and up to five examples of each defect.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import multiprocessing as mp
+import sys
+import time
+from collections import Counter
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path[:0] = [str(ROOT / "tests" / "cli"), str(ROOT / "tests")]
+
+
+def _share(args) -> dict:
+    n, seed = args
+    import warnings
+
+    from fuzz import CASES, DEFECTS, run_case
+    from hypothesis import HealthCheck, given, settings
+    from hypothesis import seed as hseed
+
+    warnings.simplefilter("ignore")
+    counts: Counter = Counter()
+    examples: dict = {}
+
+    @hseed(seed)
+    @settings(max_examples=n, deadline=None, database=None,
+              suppress_health_check=list(HealthCheck))  # fmt: skip
+    @given(CASES)
+    def draw(case):
+        outcome, detail = run_case(case)
+        counts[f"{case[0]}:{outcome}"] += 1
+        if outcome in DEFECTS and len(examples.setdefault(outcome, [])) < 5:
+            examples[outcome].append({"detail": detail[:800], "case": repr(case)[:1500]})
+
+    draw()
+    return {"counts": dict(counts), "examples": examples}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--cases", type=int, default=10_000)
+    ap.add_argument("--processes", type=int, default=2)
+    ap.add_argument("--out", type=Path, default=ROOT / "docs" / "data" / "fuzz.json")
+    a = ap.parse_args()
+    t0 = time.perf_counter()
+    per = [a.cases // a.processes + (i < a.cases % a.processes) for i in range(a.processes)]
+    with mp.get_context("spawn").Pool(a.processes) as pool:
+        parts = pool.map(_share, [(n, 1000 + i) for i, n in enumerate(per)])
+    counts: Counter = Counter()
+    examples: dict = {}
+    for p in parts:
+        counts.update(p["counts"])
+        for k, v in p["examples"].items():
+            examples.setdefault(k, []).extend(v)
+    by_class: Counter = Counter()
+    for k, v in counts.items():
+        by_class[k.split(":", 1)[1]] += v
+    data = {"cases": sum(counts.values()), "wall_s": time.perf_counter() - t0,
+            "by_class": dict(by_class), "by_kind_and_class": dict(sorted(counts.items())),
+            "defect_examples": examples}  # fmt: skip
+    a.out.write_text(json.dumps(data, indent=1) + "\n")
+    print(json.dumps({k: data[k] for k in ("cases", "wall_s", "by_class")}, indent=1))
+
+
+if __name__ == "__main__":
+    main()
