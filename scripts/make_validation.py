@@ -299,6 +299,111 @@ def lifecycle_rows(path: Path) -> list[str]:
     return lines + [""]
 
 
+SEARCH = """## Optimisation and uncertainty (beyond the dissertation)
+
+`scripts/run_search_examples.py` runs the two shipped examples (docs/search.md) on
+{workers} local workers of this machine ({machine}). Both run long-term cases to 80 MGT,
+P power car at 300 km/h from the ballastless side, exactly as the chapter 6 cases above."""
+
+
+def _short(path: str) -> str:
+    parts = path.split(".")
+    return ".".join(parts[-2:]) if len(parts) > 2 else path
+
+
+def search_rows(path: Path) -> list[str]:
+    """The shipped optimisation and uncertainty examples: what they found, how long."""
+    if not path.exists():
+        return ["Optimisation and uncertainty examples not run: scripts/run_search_examples.py.",
+                ""]  # fmt: skip
+    data = json.loads(path.read_text())
+    opt, unc = data.get("optimise"), data.get("uncertainty")
+    w = (opt or unc or {}).get("workers", "-")
+    lines = [SEARCH.format(workers=w, machine=data.get("machine", "-")), ""]
+    if opt:
+        ref = opt["reference_L123_U2"]
+        lines += ["### Optimisation: from the standard variables to better than L123_U2", "",
+                  f"{opt['trials']} trials ({opt['feasible']} within the DIN EN 16432-2 rule, "
+                  f"{opt['failed']} failed) in {opt['wall_s'] / 60:.1f} min. The first trial is "
+                  "the benchmark itself.", "",
+                  "| design | trial | dynamic factor / % | largest SR at 80 MGT / mm |",
+                  "|---|---|---|---|",
+                  f"| L123_U2 (reference, Table 6-8) | - | {_fmt(ref['dynamic_factor_percent'])} | "
+                  f"{_fmt(ref['max_sr_mm'])} |",
+                  f"| benchmark (start) | 0 | "
+                  f"{_fmt(opt['start_trial']['outputs']['dynamic_factor_percent'])} | "
+                  f"{_fmt(opt['start_trial']['outputs']['max_sr_mm'])} |"]  # fmt: skip
+        best = opt.get("best")
+        if best:
+            lines.append(f"| best trial | {best['trial']} | "
+                         f"{_fmt(best['outputs']['dynamic_factor_percent'])} | "
+                         f"{_fmt(best['outputs']['max_sr_mm'])} |")  # fmt: skip
+        better = opt["better_than_L123_U2"]
+        lines += ["", (f"{len(better)} trials are better than L123_U2 in both; the first is "
+                       f"trial {opt['first_trial_better_than_L123_U2']}." if better else
+                       "No trial is better than L123_U2 in both.")]  # fmt: skip
+        if best:
+            lines += ["", "The best trial's variables:", "", "| variable | value |", "|---|---|"]
+            lines += [f"| {_short(k)} | {_fmt(v) if isinstance(v, float) else v} |"
+                      for k, v in best["values"].items()]  # fmt: skip
+        pareto = data.get("optimise_pareto")
+        if pareto:
+            lines += ["", f"Before it, a Pareto search of the same space (the two objectives "
+                      f"given to Optuna's multi-objective TPE, random start, {pareto['trials']} "
+                      f"trials, {pareto['wall_s'] / 60:.1f} min) found no design better than "
+                      "L123_U2 in both: it settled on the 2 mm-gap fastening without "
+                      "under-sleeper pads, whose front reaches "
+                      + ", ".join(f"{_fmt(t['outputs']['dynamic_factor_percent'])} % / "
+                                  f"{_fmt(t['outputs']['max_sr_mm'])} mm"
+                                  for t in pareto["front"])
+                      + ". The shipped file therefore asks for one objective, the larger ratio "
+                      "to L123_U2's figures (the reference-point method), with a space-filling "
+                      "start."]  # fmt: skip
+        lines.append("")
+    if unc:
+        lines += ["### Uncertainty: benchmark and L123_U2 under the same scatter", "",
+                  f"{unc['samples']} samples per design (the same seeds for both) in "
+                  f"{unc['wall_s'] / 60:.1f} min: subgrade bedding modulus a log-normal field "
+                  "(CV 0.2, exponential correlation, 10 m), Varandas's gamma scattered from "
+                  "sleeper to sleeper (CV 0.2), log-linear gamma rule; a smooth rail (the "
+                  "chapter 6 runs have none either). Standard errors: the largest SR's "
+                  "percentiles by bootstrap, probabilities binomial.", "",
+                  "| design | largest SR at 80 MGT, P10 / P50 / P90 / mm | SE of P90 / mm | "
+                  "P(SR_A exceeded by 80 MGT) | traffic to SR_A, P10 / P50 / P90 / MGT |",
+                  "|---|---|---|---|---|"]  # fmt: skip
+        for d, r in unc["designs"].items():
+            q = r["final_max_sr_mm"]
+            t = r["to_threshold"]["SR_A"]
+            tq = " / ".join("not reached" if t.get(f"P{k}_mgt") is None else _fmt(t[f"P{k}_mgt"])
+                            for k in (10, 50, 90))  # fmt: skip
+            lines.append(f"| {d} | {_fmt(q['P10'])} / {_fmt(q['P50'])} / {_fmt(q['P90'])} | "
+                         f"{_fmt(r['final_max_sr_mm_P90_se'])} | "
+                         f"{_fmt(r['p_exceed_at_end']['SR_A'])} ± "
+                         f"{_fmt(r['p_exceed_at_end_se']['SR_A'])} | {tq} |")  # fmt: skip
+        pd = unc["paired_difference_mm"]
+        b, u = unc["designs"]["benchmark"], unc["designs"]["L123_U2"]
+        gap = b["final_max_sr_mm"]["P90"] - u["final_max_sr_mm"]["P90"]
+        se = (b["final_max_sr_mm_P90_se"] ** 2 + u["final_max_sr_mm_P90_se"] ** 2) ** 0.5
+        holds = "holds" if gap > 2 * se else ("is within the noise" if gap > -2 * se else
+                                              "is reversed")  # fmt: skip
+        lines += [
+            "",
+            f"At P90 the largest SR of benchmark exceeds L123_U2's by {_fmt(gap)} mm "
+            f"(standard error {_fmt(se)} mm): L123_U2's advantage {holds} at P90. Sample by "
+            f"sample (common random numbers) benchmark is higher by {_fmt(pd['mean'])} ± "
+            f"{_fmt(pd['se'])} mm on average, and L123_U2 is lower in "
+            f"{pd['share_of_samples_L123_U2_lower'] * 100:.0f} % of the samples.",
+        ]
+        c6 = Path("docs/data/chapter6.json")
+        if c6.exists():
+            det = json.loads(c6.read_text())
+            sb, su = (det[f"{d} N0=1e6"]["summary"]["max_sr_mm"] for d in ("benchmark", "L123_U2"))
+            lines[-1] += (f" Without scatter (the chapter 6 runs above) they reach {_fmt(sb)} and "
+                          f"{_fmt(su)} mm.")  # fmt: skip
+        lines.append("")
+    return lines
+
+
 def _misses(full: dict) -> list[str]:
     """Where the controlled rule misses a bound: a finer reference and a tighter tolerance."""
     rows = []
@@ -597,7 +702,7 @@ last column says how the literal rule fares against the reference.
 REPRODUCE = """\
 ## Studies: `tracktransition reproduce`
 
-Written by `tracktransition reproduce` into `docs/data/reproduce/` ({note}); each row is
+Written by `tracktransition reproduce --docs docs` into `docs/data/reproduce/` ({note}); each row is
 one case and quantity, ours beside the dissertation's (`catalog/reference/` cites the
 line of each number). Quantities the dissertation gives no number for show '-'.
 
@@ -690,7 +795,10 @@ def reproduce_tables(folder: Path) -> list[str]:
 
     files = sorted(folder.glob("*.json")) if folder.exists() else []
     if not files:
-        return [REPRODUCE.format(note="not computed: run tracktransition reproduce"), ""]
+        return [
+            REPRODUCE.format(note="not computed: run tracktransition reproduce --docs docs"),
+            "",
+        ]
     lines = [
         REPRODUCE.format(
             note=", ".join(f"{f.stem} {json.loads(f.read_text())['version']}" for f in files)
@@ -905,6 +1013,7 @@ def main() -> None:
     text += [LONGTERM.format(data_note=note), ""] + table(law_checks()) + table(c6)
     text += reevaluation_rows(Path("docs/data/reevaluation.json"))
     text += lifecycle_rows(Path("docs/data/lifecycle.json"))
+    text += search_rows(Path("docs/data/search.json"))
     text += reproduce_tables(Path("docs/data/reproduce"))
     text += kink_criterion(Path("docs/data/reproduce"))
     text += geometry_rows() + calibration_rows()

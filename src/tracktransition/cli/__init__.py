@@ -17,8 +17,18 @@ from .._version import __version__
 from ..dynamics.setup import DynamicsError, PassInputError
 from ..errors import InputError
 from ..model.bounds import BoundsWarning
+from ..plausibility import ImplausibleResult
 from ..static.newton import StaticConvergenceError
-from . import calibrate, catalogue, dynamics, lifecycle, longterm, static, studies  # noqa: F401
+from . import (  # noqa: F401
+    calibrate,
+    catalogue,
+    dynamics,
+    explore,
+    lifecycle,
+    longterm,
+    static,
+    studies,
+)
 from .app import EXIT_INPUT, EXIT_SOLVER, Fail, app, err_console, out_console
 
 __all__ = ["app", "main"]
@@ -44,27 +54,65 @@ def _warning(message, category, filename, lineno, file=None, line=None) -> None:
     err_console.print(f"warning: {message}", markup=False, highlight=False)
 
 
+#: Exit code of a command interrupted by Ctrl-C (128 + SIGINT, as shells report it).
+EXIT_INTERRUPTED = 130
+#: What continues an interrupted command: the same command with --resume, or again.
+_RESUME = {"longterm": "--resume", "lifecycle": "--resume", "run": "--resume"}
+
+
+def _interrupted(argv: list[str]) -> None:
+    """Say what an interrupted command kept and how to continue it; exit 130."""
+    args = [str(a) for a in argv]
+    command = next((a for a in args if not a.startswith("-")), "")
+    again = " ".join(["tracktransition", *args])
+    if command in _RESUME and "--resume" not in args:
+        hint = f"continue with: {again} --resume"
+    elif command in ("study", "reproduce", "optimise", "sensitivity", "uncertainty"):
+        hint = f"finished cases are kept; run again to continue: {again}"
+    else:
+        hint = "nothing was written"
+    err_console.print(f"interrupted (Ctrl-C); {hint}", markup=False, highlight=False)
+    sys.exit(EXIT_INTERRUPTED)
+
+
+def _check_out(argv) -> None:
+    """Refuse an --out that names a file before anything is computed."""
+    from pathlib import Path
+
+    args = [str(a) for a in argv]
+    for i, a in enumerate(args):
+        value = args[i + 1] if a == "--out" and i + 1 < len(args) else None
+        if a.startswith("--out="):
+            value = a.split("=", 1)[1]
+        if value is not None and Path(value).exists() and not Path(value).is_dir():
+            raise Fail(f"--out: '{value}' is a file; give a folder (it is created if missing)")
+
+
 def main(argv: list[str] | None = None) -> None:
     """Entry point: run the app on ``argv`` (default: the command line), turning known
     errors into messages and exit codes."""
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
     try:
+        _check_out(sys.argv[1:] if argv is None else argv)
         with warnings.catch_warnings():  # --strict and the one-line form last one command
             warnings.showwarning = _warning
-            app(args=argv, standalone_mode=False)
+            rc = app(args=argv, standalone_mode=False)
+        if rc == EXIT_INTERRUPTED:  # typer's answer to Ctrl-C
+            _interrupted(sys.argv[1:] if argv is None else argv)
+    except KeyboardInterrupt:
+        _interrupted(sys.argv[1:] if argv is None else argv)
     except Fail as exc:
         _exit(str(exc), exc.code)
     except (InputError, PassInputError) as exc:
         _exit(str(exc), EXIT_INPUT)
     except BoundsWarning as exc:  # --strict
         _exit(f"{exc}; --strict makes an unusual value an error", EXIT_INPUT)
-    except (StaticConvergenceError, DynamicsError) as exc:
+    except (StaticConvergenceError, DynamicsError, ImplausibleResult) as exc:
         _exit(f"numerical failure: {exc}", EXIT_SOLVER)
     except (typer.Exit, SystemExit) as exc:
         sys.exit(getattr(exc, "exit_code", getattr(exc, "code", 0)))
     except typer.Abort:
-        err_console.print("aborted")
-        sys.exit(130)
+        _interrupted(sys.argv[1:] if argv is None else argv)
     except Exception as exc:
         # Usage errors of the (vendored) click inside typer: show them without a traceback.
         if hasattr(exc, "show") and isinstance(getattr(exc, "exit_code", None), int):

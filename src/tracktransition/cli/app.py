@@ -10,6 +10,7 @@ from typing import Annotated, Any
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 from .. import api
@@ -47,10 +48,24 @@ app = typer.Typer(
 )
 
 
+def _version(value: bool) -> None:
+    if value:
+        from .._version import __version__
+
+        out_console.print(__version__)
+        raise typer.Exit()
+
+
 @app.callback()
 def _options(
     strict: Annotated[
         bool, typer.Option(help="unusual values (outside the usual range) are errors")
+    ] = False,
+    version: Annotated[
+        bool,
+        typer.Option(
+            "--version", help="print the version and exit", is_eager=True, callback=_version
+        ),
     ] = False,
 ) -> None:
     """Design and assess railway track transitions."""
@@ -125,10 +140,17 @@ def irregularity(design, profile, spectrum, seed: int, scale: float):
         raise
 
 
+def table(*headers: str, title: str | None = None, **kw) -> Table:
+    """A rich table whose headers and title are shown as written: rich would read a unit
+    in brackets ('[mm]') as markup and drop it."""
+    return Table(*(escape(h) for h in headers), title=None if title is None else escape(title),
+                 **kw)  # fmt: skip
+
+
 def summary_table(summary: Summary, title: str, names=None) -> Table:
     """Key figures as a table: field, value and unit."""
     data = summary.to_dict()
-    t = Table("quantity", "value", "unit", title=title)
+    t = table("quantity", "value", "unit", title=title)
     for k in names or data:
         if k == "case":
             continue

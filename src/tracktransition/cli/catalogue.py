@@ -6,17 +6,16 @@ import sys
 from typing import Annotated
 
 import typer
-from rich.table import Table
 
 from .. import api
 from ..io.files import design_to_toml
-from .app import app, out_console
+from .app import app, out_console, table
 
 
 @app.command()
 def designs() -> None:
     """List the built-in designs."""
-    t = Table("name", "description", box=None)
+    t = table("name", "description", box=None)
     for n in api.designs():
         t.add_row(n, api.load_design(n).description)
     out_console.print(t)
@@ -25,7 +24,7 @@ def designs() -> None:
 @app.command()
 def vehicles() -> None:
     """List the built-in vehicles."""
-    t = Table("name", "kind", "static wheel load [kN]", "description", box=None)
+    t = table("name", "kind", "static wheel load [kN]", "description", box=None)
     for n in api.vehicles():
         v = api.load_vehicle(n)
         t.add_row(n, v.kind, f"{v.wheel_load() / 1e3:.1f}", v.description)

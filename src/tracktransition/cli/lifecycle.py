@@ -7,7 +7,6 @@ from typing import Annotated
 
 import typer
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
-from rich.table import Table
 
 from .. import api
 from ..dynamics.setup import PassInputError, PassOptions
@@ -27,6 +26,7 @@ from .app import (
     out_console,
     quantity,
     speed,
+    table,
     written,
 )
 
@@ -96,8 +96,8 @@ def lifecycle(
     written(out, files + [ckpt])
 
 
-def _table(s: dict) -> Table:
-    t = Table("quantity", "value", title=f"{s['case']}: {s['maintenance']}")
+def _table(s: dict):
+    t = table("quantity", "value", title=f"{s['case']}: {s['maintenance']}")
     cur = s.get("currency", "")
     rows = [
         ("years", f"{s['years']:g}"),

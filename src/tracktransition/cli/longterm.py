@@ -8,7 +8,6 @@ from typing import Annotated
 import typer
 from pydantic import ValidationError
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
-from rich.table import Table
 
 from .. import api, catalog
 from ..dynamics.setup import PassInputError, PassOptions
@@ -37,6 +36,7 @@ from .app import (
     quantity,
     speed,
     summary_table,
+    table,
     traffic,
     written,
 )
@@ -223,7 +223,7 @@ def settlement_laws(
             curves, f"load path {data.get('name', load_path)}", out / "settlement_laws.png"
         ),
     ]
-    t = Table("law", "final settlement [mm]")
+    t = table("law", "final settlement [mm]")
     for k, v in curves.items():
         if k != "cycles":
             t.add_row(k, f"{v[-1] * 1e3:.3f}")

@@ -7,14 +7,13 @@ from typing import Annotated
 
 import numpy as np
 import typer
-from rich.table import Table
 
 from .. import api
 from ..io.results import read_settlement_csv
 from ..io.tables import write_pad_curves, write_pad_design
 from ..plots.static import plot_pad_curves
 from ..track.assembly import build_track
-from .app import Fail, app, out_console, quantity, written
+from .app import Fail, app, out_console, quantity, table, written
 
 
 @app.command()
@@ -38,7 +37,7 @@ def static(
         res = api.static_analysis(d, f, settlement=s)
     files = res.save(out, plots=plots)
     summary = res.summary
-    t = Table(
+    t = table(
         "section",
         "middle seat",
         "deflection [mm]",
@@ -101,7 +100,7 @@ def design_pads(
         res = api.design_pads(subsections, beds, sb, sl, f)
     except ValueError as exc:
         raise Fail(str(exc)) from None
-    t = Table(
+    t = table(
         "subsection (from ballasted side)",
         "target deflection [mm]",
         "bedding modulus [N/mm³]",

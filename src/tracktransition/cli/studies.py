@@ -10,6 +10,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 
 from .. import api
 from ..report import write_report
+from ..studies.runner import cached
 from ..studies.spec import StudyError, expand, load_study
 from .app import EXIT_SOLVER, Fail, app, err_console, out_console
 
@@ -63,6 +64,7 @@ def study(
     if workers is not None and workers < 1:
         raise Fail("--workers: must be at least 1")
     spec, cases = _cases(file)
+    reused = sum(cached(out, c) is not None for c in cases)
     s = _run(
         lambda p: api.study(
             spec, out, scheduler=scheduler, workers=workers, serial=serial, progress=p
@@ -72,7 +74,8 @@ def study(
     )
     n_bad = len(s.failed)
     out_console.print(
-        f"{len(s.records) - n_bad} of {len(s.records)} cases computed; written: "
+        f"{len(s.records) - n_bad} of {len(s.records)} cases done ({reused} from the cache "
+        f"in {out}/cases, {len(s.records) - reused} computed now); written: "
         f"{out}/study.nc, summary.csv, cases/"
     )
     if n_bad:
@@ -95,12 +98,12 @@ def reproduce(
     workers: Annotated[int | None, typer.Option(help="local worker processes")] = None,
     serial: Annotated[bool, typer.Option(help="run in this process")] = False,
     docs: Annotated[
-        Path,
+        Path | None,
         typer.Option(
-            help="folder of the validation document; the comparison goes to "
-            "DOCS/data/reproduce/NAME.json when it exists"
+            help="maintainers: the folder of the validation document, to write the "
+            "comparison to DOCS/data/reproduce/NAME.json (not written by default)"
         ),
-    ] = Path("docs"),
+    ] = None,
     rule: Annotated[
         str | None,
         typer.Option(help="long-term re-evaluation rule: controlled or literal (default: study's)"),

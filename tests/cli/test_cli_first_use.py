@@ -1,0 +1,80 @@
+"""What a new user meets first: units in console tables, Ctrl-C, --version, an --out
+that is a file, the count of cached study cases, reproduce leaving docs/ alone."""
+
+import pytest
+
+import tracktransition.api as api
+
+
+@pytest.mark.parametrize(
+    "args, header",
+    [
+        (("vehicles",), "static wheel load [kN]"),
+        (("static", "benchmark", "--no-plots"), "track stiffness [kN/mm]"),
+    ],
+)
+def test_units_in_table_headers_are_printed(cli, tmp_path, args, header):
+    r = cli(*args, *(["--out", tmp_path / "o"] if args[0] == "static" else []))
+    assert r.returncode == 0, r.stderr
+    assert header in r.stdout
+
+
+@pytest.mark.parametrize(
+    "command, words",
+    [
+        ("static", "nothing was written"),
+        ("longterm", "--resume"),
+        ("study", "run again to continue"),
+    ],
+)
+def test_ctrl_c_exits_130_and_says_how_to_continue(cli, tmp_path, monkeypatch, command, words):
+    def interrupt(*a, **k):
+        raise KeyboardInterrupt
+
+    for name in ("static_analysis", "long_term", "study"):
+        monkeypatch.setattr(api, name, interrupt)
+    target = "chapter-5" if command == "study" else "benchmark"
+    r = cli(command, target, "--out", tmp_path / "o")
+    assert r.returncode == 130
+    assert "interrupted (Ctrl-C)" in r.stderr and words in " ".join(r.stderr.split())
+
+
+def test_version(cli):
+    from tracktransition import __version__
+
+    r = cli("--version")
+    assert r.returncode == 0 and r.stdout.strip() == __version__
+
+
+def test_out_naming_a_file_is_refused_first(cli, tmp_path, monkeypatch):
+    f = tmp_path / "results.txt"
+    f.write_text("keep me")
+
+    def never(*a, **k):
+        raise AssertionError("computed despite the bad --out")
+
+    monkeypatch.setattr(api, "static_analysis", never)
+    cli("static", "benchmark", "--out", f).assert_input_error("is a file; give a folder")
+    assert f.read_text() == "keep me"
+
+
+def test_a_cached_study_says_what_it_reused(cli, tmp_path):
+    f = tmp_path / "s.toml"
+    f.write_text('name = "s"\nkind = "static"\ndesigns = ["benchmark", "standard"]\n')
+    r = cli("study", f, "--serial", "--out", tmp_path / "o")
+    assert "(0 from the cache" in " ".join(r.stdout.split())
+    r = cli("study", f, "--serial", "--out", tmp_path / "o")
+    assert "2 of 2 cases done (2 from the cache" in " ".join(r.stdout.split())
+
+
+def test_reproduce_does_not_write_into_docs_by_default(cli, tmp_path, monkeypatch):
+    seen = {}
+
+    def fake(name, out, docs=None, **kw):
+        seen["docs"] = docs
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(api, "reproduce", fake)
+    (tmp_path / "docs").mkdir()
+    cli("reproduce", "scenarios", "--out", tmp_path / "o", cwd=tmp_path)
+    assert seen["docs"] is None
