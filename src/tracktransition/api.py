@@ -353,7 +353,7 @@ class LongTerm:
         return longterm_dataset(self.result, self.design)
 
     def save(self, out: str | Path, plots: bool = True) -> list[Path]:
-        """Write longterm.nc, summary.json and design.toml into ``out``.
+        """Write longterm.nc, summary.json, design.toml and settlement.csv into ``out``.
 
         Parameters
         ----------
@@ -366,7 +366,8 @@ class LongTerm:
         """
         out = Path(out)
         write_longterm_results(out, self.result, self.design)
-        files = [out / "longterm.nc", out / "summary.json", out / "design.toml"]
+        files = [out / "longterm.nc", out / "summary.json", out / "design.toml",
+                 out / "settlement.csv"]  # fmt: skip
         if plots:
             files += plot_longterm(self.result, out)
         return files

@@ -134,6 +134,25 @@ def _ranking(rows: list[list[str]]) -> str:
     return "<h2>Ranking by life-cycle cost</h2>" + _table(body, head)
 
 
+def _index(folder: Path, runs: list[Path], out: Path | None) -> Path:
+    """A folder of runs (reproduce, examples): a report for each and an index page."""
+    items = []
+    for d in runs:
+        page = write_report(d)
+        items.append(f'<li><a href="{html.escape(page.relative_to(folder).as_posix())}">'
+                     f"{html.escape(d.name)}</a></li>")  # fmt: skip
+    text = (
+        f"<!doctype html><html><head><meta charset='utf-8'><title>{html.escape(folder.name)}"
+        f"</title><style>{_STYLE}</style></head><body><h1>{html.escape(folder.name)}</h1>"
+        f"<p>tracktransition {__version__}: {len(runs)} result folders</p><ul>"
+        + "".join(items)
+        + "</ul></body></html>"
+    )
+    target = Path(out) if out else folder / "index.html"
+    atomic_write_text(target, text)
+    return target
+
+
 def write_report(folder: Path, out: Path | None = None) -> Path:
     """Write report.html in ``folder`` (or ``out``) from what the folder holds.
 
@@ -149,14 +168,23 @@ def write_report(folder: Path, out: Path | None = None) -> Path:
     -------
     path : the file written
 
+    A folder that holds result folders (``reproduce``'s, say) gets a report in each and
+    an index page (``index.html``) linking them.
+
     Raises
     ------
     InputError
-        For a missing folder, or one with neither summary.json nor summary.csv.
+        For a missing folder, or one with neither summary.json nor summary.csv nor
+        result folders.
     """
     folder = Path(folder)
     if not folder.is_dir():
         raise InputError(f"{folder}: no such folder")
+    if not (folder / "summary.json").exists() and not (folder / "summary.csv").exists():
+        runs = sorted(d for d in folder.iterdir() if d.is_dir() and (
+            (d / "summary.json").exists() or (d / "summary.csv").exists()))  # fmt: skip
+        if runs:
+            return _index(folder, runs, out)
     title, parts = _key_figures(folder)
     parts += _search_tables(folder)
     dfile = folder / "design.toml"

@@ -78,3 +78,49 @@ def test_reproduce_does_not_write_into_docs_by_default(cli, tmp_path, monkeypatc
     (tmp_path / "docs").mkdir()
     cli("reproduce", "scenarios", "--out", tmp_path / "o", cwd=tmp_path)
     assert seen["docs"] is None
+
+
+def test_design_pads_numbers_as_the_designs_and_draws_each_modulus_once(cli, tmp_path):
+    r = cli("design-pads", "--subsections", "2", "--bedding", "0.16 N/mm^3", "--bedding",
+            "160000000 N/m^3", "--out", tmp_path)  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    text = " ".join(r.stdout.split())
+    assert text.index("subsection 2 ") < text.index("subsection 1 ")
+    rows = (tmp_path / "pad_curves.csv").read_text().splitlines()[1:]
+    assert sorted({row.split(",")[0] for row in rows}) == ["0.1", "0.16"]
+    csv_rows = (tmp_path / "pad_design.csv").read_text().splitlines()
+    assert csv_rows[1].split(",")[1] == "subsection 2"
+
+
+def test_static_reads_the_settlement_a_long_term_run_writes(cli, tmp_path):
+    import json
+
+    r = cli("longterm", "benchmark", "--traffic", "2e4", "--no-plots", "--out", tmp_path / "lt")
+    assert r.returncode == 0, r.stderr
+    lt = json.loads((tmp_path / "lt" / "summary.json").read_text())
+    r = cli("static", "benchmark", "--settlement", tmp_path / "lt" / "settlement.csv",
+            "--no-plots", "--out", tmp_path / "st")  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    st = json.loads((tmp_path / "st" / "summary.json").read_text())
+    # one rule for the boundary seats: the same gaps from the same settlement
+    assert st["max_gap_mm"] == pytest.approx(lt["max_gap_mm"], abs=1e-6)
+    assert st["unsupported_sleepers"] == lt["unsupported_sleepers"]
+
+
+def test_report_of_a_folder_of_runs_and_no_serialization_warning(cli, tmp_path):
+    import warnings
+
+    import tracktransition as tt
+
+    path = "design.sections.subsection 1.pad.stiffness"
+    study = {"name": "s", "kind": "static", "designs": ["benchmark"],
+             "parameters": {path: ["28 kN/mm"]}}  # fmt: skip
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # the path's space used to warn in study.nc
+        tt.study(study, tmp_path / "runs" / "a", serial=True)
+    tt.study(dict(study, name="t"), tmp_path / "runs" / "b", serial=True)
+    r = cli("report", tmp_path / "runs")
+    assert r.returncode == 0, r.stderr
+    index = (tmp_path / "runs" / "index.html").read_text()
+    assert 'href="a/report.html"' in index and 'href="b/report.html"' in index
+    assert (tmp_path / "runs" / "a" / "report.html").exists()

@@ -101,20 +101,23 @@ def design_pads(
     except ValueError as exc:
         raise Fail(str(exc)) from None
     t = table(
-        "subsection (from ballasted side)",
+        "subsection",
         "target deflection [mm]",
         "bedding modulus [N/mm³]",
         "pad stiffness [kN/mm]",
-        title="rail-seat stiffness design, eq. (17)",
+        title="rail-seat stiffness design, eq. (17); named as in the designs, the first "
+        "next to the ballasted track",
     )
     for i, (s, b, k) in enumerate(
         zip(res.target_deflection, res.bedding_modulus, res.pad_stiffness), start=1
     ):
-        t.add_row(str(i), f"{s * 1e3:.4f}", f"{b / 1e9:g}", f"{k / 1e6:.2f}")
+        t.add_row(f"subsection {subsections - i + 1}", f"{s * 1e3:.4f}", f"{b / 1e9:g}",
+                  f"{k / 1e6:.2f}")  # fmt: skip
     out_console.print(t)
     if out is not None:
         pads = np.linspace(22.5e6, 65e6, 18)
-        curve_beds = sorted(set(beds) | {1.0e8, 1.6e8})
+        # one curve per modulus, however it was written ('0.16 N/mm^3' is 1.6e8 less 3e-8)
+        curve_beds = sorted({float(f"{b:.9g}") for b in beds} | {1.0e8, 1.6e8})
         curves = api.pad_deflection_curves(pads, curve_beds, f)
         files = [
             write_pad_design(out / "pad_design.csv", res),

@@ -59,7 +59,10 @@ class PassOptions:
     time_step : [s]; None: the integrator's default (Newmark 0.4 ms or 1/15 of the
         seat-passing period, whichever is smaller, for accuracy; Zhai ``safety`` times
         its stability limit)
-    elements_per_bay : rail elements between two seats
+    elements_per_bay : rail elements between two seats; with the default 1 the rail's
+        pinned-pinned frequency comes out 11 % high (one cubic element with consistent
+        mass gives 10.95 against pi^2 = 9.87 for the bay's first mode), 2 brings it within
+        1 %; below about 500 Hz the choice does not matter
     lumped_mass : HRZ-lumped rail mass; None: the integrator's choice (lumped for
         Zhai, whose stability limit it raises about sixfold; consistent, eq. 26, for
         Newmark)

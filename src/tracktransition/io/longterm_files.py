@@ -14,7 +14,7 @@ from ..units import AXLE_LOAD_TONNES
 from .files import design_to_toml
 from .results import atomic_write_text, write_summary_json
 
-__all__ = ["write_longterm_results", "write_run_folder"]
+__all__ = ["write_longterm_results", "write_run_folder", "write_settlement_csv"]
 
 
 def longterm_dataset(res: LongTermResult, design: Design):
@@ -74,7 +74,7 @@ def longterm_dataset(res: LongTermResult, design: Design):
 
 
 def write_longterm_results(out: Path, res: LongTermResult, design: Design) -> dict:
-    """Write longterm.nc, summary.json and design.toml into ``out``.
+    """Write longterm.nc, summary.json, design.toml and settlement.csv into ``out``.
 
     Parameters
     ----------
@@ -86,8 +86,31 @@ def write_longterm_results(out: Path, res: LongTermResult, design: Design) -> di
     -------
     summary : the summary as written to summary.json
     """
-    return write_run_folder(out, "longterm.nc", longterm_dataset(res, design), res.summary(),
+    data = write_run_folder(out, "longterm.nc", longterm_dataset(res, design), res.summary(),
                             design)  # fmt: skip
+    write_settlement_csv(Path(out) / "settlement.csv", res)
+    return data
+
+
+def write_settlement_csv(path: Path, res: LongTermResult) -> Path:
+    """settlement.csv: the final settlement of the design seats, as ``static --settlement``
+    reads it (columns seat, x_m, settlement_mm).
+
+    Parameters
+    ----------
+    path : the CSV file
+    res : the long-term result
+
+    Returns
+    -------
+    path : the file written
+    """
+    from .results import write_csv
+
+    final = 1e3 * np.asarray(res.settlement[-1], float)  # per design seat
+    rows = [(int(n), float(x), float(s)) for n, x, s in zip(res.seat_number, res.seat_x, final)]
+    write_csv(path, ("seat", "x_m", "settlement_mm"), rows)
+    return Path(path)
 
 
 def write_run_folder(out: Path, nc_name: str, dataset, summary, design: Design) -> dict:

@@ -17,6 +17,7 @@ from ..evaluation.summaries import Summary
 from ..model.design import Design
 from ..static.stiffness import StiffnessResult
 from ..track.assembly import TrackSystem
+from ..track.layout import continue_into_boundary
 from .files import design_to_toml
 
 __all__ = [
@@ -144,7 +145,10 @@ def write_static_results(
 def read_settlement_csv(path: Path, system: TrackSystem) -> np.ndarray:
     """Ballast settlement per seat from a CSV with columns ``seat, settlement_mm``.
 
-    Seats not listed have no settlement.
+    Design seats not listed have no settlement; boundary seats not listed settle as the
+    design's end seats (the rule of the long-term loop,
+    :func:`~tracktransition.track.layout.continue_into_boundary`), so that the
+    settlement.csv a long-term run writes reads back to the same track.
 
     Parameters
     ----------
@@ -166,6 +170,7 @@ def read_settlement_csv(path: Path, system: TrackSystem) -> np.ndarray:
         raise InputError(f"{path}: no such file")
     lay = system.layout
     s = np.zeros(lay.n)
+    given = np.zeros(lay.n, bool)
     with _utf8(path) as f:
         reader = csv.DictReader(f)
         missing = {"seat", "settlement_mm"} - set(reader.fieldnames or [])
@@ -187,6 +192,8 @@ def read_settlement_csv(path: Path, system: TrackSystem) -> np.ndarray:
                     f"{path}, line {line}: seat {seat} is not on the track "
                     f"(seats {lay.number[0]} to {lay.number[-1]})"
                 ) from None
+            given[lay.seat_index(seat)] = True
+    continue_into_boundary(s, lay, given)
     return s
 
 

@@ -42,8 +42,9 @@ def gather(records: list[dict], out: Path, study: dict | None = None):
         "speed_kmh": ("case", [r["speed_kmh"] for r in records]),
         "direction": ("case", [r["direction"] for r in records]),
     }
-    for p in pnames:
-        coords[p] = ("case", [r.get("params", {}).get(p, "") for r in records])
+    for p in pnames:  # netCDF names take no spaces: the path itself goes in the attributes
+        coords[p.replace(" ", "_")] = ("case", [r.get("params", {}).get(p, "") for r in records],
+                                       {"parameter_path": p})  # fmt: skip
     if any("ramp" in r for r in records):  # minimum-length: where the ramp lies
         coords["ramp"] = ("case", [r.get("ramp", "") for r in records])
     data = {}

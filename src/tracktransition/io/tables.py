@@ -16,8 +16,9 @@ __all__ = ["write_pad_design", "write_pad_curves", "write_settlement_curves"]
 def write_pad_design(path: Path, res: PadDesign) -> Path:
     """Write pad_design.csv: the rail-seat stiffness design, one row per subsection.
 
-    Subsections from the ballasted side, each with its eq. (17) target deflection,
-    bedding modulus and pad stiffness.
+    Subsections from the ballasted side (and their names in the design files, where
+    subsection n meets the ballasted track and subsection 1 the ballastless), each with
+    its eq. (17) target deflection, bedding modulus and pad stiffness.
 
     Parameters
     ----------
@@ -32,12 +33,13 @@ def write_pad_design(path: Path, res: PadDesign) -> Path:
         path,
         (
             "subsection_from_ballasted_side",
+            "subsection",
             "target_deflection_mm",
             "bedding_modulus_N_per_mm3",
             "pad_stiffness_kN_per_mm",
         ),
         [
-            (i, s * 1e3, b / 1e9, k / 1e6)
+            (i, f"subsection {len(res.pad_stiffness) - i + 1}", s * 1e3, b / 1e9, k / 1e6)
             for i, (s, b, k) in enumerate(
                 zip(res.target_deflection, res.bedding_modulus, res.pad_stiffness), start=1
             )

@@ -48,7 +48,7 @@ from ..settlement.contract import SettlementLaw, default_law
 from ..static.newton import StaticConvergenceError
 from ..static.sensitivity import settlement_sensitivity
 from ..track.assembly import build_track
-from ..track.layout import SeatLayout, resolve_layout
+from ..track.layout import SeatLayout, continue_into_boundary, resolve_layout
 from ..units import AXLE_LOAD_TONNES
 from .controlled import ControlledRule, passes_until
 from .maintenance import (
@@ -328,18 +328,6 @@ def _input_key(
         sort_keys=True,
     )
     return hashlib.sha256(blob.encode()).hexdigest()
-
-
-def _continue_into_boundary(settlement: np.ndarray, layout: SeatLayout) -> None:
-    """The boundary track continues the end sections: it settles as the end seat.
-
-    Boundary seats carry no load cycles of their own (their loads are edge effects
-    of the finite model); without this the design's end seats would stand on a
-    settlement step to an unsettled boundary track that a real line does not have.
-    """
-    d = np.flatnonzero(layout.in_design)
-    settlement[: d[0]] = settlement[d[0]]
-    settlement[d[-1] + 1 :] = settlement[d[-1]]
 
 
 def _design_gap(r: PassResult, layout: SeatLayout) -> np.ndarray:
@@ -693,7 +681,7 @@ class _Run:
         """The settlement of every seat from that of the settling sleepers [m]."""
         out = self.loop.settlement.copy()
         out[self.settles] = settling
-        _continue_into_boundary(out, self.layout)
+        continue_into_boundary(out, self.layout)
         return out
 
     def advance(

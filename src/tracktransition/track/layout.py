@@ -24,6 +24,7 @@ __all__ = [
     "SeatEditor",
     "resolve_layout",
     "with_subgrade_bedding",
+    "continue_into_boundary",
     "subgrade_spring",
     "in_range",
     "LayoutError",
@@ -362,3 +363,24 @@ def with_subgrade_bedding(layout: SeatLayout, index: np.ndarray, bedding: np.nda
     k = layout.subgrade_k.copy()
     k[index] = subgrade_spring(layout.subgrade_area[index], sb[index], layout.mat_compliance[index])
     return replace(layout, support_bedding=sb, subgrade_k=k)
+
+
+def continue_into_boundary(settlement: np.ndarray, layout: SeatLayout, given=None) -> None:
+    """The boundary track continues the end sections: it settles as the end seat.
+
+    Boundary seats carry no load cycles of their own (their loads are edge effects of
+    the finite model); without this the design's end seats would stand on a settlement
+    step to an unsettled boundary track that a real line does not have. The one rule of
+    the long-term loop and of a settlement read from a file.
+
+    Parameters
+    ----------
+    settlement : per seat, boundary seats included [m]; changed in place
+    layout : the seats
+    given : True at seats whose settlement was given and stays (None: none)
+    """
+    d = np.flatnonzero(layout.in_design)
+    keep = np.zeros(layout.n, bool) if given is None else np.asarray(given, bool)
+    head, tail = np.arange(d[0]), np.arange(d[-1] + 1, layout.n)
+    settlement[head[~keep[head]]] = settlement[d[0]]
+    settlement[tail[~keep[tail]]] = settlement[d[-1]]
