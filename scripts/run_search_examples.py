@@ -39,6 +39,23 @@ def _clean(x):
     return x
 
 
+def _trials_wall(out: Path) -> float | None:
+    """Seconds from the first trial's start to the last one's end (over resumed calls,
+    minus nothing: a pause between calls counts, so resume at once)."""
+    import optuna
+    from optuna.storages import JournalStorage
+    from optuna.storages.journal import JournalFileBackend
+
+    optuna.logging.set_verbosity(optuna.logging.ERROR)
+    storage = JournalStorage(JournalFileBackend(str(out / "optuna.journal")))
+    study = optuna.load_study(study_name="optimise-transition", storage=storage)
+    ts = [t for t in study.trials if t.datetime_complete is not None]
+    if not ts:
+        return None
+    first = min(t.datetime_start for t in ts)
+    return (max(t.datetime_complete for t in ts) - first).total_seconds()
+
+
 def optimise(out: Path, workers: int) -> dict:
     t0 = time.perf_counter()
     r = tt.optimise("optimise-transition", out, workers=workers)
@@ -48,7 +65,8 @@ def optimise(out: Path, workers: int) -> dict:
     better = [t for t in r.trials if t.feasible and all(t.outputs[k] < ref[k] for k in keys)]
     best = r.best
     return {
-        "wall_s": wall,
+        "wall_s": _trials_wall(out) or wall,
+        "wall_s_last_call": wall,
         "workers": workers,
         "trials": len(r.trials),
         "failed": sum(t.state == "FAIL" for t in r.trials),

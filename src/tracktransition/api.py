@@ -231,7 +231,8 @@ class StaticAnalysis:
     @property
     def summary(self) -> StaticSummary:
         """The key figures of the static analysis."""
-        return static_summary(self.design.name, self.system, self.result)
+        return static_summary(self.design.name, self.system, self.result,
+                              rail_mass=self.design.rail.mass_per_length)  # fmt: skip
 
     def to_xarray(self):
         """The static analysis as an xarray Dataset along ``seat`` (SI units)."""

@@ -110,3 +110,12 @@ def test_bad_input_names_the_field(change, words):
     with pytest.raises(StudyError) as e:
         read_sensitivity(TABLE | change)
     assert words in str(e.value)
+
+
+def test_the_shipped_sensitivity_file_reads():
+    from tracktransition.studies.search import load_search
+
+    spec = read_sensitivity(load_search("sensitivity-benchmark", "sensitivity"))
+    assert len(spec.inputs) == 6 and spec.samples == 16
+    assert spec.inputs[0].paths[0].endswith("subgrade.bedding_modulus")
+    assert "speed" in [v.label for v in spec.inputs]

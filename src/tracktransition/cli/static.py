@@ -42,6 +42,7 @@ def static(
         "middle seat",
         "deflection [mm]",
         "track stiffness [kN/mm]",
+        "critical speed [km/h]",
         title=f"{d.name}: static point load {f / 1e3:g} kN",
     )
     for sec in summary.sections:
@@ -50,6 +51,7 @@ def static(
             str(sec.middle_seat),
             f"{sec.deflection_mm:.3f}",
             f"{sec.track_stiffness_kN_per_mm:.1f}",
+            "-" if sec.critical_speed_kmh is None else f"{sec.critical_speed_kmh:.0f}",
         )
     out_console.print(t)
     ok = "met" if summary.din_en_16432_2_met else "NOT met"

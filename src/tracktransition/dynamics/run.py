@@ -20,6 +20,7 @@ import numpy as np
 
 from ..plausibility import check_pass
 from ..registry import RegistryError
+from ..track.critical_speed import CRITICAL_FRACTION, critical_speed
 from .contract import INTEGRATORS, Histories
 from .newmark import Newmark
 from .setup import (
@@ -115,6 +116,28 @@ def _check_size(setup: PassSetup, n_steps: int, dt: float) -> None:
 
 class ResolutionWarning(UserWarning):
     """A time step too coarse for a mode of the track: the result may depend on it."""
+
+
+class CriticalSpeedWarning(UserWarning):
+    """A run faster than :data:`~tracktransition.track.critical_speed.CRITICAL_FRACTION` of
+    the track's critical speed: the moving-load response grows steeply there."""
+
+
+def _check_critical_speed(setup: PassSetup) -> None:
+    lay = setup.track.layout
+    rail = setup.scenario.design.rail
+    seats = np.flatnonzero(lay.in_design)
+    v = min(critical_speed(lay, i, setup.track.rail_ei, rail.mass_per_length) for i in seats)
+    speed = setup.scenario.speed
+    if speed > CRITICAL_FRACTION * v:
+        warnings.warn(
+            f"the speed {speed * 3.6:.0f} km/h is {speed / v:.0%} of the track's critical "
+            f"speed ({v * 3.6:.0f} km/h, the softest seat; track structure only, no soil "
+            f"waves): above {CRITICAL_FRACTION:.0%} the deflection under the moving load "
+            "grows steeply",
+            CriticalSpeedWarning,
+            stacklevel=3,
+        )
 
 
 #: Steps per period of the stiffest rail-on-pad mode below which a run warns [-].
@@ -221,6 +244,7 @@ def run_pass(
     dt = _time_step(integ, setup, plan, options)
     n_steps = int(math.ceil(setup.distance / (sc.speed * dt)))
     _check_size(setup, n_steps, dt)
+    _check_critical_speed(setup)
     log.info("%s: %d steps of %.3g s, %d DoFs", integ.name, n_steps, dt, setup.track.n_dof)
     hist = integ.run(
         setup,

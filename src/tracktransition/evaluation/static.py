@@ -6,6 +6,7 @@ import numpy as np
 
 from ..static.stiffness import StiffnessResult
 from ..track.assembly import TrackSystem
+from ..track.critical_speed import critical_speed
 from .limits import DIN_EN_16432_2_MAX_DEFLECTION_DIFFERENCE
 from .summaries import SectionFigures, StaticSummary
 
@@ -30,6 +31,7 @@ def static_summary(
     system: TrackSystem,
     result: StiffnessResult,
     limit: float = DIN_EN_16432_2_MAX_DEFLECTION_DIFFERENCE,
+    rail_mass: float | None = None,
 ) -> StaticSummary:
     """Key figures of the static analysis per section, with the DIN EN 16432-2 check.
 
@@ -43,6 +45,9 @@ def static_summary(
     system : assembled track
     result : the stiffness analysis (eq. 15) of it
     limit : largest adjacent-section deflection difference allowed [m]
+    rail_mass : the rail's mass per length [kg/m], for the critical speed of each
+        section (:func:`~tracktransition.track.critical_speed.critical_speed`); None:
+        not computed
 
     Notes
     -----
@@ -57,6 +62,11 @@ def static_summary(
     biggest = float(diff[j]) if diff.size else 0.0
     base = result.base
     m = lay.in_design
+    vcr = (
+        {}
+        if rail_mass is None
+        else {n: 3.6 * critical_speed(lay, i, system.rail_ei, rail_mass) for n, i, _ in mids}
+    )
     return StaticSummary(
         design=design_name,
         load_kN=result.load / 1e3,
@@ -66,6 +76,7 @@ def static_summary(
                 middle_seat=int(lay.number[i]),
                 deflection_mm=float(result.deflection[k] * 1e3),
                 track_stiffness_kN_per_mm=float(result.stiffness[k] / 1e6),
+                critical_speed_kmh=vcr.get(n),
             )
             for n, i, k in mids
         ],
@@ -76,4 +87,5 @@ def static_summary(
         max_gap_mm=float(base.gap[m].max() * 1e3),
         unsupported_sleepers=int(base.unsupported[m].sum()),
         max_newton_iterations=int(result.newton_iterations.max()),
+        min_critical_speed_kmh=min(vcr.values()) if vcr else None,
     )

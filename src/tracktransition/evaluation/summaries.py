@@ -163,6 +163,9 @@ class SectionFigures(Summary):
     middle_seat: int = figure("", "rail seat in the middle of the section")
     deflection_mm: float = figure("mm", "static rail deflection under the point load")
     track_stiffness_kN_per_mm: float = figure("kN/mm", "track stiffness, eq. (15)")
+    critical_speed_kmh: float | None = figure(
+        "km/h", "moving-load critical speed of the track on its foundation", None
+    )
 
 
 @dataclass(frozen=True)
@@ -183,6 +186,9 @@ class StaticSummary(Summary):
     max_gap_mm: float = figure("mm", "largest under-sleeper gap under self-weight")
     unsupported_sleepers: int = figure("", "sleepers hanging in a gap under self-weight")
     max_newton_iterations: int = figure("", "most Newton iterations of one load case")
+    min_critical_speed_kmh: float | None = figure(
+        "km/h", "lowest critical speed of the sections (track structure, no soil waves)", None
+    )
 
 
 @dataclass(frozen=True)

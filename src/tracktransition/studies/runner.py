@@ -94,7 +94,8 @@ def _static(case: Case) -> dict:
     system = build_track(case.design)
     res = track_stiffness(system, dict(case.extra)["load"])
     check_static(res.deflection, res.stiffness, system.layout.x[res.seats])
-    s = static_summary(case.design.name, system, res).to_dict()
+    s = static_summary(case.design.name, system, res,
+                       rail_mass=case.design.rail.mass_per_length).to_dict()  # fmt: skip
     return {
         "summary": {k: _finite(v) for k, v in s.items() if not isinstance(v, list)},
         "profile": {
