@@ -1,4 +1,4 @@
-"""Module II command: pass (one train run)."""
+"""Module II commands: pass (one train run), receptance (the rail's frequency response)."""
 
 from __future__ import annotations
 
@@ -27,6 +27,7 @@ from .app import (
     quantity,
     speed,
     summary_table,
+    table,
     written,
 )
 from .app import irregularity as irregularity_option
@@ -128,3 +129,32 @@ def pass_cmd(
 
 
 __all__ = ["pass_cmd", "monitor_seats"]
+
+
+@app.command()
+def receptance(
+    design: DesignArg,
+    seat: Annotated[int, typer.Option(help="design seat number (1..N)")],
+    at: Annotated[str, typer.Option(help="seat (over the seat) or midspan (after it)")] = "seat",
+    out: OutOpt = Path("results/receptance"),
+    plots: PlotsOpt = True,
+) -> None:
+    """Rail receptance, point and transfer, 10 Hz to 3 kHz, with the resonances."""
+    from ..dynamics.receptance import receptance as compute
+    from ..io.results import write_receptance
+    from ..plots.dynamics import plot_receptance
+
+    d = api.load_design(design)
+    with out_console.status(f"receptance of '{d.name}' at seat {seat}"):
+        rec = compute(d, seat, at)
+    files = write_receptance(out, rec)
+    if plots:
+        files.append(plot_receptance(rec, Path(out) / "receptance.png"))
+    t = table("resonance", "frequency [Hz]", "receptance [m/N]",
+              title=f"{d.name}, seat {seat} ({at})")  # fmt: skip
+    for name, f, h in rec.resonances:
+        t.add_row(name, f"{f:.0f}", f"{h:.3g}")
+    out_console.print(t)
+    out_console.print(f"pinned-pinned frequency, closed form (Euler-Bernoulli): "
+                      f"{rec.pinned_pinned_hz:.0f} Hz")  # fmt: skip
+    written(out, files)

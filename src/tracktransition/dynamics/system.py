@@ -93,6 +93,28 @@ def reference_slopes(track: TrackSystem, u0: np.ndarray) -> np.ndarray:
     return out
 
 
+def linearised(track: TrackSystem, state) -> tuple[sp.csr_matrix, sp.csr_matrix, sp.csr_matrix]:
+    """K, C, M of the track linearised about a static state, in the track's DoF order.
+
+    The sleeper contacts closed in ``state`` act as their springs and dampers, open ones
+    not at all; auxiliary-rail fastenings act with the slope of their curve there.
+
+    Parameters
+    ----------
+    track : the assembled track
+    state : a :class:`~tracktransition.static.equilibrium.StaticState` of it
+    """
+    n = track.n_dof
+    el = track.elements
+    closed = np.asarray(state.gap, float) <= 1e-12
+    k = np.where(closed, el.c_k, 0.0)
+    c = np.where(closed, el.c_c, 0.0)
+    slopes = reference_slopes(track, state.u)
+    K = track.K + _springs(n, el.c_s, el.c_b, k) + _springs(n, el.f_r, el.f_s, slopes)
+    C = track.C + _springs(n, el.c_s, el.c_b, c)
+    return K.tocsr(), C.tocsr(), track.M.tocsr()
+
+
 def _springs(n: int, a, b, k) -> sp.csr_matrix:
     rows, cols, vals = spring_triplets(a, b, k)
     return sp.csr_matrix(

@@ -283,3 +283,38 @@ def static_dataset(system: TrackSystem, result: StiffnessResult, design: Design,
             "summary_json": json.dumps(summary.to_dict()),
         },
     )
+
+
+def write_receptance(out: Path, rec) -> list[Path]:
+    """receptance.csv and receptance.nc: the point and transfer receptance per frequency.
+
+    Parameters
+    ----------
+    out : the folder (created if missing)
+    rec : a :class:`~tracktransition.dynamics.receptance.Receptance`
+
+    Returns
+    -------
+    files : the files written
+    """
+    import xarray as xr
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows = [(float(f), abs(p), float(np.angle(p, deg=True)), abs(t), float(np.angle(t, deg=True)))
+            for f, p, t in zip(rec.frequency, rec.point, rec.transfer)]  # fmt: skip
+    write_csv(out / "receptance.csv", ("frequency_Hz", "point_m_per_N", "point_phase_deg",
+                                       "transfer_m_per_N", "transfer_phase_deg"), rows)  # fmt: skip
+    ds = xr.Dataset(
+        {"point_real": ("frequency", rec.point.real), "point_imag": ("frequency", rec.point.imag),
+         "transfer_real": ("frequency", rec.transfer.real),
+         "transfer_imag": ("frequency", rec.transfer.imag)},
+        coords={"frequency": ("frequency", rec.frequency, {"units": "Hz"})},
+        attrs={"units": "m/N", "seat": rec.seat, "at": rec.at, "x_load_m": rec.x_load,
+               "x_transfer_m": rec.x_transfer, "pinned_pinned_hz": rec.pinned_pinned_hz,
+               "resonances": json.dumps(rec.resonances)},
+    )  # fmt: skip
+    tmp = out / ".receptance.nc.part"
+    ds.to_netcdf(tmp, engine="h5netcdf")
+    tmp.replace(out / "receptance.nc")
+    return [out / "receptance.csv", out / "receptance.nc"]

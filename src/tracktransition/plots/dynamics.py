@@ -64,3 +64,30 @@ def plot_pass(result: PassResult, out: Path) -> list[Path]:
     ax.grid(alpha=0.3)
     files.append(save(fig, out / "pass_sleepers.png"))
     return files
+
+
+def plot_receptance(rec, path: Path) -> Path:
+    """receptance.png: |H| of the point and transfer receptance against frequency
+    (log-log), the resonances marked.
+
+    Parameters
+    ----------
+    rec : a :class:`~tracktransition.dynamics.receptance.Receptance`
+    path : the image file
+    """
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(7.5, 4.5))
+    ax.loglog(rec.frequency, abs(rec.point), label=f"point, at {rec.at} (x = {rec.x_load:.2f} m)")
+    ax.loglog(rec.frequency, abs(rec.transfer), "--",
+              label=f"transfer, one spacing on (x = {rec.x_transfer:.2f} m)")  # fmt: skip
+    for name, f, h in rec.resonances:
+        ax.plot(f, h, "o", color="C3")
+        ax.annotate(f"{name}\n{f:.0f} Hz", (f, h), textcoords="offset points", xytext=(4, 6),
+                    fontsize=7)  # fmt: skip
+    ax.axvline(rec.pinned_pinned_hz, color="0.6", ls=":", lw=0.8)
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("receptance |u / F| [m/N]")
+    ax.set_title(f"Rail receptance at seat {rec.seat} ({rec.at}); dotted: pinned-pinned, "
+                 "closed form")  # fmt: skip
+    ax.legend(fontsize=8)
+    return save(fig, path)
