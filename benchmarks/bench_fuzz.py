@@ -69,6 +69,7 @@ def main() -> None:
     for k, v in counts.items():
         by_class[k.split(":", 1)[1]] += v
     data = {"cases": sum(counts.values()), "wall_s": time.perf_counter() - t0,
+            "processes": a.processes,
             "by_class": dict(by_class), "by_kind_and_class": dict(sorted(counts.items())),
             "defect_examples": examples}  # fmt: skip
     a.out.write_text(json.dumps(data, indent=1) + "\n")

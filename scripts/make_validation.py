@@ -404,6 +404,44 @@ def search_rows(path: Path) -> list[str]:
     return lines
 
 
+FUZZ = """## Bad input: the fuzzing harness
+
+`benchmarks/bench_fuzz.py` ({cases:,} cases in {minutes:.1f} min on {processes} processes)
+runs the harness of `tests/cli/fuzz.py`: built-in designs with one to three entries
+replaced (wrong types and units, extreme, zero, negative and non-finite values, broken
+quantities such as an unbalanced parenthesis, a decimal comma or a doubled sign),
+removed or added; the same for a small static study; bad values of `--load`, `--speed`
+and `--traffic`. Every case must either run to finite, physical results (exit 0) or be
+refused cleanly (exit 2 or 3, a message, no traceback, nothing in `--out`); a NaN or an
+infinity left in the input must never give exit 0. The default test run draws 250
+cases the same way."""
+
+
+def fuzz_rows(path: Path) -> list[str]:
+    """The outcome counts of the fuzzing benchmark."""
+    if not path.exists():
+        return ["Fuzzing benchmark not run: python benchmarks/bench_fuzz.py.", ""]
+    d = json.loads(path.read_text())
+    lines = [FUZZ.format(cases=d["cases"], minutes=d["wall_s"] / 60,
+                         processes=d.get("processes", 2)), "",
+             "| outcome | design files | study files | command lines | all |",
+             "|---|---|---|---|---|"]  # fmt: skip
+    kinds = ("design", "study", "command")
+    names = ["ok", "refused", "unwritable", "traceback", "hang", "accepted-nonfinite",
+             "nonphysical-written", "bad-exit", "written-on-failure"]  # fmt: skip
+    c = d["by_kind_and_class"]
+    for n in names:
+        row = [c.get(f"{k}:{n}", 0) for k in kinds]
+        lines.append(f"| {n} | " + " | ".join(map(str, row)) + f" | {sum(row)} |")
+    lines += [
+        "",
+        "`unwritable`: the mutation cannot be written as TOML (a user cannot make "
+        "such a file); the defect classes are every row from `traceback` down.",
+        "",
+    ]
+    return lines
+
+
 def _misses(full: dict) -> list[str]:
     """Where the controlled rule misses a bound: a finer reference and a tighter tolerance."""
     rows = []
@@ -843,7 +881,13 @@ at ours (rail ramp) Z = {z_ours:.3g} N s/m. Closed forms with the model's parame
 - Jenkins' P1 force at a dipped joint (the rail's effective mass M_e = {me:.0f} kg, the
   rail over 1/beta = {lb:.2f} m, beta = (k / 8 EI)^(1/3) from the ballasted track's
   static stiffness k = {kt:.0f} kN/mm):
-  Z = sqrt(k_H M_e m / (M_e + m)) = {z_p1:.3g} N s/m, which puts it at dv = {dv_p1:.4f} m/s.
+  Z = sqrt(k_H M_e m / (M_e + m)) = {z_p1:.3g} N s/m, which puts it at dv = {dv_p1:.4f} m/s;
+- Jenkins' P2 force, the wheel and the track moving together on the track's stiffness
+  (effective track mass M_t = 2 m' / beta = {mt:.0f} kg with rail, half sleepers and
+  ballast masses; damping C_t = {ct:.3g} N s/m; Jenkins fitted 245 kg for British track):
+  Z_2 = sqrt(m / (m + M_t)) (1 - pi C_t / (4 sqrt(k (m + M_t)))) sqrt(k m) = {z_p2:.3g} N s/m,
+  which would put 25 % at dv = {dv_p2:.4f} m/s. P2 is the lower, later peak; the train
+  runs' largest force at a kink is the P1 one.
 
 The dissertation's numbers match the wheel striking a rigid rail (within
 {dev_rigid:.0f} %); ours match the wheel striking a rail of the rail's own mass (within
@@ -915,6 +959,10 @@ def kink_criterion(folder: Path) -> list[str]:
         kt=k_track / 1e6,
         z_p1=z_p1,
         dv_p1=dF / z_p1,
+        mt=z.track_mass,
+        ct=z.track_damping,
+        z_p2=z.p2,
+        dv_p2=dF / z.p2,
         dev_rigid=100 * abs(dF / z_rigid - tm) / tm,
         dev_p1=100 * abs(dF / z_p1 - rm) / rm,
     )
@@ -1014,6 +1062,7 @@ def main() -> None:
     text += reevaluation_rows(Path("docs/data/reevaluation.json"))
     text += lifecycle_rows(Path("docs/data/lifecycle.json"))
     text += search_rows(Path("docs/data/search.json"))
+    text += fuzz_rows(Path("docs/data/fuzz.json"))
     text += reproduce_tables(Path("docs/data/reproduce"))
     text += kink_criterion(Path("docs/data/reproduce"))
     text += geometry_rows() + calibration_rows()
