@@ -68,7 +68,7 @@ from .plots.longterm import plot_longterm
 from .plots.search import plot_optimisation, plot_sensitivity, plot_uncertainty
 from .plots.static import plot_static
 from .settlement.contract import SettlementLaw, make_law
-from .settlement.laws import VarandasParameters, load_path_curves
+from .settlement.laws import N0, VarandasParameters, load_path_curves
 from .static.stiffness import StiffnessResult, track_stiffness
 from .studies.compare import REPRODUCIBLE, compare
 from .studies.optimise import (
@@ -526,7 +526,7 @@ def lifecycle(
     return Lifecycle(d, res)
 
 
-def settlement_curves(amplitudes, cycles, gamma: float | str = 5e-3, n0: float = 1e5) -> dict:
+def settlement_curves(amplitudes, cycles, gamma: float | str = 5e-3, n0: float = N0) -> dict:
     """Settlement against cycles under the laws of §4 for a load path (Fig. 4-1).
 
     Parameters

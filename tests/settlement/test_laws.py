@@ -83,3 +83,15 @@ def test_comparison_laws():
     assert s[1] > s[0] > 0
     with pytest.raises(ValueError):
         demharter_settlement([1e5], [10], "wild")
+
+
+def test_one_default_of_n0():
+    import inspect
+
+    import tracktransition.api as api
+    from tracktransition.settlement import VarandasLaw
+    from tracktransition.settlement.laws import N0
+
+    assert N0 == 1e6
+    assert VarandasParameters().n0 == N0 and VarandasLaw().n0 == N0
+    assert inspect.signature(api.settlement_curves).parameters["n0"].default == N0

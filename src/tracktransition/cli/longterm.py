@@ -17,6 +17,7 @@ from ..longterm.loop import CheckpointError, LongTermOptions
 from ..plots.settlement import plot_settlement_laws
 from ..registry import RegistryError
 from ..settlement.contract import make_law
+from ..settlement.laws import N0
 from .app import (
     DesignArg,
     DirectionOpt,
@@ -199,7 +200,9 @@ def settlement_laws(
         ),
     ] = "path-1",
     gamma: Annotated[str, typer.Option(help="Varandas gamma")] = "5 mm",
-    n0: Annotated[float, typer.Option(help="Varandas N0")] = 1e5,
+    n0: Annotated[
+        float, typer.Option(help="Varandas N0 (Table 4-3 prints 1e5; the package's default 1e6)")
+    ] = N0,
     out: Annotated[Path, typer.Option(help="output folder")] = Path("results/settlement-laws"),
 ) -> None:
     """Settlement curves of the laws of §4 for a load path (Fig. 4-1)."""

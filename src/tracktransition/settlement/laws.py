@@ -35,6 +35,13 @@ __all__ = [
 _EXACT = 4096
 
 
+#: The one default of Varandas's reference number of cycles N0 [-]: 1e6, the value of the
+#: paper that applies the law to transitions (Varandas, Holscher & Silva 2014), with which
+#: the chapter 6 benchmark settles as the dissertation reports; Table 4-3 prints 1e5
+#: (docs/validation.md shows both). Every default in the package is this one.
+N0 = 1e6
+
+
 @dataclass(frozen=True)
 class VarandasParameters:
     """Parameters of eqs. (12)-(13) (Table 4-3).
@@ -54,7 +61,7 @@ class VarandasParameters:
 
     gamma: float = 10e-3
     f0: float = 50e3
-    n0: float = 1e5
+    n0: float = N0
     alpha: float = 0.6
     beta: float = 0.82
 

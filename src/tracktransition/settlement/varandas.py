@@ -19,7 +19,7 @@ from ..model.design import CONFIG, SETTLEMENT_LAWS
 from ..units import Quantity
 from . import _varandas_kernel as kernel
 from .contract import SettlementLaw
-from .laws import VarandasParameters, harmonic_prefix, varandas_normalisation
+from .laws import N0, VarandasParameters, harmonic_prefix, varandas_normalisation
 
 __all__ = ["VarandasLaw", "VarandasState", "VarandasBlock"]
 
@@ -31,10 +31,10 @@ _Positive = Annotated[float, Field(gt=0)]
 class VarandasLaw(SettlementLaw):
     """Varandas law with the parameters of Table 4-3, gamma graded by the support.
 
-    n0 defaults to 1e6, not the 1e5 of Table 4-3: with 1e5 the chapter 6 benchmark
-    settles far more than the dissertation reports, with 1e6 (the value of the paper
-    that applies the law to transitions, Varandas, Holscher & Silva 2014) it comes
-    close; docs/validation.md shows both.
+    n0 defaults to :data:`~tracktransition.settlement.laws.N0` (1e6), not the 1e5 of
+    Table 4-3: with 1e5 the chapter 6 benchmark settles far more than the dissertation
+    reports, with 1e6 (the value of the paper that applies the law to transitions,
+    Varandas, Holscher & Silva 2014) it comes close; docs/validation.md shows both.
 
     Attributes
     ----------
@@ -78,7 +78,7 @@ class VarandasLaw(SettlementLaw):
 
     law: Literal["varandas"] = "varandas"
     f0: Annotated[Quantity("N", "kN"), Field(gt=0)] = 50e3
-    n0: _Positive = 1e6
+    n0: _Positive = N0
     alpha: _Positive = 0.6
     beta: _Positive = 0.82
     gamma_stiff: Annotated[Quantity("m", "mm"), Field(gt=0)] = 5e-3
