@@ -31,3 +31,26 @@ def test_hermite_interpolates_a_cubic_exactly():
     for xi in (0.0, 0.3, 0.71, 1.0):
         assert hermite(xi, l) @ q == pytest.approx(w(xi * l))
         assert hermite_slope(xi, l) @ q == pytest.approx(dw(xi * l))
+
+
+def test_static_deflection_under_a_load_between_nodes_includes_the_element():
+    """A load 0.3 m from a seat on one element per bay: the deflection under it equals
+    that of a mesh with a node there (the element's bending a^3 b^3 / 3 EI l^3 added)."""
+    from tracktransition.inputs import design_from_dict
+    from tracktransition.static.equilibrium import loaded_equilibrium, self_weight_equilibrium
+    from tracktransition.track.assembly import ModelOptions, build_track
+
+    table = {"name": "springs", "rail": "60E1", "boundary_seats": 20,
+             "sections": [{"type": "spring", "name": "s", "length": "60 m",
+                           "seat_spacing": "0.6 m",
+                           "pad": {"stiffness": "65 kN/mm", "damping": "75 kN*s/m"},
+                           "support": {"stiffness": "60 kN/mm"}}]}  # fmt: skip
+    d = design_from_dict(table, "test")
+    out = []
+    for per_bay in (1, 2):
+        t = build_track(d, ModelOptions(per_bay, False))
+        base = self_weight_equilibrium(t)
+        x = t.layout.x[t.layout.seat_index(50)] + 0.3
+        st = loaded_equilibrium(t, base, [(x, 100e3)])
+        out.append(t.rail_deflection(st.u, x, 100e3) - t.rail_deflection(base.u, x))
+    assert out[0] == pytest.approx(out[1], rel=1e-9)

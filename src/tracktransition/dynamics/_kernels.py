@@ -15,6 +15,8 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+from ..track.beam import local_flexibility
+
 __all__ = [
     "Motion",
     "Wheels",
@@ -235,7 +237,7 @@ def wheel_geometry(xw, wheels, cols, col_lo, shape, dofs, rnum, crail, cloc, eta
     for j in range(nw):
         e, xi, l = rail_element(xw[j], wheels.rail_x)
         hermite4(xi, l, shape[j])
-        cloc[j] = l**3 * xi**3 * (1.0 - xi) ** 3 / (3.0 * wheels.ei)
+        cloc[j] = local_flexibility(l, xi, wheels.ei)
         for a in range(4):
             rnum[j, a] = 2 * e + a
             dofs[j, a] = wheels.rail_dof[2 * e + a]

@@ -246,13 +246,6 @@ def boundary_seats_for_full_passage(
     return max(design.boundary_seats, int(math.ceil((margin + length + 0.6) / spacing)) + 1)
 
 
-def _local_flexibility(track: TrackSystem, x: float) -> float:
-    """Deflection of the rail element under a unit load at x beyond the cubic
-    interpolation of its nodes: a^3 b^3 / (3 EI l^3) [m/N] (clamped element)."""
-    _, xi, l = track.rail_element(x)
-    return l**3 * xi**3 * (1 - xi) ** 3 / (3 * track.rail_ei)
-
-
 def _irr(irr, x):
     if irr is None or len(irr[0]) == 0:
         return 0.0
@@ -265,9 +258,7 @@ def _static_start(track: TrackSystem, veh: VehicleModel, sc: PassScenario, wheel
     st = loaded_equilibrium(track, base, [(x, w) for x in wheel_x])
     eta = np.array([_irr(irr, x) for x in wheel_x])
     uw = (
-        np.array(
-            [track.rail_deflection(st.u, x) + w * _local_flexibility(track, x) for x in wheel_x]
-        )
+        np.array([track.rail_deflection(st.u, x, w) for x in wheel_x])
         + eta
         + hertz_deflection(w, veh.hertz_g)
     )

@@ -16,7 +16,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..model.design import Design
-from .beam import assemble_beam, hermite, mesh_between
+from .beam import assemble_beam, hermite, local_flexibility, mesh_between
 from .elements import NonlinearElements, spring_triplets
 from .layout import SeatLayout, resolve_layout
 
@@ -129,16 +129,31 @@ class TrackSystem:
         f[2 * e : 2 * e + 4] += force * hermite(xi, l)
         return f
 
-    def rail_deflection(self, u: np.ndarray, x: float) -> float:
-        """Main-rail deflection at x interpolated by the beam shape functions [m].
+    def rail_deflection(self, u: np.ndarray, x: float, load: float = 0.0) -> float:
+        """Main-rail deflection at x [m]: the beam shape functions between the nodes, and
+        under a point load there the element's own bending (:meth:`local_flexibility`).
 
         Parameters
         ----------
         u : displacement of all DoFs [m, rad]
         x : position along the track [m]
+        load : a point load at x that ``u`` carries [N]; its node-equivalent loads give
+            the nodes right but not the bending of the element between them
         """
         e, xi, l = self.rail_element(x)
-        return float(hermite(xi, l) @ u[2 * e : 2 * e + 4])
+        return float(hermite(xi, l) @ u[2 * e : 2 * e + 4]) + load * self.local_flexibility(x)
+
+    def local_flexibility(self, x: float) -> float:
+        """Deflection of the rail element under a unit load at x beyond the cubic
+        interpolation of its nodes: a^3 b^3 / (3 EI l^3) [m/N] (the clamped element).
+
+        Parameters
+        ----------
+        x : position along the track [m]
+        """
+        _, xi, l = self.rail_element(x)
+        # the Python function: a float power here as before, not numba's product
+        return float(getattr(local_flexibility, "py_func", local_flexibility)(l, xi, self.rail_ei))
 
 
 def _add(target: tuple[list, list, list], triplets: tuple[list, list, list]) -> None:

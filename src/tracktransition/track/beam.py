@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 __all__ = [
     "element_stiffness",
@@ -11,6 +12,7 @@ __all__ = [
     "hermite_slope",
     "mesh_between",
     "assemble_beam",
+    "local_flexibility",
 ]
 
 
@@ -175,3 +177,19 @@ def assemble_beam(node_x: np.ndarray, dof0: int, ei: float, m: float, lumped: bo
     q = m * gravity
     fe = np.stack([q * l / 2, q * l**2 / 12, q * l / 2, -q * l**2 / 12], axis=1)
     return rows, cols, ke.ravel(), me.ravel(), (dofs.ravel(), fe.ravel())
+
+
+@njit(cache=True)
+def local_flexibility(l: float, xi: float, ei: float) -> float:
+    """Deflection of a clamped element under a unit load at a = xi l: a^3 b^3 / (3 EI l^3).
+
+    What the cubic interpolation of the nodal values misses under a point load inside
+    an element [m/N]; the static rail deflection and both time integrators add it.
+
+    Parameters
+    ----------
+    l : element length [m]
+    xi : position of the load in the element, 0..1 [-]
+    ei : bending stiffness [N m^2]
+    """
+    return l**3 * xi**3 * (1.0 - xi) ** 3 / (3.0 * ei)
