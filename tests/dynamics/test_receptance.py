@@ -55,7 +55,7 @@ def test_pinned_pinned_frequency_of_60E1_on_0_6_m():
                                    rail.mass_per_length)  # fmt: skip
     assert f_pp == pytest.approx(1420, rel=0.01)  # Euler-Bernoulli (the number)
     r = receptance(d, 40, "midspan", np.linspace(1200, 1700, 101))
-    pp = dict((n, f) for n, f, _ in r.resonances)["pinned-pinned"]
+    pp = {n: f for n, f, _ in r.resonances}["pinned-pinned"]
     assert pp == pytest.approx(f_pp, rel=0.02)
 
 
