@@ -1,6 +1,6 @@
 """Run the shipped optimisation and uncertainty examples; write docs/data/search.json.
 
-    python scripts/run_search_examples.py [--only optimise|uncertainty] [--workers 2]
+    python scripts/run_search_examples.py [--only optimise|refine|uncertainty] [--workers 2]
         [--out results/examples]
 
 Each example runs into its own folder under --out (run again to continue an
@@ -39,7 +39,7 @@ def _clean(x):
     return x
 
 
-def _trials_wall(out: Path) -> float | None:
+def _trials_wall(out: Path, name: str) -> float | None:
     """Seconds from the first trial's start to the last one's end (over resumed calls,
     minus nothing: a pause between calls counts, so resume at once)."""
     import optuna
@@ -48,7 +48,7 @@ def _trials_wall(out: Path) -> float | None:
 
     optuna.logging.set_verbosity(optuna.logging.ERROR)
     storage = JournalStorage(JournalFileBackend(str(out / "optuna.journal")))
-    study = optuna.load_study(study_name="optimise-transition", storage=storage)
+    study = optuna.load_study(study_name=name, storage=storage)
     ts = [t for t in study.trials if t.datetime_complete is not None]
     if not ts:
         return None
@@ -56,16 +56,16 @@ def _trials_wall(out: Path) -> float | None:
     return (max(t.datetime_complete for t in ts) - first).total_seconds()
 
 
-def optimise(out: Path, workers: int) -> dict:
+def optimise(out: Path, workers: int, name: str = "optimise-transition") -> dict:
     t0 = time.perf_counter()
-    r = tt.optimise("optimise-transition", out, workers=workers)
+    r = tt.optimise(name, out, workers=workers)
     wall = time.perf_counter() - t0
     ref = r.references.get("L123_U2", {})
     keys = ("dynamic_factor_percent", "max_sr_mm")
     better = [t for t in r.trials if t.feasible and all(t.outputs[k] < ref[k] for k in keys)]
     best = r.best
     return {
-        "wall_s": _trials_wall(out) or wall,
+        "wall_s": _trials_wall(out, name) or wall,
         "wall_s_last_call": wall,
         "workers": workers,
         "trials": len(r.trials),
@@ -113,13 +113,17 @@ def uncertainty(out: Path, workers: int) -> dict:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--only", choices=("optimise", "uncertainty"))
+    ap.add_argument("--only", choices=("optimise", "refine", "uncertainty"))
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--out", type=Path, default=Path("results/examples"))
     a = ap.parse_args()
     data = json.loads(DOCS.read_text()) if DOCS.exists() else {}
     data["machine"] = f"{os.cpu_count()} cores"
-    for name, run in (("optimise", optimise), ("uncertainty", uncertainty)):
+
+    def refine(out, workers):
+        return optimise(out, workers, "optimise-from-L123_U2")
+
+    for name, run in (("optimise", optimise), ("refine", refine), ("uncertainty", uncertainty)):
         if a.only in (None, name):
             data[name] = _clean(run(a.out / name, a.workers))
             DOCS.write_text(json.dumps(data, indent=1) + "\n")

@@ -110,3 +110,18 @@ def test_outputs_cover_the_summaries_and_the_thresholds():
     rec = {"summary": {"mgt": 80.0, "SR_100_exceeded_at_mgt": None}}
     assert output_value(rec, "mgt_to_SR_100") == 80.0  # censored at the run's traffic
     assert output_value({"error": "x"}, "max_sr_mm") is None
+
+
+def test_a_name_with_dots_is_addressed_in_brackets():
+    from tracktransition.studies.spec import split_path
+
+    assert split_path("design.components.[USP 0.2 N/mm^3].present") == [
+        "design", "components", "USP 0.2 N/mm^3", "present"]  # fmt: skip
+    c = single_case({"kind": "static", "designs": ["L123_U2"]},
+                    {"design.components.[USP 0.2 N/mm^3].bedding_modulus": "0.3 N/mm^3",
+                     "design.components.[USP 0.1 N/mm^3].present": False})  # fmt: skip
+    names = {x.name: x for x in c.design.components}
+    assert "USP 0.1 N/mm^3" not in names
+    assert names["USP 0.2 N/mm^3"].bedding_modulus == pytest.approx(0.3e9)
+    with pytest.raises(StudyError, match="without its"):
+        split_path("design.components.[USP.present")

@@ -33,7 +33,7 @@ from ..evaluation.summaries import (
 from ..inputs import read_toml
 from ..registry import Registry, RegistryError
 from ..units import split_quantity, to_si
-from .spec import StudyError, check_path, single_case
+from .spec import StudyError, check_path, single_case, split_path
 
 __all__ = [
     "Output",
@@ -350,10 +350,10 @@ def base_value(base: dict, components: tuple, var: Variable):
     if not path.startswith("design."):
         return None
     if path.endswith(".present"):  # in the design as it is, not added by [[base.components]]
-        return path.split(".")[2] not in {c.get("name") for c in components}
+        return split_path(path)[2] not in {c.get("name") for c in components}
     node = ddict
     try:
-        for seg in path.split(".")[1:]:
+        for seg in split_path(path)[1:]:
             if isinstance(node, list):
                 node = (
                     node[int(seg)]

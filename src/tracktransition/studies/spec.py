@@ -53,6 +53,7 @@ __all__ = [
     "expand",
     "single_case",
     "set_path",
+    "split_path",
     "check_path",
     "KINDS",
     "HEADS",
@@ -159,6 +160,37 @@ def _resolve_segment(node, seg: str, path: str):
             )
         return seg
     raise StudyError(f"parameters: '{path}': '{seg}' goes below a value")
+
+
+def split_path(path: str) -> list[str]:
+    """The segments of a dotted path; a segment in brackets may hold dots.
+
+    ``design.components.[USP 0.2 N/mm^3].present`` gives ``design``, ``components``,
+    ``USP 0.2 N/mm^3``, ``present``.
+
+    Parameters
+    ----------
+    path : the path as written
+
+    Raises
+    ------
+    StudyError
+        For an unclosed bracket.
+    """
+    out, i = [], 0
+    while i <= len(path):
+        if path.startswith("[", i):
+            j = path.find("]", i)
+            if j < 0:
+                raise StudyError(f"'{path}': a '[' without its ']'")
+            out.append(path[i + 1 : j])
+            i = j + 2  # past "]."
+        else:
+            j = path.find(".", i)
+            j = len(path) if j < 0 else j
+            out.append(path[i:j])
+            i = j + 1
+    return out
 
 
 def set_path(data: dict, path: str, segments: list[str], value) -> dict:
@@ -511,9 +543,9 @@ def _case(common: _Common, dn, ddict, design, vn, vdict, speed, direction, ramp,
         if head == "layout":
             ddict = stretch_subsections(ddict, value, path)
         elif head == "design":
-            ddict = set_path(ddict, path, rest.split("."), value)
+            ddict = set_path(ddict, path, split_path(rest), value)
         elif head == "vehicle":
-            vdict = set_path(vdict, path, rest.split("."), value)
+            vdict = set_path(vdict, path, split_path(rest), value)
         elif head == "settlement":
             sopt[rest] = value
         elif head == "irregularity":
@@ -669,14 +701,13 @@ def single_case(base: dict, values: dict, components: tuple = (), name: str | No
         keep = values.pop(path)
         if not isinstance(keep, bool):
             raise StudyError(f"'{path}': expected true or false")
-        segs = path.split(".")
+        segs = split_path(path)
         if segs[:2] != ["design", "components"] or len(segs) != 4:
             raise StudyError(f"'{path}': .present is a field of design.components.<name>")
         i = _resolve_segment(ddict["components"], segs[2], path)
         if not keep:  # the component's other values go with it
             del ddict["components"][i]
-            gone = f"design.components.{segs[2]}."
-            values = {p: v for p, v in values.items() if not p.startswith(gone)}
+            values = {p: v for p, v in values.items() if split_path(p)[:3] != segs[:3]}
     for path in values:
         check_path(path, "values")
     try:
