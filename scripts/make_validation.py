@@ -307,7 +307,9 @@ P power car at 300 km/h from the ballastless side, exactly as the chapter 6 case
 
 
 def _short(path: str) -> str:
-    parts = path.split(".")
+    from tracktransition.studies.spec import split_path
+
+    parts = split_path(path)
     return ".".join(parts[-2:]) if len(parts) > 2 else path
 
 
@@ -320,17 +322,23 @@ def search_rows(path: Path) -> list[str]:
     opt, unc = data.get("optimise"), data.get("uncertainty")
     w = (opt or unc or {}).get("workers", "-")
     lines = [SEARCH.format(workers=w, machine=data.get("machine", "-")), ""]
-    if opt:
+    for key, title, start in (("optimise", "from the standard variables to better than L123_U2",
+                               "benchmark (start)"),
+                              ("refine", "from L123_U2 itself (optimise-from-L123_U2)",
+                               "L123_U2 (start)")):  # fmt: skip
+        opt = data.get(key)
+        if not opt:
+            continue
         ref = opt["reference_L123_U2"]
-        lines += ["### Optimisation: from the standard variables to better than L123_U2", "",
+        lines += [f"### Optimisation: {title}", "",
                   f"{opt['trials']} trials ({opt['feasible']} within the DIN EN 16432-2 rule, "
                   f"{opt['failed']} failed) in {opt['wall_s'] / 60:.1f} min. The first trial is "
-                  "the benchmark itself.", "",
+                  f"{start.split()[0]} itself.", "",
                   "| design | trial | dynamic factor / % | largest SR at 80 MGT / mm |",
                   "|---|---|---|---|",
                   f"| L123_U2 (reference, Table 6-8) | - | {_fmt(ref['dynamic_factor_percent'])} | "
                   f"{_fmt(ref['max_sr_mm'])} |",
-                  f"| benchmark (start) | 0 | "
+                  f"| {start} | 0 | "
                   f"{_fmt(opt['start_trial']['outputs']['dynamic_factor_percent'])} | "
                   f"{_fmt(opt['start_trial']['outputs']['max_sr_mm'])} |"]  # fmt: skip
         best = opt.get("best")
@@ -346,11 +354,16 @@ def search_rows(path: Path) -> list[str]:
             lines += ["", "The best trial's variables:", "", "| variable | value |", "|---|---|"]
             lines += [f"| {_short(k)} | {_fmt(v) if isinstance(v, float) else v} |"
                       for k, v in best["values"].items()]  # fmt: skip
-        pareto = data.get("optimise_pareto")
+        if key == "refine" and better and not data.get("optimise", {}).get("better_than_L123_U2"):
+            lines += ["", "Its variables and ranges are those of `optimise-transition`, so that "
+                      "space holds designs better than L123_U2 in both; the searches from the "
+                      "standard variables did not reach that region (the stiff auxiliary-rail "
+                      "fastening with both under-sleeper pads) within their trials."]  # fmt: skip
+        pareto = data.get("optimise_pareto") if key == "optimise" else None
         if pareto:
             lines += ["", f"Before it, a Pareto search of the same space (the two objectives "
                       f"given to Optuna's multi-objective TPE, random start, {pareto['trials']} "
-                      f"trials, {pareto['wall_s'] / 60:.1f} min) found no design better than "
+                      "trials) found no design better than "
                       "L123_U2 in both: it settled on the 2 mm-gap fastening without "
                       "under-sleeper pads, whose front reaches "
                       + ", ".join(f"{_fmt(t['outputs']['dynamic_factor_percent'])} % / "

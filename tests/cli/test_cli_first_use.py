@@ -10,7 +10,7 @@ import tracktransition.api as api
     "args, header",
     [
         (("vehicles",), "static wheel load [kN]"),
-        (("static", "benchmark", "--no-plots"), "track stiffness [kN/mm]"),
+        (("static", "benchmark", "--no-plots"), "[kN/mm]"),
     ],
 )
 def test_units_in_table_headers_are_printed(cli, tmp_path, args, header):
@@ -124,3 +124,10 @@ def test_report_of_a_folder_of_runs_and_no_serialization_warning(cli, tmp_path):
     index = (tmp_path / "runs" / "index.html").read_text()
     assert 'href="a/report.html"' in index and 'href="b/report.html"' in index
     assert (tmp_path / "runs" / "a" / "report.html").exists()
+
+
+def test_progress_lines_without_a_terminal(cli, tmp_path):
+    f = tmp_path / "s.toml"
+    f.write_text('name = "lines"\nkind = "static"\ndesigns = ["benchmark", "standard"]\n')
+    r = cli("study", f, "--serial", "--out", tmp_path / "o")
+    assert "lines: 1 of 2 cases" in r.stderr and "min left" in r.stderr

@@ -5,12 +5,20 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Annotated, Any
 
 import typer
 from rich.console import Console
 from rich.markup import escape
+from rich.progress import (
+    BarColumn,
+    Progress,
+    TextColumn,
+    TimeElapsedColumn,
+    TimeRemainingColumn,
+)
 from rich.table import Table
 
 from .. import api
@@ -189,6 +197,75 @@ def guard_checkpoint(ckpt: Path, resume: bool, restart: bool) -> None:
         f"{ckpt}: the checkpoint of an unfinished run (at {done:,.0f} axle loads) is there: "
         "give --resume to continue it, or --restart to start afresh"
     )
+
+
+class _Lines:
+    """Progress as plain lines on stderr (no terminal: a log, CI, a batch job): one at
+    every tenth of the work, with the elapsed time and an estimate of what is left."""
+
+    def __init__(self, description: str, total: float | None, unit: str):
+        import time
+
+        self.description, self.total, self.unit = description, total, unit
+        self.done, self.t0, self.next = 0.0, time.monotonic(), 0.1
+        self._time = time.monotonic
+
+    def update(self, completed: float) -> None:
+        self.done = completed
+        if not self.total:
+            return
+        share = self.done / self.total
+        if share + 1e-12 >= self.next or share >= 1.0:
+            el = self._time() - self.t0
+            left = el * (1 - share) / share if share > 0 else float("nan")
+            err_console.print(
+                f"{self.description}: {self.done:,.0f} of {self.total:,.0f} {self.unit}, "
+                f"{el / 60:.1f} min elapsed, about {left / 60:.1f} min left",
+                markup=False, highlight=False,
+            )  # fmt: skip
+            while self.next <= share:
+                self.next += 0.1
+
+
+@contextmanager
+def progress(description: str, total: float | None, unit: str):
+    """A progress display for a long command: a bar with the elapsed time and an
+    estimate of the time left on a terminal, plain lines otherwise.
+
+    Yields ``update(completed)``; ``advance()`` adds one.
+    """
+    if not err_console.is_terminal:
+        lines = _Lines(description, total, unit)
+
+        class _P:
+            def update(self, completed):
+                lines.update(completed)
+
+            def advance(self):
+                lines.update(lines.done + 1)
+
+        yield _P()
+        return
+    with Progress(
+        TextColumn("{task.description}"),
+        BarColumn(),
+        TextColumn(f"{{task.completed:,.0f}} / {{task.total:,.0f}} {unit}"),
+        TimeElapsedColumn(),
+        TextColumn("left"),
+        TimeRemainingColumn(),
+        console=err_console,
+        transient=True,
+    ) as bar:
+        task = bar.add_task(description, total=total)
+
+        class _B:
+            def update(self, completed):
+                bar.update(task, completed=completed)
+
+            def advance(self):
+                bar.advance(task)
+
+        yield _B()
 
 
 def written(out, files) -> None:

@@ -12,11 +12,10 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
 from .. import api
 from ..studies.spec import StudyError
-from .app import Fail, app, err_console, out_console, table
+from .app import Fail, app, out_console, progress, table
 
 FileArg = Annotated[str, typer.Argument(help="search TOML file or built-in name")]
 SchedulerOpt = Annotated[
@@ -28,15 +27,10 @@ WorkersOpt = Annotated[
 SerialOpt = Annotated[bool, typer.Option(help="run the cases one after another in this process")]
 
 
-def _with_bar(run, name: str):
-    if run is None:
-        return None
-    with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
-                  TextColumn("cases"), TimeElapsedColumn(), console=err_console,
-                  transient=True) as bar:  # fmt: skip
-        task = bar.add_task(name, total=None)
+def _with_bar(run, name: str, total: int | None = None):
+    with progress(name, total, "cases") as bar:
         try:
-            return run(lambda rec: bar.advance(task))
+            return run(lambda rec: bar.advance())
         except StudyError as exc:
             raise Fail(str(exc)) from None
 

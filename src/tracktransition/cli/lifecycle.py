@@ -6,7 +6,6 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
-from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
 from .. import api
 from ..dynamics.setup import PassInputError, PassOptions
@@ -21,9 +20,9 @@ from .app import (
     VehicleOpt,
     app,
     direction,
-    err_console,
     guard_checkpoint,
     out_console,
+    progress,
     quantity,
     speed,
     table,
@@ -82,13 +81,10 @@ def lifecycle(
     ckpt = out / "checkpoint.npz"
     guard_checkpoint(ckpt, resume, restart)
     try:
-        with Progress(TextColumn("{task.description}"), BarColumn(),
-                      TextColumn("{task.completed:,.0f} / {task.total:,.0f} axle loads"),
-                      TimeElapsedColumn(), console=err_console, transient=True) as bar:  # fmt: skip
-            task = bar.add_task(f"{d.name}: {years:g} years", total=rate * years)
+        with progress(f"{d.name}: {years:g} years", rate * years, "axle loads") as bar:
             lc = api.lifecycle(d, v, sp, di, rate, years, policy, cost, LongTermOptions(),
                                PassOptions(), checkpoint=ckpt, resume=resume,
-                               progress=lambda a, b: bar.update(task, completed=a))  # fmt: skip
+                               progress=lambda a, b: bar.update(a))  # fmt: skip
     except (PassInputError, CheckpointError, MaintenanceError) as exc:
         raise Fail(str(exc)) from None
     files = lc.save(out, plots=plots)

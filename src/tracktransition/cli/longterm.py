@@ -7,7 +7,6 @@ from typing import Annotated
 
 import typer
 from pydantic import ValidationError
-from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
 from .. import api, catalog
 from ..dynamics.setup import PassInputError, PassOptions
@@ -31,9 +30,9 @@ from .app import (
     VehicleOpt,
     app,
     direction,
-    err_console,
     guard_checkpoint,
     out_console,
+    progress,
     quantity,
     speed,
     summary_table,
@@ -106,17 +105,8 @@ def _longterm(
     guard_checkpoint(ckpt, resume, restart)
     out.mkdir(parents=True, exist_ok=True)
     try:
-        with Progress(
-            TextColumn("{task.description}"),
-            BarColumn(),
-            TextColumn("{task.completed:,.0f} / {task.total:,.0f} axle loads"),
-            TimeElapsedColumn(),
-            console=err_console,
-            transient=True,
-        ) as bar:
-            task = bar.add_task(
-                f"{d.name}: {v.name} at {sp * 3.6:.0f} km/h", total=opt.traffic_axles
-            )
+        with progress(f"{d.name}: {v.name} at {sp * 3.6:.0f} km/h", opt.traffic_axles,
+                      "axle loads") as bar:  # fmt: skip
             lt = api.long_term(
                 d,
                 v,
@@ -128,7 +118,7 @@ def _longterm(
                 law=settlement_law,
                 checkpoint=ckpt,
                 resume=resume,
-                progress=lambda a, b: bar.update(task, completed=a),
+                progress=lambda a, b: bar.update(a),
             )
     except (PassInputError, CheckpointError) as exc:
         raise Fail(str(exc)) from None

@@ -6,29 +6,19 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
 from .. import api
 from ..report import write_report
 from ..studies.runner import cached
 from ..studies.spec import StudyError, expand, load_study
-from .app import EXIT_SOLVER, Fail, app, err_console, out_console
+from .app import EXIT_SOLVER, Fail, app, err_console, out_console, progress
 
 
 def _run(run, name: str, total: int):
-    """Run a study with a progress bar; report the failed cases."""
-    with Progress(
-        TextColumn("{task.description}"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        TextColumn("cases"),
-        TimeElapsedColumn(),
-        console=err_console,
-        transient=True,
-    ) as bar:
-        task = bar.add_task(name, total=total)
+    """Run a study with a progress display; report the failed cases."""
+    with progress(name, total, "cases") as bar:
         try:
-            s = run(lambda rec: bar.advance(task))
+            s = run(lambda rec: bar.advance())
         except StudyError as exc:
             raise Fail(str(exc)) from None
     for rec in s.failed:
