@@ -131,3 +131,10 @@ def test_progress_lines_without_a_terminal(cli, tmp_path):
     f.write_text('name = "lines"\nkind = "static"\ndesigns = ["benchmark", "standard"]\n')
     r = cli("study", f, "--serial", "--out", tmp_path / "o")
     assert "lines: 1 of 2 cases" in r.stderr and "min left" in r.stderr
+
+
+def test_an_out_folder_with_results_is_announced(cli, tmp_path):
+    out = tmp_path / "o"
+    assert "note:" not in cli("static", "benchmark", "--no-plots", "--out", out).stderr
+    r = cli("static", "benchmark", "--no-plots", "--out", out)
+    assert "note:" in r.stderr and "replaced, others stay" in " ".join(r.stderr.split())

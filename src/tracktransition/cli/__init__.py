@@ -86,6 +86,32 @@ def _check_out(argv) -> None:
             value = a.split("=", 1)[1]
         if value is not None and Path(value).exists() and not Path(value).is_dir():
             raise Fail(f"--out: '{value}' is a file; give a folder (it is created if missing)")
+        if value is not None and Path(value).is_dir():
+            _say_what_happens(Path(value), next((a for a in args if not a.startswith("-")), ""))
+
+
+#: Commands whose --out keeps finished cases for the next run.
+_CACHING = ("study", "reproduce", "optimise", "sensitivity", "uncertainty")
+
+
+def _say_what_happens(out, command: str) -> None:
+    """A note when --out already holds results: what this run will do with them."""
+    names = sorted(p.name for p in out.iterdir() if not p.name.startswith("."))
+    if not names:
+        return
+    if command in _CACHING:
+        cases = out / "cases"
+        n = len(list(cases.glob("*.json"))) if cases.is_dir() else 0
+        msg = f"{out} holds {n} finished case(s): those of this run are reused, not recomputed"
+    elif command in ("longterm", "lifecycle", "run"):
+        msg = (f"{out} already holds results ({', '.join(names[:4])}"
+               f"{', ...' if len(names) > 4 else ''}): a finished or unfinished checkpoint "
+               "is kept unless --resume or --restart says otherwise; files of this run "
+               "replace those of the same name, others stay")  # fmt: skip
+    else:
+        msg = (f"{out} already holds {len(names)} file(s): those of the same name are "
+               "replaced, others stay")  # fmt: skip
+    err_console.print(f"note: {msg}", markup=False, highlight=False)
 
 
 def main(argv: list[str] | None = None) -> None:
