@@ -35,17 +35,31 @@ def _share(args) -> dict:
     counts: Counter = Counter()
     examples: dict = {}
 
-    @hseed(seed)
-    @settings(max_examples=n, deadline=None, database=None,
-              suppress_health_check=list(HealthCheck))  # fmt: skip
-    @given(CASES)
-    def draw(case):
-        outcome, detail = run_case(case)
-        counts[f"{case[0]}:{outcome}"] += 1
-        if outcome in DEFECTS and len(examples.setdefault(outcome, [])) < 5:
-            examples[outcome].append({"detail": detail[:800], "case": repr(case)[:1500]})
+    def chunk(size, chunk_seed):
+        @hseed(chunk_seed)
+        @settings(max_examples=size, deadline=None, database=None,
+                  suppress_health_check=list(HealthCheck))  # fmt: skip
+        @given(CASES)
+        def draw(case):
+            try:
+                outcome, detail = run_case(case)
+            except BaseException as exc:  # an error of the harness itself, or one that escaped
+                import traceback
 
-    draw()
+                outcome, detail = "escaped", "".join(traceback.format_exception(exc))[-800:]
+            counts[f"{case[0]}:{outcome}"] += 1
+            if (outcome in DEFECTS or outcome == "escaped") and len(
+                    examples.setdefault(outcome, [])) < 5:  # fmt: skip
+                examples[outcome].append({"detail": detail[:800], "case": repr(case)[:1500]})
+
+        try:
+            draw()
+        except BaseException as exc:  # hypothesis itself stopped: say so, go on
+            counts["harness:stopped"] += 1
+            examples.setdefault("harness-stopped", []).append({"detail": repr(exc)[:800]})
+
+    for k in range(0, n, 500):  # chunks of 500 with their own seeds
+        chunk(min(500, n - k), seed * 1000 + k)
     return {"counts": dict(counts), "examples": examples}
 
 

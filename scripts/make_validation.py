@@ -441,7 +441,7 @@ def fuzz_rows(path: Path) -> list[str]:
              "|---|---|---|---|---|"]  # fmt: skip
     kinds = ("design", "study", "command")
     names = ["ok", "refused", "unwritable", "traceback", "hang", "accepted-nonfinite",
-             "nonphysical-written", "bad-exit", "written-on-failure"]  # fmt: skip
+             "nonphysical-written", "bad-exit", "written-on-failure", "escaped"]  # fmt: skip
     c = d["by_kind_and_class"]
     for n in names:
         row = [c.get(f"{k}:{n}", 0) for k in kinds]

@@ -226,3 +226,14 @@ def test_reference_point_search_with_a_sobol_start(design_file, tmp_path):
     assert r.best.outputs["max_adjacent_deflection_difference_mm"] < d_ref
     with pytest.raises(StudyError, match="needs a design in references"):
         read_optimisation(_table(design_file, scalarise="reference"))
+
+
+def test_trials_nc_takes_labels_with_slashes(design_file, tmp_path):
+    import xarray as xr
+
+    t = _table(design_file, trials=2)
+    t["variables"] = {"pad b [kN/mm]": {"paths": ["design.sections.b.pad.stiffness"],
+                                        "low": "20 kN/mm", "high": "200 kN/mm"}}  # fmt: skip
+    tt.optimise(t, tmp_path / "o", serial=True)
+    with xr.open_dataset(tmp_path / "o" / "trials.nc") as ds:
+        assert ds["pad b [kN per mm]"].attrs["label"] == "pad b [kN/mm]"

@@ -99,10 +99,12 @@ def write_optimisation(out: Path, spec, trials, front, designs: dict, references
     data = {}
     for k in [*[v.label for v in spec.variables], *[o.output for o in spec.objectives]]:
         col = [r.get(k) for r in rows]
+        name = k.replace("/", " per ")  # HDF5 reads '/' as a group separator
         if all((isinstance(x, (int, float)) and not isinstance(x, bool)) or x is None for x in col):
-            data[k] = ("trial", np.array([np.nan if x is None else float(x) for x in col]))
+            vals = np.array([np.nan if x is None else float(x) for x in col])
         else:
-            data[k] = ("trial", np.array([str(x) for x in col]))
+            vals = np.array([str(x) for x in col])
+        data[name] = ("trial", vals, {"label": k})
     for k in ("constraint_violation",):
         data[k] = ("trial", np.array([r[k] for r in rows], float))
     data["pareto"] = ("trial", np.array([r["pareto"] for r in rows], bool))
@@ -115,7 +117,7 @@ def write_optimisation(out: Path, spec, trials, front, designs: dict, references
         },
     )
     for k, a in _units(o.output for o in spec.objectives).items():
-        ds[k].attrs.update(a)
+        ds[k.replace("/", " per ")].attrs.update(a)
     ds.to_netcdf(out / "trials.nc", engine="h5netcdf")
     for n, d in designs.items():
         folder = out / ("best" if n == front[0].number else "pareto")
