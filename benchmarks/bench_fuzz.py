@@ -58,8 +58,13 @@ def _share(args) -> dict:
             counts["harness:stopped"] += 1
             examples.setdefault("harness-stopped", []).append({"detail": repr(exc)[:800]})
 
-    for k in range(0, n, 500):  # chunks of 500 with their own seeds
-        chunk(min(500, n - k), seed * 1000 + k)
+    def done():
+        return sum(v for k, v in counts.items() if not k.startswith("harness:"))
+
+    k = 0
+    while done() < n and k < 200:  # chunks of up to 500, each with its own seed
+        chunk(min(500, n - done()), seed * 1000 + k)
+        k += 1
     return {"counts": dict(counts), "examples": examples}
 
 
@@ -82,7 +87,8 @@ def main() -> None:
     by_class: Counter = Counter()
     for k, v in counts.items():
         by_class[k.split(":", 1)[1]] += v
-    data = {"cases": sum(counts.values()), "wall_s": time.perf_counter() - t0,
+    data = {"cases": sum(v for k, v in counts.items() if not k.startswith("harness:")),
+            "wall_s": time.perf_counter() - t0,
             "processes": a.processes,
             "by_class": dict(by_class), "by_kind_and_class": dict(sorted(counts.items())),
             "defect_examples": examples}  # fmt: skip

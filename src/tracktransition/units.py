@@ -144,6 +144,35 @@ def split_quantity(text: str) -> tuple[float, str]:
     return number, ("1 " + unit if unit.startswith("/") else unit)
 
 
+#: The range of a static point load [N]: 100 N to 10 MN (a wheel load is 50-125 kN).
+POINT_LOAD_RANGE = (100.0, 1e7)
+
+
+def point_load_from(value) -> float:
+    """A static point load [N]: a bare number is N, else a quantity ('95.6 kN').
+
+    Parameters
+    ----------
+    value : a number [N] or a string with a unit
+
+    Raises
+    ------
+    ValueError
+        Outside :data:`POINT_LOAD_RANGE`, or not a force.
+    """
+    f = to_si(value, "N")
+    lo, hi = POINT_LOAD_RANGE
+    if not lo <= f <= hi:
+        raise ValueError(f"the static point load must lie within 100 N and 10 MN, not {f:.4g} N "
+                         "(a bare number is in N)")  # fmt: skip
+    return f
+
+
+#: The slowest train run [km/h]: below it a run has more time steps than any limit
+#: allows, and the static analysis gives its answer.
+MIN_SPEED_KMH = 1.0
+
+
 def speed_from(value: Any) -> float:
     """A speed [m/s]: a bare number is km/h (railway usage), else a quantity ('83.3 m/s').
 
@@ -167,6 +196,11 @@ def speed_from(value: Any) -> float:
         v = to_si(value, "m/s")
     if not v > 0:
         raise ValueError("must be positive")
+    if v < MIN_SPEED_KMH / 3.6:
+        raise ValueError(
+            f"{v * 3.6:.4g} km/h is below {MIN_SPEED_KMH:g} km/h, the slowest train run this "
+            "tool makes (the static analysis is the limit of a slow run: use `static`)"
+        )
     if not v <= 600 / 3.6:
         raise ValueError(
             f"{v * 3.6:.4g} km/h is beyond 600 km/h, the bound of this tool (the fastest "

@@ -43,7 +43,9 @@ def test_static_with_settlement_reports_gaps(cli, tmp_path):
     [
         (("static", "nope"), "unknown design"),
         (("static", "standard", "--load", "5 kg"), "--load"),
-        (("static", "standard", "--load", "-3 kN"), "--load: must be positive"),
+        (("static", "standard", "--load", "-3 kN"), "--load: the static point load must lie"),
+        (("static", "standard", "--load", "1e-300 kN"), "within 100 N and 10 MN"),
+        (("pass", "standard", "--speed", "1e-300"), "below 1 km/h"),
         (("design-pads", "--bedding", "1 m"), "--bedding"),
         (("design-pads", "--subsections", "0"), "--subsections"),
         (("show", "missing.toml"), "no such file"),

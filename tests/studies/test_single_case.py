@@ -125,3 +125,16 @@ def test_a_name_with_dots_is_addressed_in_brackets():
     assert names["USP 0.2 N/mm^3"].bedding_modulus == pytest.approx(0.3e9)
     with pytest.raises(StudyError, match="without its"):
         split_path("design.components.[USP.present")
+
+
+@pytest.mark.parametrize(
+    "field, value, words",
+    [
+        ("load", 1e-300, "within 100 N and 10 MN"),  # found by the fuzzing benchmark
+        ("speeds", 1e-300, "below 1 km/h"),  # it overflowed the step count
+    ],
+)
+def test_fuzz_findings_are_refused_before_anything_runs(field, value, words):
+    study = {"name": "s", "kind": "static", "designs": ["benchmark"], field: value}
+    with pytest.raises(StudyError, match=words):
+        expand(study)

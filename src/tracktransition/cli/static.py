@@ -13,7 +13,8 @@ from ..io.results import read_settlement_csv
 from ..io.tables import write_pad_curves, write_pad_design
 from ..plots.static import plot_pad_curves
 from ..track.assembly import build_track
-from .app import Fail, app, out_console, quantity, table, written
+from ..units import point_load_from
+from .app import Fail, app, out_console, parsed, quantity, table, written
 
 
 @app.command()
@@ -30,7 +31,7 @@ def static(
     plots: Annotated[bool, typer.Option(help="write the figures")] = True,
 ) -> None:
     """Static analysis (Module I): deflection and track stiffness per seat, gaps."""
-    f = quantity(load, "N", "--load")
+    f = parsed(point_load_from, load, "--load")
     d = api.load_design(design)
     s = read_settlement_csv(settlement, build_track(d)) if settlement else None
     with out_console.status(f"static analysis of '{d.name}'"):
@@ -97,7 +98,7 @@ def design_pads(
         raise Fail(f"--bedding: give one value or {subsections} values, got {len(beds)}")
     sb = quantity(ballasted_deflection, "m", "--ballasted-deflection")
     sl = quantity(ballastless_deflection, "m", "--ballastless-deflection")
-    f = quantity(load, "N", "--load")
+    f = parsed(point_load_from, load, "--load")
     try:
         res = api.design_pads(subsections, beds, sb, sl, f)
     except ValueError as exc:

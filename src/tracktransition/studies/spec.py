@@ -43,7 +43,7 @@ from ..model.design import Design, fingerprint
 from ..model.vehicle import Vehicle
 from ..registry import RegistryError
 from ..settlement.contract import SETTLEMENT_LAWS, SettlementLaw, default_law, make_law
-from ..units import speed_from, to_si, traffic_axles_from
+from ..units import point_load_from, speed_from, to_si, traffic_axles_from
 from .minimum_length import RAMPS, SHAPES
 
 __all__ = [
@@ -524,9 +524,7 @@ def _common(study: dict, kind: str) -> _Common:
     life = _life(study) if kind == "lifecycle" else None
     if life is not None:
         traffic = life[0].traffic_axles
-    load = _parsed(lambda v: to_si(v, "N"), study.get("load", "95.6 kN"), "load")
-    if not 0 < load < 1e7:
-        raise StudyError("load: the static point load must be > 0 and below 10 MN")
+    load = _parsed(point_load_from, study.get("load", "95.6 kN"), "load")
     for key in ("settlement", "pass"):
         if not isinstance(study.get(key, {}), dict):
             raise StudyError(f"{key}: expected a table of options")
