@@ -303,14 +303,18 @@ SEARCH = """## Optimisation and uncertainty (beyond the dissertation)
 
 `scripts/run_search_examples.py` runs the two shipped examples (docs/search.md) on
 {workers} local workers of this machine ({machine}). Both run long-term cases to 80 MGT,
-P power car at 300 km/h from the ballastless side, exactly as the chapter 6 cases above."""
+P power car at 300 km/h from the ballastless side, as the chapter 6 cases above; 80 MGT is
+4.10 million axle loads at 19.5 t (the chapter 6 runs take 4.1e6), so L123_U2 reads 7.122 %
+here against 7.124 % above."""
 
 
 def _short(path: str) -> str:
     from tracktransition.studies.spec import split_path
 
     parts = split_path(path)
-    return ".".join(parts[-2:]) if len(parts) > 2 else path
+    if parts[:1] == ["design"] and len(parts) > 2 and parts[1] in ("sections", "components"):
+        parts = parts[2:]
+    return ".".join(parts)
 
 
 def search_rows(path: Path) -> list[str]:
@@ -351,9 +355,15 @@ def search_rows(path: Path) -> list[str]:
                        f"trial {opt['first_trial_better_than_L123_U2']}." if better else
                        "No trial is better than L123_U2 in both.")]  # fmt: skip
         if best:
-            lines += ["", "The best trial's variables:", "", "| variable | value |", "|---|---|"]
-            lines += [f"| {_short(k)} | {_fmt(v) if isinstance(v, float) else v} |"
-                      for k, v in best["values"].items()]  # fmt: skip
+            from tracktransition.studies.search import load_search, parse_variables
+
+            name = "optimise-transition" if key == "optimise" else "optimise-from-L123_U2"
+            units = {v.label: v.unit for v in parse_variables(
+                load_search(name, "optimise")["variables"], "variables")}  # fmt: skip
+            lines += ["", "The best trial's variables:", "", "| variable | value | unit |",
+                      "|---|---|---|"]  # fmt: skip
+            lines += [f"| {_short(k)} | {_fmt(v) if isinstance(v, float) else v} | "
+                      f"{units.get(k, '')} |" for k, v in best["values"].items()]  # fmt: skip
         if key == "refine" and better and not data.get("optimise", {}).get("better_than_L123_U2"):
             lines += ["", "Its variables and ranges are those of `optimise-transition`, so that "
                       "space holds designs better than L123_U2 in both; the searches from the "
