@@ -436,7 +436,7 @@ quantities such as an unbalanced parenthesis, a decimal comma or a doubled sign)
 removed or added; the same for a small static study; bad values of `--load`, `--speed`
 and `--traffic`. Every case must either run to finite, physical results (exit 0) or be
 refused cleanly (exit 2 or 3, a message, no traceback, nothing in `--out`); a NaN or an
-infinity left in the input must never give exit 0. The default test run draws 250
+infinity left in the input must never give exit 0. The default test run draws 200
 cases the same way."""
 
 

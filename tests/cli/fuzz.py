@@ -13,7 +13,7 @@ under a time limit and sorts the outcome into one class:
   that is not finite or not physical), ``bad-exit`` (another exit code, or a refusal
   without a message), ``written-on-failure`` (a refusal that left files in ``--out``).
 
-tests/cli/test_fuzz.py runs a few hundred cases by default; benchmarks/bench_fuzz.py
+tests/cli/test_fuzz.py runs 200 cases by default; benchmarks/bench_fuzz.py
 runs ten thousand and counts the classes.
 """
 

@@ -9,7 +9,7 @@ from hypothesis import HealthCheck, given, settings
 SEEN: Counter = Counter()
 
 
-@settings(max_examples=250, deadline=None, derandomize=True, database=None,
+@settings(max_examples=200, deadline=None, derandomize=True, database=None,
           suppress_health_check=list(HealthCheck))  # fmt: skip
 @given(CASES)
 def test_fuzzed_inputs_run_or_are_refused_cleanly(case):

@@ -460,7 +460,16 @@ def _startup_sampler(spec: OptimisationSpec, optuna):
 def reference_outputs(
     spec: OptimisationSpec, out: Path, client=None, serial=True, progress=None
 ) -> dict:
-    """Each reference design's outputs, computed as cases on the base (cached)."""
+    """Each reference design's outputs, computed as cases on the base (cached).
+
+    Parameters
+    ----------
+    spec : the optimisation
+    out : output folder (the case cache)
+    client : a Dask client to run on (None: in this process when ``serial``)
+    serial : run in this process
+    progress : called with each case's record
+    """
     refs = {}
     for r in spec.references:
         cases = _cases(
@@ -518,6 +527,12 @@ def dominates(a: dict, b: dict, objectives) -> bool:
 
 
 def pareto(trials: list[Trial], objectives) -> list[Trial]:
-    """The feasible trials that no other feasible trial dominates (the best, for one)."""
+    """The feasible trials that no other feasible trial dominates (the best, for one).
+
+    Parameters
+    ----------
+    trials : the finished trials (:class:`Trial`)
+    objectives : the objectives (:class:`Objective`)
+    """
     ok = [t for t in trials if t.feasible]
     return [t for t in ok if not any(dominates(u.outputs, t.outputs, objectives) for u in ok)]
