@@ -465,6 +465,45 @@ def fuzz_rows(path: Path) -> list[str]:
     return lines
 
 
+DF_VARIANTS = """### The long-term dynamic factor: the unstated details as variants
+
+The benchmark after 4.1 million axle loads reaches a dynamic factor of {ours} % here and
+38.9 % in the dissertation (§6.4.2; it also reports a largest SR of 3.8 mm and gaps of
+1.8 mm). `scripts/run_df_variants.py` ({note}) runs, in one study, variants of the details
+the dissertation does not state. Each changes one thing. No default changes: the text
+supports none of them over ours (it excludes a random irregularity explicitly, §1)."""
+
+
+def df_variant_rows(path: Path) -> list[str]:
+    """The variants of the long-term dynamic factor beside the dissertation's 38.9 %."""
+    if not path.exists():
+        return ["Long-term dynamic factor variants not run: scripts/run_df_variants.py.", ""]
+    d = json.loads(path.read_text())
+    note = f"{d['wall_s']:.0f} s on {d['workers']} workers, version {d['version']}"
+    ours = _fmt(d["variants"]["default"]["dynamic_factor_percent"])
+    lines = [DF_VARIANTS.format(note=note, ours=ours), "",
+             "| variant | what it changes | dynamic factor / % | largest SR / mm | largest gap / mm |",
+             "|---|---|---|---|---|",
+             "| dissertation | - | 38.9 | 3.8 | 1.8 |"]  # fmt: skip
+    near = []
+    for name, v in d["variants"].items():
+        if v.get("error"):
+            lines.append(f"| {name} | {v['changes']} | failed: {v['error']} | | |")
+            continue
+        lines.append(f"| {name} | {v['changes']} | {_fmt(v['dynamic_factor_percent'])} | "
+                     f"{_fmt(v['max_sr_mm'])} | {_fmt(v['max_gap_mm'])} |")  # fmt: skip
+        if abs(v["dynamic_factor_percent"] - 38.9) <= 0.25 * 38.9:
+            near.append((name, v))
+    if near:
+        text = "; ".join(f"`{n}` ({_fmt(v['dynamic_factor_percent'])} %, but a largest SR of "
+                         f"{_fmt(v['max_sr_mm'])} mm against 3.8)" for n, v in near)  # fmt: skip
+        lines += ["", f"Within 25 % of 38.9 %: {text}. No variant gives the dissertation's "
+                  "dynamic factor, SR value and gap together."]  # fmt: skip
+    else:
+        lines += ["", "No variant comes within 25 % of 38.9 %."]
+    return lines + [""]
+
+
 def _misses(full: dict) -> list[str]:
     """Where the controlled rule misses a bound: a finer reference and a tighter tolerance."""
     rows = []
@@ -1083,6 +1122,7 @@ def main() -> None:
     c6, note = chapter6_checks(Path("docs/data/chapter6.json"))
     text += [LONGTERM.format(data_note=note), ""] + table(law_checks()) + table(c6)
     text += reevaluation_rows(Path("docs/data/reevaluation.json"))
+    text += df_variant_rows(Path("docs/data/df_variants.json"))
     text += lifecycle_rows(Path("docs/data/lifecycle.json"))
     text += search_rows(Path("docs/data/search.json"))
     text += fuzz_rows(Path("docs/data/fuzz.json"))
