@@ -66,3 +66,17 @@ def test_numpy_numbers_and_the_split():
         to_si(np.bool_(True), "m")
     assert split_quantity(" 65  kN/mm ") == (65.0, "kN/mm")
     assert split_quantity("3000 / day") == (3000.0, "1 / day")
+
+
+@pytest.mark.parametrize(
+    "text, unit, words",
+    [
+        ("65 kg", "N/m", "is not a stiffness: expected one such as '65 kN/mm'"),
+        ("3 m", "N/m^3", "is not a bedding modulus"),
+        ("5 kN", "m", "is not a length"),
+    ],
+)
+def test_a_wrong_unit_is_named_in_engineers_words(text, unit, words):
+    with pytest.raises(ValueError) as e:
+        to_si(text, unit)
+    assert words in str(e.value) and "[mass]" not in str(e.value)

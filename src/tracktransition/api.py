@@ -217,7 +217,8 @@ def rail_irregularity(
     try:
         return track_profile(lay.x[0], lay.x[-1], spectrum, seed, scale)
     except ValueError as exc:
-        raise InputError(f"spectrum: {exc}") from None
+        text = str(exc)
+        raise InputError(text if text.startswith("spectrum:") else f"spectrum: {text}") from None
 
 
 @dataclass(frozen=True)

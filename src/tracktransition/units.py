@@ -63,6 +63,30 @@ class QuantitySpec:
         return to_si(f"1 {self.display_unit}", self.si_unit)
 
 
+#: What a quantity of each SI unit is, in engineers' words, with an example as written.
+KINDS_OF_QUANTITY = {
+    "m": ("a length", "0.6 m"),
+    "N/m^3": ("a bedding modulus", "0.1 N/mm^3"),
+    "N/m": ("a stiffness", "65 kN/mm"),
+    "N": ("a force", "95.6 kN"),
+    "kg": ("a mass", "140 kg"),
+    "N*s/m": ("a damping", "75 kN*s/m"),
+    "s": ("a time", "0.4 ms"),
+    "radian": ("an angle", "2 mrad"),
+    "m^4": ("a second moment of area", "3038 cm^4"),
+    "m^2": ("an area", "76.7 cm^2"),
+    "m/s^2": ("an acceleration", "9.81 m/s^2"),
+    "kg/m^3": ("a density", "7850 kg/m^3"),
+    "kg/m": ("a mass per length", "60.2 kg/m"),
+    "kg*m^2": ("a moment of inertia", "500 kg*m^2"),
+    "Pa": ("a modulus or a pressure", "210000 N/mm^2"),
+    "1/s": ("a rate", "3000 / day"),
+    "m/s": ("a speed", "300 km/h"),
+    "kg/s": ("a mass per time", "25 MGT/year"),
+    "Hz": ("a frequency", "1000 Hz"),
+}
+
+
 def to_si(value: Any, si_unit: str) -> float:
     """Convert a number (SI) or a string with a unit to a float in ``si_unit``.
 
@@ -93,10 +117,8 @@ def to_si(value: Any, si_unit: str) -> float:
     except Exception as exc:  # pint's unit parser: any failure is a bad unit
         raise ValueError(f"cannot read {value!r} as a quantity ({exc})") from None
     if q.dimensionality != target.dimensionality:
-        raise ValueError(
-            f"{value!r} has dimension {q.dimensionality}, expected {target.dimensionality} "
-            f"(for example '1 {si_unit}')"
-        )
+        word, example = KINDS_OF_QUANTITY.get(si_unit, (f"a quantity in {si_unit}", f"1 {si_unit}"))
+        raise ValueError(f"{value!r} is not {word}: expected one such as '{example}'")
     out = float(q.to(si_unit).magnitude)
     if not math.isfinite(out):
         raise ValueError(f"{value!r} is out of the range of numbers")

@@ -226,9 +226,9 @@ def test_welch_estimate_matches_psd_in_bands(name):
         (dict(wavelength_max="long"), "wavelength_max"),
         (dict(amplitude_scale=-1.0), "amplitude_scale"),
         (dict(amplitude_scale=float("inf")), "amplitude_scale"),
-        (dict(name_or_callable="german-medium"), "name_or_callable"),
-        (dict(name_or_callable=42), "name_or_callable"),
-        (dict(name_or_callable=lambda w: -np.ones_like(w)), "name_or_callable"),
+        (dict(name_or_callable="german-medium"), "spectrum"),
+        (dict(name_or_callable=42), "spectrum"),
+        (dict(name_or_callable=lambda w: -np.ones_like(w)), "spectrum"),
     ],
 )
 def test_bad_inputs_name_the_argument(kwargs, arg):

@@ -32,7 +32,7 @@ def test_minimal_design_uses_appendix_3_3_defaults():
 @pytest.mark.parametrize(
     "data, field, words",
     [
-        ({"sections": [ballasted(pad="65 kN")]}, "sections[0].pad.stiffness", "dimension"),
+        ({"sections": [ballasted(pad="65 kN")]}, "sections[0].pad.stiffness", "is not a stiffness"),
         ({"sections": [ballasted(length="-6 m")]}, "sections[0].length", "greater than 0"),
         ({"sections": [ballasted(length=0)]}, "sections[0].length", "greater than 0"),
         (

@@ -127,7 +127,7 @@ def test_round_trips_through_toml_with_units():
     "change, words",
     [
         ({"bedding_modulus": "0 N/mm^3"}, "components[0].bedding_modulus"),
-        ({"bedding_modulus": "0.1 kN/mm"}, "dimension"),
+        ({"bedding_modulus": "0.1 kN/mm"}, "is not a bedding modulus"),
         ({"start": "6.1 m", "end": "6.5 m"}, "no rail seat"),
         ({"end": "30 m"}, "outside"),
     ],

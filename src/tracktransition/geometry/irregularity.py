@@ -228,7 +228,7 @@ def band_variance(
     name_or_callable : key of ``SPECTRA`` or a callable S(Omega) [m^2/(rad/m)]
     wavelength_min, wavelength_max : wavelength band [m]
     """
-    s = _spectrum(name_or_callable, "name_or_callable")
+    s = _spectrum(name_or_callable, "spectrum")
     lo, hi = _band(wavelength_min, wavelength_max)
     # In log Omega the integrand S * Omega is smooth over the decades of the band.
     from scipy import integrate  # imported where used: scipy.signal imports slowly
@@ -250,7 +250,7 @@ def _cell_powers(s, k: np.ndarray, d_omega: float, lo: float, hi: float) -> np.n
     b = np.clip((k + 0.5) * d_omega, lo, hi)
     half = 0.5 * (b - a)
     nodes = 0.5 * (a + b)[:, None] + half[:, None] * _GAUSS_NODES[None, :]
-    return half * (_evaluate(s, nodes, "name_or_callable") @ _GAUSS_WEIGHTS)
+    return half * (_evaluate(s, nodes, "spectrum") @ _GAUSS_WEIGHTS)
 
 
 def generate(
@@ -293,7 +293,7 @@ def generate(
     deterministic and phases uniform on [0, 2 pi): a profile's own variance then scatters
     far less around the target than that of a Gaussian process would.
     """
-    s = _spectrum(name_or_callable, "name_or_callable")
+    s = _spectrum(name_or_callable, "spectrum")
     length = _number(length, "length")
     dx = _number(dx, "dx")
     lo, hi = _band(wavelength_min, wavelength_max)
