@@ -32,7 +32,7 @@ from ..evaluation.summaries import StaticSummary
 from .runner import open_cluster, run_study, workers_of
 from .search import (
     base_table,
-    base_value,
+    base_values,
     check_count,
     check_output,
     output_value,
@@ -345,8 +345,7 @@ def _study(spec: OptimisationSpec, out: Path, optuna):
         load_if_exists=True,
     )
     if spec.start_from_base and not study.trials:
-        start = {v.label: base_value(spec.base, spec.components, v) for v in spec.variables}
-        start = {k: x for k, x in start.items() if x is not None}
+        start = base_values(spec.base, spec.components, spec.variables)
         if start:
             study.enqueue_trial(start, skip_if_exists=True)
     return study

@@ -337,20 +337,30 @@ def trial_case(base: dict, components: tuple, variables, x: dict, name: str):
     return single_case(base, values, components, name)
 
 
-def base_value(base: dict, components: tuple, var: Variable):
-    """The base design's value of an input (in its unit), or None if it is not a plain one.
+def base_values(base: dict, components: tuple, variables) -> dict:
+    """The base design's value of each input (in its unit); inputs that are not a plain
+    value of the design are left out. Used to start a search from the design as it is.
 
-    Used to start a search from the design as it is.
+    Parameters
+    ----------
+    base : the base study table
+    components : the components added by ``[[base.components]]``
+    variables : the inputs (:class:`Variable`)
     """
     from ..inputs import design_to_dict
 
-    case = single_case(base, {}, components)
-    ddict = design_to_dict(case.design)
+    ddict = design_to_dict(single_case(base, {}, components).design)  # built once
+    added = {c.get("name") for c in components}
+    out = {v.label: _value_in(ddict, added, v) for v in variables}
+    return {k: x for k, x in out.items() if x is not None}
+
+
+def _value_in(ddict: dict, added: set, var: Variable):
     path = var.paths[0]
     if not path.startswith("design."):
         return None
     if path.endswith(".present"):  # in the design as it is, not added by [[base.components]]
-        return split_path(path)[2] not in {c.get("name") for c in components}
+        return split_path(path)[2] not in added
     node = ddict
     try:
         for seg in split_path(path)[1:]:

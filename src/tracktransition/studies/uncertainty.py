@@ -244,7 +244,8 @@ def sample_components(spec: UncertaintySpec, design, i: int) -> tuple:
     return () if len(comp) == 5 else (comp,)
 
 
-def _case(spec: UncertaintySpec, design: str, i: int):
+def _case(spec: UncertaintySpec, design: str, i: int, plain=None):
+    """Sample ``i`` of ``design``; ``plain`` is the design without scatter (built if None)."""
     base = dict(spec.base, designs=[design])
     values = {}
     if spec.irregularity is not None:
@@ -253,10 +254,8 @@ def _case(spec: UncertaintySpec, design: str, i: int):
             "scale": spec.irregularity.get("scale", 1.0),
         }
         values["irregularity.seed"] = _seeds(spec.seed, i)[2] % (2**31)
-    plain = single_case(base, {}, ())
-    return single_case(
-        base, values, sample_components(spec, plain.design, i), f"{design} sample {i}"
-    )
+    plain = plain or single_case(base, {}, ()).design
+    return single_case(base, values, sample_components(spec, plain, i), f"{design} sample {i}")
 
 
 def run_uncertainty(
@@ -277,7 +276,8 @@ def run_uncertainty(
     scheduler, workers, serial : where the cases run, as for studies
     progress : called with each case's record as it is finished or found
     """
-    cases = {d: [_case(spec, d, i) for i in range(spec.samples)] for d in spec.designs}
+    plain = {d: single_case(dict(spec.base, designs=[d]), {}, ()).design for d in spec.designs}
+    cases = {d: [_case(spec, d, i, plain[d]) for i in range(spec.samples)] for d in spec.designs}
     flat = [c for d in spec.designs for c in cases[d]]
     records = run_study(
         flat, Path(out), scheduler=scheduler, workers=workers, serial=serial, progress=progress
