@@ -84,7 +84,7 @@ from .studies.sensitivity import SensitivitySpec, read_sensitivity, run_sensitiv
 from .studies.spec import Case, expand, load_study
 from .studies.uncertainty import UncertaintySpec, read_uncertainty, run_uncertainty
 from .studies.uncertainty import statistics as uncertainty_statistics
-from .track.assembly import TrackSystem, build_track
+from .track.assembly import ModelOptions, TrackSystem, build_track
 from .track.layout import resolve_layout
 from .units import speed_from, to_si, traffic_axles_from, traffic_rate_from
 
@@ -260,7 +260,10 @@ class StaticAnalysis:
 
 
 def static_analysis(
-    design: Design | str, load: float | str = 95.6e3, settlement: np.ndarray | None = None
+    design: Design | str,
+    load: float | str = 95.6e3,
+    settlement: np.ndarray | None = None,
+    rail_beam: str = "euler-bernoulli",
 ) -> StaticAnalysis:
     """Static track stiffness of every design seat under a point load (§5.3).
 
@@ -269,9 +272,20 @@ def static_analysis(
     design : a design, or its catalogue name or TOML file
     load : point load [N], or a string with a unit
     settlement : ballast settlement per seat, boundary seats included [m]
+    rail_beam : the main rail's beam theory: "euler-bernoulli" (the dissertation's) or
+        "timoshenko"
+
+    Raises
+    ------
+    InputError
+        For an unknown ``rail_beam``.
     """
     d = _design(design)
-    system = build_track(d)
+    try:
+        options = ModelOptions(rail_beam=rail_beam)
+    except ValueError as exc:
+        raise InputError(str(exc)) from None
+    system = build_track(d, options)
     res = track_stiffness(system, _quantity(load, "N", "load"), settlement=settlement)
     check_static(res.deflection, res.stiffness, system.layout.x[res.seats])
     return StaticAnalysis(d, system, res)

@@ -38,6 +38,14 @@ DirectionOpt = Annotated[
     str, typer.Option("--direction", help="start side: B (ballasted) or S (ballastless)")
 ]
 OutOpt = Annotated[Path, typer.Option(help="output folder")]
+RailBeamOpt = Annotated[
+    str,
+    typer.Option(
+        "--rail-beam",
+        help="main rail: euler-bernoulli (the dissertation's) or timoshenko (with shear "
+        "and rotary inertia, which matter above about 500 Hz)",
+    ),
+]
 PlotsOpt = Annotated[bool, typer.Option(help="write the figures")]
 IrregularityOpt = Annotated[
     Path | None, typer.Option(help="rail irregularity: CSV with columns x_m, eta_mm (down +)")

@@ -17,6 +17,7 @@ from .app import (
     IrregularityOpt,
     OutOpt,
     PlotsOpt,
+    RailBeamOpt,
     SeedOpt,
     SpectrumOpt,
     SpeedOpt,
@@ -70,6 +71,7 @@ def pass_cmd(
     algorithm: Annotated[str, typer.Option(help=_ALGORITHM)] = "newmark",
     time_step: Annotated[str | None, typer.Option(help=_TIME_STEP)] = None,
     elements_per_bay: Annotated[int, typer.Option(help="rail elements per seat bay")] = 1,
+    rail_beam: RailBeamOpt = "euler-bernoulli",
     monitor: Annotated[str | None, typer.Option(help=_MONITOR)] = None,
     rail_modes: Annotated[str | None, typer.Option(help=_MODES)] = None,
     irregularity: IrregularityOpt = None,
@@ -92,6 +94,7 @@ def pass_cmd(
         algorithm=algorithm,
         time_step=dt,
         elements_per_bay=elements_per_bay,
+        rail_beam=rail_beam,
         monitor_seats=monitor_seats(monitor),
         rail_modes_hz=modes,
         irregularity=irr,
@@ -136,6 +139,7 @@ def receptance(
     design: DesignArg,
     seat: Annotated[int, typer.Option(help="design seat number (1..N)")],
     at: Annotated[str, typer.Option(help="seat (over the seat) or midspan (after it)")] = "seat",
+    rail_beam: RailBeamOpt = "euler-bernoulli",
     out: OutOpt = Path("results/receptance"),
     plots: PlotsOpt = True,
 ) -> None:
@@ -146,7 +150,7 @@ def receptance(
 
     d = api.load_design(design)
     with out_console.status(f"receptance of '{d.name}' at seat {seat}"):
-        rec = compute(d, seat, at)
+        rec = compute(d, seat, at, rail_beam=rail_beam)
     files = write_receptance(out, rec)
     if plots:
         files.append(plot_receptance(rec, Path(out) / "receptance.png"))
@@ -155,6 +159,6 @@ def receptance(
     for name, f, h in rec.resonances:
         t.add_row(name, f"{f:.0f}", f"{h:.3g}")
     out_console.print(t)
-    out_console.print(f"pinned-pinned frequency, closed form (Euler-Bernoulli): "
+    out_console.print(f"pinned-pinned frequency, closed form ({rail_beam}): "
                       f"{rec.pinned_pinned_hz:.0f} Hz")  # fmt: skip
     written(out, files)

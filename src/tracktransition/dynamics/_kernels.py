@@ -50,6 +50,7 @@ class Wheels(NamedTuple):
     ei: float  #: bending stiffness [N m^2]
     irr_x: np.ndarray  #: irregularity profile positions [m] (may be empty)
     irr_y: np.ndarray  #: irregularity, down + [m]
+    shear: float = 0.0  #: shear flexibility EI / (kappa G A) [m^2]; 0: Euler-Bernoulli
 
 
 class Monitor(NamedTuple):
@@ -121,11 +122,21 @@ def rail_element(x, rail_x):
 
 
 @njit(cache=True)
-def hermite4(xi, l, out):
-    out[0] = 1 - 3 * xi**2 + 2 * xi**3
-    out[1] = l * (xi - 2 * xi**2 + xi**3)
-    out[2] = 3 * xi**2 - 2 * xi**3
-    out[3] = l * (-(xi**2) + xi**3)
+def hermite4(xi, l, out, s=0.0):
+    """Deflection shape functions of a rail element: cubic Hermite (s = 0) or the
+    Timoshenko element's (:func:`~tracktransition.track.beam.timoshenko_shapes`)."""
+    if s == 0.0:
+        out[0] = 1 - 3 * xi**2 + 2 * xi**3
+        out[1] = l * (xi - 2 * xi**2 + xi**3)
+        out[2] = 3 * xi**2 - 2 * xi**3
+        out[3] = l * (-(xi**2) + xi**3)
+        return
+    p = 12.0 * s / (l * l)
+    d = 1.0 + p
+    out[0] = (1 - xi) * (1 + p + xi - 2 * xi**2) / d
+    out[1] = l * xi * (1 - xi) * (2 + p - 2 * xi) / (2 * d)
+    out[2] = xi * (p + 3 * xi - 2 * xi**2) / d
+    out[3] = -l * xi * (1 - xi) * (p + 2 * xi) / (2 * d)
 
 
 @njit(cache=True)
@@ -236,8 +247,8 @@ def wheel_geometry(xw, wheels, cols, col_lo, shape, dofs, rnum, crail, cloc, eta
     w = cols.shape[1]
     for j in range(nw):
         e, xi, l = rail_element(xw[j], wheels.rail_x)
-        hermite4(xi, l, shape[j])
-        cloc[j] = local_flexibility(l, xi, wheels.ei)
+        hermite4(xi, l, shape[j], wheels.shear)
+        cloc[j] = local_flexibility(l, xi, wheels.ei, wheels.shear)
         for a in range(4):
             rnum[j, a] = 2 * e + a
             dofs[j, a] = wheels.rail_dof[2 * e + a]
@@ -272,12 +283,21 @@ def record(k, xw, P, uw, aw, u, wheels, mon, fc, s0, s1, out):
             out.M[k, m] = np.nan
             continue
         l = rail_x[e + 1] - rail_x[e]
-        curv = (
-            (-6.0 / l**2) * u[rail_dof[2 * e]]
-            + (-4.0 / l) * u[rail_dof[2 * e + 1]]
-            + (6.0 / l**2) * u[rail_dof[2 * e + 2]]
-            + (-2.0 / l) * u[rail_dof[2 * e + 3]]
-        )
+        if wheels.shear == 0.0:
+            curv = (
+                (-6.0 / l**2) * u[rail_dof[2 * e]]
+                + (-4.0 / l) * u[rail_dof[2 * e + 1]]
+                + (6.0 / l**2) * u[rail_dof[2 * e + 2]]
+                + (-2.0 / l) * u[rail_dof[2 * e + 3]]
+            )
+        else:  # d(rotation)/dx of the Timoshenko element at its first node
+            p = 12.0 * wheels.shear / l**2
+            curv = (
+                (-6.0 / l**2) * u[rail_dof[2 * e]]
+                + (-(4.0 + p) / l) * u[rail_dof[2 * e + 1]]
+                + (6.0 / l**2) * u[rail_dof[2 * e + 2]]
+                + (-(2.0 - p) / l) * u[rail_dof[2 * e + 3]]
+            ) / (1.0 + p)
         out.M[k, m] = -wheels.ei * curv
     seat_x, peak = mon.seat_x, mon.peak
     for i in range(s0, s1):

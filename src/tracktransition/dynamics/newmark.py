@@ -139,7 +139,9 @@ class Newmark:
             arrays.ballast_dof,
             np.minimum(track.seat_rail_node[idx], len(track.rail_x) - 2),
         )
-        wheels = kern.Wheels(track.rail_x, arrays.rail_dof, track.rail_ei, *setup.irregularity)
+        wheels = kern.Wheels(
+            track.rail_x, arrays.rail_dof, track.rail_ei, *setup.irregularity, track.rail_shear
+        )
         tol = Tolerances(TOL_G * veh.static_wheel_load, SOLVE_EPS, self.rest_tolerance, MAX_ITER,
                          self.wake_length)  # fmt: skip
         mo = motion(setup)

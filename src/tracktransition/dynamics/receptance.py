@@ -25,7 +25,7 @@ import scipy.sparse.linalg as spla
 
 from ..errors import InputError
 from ..static.equilibrium import self_weight_equilibrium
-from ..track.assembly import ModelOptions, TrackSystem, build_track
+from ..track.assembly import RAIL_BEAMS, ModelOptions, TrackSystem, build_track
 from .system import linearised
 
 __all__ = ["Receptance", "receptance", "pinned_pinned_frequency", "POINTS"]
@@ -46,18 +46,34 @@ class Receptance:
     x_transfer: float  #: [m]
     pinned_pinned_hz: float  #: closed form for the seat spacing
     resonances: tuple  #: ((name, frequency [Hz], |H| [m/N]), ...)
+    rail_beam: str = "euler-bernoulli"  #: the main rail's beam theory
 
 
-def pinned_pinned_frequency(spacing: float, ei: float, mass: float) -> float:
-    """f_pp = (pi / L)^2 sqrt(EI / m) / (2 pi) of an Euler-Bernoulli rail [Hz].
+def pinned_pinned_frequency(
+    spacing: float, ei: float, mass: float, shear: float = 0.0, rho_i: float = 0.0
+) -> float:
+    """First bending frequency of a rail span L between pinned supports [Hz].
+
+    Euler-Bernoulli: f_pp = (pi / L)^2 sqrt(EI / m) / (2 pi). Timoshenko (shear
+    flexibility s = EI / (kappa G A) > 0 or rotary inertia rho I > 0): the lower root of
+    EI k^4 - w^2 (m + rho I k^2 + m s k^2) + w^4 rho I m s / EI = 0 with k = pi / L.
 
     Parameters
     ----------
     spacing : seat spacing L [m]
     ei : bending stiffness [N m^2]
     mass : mass per length [kg/m]
+    shear : shear flexibility EI / (kappa G A) [m^2]; 0: no shear deformation
+    rho_i : rotary inertia per length [kg m]; 0: none
     """
-    return (math.pi / spacing) ** 2 * math.sqrt(ei / mass) / (2 * math.pi)
+    k = math.pi / spacing
+    if shear == 0.0 and rho_i == 0.0:
+        return k**2 * math.sqrt(ei / mass) / (2 * math.pi)
+    b = mass + rho_i * k**2 + mass * shear * k**2
+    a = rho_i * mass * shear / ei
+    c = ei * k**4
+    w2 = c / b if a == 0.0 else (b - math.sqrt(b * b - 4 * a * c)) / (2 * a)
+    return math.sqrt(w2) / (2 * math.pi)
 
 
 def _rail_node(track: TrackSystem, x: float) -> int:
@@ -90,6 +106,7 @@ def receptance(
     at: str = "seat",
     frequencies: np.ndarray | None = None,
     elements_per_bay: int | None = None,
+    rail_beam: str = "euler-bernoulli",
 ) -> Receptance:
     """The rail's point and transfer receptance at a seat or at the mid-span after it.
 
@@ -101,6 +118,8 @@ def receptance(
     frequencies : [Hz]; None: 400 points from 10 Hz to 3 kHz, evenly on a log scale
     elements_per_bay : rail elements per bay; None: 4 (the pinned-pinned frequency
         within 0.1 %; 1 would put it 11 % high)
+    rail_beam : the main rail's beam theory,
+        :data:`~tracktransition.track.assembly.RAIL_BEAMS`
 
     Raises
     ------
@@ -112,7 +131,9 @@ def receptance(
     f = np.geomspace(10.0, 3000.0, 400) if frequencies is None else np.asarray(frequencies, float)
     if f.size == 0 or not np.all(np.isfinite(f)) or np.any(f <= 0):
         raise InputError("frequencies: positive, finite values [Hz]")
-    track = build_track(design, ModelOptions(elements_per_bay or 4, False))
+    if rail_beam not in RAIL_BEAMS:
+        raise InputError(f"rail_beam: one of {', '.join(RAIL_BEAMS)}, not {rail_beam!r}")
+    track = build_track(design, ModelOptions(elements_per_bay or 4, False, rail_beam))
     lay = track.layout
     design_seats = lay.number[lay.in_design]
     if seat not in design_seats or seat == design_seats[-1]:
@@ -131,7 +152,7 @@ def receptance(
         u = spla.spsolve(sp.csc_matrix(K - w * w * M + 1j * w * C), load)
         hp[k], ht[k] = u[a], u[b]
     rail = design.rail
-    f_pp = pinned_pinned_frequency(spacing, rail.youngs_modulus * rail.second_moment,
-                                   rail.mass_per_length)  # fmt: skip
+    timo = (rail.shear_flexibility, rail.rotary_inertia) if rail_beam == "timoshenko" else ()
+    f_pp = pinned_pinned_frequency(spacing, rail.bending_stiffness, rail.mass_per_length, *timo)
     return Receptance(f, hp, ht, int(seat), at, float(x0), float(x0 + spacing), f_pp,
-                      _resonances(f, hp, f_pp, at))  # fmt: skip
+                      _resonances(f, hp, f_pp, at), rail_beam)  # fmt: skip

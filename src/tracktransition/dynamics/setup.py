@@ -17,7 +17,7 @@ import numpy as np
 from ..model.design import Design
 from ..model.vehicle import Vehicle
 from ..static.equilibrium import StaticState, loaded_equilibrium, self_weight_equilibrium
-from ..track.assembly import ModelOptions, TrackSystem, build_track
+from ..track.assembly import RAIL_BEAMS, ModelOptions, TrackSystem, build_track
 from ..vehicle.contact import hertz_deflection
 from ..vehicle.model import VehicleModel, build_vehicle, vehicle_static_state
 
@@ -81,6 +81,10 @@ class PassOptions:
         moving and the stretch that is solved grows behind the vehicle
     rail_modes_hz : Zhai only: represent the main rail by its modes up to this
         frequency (the dissertation: 1000 Hz) instead of its nodal DoFs
+    rail_beam : the main rail's beam theory, one of
+        :data:`~tracktransition.track.assembly.RAIL_BEAMS`: the dissertation's
+        "euler-bernoulli", or "timoshenko" (shear and rotary inertia; Newmark with the
+        consistent mass only)
     full_passage : every wheel passes every design seat: the run starts with the
         leading wheel ``margin`` before the first seat and ends with the rear wheel
         ``margin`` beyond the last (the long-term loop needs this, so that each seat
@@ -101,6 +105,7 @@ class PassOptions:
     wake_length: float = 20.0
     rail_modes_hz: float | None = None
     full_passage: bool = False
+    rail_beam: str = "euler-bernoulli"
 
     def __post_init__(self):
         def bad(name, what):
@@ -121,6 +126,11 @@ class PassOptions:
         number("rest_tolerance", 0.0, 0.5, lo_open=False)
         number("wake_length", 0.0, 1e4)
         number("rail_modes_hz", MIN_RAIL_MODES_HZ, 1e5, lo_open=False, allow_none=True)
+        if self.rail_beam not in RAIL_BEAMS:
+            bad("rail_beam", f"must be one of {', '.join(RAIL_BEAMS)}")
+        if self.rail_beam == "timoshenko" and (self.algorithm != "newmark" or self.lumped_mass):
+            bad("rail_beam", "the Timoshenko rail runs with the Newmark method and its "
+                "consistent mass only")  # fmt: skip
         for name, hi in (("elements_per_bay", 8), ("chunk", 10**7)):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or not 1 <= v <= hi:
@@ -351,7 +361,9 @@ def build_setup(sc: PassScenario, options: PassOptions, lumped_mass: bool) -> Pa
         shorter than the run, an unknown monitored seat.
     """
     _check_dof(sc.design, options.elements_per_bay)
-    track = build_track(sc.design, ModelOptions(options.elements_per_bay, lumped_mass))
+    track = build_track(
+        sc.design, ModelOptions(options.elements_per_bay, lumped_mass, options.rail_beam)
+    )
     veh = build_vehicle(sc.vehicle, sc.design.gravity)
     sgn, x_lead0, distance = _geometry(track, veh, sc, options.margin, options.full_passage)
     irr = _check_irregularity(options, veh, sgn, x_lead0, distance)

@@ -312,7 +312,7 @@ def write_receptance(out: Path, rec) -> list[Path]:
         coords={"frequency": ("frequency", rec.frequency, {"units": "Hz"})},
         attrs={"units": "m/N", "seat": rec.seat, "at": rec.at, "x_load_m": rec.x_load,
                "x_transfer_m": rec.x_transfer, "pinned_pinned_hz": rec.pinned_pinned_hz,
-               "resonances": json.dumps(rec.resonances)},
+               "rail_beam": rec.rail_beam, "resonances": json.dumps(rec.resonances)},
     )  # fmt: skip
     tmp = out / ".receptance.nc.part"
     ds.to_netcdf(tmp, engine="h5netcdf")

@@ -77,7 +77,8 @@ PositiveBedding = Annotated[Quantity("N/m^3", "N/mm^3"), Field(gt=0)]
 
 @dataclass(frozen=True, config=_CFG)
 class Rail:
-    """Rail profile as an Euler-Bernoulli beam (Appendix 3-3 for 60E1)."""
+    """Rail profile (Appendix 3-3 for 60E1): an Euler-Bernoulli beam, or a Timoshenko
+    beam with the model option ``rail_beam = "timoshenko"``."""
 
     name: str = "60E1"
     youngs_modulus: PositiveModulus = 2.1e11
@@ -87,6 +88,23 @@ class Rail:
     #: Rayleigh damping coefficients of eq. (27); not given in the dissertation.
     rayleigh_alpha: Annotated[Quantity("1/s"), Field(ge=0)] = 0.0
     rayleigh_beta: Annotated[Quantity("s"), Field(ge=0)] = 0.0
+    #: Shear coefficient kappa of the Timoshenko rail option (vertical bending of a
+    #: flat-bottom rail: 0.4, as Grassie et al. 1982 take for the rail); not used by the
+    #: Euler-Bernoulli rail of the dissertation.
+    shear_coefficient: Annotated[float, Field(gt=0, le=1)] = 0.4
+    #: Poisson's ratio of the rail steel, for its shear modulus G = E / (2 (1 + nu)).
+    poissons_ratio: Annotated[float, Field(ge=0, lt=0.5)] = 0.3
+
+    @property
+    def shear_flexibility(self) -> float:
+        """EI / (kappa G A) [m^2], the Timoshenko rail's shear parameter (Phi = 12 s / l^2)."""
+        g = self.youngs_modulus / (2.0 * (1.0 + self.poissons_ratio))
+        return self.bending_stiffness / (self.shear_coefficient * g * self.area)
+
+    @property
+    def rotary_inertia(self) -> float:
+        """Rotary inertia per length rho I [kg m] of the Timoshenko rail."""
+        return self.density * self.second_moment
 
     @property
     def mass_per_length(self) -> float:

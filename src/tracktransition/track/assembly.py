@@ -16,11 +16,23 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..model.design import Design
-from .beam import assemble_beam, hermite, local_flexibility, mesh_between
+from .beam import (
+    assemble_beam,
+    hermite,
+    local_flexibility,
+    mesh_between,
+    timoshenko_shapes,
+)
 from .elements import NonlinearElements, spring_triplets
 from .layout import SeatLayout, resolve_layout
 
-__all__ = ["ModelOptions", "TrackSystem", "assemble", "build_track"]
+__all__ = ["ModelOptions", "RAIL_BEAMS", "TrackSystem", "assemble", "build_track"]
+
+#: Beam theories of the main rail: the dissertation's Euler-Bernoulli beam (eqs. 24-27),
+#: or a Timoshenko beam with shear deformation and rotary inertia, which matters above
+#: about 500 Hz (the pinned-pinned resonance of 60E1 on 0.6 m bays: about 1 070 Hz
+#: against 1 420 Hz).
+RAIL_BEAMS = ("euler-bernoulli", "timoshenko")
 
 
 @dataclass(frozen=True)
@@ -33,19 +45,30 @@ class ModelOptions:
         static loads at the seats, and the dynamics adds the element's local flexibility
         under a wheel between nodes
     lumped_mass : diagonal rail mass (for explicit integration) instead of eq. (26)
+    rail_beam : one of :data:`RAIL_BEAMS`; the main rail's beam theory (auxiliary rails
+        stay Euler-Bernoulli beams)
 
     Raises
     ------
     ValueError
-        For ``elements_per_bay`` that is not an integer between 1 and 64.
+        For ``elements_per_bay`` that is not an integer between 1 and 64, an unknown
+        ``rail_beam``, or a lumped Timoshenko rail.
     """
 
     elements_per_bay: int = 1
     lumped_mass: bool = False
+    rail_beam: str = "euler-bernoulli"
 
     def __post_init__(self):
         if not (isinstance(self.elements_per_bay, int) and 1 <= self.elements_per_bay <= 64):
             raise ValueError("elements_per_bay: must be an integer between 1 and 64")
+        if self.rail_beam not in RAIL_BEAMS:
+            raise ValueError(f"rail_beam: {self.rail_beam!r} is not one of {', '.join(RAIL_BEAMS)}")
+        if self.rail_beam == "timoshenko" and self.lumped_mass:
+            raise ValueError(
+                "rail_beam: the Timoshenko rail has a consistent mass only (not with "
+                "lumped mass or Zhai's explicit method); use the Newmark method"
+            )
 
 
 @dataclass(frozen=True)
@@ -66,6 +89,8 @@ class TrackSystem:
     elements: NonlinearElements  #: contacts (one per seat) and fastenings, no gaps
     aux_x: tuple[np.ndarray, ...]  #: node positions of each auxiliary rail [m]
     aux_dof0: tuple[int, ...]  #: first DoF of each auxiliary rail
+    #: main-rail shear flexibility EI / (kappa G A) [m^2]; 0: Euler-Bernoulli rail
+    rail_shear: float = 0.0
 
     @property
     def seat_rail_dof(self) -> np.ndarray:
@@ -126,8 +151,21 @@ class TrackSystem:
         """
         e, xi, l = self.rail_element(x)
         f = np.zeros(self.n_dof)
-        f[2 * e : 2 * e + 4] += force * hermite(xi, l)
+        f[2 * e : 2 * e + 4] += force * self.rail_shape(xi, l)
         return f
+
+    def rail_shape(self, xi: float, l: float) -> np.ndarray:
+        """Deflection shape functions of a main-rail element (Euler-Bernoulli or
+        Timoshenko).
+
+        Parameters
+        ----------
+        xi : local coordinate in the element [-]
+        l : element length [m]
+        """
+        if self.rail_shear == 0.0:
+            return hermite(xi, l)
+        return timoshenko_shapes(xi, l, self.rail_shear)[0]
 
     def rail_deflection(self, u: np.ndarray, x: float, load: float = 0.0) -> float:
         """Main-rail deflection at x [m]: the beam shape functions between the nodes, and
@@ -141,11 +179,13 @@ class TrackSystem:
             the nodes right but not the bending of the element between them
         """
         e, xi, l = self.rail_element(x)
-        return float(hermite(xi, l) @ u[2 * e : 2 * e + 4]) + load * self.local_flexibility(x)
+        nodal = float(self.rail_shape(xi, l) @ u[2 * e : 2 * e + 4])
+        return nodal + load * self.local_flexibility(x)
 
     def local_flexibility(self, x: float) -> float:
         """Deflection of the rail element under a unit load at x beyond the cubic
-        interpolation of its nodes: a^3 b^3 / (3 EI l^3) [m/N] (the clamped element).
+        interpolation of its nodes [m/N]: the clamped element, a^3 b^3 / (3 EI l^3) for
+        the Euler-Bernoulli rail (:func:`~tracktransition.track.beam.local_flexibility`).
 
         Parameters
         ----------
@@ -153,7 +193,8 @@ class TrackSystem:
         """
         _, xi, l = self.rail_element(x)
         # the Python function: a float power here as before, not numba's product
-        return float(getattr(local_flexibility, "py_func", local_flexibility)(l, xi, self.rail_ei))
+        flex = getattr(local_flexibility, "py_func", local_flexibility)
+        return float(flex(l, xi, self.rail_ei, self.rail_shear))
 
 
 def _add(target: tuple[list, list, list], triplets: tuple[list, list, list]) -> None:
@@ -210,9 +251,10 @@ def _element_table(
 
 
 def _beam_triplets(beams, lumped: bool, gravity: float, k_t, m_t, c_t, f) -> None:
-    """Add the beams (dof0, node x, EI, m, Rayleigh (a, b)) to the triplets and loads."""
-    for d0, xb, ei, m, (ra, rb) in beams:
-        r, c, k_e, m_e, (fd, fv) = assemble_beam(xb, d0, ei, m, lumped, gravity)
+    """Add the beams (dof0, node x, EI, m, Rayleigh (a, b), Timoshenko data or None) to
+    the triplets and loads."""
+    for d0, xb, ei, m, (ra, rb), timo in beams:
+        r, c, k_e, m_e, (fd, fv) = assemble_beam(xb, d0, ei, m, lumped, gravity, timo)
         _add(k_t, ([r], [c], [k_e]))
         _add(m_t, ([r], [c], [m_e]))
         _add(c_t, ([r], [c], [ra * m_e + rb * k_e]))
@@ -246,6 +288,7 @@ def assemble(
     rayleigh: tuple[float, float],
     gravity: float,
     options: ModelOptions = ModelOptions(),
+    rail_timoshenko: tuple[float, float] | None = None,
 ) -> TrackSystem:
     """Assemble the track model of a resolved layout.
 
@@ -257,6 +300,8 @@ def assemble(
     rayleigh : Rayleigh coefficients (alpha [1/s], beta [s]) of the main rail, eq. (27)
     gravity : gravitational acceleration [m/s^2]
     options : discretisation choices
+    rail_timoshenko : (EI / (kappa G A) [m^2], rho I [kg m]) of the main rail; used
+        when ``options.rail_beam`` is "timoshenko"
 
     Notes
     -----
@@ -277,9 +322,12 @@ def assemble(
 
     k_t, m_t, c_t = ([], [], []), ([], [], []), ([], [], [])
     f = np.zeros(n_dof)
-    beams = [(0, rail_x, rail_ei, rail_m, rayleigh)] + [
+    timo = rail_timoshenko if options.rail_beam == "timoshenko" else None
+    if options.rail_beam == "timoshenko" and timo is None:
+        raise ValueError("rail_beam: the Timoshenko rail needs its shear and rotary data")
+    beams = [(0, rail_x, rail_ei, rail_m, rayleigh, timo)] + [
         (d0, xa, a.youngs_modulus * a.second_moment, a.mass_per_length,
-         (a.rayleigh_alpha, a.rayleigh_beta))
+         (a.rayleigh_alpha, a.rayleigh_beta), None)
         for d0, xa, a in zip(aux_dof0, aux_x, layout.aux_rails)
     ]  # fmt: skip
     _beam_triplets(beams, options.lumped_mass, gravity, k_t, m_t, c_t, f)
@@ -298,6 +346,7 @@ def assemble(
         layout=layout, n_dof=n_dof, K=mat(k_t), C=mat(c_t), M=mat(m_t), f_gravity=f,
         rail_x=rail_x, rail_ei=rail_ei, seat_rail_node=seat_rail_node, sleeper_dof=sleeper_dof,
         ballast_dof=ballast_dof, elements=elements, aux_x=tuple(aux_x), aux_dof0=tuple(aux_dof0),
+        rail_shear=timo[0] if timo else 0.0,
     )  # fmt: skip
 
 
@@ -323,4 +372,5 @@ def build_track(design: Design, options: ModelOptions = ModelOptions()) -> Track
         (r.rayleigh_alpha, r.rayleigh_beta),
         design.gravity,
         options,
+        (r.shear_flexibility, r.rotary_inertia),
     )
