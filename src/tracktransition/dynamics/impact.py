@@ -58,7 +58,7 @@ class KinkImpedance:
         return float(np.sqrt(m / (m + mt)) * damped * np.sqrt(kt * m))
 
     def p2_force(self, angle: float, speed: float) -> float:
-        """Jenkins' P2 force for a dip of total angle ``angle`` [rad] at ``speed`` [m/s] [N].
+        """Jenkins' P2 force [N] for a dip of total angle ``angle`` [rad] at ``speed`` [m/s].
 
         Parameters
         ----------
