@@ -34,11 +34,16 @@ exclude_docs: |
   data/
 nav:
   - Home: index.md
+  - Command line: cli.md
+  - Design files: design-files.md
+  - Studies: studies.md
+  - Python API: python.md
   - The model: model.md
   - Validation: validation.md
   - Which design, how sure: search.md
   - Speed: speed.md
   - Input bounds: bounds.md
+  - Development: development.md
   - API reference:
       - Overview: api/index.md
       - Python API: api/api.md

@@ -25,7 +25,7 @@ from tracktransition.units import AXLE_LOAD_TONNES
 ROOT = Path(__file__).resolve().parents[1]
 CASES = {  # label: case in docs/data/chapter6.json
     "benchmark": "benchmark N0=1e6",
-    "L123_U2 (graded pads, USPs)": "L123_U2 N0=1e6",
+    "L123_U2 (§6.6)": "L123_U2 N0=1e6",
 }
 SPEED = 300 / 3.6  # [m/s], as in scripts/run_chapter6.py
 

@@ -1,23 +1,23 @@
-"""The README's Python example runs as written, and its numbers are the model's."""
+"""The Python example of the documentation (docs/python.md) runs as written, and its
+numbers are the model's."""
 
 import re
 from pathlib import Path
 
 import pytest
 
-README = Path(__file__).resolve().parents[1] / "README.md"
+PAGE = Path(__file__).resolve().parents[1] / "docs" / "python.md"
 
 
 def _example() -> str:
-    text = README.read_text(encoding="utf-8")
-    section = text[text.index("## Python API") :]
-    return re.search(r"```python\n(.*?)```", section, re.S).group(1)
+    text = PAGE.read_text(encoding="utf-8")
+    return re.search(r"```python\n(.*?)```", text, re.S).group(1)
 
 
 def test_the_python_example_runs(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     scope: dict = {}
-    exec(compile(_example(), "README.md", "exec"), scope)
+    exec(compile(_example(), "docs/python.md", "exec"), scope)
     run, lt, history = scope["run"], scope["lt"], scope["history"]
     # the run is the chapter 5 case P-300-B-S: 2.6 % in §5.4, within the tolerance of
     # tests/test_validation.py
