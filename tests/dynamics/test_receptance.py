@@ -78,3 +78,35 @@ def test_cli_writes_table_netcdf_and_figure(cli, tmp_path):
     cli("receptance", "benchmark", "--seat", "0", "--out", tmp_path / "x").assert_input_error(
         "seat: 0 is not a design seat"
     )
+
+
+def test_receptance_is_the_fourier_transform_of_the_impulse_response():
+    """The time-domain model: Newmark (eqs. 4-5) on the same linearised track, a short
+    half-sine force pulse on the rail over seat 25; the ratio of the Fourier transforms
+    of the rail's deflection and of the force is the point receptance."""
+    from tracktransition.dynamics.linear import newmark_linear
+    from tracktransition.dynamics.system import linearised
+    from tracktransition.static.equilibrium import self_weight_equilibrium
+    from tracktransition.track.assembly import ModelOptions, build_track
+
+    table = {**TWO_LAYER, "sections": [{**TWO_LAYER["sections"][0], "length": "30 m"}]}
+    d = design_from_dict(table, "test")
+    track = build_track(d, ModelOptions(4, False))
+    K, C, M = linearised(track, self_weight_equilibrium(track))
+    a = 2 * int(np.argmin(np.abs(track.rail_x - track.layout.x[track.layout.seat_index(25)])))
+    dt, n, tau = 4e-5, 6000, 2e-4  # 0.24 s: every mode below 1 kHz has died out by then
+
+    def pulse(t):
+        f = np.zeros(track.n_dof)
+        f[a] = np.sin(np.pi * t / tau) if t < tau else 0.0
+        return f
+
+    u = newmark_linear(M, C, K, pulse, np.zeros(track.n_dof), np.zeros(track.n_dof), dt, n)[:, a]
+    force = np.array([pulse(k * dt)[a] for k in range(n + 1)])
+    freq = np.fft.rfftfreq(n + 1, dt)
+    h_time = np.fft.rfft(u) / np.fft.rfft(force)
+    f = np.array([20.0, 60.0, 100.0, 170.0, 300.0, 500.0, 800.0])
+    h = receptance(d, 25, "seat", f).point
+    h_t = np.interp(f, freq, h_time.real) + 1j * np.interp(f, freq, h_time.imag)
+    np.testing.assert_allclose(np.abs(h_t), np.abs(h), rtol=0.01)
+    np.testing.assert_allclose(np.angle(h_t), np.angle(h), atol=0.01)

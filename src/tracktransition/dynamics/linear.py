@@ -10,6 +10,8 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
 
 __all__ = ["newmark_linear", "zhai_linear", "SCHEMES"]
 
@@ -31,12 +33,23 @@ def newmark_linear(
     Notes
     -----
     The dissertation writes the displacement parameter as alpha in eq. (4) and as
-    beta in eq. (5); we use the usual (beta, gamma).
+    beta in eq. (5); we use the usual (beta, gamma). Sparse M, C, K (a whole track)
+    are factorised once (SuperLU); dense ones are solved each step.
     """
-    M, C, K = (np.atleast_2d(np.asarray(x, float)) for x in (M, C, K))
     u, v = np.atleast_1d(np.asarray(u0, float)), np.atleast_1d(np.asarray(v0, float))
+    if sp.issparse(K):
+        M, C, K = (sp.csc_matrix(x) for x in (M, C, K))
+        a = spla.spsolve(M, f(0.0) - C @ v - K @ u)
+        solve = spla.splu(sp.csc_matrix(K + gamma / (beta * dt) * C + M / (beta * dt**2))).solve
+        return _newmark_steps(M, C, solve, f, u, v, a, dt, n, beta, gamma)
+    M, C, K = (np.atleast_2d(np.asarray(x, float)) for x in (M, C, K))
     a = np.linalg.solve(M, f(0.0) - C @ v - K @ u)
     kh = K + gamma / (beta * dt) * C + M / (beta * dt**2)
+    return _newmark_steps(M, C, lambda p: np.linalg.solve(kh, p), f, u, v, a, dt, n, beta, gamma)
+
+
+def _newmark_steps(M, C, solve, f, u, v, a, dt, n, beta, gamma) -> np.ndarray:
+    """The steps of :func:`newmark_linear` with the effective stiffness's solver."""
     out = [u.copy()]
     for i in range(n):
         t1 = (i + 1) * dt
@@ -46,7 +59,7 @@ def newmark_linear(
             + C
             @ (gamma / (beta * dt) * u + (gamma / beta - 1) * v + dt * (gamma / (2 * beta) - 1) * a)
         )
-        un = np.linalg.solve(kh, p)
+        un = solve(p)
         an = (un - u) / (beta * dt**2) - v / (beta * dt) - (0.5 / beta - 1) * a
         v = v + dt * ((1 - gamma) * a + gamma * an)
         u, a = un, an
