@@ -19,11 +19,13 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from ..dynamics.rigid_rail import rigid_rail_run
 from ..dynamics.run import run_pass
 from ..dynamics.setup import PassOptions, PassScenario
 from ..evaluation.limits import din_minimum_transition_length
 from ..evaluation.wheel_rail import pass_summary
 from ..track.layout import resolve_layout
+from ..vehicle.model import build_vehicle
 
 __all__ = [
     "ramp_settlement",
@@ -36,8 +38,13 @@ __all__ = [
     "SHAPES",
 ]
 
-#: where the ramp lies: under the sleepers (ballast settlement) or in the rail's top
-RAMPS = ("ballast", "rail")
+#: where the ramp lies: under the sleepers (ballast settlement), in the rail's top, or in
+#: the top of a rigid rail (the vehicle alone on an immovable rail: the test of whether
+#: Table 6-10 behaves as if the wheel struck a rigid rail; not a model of the track)
+RAMPS = ("ballast", "rail", "rigid")
+#: Rigid rail: the leading wheel starts this far before the ramp and the run ends with
+#: the rear wheel this far beyond it [m].
+RIGID_LEAD_IN, RIGID_RUN_OUT = 2.0, 10.0
 #: the ramp's shape: constant gradient, or a half cosine without kinks
 SHAPES = ("linear", "cosine")
 
@@ -154,7 +161,7 @@ def dynamic_factor_for_length(
     shape : ``"linear"`` or ``"cosine"`` (:data:`SHAPES`)
     options : numerical options of the run; None: the defaults
     cache : dict reused across runs on the same track (the implicit matrix)
-    ramp : ``"ballast"`` or ``"rail"`` (:data:`RAMPS`): where the ramp lies
+    ramp : ``"ballast"``, ``"rail"`` or ``"rigid"`` (:data:`RAMPS`): where the ramp lies
 
     Raises
     ------
@@ -168,6 +175,8 @@ def dynamic_factor_for_length(
     """
     options = options or PassOptions()
     layout = resolve_layout(design)
+    if ramp == "rigid":
+        return _rigid_dynamic_factor(design, vehicle, speed, layout, depth, length, shape)
     if ramp == "ballast":
         sc = PassScenario(
             design, vehicle, speed, "S", settlement=ramp_settlement(layout, depth, length, shape)
@@ -185,6 +194,23 @@ def dynamic_factor_for_length(
         raise ValueError(f"ramp: must be one of {', '.join(RAMPS)}, not '{ramp}'")
     r = run_pass(sc, options, cache=cache)
     return pass_summary(r).dynamic_factor_percent
+
+
+def _rigid_dynamic_factor(design, vehicle, speed, layout, depth, length, shape) -> float:
+    """The dynamic factor [%] of the vehicle alone over the ramp in a rigid rail's top,
+    from the ballastless side (:func:`~tracktransition.dynamics.rigid_rail.rigid_rail_run`)."""
+    _, _, kinks = _ramp(layout, depth, length, shape)
+    sign = float(np.sign(kinks[1] - kinks[0]))
+    model = build_vehicle(vehicle, design.gravity)
+    run = rigid_rail_run(
+        model,
+        speed,
+        ramp_profile(layout, depth, length, shape),
+        kinks[0] - sign * RIGID_LEAD_IN,
+        RIGID_LEAD_IN + length + model.length + RIGID_RUN_OUT,
+        sign,
+    )
+    return run.dynamic_factor_percent
 
 
 @dataclass
