@@ -20,9 +20,10 @@ available for finer control.
 
 from __future__ import annotations
 
+import hashlib
 import json
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -47,18 +48,19 @@ from .evaluation.wheel_rail import pass_summary
 from .geometry.irregularity import track_profile
 from .inputs import load_design, load_vehicle
 from .io.checkpoint import NpzCheckpoint
-from .io.files import design_to_toml
+from .io.files import design_to_toml, vehicle_to_toml
 from .io.lifecycle_files import lifecycle_dataset, write_lifecycle_results
 from .io.longterm_files import longterm_dataset, write_longterm_results
 from .io.measurements import write_calibration_csv
 from .io.pass_files import pass_dataset, write_pass_results
+from .io.provenance import run_provenance
 from .io.results import read_profile_csv, static_dataset, write_static_results, write_summary_json
 from .io.search_files import write_optimisation, write_sensitivity, write_uncertainty
 from .io.study_files import gather
 from .lcc import CostModel, LifecycleOptions, LifecycleResult, read_costs, run_lifecycle
 from .longterm.loop import LongTermOptions, LongTermResult, run_longterm
 from .longterm.maintenance import MaintenancePolicy, policy_from_text
-from .model.design import Design
+from .model.design import Design, fingerprint
 from .model.vehicle import Vehicle
 from .plausibility import check_static
 from .plots.calibration import plot_calibration
@@ -139,6 +141,17 @@ def vehicles() -> list[str]:
 
 def _design(design: Design | str | Path) -> Design:
     return design if isinstance(design, Design) else load_design(design)
+
+
+def _design_items(d: Design) -> dict:
+    """The provenance items of a design: its name and fingerprint (design.toml is beside)."""
+    return {"design": d.name, "design_sha1": hashlib.sha1(fingerprint(d).encode()).hexdigest()}
+
+
+def _run_items(v: Vehicle, speed: float, direction: str) -> dict:
+    """The provenance items of a run's vehicle, speed and direction."""
+    return {"vehicle": v.name, "vehicle_toml": vehicle_to_toml(v), "speed_m_s": speed,
+            "speed_kmh": speed * 3.6, "direction": direction}  # fmt: skip
 
 
 def _vehicle(vehicle: Vehicle | str | Path) -> Vehicle:
@@ -228,6 +241,7 @@ class StaticAnalysis:
     design: Design
     system: TrackSystem
     result: StiffnessResult
+    provenance: dict = field(default_factory=dict)  #: what it was computed from
 
     @property
     def summary(self) -> StaticSummary:
@@ -252,7 +266,8 @@ class StaticAnalysis:
         files : the paths of the files written
         """
         out = Path(out)
-        write_static_results(out, self.design, self.system, self.result, self.summary)
+        write_static_results(out, self.design, self.system, self.result, self.summary,
+                             self.provenance)  # fmt: skip
         files = [out / "static.csv", out / "summary.json", out / "design.toml"]
         if plots:
             files += plot_static(self.system, self.result, out, self.design.name)
@@ -286,9 +301,12 @@ def static_analysis(
     except ValueError as exc:
         raise InputError(str(exc)) from None
     system = build_track(d, options)
-    res = track_stiffness(system, _quantity(load, "N", "load"), settlement=settlement)
+    f = _quantity(load, "N", "load")
+    res = track_stiffness(system, f, settlement=settlement)
     check_static(res.deflection, res.stiffness, system.layout.x[res.seats])
-    return StaticAnalysis(d, system, res)
+    prov = run_provenance("static", **_design_items(d), load_N=f, rail_beam=rail_beam,
+                          settlement=settlement)  # fmt: skip
+    return StaticAnalysis(d, system, res, prov)
 
 
 @dataclass(frozen=True)
@@ -297,6 +315,7 @@ class TrainRun:
 
     design: Design
     result: PassResult
+    provenance: dict = field(default_factory=dict)  #: what it was computed from
 
     @property
     def summary(self) -> PassSummary:
@@ -320,8 +339,9 @@ class TrainRun:
         files : the paths of the files written
         """
         out = Path(out)
-        write_pass_results(out, self.result, self.design, self.summary)
+        write_pass_results(out, self.result, self.design, self.summary, self.provenance)
         files = [out / "pass.nc", out / "summary.json", out / "design.toml"]
+        files += [out / "vehicle.toml"] if self.provenance else []
         if plots:
             files += plot_pass(self.result, out)
         return files
@@ -335,6 +355,7 @@ def train_run(
     options: PassOptions = PassOptions(),
     settlement: np.ndarray | None = None,
     progress: Callable[[int, int], None] | None = None,
+    notes: dict | None = None,
 ) -> TrainRun:
     """One vehicle over a design at constant speed (Module II, §5.4).
 
@@ -346,10 +367,16 @@ def train_run(
     options : numerical choices (:class:`~tracktransition.dynamics.setup.PassOptions`)
     settlement : ballast settlement per seat, boundary seats included [m]
     progress : called with (steps done, steps)
+    notes : added to the run's provenance (say, where the irregularity came from:
+        ``{"irregularity_source": {"spectrum": "german-high", "seed": 4}}``)
     """
     d = _design(design)
-    sc = PassScenario(d, _vehicle(vehicle), _speed(speed), direction, settlement=settlement)
-    return TrainRun(d, run_pass(sc, options, progress))
+    v = _vehicle(vehicle)
+    sc = PassScenario(d, v, _speed(speed), direction, settlement=settlement)
+    run = run_pass(sc, options, progress)
+    prov = run_provenance("pass", **_design_items(d), **_run_items(v, sc.speed, direction),
+                          pass_options=options, settlement=settlement, **(notes or {}))  # fmt: skip
+    return TrainRun(d, run, prov)
 
 
 @dataclass(frozen=True)
@@ -358,6 +385,7 @@ class LongTerm:
 
     design: Design
     result: LongTermResult
+    provenance: dict = field(default_factory=dict)  #: what it was computed from
 
     @property
     def summary(self) -> LongTermSummary:
@@ -381,9 +409,10 @@ class LongTerm:
         files : the paths of the files written
         """
         out = Path(out)
-        write_longterm_results(out, self.result, self.design)
+        write_longterm_results(out, self.result, self.design, self.provenance)
         files = [out / "longterm.nc", out / "summary.json", out / "design.toml",
                  out / "settlement.csv"]  # fmt: skip
+        files += [out / "vehicle.toml"] if self.provenance else []
         if plots:
             files += plot_longterm(self.result, out)
         return files
@@ -401,6 +430,7 @@ def long_term(
     checkpoint: str | Path | None = None,
     resume: bool = False,
     progress: Callable[[float, float], None] | None = None,
+    notes: dict | None = None,
 ) -> LongTerm:
     """The long-term loop of Fig. 6-2 to a traffic (Modules I-IV, §6.2).
 
@@ -416,6 +446,7 @@ def long_term(
     checkpoint : a checkpoint file written at every re-evaluation
     resume : continue from ``checkpoint``
     progress : called with (axle loads done, axle loads)
+    notes : added to the run's provenance (say, where the irregularity came from)
     """
     d = _design(design)
     try:
@@ -426,19 +457,16 @@ def long_term(
     if isinstance(law, str):
         law = make_law(law, d.settlement)
     store = NpzCheckpoint(checkpoint) if checkpoint is not None else None
+    v, sp = _vehicle(vehicle), _speed(speed)
     res = run_longterm(
-        d,
-        _vehicle(vehicle),
-        _speed(speed),
-        direction,
-        opt,
-        pass_options,
-        law=law,
-        store=store,
-        resume=resume,
+        d, v, sp, direction, opt, pass_options, law=law, store=store, resume=resume,
         progress=progress,
-    )
-    return LongTerm(d, res)
+    )  # fmt: skip
+    prov = run_provenance("longterm", **_design_items(d), **_run_items(v, sp, direction),
+                          longterm_options=opt, pass_options=pass_options,
+                          settlement_law=res.law if law is None else law,
+                          resumed=resume, **(notes or {}))  # fmt: skip
+    return LongTerm(d, res, prov)
 
 
 @dataclass(frozen=True)
@@ -447,6 +475,7 @@ class Lifecycle:
 
     design: Design
     result: LifecycleResult
+    provenance: dict = field(default_factory=dict)  #: what it was computed from
 
     @property
     def summary(self) -> dict:
@@ -470,7 +499,7 @@ class Lifecycle:
         files : the paths of the files written
         """
         out = Path(out)
-        write_lifecycle_results(out, self.result, self.design)
+        write_lifecycle_results(out, self.result, self.design, self.provenance)
         files = [out / "lifecycle.nc", out / "summary.json", out / "design.toml"]
         if plots:
             files += plot_lifecycle(self.result, out)
@@ -535,10 +564,14 @@ def lifecycle(
     if isinstance(law, str):
         law = make_law(law, d.settlement)
     store = NpzCheckpoint(checkpoint) if checkpoint is not None else None
-    res = run_lifecycle(d, _vehicle(vehicle), _speed(speed), direction, life, cost,
-                        options or LongTermOptions(), pass_options, law=law, store=store,
-                        resume=resume, progress=progress)  # fmt: skip
-    return Lifecycle(d, res)
+    v, sp, opt = _vehicle(vehicle), _speed(speed), options or LongTermOptions()
+    res = run_lifecycle(d, v, sp, direction, life, cost, opt, pass_options, law=law,
+                        store=store, resume=resume, progress=progress)  # fmt: skip
+    prov = run_provenance("lifecycle", **_design_items(d), **_run_items(v, sp, direction),
+                          lifecycle_options=life, costs=cost, longterm_options=opt,
+                          pass_options=pass_options, settlement_law=law,
+                          resumed=resume)  # fmt: skip
+    return Lifecycle(d, res, prov)
 
 
 def settlement_curves(amplitudes, cycles, gamma: float | str = 5e-3, n0: float = N0) -> dict:
@@ -569,6 +602,7 @@ class Study:
     cases: list[Case]
     records: list[dict]
     out: Path
+    provenance: dict = field(default_factory=dict)  #: what it was computed from
 
     @property
     def summary(self) -> list[dict]:
@@ -588,7 +622,7 @@ class Study:
 
         Writes ``study.nc`` and ``summary.csv`` into ``out`` as well.
         """
-        return gather(self.records, self.out, self.spec)
+        return gather(self.records, self.out, self.spec, self.provenance)
 
 
 def study(
@@ -619,7 +653,9 @@ def study(
     records = run_study(
         cases, Path(out), scheduler=scheduler, workers=workers, serial=serial, progress=progress
     )
-    s = Study(spec, cases, records, Path(out))
+    prov = run_provenance("study", study=spec.get("name"), cases=len(cases),
+                          scheduler=scheduler, workers=workers, serial=serial)  # fmt: skip
+    s = Study(spec, cases, records, Path(out), prov)
     s.to_xarray()
     return s
 

@@ -16,6 +16,7 @@ import typer
 from .._version import __version__
 from ..dynamics.setup import DynamicsError, PassInputError
 from ..errors import InputError
+from ..io.provenance import recording_command_line
 from ..model.bounds import BoundsWarning
 from ..plausibility import ImplausibleResult
 from ..static.newton import StaticConvergenceError
@@ -26,6 +27,7 @@ from . import (  # noqa: F401
     explore,
     lifecycle,
     longterm,
+    rerun,
     static,
     studies,
 )
@@ -120,8 +122,9 @@ def main(argv: list[str] | None = None) -> None:
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
     try:
         _check_out(sys.argv[1:] if argv is None else argv)
-        with warnings.catch_warnings():  # --strict and the one-line form last one command
-            warnings.showwarning = _warning
+        args = sys.argv[1:] if argv is None else list(argv)
+        with warnings.catch_warnings(), recording_command_line(args):  # for one command
+            warnings.showwarning = _warning  # --strict and the one-line form
             rc = app(args=argv, standalone_mode=False)
         if rc == EXIT_INTERRUPTED:  # typer's answer to Ctrl-C
             _interrupted(sys.argv[1:] if argv is None else argv)

@@ -3,6 +3,8 @@ options with units into SI numbers, and printing key figures."""
 
 from __future__ import annotations
 
+import dataclasses
+import hashlib
 import math
 from collections.abc import Callable
 from contextlib import contextmanager
@@ -154,6 +156,32 @@ def irregularity(design, profile, spectrum, seed: int, scale: float):
         if spectrum is not None:
             raise Fail(f"--spectrum: {str(exc).removeprefix('spectrum: ')}") from None
         raise
+
+
+def irregularity_source(profile, spectrum, seed: int, scale: float) -> dict:
+    """Where a run's rail irregularity came from, for its provenance: the file (and the
+    SHA-1 of its bytes), or the spectrum, seed and scale; {"none": True} for none."""
+    if profile is not None:
+        data = Path(profile).read_bytes()
+        return {"file": str(Path(profile).resolve()), "sha1": hashlib.sha1(data).hexdigest(),
+                "scale": scale}  # fmt: skip
+    if spectrum is not None:
+        return {"spectrum": spectrum, "seed": seed, "scale": scale}
+    return {"none": True}
+
+
+def labelled(run, source: dict):
+    """The run (a TrainRun or LongTerm) with its case named after a rail irregularity,
+    such as 'P-300-B-standard [german-high seed 4]', so that it is not the smooth run's."""
+    if source.get("spectrum"):
+        label = f"{source['spectrum']} seed {source['seed']}"
+        label += "" if source.get("scale", 1.0) == 1.0 else f" x{source['scale']:g}"
+    elif source.get("file"):
+        label = f"profile {Path(source['file']).name}"
+    else:
+        return run
+    res = run.result
+    return dataclasses.replace(run, result=dataclasses.replace(res, case=f"{res.case} [{label}]"))
 
 
 def table(*headers: str, title: str | None = None, **kw) -> Table:

@@ -24,6 +24,8 @@ from .app import (
     VehicleOpt,
     app,
     err_console,
+    irregularity_source,
+    labelled,
     out_console,
     quantity,
     speed,
@@ -90,6 +92,7 @@ def pass_cmd(
     sp = speed(speed_)
     modes = None if rail_modes is None else quantity(rail_modes, "1/s", "--rail-modes")
     irr = irregularity_option(d, irregularity, spectrum, seed, irregularity_scale)
+    source = irregularity_source(irregularity, spectrum, seed, irregularity_scale)
     opts = PassOptions(
         algorithm=algorithm,
         time_step=dt,
@@ -116,7 +119,9 @@ def pass_cmd(
                 direction_.upper(),
                 opts,
                 progress=lambda i, n: bar.update(task, completed=i, total=n),
+                notes={"irregularity_source": source},
             )
+            run = labelled(run, source)
     except (PassInputError, KeyError) as exc:
         raise Fail(str(exc).strip("'\"")) from None
     files = run.save(out, plots=plots)

@@ -31,6 +31,8 @@ from .app import (
     app,
     direction,
     guard_checkpoint,
+    irregularity_source,
+    labelled,
     out_console,
     progress,
     quantity,
@@ -101,6 +103,7 @@ def _longterm(
         raise Fail(msg.replace("tolerance:", "--tolerance:")) from None
     settlement_law = _law(d, law, n0)
     irr = irregularity_option(d, irregularity, spectrum, seed, 1.0)
+    source = irregularity_source(irregularity, spectrum, seed, 1.0)
     ckpt = out / "checkpoint.npz"
     guard_checkpoint(ckpt, resume, restart)
     out.mkdir(parents=True, exist_ok=True)
@@ -119,7 +122,9 @@ def _longterm(
                 checkpoint=ckpt,
                 resume=resume,
                 progress=lambda a, b: bar.update(a),
+                notes={"irregularity_source": source},
             )
+            lt = labelled(lt, source)
     except (PassInputError, CheckpointError) as exc:
         raise Fail(str(exc)) from None
     files = lt.save(out, plots=plots)

@@ -47,7 +47,9 @@ def lifecycle_dataset(lc: LifecycleResult, design: Design):
     return ds
 
 
-def write_lifecycle_results(out: Path, lc: LifecycleResult, design: Design) -> dict:
+def write_lifecycle_results(
+    out: Path, lc: LifecycleResult, design: Design, provenance: dict | None = None
+) -> dict:
     """Write lifecycle.nc, summary.json and design.toml into ``out``.
 
     Parameters
@@ -55,10 +57,11 @@ def write_lifecycle_results(out: Path, lc: LifecycleResult, design: Design) -> d
     out : output folder (created if missing)
     lc : the life-cycle result
     design : the design it ran on
+    provenance : what the run was computed from (:mod:`.provenance`)
 
     Returns
     -------
     summary : the summary as written to summary.json
     """
     return write_run_folder(out, "lifecycle.nc", lifecycle_dataset(lc, design), lc.summary(),
-                            design)  # fmt: skip
+                            design, provenance)  # fmt: skip

@@ -12,6 +12,7 @@ from ..longterm.loop import LongTermResult
 from ..model.design import Design
 from ..units import AXLE_LOAD_TONNES
 from .files import design_to_toml
+from .provenance import provenance_json
 from .results import atomic_write_text, write_summary_json
 
 __all__ = ["write_longterm_results", "write_run_folder", "write_settlement_csv"]
@@ -73,7 +74,9 @@ def longterm_dataset(res: LongTermResult, design: Design):
     )
 
 
-def write_longterm_results(out: Path, res: LongTermResult, design: Design) -> dict:
+def write_longterm_results(
+    out: Path, res: LongTermResult, design: Design, provenance: dict | None = None
+) -> dict:
     """Write longterm.nc, summary.json, design.toml and settlement.csv into ``out``.
 
     Parameters
@@ -81,13 +84,14 @@ def write_longterm_results(out: Path, res: LongTermResult, design: Design) -> di
     out : output folder (created if missing)
     res : the result of the long-term loop
     design : the design it ran on
+    provenance : what the run was computed from (:mod:`.provenance`)
 
     Returns
     -------
     summary : the summary as written to summary.json
     """
     data = write_run_folder(out, "longterm.nc", longterm_dataset(res, design), res.summary(),
-                            design)  # fmt: skip
+                            design, provenance)  # fmt: skip
     write_settlement_csv(Path(out) / "settlement.csv", res)
     return data
 
@@ -113,8 +117,12 @@ def write_settlement_csv(path: Path, res: LongTermResult) -> Path:
     return Path(path)
 
 
-def write_run_folder(out: Path, nc_name: str, dataset, summary, design: Design) -> dict:
-    """Write a run's NetCDF file (atomically), summary.json and design.toml into ``out``.
+def write_run_folder(
+    out: Path, nc_name: str, dataset, summary, design: Design, provenance: dict | None = None
+) -> dict:
+    """Write a run's NetCDF file (atomically), summary.json and design.toml into ``out``;
+    with a provenance, also vehicle.toml (the vehicle as run) and the provenance in the
+    NetCDF attribute ``provenance_json`` and in summary.json.
 
     Parameters
     ----------
@@ -123,6 +131,7 @@ def write_run_folder(out: Path, nc_name: str, dataset, summary, design: Design) 
     dataset : the xarray Dataset to write
     summary : the key figures (a summary object or a dict)
     design : the design the run was made on
+    provenance : what the run was computed from (:mod:`.provenance`)
 
     Returns
     -------
@@ -130,9 +139,13 @@ def write_run_folder(out: Path, nc_name: str, dataset, summary, design: Design) 
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    if provenance:
+        dataset.attrs["provenance_json"] = provenance_json(provenance)
     tmp = out / f".{nc_name}.part"
     dataset.to_netcdf(tmp, engine="h5netcdf")
     tmp.replace(out / nc_name)
-    data = write_summary_json(out / "summary.json", summary)
+    data = write_summary_json(out / "summary.json", summary, provenance)
     atomic_write_text(out / "design.toml", design_to_toml(design))
+    if provenance and provenance.get("vehicle_toml"):
+        atomic_write_text(out / "vehicle.toml", provenance["vehicle_toml"])
     return data

@@ -12,7 +12,7 @@ from ..dynamics.run import PassResult
 from ..evaluation.summaries import PassSummary
 from ..model.design import Design
 from .files import design_to_toml
-from .results import atomic_write_text, write_summary_json
+from .longterm_files import write_run_folder
 
 __all__ = ["pass_dataset", "write_pass_results"]
 
@@ -105,8 +105,14 @@ def pass_dataset(result: PassResult, design: Design, summary: PassSummary):
     return ds
 
 
-def write_pass_results(out: Path, result: PassResult, design: Design, summary: PassSummary) -> dict:
-    """Write pass.nc, summary.json and design.toml into ``out``.
+def write_pass_results(
+    out: Path,
+    result: PassResult,
+    design: Design,
+    summary: PassSummary,
+    provenance: dict | None = None,
+) -> dict:
+    """Write pass.nc, summary.json and design.toml (and vehicle.toml) into ``out``.
 
     Parameters
     ----------
@@ -114,17 +120,11 @@ def write_pass_results(out: Path, result: PassResult, design: Design, summary: P
     result : the histories of the train run
     design : the design it ran on
     summary : its key figures
+    provenance : what the run was computed from (:mod:`.provenance`)
 
     Returns
     -------
     summary : the summary as written to summary.json
     """
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    ds = pass_dataset(result, design, summary)
-    tmp = out / ".pass.nc.part"
-    ds.to_netcdf(tmp, engine="h5netcdf")
-    tmp.replace(out / "pass.nc")
-    data = write_summary_json(out / "summary.json", summary)
-    atomic_write_text(out / "design.toml", design_to_toml(design))
-    return data
+    return write_run_folder(out, "pass.nc", pass_dataset(result, design, summary), summary,
+                            design, provenance)  # fmt: skip

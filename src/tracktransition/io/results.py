@@ -35,13 +35,15 @@ __all__ = [
 STATIC_COLUMNS = ("seat", "x_m", "section", "deflection_mm", "track_stiffness_kN_per_mm", "gap_mm")
 
 
-def write_summary_json(path: Path, summary: Summary | dict) -> dict:
-    """Write summary.json: the key figures and the package version.
+def write_summary_json(path: Path, summary: Summary | dict, provenance: dict | None = None) -> dict:
+    """Write summary.json: the key figures, the package version and the provenance.
 
     Parameters
     ----------
     path : the JSON file
     summary : the key figures, as a summary object or a dict
+    provenance : what the run was computed from (:mod:`.provenance`), under
+        ``provenance``; None: left out
 
     Returns
     -------
@@ -50,6 +52,8 @@ def write_summary_json(path: Path, summary: Summary | dict) -> dict:
     data = (summary.to_dict() if isinstance(summary, Summary) else dict(summary)) | {
         "tracktransition_version": __version__
     }
+    if provenance:
+        data["provenance"] = provenance
     atomic_write_text(Path(path), json.dumps(data, indent=2) + "\n")
     return data
 
@@ -111,7 +115,12 @@ def static_rows(system: TrackSystem, result: StiffnessResult) -> list[dict]:
 
 
 def write_static_results(
-    out: Path, design: Design, system: TrackSystem, result: StiffnessResult, summary: Summary
+    out: Path,
+    design: Design,
+    system: TrackSystem,
+    result: StiffnessResult,
+    summary: Summary,
+    provenance: dict | None = None,
 ) -> dict:
     """Write static.csv, summary.json and design.toml into ``out``.
 
@@ -122,6 +131,7 @@ def write_static_results(
     system : its assembled track
     result : the static track stiffness
     summary : its key figures
+    provenance : what the run was computed from, for summary.json
 
     Returns
     -------
@@ -137,7 +147,7 @@ def write_static_results(
             {k: (f"{v:.6g}" if isinstance(v, float) and k != "x_m" else v) for k, v in r.items()}
         )
     atomic_write_text(out / "static.csv", buf.getvalue())
-    data = write_summary_json(out / "summary.json", summary)
+    data = write_summary_json(out / "summary.json", summary, provenance)
     atomic_write_text(out / "design.toml", design_to_toml(design))
     return data
 

@@ -7,16 +7,30 @@ import os
 from pathlib import Path
 
 import numpy as np
+import tomli_w
 
 from .._atomic import atomic_write_text
 from .._version import __version__
 from ..evaluation.summaries import STUDY_COLUMNS as SUMMARY_COLUMNS
+from .provenance import provenance_json
 
 __all__ = ["gather"]
 
 
-def gather(records: list[dict], out: Path, study: dict | None = None):
-    """Write study.nc (xarray along ``case``) and summary.csv from the records.
+def _write_study_toml(out: Path, study: dict | None) -> None:
+    """study.toml: the study table, as ``tracktransition rerun`` runs it again."""
+    if study:
+        try:
+            atomic_write_text(out / "study.toml", tomli_w.dumps(study))
+        except (TypeError, ValueError):  # a table built in Python with non-TOML values
+            pass
+
+
+def gather(
+    records: list[dict], out: Path, study: dict | None = None, provenance: dict | None = None
+):
+    """Write study.nc (xarray along ``case``) and summary.csv from the records, and the
+    study table as study.toml (what ``tracktransition rerun`` runs again).
 
     Parameters
     ----------
@@ -24,6 +38,8 @@ def gather(records: list[dict], out: Path, study: dict | None = None):
         returns them
     out : output folder
     study : the study table, kept as JSON in the attributes
+    provenance : what the study was computed from (:mod:`.provenance`), in the
+        attribute ``provenance_json``
 
     Returns
     -------
@@ -81,8 +97,10 @@ def gather(records: list[dict], out: Path, study: dict | None = None):
         attrs={
             "tracktransition_version": __version__,
             "study": json.dumps(study or {}, default=str),
+            "provenance_json": provenance_json(provenance),
         },
     )
+    _write_study_toml(out, study)
     tmp = out / ".study.nc.tmp"
     ds.to_netcdf(tmp, engine="h5netcdf")
     os.replace(tmp, out / "study.nc")

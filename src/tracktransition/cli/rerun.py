@@ -1,0 +1,154 @@
+"""rerun: repeat a run from the provenance its result folder records, and compare."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from .._version import __version__
+from ..io.provenance import recording_command_line
+from .app import Fail, app, err_console, out_console, table
+
+#: Exit code of a rerun whose key figures differ from the recorded ones.
+EXIT_DIFFERENT = 1
+#: Files of a result folder that stand in for the inputs it was run with.
+SUBSTITUTES = {"design": "design.toml", "vehicle": "vehicle.toml", "file": "study.toml"}
+
+
+def read_provenance(folder: Path) -> dict:
+    """The provenance of a result folder: summary.json's, else a NetCDF file's attribute."""
+    summary = folder / "summary.json"
+    if summary.is_file():
+        prov = json.loads(summary.read_text(encoding="utf-8")).get("provenance")
+        if prov:
+            return prov
+    import xarray as xr  # heavy: only for a folder without summary.json provenance
+
+    for nc in sorted(folder.glob("*.nc")):
+        with xr.open_dataset(nc, engine="h5netcdf") as ds:
+            text = ds.attrs.get("provenance_json")
+        if text and text != "{}":
+            return json.loads(text)
+    raise Fail(f"{folder}: no provenance recorded (summary.json or a .nc file of a run)")
+
+
+def _check_irregularity(prov: dict, path) -> None:
+    src = prov.get("irregularity_source") or {}
+    if path is None or "sha1" not in src:
+        return
+    p = Path(path)
+    if not p.is_file() or hashlib.sha1(p.read_bytes()).hexdigest() != src["sha1"]:
+        raise Fail(f"--irregularity: {p} is missing or has changed since the run "
+                   "(its SHA-1 differs); rerun needs the same profile")  # fmt: skip
+
+
+def rerun_arguments(argv: list[str], folder: Path, out: Path, prov: dict) -> list[str]:
+    """The recorded command line with the folder's own inputs and a new --out.
+
+    The design, vehicle and study come from the folder's design.toml, vehicle.toml and
+    study.toml (what was run, whatever the catalogue or the files hold now); --resume
+    and --restart are dropped; every other option keeps its recorded value.
+    """
+    group = typer.main.get_command(app)
+    name, *rest = argv
+    cmd = group.commands.get(name)
+    if cmd is None:
+        raise Fail(f"{folder}: the recorded command '{name}' is not one of this version's")
+    params = dict(cmd.make_context(name, list(rest), resilient_parsing=True).params)
+    for key, file in SUBSTITUTES.items():
+        if key in params and (folder / file).is_file():
+            params[key] = str(folder / file)
+    _check_irregularity(prov, params.get("irregularity"))
+    params.update({k: False for k in ("resume", "restart") if k in params})
+    params["out"] = str(out)
+    args = [name]
+    for p in cmd.params:
+        v = params.get(p.name)
+        if p.param_type_name == "argument":
+            args += [] if v is None else [str(v)]
+        elif p.is_flag and p.secondary_opts:
+            args.append(p.opts[0] if v else p.secondary_opts[0])
+        elif p.is_flag:
+            args += [p.opts[0]] if v else []
+        elif v is not None:
+            args += [x for item in (v if p.multiple else [v]) for x in (p.opts[0], str(item))]
+    return args
+
+
+def _differences(old: dict, new: dict) -> list[tuple[str, object, object]]:
+    """The key figures that differ (numbers beyond 1e-9 relative), as (name, old, new)."""
+    skip = {"provenance", "tracktransition_version"}
+    out = []
+    for k in sorted((set(old) | set(new)) - skip):
+        a, b = old.get(k), new.get(k)
+        if isinstance(a, (int, float)) and isinstance(b, (int, float)):
+            same = math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-12) or (a != a and b != b)
+        else:
+            same = a == b
+        if not same:
+            out.append((k, a, b))
+    return out
+
+
+@app.command()
+def rerun(
+    folder: Annotated[Path, typer.Argument(help="result folder of a run (summary.json inside)")],
+    out: Annotated[Path | None, typer.Option(help="output folder (default: FOLDER/rerun)")] = None,
+) -> None:
+    """Repeat the run in FOLDER from its provenance and compare the key figures."""
+    if not folder.is_dir():
+        raise Fail(f"{folder}: not a folder")
+    prov = read_provenance(folder)
+    argv = prov.get("command_line")
+    if not argv:
+        raise Fail(f"{folder}: the run was made from Python, not from the command line, "
+                   "so no command is recorded; repeat it with its provenance's values")  # fmt: skip
+    target = out or folder / "rerun"
+    args = rerun_arguments(argv, folder, target, prov)
+    if prov.get("tracktransition_version") != __version__:
+        err_console.print(f"note: recorded with version {prov.get('tracktransition_version')}, "
+                          f"rerun with {__version__}")  # fmt: skip
+    out_console.print("rerun: tracktransition " + " ".join(args), markup=False, highlight=False)
+    with recording_command_line(args):
+        app(args=args, standalone_mode=False)
+    _compare(folder, target)
+
+
+def _compare_tables(old: Path, new: Path) -> None:
+    """A study's summary.csv, row by row (the cases' key figures to 6 digits)."""
+    if not (old.is_file() and new.is_file()):
+        out_console.print(f"written to {new.parent}; no summary to compare")
+        return
+    a, b = (f.read_text(encoding="utf-8").splitlines() for f in (old, new))
+    bad = [i for i in range(max(len(a), len(b))) if i >= len(a) or i >= len(b) or a[i] != b[i]]
+    if not bad:
+        out_console.print(f"reproduced: all {len(a) - 1} cases of {old.name} are equal")
+        return
+    raise Fail(f"not reproduced: {len(bad)} rows of {old} differ (first: row {bad[0]})",
+               EXIT_DIFFERENT)  # fmt: skip
+
+
+def _compare(folder: Path, target: Path) -> None:
+    old_f, new_f = folder / "summary.json", target / "summary.json"
+    if not (old_f.is_file() and new_f.is_file()):
+        _compare_tables(folder / "summary.csv", target / "summary.csv")
+        return
+    old, new = (json.loads(f.read_text(encoding="utf-8")) for f in (old_f, new_f))
+    diff = _differences(old, new)
+    if not diff:
+        n = len(set(old) - {"provenance", "tracktransition_version"})
+        out_console.print(f"reproduced: all {n} key figures of {folder} are equal")
+        return
+    t = table("key figure", "recorded", "rerun", title=f"{len(diff)} key figures differ")
+    for k, a, b in diff:
+        t.add_row(k, str(a), str(b))
+    out_console.print(t)
+    raise Fail(f"not reproduced: {len(diff)} key figures differ from {folder}", EXIT_DIFFERENT)
+
+
+__all__ = ["rerun", "rerun_arguments", "read_provenance"]
