@@ -813,7 +813,7 @@ Brent's method. The ramp lies once in the ballast (the rail rests on the settled
 sleepers and rounds the ramp's kinks) and once in the rail's top (`[rail ramp]`: the
 wheel meets the kinks sharp). Both give lengths far shorter than Table 6-10; the
 section "Table 6-10 as a velocity criterion" below shows what the dissertation's
-numbers imply.
+numbers imply, and "Table 6-10 on a rigid rail" the run that tests it.
 """
 
 
@@ -1031,6 +1031,62 @@ def kink_criterion(folder: Path) -> list[str]:
     return [head.rstrip("\n")] + rows + [""]
 
 
+RIGID = """\
+### Table 6-10 on a rigid rail: the hypothesis tested by a run
+
+`scripts/run_rigid_rail.py` (docs/data/rigid_rail.json, version {version}) repeats the
+minimum-length study with the track taken away: the half vehicle of Module II with its
+Hertz contact runs over an immovable rail whose top holds the ramp (`ramp = "rigid"`,
+`tracktransition.dynamics.rigid_rail`); the design, the P car from the ballastless side,
+the linear ramp, the 25 % limit and Brent's method on L are those of the study. On the
+rigid rail {n_in} of the 12 lengths lie within 25 % of Table 6-10 (mean deviation
+{mean_dev:+.1f} %, mean |deviation| {mean_abs:.1f} %, the largest {worst:+.1f} % at
+{worst_at}). {verdict} Our default keeps the track, whose rail moves under the wheel
+(the rail-ramp and ballast-ramp columns); the dissertation's Module II has a track too,
+so why its lengths come out as the rigid rail's stays open.
+
+| speed [km/h] | dH [mm] | L, Table 6-10 [m] | L, rigid rail [m] | deviation | L ours, rail ramp [m] | L ours, ballast ramp [m] |
+|---|---|---|---|---|---|---|
+"""
+
+
+def rigid_rail_rows(path: Path, folder: Path) -> list[str]:
+    """The minimum lengths on a rigid rail beside Table 6-10 and ours."""
+    if not path.exists():
+        return []
+    data = json.loads(path.read_text())
+    ours = {}
+    f = folder / "minimum-length.json"
+    for r in json.loads(f.read_text())["rows"] if f.exists() else []:
+        m = re.match(r"P-(\d+)-S-\S+ \[dH=(\d+) mm\]( \[rail ramp\])?", r["case"])
+        if m and r["quantity"] == "minimum_length_m" and r["ours"] is not None:
+            ours[(int(m[1]), int(m[2]), "rail" if m[3] else "ballast")] = r["ours"]
+    rows, devs = [], []
+    for r in data["rows"]:
+        sp, dh, lt, lr = r["speed_kmh"], r["dH_mm"], r["dissertation_m"], r["rigid_rail_m"]
+        dev = None if lr is None else 100 * (lr / lt - 1)
+        devs.append((dev, f"{sp} km/h, {dh} mm"))
+        lb = ours.get((sp, dh, "ballast"))
+        lb_text = "<= 0.6" if lb is not None and lb <= 0.6 + 1e-9 else _fmt(lb)
+        rows.append(f"| {sp} | {dh} | {lt:g} | {_fmt(lr)} | "
+                    f"{'-' if dev is None else f'{dev:+.1f} %'} | "
+                    f"{_fmt(ours.get((sp, dh, 'rail')))} | {lb_text} |")  # fmt: skip
+    ok = [d for d, _ in devs if d is not None]
+    worst, at = max(((d, w) for d, w in devs if d is not None), key=lambda t: abs(t[0]))
+    n_in = sum(abs(d) <= 25 for d in ok)
+    verdict = (
+        "The rigid rail reproduces Table 6-10 within 25 %: this is the explanation the "
+        "velocity criterion above pointed to, now shown by a run."
+        if n_in == len(devs)
+        else f"The rigid rail does not reproduce Table 6-10 within 25 % ({len(devs) - n_in} "
+        "lengths outside), so it is not the whole explanation."
+    )
+    head = RIGID.format(version=data["version"], n_in=n_in, mean_dev=float(np.mean(ok)),
+                        mean_abs=float(np.mean(np.abs(ok))), worst=worst, worst_at=at,
+                        verdict=verdict)  # fmt: skip
+    return [head.rstrip("\n")] + rows + [""]
+
+
 def _md(text: str) -> str:
     """Square brackets of case names escaped, so that Markdown does not read links."""
     return text.replace("[", "\\[").replace("]", "\\]")
@@ -1128,6 +1184,7 @@ def main() -> None:
     text += fuzz_rows(Path("docs/data/fuzz.json"))
     text += reproduce_tables(Path("docs/data/reproduce"))
     text += kink_criterion(Path("docs/data/reproduce"))
+    text += rigid_rail_rows(Path("docs/data/rigid_rail.json"), Path("docs/data/reproduce"))
     text += geometry_rows() + calibration_rows()
     f2 = implied_usp_factor("L123_U", 124, 1.30e-3)
     f1 = implied_usp_factor("L123_U", 153, 1.44e-3)
