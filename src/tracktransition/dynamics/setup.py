@@ -18,6 +18,7 @@ from ..model.design import Design
 from ..model.vehicle import Vehicle
 from ..static.equilibrium import StaticState, loaded_equilibrium, self_weight_equilibrium
 from ..track.assembly import ModelOptions, TrackSystem, build_track
+from ..track.layout import travel_sign
 from ..vehicle.contact import hertz_deflection
 from ..vehicle.model import VehicleModel, build_vehicle, vehicle_static_state
 
@@ -200,15 +201,6 @@ class PassSetup:
         return self.x_lead0 + self.sgn * self.speed * step * dt
 
 
-def _travel(track: TrackSystem, direction: str) -> int:
-    """+1 when the run goes towards +x. 'B' starts at the end with ballasted track."""
-    b = track.layout.has_ballast[track.layout.in_design]
-    first, last = bool(b[0]), bool(b[-1])
-    if direction == "B":
-        return -1 if (last and not first) else 1
-    return 1 if (last and not first) else -1
-
-
 def _geometry(
     track: TrackSystem, veh: VehicleModel, sc: PassScenario, margin: float, full: bool = False
 ):
@@ -220,7 +212,7 @@ def _geometry(
             f"vehicle: '{sc.vehicle.name}' ({length:.1f} m between its outer "
             f"wheels) is longer than the track ({x_last - x_first:.1f} m)"
         )
-    sgn = _travel(track, sc.direction)
+    sgn = travel_sign(track.layout, sc.direction)
     extra = length if full else 0.0
     if sgn > 0:
         x_lead0, x_lead1 = x_first - margin + length - extra, x_last + margin + extra

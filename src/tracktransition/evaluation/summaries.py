@@ -18,6 +18,7 @@ __all__ = [
     "Summary",
     "figure",
     "describe",
+    "label",
     "UNIT_SUFFIX",
     "PassSummary",
     "SectionFigures",
@@ -47,7 +48,7 @@ UNIT_SUFFIX = {
 }
 
 
-def figure(unit: str = "", description: str = "", default: Any = MISSING):
+def figure(unit: str = "", description: str = "", default: Any = MISSING, label: str = ""):
     """A summary field with its unit ("" for none) and a one-line description.
 
     Parameters
@@ -55,12 +56,15 @@ def figure(unit: str = "", description: str = "", default: Any = MISSING):
     unit : the unit the value is reported in, e.g. "mm" or "%" ("" for none)
     description : one line saying what the figure is
     default : the field's default; none by default (a required field)
+    label : a short name for table headers and reports, read on its own; "": the
+        description
 
     Returns
     -------
-    field : a dataclass field carrying ``unit`` and ``description`` in its metadata
+    field : a dataclass field carrying ``unit``, ``description`` and ``label`` in its
+        metadata
     """
-    meta = {"unit": unit, "description": description}
+    meta = {"unit": unit, "description": description, "label": label or description}
     if default is MISSING:
         return field(metadata=meta)
     return field(default=default, metadata=meta)
@@ -105,6 +109,29 @@ def describe(cls: type[Summary], name: str) -> tuple[str, str]:
     raise KeyError(f"{cls.__name__} has no field '{name}'")
 
 
+def label(cls: type[Summary], name: str) -> str:
+    """The name a reader sees for a field: its label, capitalised, with the unit in
+    brackets ("Largest SR value [mm]").
+
+    Parameters
+    ----------
+    cls : the summary class
+    name : the field's name
+
+    Raises
+    ------
+    KeyError
+        When the summary has no such field.
+    """
+    for f in fields(cls):
+        if f.name == name:
+            text = f.metadata.get("label") or f.metadata.get("description") or name
+            unit = f.metadata.get("unit", "")
+            text = text[:1].upper() + text[1:]
+            return f"{text} [{unit}]" if unit else text
+    raise KeyError(f"{cls.__name__} has no field '{name}'")
+
+
 def select(classes: tuple[type[Summary], ...], *names: str) -> tuple[str, ...]:
     """The given field names, each checked to exist in one of ``classes``.
 
@@ -130,17 +157,21 @@ def select(classes: tuple[type[Summary], ...], *names: str) -> tuple[str, ...]:
 class PassSummary(Summary):
     """One train run (Module II, §5.4): the wheel-rail force on the design track."""
 
-    case: str = figure("", "case name, Table 5-1: vehicle-speed-start side-design")
+    case: str = figure("", "case name, Table 5-1: vehicle-speed-start side-design", label="case")
     algorithm: str = figure("", "time integrator")
     time_step_s: float = figure("s", "time step")
     static_wheel_load_kN: float = figure("kN", "static wheel load")
     max_wrc_force_kN: float = figure("kN", "largest wheel-rail contact force")
     min_wrc_force_kN: float = figure("kN", "smallest wheel-rail contact force")
     dynamic_factor_percent: float = figure(
-        "%", "largest wheel-rail force above the static wheel load (dynamic factor - 1)"
+        "%",
+        "largest wheel-rail force above the static wheel load (dynamic factor - 1)",
+        label="dynamic factor (largest force above the static wheel load)",
     )
     dynamic_loss_factor_percent: float = figure(
-        "%", "smallest wheel-rail force below the static wheel load"
+        "%",
+        "smallest wheel-rail force below the static wheel load",
+        label="dynamic loss factor (smallest force below the static wheel load)",
     )
     cv_percent: float = figure("%", "coefficient of variation of the wheel-rail force")
     mean_wrc_force_kN: float = figure("kN", "mean wheel-rail force")
@@ -178,11 +209,17 @@ class StaticSummary(Summary):
     max_adjacent_deflection_difference_mm: float = figure(
         "mm", "largest deflection difference of adjacent sections"
     )
-    max_difference_between: list[str] = figure("", "the two sections with that difference")
+    max_difference_between: list[str] = figure(
+        "", "the two sections with that difference", label="sections with that difference"
+    )
     din_en_16432_2_limit_mm: float = figure(
         "mm", "DIN EN 16432-2 limit of the adjacent-section deflection difference"
     )
-    din_en_16432_2_met: bool = figure("", "whether every adjacent difference is within it")
+    din_en_16432_2_met: bool = figure(
+        "",
+        "whether every adjacent difference is within it",
+        label="every adjacent difference within DIN EN 16432-2",
+    )
     max_gap_mm: float = figure("mm", "largest under-sleeper gap under self-weight")
     unsupported_sleepers: int = figure("", "sleepers hanging in a gap under self-weight")
     max_newton_iterations: int = figure("", "most Newton iterations of one load case")
@@ -195,29 +232,63 @@ class StaticSummary(Summary):
 class LongTermSummary(Summary):
     """Long-term run (Modules I-IV, §6.2): the state after the traffic."""
 
-    case: str = figure("", "case name")
-    axle_loads: float = figure("axle loads", "traffic")
-    mgt: float = figure("MGT", "traffic in million gross tonnes at 19.5 t per axle")
+    case: str = figure("", "case name", label="case")
+    axle_loads: float = figure("axle loads", "traffic", label="traffic")
+    mgt: float = figure(
+        "MGT", "traffic in million gross tonnes at 19.5 t per axle", label="traffic"
+    )
     max_settlement_mm: float = figure("mm", "largest ballast settlement")
     max_gap_mm: float = figure("mm", "largest under-sleeper gap")
     unsupported_sleepers: int = figure("", "sleepers with a gap above 1 micrometre")
     dynamic_factor_percent: float = figure("%", "dynamic factor of the last train run")
     cv_percent: float = figure("%", "coefficient of variation of the wheel-rail force")
-    max_sr_mm: float = figure("mm", "largest SR value (peak-to-peak of the chord versine)")
+    max_sr_mm: float = figure(
+        "mm", "largest SR value (peak-to-peak of the chord versine)", label="largest SR value"
+    )
     reevaluations: int = figure("", "train runs after the first")
-    completed: bool = figure("", "whether the run reached its traffic (or its stop)")
+    completed: bool = figure(
+        "", "whether the run reached its traffic (or its stop)", label="run completed"
+    )
     SR_A_exceeded_at_axle_loads: float | None = figure(
-        "axle loads", "traffic at which the largest SR value first exceeds SR_A (Table 6-3)"
+        "axle loads",
+        "traffic at which the largest SR value first exceeds SR_A (Table 6-3)",
+        label="SR_A first exceeded at",
     )
-    SR_A_exceeded_at_mgt: float | None = figure("MGT", "the same in MGT")
+    SR_A_exceeded_at_mgt: float | None = figure(
+        "MGT", "the same in MGT", label="SR_A first exceeded at"
+    )
     SR_100_exceeded_at_axle_loads: float | None = figure(
-        "axle loads", "traffic at which it first exceeds SR_100"
+        "axle loads",
+        "traffic at which it first exceeds SR_100",
+        label="SR_100 first exceeded at",
     )
-    SR_100_exceeded_at_mgt: float | None = figure("MGT", "the same in MGT")
+    SR_100_exceeded_at_mgt: float | None = figure(
+        "MGT",
+        "the same in MGT",
+        label="SR_100 first exceeded at",
+    )
     SR_lim_exceeded_at_axle_loads: float | None = figure(
-        "axle loads", "traffic at which it first exceeds SR_lim"
+        "axle loads",
+        "traffic at which it first exceeds SR_lim",
+        label="SR_lim first exceeded at",
     )
-    SR_lim_exceeded_at_mgt: float | None = figure("MGT", "the same in MGT")
+    SR_lim_exceeded_at_mgt: float | None = figure(
+        "MGT",
+        "the same in MGT",
+        label="SR_lim first exceeded at",
+    )
+    SR_A_mm: float | None = figure(
+        "mm",
+        "SR_A at the line speed (Table 6-3, Ril 821.2001)",
+        None,
+        label="threshold SR_A (Table 6-3)",
+    )
+    SR_100_mm: float | None = figure(
+        "mm", "SR_100 at the line speed (Table 6-3)", None, label="threshold SR_100 (Table 6-3)"
+    )
+    SR_lim_mm: float | None = figure(
+        "mm", "SR_lim at the line speed (Table 6-3)", None, label="threshold SR_lim (Table 6-3)"
+    )
 
 
 @dataclass(frozen=True)
@@ -228,7 +299,9 @@ class LifecycleSummary(Summary):
     traffic_rate_mgt_per_year: float = figure("MGT/year", "traffic rate")
     interventions: int = figure("", "tampings in the life")
     mean_interval_years: float | None = figure("years", "mean interval between tampings")
-    mean_interval_mgt: float | None = figure("MGT", "the same in MGT")
+    mean_interval_mgt: float | None = figure(
+        "MGT", "the same in MGT", label="mean interval between tampings"
+    )
     first_intervention_years: float | None = figure("years", "year of the first tamping")
     currency: str = figure("", "currency of the costs")
     construction_cost: float | None = figure("currency", "construction of the components")

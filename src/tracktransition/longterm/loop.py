@@ -167,6 +167,7 @@ class LongTermResult:
     seat_number: np.ndarray
     seat_x: np.ndarray
     law: str = ""  # the law, as canonical JSON
+    direction: str = ""  # the start side: 'B' (ballasted) or 'S' (ballastless)
     traffic: list = field(default_factory=list)  # axle loads
     max_settlement: list = field(default_factory=list)  # [m]
     max_gap: list = field(default_factory=list)  # [m]
@@ -190,12 +191,13 @@ class LongTermResult:
         return max(0, len(self.traffic) - 1)
 
     def summary(self) -> LongTermSummary:
-        """The state after the traffic, and when each SR threshold was first exceeded."""
+        """The state after the traffic, the SR thresholds and when each was first exceeded."""
         crossing = {}
         for name, thr in self.thresholds.items():
             t = first_exceedance(self.traffic, self.max_sr, thr)
             crossing[f"{name}_exceeded_at_axle_loads"] = t
             crossing[f"{name}_exceeded_at_mgt"] = None if t is None else t * AXLE_LOAD_TONNES / 1e6
+            crossing[f"{name}_mm"] = float(thr * 1e3)
         return LongTermSummary(
             case=self.case,
             axle_loads=float(self.traffic[-1]),
@@ -471,6 +473,7 @@ def run_longterm(
         seat_number=layout.number[layout.in_design],
         seat_x=layout.x[layout.in_design],
         law=fingerprint(law),
+        direction=direction,
         thresholds=sr_thresholds(speed),
     )
     loop = (_restore(store, key, law, res, bedding, factor) if resume and store else None) or _Loop(

@@ -23,6 +23,7 @@ __all__ = [
     "AuxRailLayout",
     "SeatEditor",
     "resolve_layout",
+    "travel_sign",
     "with_subgrade_bedding",
     "continue_into_boundary",
     "subgrade_spring",
@@ -299,6 +300,26 @@ def resolve_layout(design: Design) -> SeatLayout:
             seats.fail(f"no rail seat lies in ({c.start:g}, {c.end:g}] m")
         c.apply(seats, m)
     return _finished(design, seats, x, sec, in_design, nb, len(x_d))
+
+
+def travel_sign(layout: SeatLayout, direction: str) -> int:
+    """+1 when a run from the start side ``direction`` goes towards +x, else -1.
+
+    Parameters
+    ----------
+    layout : the laid-out design
+    direction : the start side, "B" (ballasted) or "S" (ballastless)
+
+    Notes
+    -----
+    'B' starts at the end with ballasted track: at the end of larger x when only that
+    end is ballasted, else at x = 0; 'S' from the other end.
+    """
+    b = layout.has_ballast[layout.in_design]
+    first, last = bool(b[0]), bool(b[-1])
+    if direction == "B":
+        return -1 if (last and not first) else 1
+    return 1 if (last and not first) else -1
 
 
 def _finished(design, seats: SeatEditor, x, sec, in_design, nb: int, n_design: int):
