@@ -309,7 +309,7 @@ class TrainRun:
         write_pass_results(out, self.result, self.design, self.summary)
         files = [out / "pass.nc", out / "summary.json", out / "design.toml"]
         if plots:
-            files += plot_pass(self.result, out)
+            files += plot_pass(self.result, out, resolve_layout(self.design))
         return files
 
 
@@ -371,7 +371,7 @@ class LongTerm:
         files = [out / "longterm.nc", out / "summary.json", out / "design.toml",
                  out / "settlement.csv"]  # fmt: skip
         if plots:
-            files += plot_longterm(self.result, out)
+            files += plot_longterm(self.result, out, resolve_layout(self.design))
         return files
 
 
@@ -719,7 +719,7 @@ class Calibration:
         write_summary_json(out / "summary.json", self.summary)
         files = [out / "calibrated.csv", out / "calibrated.toml", out / "summary.json"]
         if plots:
-            files += plot_calibration(self.result, out)
+            files += plot_calibration(self.result, out, resolve_layout(self.design))
         return files
 
 

@@ -5,31 +5,25 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..dynamics.run import PassResult
+from ..track.layout import SeatLayout
+from .along import along_track
 from .figure import pyplot as _plt
 from .figure import save
 
 __all__ = ["plot_pass"]
 
 
-def plot_pass(result: PassResult, out: Path) -> list[Path]:
-    """Figures of a train run: wheel-rail force, wheel level and sleeper deflections.
+def _travel(result: PassResult) -> int:
+    """+1 when the run goes towards +x, -1 towards -x."""
+    w = result.wheel_x[:, 0]
+    return 1 if w[-1] >= w[0] else -1
 
-    Wheel-rail force and wheel level of every wheelset against its seat position, and
-    the monitored sleeper deflections.
 
-    Parameters
-    ----------
-    result : the histories of the train run
-    out : output folder
-
-    Returns
-    -------
-    files : the paths of the PNG files written
-    """
-    plt = _plt()
-    out = Path(out)
+def _pass_profiles(plt, result: PassResult, layout, out: Path) -> list[Path]:
+    """Wheel-rail force and wheel level of every wheelset against its position x."""
     files = []
     w = result.static_wheel_load / 1e3
+    sign = _travel(result)
     for name, values, label in (
         ("pass_force.png", result.force / 1e3, "wheel-rail contact force [kN]"),
         (
@@ -38,30 +32,62 @@ def plot_pass(result: PassResult, out: Path) -> list[Path]:
             "vertical wheel position [mm] (down +)",
         ),
     ):
-        fig, ax = plt.subplots(figsize=(9, 3.8))
+        fig, ax = plt.subplots(figsize=(9, 4.2))
         for j in range(values.shape[1]):
             m = result.evaluated[:, j]
-            ax.plot(result.wheel_seat[m, j], values[m, j], lw=0.9, label=f"wheelset {j + 1}")
+            ax.plot(result.wheel_x[m, j], values[m, j], lw=0.9, label=f"wheelset {j + 1}")
         if name == "pass_force.png":
-            ax.axhline(w, color="k", lw=0.8, ls="--")
+            ax.axhline(w, color="k", lw=0.8, ls="--", label="static wheel load")
         else:
             ax.invert_yaxis()
-        ax.set_xlabel("position of the wheelset [rail seat]")
+        ax.set_xlim(result.seat_x[0], result.seat_x[-1])
         ax.set_ylabel(label)
-        ax.set_title(f"{result.case} ({result.algorithm}, dt = {result.time_step * 1e3:.3g} ms)")
-        ax.legend(fontsize=8, ncol=4)
+        ax.set_title(f"{result.case} ({result.algorithm}, dt = {result.time_step * 1e3:.3g} ms)",
+                     pad=30 if layout is not None else 6)  # fmt: skip
+        ax.legend(fontsize=8, ncol=5)
         ax.grid(alpha=0.3)
+        along_track(ax, layout, sign)
         files.append(save(fig, out / name))
-    fig, ax = plt.subplots(figsize=(9, 3.8))
-    lead = result.wheel_seat[:, 0]
+    return files
+
+
+def plot_pass(result: PassResult, out: Path, layout: SeatLayout | None = None) -> list[Path]:
+    """Figures of a train run: wheel-rail force, wheel level and sleeper deflections.
+
+    Wheel-rail force and wheel level of every wheelset against its position x, and
+    the monitored sleeper deflections against the leading wheelset's position, with
+    the sections and the direction of travel.
+
+    Parameters
+    ----------
+    result : the histories of the train run
+    out : output folder
+    layout : the laid-out design, for the sections; None: the profiles without them
+
+    Returns
+    -------
+    files : the paths of the PNG files written
+    """
+    plt = _plt()
+    out = Path(out)
+    files = _pass_profiles(plt, result, layout, out)
+    fig, ax = plt.subplots(figsize=(9, 4.2))
+    lead = result.wheel_x[:, 0]
+    at = dict(zip(result.seat_number.tolist(), result.seat_x.tolist()))
     for k, seat in enumerate(result.monitor_seats):
-        ax.plot(lead, result.sleeper_displacement[:, k] * 1e3, lw=0.9, label=f"seat {seat}")
+        (line,) = ax.plot(lead, result.sleeper_displacement[:, k] * 1e3, lw=0.9,
+                          label=f"seat {seat}")  # fmt: skip
+        if int(seat) in at:
+            ax.axvline(at[int(seat)], color=line.get_color(), lw=0.6, ls=":")
     ax.invert_yaxis()
-    ax.set_xlabel("position of the leading wheelset [rail seat]")
+    ax.set_xlim(result.seat_x[0], result.seat_x[-1])
     ax.set_ylabel("sleeper deflection [mm]")
-    ax.set_title(f"{result.case}: sleeper deflection from the self-weight state")
+    ax.set_title(f"{result.case}: sleeper deflection from the self-weight state",
+                 pad=30 if layout is not None else 6)  # fmt: skip
     ax.legend(fontsize=8, ncol=3)
     ax.grid(alpha=0.3)
+    along_track(ax, layout, _travel(result))
+    ax.set_xlabel("x of the leading wheelset [m]")
     files.append(save(fig, out / "pass_sleepers.png"))
     return files
 

@@ -7,24 +7,43 @@ from pathlib import Path
 import numpy as np
 
 from ..longterm.loop import LongTermResult
+from ..track.layout import SeatLayout, travel_sign
 from ..units import AXLE_LOAD_TONNES
+from .along import along_track
 from .figure import pyplot as _plt
 from .figure import save
 
 __all__ = ["plot_longterm"]
 
+#: Profiles after the traffic: file, result field, factor to the plotted unit, y label.
+_PROFILES = (
+    ("gap.png", "gap", 1e3, "under-sleeper gap [mm]"),
+    ("loaded_level.png", "level", 1e3, "loaded longitudinal level [mm] (down +)"),
+    ("versine.png", "versine", 1e3, "chord measurement m(x) [mm]"),
+    ("wrc_force.png", "force", 1e-3, "largest wheel-rail force [kN]"),
+)
 
-def plot_longterm(res: LongTermResult, out: Path) -> list[Path]:
+
+def _stages(t: np.ndarray) -> list[int]:
+    """Indices of the histories at about 10, 25, 50 and 100 % of the traffic, each once."""
+    ks = [min(int(np.searchsorted(t, f * t[-1])), len(t) - 1) for f in (0.1, 0.25, 0.5, 1.0)]
+    return sorted(set(ks))
+
+
+def plot_longterm(res: LongTermResult, out: Path, layout: SeatLayout | None = None) -> list[Path]:
     """Figures of a long-term run, like Figs. 6-3, 6-4 and 6-6 to 6-9.
 
     Settlement profiles at four stages of the traffic, the final gap, loaded level,
-    chord measurement and wheel-rail force profiles, and the largest SR value against
-    traffic with the thresholds of Table 6-3.
+    chord measurement and wheel-rail force profiles against x, with the sections and
+    the direction of travel, and the largest SR value against traffic with the
+    thresholds of Table 6-3.
 
     Parameters
     ----------
     res : the result of the long-term loop
     out : output folder
+    layout : the laid-out design, for the sections and the direction of travel; None:
+        the profiles without them
 
     Returns
     -------
@@ -32,46 +51,35 @@ def plot_longterm(res: LongTermResult, out: Path) -> list[Path]:
     """
     plt = _plt()
     out = Path(out)
-    seat = res.seat_number
+    x = np.asarray(res.seat_x)
+    t = np.asarray(res.traffic)
+    sign = travel_sign(layout, res.direction) if layout is not None and res.direction else None
     files = []
 
-    def keep(fig, name):
+    def profile(name, ylabel, title, draw, down=False):
+        fig, ax = plt.subplots(figsize=(9, 4))
+        draw(ax)
+        if down:
+            ax.invert_yaxis()
+        ax.set_ylabel(ylabel)
+        ax.set_title(title, pad=30 if layout is not None else 6)
+        ax.set_xlim(x[0], x[-1])
+        ax.grid(alpha=0.3)
+        along_track(ax, layout, sign)
         files.append(save(fig, out / name))
 
-    fig, ax = plt.subplots(figsize=(9, 3.8))
-    t = np.asarray(res.traffic)
-    for target in (0.1, 0.25, 0.5, 1.0):
-        k = int(np.searchsorted(t, target * t[-1]))
-        k = min(k, len(t) - 1)
-        ax.plot(
-            seat, np.asarray(res.settlement[k]) * 1e3, lw=1, label=f"{t[k] / 1e6:.2f} M axle loads"
-        )
-    ax.invert_yaxis()
-    ax.set(xlabel="rail seat [-]", ylabel="ballast settlement [mm]", title=res.case)
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3)
-    keep(fig, "settlement.png")
-    for name, values, label in (
-        ("gap.png", np.asarray(res.gap[-1]) * 1e3, "under-sleeper gap [mm]"),
-        (
-            "loaded_level.png",
-            np.asarray(res.level[-1]) * 1e3,
-            "loaded longitudinal level [mm] (down +)",
-        ),
-        ("versine.png", np.asarray(res.versine[-1]) * 1e3, "chord measurement m(x) [mm]"),
-        ("wrc_force.png", np.asarray(res.force[-1]) / 1e3, "largest wheel-rail force [kN]"),
-    ):
-        fig, ax = plt.subplots(figsize=(9, 3.4))
-        ax.plot(seat, values, lw=1)
-        if name == "loaded_level.png":
-            ax.invert_yaxis()
-        ax.set(
-            xlabel="rail seat [-]",
-            ylabel=label,
-            title=f"{res.case} after {t[-1] / 1e6:.2f} M axle loads",
-        )
-        ax.grid(alpha=0.3)
-        keep(fig, name)
+    def settlement(ax):
+        for k in _stages(t):
+            ax.plot(x, np.asarray(res.settlement[k]) * 1e3, lw=1,
+                    label=f"{t[k] / 1e6:.3g} M axle loads")  # fmt: skip
+        ax.legend(fontsize=8)
+
+    profile("settlement.png", "ballast settlement [mm]", res.case, settlement, down=True)
+    final = f"{res.case} after {t[-1] / 1e6:.3g} M axle loads"
+    for name, key, factor, ylabel in _PROFILES:
+        values = np.asarray(getattr(res, key)[-1]) * factor
+        profile(name, ylabel, final, lambda ax, v=values: ax.plot(x, v, lw=1),
+                down=name == "loaded_level.png")  # fmt: skip
     fig, ax = plt.subplots(figsize=(6, 4))
     tt = np.maximum(t, 1.0)
     ax.semilogx(tt, np.asarray(res.max_sr) * 1e3, marker=".", lw=1)
@@ -81,8 +89,8 @@ def plot_longterm(res: LongTermResult, out: Path) -> list[Path]:
     ax.set(
         xlabel="axle loads [-]",
         ylabel="largest SR value [mm]",
-        title=f"{res.case} ({t[-1] * AXLE_LOAD_TONNES / 1e6:.0f} MGT)",
+        title=f"{res.case} ({t[-1] * AXLE_LOAD_TONNES / 1e6:.3g} MGT)",
     )
     ax.grid(alpha=0.3, which="both")
-    keep(fig, "sr_development.png")
+    files.append(save(fig, out / "sr_development.png"))
     return files

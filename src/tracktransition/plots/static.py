@@ -8,21 +8,16 @@ import numpy as np
 
 from ..static.stiffness import StiffnessResult
 from ..track.assembly import TrackSystem
+from .along import along_track
 from .figure import pyplot as _plt
 from .figure import save
 
 __all__ = ["plot_static", "plot_pad_curves"]
 
 
-def _section_lines(ax, system: TrackSystem, seats: np.ndarray):
-    lay = system.layout
-    sec = lay.section[seats]
-    for j in np.flatnonzero(np.diff(sec) != 0):
-        ax.axvline(lay.number[seats[j]] + 0.5, color="0.6", lw=0.8, ls="--")
-
-
 def plot_static(system: TrackSystem, result: StiffnessResult, out: Path, title: str) -> list[Path]:
-    """Elastic rail deflection (Fig. 5-3) and track stiffness (Fig. 5-4) per seat.
+    """Elastic rail deflection (Fig. 5-3) and track stiffness (Fig. 5-4) against x, the
+    sections shaded.
 
     Parameters
     ----------
@@ -43,15 +38,16 @@ def plot_static(system: TrackSystem, result: StiffnessResult, out: Path, title: 
         ("static_deflection.png", result.deflection * 1e3, "static rail deflection [mm]"),
         ("static_stiffness.png", result.stiffness / 1e6, "static track stiffness [kN/mm]"),
     ):
-        fig, ax = plt.subplots(figsize=(9, 3.6))
-        ax.plot(lay.number[seats], values, lw=1.4)
-        _section_lines(ax, system, seats)
+        fig, ax = plt.subplots(figsize=(9, 3.8))
+        x = lay.x[seats]
+        ax.plot(x, values, lw=1.4)
         if name == "static_deflection.png":
             ax.invert_yaxis()
-        ax.set_xlabel("rail seat [-]")
+        ax.set_xlim(x[0], x[-1])
         ax.set_ylabel(label)
-        ax.set_title(f"{title}: point load {result.load / 1e3:g} kN over each seat")
+        ax.set_title(f"{title}: point load {result.load / 1e3:g} kN over each seat", pad=30)
         ax.grid(alpha=0.3)
+        along_track(ax, lay)
         files.append(save(fig, Path(out) / name))
     return files
 

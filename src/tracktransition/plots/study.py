@@ -8,16 +8,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ..evaluation.summaries import LongTermSummary, describe
+from ..evaluation.summaries import LongTermSummary, label
 from ..studies.reference import TABLE_6_10_MIN_LENGTH_M
 from .figure import pyplot
 
 __all__ = ["study_figures"]
-
-
-def _label(name: str) -> str:
-    unit, text = describe(LongTermSummary, name)
-    return f"{text} [{unit}]" if unit else text
 
 
 def _histories(ds, names, plt):
@@ -31,12 +26,13 @@ def _histories(ds, names, plt):
         fig, ax = plt.subplots(figsize=(9, 4))
         for i, n in enumerate(names):
             ax.plot(ds["history_axle_loads"].values[i] / 1e6, ds[var].values[i], label=n)
-        label = _label(key)
-        ax.set(xlabel="axle loads [million]", ylabel=label)
+        text = label(LongTermSummary, key)
+        ax.set(xlabel="axle loads [million]", ylabel=text)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
         fig.tight_layout()
-        out.append((fig, label + " against traffic"))
+        out.append((fig, f"{text} of each case (legend) against traffic [million axle loads],"
+                         " one point per train run."))  # fmt: skip
     return out
 
 
@@ -73,7 +69,12 @@ def _minimum_length(ds, plt):
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
     fig.tight_layout()
-    return [(fig, "minimum transition length (Table 6-10, Fig. 6-43)")]
+    cap = (
+        "Minimum transition length [m] against speed [km/h] for each settlement difference"
+        " dH and ramp (solid: in the ballast, dotted: in the rail), beside Table 6-10 of the"
+        " dissertation (crosses) and DIN EN 16432-2's L = 0.5 V (black dashed)."
+    )
+    return [(fig, cap)]
 
 
 def _lifecycle(ds, names, plt):
@@ -94,7 +95,13 @@ def _lifecycle(ds, names, plt):
     ax.legend(fontsize=8, loc="lower right")
     ax.tick_params(axis="y", labelsize=7)
     fig.tight_layout()
-    return [(fig, "life-cycle cost per case, the cheapest at the top")]
+    return [
+        (
+            fig,
+            "The life-cycle cost per case (net present value): construction and discounted"
+            " maintenance stacked, the number of tampings beside; the cheapest at the top.",
+        )
+    ]
 
 
 def study_figures(path: Path) -> list[tuple[object, str]]:
@@ -127,5 +134,11 @@ def study_figures(path: Path) -> list[tuple[object, str]]:
             ax.set(xlabel="dynamic factor [%]")
             ax.tick_params(axis="y", labelsize=7)
             fig.tight_layout()
-            out.append((fig, "dynamic factor per case"))
+            out.append(
+                (
+                    fig,
+                    "Dynamic factor [%] (largest wheel-rail force above the static"
+                    " wheel load) of each case.",
+                )
+            )
     return out
