@@ -11,7 +11,8 @@ def test_report_is_one_self_contained_html(cli, tmp_path):
     assert r.returncode == 0, r.stderr
     page = (tmp_path / "report.html").read_text()
     assert page.count("data:image/png;base64,") >= 4  # design drawing and the figures
-    assert "dynamic_factor_percent" in page and "[[sections]]" in page
+    assert "Dynamic factor (largest force above the static wheel load) [%]" in page
+    assert "[[sections]]" in page
     assert "http://" not in page and "https://" not in page and "<script" not in page
     bad = cli("report", str(tmp_path / "nothing"))
     assert bad.returncode == 2 and "no such folder" in " ".join(bad.stderr.split())

@@ -1,0 +1,279 @@
+"""Key figures as a reader sees them: names with units, values, and the checks
+against the limits the code evaluates against (the SR thresholds of Table 6-3, the
+deflection-difference rule of DIN EN 16432-2)."""
+
+from __future__ import annotations
+
+import html
+import math
+
+from ..evaluation.limits import (
+    DIN_EN_16432_2_MAX_DEFLECTION_DIFFERENCE,
+    SR_THRESHOLD_NAMES,
+    sr_thresholds,
+)
+from ..evaluation.summaries import (
+    UNIT_SUFFIX,
+    CalibrationSummary,
+    LifecycleSummary,
+    LongTermSummary,
+    MinimumLengthSummary,
+    PassSummary,
+    SectionFigures,
+    StaticSummary,
+    Summary,
+    label,
+)
+from .markup import Cell, table, verdict
+
+__all__ = ["readable", "summary_class", "value_text", "key_figures", "limits", "checked_table"]
+
+#: Summaries in the order a name is looked up in.
+_CLASSES = (LongTermSummary, PassSummary, StaticSummary, LifecycleSummary,
+            MinimumLengthSummary, CalibrationSummary, SectionFigures)  # fmt: skip
+#: Columns of study and search tables that are no summary field.
+_COLUMNS = {
+    "case": "Case",
+    "design": "Design",
+    "vehicle": "Vehicle",
+    "speed_kmh": "Speed [km/h]",
+    "direction": "Start side (B: ballasted, S: ballastless)",
+    "error": "Error",
+    "wall_s": "Run time [s]",
+    "tracktransition_version": "tracktransition version",
+}
+#: Prefixes of the key figures of a search (``best max_sr_mm``).
+_PREFIXES = {"best ": "Best trial: ", "largest ST of ": "Largest total Sobol index of "}
+_SR_SOURCE = "Table 6-3, Ril 821.2001"
+_DIN = DIN_EN_16432_2_MAX_DEFLECTION_DIFFERENCE * 1e3  # [mm]
+
+
+def summary_class(keys) -> type[Summary] | None:
+    """The summary whose fields a dict's keys are (most in common; None: none).
+
+    Parameters
+    ----------
+    keys : the keys of a summary.json
+    """
+    keys = set(keys)
+    best = max(_CLASSES, key=lambda c: len(keys & set(c.units())))
+    return best if len(keys & set(best.units())) >= 3 else None
+
+
+def readable(name: str, cls: type[Summary] | None = None) -> str:
+    """The name a reader sees for a key of a summary or a column of a table, with its
+    unit ("Largest SR value [mm]" for ``max_sr_mm``).
+
+    Parameters
+    ----------
+    name : the key
+    cls : the summary to look it up in first; then the others
+
+    Returns
+    -------
+    text : the field's label with its unit; a parameter path (with dots) as written;
+        other names with spaces for underscores and the unit from the name's ending
+    """
+    for c in (cls, *_CLASSES):
+        if c is not None and name in c.units():
+            return label(c, name)
+    if name in _COLUMNS:
+        return _COLUMNS[name]
+    for prefix, words in _PREFIXES.items():
+        if name.startswith(prefix):
+            rest = readable(name[len(prefix) :], cls)
+            return words + (rest if rest[1:2].isupper() else rest[:1].lower() + rest[1:])
+    if "." in name or " " in name:
+        return name
+    for unit, suffix in UNIT_SUFFIX.items():
+        if name.endswith(suffix) and len(name) > len(suffix):
+            name = f"{name[: -len(suffix)].rstrip('_')} [{unit}]"
+            break
+    text = name.replace("_", " ")
+    return text[:1].upper() + text[1:]
+
+
+def value_text(name: str, v) -> str:
+    """A value as a reader sees it: 4 significant digits (thousands separated from
+    10,000), yes / no, "not reached" for a threshold never exceeded, "-" for none.
+
+    Parameters
+    ----------
+    name : the key (a traffic at which a threshold is exceeded reads "not reached")
+    v : the value, as summary.json holds it
+    """
+    if v is None or v == "":
+        return "not reached" if "_exceeded_at_" in name else "-"
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, float):
+        if not math.isfinite(v):
+            return str(v)
+        return f"{v:,.0f}" if abs(v) >= 1e4 else f"{v:.4g}"
+    if isinstance(v, list) and all(not isinstance(x, (dict, list)) for x in v):
+        return ", ".join(value_text(name, x) for x in v) or "-"
+    return str(v)
+
+
+def limits(s: dict) -> list[list]:
+    """The checks of a run's summary against its limits: one row per limit.
+
+    Parameters
+    ----------
+    s : the summary (as summary.json holds it)
+
+    Returns
+    -------
+    rows : criterion, limit, value, pass/fail cell, note
+    """
+    rows = []
+    sr = s.get("max_sr_mm")
+    for name in SR_THRESHOLD_NAMES:
+        thr = s.get(f"{name}_mm")
+        if thr is None or sr is None:
+            continue
+        at = s.get(f"{name}_exceeded_at_mgt")
+        ok = at is None and sr <= thr
+        note = "not exceeded" if at is None else f"first exceeded after {at:.3g} MGT"
+        rows.append([f"Largest SR value within {name} ({_SR_SOURCE})", f"{thr:g} mm",
+                     f"{sr:.3g} mm", verdict(ok), note])  # fmt: skip
+    diff = s.get("max_adjacent_deflection_difference_mm")
+    if diff is not None and "din_en_16432_2_met" in s:
+        limit = s.get("din_en_16432_2_limit_mm", _DIN)
+        between = " and ".join(s.get("max_difference_between") or [])
+        rows.append(["Largest static deflection difference of adjacent sections within "
+                     "DIN EN 16432-2", f"{limit:g} mm", f"{diff:.3g} mm",
+                     verdict(bool(s["din_en_16432_2_met"])),
+                     f"between {between}" if between else ""])  # fmt: skip
+    return rows
+
+
+def _scalars(s: dict, cls) -> str:
+    rows = [[readable(k, cls), Cell(value_text(k, v), "num" if isinstance(v, float) else "")]
+            for k, v in s.items()
+            if k != "tracktransition_version" and not isinstance(v, dict)
+            and not (isinstance(v, list) and v and isinstance(v[0], dict))]  # fmt: skip
+    return table(rows, ["Quantity", "Value"])
+
+
+def _records(name: str, items: list[dict]) -> str:
+    """A list of summaries (the sections of a static analysis) as one table."""
+    cls = SectionFigures if name == "sections" else summary_class(items[0])
+    head = list(items[0])
+    rows = [[Cell(value_text(k, r.get(k)), "num" if isinstance(r.get(k), float) else "")
+             for k in head] for r in items]  # fmt: skip
+    return f"<h3>{html.escape(readable(name))}</h3>" + table(rows, [readable(k, cls) for k in head])
+
+
+def key_figures(s: dict) -> str:
+    """The key figures of a run's summary as HTML: the checks against the limits, the
+    scalar figures, and each nested summary or list of summaries as its own table.
+
+    Parameters
+    ----------
+    s : the summary (as summary.json holds it)
+    """
+    cls = summary_class(s)
+    out = "<h2>Key figures</h2>"
+    checks = limits(s)
+    if checks:
+        out += (
+            "<h3>Against the limits</h3>"
+            + table(checks, ["Criterion", "Limit", "Value", "Result", "Note"])
+            + '<p class="note">SR value: peak-to-peak of the chord measurement of the '
+            "loaded level (eq. 16); thresholds of Table 6-3 at the line speed.</p>"
+            * any("SR" in r[0] for r in checks)
+        )
+    out += "<h3>Values</h3>" * bool(checks) + _scalars(s, cls)
+    for k, v in s.items():
+        if isinstance(v, list) and v and all(isinstance(x, dict) for x in v):
+            out += _records(k, v)
+        elif isinstance(v, dict) and v:
+            sub = summary_class(v)
+            out += f"<h3>{html.escape(readable(k))}</h3>" + _scalars(v, sub)
+    return out
+
+
+def _sr_checks(r: dict) -> list:
+    """Pass/fail of a study row's largest SR value against each threshold."""
+    try:
+        sr, speed = float(r["max_sr_mm"]), float(r["speed_kmh"])
+    except (KeyError, ValueError):
+        return [verdict(None)] * len(SR_THRESHOLD_NAMES)
+    thr = sr_thresholds(speed / 3.6)
+    return [verdict(not r.get(f"{n}_exceeded_at_axle_loads") and sr <= thr[n] * 1e3 + 1e-12)
+            for n in SR_THRESHOLD_NAMES]  # fmt: skip
+
+
+def _din_check(r: dict) -> Cell:
+    try:
+        return verdict(float(r["max_adjacent_deflection_difference_mm"]) <= _DIN + 1e-9)
+    except (KeyError, ValueError):
+        return verdict(None)
+
+
+def _cell(name: str, text: str):
+    """A CSV cell: numbers to 4 significant digits, an empty exceedance "not reached"."""
+    if name.endswith("_exceeded_at_axle_loads") and not text:
+        return Cell("not reached")
+    if text in ("True", "False"):
+        return Cell("yes" if text == "True" else "no")
+    try:
+        return Cell(value_text(name, float(text)), "num")
+    except ValueError:
+        return text
+
+
+def _checks(head: list[str], body: list[dict]) -> tuple[dict, str]:
+    """The check columns by the column they follow, each (headers, cells of a row), and
+    a sentence on the limits used."""
+    checks, note = {}, ""
+    if "max_sr_mm" in head and "speed_kmh" in head:
+        heads = [f"Largest SR value within {n}" for n in SR_THRESHOLD_NAMES]
+        checks["max_sr_mm"] = (heads, _sr_checks)
+        speeds = sorted({r["speed_kmh"] for r in body if r.get("speed_kmh")}, key=float)
+        note += f"SR thresholds of {_SR_SOURCE}: " + "; ".join(
+            f"at {v} km/h " + ", ".join(f"{n} = {t * 1e3:g} mm"
+                                        for n, t in sr_thresholds(float(v) / 3.6).items())
+            for v in speeds) + ". "  # fmt: skip
+    if "max_adjacent_deflection_difference_mm" in head:
+        checks["max_adjacent_deflection_difference_mm"] = (
+            ["Within DIN EN 16432-2"],
+            lambda r: [_din_check(r)],
+        )
+        note += f"DIN EN 16432-2: adjacent sections differ by at most {_DIN:g} mm."
+    return checks, note
+
+
+def checked_table(rows: list[list[str]]) -> tuple[str, str]:
+    """A study or search table (CSV rows, header first) with readable headers and the
+    pass/fail columns its columns allow: each SR threshold where the table has the
+    largest SR value and the speed, DIN EN 16432-2 where it has the largest adjacent
+    deflection difference, each beside the column it checks.
+
+    Parameters
+    ----------
+    rows : the CSV rows, the header first
+
+    Returns
+    -------
+    table : the HTML table
+    note : a sentence on the limits used (HTML; "" when none)
+    """
+    head = rows[0]
+    body = [dict(zip(head, r)) for r in rows[1:]]
+    if "error" in head and not any(r.get("error") for r in body):
+        head = [k for k in head if k != "error"]
+    checks, note = _checks(head, body)
+    cls = summary_class(head)
+    names, cells = [], [[] for _ in body]
+    for k in head:
+        names.append(readable(k, cls))
+        for row, r in zip(cells, body):
+            row.append(_cell(k, r.get(k, "")))
+        if k in checks:
+            names += checks[k][0]
+            for row, r in zip(cells, body):
+                row += checks[k][1](r)
+    html_note = f'<p class="note">{html.escape(note.strip())}</p>' if note else ""
+    return table(cells, names), html_note
