@@ -343,7 +343,7 @@ class TrainRun:
         files = [out / "pass.nc", out / "summary.json", out / "design.toml"]
         files += [out / "vehicle.toml"] if self.provenance else []
         if plots:
-            files += plot_pass(self.result, out)
+            files += plot_pass(self.result, out, resolve_layout(self.design))
         return files
 
 
@@ -414,7 +414,7 @@ class LongTerm:
                  out / "settlement.csv"]  # fmt: skip
         files += [out / "vehicle.toml"] if self.provenance else []
         if plots:
-            files += plot_longterm(self.result, out)
+            files += plot_longterm(self.result, out, resolve_layout(self.design))
         return files
 
 
@@ -769,7 +769,7 @@ class Calibration:
         write_summary_json(out / "summary.json", self.summary)
         files = [out / "calibrated.csv", out / "calibrated.toml", out / "summary.json"]
         if plots:
-            files += plot_calibration(self.result, out)
+            files += plot_calibration(self.result, out, resolve_layout(self.design))
         return files
 
 
