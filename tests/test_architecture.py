@@ -4,7 +4,7 @@ The layers, lowest first (a module may import its own layer and those below, nev
 one above; the stages of the pipeline, then the edges):
 
 0. foundation: version, units, errors, registries, catalogue, atomic writes, result checks
-1. model: input dataclasses
+1. model: input dataclasses; messages (their validation errors in engineers' words)
 2. track, vehicle, geometry, inputs (designs from data, laid out)
 3. static (Module I)
 4. dynamics (Module II)
@@ -27,7 +27,7 @@ SRC = Path(__file__).resolve().parents[1] / "src" / "tracktransition"
 
 LAYERS = [
     {"_version", "_atomic", "errors", "units", "registry", "catalog", "plausibility"},
-    {"model"},
+    {"model", "messages"},
     {"track", "vehicle", "geometry", "inputs"},
     {"static"},
     {"dynamics"},

@@ -62,7 +62,7 @@ def test_quantities_as_written_are_read(text, unit, want):
 
 def test_numpy_numbers_and_the_split():
     assert to_si(np.int64(3), "m") == 3.0 and to_si(np.float32(0.5), "m") == 0.5
-    with pytest.raises(ValueError, match="boolean"):
+    with pytest.raises(ValueError, match=r"expected a length such as '0\.6 m', not true or false"):
         to_si(np.bool_(True), "m")
     assert split_quantity(" 65  kN/mm ") == (65.0, "kN/mm")
     assert split_quantity("3000 / day") == (3000.0, "1 / day")

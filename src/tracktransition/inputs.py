@@ -5,7 +5,11 @@ file. References inside a file (``rail = "60E1"``, ``fastening = "SKL24-stiff"``
 resolved from the catalogue. A design is validated field by field (the model's
 dataclasses) and then laid out (the track), so that a design that cannot be built is
 refused before any work starts. Every problem is an :class:`~tracktransition.errors.InputError`
-whose message names the field.
+whose message names the field (:mod:`tracktransition.messages`).
+
+Plain data here is data as read from a file: a dimensional value carries its unit and a
+bare number other than 0 is refused (:data:`~tracktransition.units.UNITS_RULE`);
+``Design(...)`` and ``Vehicle(...)`` built in Python take SI floats.
 """
 
 from __future__ import annotations
@@ -18,10 +22,12 @@ from pydantic import TypeAdapter, ValidationError
 
 from . import catalog
 from .errors import InputError
+from .messages import format_validation_error
 from .model.bounds import check_bounds
-from .model.design import COMPONENTS, SECTIONS, SETTLEMENT_LAWS, Design
+from .model.design import Design
 from .model.vehicle import Vehicle
 from .track.layout import LayoutError, resolve_layout
+from .units import FROM_FILE
 
 __all__ = [
     "InputError",
@@ -33,52 +39,28 @@ __all__ = [
     "read_toml",
     "read_source",
     "format_validation_error",
+    "validate_as_written",
 ]
 
 
-def _loc(loc: tuple) -> str:
-    tags = set(SECTIONS) | set(COMPONENTS) | set(SETTLEMENT_LAWS)
-    out = ""
-    prev_int = False
-    for part in loc:
-        if isinstance(part, int):
-            out += f"[{part}]"
-            prev_int = True
-            continue
-        if (
-            prev_int or part in SETTLEMENT_LAWS
-        ) and part in tags:  # discriminator tag pydantic puts in the path
-            prev_int = False
-            continue
-        if isinstance(part, str) and (part.startswith("function-") or "[" in part):
-            continue
-        out += ("." if out else "") + str(part)
-        prev_int = False
-    return out
+def validate_as_written(cls: type, data: dict):
+    """An input dataclass from plain data as read from a file: bare numbers refused.
 
-
-def format_validation_error(exc: ValidationError, origin: str) -> str:
-    """A pydantic validation error as one line per problem: ``field: message``.
+    A dimensional field given as a bare number (other than 0) is an error
+    (:data:`~tracktransition.units.UNITS_RULE`); ``cls(**data)`` in Python takes SI.
 
     Parameters
     ----------
-    exc : the validation error
-    origin : where the input came from, for the first line (a file, a catalogue entry)
+    cls : a pydantic dataclass (:class:`~tracktransition.model.design.Design`,
+        :class:`~tracktransition.model.vehicle.Vehicle`, a settlement law)
+    data : its fields as read (catalogue references resolved)
 
-    Returns
-    -------
-    message : a header line, then one indented line per problem
+    Raises
+    ------
+    pydantic.ValidationError
+        For an invalid value (format it with :func:`format_validation_error`).
     """
-    lines = [f"invalid input in {origin}:"]
-    for e in exc.errors():
-        msg = e["msg"].removeprefix("Value error, ")
-        if e["type"] in ("unexpected_keyword_argument", "extra_forbidden"):
-            msg = "unknown field (check the spelling; `tracktransition show` lists the fields)"
-        elif e["type"] == "missing_argument":
-            msg = "missing: this field is required"
-        where = _loc(e["loc"])
-        lines.append(f"  {where}: {msg}" if where else f"  {msg}")
-    return "\n".join(lines)
+    return cls.__pydantic_validator__.validate_python(data, context=FROM_FILE)
 
 
 def read_toml(path: str | Path) -> dict:
@@ -136,10 +118,11 @@ def _resolve_references(data: dict) -> dict:
 
 
 def design_from_dict(data: dict, origin: str = "design") -> Design:
-    """Validate a design given as a dict (catalogue references allowed).
+    """Validate a design given as a dict, as read from a file (catalogue references allowed).
 
-    The design is validated field by field and then laid out, so that a design that
-    cannot be built is refused here.
+    The design is validated field by field, a dimensional value needing its unit
+    (:func:`validate_as_written`), and then laid out, so that a design that cannot be
+    built is refused here.
 
     Parameters
     ----------
@@ -155,11 +138,9 @@ def design_from_dict(data: dict, origin: str = "design") -> Design:
     if not isinstance(data, dict):
         raise InputError(f"{origin}: expected a table of design fields")
     try:
-        design = Design(**_resolve_references(data))
+        design = validate_as_written(Design, _resolve_references(data))
     except ValidationError as exc:
-        raise InputError(format_validation_error(exc, origin)) from None
-    except TypeError as exc:
-        raise InputError(f"invalid input in {origin}: {exc}") from None
+        raise InputError(format_validation_error(exc, origin, Design)) from None
     try:
         resolve_layout(design)
     except LayoutError as exc:
@@ -169,7 +150,7 @@ def design_from_dict(data: dict, origin: str = "design") -> Design:
 
 
 def vehicle_from_dict(data: dict, origin: str = "vehicle") -> Vehicle:
-    """Validate a vehicle given as a dict.
+    """Validate a vehicle given as a dict, as read from a file (quantities with units).
 
     Parameters
     ----------
@@ -181,12 +162,12 @@ def vehicle_from_dict(data: dict, origin: str = "vehicle") -> Vehicle:
     InputError
         Naming the field, for an invalid vehicle.
     """
+    if not isinstance(data, dict):
+        raise InputError(f"{origin}: expected a table of vehicle fields")
     try:
-        return Vehicle(**data)
+        return validate_as_written(Vehicle, data)
     except ValidationError as exc:
-        raise InputError(format_validation_error(exc, origin)) from None
-    except TypeError as exc:
-        raise InputError(f"invalid input in {origin}: {exc}") from None
+        raise InputError(format_validation_error(exc, origin, Vehicle)) from None
 
 
 def read_source(kind: str, source: str | Path) -> tuple[dict, str]:

@@ -1,9 +1,20 @@
 """Quantities with units at the edge of the model.
 
 Every physical input field of the model is annotated with :func:`Quantity`. A value
-may be given as a bare number, read as SI, or as a string with a unit
-(``"65 kN/mm"``, ``"0.10 N/mm^3"``), which pint converts to SI once, at
-validation. Inside the package every number is SI (m, s, kg, N, Pa, N/m, N/m^3).
+is given as a string with a unit (``"65 kN/mm"``, ``"0.10 N/mm^3"``), which pint
+converts to SI once, at validation. Inside the package every number is SI (m, s, kg,
+N, Pa, N/m, N/m^3).
+
+The rule for bare numbers (:data:`UNITS_RULE`, also in docs/model.md): text read from
+an input file or typed on the command line gives every dimensional value its unit. A bare
+number there is refused with a message naming the field, an example with a unit and
+what the number would mean as SI: ``65`` for a pad stiffness would be 65 N/m, a
+millionth of the 65 kN/mm the writer had in mind. Two
+exceptions: a bare 0 (zero in every unit) and a speed (km/h, as railway engineers write
+it: ``--speed 300``). Dimensionless values (factors, ratios, counts, exponents, seeds)
+stay bare numbers. Objects built in Python take SI floats: the rule applies where file
+text enters (:data:`FROM_FILE`, the validation context of
+:mod:`tracktransition.inputs`), not to ``Design(...)`` or ``Pad(stiffness=65e6)``.
 """
 
 from __future__ import annotations
@@ -25,9 +36,15 @@ __all__ = [
     "format_quantity",
     "quantity_spec",
     "speed_from",
+    "SPEED_RULE",
+    "kind_of_quantity",
     "traffic_axles_from",
     "traffic_rate_from",
     "split_quantity",
+    "point_load_from",
+    "no_unit_message",
+    "UNITS_RULE",
+    "FROM_FILE",
     "AXLE_LOAD_TONNES",
     "SECONDS_PER_YEAR",
 ]
@@ -86,30 +103,109 @@ KINDS_OF_QUANTITY = {
     "Hz": ("a frequency", "1000 Hz"),
 }
 
+#: The rule for bare numbers in input files and on the command line, stated once.
+UNITS_RULE = (
+    "in an input file (design, vehicle, study, search, cost, load path) and on the command "
+    "line a dimensional value carries its unit ('65 kN/mm', '0.6 m'); a bare number is "
+    "refused, except 0 and a speed (a bare speed is km/h); factors, ratios, counts and "
+    "exponents are bare numbers; objects built in Python take SI floats"
+)
 
-def to_si(value: Any, si_unit: str) -> float:
+#: The pydantic validation context of text read from a file: a bare number in a
+#: dimensional field is refused (:data:`UNITS_RULE`). Without it (objects built in
+#: Python) a bare number is SI.
+FROM_FILE = {"bare_numbers": "refused"}
+
+
+def kind_of_quantity(si_unit: str) -> tuple[str, str]:
+    """What a quantity in ``si_unit`` is, in engineers' words, and an example as written.
+
+    Parameters
+    ----------
+    si_unit : the SI unit, e.g. ``"N/m"``
+
+    Returns
+    -------
+    word, example : e.g. ``("a stiffness", "65 kN/mm")``
+    """
+    return KINDS_OF_QUANTITY.get(si_unit, (f"a quantity in {si_unit}", f"1 {si_unit}"))
+
+
+def no_unit_message(value: Any, si_unit: str) -> str:
+    """The message for a bare number where a quantity with a unit is expected.
+
+    Parameters
+    ----------
+    value : the number as written (a number, or a string without a unit)
+    si_unit : the SI unit of the field, e.g. ``"N/m"``
+
+    Returns
+    -------
+    message : e.g. "65 has no unit; write a stiffness with its unit, such as
+        '65 kN/mm' (as SI, 65 would be 65 N/m)"
+    """
+    word, example = kind_of_quantity(si_unit)
+    text = f"{value:.12g}" if isinstance(value, float) else str(value).strip()
+    return (
+        f"{text} has no unit; write {word} with its unit, such as '{example}' "
+        f"(as SI, {text} would be {text} {si_unit})"
+    )
+
+
+def _bare(context) -> str:
+    """What a bare number is under a validation context: "refused" or "si"."""
+    refused = isinstance(context, dict) and context.get("bare_numbers") == "refused"
+    return "refused" if refused else "si"
+
+
+def to_si(value: Any, si_unit: str, bare: str = "si") -> float:
     """Convert a number (SI) or a string with a unit to a float in ``si_unit``.
 
     Parameters
     ----------
-    value : a number (taken as SI) or a string with a unit, e.g. ``"65 kN/mm"``
-    si_unit : the SI unit of the result, e.g. ``"N/m"``
+    value : a number or a string with a unit, e.g. ``"65 kN/mm"``
+    si_unit : the SI unit of the result, e.g. ``"N/m"``; ``""`` for a dimensionless value
+    bare : what a bare number (not zero) of a dimensional value is: ``"si"`` (a value
+        built in Python) or ``"refused"`` (text read from a file, :data:`UNITS_RULE`).
+        A string without a unit ('65') is refused either way, its zero excepted.
 
     Raises
     ------
     ValueError
-        With a message naming the expected dimension when the unit does not fit.
+        With a message naming the expected kind of quantity when the unit does not fit
+        or is missing.
     """
     if isinstance(value, (bool, np.bool_)):
-        raise ValueError(f"expected a number or a quantity in {si_unit}, got a boolean")
+        word, example = kind_of_quantity(si_unit)
+        raise ValueError(f"expected {word} such as '{example}', not true or false")
     if isinstance(value, numbers.Real):
         v = float(value)
         if not math.isfinite(v):
             raise ValueError(f"must be a finite number, not {value!r}")
+        if bare == "refused" and si_unit and v != 0:
+            raise ValueError(no_unit_message(value, si_unit))
         return v
     if not isinstance(value, str):
-        raise ValueError(f"expected a number or a quantity such as '1 {si_unit}', got {value!r}")
-    number, unit = split_quantity(value)
+        word, example = kind_of_quantity(si_unit)
+        raise ValueError(
+            f"expected {word} such as '{example}', not {_written(value)}"
+            if si_unit
+            else f"expected a number, not {_written(value)}"
+        )
+    try:
+        number, unit = split_quantity(value)
+    except ValueError as exc:
+        if not si_unit or "cannot read" not in str(exc):
+            raise
+        word, example = kind_of_quantity(si_unit)
+        raise ValueError(
+            f"cannot read {value!r} as a quantity: write {word} with its unit, such as "
+            f"'{example}' (a point for decimals, no arithmetic)"
+        ) from None
+    if not unit and si_unit:
+        if number == 0:
+            return 0.0
+        raise ValueError(no_unit_message(value, si_unit))
     ureg = _registry()
     try:
         q = ureg.Quantity(number, unit)
@@ -117,12 +213,21 @@ def to_si(value: Any, si_unit: str) -> float:
     except Exception as exc:  # pint's unit parser: any failure is a bad unit
         raise ValueError(f"cannot read {value!r} as a quantity ({exc})") from None
     if q.dimensionality != target.dimensionality:
-        word, example = KINDS_OF_QUANTITY.get(si_unit, (f"a quantity in {si_unit}", f"1 {si_unit}"))
+        word, example = kind_of_quantity(si_unit)
         raise ValueError(f"{value!r} is not {word}: expected one such as '{example}'")
     out = float(q.to(si_unit).magnitude)
     if not math.isfinite(out):
         raise ValueError(f"{value!r} is out of the range of numbers")
     return out
+
+
+def _written(value: Any) -> str:
+    """A value as a user wrote it in TOML: a list or a table, else its repr (shortened)."""
+    if isinstance(value, dict):
+        return "a table"
+    if isinstance(value, (list, tuple)):
+        return "a list"
+    return repr(value)[:60]
 
 
 #: A number as written in input files: no thousands separators, one sign, no NaN/inf.
@@ -171,28 +276,33 @@ POINT_LOAD_RANGE = (100.0, 1e7)
 
 
 def point_load_from(value) -> float:
-    """A static point load [N]: a bare number is N, else a quantity ('95.6 kN').
+    """A static point load [N] as written: a force with its unit ('95.6 kN').
+
+    A bare number is refused (:data:`UNITS_RULE`).
 
     Parameters
     ----------
-    value : a number [N] or a string with a unit
+    value : a string with a unit (a file's or the command line's text)
 
     Raises
     ------
     ValueError
-        Outside :data:`POINT_LOAD_RANGE`, or not a force.
+        Outside :data:`POINT_LOAD_RANGE`, not a force, or without a unit.
     """
-    f = to_si(value, "N")
+    f = to_si(value, "N", bare="refused")
     lo, hi = POINT_LOAD_RANGE
     if not lo <= f <= hi:
-        raise ValueError(f"the static point load must lie within 100 N and 10 MN, not {f:.4g} N "
-                         "(a bare number is in N)")  # fmt: skip
+        raise ValueError(f"the static point load must lie within 100 N and 10 MN, not {f:.4g} N")
     return f
 
 
 #: The slowest train run [km/h]: below it a run has more time steps than any limit
 #: allows, and the static analysis gives its answer.
 MIN_SPEED_KMH = 1.0
+
+
+#: How a speed is written, for the messages.
+SPEED_RULE = "a bare number is km/h (300); else write its unit ('83.3 m/s')"
 
 
 def speed_from(value: Any) -> float:
@@ -205,19 +315,16 @@ def speed_from(value: Any) -> float:
     Raises
     ------
     ValueError
-        When it is not a positive speed.
+        When it is not a positive speed; the message says how a speed is written.
     """
     try:
         v = float(value) / 3.6 if not isinstance(value, bool) else None
     except (TypeError, ValueError):
         v = None
-    if v is None and isinstance(value, str) and value.strip().endswith("km/h"):
-        # "300 km/h" is exactly the bare 300: both divided by 3.6
-        v = to_si(value.strip()[:-4] + " m/s", "m/s") / 3.6
     if v is None:
-        v = to_si(value, "m/s")
+        v = _speed_with_unit(value)
     if not v > 0:
-        raise ValueError("must be positive")
+        raise ValueError(f"must be positive, not {v * 3.6:.4g} km/h")
     if v < MIN_SPEED_KMH / 3.6:
         raise ValueError(
             f"{v * 3.6:.4g} km/h is below {MIN_SPEED_KMH:g} km/h, the slowest train run this "
@@ -229,6 +336,16 @@ def speed_from(value: Any) -> float:
             "run on rail so far: 574.8 km/h)"
         )
     return v
+
+
+def _speed_with_unit(value: Any) -> float:
+    try:
+        if isinstance(value, str) and value.strip().endswith("km/h"):
+            # "300 km/h" is exactly the bare 300: both divided by 3.6
+            return to_si(value.strip()[:-4] + " m/s", "m/s") / 3.6
+        return to_si(value, "m/s")
+    except ValueError:
+        raise ValueError(f"cannot read {value!r} as a speed: {SPEED_RULE}") from None
 
 
 def traffic_axles_from(value) -> float:
@@ -313,7 +430,10 @@ def format_quantity(value: float, spec: QuantitySpec) -> str:
 
 
 def Quantity(si_unit: str, display_unit: str | None = None):
-    """Annotation for a float field given in SI or as a string with a unit.
+    """Annotation for a float field given as a string with a unit (or, in Python, in SI).
+
+    Validated with the context :data:`FROM_FILE` (text read from a file), a bare
+    number other than 0 is refused; without it, it is SI.
 
     Parameters
     ----------
@@ -328,7 +448,7 @@ def Quantity(si_unit: str, display_unit: str | None = None):
     spec = QuantitySpec(si_unit, display_unit or si_unit)
     return Annotated[
         float,
-        BeforeValidator(lambda v: to_si(v, si_unit)),
+        BeforeValidator(lambda v, info: to_si(v, si_unit, _bare(info.context))),
         PlainSerializer(lambda v: format_quantity(v, spec), when_used="json"),
         spec,
     ]

@@ -89,13 +89,13 @@ def with_profile(make, factor):
     lay = resolve_layout(make())
     comps = []
     for i in np.flatnonzero(lay.in_design & lay.has_ballast):
-        x = lay.x[i]
+        x = float(lay.x[i])
         comps.append(
             {
                 "type": "subgrade",
-                "start": max(0.0, x - 0.3),
-                "end": x + 0.3,
-                "bedding_modulus": float(lay.support_bedding[i] * factor(x)),
+                "start": f"{max(0.0, x - 0.3)!r} m",  # plain data as in a file: with units
+                "end": f"{x + 0.3!r} m",
+                "bedding_modulus": f"{float(lay.support_bedding[i] * factor(x))!r} N/m^3",
             }
         )
     return make(comps)
@@ -219,8 +219,8 @@ def test_gap_at_the_bridge_entrance_is_flagged(method):
     lay = resolve_layout(bridge())
     gap = {
         "type": "gap",
-        "start": float(lay.x[lay.seat_index(39)]),
-        "end": float(lay.x[lay.seat_index(41)]),
+        "start": f"{float(lay.x[lay.seat_index(39)])!r} m",
+        "end": f"{float(lay.x[lay.seat_index(41)])!r} m",
         "size": "1 mm",
     }
     seats, w = measure(bridge([gap]), seed=1)
@@ -263,7 +263,14 @@ def ubm(components=(), mat=True):
     """Earthwork with an under-ballast mat (0.1 N/mm^3) up to seat 40 (§3.4.2)."""
     d = earthwork_and_slab()
     comps = (
-        [{"type": "under_ballast_mat", "start": 0.0, "end": 23.7, "bedding_modulus": "0.1 N/mm^3"}]
+        [
+            {
+                "type": "under_ballast_mat",
+                "start": "0 m",
+                "end": "23.7 m",
+                "bedding_modulus": "0.1 N/mm^3",
+            }
+        ]
         if mat
         else []
     )

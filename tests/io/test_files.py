@@ -5,6 +5,8 @@ import pytest
 from tracktransition import catalog
 from tracktransition.inputs import InputError, design_from_dict, load_design
 from tracktransition.io.files import design_to_toml
+from tracktransition.model.design import Design, Pad
+from tracktransition.track.sections import BallastedSection
 
 EXPECTED = {
     "no-intervention",
@@ -47,11 +49,20 @@ def test_written_design_carries_units():
     assert 'stiffness = "65 kN/mm"' in text and 'bedding_modulus = "0.1 N/mm^3"' in text
 
 
-def test_bare_numbers_are_si():
-    d = design_from_dict(
-        {"sections": [{"type": "ballasted", "length": 6, "pad": {"stiffness": 6.5e7}}]}
+def test_bare_numbers_are_refused_in_files_and_si_in_python():
+    section = {"type": "ballasted", "length": "6 m", "pad": {"stiffness": 65}}
+    with pytest.raises(InputError) as e:
+        design_from_dict({"sections": [section]})
+    assert (
+        "sections[0].pad.stiffness: 65 has no unit; write a stiffness with its unit, such as "
+        "'65 kN/mm' (as SI, 65 would be 65 N/m)" in str(e.value)
     )
-    assert d.sections[0].pad.stiffness == 6.5e7
+    # zero is zero in every unit; a Design built in Python takes SI floats
+    section["pad"]["stiffness"] = "65 kN/mm"
+    d = design_from_dict(
+        {"sections": [section], "rail": {"rayleigh_alpha": 0, "rayleigh_beta": "0"}}
+    )
+    assert Design(sections=[BallastedSection(pad=Pad(stiffness=6.5e7), length=6.0)]) == d
 
 
 def test_file_errors(tmp_path):

@@ -33,12 +33,16 @@ def test_minimal_design_uses_appendix_3_3_defaults():
     "data, field, words",
     [
         ({"sections": [ballasted(pad="65 kN")]}, "sections[0].pad.stiffness", "is not a stiffness"),
-        ({"sections": [ballasted(length="-6 m")]}, "sections[0].length", "greater than 0"),
-        ({"sections": [ballasted(length=0)]}, "sections[0].length", "greater than 0"),
+        (
+            {"sections": [ballasted(length="-6 m")]},
+            "sections[0].length",
+            "must be positive, not '-6 m'",
+        ),
+        ({"sections": [ballasted(length=0)]}, "sections[0].length", "must be positive, not 0"),
         (
             {"sections": [ballasted(), slab(seat_spacing="0 m")]},
             "sections[1].seat_spacing",
-            "greater",
+            "must be positive",
         ),
         ({"sections": [ballasted(length="6.1 m")]}, "sections[0]", "whole number"),
         ({"sections": []}, "sections", "at least 1"),
@@ -69,13 +73,17 @@ def test_minimal_design_uses_appendix_3_3_defaults():
             "no rail seat",
         ),
         ({"sections": [{"type": "floating", "length": "6 m"}]}, "sections[0]", "floating"),
-        ({"sections": [ballasted(padd={"stiffness": 1})]}, "sections[0].padd", "unknown field"),
+        (
+            {"sections": [ballasted(padd={"stiffness": "1 kN/mm"})]},
+            "sections[0].padd",
+            "is not a field of the 'ballasted' section (check the spelling); the fields are: pad,",
+        ),
         ({"sections": [ballasted()], "rail": "61E9"}, "rail", "unknown rail"),
         (
             {
                 "sections": [ballasted()],
                 "components": [
-                    {"type": "auxiliary_rail", "start": 0, "end": 6, "fastening": "nope"}
+                    {"type": "auxiliary_rail", "start": 0, "end": "6 m", "fastening": "nope"}
                 ],
             },
             "components[0].fastening",
@@ -88,7 +96,7 @@ def test_minimal_design_uses_appendix_3_3_defaults():
                     {
                         "type": "under_sleeper_pad",
                         "start": 0,
-                        "end": 6.5,
+                        "end": "6.5 m",
                         "bedding_modulus": "0.1 N/mm^3",
                     }
                 ],
@@ -97,9 +105,9 @@ def test_minimal_design_uses_appendix_3_3_defaults():
             "ballastless",
         ),
         (
-            {"sections": [ballasted(ballast={"angle": 35})]},
+            {"sections": [ballasted(ballast={"angle": "95 degree"})]},
             "sections[0].ballast.angle",
-            "less than",
+            "must be below 90 degree, not '95 degree'",
         ),
     ],
 )
@@ -147,9 +155,9 @@ def valid_designs(draw):
             draw(
                 st.sampled_from(
                     [
-                        {"type": "gap", "start": a, "end": b, "size": "0.5 mm"},
-                        {"type": "glued_ballast", "start": a, "end": b},
-                        {"type": "auxiliary_rail", "start": a, "end": b},
+                        {"type": "gap", "start": f"{a!r} m", "end": f"{b!r} m", "size": "0.5 mm"},
+                        {"type": "glued_ballast", "start": f"{a!r} m", "end": f"{b!r} m"},
+                        {"type": "auxiliary_rail", "start": f"{a!r} m", "end": f"{b!r} m"},
                     ]
                 )
             )

@@ -130,8 +130,9 @@ def test_a_name_with_dots_is_addressed_in_brackets():
 @pytest.mark.parametrize(
     "field, value, words",
     [
-        ("load", 1e-300, "within 100 N and 10 MN"),  # found by the fuzzing benchmark
+        ("load", "1e-300 kN", "within 100 N and 10 MN"),  # found by the fuzzing benchmark
         ("speeds", 1e-300, "below 1 km/h"),  # it overflowed the step count
+        ("load", 95600, "95600 has no unit; write a force with its unit, such as '95.6 kN'"),
     ],
 )
 def test_fuzz_findings_are_refused_before_anything_runs(field, value, words):

@@ -21,7 +21,7 @@ from .app import Fail, app, out_console, parsed, quantity, table, written
 def static(
     design: Annotated[str, typer.Argument(help="catalogue design name or TOML file")] = "standard",
     load: Annotated[
-        str, typer.Option(help="point load over each seat, e.g. '95.6 kN'")
+        str, typer.Option(help="point load over each seat, with its unit, e.g. '95.6 kN'")
     ] = "95.6 kN",
     settlement: Annotated[
         Path | None,
@@ -85,7 +85,9 @@ def design_pads(
     ballastless_deflection: Annotated[
         str, typer.Option(help="static deflection of the ballastless track")
     ] = "1.57 mm",
-    load: Annotated[str, typer.Option(help="point load")] = "95.6 kN",
+    load: Annotated[
+        str, typer.Option(help="point load, with its unit, e.g. '95.6 kN'")
+    ] = "95.6 kN",
     out: Annotated[
         Path | None, typer.Option(help="folder for pad_design.csv and Fig. 6-23")
     ] = None,

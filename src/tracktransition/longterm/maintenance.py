@@ -27,6 +27,7 @@ from pydantic import BeforeValidator, Field, model_validator
 from pydantic.dataclasses import dataclass as pydantic_dataclass
 
 from ..errors import InputError
+from ..messages import describe_problem
 from ..model.design import CONFIG
 from ..units import SECONDS_PER_YEAR, Quantity, to_si, traffic_axles_from
 
@@ -227,8 +228,8 @@ def policy_from_text(
         return MaintenancePolicy(**kw, **extent)
     except ValidationError as exc:
         msgs = "; ".join(
-            f"maintenance.{'.'.join(map(str, e['loc'])) or 'policy'}: {e['msg']}"
-            for e in exc.errors()
+            f"maintenance.{describe_problem(e, MaintenancePolicy)}"
+            for e in exc.errors(include_url=False)
         )
         raise InputError(msgs) from None
 
