@@ -17,6 +17,7 @@ from ..plots.settlement import plot_settlement_laws
 from ..registry import RegistryError
 from ..settlement.contract import make_law
 from ..settlement.laws import N0
+from ..units import to_si
 from .app import (
     DesignArg,
     DirectionOpt,
@@ -32,6 +33,7 @@ from .app import (
     direction,
     guard_checkpoint,
     out_console,
+    parsed,
     progress,
     quantity,
     speed,
@@ -209,6 +211,9 @@ def settlement_laws(
         amps, cycles = data["amplitude"], data["cycles"]
     except (KeyError, TypeError) as exc:
         raise Fail(f"load path: needs lists 'amplitude' and 'cycles' ({exc})") from None
+    if isinstance(amps, list):  # a file's amplitudes carry their unit ('30 kN')
+        amps = [parsed(lambda x: to_si(x, "N", bare="refused"), x, "load path: amplitude")
+                for x in amps]  # fmt: skip
     curves = api.settlement_curves(amps, cycles, quantity(gamma, "m", "--gamma"), n0)
     files = [
         write_settlement_curves(out / "settlement_laws.csv", curves),

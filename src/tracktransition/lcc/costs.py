@@ -195,7 +195,7 @@ def load_costs(data: dict, source: str = "") -> CostModel:
     for k, v in tamp.items():
         if k == "possession_hours":
             try:
-                got[k] = to_si(v, "s")
+                got[k] = to_si(v, "s", bare="refused")  # '6 h', never 6 seconds
             except ValueError as exc:
                 raise InputError(f"tamping.possession_hours: {exc}") from None
             if not (math.isfinite(got[k]) and got[k] >= 0):
@@ -224,7 +224,11 @@ def _pads(value, currency: str) -> list:
         if not isinstance(e, dict) or "cost" not in e or set(e) - {"cost", "max_stiffness"}:
             raise InputError(f"{where}: expected {{max_stiffness = '30 kN/mm', cost = '...'}}")
         try:
-            kmax = to_si(e["max_stiffness"], "N/m") if "max_stiffness" in e else math.inf
+            kmax = (
+                to_si(e["max_stiffness"], "N/m", bare="refused")
+                if "max_stiffness" in e
+                else math.inf
+            )
         except ValueError as exc:
             raise InputError(f"{where}.max_stiffness: {exc}") from None
         out.append((kmax, _price(e["cost"], f"{where}.cost", currency, ("seat",)).amount))

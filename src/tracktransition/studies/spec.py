@@ -43,7 +43,7 @@ from ..model.design import Design, fingerprint
 from ..model.vehicle import Vehicle
 from ..registry import RegistryError
 from ..settlement.contract import SETTLEMENT_LAWS, SettlementLaw, default_law, make_law
-from ..units import point_load_from, speed_from, to_si, traffic_axles_from
+from ..units import point_load_from, quantity_spec, speed_from, to_si, traffic_axles_from
 from .minimum_length import RAMPS, SHAPES
 
 __all__ = [
@@ -235,7 +235,7 @@ def stretch_subsections(ddict: dict, value, path: str) -> dict:
     """
     data = copy.deepcopy(ddict)
     try:
-        x = to_si(value, "m")
+        x = to_si(value, "m", bare="refused")
     except ValueError as exc:
         raise StudyError(f"parameters: '{path}': {exc}") from None
     secs = data["sections"]
@@ -280,6 +280,23 @@ def load_study(source: str | Path) -> dict:
         return tomllib.loads(catalog.text("studies", str(source)))
     except KeyError as exc:
         raise StudyError(str(exc.args[0])) from None
+
+
+def _length(value) -> float:
+    """A length as written in a study file [m] (a bare number other than 0 refused)."""
+    return to_si(value, "m", bare="refused")
+
+
+def _law_values(cls, values: dict) -> dict:
+    """A study's values of a law's parameters, each quantity in SI (read with its unit)."""
+    known = getattr(cls, "__pydantic_fields__", {})
+    out = dict(values)
+    for k, v in values.items():
+        spec = quantity_spec(known[k].metadata) if k in known else None
+        if spec is not None:
+            out[k] = _parsed(lambda x, u=spec.si_unit: to_si(x, u, bare="refused"), v,
+                             f"settlement.{k}")  # fmt: skip
+    return out
 
 
 def _parsed(parse, value, what: str):
@@ -401,7 +418,7 @@ def _ramp_cases(study: dict) -> list:
     raw = study.get("settlement_differences", ["10 mm"])
     if not isinstance(raw, list) or not raw:
         raise StudyError("settlement_differences: expected a non-empty list")
-    depths = [_parsed(lambda x: to_si(x, "m"), x, "settlement_differences") for x in raw]
+    depths = [_parsed(_length, x, "settlement_differences") for x in raw]
     if min(depths) <= 0:
         raise StudyError("settlement_differences: must be positive")
     limit = study.get("limit_percent", 25.0)
@@ -438,11 +455,11 @@ def _life(study: dict):
     years = v["years"]
     if isinstance(years, bool) or not isinstance(years, (int, float)) or not 0 < years < 1e3:
         raise StudyError("lifecycle.years: the horizon must be a number of years, > 0")
-    extent = {"extra_settlement": _parsed(lambda x: to_si(x, "m"), v["extra_settlement"],
+    extent = {"extra_settlement": _parsed(_length, v["extra_settlement"],
                                           "lifecycle.extra_settlement")}  # fmt: skip
     for k in ("start", "end"):
         if v[f"tamp_{k}"] is not None:
-            extent[k] = _parsed(lambda x: to_si(x, "m"), v[f"tamp_{k}"], f"lifecycle.tamp_{k}")
+            extent[k] = _parsed(_length, v[f"tamp_{k}"], f"lifecycle.tamp_{k}")
     try:
         policy = policy_from_text(v["maintenance"], rate, **extent)
         return LifecycleOptions(rate, float(years), policy), read_costs(v["costs"])
@@ -471,8 +488,8 @@ def _option(cls, units: dict, group: str, name: str, value, path: str):
         raise StudyError(
             f"'{path}': unknown {group} option '{name}'; known: {', '.join(sorted(names))}"
         )
-    if units.get(name) and isinstance(value, str):
-        return _parsed(lambda v: to_si(v, units[name]), value, f"'{path}'")
+    if units.get(name) and value is not None:  # a file's value: bare numbers refused
+        return _parsed(lambda v: to_si(v, units[name], bare="refused"), value, f"'{path}'")
     return value
 
 
@@ -498,9 +515,9 @@ def _settlement(design: Design, values: dict, origin: str):
                 f"{', '.join(sorted(loop_names | law_names | {'law'}))}"
             )
     try:
-        law = make_law(name, design.settlement, **rest)
+        law = make_law(name, design.settlement, **_law_values(cls, rest))
     except ValidationError as exc:
-        raise StudyError(format_validation_error(exc, f"{origin}: settlement law")) from None
+        raise StudyError(format_validation_error(exc, f"{origin}: settlement law", cls)) from None
     return loop, law
 
 

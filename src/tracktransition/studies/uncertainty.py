@@ -88,7 +88,7 @@ def _positive(table: dict, key: str, where: str, unit: str | None = None) -> flo
     if v is None:
         return None
     try:
-        x = to_si(v, unit) if unit else (None if isinstance(v, bool) else float(v))
+        x = to_si(v, unit, bare="refused") if unit else (None if isinstance(v, bool) else float(v))
     except (ValueError, TypeError) as exc:
         raise StudyError(f"{where}.{key}: {exc}") from None
     if x is None or not math.isfinite(x) or x <= 0:
