@@ -73,7 +73,13 @@ def uninterrupted(tmp_path_factory):
 def _same(a, b):
     sa = json.loads((a / "summary.json").read_text())
     sb = json.loads((b / "summary.json").read_text())
+    pa, pb = sa.pop("provenance"), sb.pop("provenance")
     assert sa == sb
+    # the provenance differs in the command line (--out, --resume) and nothing else
+    for p in (pa, pb):
+        for k in ("command_line", "command", "resumed"):
+            p.pop(k)
+    assert pa == pb
     with xr.open_dataset(a / "longterm.nc") as x, xr.open_dataset(b / "longterm.nc") as y:
         np.testing.assert_array_equal(x["settlement"].values, y["settlement"].values)
 
