@@ -4,7 +4,6 @@ options with units into SI numbers, and printing key figures."""
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import math
 from collections.abc import Callable
 from contextlib import contextmanager
@@ -26,6 +25,7 @@ from rich.table import Table
 from .. import api
 from ..errors import InputError
 from ..evaluation.summaries import Summary, describe
+from ..io.provenance import file_sha1
 from ..units import speed_from, to_si, traffic_axles_from
 
 #: Arguments and options that several commands share.
@@ -162,8 +162,7 @@ def irregularity_source(profile, spectrum, seed: int, scale: float) -> dict:
     """Where a run's rail irregularity came from, for its provenance: the file (and the
     SHA-1 of its bytes), or the spectrum, seed and scale; {"none": True} for none."""
     if profile is not None:
-        data = Path(profile).read_bytes()
-        return {"file": str(Path(profile).resolve()), "sha1": hashlib.sha1(data).hexdigest(),
+        return {"file": str(Path(profile).resolve()), "sha1": file_sha1(profile),
                 "scale": scale}  # fmt: skip
     if spectrum is not None:
         return {"spectrum": spectrum, "seed": seed, "scale": scale}

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import hashlib
 import json
 import math
 from pathlib import Path
@@ -11,7 +10,7 @@ from typing import Annotated
 import typer
 
 from .._version import __version__
-from ..io.provenance import recording_command_line
+from ..io.provenance import file_sha1, recording_command_line
 from .app import Fail, app, err_console, out_console, table
 
 #: Exit code of a rerun whose key figures differ from the recorded ones.
@@ -42,7 +41,7 @@ def _check_irregularity(prov: dict, path) -> None:
     if path is None or "sha1" not in src:
         return
     p = Path(path)
-    if not p.is_file() or hashlib.sha1(p.read_bytes()).hexdigest() != src["sha1"]:
+    if not p.is_file() or file_sha1(p) != src["sha1"]:
         raise Fail(f"--irregularity: {p} is missing or has changed since the run "
                    "(its SHA-1 differs); rerun needs the same profile")  # fmt: skip
 

@@ -25,7 +25,7 @@ import scipy.sparse.linalg as spla
 
 from ..errors import InputError
 from ..static.equilibrium import self_weight_equilibrium
-from ..track.assembly import RAIL_BEAMS, ModelOptions, TrackSystem, build_track
+from ..track.assembly import ModelOptions, TrackSystem, build_track
 from .system import linearised
 
 __all__ = ["Receptance", "receptance", "pinned_pinned_frequency", "POINTS"]
@@ -124,16 +124,19 @@ def receptance(
     Raises
     ------
     InputError
-        For an unknown point, a seat outside the design, or a frequency <= 0.
+        For an unknown point or rail beam, a seat outside the design, or a
+        frequency <= 0.
     """
     if at not in POINTS:
         raise InputError(f"at: 'seat' or 'midspan', not {at!r}")
     f = np.geomspace(10.0, 3000.0, 400) if frequencies is None else np.asarray(frequencies, float)
     if f.size == 0 or not np.all(np.isfinite(f)) or np.any(f <= 0):
         raise InputError("frequencies: positive, finite values [Hz]")
-    if rail_beam not in RAIL_BEAMS:
-        raise InputError(f"rail_beam: one of {', '.join(RAIL_BEAMS)}, not {rail_beam!r}")
-    track = build_track(design, ModelOptions(elements_per_bay or 4, False, rail_beam))
+    try:
+        options = ModelOptions(elements_per_bay or 4, False, rail_beam)
+    except ValueError as exc:
+        raise InputError(str(exc)) from None
+    track = build_track(design, options)
     lay = track.layout
     design_seats = lay.number[lay.in_design]
     if seat not in design_seats or seat == design_seats[-1]:

@@ -18,6 +18,7 @@ import json
 import shlex
 from contextlib import contextmanager
 from contextvars import ContextVar
+from pathlib import Path
 
 import numpy as np
 
@@ -28,6 +29,7 @@ __all__ = [
     "command_line",
     "described",
     "array_digest",
+    "file_sha1",
     "run_provenance",
     "provenance_json",
 ]
@@ -56,6 +58,16 @@ def command_line() -> list[str] | None:
     """The recorded command-line arguments, or None (a run from Python)."""
     argv = _COMMAND_LINE.get()
     return None if argv is None else list(argv)
+
+
+def file_sha1(path) -> str:
+    """The SHA-1 of a file's bytes (hex), which a rerun checks the file against.
+
+    Parameters
+    ----------
+    path : the file
+    """
+    return hashlib.sha1(Path(path).read_bytes()).hexdigest()
 
 
 def array_digest(a) -> dict:
