@@ -23,6 +23,8 @@ from tracktransition.track.beam import (
     timoshenko_stiffness,
 )
 
+#: the plain Python function (numba's py_func; itself under NUMBA_DISABLE_JIT=1)
+FLEX = getattr(local_flexibility, "py_func", local_flexibility)
 RAIL = Rail()  # 60E1, kappa 0.4, nu 0.3
 EI, M = RAIL.bending_stiffness, RAIL.mass_per_length
 S, RHO_I = RAIL.shear_flexibility, RAIL.rotary_inertia
@@ -46,9 +48,7 @@ def test_zero_shear_gives_the_euler_bernoulli_element():
     np.testing.assert_allclose(k_t, k_eb, rtol=1e-14)
     np.testing.assert_allclose(timoshenko_mass(M, 0.0, 0.0, l), element_mass(M, l), atol=1e-12)
     nw, _ = timoshenko_shapes(0.3, 0.6, 0.0)
-    assert local_flexibility.py_func(0.6, 0.3, EI, 1e-15) == pytest.approx(
-        local_flexibility.py_func(0.6, 0.3, EI), rel=1e-9
-    )
+    assert FLEX(0.6, 0.3, EI, 1e-15) == pytest.approx(FLEX(0.6, 0.3, EI), rel=1e-9)
     np.testing.assert_allclose(nw, [0.784, 0.6 * 0.147, 0.216, -0.6 * 0.063], atol=1e-12)
 
 
@@ -90,9 +90,7 @@ def test_local_flexibility_is_the_clamped_element_under_a_point_load():
         a, b = 0.6 * xi, 0.6 * (1 - xi)
         ka, kb = timoshenko_stiffness(EI, S, np.array([a, b]))
         kc = ka[2:, 2:] + kb[:2, :2]
-        assert local_flexibility.py_func(0.6, xi, EI, S) == pytest.approx(
-            np.linalg.inv(kc)[0, 0], rel=1e-9
-        )
+        assert FLEX(0.6, xi, EI, S) == pytest.approx(np.linalg.inv(kc)[0, 0], rel=1e-9)
 
 
 @pytest.mark.parametrize("rail_beam", ["euler-bernoulli", "timoshenko"])

@@ -15,7 +15,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from ..track.beam import local_flexibility
+from ..track.beam import local_flexibility, rail_shape_into
 
 __all__ = [
     "Motion",
@@ -119,24 +119,6 @@ def rail_element(x, rail_x):
     if xi > 1.0:
         xi = 1.0
     return lo, xi, l
-
-
-@njit(cache=True)
-def hermite4(xi, l, out, s=0.0):
-    """Deflection shape functions of a rail element: cubic Hermite (s = 0) or the
-    Timoshenko element's (:func:`~tracktransition.track.beam.timoshenko_shapes`)."""
-    if s == 0.0:
-        out[0] = 1 - 3 * xi**2 + 2 * xi**3
-        out[1] = l * (xi - 2 * xi**2 + xi**3)
-        out[2] = 3 * xi**2 - 2 * xi**3
-        out[3] = l * (-(xi**2) + xi**3)
-        return
-    p = 12.0 * s / (l * l)
-    d = 1.0 + p
-    out[0] = (1 - xi) * (1 + p + xi - 2 * xi**2) / d
-    out[1] = l * xi * (1 - xi) * (2 + p - 2 * xi) / (2 * d)
-    out[2] = xi * (p + 3 * xi - 2 * xi**2) / d
-    out[3] = -l * xi * (1 - xi) * (p + 2 * xi) / (2 * d)
 
 
 @njit(cache=True)
@@ -247,7 +229,7 @@ def wheel_geometry(xw, wheels, cols, col_lo, shape, dofs, rnum, crail, cloc, eta
     w = cols.shape[1]
     for j in range(nw):
         e, xi, l = rail_element(xw[j], wheels.rail_x)
-        hermite4(xi, l, shape[j], wheels.shear)
+        rail_shape_into(xi, l, shape[j], wheels.shear)
         cloc[j] = local_flexibility(l, xi, wheels.ei, wheels.shear)
         for a in range(4):
             rnum[j, a] = 2 * e + a

@@ -23,6 +23,7 @@ __all__ = [
     "mesh_between",
     "assemble_beam",
     "local_flexibility",
+    "rail_shape_into",
     "timoshenko_shapes",
     "timoshenko_stiffness",
     "timoshenko_mass",
@@ -235,6 +236,33 @@ def local_flexibility(l: float, xi: float, ei: float, s: float = 0.0) -> float:
     )
 
 
+@njit(cache=True)
+def rail_shape_into(xi: float, l: float, out: np.ndarray, s: float = 0.0) -> None:
+    """The deflection shape functions of a rail element at xi, written into ``out``:
+    cubic Hermite (s = 0, as :func:`hermite`) or the Timoshenko element's; what the
+    kernels evaluate under each wheel, without allocating.
+
+    Parameters
+    ----------
+    xi : local coordinate, 0 at the first node and 1 at the second [-]
+    l : element length [m]
+    out : array of four, overwritten [-, m, -, m]
+    s : shear flexibility EI / (kappa G A) [m^2]; 0: Euler-Bernoulli
+    """
+    if s == 0.0:
+        out[0] = 1 - 3 * xi**2 + 2 * xi**3
+        out[1] = l * (xi - 2 * xi**2 + xi**3)
+        out[2] = 3 * xi**2 - 2 * xi**3
+        out[3] = l * (-(xi**2) + xi**3)
+        return
+    p = 12.0 * s / (l * l)
+    d = 1.0 + p
+    out[0] = (1 - xi) * (1 + p + xi - 2 * xi**2) / d
+    out[1] = l * xi * (1 - xi) * (2 + p - 2 * xi) / (2 * d)
+    out[2] = xi * (p + 3 * xi - 2 * xi**2) / d
+    out[3] = -l * xi * (1 - xi) * (p + 2 * xi) / (2 * d)
+
+
 def timoshenko_shapes(xi: float, l: float, s: float) -> tuple[np.ndarray, np.ndarray]:
     """Deflection and rotation shape functions of the Timoshenko element at xi.
 
@@ -249,16 +277,10 @@ def timoshenko_shapes(xi: float, l: float, s: float) -> tuple[np.ndarray, np.nda
     nw, nt : the deflection [-, m, -, m] and rotation [1/m, -, 1/m, -] shape functions
         for the DoFs (w1, phi1, w2, phi2)
     """
+    nw = np.empty(4)
+    getattr(rail_shape_into, "py_func", rail_shape_into)(xi, l, nw, s)
     p = 12.0 * s / l**2
     d = 1.0 + p
-    nw = np.array(
-        [
-            (1 - xi) * (1 + p + xi - 2 * xi**2) / d,
-            l * xi * (1 - xi) * (2 + p - 2 * xi) / (2 * d),
-            xi * (p + 3 * xi - 2 * xi**2) / d,
-            -l * xi * (1 - xi) * (p + 2 * xi) / (2 * d),
-        ]
-    )
     nt = np.array(
         [
             6 * xi * (xi - 1) / (l * d),
