@@ -16,11 +16,14 @@ from rich.markup import escape
 from rich.progress import (
     BarColumn,
     Progress,
+    ProgressColumn,
+    Task,
     TextColumn,
     TimeElapsedColumn,
     TimeRemainingColumn,
 )
 from rich.table import Table
+from rich.text import Text
 
 from .. import api
 from ..errors import InputError
@@ -243,11 +246,13 @@ class _Lines:
 
         self.description, self.total, self.unit = description, total, unit
         self.done, self.t0, self.next = 0.0, time.monotonic(), 0.1
+        self.next_time = 0.0
         self._time = time.monotonic
 
     def update(self, completed: float) -> None:
         self.done = completed
         if not self.total:
+            self._count()
             return
         share = self.done / self.total
         if share + 1e-12 >= self.next or share >= 1.0:
@@ -260,6 +265,33 @@ class _Lines:
             )  # fmt: skip
             while self.next <= share:
                 self.next += 0.1
+
+    def _count(self) -> None:
+        """Without a total: the count so far, the first time and then every half minute."""
+        el = self._time() - self.t0
+        if el < self.next_time:
+            return
+        err_console.print(
+            f"{self.description}: {self.done:,.0f} {self.unit} done, {el / 60:.1f} min elapsed",
+            markup=False,
+            highlight=False,
+            soft_wrap=True,
+        )
+        self.next_time = el + 30.0
+
+
+class _Count(ProgressColumn):
+    """'done / total unit', or 'done unit' while the total is not known (rich keeps a
+    task's total None until it is set, and a format of None fails)."""
+
+    def __init__(self, unit: str):
+        super().__init__()
+        self.unit = unit
+
+    def render(self, task: Task) -> Text:
+        if task.total is None:
+            return Text(f"{task.completed:,.0f} {self.unit}")
+        return Text(f"{task.completed:,.0f} / {task.total:,.0f} {self.unit}")
 
 
 @contextmanager
@@ -284,7 +316,7 @@ def progress(description: str, total: float | None, unit: str):
     with Progress(
         TextColumn("{task.description}"),
         BarColumn(),
-        TextColumn(f"{{task.completed:,.0f}} / {{task.total:,.0f}} {unit}"),
+        _Count(unit),
         TimeElapsedColumn(),
         TextColumn("left"),
         TimeRemainingColumn(),

@@ -14,7 +14,11 @@ from typing import Annotated
 import typer
 
 from .. import api
+from ..studies.optimise import finished_trials, read_optimisation
+from ..studies.search import load_search
+from ..studies.sensitivity import point_count, read_sensitivity
 from ..studies.spec import StudyError
+from ..studies.uncertainty import read_uncertainty
 from .app import Fail, app, out_console, progress, table
 
 FileArg = Annotated[str, typer.Argument(help="search TOML file or built-in name")]
@@ -27,12 +31,39 @@ WorkersOpt = Annotated[
 SerialOpt = Annotated[bool, typer.Option(help="run the cases one after another in this process")]
 
 
-def _with_bar(run, name: str, total: int | None = None):
-    with progress(name, total, "cases") as bar:
+def _read(file: str, kind: str, read, count):
+    """A search file's table and its spec, read once here for the size of the work."""
+    try:
+        t = load_search(file, kind)
+        return t, read(t, count)
+    except StudyError as exc:
+        raise Fail(str(exc)) from None
+
+
+def _with_bar(run, name: str, unit: str, total: int, done: int = 0, counts=None):
+    """Run a search with a progress display in its own unit (trials, points, samples).
+
+    ``counts(record)`` says whether a case record finishes one unit (a trial's static
+    companion and the reference designs do not); ``done`` units are already finished.
+    """
+    with progress(name, total, unit) as bar:
+        bar.update(done)
+        tally = [done]
+
+        def one(rec: dict) -> None:
+            if counts is None or counts(rec):
+                tally[0] = min(tally[0] + 1, total)
+                bar.update(tally[0])
+
         try:
-            return run(lambda rec: bar.advance())
+            return run(one)
         except StudyError as exc:
             raise Fail(str(exc)) from None
+
+
+def _is_trial(rec: dict) -> bool:
+    name = str(rec.get("name", ""))
+    return name.startswith("trial ") and not name.endswith("(static)")
 
 
 def _check(workers, count, option: str) -> None:
@@ -50,6 +81,47 @@ def _fmt(v) -> str:
     return str(v)
 
 
+def _short(label: str) -> str:
+    """A variable's label without the path prefix every label shares."""
+    for prefix in ("design.sections.", "design.components.", "design."):
+        if label.startswith(prefix):
+            return label[len(prefix) :]
+    return label
+
+
+def _cells(r, values: dict | None, outputs: dict) -> list[str]:
+    """A trial's column: its variables' values (blank for a reference), then its outputs."""
+    head = [_fmt(values[v.label]) if values else "" for v in r.spec.variables]
+    return head + [_fmt(outputs.get(o.output)) for o in r.spec.objectives]
+
+
+def _front_tables(r, width: int) -> list:
+    """The Pareto front (or the best trial) and the references, one column per trial and
+    one row per variable or objective, split into tables that fit ``width`` columns."""
+    rows = [f"{_short(v.label)}{f' [{v.unit}]' if v.unit else ''}" for v in r.spec.variables]
+    rows += [o.output for o in r.spec.objectives]
+    cols = [(f"trial {tr.number}", _cells(r, tr.values, tr.outputs)) for tr in r.front] + [
+        (f"ref. {name}", _cells(r, None, outs)) for name, outs in r.references.items()
+    ]
+    first = min(max(map(len, rows), default=8), max(20, width // 2))
+    widths = [max(len(h), *(len(c) for c in cells)) + 3 for h, cells in cols]
+    title = "best trial" if len(r.spec.objectives) == 1 else "Pareto front"
+    tables, start = [], 0
+    while start < len(cols) or not tables:
+        room, stop = width - first - 7, start
+        while stop < len(cols) and (stop == start or room - widths[stop] >= 0):
+            room -= widths[stop]
+            stop += 1
+        t = table("", *[h for h, _ in cols[start:stop]], title=title if not tables else None)
+        t.columns[0].max_width = first
+        t.columns[0].overflow = "fold"
+        for i, name in enumerate(rows):
+            t.add_row(name, *[cells[i] for _, cells in cols[start:stop]])
+        tables.append(t)
+        start = stop
+    return tables
+
+
 @app.command()
 def optimise(
     file: FileArg,
@@ -65,9 +137,10 @@ def optimise(
 ) -> None:
     """Search the design space with Optuna; continues an interrupted run in --out."""
     _check(workers, trials, "--trials")
+    t, spec = _read(file, "optimise", read_optimisation, trials)
     r = _with_bar(
         lambda p: api.optimise(
-            file,
+            t,
             out,
             trials=trials,
             scheduler=scheduler,
@@ -75,27 +148,14 @@ def optimise(
             serial=serial,
             progress=p,
         ),
+        f"optimise {spec.name}",
         "trials",
+        spec.trials,
+        done=finished_trials(spec, out),
+        counts=_is_trial,
     )
-    t = table(
-        "trial",
-        *[v.label for v in r.spec.variables],
-        *[o.output for o in r.spec.objectives],
-        title="best trial" if len(r.spec.objectives) == 1 else "Pareto front",
-    )
-    for tr in r.front:
-        t.add_row(
-            str(tr.number),
-            *[_fmt(tr.values[v.label]) for v in r.spec.variables],
-            *[_fmt(tr.outputs[o.output]) for o in r.spec.objectives],
-        )
-    for name, outs in r.references.items():
-        t.add_row(
-            f"ref. {name}",
-            *["" for _ in r.spec.variables],
-            *[_fmt(outs.get(o.output)) for o in r.spec.objectives],
-        )
-    out_console.print(t)
+    for t in _front_tables(r, out_console.width):
+        out_console.print(t)
     n_bad = sum(tr.state == "FAIL" for tr in r.trials)
     out_console.print(
         f"{len(r.trials)} trials ({n_bad} failed, "
@@ -119,9 +179,10 @@ def sensitivity(
 ) -> None:
     """Sobol indices (first order and total, SALib) of outputs to inputs with ranges."""
     _check(workers, samples, "--samples")
+    t, spec = _read(file, "sensitivity", read_sensitivity, samples)
     r = _with_bar(
         lambda p: api.sensitivity(
-            file,
+            t,
             out,
             samples=samples,
             scheduler=scheduler,
@@ -129,7 +190,9 @@ def sensitivity(
             serial=serial,
             progress=p,
         ),
+        f"sensitivity {spec.name}",
         "points",
+        point_count(spec),
     )
     t = table("output", "input", "S1", "+/-", "ST", "+/-", title="Sobol indices")
     for ix in r.indices:
@@ -159,9 +222,10 @@ def uncertainty(
 ) -> None:
     """Monte Carlo over the scatter of subgrade, ballast and rail: how sure is a design."""
     _check(workers, samples, "--samples")
+    t, spec = _read(file, "uncertainty", read_uncertainty, samples)
     r = _with_bar(
         lambda p: api.uncertainty(
-            file,
+            t,
             out,
             samples=samples,
             scheduler=scheduler,
@@ -169,7 +233,9 @@ def uncertainty(
             serial=serial,
             progress=p,
         ),
+        f"uncertainty {spec.name}",
         "samples",
+        spec.samples * len(spec.designs),
     )
     t = table(
         "design",

@@ -48,6 +48,7 @@ __all__ = [
     "Trial",
     "read_optimisation",
     "run_optimisation",
+    "finished_trials",
     "SAMPLERS",
     "dominates",
     "pareto",
@@ -349,6 +350,22 @@ def _study(spec: OptimisationSpec, out: Path, optuna):
         if start:
             study.enqueue_trial(start, skip_if_exists=True)
     return study
+
+
+def finished_trials(spec: OptimisationSpec, out: Path) -> int:
+    """How many trials an earlier run into ``out`` finished (0 without its journal).
+
+    Parameters
+    ----------
+    spec : the optimisation
+    out : its output folder
+    """
+    if not (Path(out) / "optuna.journal").is_file():
+        return 0
+    optuna = _optuna()
+    state = optuna.trial.TrialState
+    trials = _study(spec, Path(out), optuna).get_trials(deepcopy=False)
+    return sum(t.state in (state.COMPLETE, state.FAIL) for t in trials)
 
 
 def _finish(spec: OptimisationSpec, study, trial, rec: dict, optuna, reference=None) -> None:

@@ -37,6 +37,7 @@ __all__ = [
     "SensitivitySpec",
     "Indices",
     "read_sensitivity",
+    "point_count",
     "sobol_points",
     "sobol_indices",
     "run_sensitivity",
@@ -156,6 +157,11 @@ def _problem(inputs) -> dict:
             [math.log(v.low), math.log(v.high)] if v.log else [v.low, v.high] for v in inputs
         ],
     }
+
+
+def point_count(spec: SensitivitySpec) -> int:
+    """The number of points (cases) of a sensitivity analysis: N (D + 2)."""
+    return spec.samples * (len(spec.inputs) + 2)
 
 
 def sobol_points(inputs, samples: int, seed: int = 1) -> np.ndarray:
