@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import hashlib
 import json
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -45,6 +45,7 @@ from .evaluation.summaries import (
     StaticSummary,
 )
 from .evaluation.wheel_rail import pass_summary
+from .geometry.defects import RailDip, with_dips
 from .geometry.irregularity import track_profile
 from .inputs import load_design, load_vehicle
 from .io.checkpoint import NpzCheckpoint
@@ -190,13 +191,16 @@ def rail_irregularity(
     spectrum: str | None = None,
     seed: int | None = 1,
     scale: float = 1.0,
+    dips: Sequence[RailDip] = (),
 ) -> tuple[np.ndarray, np.ndarray] | None:
     """The rail irregularity of a run over ``design`` (x [m], eta [m], down +), or None.
 
     A measured profile (CSV with columns ``x_m``, ``eta_mm``) or one drawn from a PSD
     (:data:`~tracktransition.geometry.irregularity.SPECTRA`, with a seed) over the whole
     modelled track and 60 m beyond each end, where the train's wheels start and end;
-    ``scale`` multiplies its amplitude.
+    ``scale`` multiplies its amplitude. Dipped joints or welds
+    (:class:`~tracktransition.geometry.defects.RailDip`) are added to it, or make the
+    profile of an otherwise smooth rail.
 
     Parameters
     ----------
@@ -205,11 +209,12 @@ def rail_irregularity(
     spectrum : name of a PSD to draw the profile from; excludes ``profile``
     seed : seed of the random phases of the drawn profile
     scale : factor on the amplitude [-]
+    dips : dipped joints or welds on the rail (not scaled)
 
     Returns
     -------
     x, eta : positions [m] and irregularity [m], downwards positive; None when
-        neither ``profile`` nor ``spectrum`` is given
+        none of ``profile``, ``spectrum`` and ``dips`` is given
 
     Raises
     ------
@@ -221,17 +226,22 @@ def rail_irregularity(
         raise InputError("irregularity and spectrum: give one of them")
     if not np.isfinite(scale) or scale < 0:
         raise InputError("irregularity scale: must be a finite number >= 0")
+    base = None
     if profile is not None:
         x, eta = read_profile_csv(Path(profile))
-        return x, scale * eta
-    if spectrum is None:
-        return None
+        base = x, scale * eta
+    if spectrum is None and not dips:
+        return base
     lay = resolve_layout(_design(design))
-    try:
-        return track_profile(lay.x[0], lay.x[-1], spectrum, seed, scale)
-    except ValueError as exc:
-        text = str(exc)
-        raise InputError(text if text.startswith("spectrum:") else f"spectrum: {text}") from None
+    if spectrum is not None:
+        try:
+            base = track_profile(lay.x[0], lay.x[-1], spectrum, seed, scale)
+        except ValueError as exc:
+            text = str(exc)
+            raise InputError(
+                text if text.startswith("spectrum:") else f"spectrum: {text}"
+            ) from None
+    return with_dips(base, dips, lay.x[0], lay.x[-1])
 
 
 @dataclass(frozen=True)

@@ -157,3 +157,46 @@ def test_psd_irregularity_raises_the_dynamic_factor_with_its_amplitude(cli, tmp_
 )
 def test_bad_spectrum_options(cli, args, words, tmp_path):
     cli("pass", "standard", *args, "--out", str(tmp_path)).assert_input_error(words)
+
+
+def test_pass_over_a_dipped_joint(cli, tmp_path):
+    """--dip makes the profile of a dipped joint: a larger force near it, the dip in the
+    run's name and provenance, and rerun repeats it."""
+    smooth = cli("pass", "standard", "--speed", "160", "--no-plots", "--out", tmp_path / "a")
+    dipped = cli(
+        "pass",
+        "standard",
+        "--speed",
+        "160",
+        "--no-plots",
+        "--out",
+        tmp_path / "b",
+        "--dip",
+        "75 m, 4 mrad",
+    )
+    assert smooth.returncode == 0 and dipped.returncode == 0, dipped.stderr
+    a, b = (json.loads((tmp_path / f / "summary.json").read_text()) for f in "ab")
+    assert b["max_wrc_force_kN"] > a["max_wrc_force_kN"] + 10
+    assert b["case"].endswith("[dip 4 mrad at 75 m]")
+    dips = b["provenance"]["irregularity_source"]["dips"]
+    assert dips == [{"position_m": 75.0, "angle_rad": 0.004, "ramp_length_m": 1.0}]
+    again = cli("rerun", tmp_path / "b", "--out", tmp_path / "c")
+    assert again.returncode == 0, again.stderr
+    assert "reproduced" in again.stdout
+
+
+@pytest.mark.parametrize(
+    "dip, words",
+    [
+        ("75 m", "is not 'position, angle"),
+        ("75 m, 4", "is not an angle"),
+        ("75 m, 4 mm", "is not an angle"),
+        ("75 m, 0.3 rad", "not in (0, 0.1] rad"),
+        ("75 m, 4 mrad, -1 m", "ramp length: must be positive"),
+        ("5 km, 4 mrad", "reach beyond the rail profile"),
+    ],
+)
+def test_bad_dips_exit_2(cli, tmp_path, dip, words):
+    r = cli("pass", "standard", "--no-plots", "--dip", dip, "--out", tmp_path / "o")
+    r.assert_input_error(words)
+    assert not (tmp_path / "o" / "summary.json").exists()

@@ -28,6 +28,7 @@ from rich.text import Text
 from .. import api
 from ..errors import InputError
 from ..evaluation.summaries import Summary, describe
+from ..geometry.defects import RailDip
 from ..io.provenance import file_sha1
 from ..units import speed_from, to_si, traffic_axles_from
 
@@ -147,29 +148,83 @@ def direction(value: str) -> str:
     return d
 
 
-def irregularity(design, profile, spectrum, seed: int, scale: float):
-    """The rail irregularity of --irregularity FILE or --spectrum NAME (x, eta) or None."""
+#: The units of an angle in a --dip option, in radians.
+_ANGLE_UNITS = {
+    "rad": 1.0,
+    "mrad": 1e-3,
+    "urad": 1e-6,
+    "µrad": 1e-6,
+    "deg": math.pi / 180,
+    "°": math.pi / 180,
+}
+
+
+def _angle(text: str, option: str) -> float:
+    """An angle with its unit ('10 mrad', '0.5 deg') in radians."""
+    value, _, unit = text.strip().partition(" ")
+    factor = _ANGLE_UNITS.get(unit.strip())
+    try:
+        number = float(value)
+    except ValueError:
+        number = math.nan
+    if factor is None or not math.isfinite(number):
+        units = ", ".join(_ANGLE_UNITS)
+        raise Fail(f"{option}: '{text.strip()}' is not an angle; give e.g. '10 mrad' ({units})")
+    return number * factor
+
+
+def dips(values: list[str] | None, option: str = "--dip") -> tuple:
+    """Dipped joints or welds of --dip 'POSITION, ANGLE[, RAMP LENGTH]' options."""
+    out = []
+    for text in values or ():
+        parts = [p.strip() for p in text.split(",")]
+        if len(parts) not in (2, 3):
+            raise Fail(
+                f"{option}: '{text}' is not 'position, angle[, ramp length]', "
+                "e.g. '75 m, 10 mrad' or '75 m, 10 mrad, 0.5 m'"
+            )
+        x = quantity(parts[0], "m", f"{option} position", positive=False)
+        angle = _angle(parts[1], f"{option} angle")
+        ramp = {}
+        if len(parts) == 3:
+            ramp["half_length"] = quantity(parts[2], "m", f"{option} ramp length")
+        try:
+            out.append(RailDip(x, angle, **ramp))
+        except InputError as exc:
+            raise Fail(f"{option}: {exc}") from None
+    return tuple(out)
+
+
+def irregularity(design, profile, spectrum, seed: int, scale: float, dips_: tuple = ()):
+    """The rail irregularity of --irregularity FILE or --spectrum NAME and of --dip
+    options (x, eta), or None."""
     if profile is not None and spectrum is not None:
         raise Fail("--irregularity and --spectrum: give one of them")
     if not math.isfinite(scale) or scale < 0:
         raise Fail("--irregularity-scale: must be a finite number >= 0")
     try:
-        return api.rail_irregularity(design, profile, spectrum, seed, scale)
+        return api.rail_irregularity(design, profile, spectrum, seed, scale, dips_)
     except InputError as exc:
         if spectrum is not None:
             raise Fail(f"--spectrum: {str(exc).removeprefix('spectrum: ')}") from None
         raise
 
 
-def irregularity_source(profile, spectrum, seed: int, scale: float) -> dict:
+def irregularity_source(profile, spectrum, seed: int, scale: float, dips_: tuple = ()) -> dict:
     """Where a run's rail irregularity came from, for its provenance: the file (and the
-    SHA-1 of its bytes), or the spectrum, seed and scale; {"none": True} for none."""
+    SHA-1 of its bytes), or the spectrum, seed and scale, and the dips (position [m],
+    angle [rad], ramp length [m]); {"none": True} for none."""
+    out: dict = {}
     if profile is not None:
-        return {"file": str(Path(profile).resolve()), "sha1": file_sha1(profile),
-                "scale": scale}  # fmt: skip
-    if spectrum is not None:
-        return {"spectrum": spectrum, "seed": seed, "scale": scale}
-    return {"none": True}
+        out = {"file": str(Path(profile).resolve()), "sha1": file_sha1(profile), "scale": scale}
+    elif spectrum is not None:
+        out = {"spectrum": spectrum, "seed": seed, "scale": scale}
+    if dips_:
+        out["dips"] = [
+            {"position_m": d.position, "angle_rad": d.angle, "ramp_length_m": d.half_length}
+            for d in dips_
+        ]
+    return out or {"none": True}
 
 
 def labelled(run, source: dict):
@@ -181,6 +236,11 @@ def labelled(run, source: dict):
     elif source.get("file"):
         label = f"profile {Path(source['file']).name}"
     else:
+        label = ""
+    for d in source.get("dips", ()):
+        dip = f"dip {d['angle_rad'] * 1e3:g} mrad at {d['position_m']:g} m"
+        label = f"{label}, {dip}" if label else dip
+    if not label:
         return run
     res = run.result
     return dataclasses.replace(run, result=dataclasses.replace(res, case=f"{res.case} [{label}]"))

@@ -23,6 +23,7 @@ from .app import (
     SpeedOpt,
     VehicleOpt,
     app,
+    dips,
     err_console,
     irregularity_source,
     labelled,
@@ -40,6 +41,10 @@ _TIME_STEP = "time step, e.g. '0.2 ms'; default from accuracy / stability"
 _MONITOR = "seats with sleeper histories, e.g. 25,26,31"
 _MODES = "zhai only: the rail by its modes up to this frequency, e.g. '1000 Hz'"
 _SCALE = "factor on the irregularity amplitude"
+_DIP = (
+    "a dipped joint or weld: 'POSITION, ANGLE[, RAMP LENGTH]' (the total angle; ramps "
+    "of 1 m unless given), e.g. '75 m, 10 mrad'; give it again for another"
+)
 
 #: What the console shows of a run's summary.
 SHOWN = (
@@ -80,6 +85,7 @@ def pass_cmd(
     spectrum: SpectrumOpt = None,
     seed: SeedOpt = 1,
     irregularity_scale: Annotated[float, typer.Option(help=_SCALE)] = 1.0,
+    dip: Annotated[list[str] | None, typer.Option(help=_DIP)] = None,
     out: OutOpt = Path("results/pass"),
     plots: PlotsOpt = True,
 ) -> None:
@@ -91,8 +97,9 @@ def pass_cmd(
         raise Fail("--elements-per-bay: must be between 1 and 64")
     sp = speed(speed_)
     modes = None if rail_modes is None else quantity(rail_modes, "1/s", "--rail-modes")
-    irr = irregularity_option(d, irregularity, spectrum, seed, irregularity_scale)
-    source = irregularity_source(irregularity, spectrum, seed, irregularity_scale)
+    dips_ = dips(dip)
+    irr = irregularity_option(d, irregularity, spectrum, seed, irregularity_scale, dips_)
+    source = irregularity_source(irregularity, spectrum, seed, irregularity_scale, dips_)
     opts = PassOptions(
         algorithm=algorithm,
         time_step=dt,
