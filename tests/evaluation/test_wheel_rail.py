@@ -36,3 +36,13 @@ def test_summary_figures_agree(run_p300):
 def test_every_figure_has_its_unit_in_its_name():
     assert describe(PassSummary, "dynamic_factor_percent")[0] == "%"
     assert describe(PassSummary, "max_wrc_force_kN")[0] == "kN"
+
+
+def test_the_extremes_are_placed_in_x_on_the_design_track(run_p300):
+    s = pass_summary(run_p300)
+    r = run_p300
+    force = np.where(r.evaluated, r.force, -np.inf)
+    t, w = np.unravel_index(np.argmax(force), force.shape)
+    assert s.max_wrc_force_at_m == r.wheel_x[t, w] and s.max_wheelset == w + 1
+    assert r.seat_x[0] <= s.max_wrc_force_at_m <= r.seat_x[-1]
+    assert r.seat_x[0] <= s.min_wrc_force_at_m <= r.seat_x[-1]

@@ -49,8 +49,8 @@ SHOWN = (
     "dynamic_factor_percent",
     "dynamic_loss_factor_percent",
     "cv_percent",
-    "max_at_seat",
-    "min_at_seat",
+    "max_wrc_force_at_m",
+    "min_wrc_force_at_m",
     "time_step_s",
 )
 

@@ -67,7 +67,24 @@ def static(
         f"unsupported sleepers: {summary.unsupported_sleepers}, "
         f"largest gap {summary.max_gap_mm:.3f} mm"
     )
+    _hanging(summary)
     written(out, files)
+
+
+def _hanging(s) -> None:
+    """The largest deflection of any seat, and the step at the hanging sleepers."""
+    out_console.print(
+        f"largest deflection {s.max_deflection_mm:.3f} mm at x = {s.max_deflection_at_m:.2f} m"
+    )
+    if s.din_en_16432_2_met_at_hanging_sleepers is None:
+        return
+    ok = "met" if s.din_en_16432_2_met_at_hanging_sleepers else "NOT met"
+    out_console.print(
+        f"at the hanging sleepers: deflection step {s.hanging_deflection_step_mm:.3f} mm, "
+        f"stiffness step {s.hanging_stiffness_step_kN_per_mm:.1f} kN/mm at x = "
+        f"{s.hanging_step_at_m:.2f} m against {s.hanging_step_against}; DIN EN 16432-2 "
+        f"limit {s.din_en_16432_2_limit_mm:g} mm {ok}"
+    )
 
 
 @app.command("design-pads")

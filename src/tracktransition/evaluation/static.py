@@ -10,7 +10,7 @@ from ..track.critical_speed import critical_speed
 from .limits import DIN_EN_16432_2_MAX_DEFLECTION_DIFFERENCE
 from .summaries import SectionFigures, StaticSummary
 
-__all__ = ["static_summary"]
+__all__ = ["static_summary", "hanging_steps"]
 
 
 def _middle_seats(system: TrackSystem, result: StiffnessResult):
@@ -26,6 +26,63 @@ def _middle_seats(system: TrackSystem, result: StiffnessResult):
     return out
 
 
+def _hanging_groups(hanging: np.ndarray) -> list[np.ndarray]:
+    """Runs of adjacent hanging sleepers: positions into the loaded seats, per run."""
+    idx = np.flatnonzero(hanging)
+    return np.split(idx, np.flatnonzero(np.diff(idx) > 1) + 1) if idx.size else []
+
+
+def hanging_steps(
+    system: TrackSystem,
+    result: StiffnessResult,
+    limit: float = DIN_EN_16432_2_MAX_DEFLECTION_DIFFERENCE,
+) -> dict:
+    """Deflection and stiffness step at the hanging sleepers, judged by DIN EN 16432-2.
+
+    A group of adjacent hanging sleepers (a gap open under self-weight) is judged as
+    a subsection of its own: its largest deflection against the deflection of each
+    section beside it (at that section's middle seat, as the sections are judged
+    against each other); the sections beside it are those of the seats just outside
+    the group (the group's own where it reaches the design's ends).
+
+    Parameters
+    ----------
+    system : assembled track
+    result : the stiffness analysis (eq. 15) of it
+    limit : largest deflection difference allowed [m]
+
+    Returns
+    -------
+    figures : the largest deflection anywhere and, with hanging sleepers, the largest
+        step and where, named as in
+        :class:`~tracktransition.evaluation.summaries.StaticSummary` (mm, kN/mm, m)
+    """
+    lay = system.layout
+    x, sec = lay.x[result.seats], lay.section[result.seats]
+    defl, k = result.deflection, result.stiffness
+    j = int(np.argmax(defl))
+    out = {"max_deflection_mm": float(defl[j] * 1e3), "max_deflection_at_m": float(x[j])}
+    mids = {lay.section[i]: pos for _, i, pos in _middle_seats(system, result)}
+    best = None
+    for g in _hanging_groups(result.base.unsupported[result.seats]):
+        h = int(g[np.argmax(defl[g])])
+        beside = {sec[i] for i in (g[0] - 1, g[-1] + 1) if 0 <= i < len(x)} or set(sec[g])
+        for s in beside:
+            step = abs(defl[h] - defl[mids[s]])
+            if best is None or step > best[0]:
+                best = (step, h, s)
+    if best is None:
+        return out
+    step, h, s = best
+    return out | {
+        "hanging_deflection_step_mm": float(step * 1e3),
+        "hanging_stiffness_step_kN_per_mm": float(abs(k[h] - k[mids[s]]) / 1e6),
+        "hanging_step_at_m": float(x[h]),
+        "hanging_step_against": lay.section_names[s],
+        "din_en_16432_2_met_at_hanging_sleepers": bool(step <= limit + 1e-12),
+    }
+
+
 def static_summary(
     design_name: str,
     system: TrackSystem,
@@ -36,8 +93,9 @@ def static_summary(
     """Key figures of the static analysis per section, with the DIN EN 16432-2 check.
 
     Deflection and stiffness at the middle seat of each section, the largest
-    deflection difference of adjacent sections against DIN EN 16432-2, and the gaps
-    under self-weight.
+    deflection difference of adjacent sections against DIN EN 16432-2, the gaps
+    under self-weight, the largest deflection of any seat and the step at the
+    hanging sleepers against DIN EN 16432-2 (:func:`hanging_steps`).
 
     Parameters
     ----------
@@ -88,4 +146,5 @@ def static_summary(
         unsupported_sleepers=int(base.unsupported[m].sum()),
         max_newton_iterations=int(result.newton_iterations.max()),
         min_critical_speed_kmh=min(vcr.values()) if vcr else None,
+        **hanging_steps(system, result, limit),
     )

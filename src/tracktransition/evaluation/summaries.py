@@ -45,6 +45,9 @@ UNIT_SUFFIX = {
     "N/mm^3": "_N_per_mm3",
     "MGT": "mgt",
     "axle loads": "axle_loads",
+    "mm/m": "_mm_per_m",
+    "MGT/year": "_mgt_per_year",
+    "years": "years",
 }
 
 
@@ -175,9 +178,13 @@ class PassSummary(Summary):
     )
     cv_percent: float = figure("%", "coefficient of variation of the wheel-rail force")
     mean_wrc_force_kN: float = figure("kN", "mean wheel-rail force")
-    max_at_seat: float = figure("", "rail seat where the largest force occurs")
+    max_wrc_force_at_m: float = figure(
+        "m", "x of the wheel with the largest force", label="largest wheel-rail force at"
+    )
     max_wheelset: int = figure("", "wheelset with the largest force (1 = leading)")
-    min_at_seat: float = figure("", "rail seat where the smallest force occurs")
+    min_wrc_force_at_m: float = figure(
+        "m", "x of the wheel with the smallest force", label="smallest wheel-rail force at"
+    )
     min_wheelset: int = figure("", "wheelset with the smallest force")
     contact_lost_ms: float = figure(
         "ms", "time during which a wheel was off the rail (contact force 0)", 0.0
@@ -225,6 +232,45 @@ class StaticSummary(Summary):
     max_newton_iterations: int = figure("", "most Newton iterations of one load case")
     min_critical_speed_kmh: float | None = figure(
         "km/h", "lowest critical speed of the sections (track structure, no soil waves)", None
+    )
+    # Not only the section middles: every seat, and the hanging sleepers (a settled
+    # track, static --settlement) judged as a subsection of their own.
+    max_deflection_mm: float | None = figure(
+        "mm", "largest rail deflection of any design seat under the point load", None
+    )
+    max_deflection_at_m: float | None = figure(
+        "m", "x of the seat with the largest deflection", None, label="largest deflection at"
+    )
+    hanging_deflection_step_mm: float | None = figure(
+        "mm",
+        "largest deflection difference between a group of adjacent hanging sleepers (its "
+        "largest deflection) and a section beside it (at its middle seat)",
+        None,
+        label="deflection step at the hanging sleepers",
+    )
+    hanging_stiffness_step_kN_per_mm: float | None = figure(
+        "kN/mm",
+        "track stiffness difference between that sleeper and that section's middle seat",
+        None,
+        label="stiffness step at the hanging sleepers",
+    )
+    hanging_step_at_m: float | None = figure(
+        "m",
+        "x of the hanging sleeper with that step",
+        None,
+        label="deflection step at the hanging sleepers at",
+    )
+    hanging_step_against: str | None = figure(
+        "",
+        "the section beside the hanging sleepers that the step is taken against",
+        None,
+        label="section the hanging sleepers are compared with",
+    )
+    din_en_16432_2_met_at_hanging_sleepers: bool | None = figure(
+        "",
+        "whether that step is within the DIN EN 16432-2 limit (None: no hanging sleeper)",
+        None,
+        label="deflection step at the hanging sleepers within DIN EN 16432-2",
     )
 
 
@@ -289,6 +335,63 @@ class LongTermSummary(Summary):
     SR_lim_mm: float | None = figure(
         "mm", "SR_lim at the line speed (Table 6-3)", None, label="threshold SR_lim (Table 6-3)"
     )
+    # The transition's own figures (evaluation.transition); None where a track has no
+    # boundary between settling and non-settling seats, or a result no profiles.
+    differential_settlement_mm: float | None = figure(
+        "mm",
+        "settlement of the open track far from the transition (the open-track seat "
+        "farthest from the boundary) minus that of the structure's seat at the boundary",
+        None,
+        label="differential settlement across the transition",
+    )
+    differential_settlement_at_m: float | None = figure(
+        "m",
+        "x of the boundary between the settling track and the structure it is taken across",
+        None,
+        label="boundary of the differential settlement at",
+    )
+    max_settlement_gradient_mm_per_m: float | None = figure(
+        "mm/m",
+        "largest settlement difference of two adjacent seats over their distance",
+        None,
+        label="largest settlement gradient",
+    )
+    max_settlement_gradient_at_m: float | None = figure(
+        "m", "x midway between those two seats", None, label="largest settlement gradient at"
+    )
+    max_gap_at_m: float | None = figure(
+        "m", "x of the seat with the largest gap", None, label="largest under-sleeper gap at"
+    )
+    max_sr_at_m: float | None = figure(
+        "m",
+        "x midway between the largest and smallest chord measurement of the window with "
+        "the largest SR value",
+        None,
+        label="largest SR value at",
+    )
+    max_wrc_force_kN: float | None = figure(
+        "kN", "largest wheel-rail force of the last train run", None
+    )
+    max_wrc_force_at_m: float | None = figure(
+        "m",
+        "x of the seat it is binned to (the first seat at or ahead of the wheel)",
+        None,
+        label="largest wheel-rail force at",
+    )
+    # With a traffic rate (longterm --traffic-rate): the traffic as years of service.
+    traffic_rate_mgt_per_year: float | None = figure("MGT/year", "traffic rate", None)
+    years: float | None = figure(
+        "years", "the traffic in years at that rate", None, label="service time"
+    )
+    SR_A_exceeded_at_years: float | None = figure(
+        "years", "year in which SR_A is first exceeded", None, label="SR_A first exceeded in"
+    )
+    SR_100_exceeded_at_years: float | None = figure(
+        "years", "year in which SR_100 is first exceeded", None, label="SR_100 first exceeded in"
+    )
+    SR_lim_exceeded_at_years: float | None = figure(
+        "years", "year in which SR_lim is first exceeded", None, label="SR_lim first exceeded in"
+    )
 
 
 @dataclass(frozen=True)
@@ -352,6 +455,11 @@ STUDY_COLUMNS = select(
     "max_gap_mm",
     "unsupported_sleepers",
     "max_sr_mm",
+    "max_sr_at_m",
+    "differential_settlement_mm",
+    "max_settlement_gradient_mm_per_m",
+    "max_gap_at_m",
+    "max_wrc_force_at_m",
     "reevaluations",
     "SR_A_exceeded_at_axle_loads",
     "SR_100_exceeded_at_axle_loads",

@@ -49,9 +49,9 @@ def pass_summary(r: PassResult) -> PassSummary:
         dynamic_loss_factor_percent=float(100 * (1 - f.min() / w)),
         cv_percent=float(100 * f.std() / f.mean()),
         mean_wrc_force_kN=float(f.mean() / 1e3),
-        max_at_seat=float(round(r.wheel_seat[imax], 1)),
+        max_wrc_force_at_m=float(r.wheel_x[imax]),
         max_wheelset=int(imax[1]) + 1,
-        min_at_seat=float(round(r.wheel_seat[imin], 1)),
+        min_wrc_force_at_m=float(r.wheel_x[imin]),
         min_wheelset=int(imin[1]) + 1,
         **_contact_lost(r),
     )

@@ -40,6 +40,7 @@ from ..evaluation.quality import (
     unsupported_sleepers,
 )
 from ..evaluation.summaries import LongTermSummary
+from ..evaluation.transition import transition_figures
 from ..evaluation.wheel_rail import pass_summary
 from ..model.design import Design, fingerprint
 from ..model.vehicle import Vehicle
@@ -184,20 +185,36 @@ class LongTermResult:
     completed: bool = False
     rejected: int = 0  # train runs the controlled rule discarded
     events: list = field(default_factory=list)  # MaintenanceEvent, in order
+    settles: np.ndarray | None = None  # per design seat: True where the ballast settles
 
     @property
     def reevaluations(self) -> int:
         """Number of train runs after the first [-]."""
         return max(0, len(self.traffic) - 1)
 
-    def summary(self) -> LongTermSummary:
-        """The state after the traffic, the SR thresholds and when each was first exceeded."""
-        crossing = {}
+    def summary(self, traffic_rate: float | None = None) -> LongTermSummary:
+        """The state after the traffic, the SR thresholds and when each was first
+        exceeded, the transition's figures (:mod:`~tracktransition.evaluation.transition`).
+
+        Parameters
+        ----------
+        traffic_rate : traffic per year [axle loads/year], for the traffic and the
+            figuress in years; None: not in years
+        """
+        figures = {}
         for name, thr in self.thresholds.items():
             t = first_exceedance(self.traffic, self.max_sr, thr)
-            crossing[f"{name}_exceeded_at_axle_loads"] = t
-            crossing[f"{name}_exceeded_at_mgt"] = None if t is None else t * AXLE_LOAD_TONNES / 1e6
-            crossing[f"{name}_mm"] = float(thr * 1e3)
+            figures[f"{name}_exceeded_at_axle_loads"] = t
+            figures[f"{name}_exceeded_at_mgt"] = None if t is None else t * AXLE_LOAD_TONNES / 1e6
+            figures[f"{name}_mm"] = float(thr * 1e3)
+            if traffic_rate:
+                figures[f"{name}_exceeded_at_years"] = None if t is None else t / traffic_rate
+        if traffic_rate:
+            figures["traffic_rate_mgt_per_year"] = traffic_rate * AXLE_LOAD_TONNES / 1e6
+            figures["years"] = float(self.traffic[-1] / traffic_rate)
+        if self.settlement:
+            last = (self.settlement[-1], self.settles, self.gap[-1], self.versine[-1])
+            figures |= transition_figures(self.seat_x, *last, self.force[-1])
         return LongTermSummary(
             case=self.case,
             axle_loads=float(self.traffic[-1]),
@@ -210,7 +227,7 @@ class LongTermResult:
             max_sr_mm=float(self.max_sr[-1] * 1e3),
             reevaluations=self.reevaluations,
             completed=self.completed,
-            **crossing,
+            **figures,
         )
 
 
@@ -475,6 +492,7 @@ def run_longterm(
         law=fingerprint(law),
         direction=direction,
         thresholds=sr_thresholds(speed),
+        settles=np.isin(np.flatnonzero(layout.in_design), settles),
     )
     loop = (_restore(store, key, law, res, bedding, factor) if resume and store else None) or _Loop(
         np.zeros(layout.n), law.start(bedding, factor), 0, opt.delta_s
