@@ -52,7 +52,7 @@ from .io.files import design_to_toml, vehicle_to_toml
 from .io.lifecycle_files import lifecycle_dataset, write_lifecycle_results
 from .io.longterm_files import longterm_dataset, write_longterm_results
 from .io.measurements import write_calibration_csv
-from .io.pass_files import pass_dataset, write_pass_results
+from .io.pass_files import PASS_CSV, pass_dataset, write_pass_results
 from .io.provenance import run_provenance
 from .io.results import read_profile_csv, static_dataset, write_static_results, write_summary_json
 from .io.search_files import write_optimisation, write_sensitivity, write_uncertainty
@@ -327,7 +327,8 @@ class TrainRun:
         return pass_dataset(self.result, self.design, self.summary)
 
     def save(self, out: str | Path, plots: bool = True) -> list[Path]:
-        """Write pass.nc, summary.json and design.toml into ``out``.
+        """Write pass.nc (and its histories as CSV), summary.json and design.toml into
+        ``out``.
 
         Parameters
         ----------
@@ -340,7 +341,8 @@ class TrainRun:
         """
         out = Path(out)
         write_pass_results(out, self.result, self.design, self.summary, self.provenance)
-        files = [out / "pass.nc", out / "summary.json", out / "design.toml"]
+        files = [out / "pass.nc", *(out / n for n in PASS_CSV), out / "summary.json",
+                 out / "design.toml"]  # fmt: skip
         files += [out / "vehicle.toml"] if self.provenance else []
         if plots:
             files += plot_pass(self.result, out, resolve_layout(self.design))
@@ -386,15 +388,16 @@ class LongTerm:
     design: Design
     result: LongTermResult
     provenance: dict = field(default_factory=dict)  #: what it was computed from
+    traffic_rate: float | None = None  #: axle loads per year, for years; None: none
 
     @property
     def summary(self) -> LongTermSummary:
-        """The key figures at the end of the long-term loop."""
-        return self.result.summary()
+        """The key figures at the end of the long-term loop (in years too, at a rate)."""
+        return self.result.summary(self.traffic_rate)
 
     def to_xarray(self):
         """The long-term histories as an xarray Dataset (SI units)."""
-        return longterm_dataset(self.result, self.design)
+        return longterm_dataset(self.result, self.design, self.traffic_rate)
 
     def save(self, out: str | Path, plots: bool = True) -> list[Path]:
         """Write longterm.nc, summary.json, design.toml and settlement.csv into ``out``.
@@ -409,12 +412,14 @@ class LongTerm:
         files : the paths of the files written
         """
         out = Path(out)
-        write_longterm_results(out, self.result, self.design, self.provenance)
+        res, rate = self.result, self.traffic_rate
+        write_longterm_results(out, res, self.design, self.provenance, rate)
         files = [out / "longterm.nc", out / "summary.json", out / "design.toml",
                  out / "settlement.csv"]  # fmt: skip
         files += [out / "vehicle.toml"] if self.provenance else []
         if plots:
-            files += plot_longterm(self.result, out, resolve_layout(self.design))
+            layout = resolve_layout(self.design)
+            files += plot_longterm(res, out, layout, rate)
         return files
 
 
@@ -431,6 +436,7 @@ def long_term(
     resume: bool = False,
     progress: Callable[[float, float], None] | None = None,
     notes: dict | None = None,
+    traffic_rate: float | str | None = None,
 ) -> LongTerm:
     """The long-term loop of Fig. 6-2 to a traffic (Modules I-IV, §6.2).
 
@@ -447,12 +453,18 @@ def long_term(
     resume : continue from ``checkpoint``
     progress : called with (axle loads done, axle loads)
     notes : added to the run's provenance (say, where the irregularity came from)
+    traffic_rate : axle loads per year, or a rate such as "25 MGT/year", for the
+        figures and the summary in years; None: in traffic only
     """
     d = _design(design)
     try:
         n = traffic_axles_from(traffic)
     except ValueError as exc:
         raise InputError(f"traffic: {exc}") from None
+    try:
+        rate = traffic_rate_from(traffic_rate) if isinstance(traffic_rate, str) else traffic_rate
+    except ValueError as exc:
+        raise InputError(f"traffic_rate: {exc}") from None
     opt = replace(options or LongTermOptions(), traffic_axles=n)
     if isinstance(law, str):
         law = make_law(law, d.settlement)
@@ -466,7 +478,7 @@ def long_term(
                           longterm_options=opt, pass_options=pass_options,
                           settlement_law=res.law if law is None else law,
                           resumed=resume, **(notes or {}))  # fmt: skip
-    return LongTerm(d, res, prov)
+    return LongTerm(d, res, prov, None if rate is None else float(rate))
 
 
 @dataclass(frozen=True)

@@ -2,6 +2,7 @@
 
 import csv
 import json
+import math
 
 import pytest
 
@@ -18,6 +19,11 @@ SUMMARY_KEYS = {
     "SR_A_exceeded_at_axle_loads",
     "SR_100_exceeded_at_axle_loads",
     "SR_lim_exceeded_at_axle_loads",
+    "differential_settlement_mm",
+    "max_settlement_gradient_mm_per_m",
+    "max_gap_at_m",
+    "max_sr_at_m",
+    "max_wrc_force_at_m",
 }
 
 
@@ -62,8 +68,63 @@ def test_longterm_writes_history_summary_and_figures(cli, tmp_path):
         ):
             assert v in ds, v
         assert float(ds["max_settlement"][-1]) * 1e3 == pytest.approx(s["max_settlement_mm"])
-    for png in ("settlement.png", "gap.png", "sr_development.png"):
+        # the slab does not settle: the differential settlement is the far open track's
+        far = float(ds["settlement"][-1, 0]) * 1e3
+        assert s["differential_settlement_mm"] == pytest.approx(far)
+        assert float(ds["differential_settlement"][-1]) * 1e3 == s["differential_settlement_mm"]
+        x_slab = float(ds["seat_x"].where(ds["settles"] == 0, drop=True)[0])
+        assert s["differential_settlement_at_m"] < x_slab
+        assert 0 < s["max_settlement_gradient_mm_per_m"] < 1e3 * far / 0.6
+    assert 0 <= s["max_sr_at_m"] <= 148 and 0 <= s["max_wrc_force_at_m"] <= 148
+    assert "years" not in r.stdout  # no traffic rate: no years
+    for png in ("settlement.png", "gap.png", "sr_development.png", "differential_settlement.png"):
         assert (tmp_path / png).stat().st_size > 1000
+
+
+def _dip(tmp_path):
+    """A rail irregularity with an 8 mm dip: the SR value is beyond SR_A from the start."""
+    f = tmp_path / "dip.csv"
+    rows = [f"{x},{8.0 * math.exp(-(((x - 40) / 2.0) ** 2)):.6f}" for x in range(-50, 250)]
+    f.write_text("x_m,eta_mm\n" + "\n".join(rows) + "\n", encoding="utf-8")
+    return f
+
+
+def test_stop_at_ends_the_run_at_the_maintenance_point(cli, tmp_path):
+    args = (
+        "longterm",
+        "benchmark",
+        "--irregularity",
+        _dip(tmp_path),
+        "--traffic",
+        "1e5",
+        "--no-plots",
+        "--stop-at",
+        "SR_A",
+        "--traffic-rate",
+        "25 MGT/year",
+    )
+    r = cli(*args, "--out", tmp_path / "out")
+    assert r.returncode == 0, r.stderr
+    s = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert s["max_sr_mm"] > s["SR_A_mm"]
+    assert s["completed"] and s["axle_loads"] == 0 and s["reevaluations"] == 0
+    assert s["provenance"]["longterm_options"]["stop_at"] == "SR_A"
+    assert s["traffic_rate_mgt_per_year"] == pytest.approx(25.0)
+    assert s["years"] == 0 and s["SR_A_exceeded_at_years"] == 0
+    assert "years" in r.stdout
+
+
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (("--stop-at", "SR_B"), "--stop-at: must be SR_A, SR_100 or SR_lim"),
+        (("--traffic-rate", "25 MGT"), "--traffic-rate"),
+        (("--traffic-rate", "-3 MGT/year"), "--traffic-rate"),
+    ],
+)
+def test_stop_at_and_traffic_rate_bad_input(cli, args, words, tmp_path):
+    cli("longterm", "benchmark", *args, "--out", tmp_path / "o").assert_input_error(words)
+    assert not (tmp_path / "o").exists()
 
 
 @pytest.mark.slow

@@ -17,7 +17,7 @@ from ..plots.settlement import plot_settlement_laws
 from ..registry import RegistryError
 from ..settlement.contract import make_law
 from ..settlement.laws import N0
-from ..units import to_si
+from ..units import to_si, traffic_rate_from
 from .app import (
     DesignArg,
     DirectionOpt,
@@ -57,6 +57,14 @@ _RULE = (
 )
 _TOL = "controlled rule: settlement error accepted per step between train runs"
 _DS = "literal rule: settlement step between train runs (controlled: the first step)"
+_STOP = (
+    "end the run once the largest SR value exceeds this threshold of Table 6-3 at the "
+    "line speed (SR_A, SR_100 or SR_lim): the maintenance point"
+)
+_RATE = (
+    "traffic rate, e.g. '25 MGT/year' or '3000 / day': the figures get a years axis and "
+    "the summary the traffic and the SR crossings in years"
+)
 
 
 def _law(design, name: str | None, n0: float | None):
@@ -70,6 +78,24 @@ def _law(design, name: str | None, n0: float | None):
         raise Fail(f"--n0: the settlement law '{name}' has no N0") from None
     except ValidationError as exc:
         raise Fail(format_validation_error(exc, "the settlement law").replace("\n", " ")) from None
+
+
+def _options(traffic_: str, delta_s: str, rule: str, tolerance: str, stop_at: str | None):
+    """The loop's options from the command line's, a bad one named as its option."""
+    ds = quantity(delta_s, "m", "--delta-s")
+    tol = quantity(tolerance, "m", "--tolerance")
+    try:
+        return LongTermOptions(traffic_axles=traffic(traffic_), delta_s=ds, reevaluation=rule,
+                               tolerance=tol, stop_at=stop_at)  # fmt: skip
+    except ValueError as exc:
+        msg = str(exc).replace("reevaluation:", "--rule:").replace("delta_s:", "--delta-s:")
+        msg = msg.replace("stop_at:", "--stop-at:")
+        raise Fail(msg.replace("tolerance:", "--tolerance:")) from None
+
+
+#: Figures of a long-term summary that only a run with a traffic rate has.
+_IN_YEARS = ("traffic_rate_mgt_per_year", "years", "SR_A_exceeded_at_years",
+             "SR_100_exceeded_at_years", "SR_lim_exceeded_at_years")  # fmt: skip
 
 
 def _longterm(
@@ -90,19 +116,15 @@ def _longterm(
     law: str | None = None,
     tolerance: str = "0.02 mm",
     restart: bool = False,
+    stop_at: str | None = None,
+    traffic_rate: str | None = None,
 ) -> None:
     d = api.load_design(design)
     v = api.load_vehicle(vehicle)
     sp, di = speed(speed_), direction(direction_)
-    ds = quantity(delta_s, "m", "--delta-s")
-    tol = quantity(tolerance, "m", "--tolerance")
-    try:
-        opt = LongTermOptions(
-            traffic_axles=traffic(traffic_), delta_s=ds, reevaluation=rule, tolerance=tol
-        )
-    except ValueError as exc:
-        msg = str(exc).replace("reevaluation:", "--rule:").replace("delta_s:", "--delta-s:")
-        raise Fail(msg.replace("tolerance:", "--tolerance:")) from None
+    opt = _options(traffic_, delta_s, rule, tolerance, stop_at)
+    rate = None if traffic_rate is None else parsed(traffic_rate_from, traffic_rate,
+                                                    "--traffic-rate")  # fmt: skip
     settlement_law = _law(d, law, n0)
     irr = irregularity_option(d, irregularity, spectrum, seed, 1.0)
     source = irregularity_source(irregularity, spectrum, seed, 1.0)
@@ -125,12 +147,14 @@ def _longterm(
                 resume=resume,
                 progress=lambda a, b: bar.update(a),
                 notes={"irregularity_source": source},
+                traffic_rate=rate,
             )
             lt = labelled(lt, source)
     except (PassInputError, CheckpointError) as exc:
         raise Fail(str(exc)) from None
     files = lt.save(out, plots=plots)
-    out_console.print(summary_table(lt.summary, lt.summary.case))
+    shown = [k for k in lt.summary.to_dict() if rate is not None or k not in _IN_YEARS]
+    out_console.print(summary_table(lt.summary, lt.summary.case, shown))
     written(out, files + [ckpt])
 
 
@@ -153,6 +177,8 @@ def longterm(
     seed: SeedOpt = 1,
     rule: Annotated[str, typer.Option(help=_RULE)] = "controlled",
     tolerance: Annotated[str, typer.Option(help=_TOL)] = "0.02 mm",
+    stop_at: Annotated[str | None, typer.Option("--stop-at", help=_STOP)] = None,
+    traffic_rate: Annotated[str | None, typer.Option("--traffic-rate", help=_RATE)] = None,
 ) -> None:
     """Long-term analysis (Modules I-IV): settlement, gaps, SR values, maintenance interval."""
     _longterm(
@@ -173,6 +199,8 @@ def longterm(
         law,
         tolerance,
         restart,
+        stop_at,
+        traffic_rate,
     )
 
 

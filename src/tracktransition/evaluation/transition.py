@@ -99,7 +99,9 @@ def differential_settlement(
     return best
 
 
-def settlement_gradient(x: np.ndarray, settlement: np.ndarray) -> tuple[float, float] | None:
+def settlement_gradient(
+    x: np.ndarray, settlement: np.ndarray
+) -> tuple[float, float | None] | None:
     """Largest settlement gradient: difference of adjacent seats over their distance.
 
     Parameters
@@ -109,15 +111,15 @@ def settlement_gradient(x: np.ndarray, settlement: np.ndarray) -> tuple[float, f
 
     Returns
     -------
-    figures : (largest |ds/dx| [m/m], its position [m]: the middle of the two seats);
-        None with fewer than two seats
+    figures : (largest |ds/dx| [m/m], its position [m]: the middle of the two seats,
+        None on an unsettled track); None with fewer than two seats
     """
     x, s = np.asarray(x, float), np.asarray(settlement, float)
     if len(x) < 2:
         return None
     g = np.abs(np.diff(s)) / np.diff(x)
     k = int(np.argmax(g))
-    return float(g[k]), float(0.5 * (x[k] + x[k + 1]))
+    return float(g[k]), float(0.5 * (x[k] + x[k + 1])) if g[k] > 0 else None
 
 
 def largest_at(x: np.ndarray, value: np.ndarray) -> float | None:

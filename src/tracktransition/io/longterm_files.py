@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from .._version import __version__
+from ..evaluation.transition import differential_settlement_history
 from ..longterm.loop import LongTermResult
 from ..model.design import Design
 from ..units import AXLE_LOAD_TONNES
@@ -18,13 +19,15 @@ from .results import atomic_write_text, write_summary_json
 __all__ = ["write_longterm_results", "write_run_folder", "write_settlement_csv"]
 
 
-def longterm_dataset(res: LongTermResult, design: Design):
+def longterm_dataset(res: LongTermResult, design: Design, traffic_rate: float | None = None):
     """The long-term histories and profiles as an xarray Dataset (SI units).
 
     Parameters
     ----------
     res : the result of the long-term loop
     design : the design it ran on (kept as TOML in the attributes)
+    traffic_rate : traffic per year [axle loads/year] (a ``years`` history and the
+        summary in years); None: none
 
     Returns
     -------
@@ -35,7 +38,7 @@ def longterm_dataset(res: LongTermResult, design: Design):
 
     r = np.arange(len(res.traffic))
     prof = lambda name: (("reevaluation", "seat"), np.asarray(getattr(res, name)))  # noqa: E731
-    return xr.Dataset(
+    ds = xr.Dataset(
         {
             "axle_loads": (("reevaluation",), np.asarray(res.traffic)),
             "mgt": (
@@ -68,14 +71,40 @@ def longterm_dataset(res: LongTermResult, design: Design):
             "case": res.case,
             "tracktransition_version": __version__,
             "design_toml": design_to_toml(design),
-            "summary_json": json.dumps(res.summary().to_dict()),
+            "summary_json": json.dumps(res.summary(traffic_rate).to_dict()),
             "settlement_law": res.law,
         },
     )
+    return ds.assign(_transition_histories(res, traffic_rate))
+
+
+def _transition_histories(res: LongTermResult, traffic_rate: float | None) -> dict:
+    """Differential settlement, largest gradient (and years) per re-evaluation."""
+    out = {}
+    if traffic_rate:
+        years = np.asarray(res.traffic) / traffic_rate
+        out["years"] = ("reevaluation", years, {"units": "year", "long_name": "years of service"})
+    if res.settles is None or not res.settlement:
+        return out
+    diff, grad = differential_settlement_history(res.seat_x, res.settlement, res.settles)
+    out["settles"] = ("seat", np.asarray(res.settles, np.int8), {"long_name": _SETTLES})
+    out["differential_settlement"] = ("reevaluation", diff, {"units": "m", "long_name": _DIFF})
+    out["max_settlement_gradient"] = ("reevaluation", grad, {"units": "1", "long_name": _GRAD})
+    return out
+
+
+#: What the transition's histories in longterm.nc are.
+_SETTLES = "1 where the ballast settles"
+_DIFF = "settlement of the open track far from the transition minus the structure's"
+_GRAD = "largest settlement difference of adjacent seats over their distance"
 
 
 def write_longterm_results(
-    out: Path, res: LongTermResult, design: Design, provenance: dict | None = None
+    out: Path,
+    res: LongTermResult,
+    design: Design,
+    provenance: dict | None = None,
+    traffic_rate: float | None = None,
 ) -> dict:
     """Write longterm.nc, summary.json, design.toml and settlement.csv into ``out``.
 
@@ -85,13 +114,15 @@ def write_longterm_results(
     res : the result of the long-term loop
     design : the design it ran on
     provenance : what the run was computed from (:mod:`.provenance`)
+    traffic_rate : traffic per year [axle loads/year], for the figures in years;
+        None: none
 
     Returns
     -------
     summary : the summary as written to summary.json
     """
-    data = write_run_folder(out, "longterm.nc", longterm_dataset(res, design), res.summary(),
-                            design, provenance)  # fmt: skip
+    ds = longterm_dataset(res, design, traffic_rate)
+    data = write_run_folder(out, "longterm.nc", ds, res.summary(traffic_rate), design, provenance)
     write_settlement_csv(Path(out) / "settlement.csv", res)
     return data
 

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import io
 import json
 from pathlib import Path
 
 import numpy as np
 
+from .._atomic import atomic_write_text
 from .._version import __version__
 from ..dynamics.run import PassResult
 from ..evaluation.summaries import PassSummary
@@ -14,7 +16,10 @@ from ..model.design import Design
 from .files import design_to_toml
 from .longterm_files import write_run_folder
 
-__all__ = ["pass_dataset", "write_pass_results"]
+__all__ = ["pass_dataset", "write_pass_results", "write_pass_csv", "PASS_CSV"]
+
+#: The CSV files of a train run beside pass.nc: histories against time, peaks per seat.
+PASS_CSV = ("pass_histories.csv", "pass_seats.csv")
 
 
 def pass_dataset(result: PassResult, design: Design, summary: PassSummary):
@@ -112,7 +117,8 @@ def write_pass_results(
     summary: PassSummary,
     provenance: dict | None = None,
 ) -> dict:
-    """Write pass.nc, summary.json and design.toml (and vehicle.toml) into ``out``.
+    """Write pass.nc, summary.json and design.toml (and vehicle.toml) into ``out``,
+    and the histories as CSV for spreadsheets (:func:`write_pass_csv`).
 
     Parameters
     ----------
@@ -126,5 +132,56 @@ def write_pass_results(
     -------
     summary : the summary as written to summary.json
     """
-    return write_run_folder(out, "pass.nc", pass_dataset(result, design, summary), summary,
-                            design, provenance)  # fmt: skip
+    ds = pass_dataset(result, design, summary)
+    data = write_run_folder(out, "pass.nc", ds, summary, design, provenance)
+    write_pass_csv(out, result)
+    return data
+
+
+def _csv(path: Path, header: list[str], columns: list[np.ndarray]) -> Path:
+    """A table of numbers, one column per array, 6 significant digits."""
+    buf = io.StringIO()
+    np.savetxt(buf, np.column_stack(columns), fmt="%.6g", delimiter=",",
+               header=",".join(header), comments="")  # fmt: skip
+    atomic_write_text(Path(path), buf.getvalue())
+    return Path(path)
+
+
+def write_pass_csv(out: Path, result: PassResult) -> list[Path]:
+    """The histories of a train run as CSV beside pass.nc, units in the column names.
+
+    ``pass_histories.csv``: one row per time step: time, and per wheelset (1 =
+    leading) its position x, wheel-rail force, vertical position (the loaded level,
+    down positive), acceleration and whether it is on the design track (1) or not
+    (0); per monitored seat the sleeper and ballast displacement and the rail moment.
+    ``pass_seats.csv``: one row per design seat: its number, x, the sleeper-ballast
+    force under self-weight and its peak under each wheelset.
+
+    Parameters
+    ----------
+    out : the folder
+    result : the histories of the train run
+
+    Returns
+    -------
+    files : the two CSV files written
+    """
+    r, out = result, Path(out)
+    head, cols = ["time_s"], [r.time]
+    for w in range(r.force.shape[1]):
+        n = f"wheelset_{w + 1}"
+        head += [f"{n}_x_m", f"{n}_wrc_force_kN", f"{n}_displacement_mm",
+                 f"{n}_acceleration_m_per_s2", f"{n}_on_design"]  # fmt: skip
+        cols += [r.wheel_x[:, w], r.force[:, w] / 1e3, r.wheel_displacement[:, w] * 1e3,
+                 r.wheel_acceleration[:, w], r.evaluated[:, w].astype(float)]  # fmt: skip
+    for k, seat in enumerate(r.monitor_seats):
+        n = f"seat_{int(seat)}"
+        head += [f"{n}_sleeper_displacement_mm", f"{n}_ballast_displacement_mm",
+                 f"{n}_rail_moment_kNm"]  # fmt: skip
+        cols += [r.sleeper_displacement[:, k] * 1e3, r.ballast_displacement[:, k] * 1e3,
+                 r.rail_moment[:, k] / 1e3]  # fmt: skip
+    seats = ["seat", "x_m", "static_contact_force_kN"]
+    seats += [f"peak_contact_force_wheelset_{w + 1}_kN" for w in range(r.force.shape[1])]
+    per_seat = [r.seat_number, r.seat_x, r.static_contact_force / 1e3]
+    per_seat += list(r.peak_contact_force.T / 1e3)
+    return [_csv(out / PASS_CSV[0], head, cols), _csv(out / PASS_CSV[1], seats, per_seat)]

@@ -52,9 +52,16 @@ CAPTIONS = {
     "calibration_modulus.png": "Identified subgrade bedding modulus [N/mm³, log scale]"
     " against x [m] (Fig. 3-17); triangles: seats where a hanging sleeper is suspected."
     " Shaded bands: the design's sections.",
-    "sr_development.png": "Largest SR value [mm] against traffic [axle loads, log scale],"
-    " one point per train run; dashed lines: the thresholds SR_A, SR_100 and SR_lim of"
-    " Table 6-3 at the line speed.",
+    "sr_development.png": "Largest SR value [mm] against traffic [MGT], one point per"
+    " train run (years on the top axis when the run has a traffic rate); dashed lines:"
+    " the thresholds SR_A, SR_100 and SR_lim of Table 6-3 at the line speed.",
+    "differential_settlement.png": "Differential settlement across the transition (top:"
+    " the open track far from it minus the structure at the boundary) [mm] and the"
+    " largest settlement gradient between adjacent seats (bottom) [mm/m] against traffic"
+    " [MGT], one point per train run.",
+    "compare.png": "The result folders compared: ballast settlement along the track after"
+    " the traffic (left, plotted downwards) and the largest SR value against traffic"
+    " (right) [MGT]; dashed lines: the SR thresholds of Table 6-3.",
     "lifecycle_sr.png": "Largest SR value (top) and largest settlement (bottom) [mm] against"
     " traffic [MGT], years on the top axis; red lines: the tampings; dotted: the SR"
     " thresholds.",
