@@ -99,9 +99,7 @@ def differential_settlement(
     return best
 
 
-def settlement_gradient(
-    x: np.ndarray, settlement: np.ndarray
-) -> tuple[float, float | None] | None:
+def settlement_gradient(x: np.ndarray, settlement: np.ndarray) -> tuple[float, float | None] | None:
     """Largest settlement gradient: difference of adjacent seats over their distance.
 
     Parameters
