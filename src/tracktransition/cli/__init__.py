@@ -23,6 +23,7 @@ from ..static.newton import StaticConvergenceError
 from . import (  # noqa: F401
     calibrate,
     catalogue,
+    compare,
     dynamics,
     explore,
     lifecycle,

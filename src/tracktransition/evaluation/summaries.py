@@ -31,6 +31,10 @@ __all__ = [
     "STUDY_COLUMNS",
     "PASS_COMPARED",
     "LONG_TERM_COMPARED",
+    "LONG_TERM_KEY_FIGURES",
+    "PASS_KEY_FIGURES",
+    "STATIC_KEY_FIGURES",
+    "LIFECYCLE_KEY_FIGURES",
 ]
 
 #: How a field name ends for each unit.
@@ -494,4 +498,70 @@ LONG_TERM_COMPARED = select(
     "max_settlement_mm",
     "unsupported_sleepers",
     "max_wrc_force_kN",
+)
+
+#: The key figures that ``compare`` tables side by side, by kind of result, in order.
+LONG_TERM_KEY_FIGURES = select(
+    (LongTermSummary,),
+    "mgt",
+    "years",
+    "max_settlement_mm",
+    "differential_settlement_mm",
+    "max_settlement_gradient_mm_per_m",
+    "max_settlement_gradient_at_m",
+    "max_gap_mm",
+    "max_gap_at_m",
+    "unsupported_sleepers",
+    "max_sr_mm",
+    "max_sr_at_m",
+    "dynamic_factor_percent",
+    "max_wrc_force_kN",
+    "max_wrc_force_at_m",
+    "SR_A_exceeded_at_mgt",
+    "SR_100_exceeded_at_mgt",
+    "SR_lim_exceeded_at_mgt",
+    "SR_A_exceeded_at_years",
+    "SR_100_exceeded_at_years",
+    "SR_lim_exceeded_at_years",
+)
+PASS_KEY_FIGURES = select(
+    (PassSummary,),
+    "dynamic_factor_percent",
+    "dynamic_loss_factor_percent",
+    "cv_percent",
+    "max_wrc_force_kN",
+    "max_wrc_force_at_m",
+    "min_wrc_force_kN",
+    "min_wrc_force_at_m",
+    "contact_lost_ms",
+)
+STATIC_KEY_FIGURES = select(
+    (StaticSummary,),
+    "max_adjacent_deflection_difference_mm",
+    "din_en_16432_2_met",
+    "max_deflection_mm",
+    "max_deflection_at_m",
+    "hanging_deflection_step_mm",
+    "hanging_stiffness_step_kN_per_mm",
+    "din_en_16432_2_met_at_hanging_sleepers",
+    "max_gap_mm",
+    "unsupported_sleepers",
+    "min_critical_speed_kmh",
+)
+LIFECYCLE_KEY_FIGURES = select(
+    (LifecycleSummary, LongTermSummary),
+    "years",
+    "traffic_rate_mgt_per_year",
+    "interventions",
+    "mean_interval_years",
+    "mean_interval_mgt",
+    "first_intervention_years",
+    "construction_cost",
+    "maintenance_cost_discounted",
+    "npv",
+    "max_settlement_mm",
+    "differential_settlement_mm",
+    "max_settlement_gradient_mm_per_m",
+    "max_sr_mm",
+    "max_gap_mm",
 )
