@@ -38,6 +38,21 @@ def test_static_with_settlement_reports_gaps(cli, tmp_path):
     assert s["unsupported_sleepers"] >= 1 and 0 < s["max_gap_mm"] < 2.0
 
 
+@pytest.mark.parametrize("depth_mm, verdict", [(0.3, "met"), (3.0, "NOT met")])
+def test_static_with_settlement_judges_the_hanging_sleepers(cli, tmp_path, depth_mm, verdict):
+    f = tmp_path / "s.csv"
+    rows = "".join(f"{n},{depth_mm}\n" for n in (40, 41, 42))
+    f.write_text("seat,settlement_mm\n" + rows, encoding="utf-8")
+    r = cli("static", "standard", "--settlement", f, "--out", tmp_path / "o", "--no-plots")
+    assert r.returncode == 0, r.stderr
+    s = json.loads((tmp_path / "o" / "summary.json").read_text())
+    text = " ".join(r.stdout.split())
+    assert f"largest deflection {s['max_deflection_mm']:.3f} mm" in text
+    assert f"deflection step {s['hanging_deflection_step_mm']:.3f} mm" in text
+    assert text.count(f"limit 0.5 mm {verdict}") == 1 + (verdict == "met")  # sections met too
+    assert s["din_en_16432_2_met_at_hanging_sleepers"] is (verdict == "met")
+
+
 @pytest.mark.parametrize(
     "args, words",
     [
