@@ -13,20 +13,15 @@ from typing import Annotated, Any
 import typer
 from rich.console import Console
 from rich.markup import escape
-from rich.progress import (
-    BarColumn,
-    Progress,
-    TextColumn,
-    TimeElapsedColumn,
-    TimeRemainingColumn,
-)
-from rich.table import Table
+from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+from rich.table import Column, Table
 
 from .. import api
 from ..errors import InputError
 from ..evaluation.summaries import Summary, describe
 from ..io.provenance import file_sha1
 from ..units import speed_from, to_si, traffic_axles_from
+from .eta import CompileWatch, Estimate, TimeLeftColumn, clock
 
 #: Arguments and options that several commands share.
 DesignArg = Annotated[str, typer.Argument(help="catalogue design name or TOML file")]
@@ -236,41 +231,50 @@ def guard_checkpoint(ckpt: Path, resume: bool, restart: bool) -> None:
 
 class _Lines:
     """Progress as plain lines on stderr (no terminal: a log, CI, a batch job): one at
-    every tenth of the work, with the elapsed time and an estimate of what is left."""
+    every tenth of the work, with the elapsed time and an estimate of what is left
+    (:mod:`.eta`); a note while numba compiles the kernels."""
 
-    def __init__(self, description: str, total: float | None, unit: str):
-        import time
-
+    def __init__(self, description: str, total: float | None, unit: str, growth="linear"):
         self.description, self.total, self.unit = description, total, unit
-        self.done, self.t0, self.next = 0.0, time.monotonic(), 0.1
-        self._time = time.monotonic
+        self.done, self.t0, self.next = 0.0, clock(), 1  # next: tenths of the work
+        self.estimate = Estimate(total, growth)
+        self.watch = CompileWatch(self.say)
+
+    def say(self, text: str) -> None:
+        """One line, never wrapped (a log is read by lines)."""
+        err_console.print(f"{self.description}: {text}", markup=False, highlight=False,
+                          soft_wrap=True)  # fmt: skip
 
     def update(self, completed: float) -> None:
         self.done = completed
         if not self.total:
             return
-        share = self.done / self.total
-        if share + 1e-12 >= self.next or share >= 1.0:
-            el = self._time() - self.t0
-            left = el * (1 - share) / share if share > 0 else float("nan")
-            err_console.print(
-                f"{self.description}: {self.done:,.0f} of {self.total:,.0f} {self.unit}, "
-                f"{el / 60:.1f} min elapsed, about {left / 60:.1f} min left",
-                markup=False, highlight=False,
-            )  # fmt: skip
-            while self.next <= share:
-                self.next += 0.1
+        el = clock() - self.t0
+        self.estimate.update(completed, el - self.watch.seconds)
+        tenths = self.estimate.share(completed) * 10 + 1e-9
+        if tenths >= self.next:
+            left = self.estimate.left() or 0.0
+            self.say(f"{self.estimate.done:,.0f} of {self.total:,.0f} {self.unit}, "
+                     f"{el / 60:.1f} min elapsed, about {left / 60:.1f} min left")  # fmt: skip
+            self.next = math.floor(tenths) + 1
+
+
+#: The description column of a bar gives way first (cut with "…"), so that the
+#: count, the elapsed time and the time left always show in 80 columns.
+_SHRINKS = Column(no_wrap=True, overflow="ellipsis", min_width=12, ratio=1)
 
 
 @contextmanager
-def progress(description: str, total: float | None, unit: str):
+def progress(description: str, total: float | None, unit: str, growth: str = "linear"):
     """A progress display for a long command: a bar with the elapsed time and an
     estimate of the time left on a terminal, plain lines otherwise.
 
+    ``growth``: how the work grows with the count, "linear" or "geometric" (the
+    long-term loop's steps: the estimate goes by the log of the count, :mod:`.eta`).
     Yields ``update(completed)``; ``advance()`` adds one.
     """
     if not err_console.is_terminal:
-        lines = _Lines(description, total, unit)
+        lines = _Lines(description, total, unit, growth)
 
         class _P:
             def update(self, completed):
@@ -281,21 +285,23 @@ def progress(description: str, total: float | None, unit: str):
 
         yield _P()
         return
+    say = lambda note: err_console.print(f"{description}: {note}", markup=False,  # noqa: E731
+                                         highlight=False, soft_wrap=True)  # fmt: skip
     with Progress(
-        TextColumn("{task.description}"),
-        BarColumn(),
+        TextColumn("{task.description}", table_column=_SHRINKS),
+        BarColumn(bar_width=10, table_column=Column(width=10)),
         TextColumn(f"{{task.completed:,.0f}} / {{task.total:,.0f}} {unit}"),
-        TimeElapsedColumn(),
-        TextColumn("left"),
-        TimeRemainingColumn(),
+        TimeElapsedColumn(table_column=Column(no_wrap=True, min_width=7)),
+        TimeLeftColumn(Estimate(total, growth), CompileWatch(say)),
         console=err_console,
         transient=True,
+        expand=True,  # the description takes what is left, and gives way first
     ) as bar:
         task = bar.add_task(description, total=total)
 
         class _B:
             def update(self, completed):
-                bar.update(task, completed=completed)
+                bar.update(task, completed=completed if not total else min(completed, total))
 
             def advance(self):
                 bar.advance(task)

@@ -132,8 +132,9 @@ def _longterm(
     guard_checkpoint(ckpt, resume, restart)
     out.mkdir(parents=True, exist_ok=True)
     try:
+        # each train run's step of traffic is larger than the last: geometric growth
         with progress(f"{d.name}: {v.name} at {sp * 3.6:.0f} km/h", opt.traffic_axles,
-                      "axle loads") as bar:  # fmt: skip
+                      "axle loads", growth="geometric") as bar:  # fmt: skip
             lt = api.long_term(
                 d,
                 v,
