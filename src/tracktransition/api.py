@@ -341,8 +341,12 @@ class TrainRun:
         """
         out = Path(out)
         write_pass_results(out, self.result, self.design, self.summary, self.provenance)
-        files = [out / "pass.nc", *(out / n for n in PASS_CSV), out / "summary.json",
-                 out / "design.toml"]  # fmt: skip
+        files = [
+            out / "pass.nc",
+            *(out / n for n in PASS_CSV),
+            out / "summary.json",
+            out / "design.toml",
+        ]
         files += [out / "vehicle.toml"] if self.provenance else []
         if plots:
             files += plot_pass(self.result, out, resolve_layout(self.design))

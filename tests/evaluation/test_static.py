@@ -20,8 +20,10 @@ def _dip(system, depth):
 
 @pytest.fixture(scope="module")
 def dipped(standard_system):
-    return {d: track_stiffness(standard_system, settlement=_dip(standard_system, d))
-            for d in (0.3e-3, 3e-3)}  # fmt: skip
+    return {
+        d: track_stiffness(standard_system, settlement=_dip(standard_system, d))
+        for d in (0.3e-3, 3e-3)
+    }
 
 
 def test_no_hanging_sleeper_no_step(standard_system):

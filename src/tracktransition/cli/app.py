@@ -7,6 +7,7 @@ import dataclasses
 import math
 from collections.abc import Callable
 from contextlib import contextmanager
+from functools import partial
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -229,6 +230,11 @@ def guard_checkpoint(ckpt: Path, resume: bool, restart: bool) -> None:
     )
 
 
+def _note(description: str, text: str) -> None:
+    """A line of a progress display on stderr, never wrapped (a log is read by lines)."""
+    err_console.print(f"{description}: {text}", markup=False, highlight=False, soft_wrap=True)
+
+
 class _Lines:
     """Progress as plain lines on stderr (no terminal: a log, CI, a batch job): one at
     every tenth of the work, with the elapsed time and an estimate of what is left
@@ -241,9 +247,7 @@ class _Lines:
         self.watch = CompileWatch(self.say)
 
     def say(self, text: str) -> None:
-        """One line, never wrapped (a log is read by lines)."""
-        err_console.print(f"{self.description}: {text}", markup=False, highlight=False,
-                          soft_wrap=True)  # fmt: skip
+        _note(self.description, text)
 
     def update(self, completed: float) -> None:
         self.done = completed
@@ -254,8 +258,10 @@ class _Lines:
         tenths = self.estimate.share(completed) * 10 + 1e-9
         if tenths >= self.next:
             left = self.estimate.left() or 0.0
-            self.say(f"{self.estimate.done:,.0f} of {self.total:,.0f} {self.unit}, "
-                     f"{el / 60:.1f} min elapsed, about {left / 60:.1f} min left")  # fmt: skip
+            self.say(
+                f"{self.estimate.done:,.0f} of {self.total:,.0f} {self.unit}, "
+                f"{el / 60:.1f} min elapsed, about {left / 60:.1f} min left"
+            )
             self.next = math.floor(tenths) + 1
 
 
@@ -285,14 +291,12 @@ def progress(description: str, total: float | None, unit: str, growth: str = "li
 
         yield _P()
         return
-    say = lambda note: err_console.print(f"{description}: {note}", markup=False,  # noqa: E731
-                                         highlight=False, soft_wrap=True)  # fmt: skip
     with Progress(
         TextColumn("{task.description}", table_column=_SHRINKS),
         BarColumn(bar_width=10, table_column=Column(width=10)),
         TextColumn(f"{{task.completed:,.0f}} / {{task.total:,.0f}} {unit}"),
         TimeElapsedColumn(table_column=Column(no_wrap=True, min_width=7)),
-        TimeLeftColumn(Estimate(total, growth), CompileWatch(say)),
+        TimeLeftColumn(Estimate(total, growth), CompileWatch(partial(_note, description))),
         console=err_console,
         transient=True,
         expand=True,  # the description takes what is left, and gives way first

@@ -85,8 +85,13 @@ def _options(traffic_: str, delta_s: str, rule: str, tolerance: str, stop_at: st
     ds = quantity(delta_s, "m", "--delta-s")
     tol = quantity(tolerance, "m", "--tolerance")
     try:
-        return LongTermOptions(traffic_axles=traffic(traffic_), delta_s=ds, reevaluation=rule,
-                               tolerance=tol, stop_at=stop_at)  # fmt: skip
+        return LongTermOptions(
+            traffic_axles=traffic(traffic_),
+            delta_s=ds,
+            reevaluation=rule,
+            tolerance=tol,
+            stop_at=stop_at,
+        )
     except ValueError as exc:
         msg = str(exc).replace("reevaluation:", "--rule:").replace("delta_s:", "--delta-s:")
         msg = msg.replace("stop_at:", "--stop-at:")
@@ -94,8 +99,13 @@ def _options(traffic_: str, delta_s: str, rule: str, tolerance: str, stop_at: st
 
 
 #: Figures of a long-term summary that only a run with a traffic rate has.
-_IN_YEARS = ("traffic_rate_mgt_per_year", "years", "SR_A_exceeded_at_years",
-             "SR_100_exceeded_at_years", "SR_lim_exceeded_at_years")  # fmt: skip
+_IN_YEARS = (
+    "traffic_rate_mgt_per_year",
+    "years",
+    "SR_A_exceeded_at_years",
+    "SR_100_exceeded_at_years",
+    "SR_lim_exceeded_at_years",
+)
 
 
 def _longterm(
@@ -123,8 +133,9 @@ def _longterm(
     v = api.load_vehicle(vehicle)
     sp, di = speed(speed_), direction(direction_)
     opt = _options(traffic_, delta_s, rule, tolerance, stop_at)
-    rate = None if traffic_rate is None else parsed(traffic_rate_from, traffic_rate,
-                                                    "--traffic-rate")  # fmt: skip
+    rate = (
+        None if traffic_rate is None else parsed(traffic_rate_from, traffic_rate, "--traffic-rate")
+    )
     settlement_law = _law(d, law, n0)
     irr = irregularity_option(d, irregularity, spectrum, seed, 1.0)
     source = irregularity_source(irregularity, spectrum, seed, 1.0)

@@ -141,8 +141,14 @@ def write_pass_results(
 def _csv(path: Path, header: list[str], columns: list[np.ndarray]) -> Path:
     """A table of numbers, one column per array, 6 significant digits."""
     buf = io.StringIO()
-    np.savetxt(buf, np.column_stack(columns), fmt="%.6g", delimiter=",",
-               header=",".join(header), comments="")  # fmt: skip
+    np.savetxt(
+        buf,
+        np.column_stack(columns),
+        fmt="%.6g",
+        delimiter=",",
+        header=",".join(header),
+        comments="",
+    )
     atomic_write_text(Path(path), buf.getvalue())
     return Path(path)
 
@@ -170,16 +176,32 @@ def write_pass_csv(out: Path, result: PassResult) -> list[Path]:
     head, cols = ["time_s"], [r.time]
     for w in range(r.force.shape[1]):
         n = f"wheelset_{w + 1}"
-        head += [f"{n}_x_m", f"{n}_wrc_force_kN", f"{n}_displacement_mm",
-                 f"{n}_acceleration_m_per_s2", f"{n}_on_design"]  # fmt: skip
-        cols += [r.wheel_x[:, w], r.force[:, w] / 1e3, r.wheel_displacement[:, w] * 1e3,
-                 r.wheel_acceleration[:, w], r.evaluated[:, w].astype(float)]  # fmt: skip
+        head += [
+            f"{n}_x_m",
+            f"{n}_wrc_force_kN",
+            f"{n}_displacement_mm",
+            f"{n}_acceleration_m_per_s2",
+            f"{n}_on_design",
+        ]
+        cols += [
+            r.wheel_x[:, w],
+            r.force[:, w] / 1e3,
+            r.wheel_displacement[:, w] * 1e3,
+            r.wheel_acceleration[:, w],
+            r.evaluated[:, w].astype(float),
+        ]
     for k, seat in enumerate(r.monitor_seats):
         n = f"seat_{int(seat)}"
-        head += [f"{n}_sleeper_displacement_mm", f"{n}_ballast_displacement_mm",
-                 f"{n}_rail_moment_kNm"]  # fmt: skip
-        cols += [r.sleeper_displacement[:, k] * 1e3, r.ballast_displacement[:, k] * 1e3,
-                 r.rail_moment[:, k] / 1e3]  # fmt: skip
+        head += [
+            f"{n}_sleeper_displacement_mm",
+            f"{n}_ballast_displacement_mm",
+            f"{n}_rail_moment_kNm",
+        ]
+        cols += [
+            r.sleeper_displacement[:, k] * 1e3,
+            r.ballast_displacement[:, k] * 1e3,
+            r.rail_moment[:, k] / 1e3,
+        ]
     seats = ["seat", "x_m", "static_contact_force_kN"]
     seats += [f"peak_contact_force_wheelset_{w + 1}_kN" for w in range(r.force.shape[1])]
     per_seat = [r.seat_number, r.seat_x, r.static_contact_force / 1e3]

@@ -22,8 +22,9 @@ def _styles(n: int) -> list[dict]:
 def _legend(fig, axes, n: int) -> None:
     """One legend for the figure, below the axes (constrained layout makes room)."""
     handles, labels = axes[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="outside lower center", ncol=min(n, 3), fontsize=8,
-               frameon=False)  # fmt: skip
+    fig.legend(
+        handles, labels, loc="outside lower center", ncol=min(n, 3), fontsize=8, frameon=False
+    )
 
 
 def _longterm(curves: dict, thresholds: dict | None):
@@ -34,19 +35,30 @@ def _longterm(curves: dict, thresholds: dict | None):
     for (label, c), style in zip(curves.items(), _styles(len(curves))):
         along.plot(c["x"], np.asarray(c["settlement"]) * 1e3, label=label, **style)
         if "differential_settlement" in c:  # not in the files of older versions
-            diff.plot(c["mgt"], np.asarray(c["differential_settlement"]) * 1e3, marker=".",
-                      **style)  # fmt: skip
+            diff.plot(c["mgt"], np.asarray(c["differential_settlement"]) * 1e3, marker=".", **style)
         sr.plot(c["mgt"], np.asarray(c["max_sr"]) * 1e3, marker=".", **style)
     along.invert_yaxis()
-    along.set(xlabel="x [m]", ylabel="ballast settlement [mm]",
-              title="ballast settlement after the traffic")  # fmt: skip
-    diff.set(xlabel="traffic [MGT]", ylabel="differential settlement [mm]",
-             title="across the transition", xlim=(0, None))  # fmt: skip
+    along.set(
+        xlabel="x [m]",
+        ylabel="ballast settlement [mm]",
+        title="ballast settlement after the traffic",
+    )
+    diff.set(
+        xlabel="traffic [MGT]",
+        ylabel="differential settlement [mm]",
+        title="across the transition",
+        xlim=(0, None),
+    )
     for name, value in (thresholds or {}).items():
         sr.axhline(value * 1e3, ls="--", lw=0.8, color="0.4")
         sr.text(0, value * 1e3, f" {name}", fontsize=8, va="bottom", color="0.3")
-    sr.set(xlabel="traffic [MGT]", ylabel="largest SR value [mm]",
-           title="track geometry (SR) against traffic", xlim=(0, None), ylim=(0, None))  # fmt: skip
+    sr.set(
+        xlabel="traffic [MGT]",
+        ylabel="largest SR value [mm]",
+        title="track geometry (SR) against traffic",
+        xlim=(0, None),
+        ylim=(0, None),
+    )
     return fig, [along, diff, sr]
 
 
@@ -84,11 +96,23 @@ def plot_comparison(
     if kind in ("longterm", "lifecycle"):
         fig, axes = _longterm(curves, thresholds)
     elif kind == "pass":
-        fig, axes = _single(curves, "force", 1e-3, "wheel-rail force [kN]",
-                            "wheel-rail force of the leading wheelset", False)  # fmt: skip
+        fig, axes = _single(
+            curves,
+            "force",
+            1e-3,
+            "wheel-rail force [kN]",
+            "wheel-rail force of the leading wheelset",
+            False,
+        )
     elif kind == "static":
-        fig, axes = _single(curves, "deflection", 1e3, "rail deflection [mm]",
-                            "static deflection under the point load", True)  # fmt: skip
+        fig, axes = _single(
+            curves,
+            "deflection",
+            1e3,
+            "rail deflection [mm]",
+            "static deflection under the point load",
+            True,
+        )
     else:
         return None
     for ax in axes:

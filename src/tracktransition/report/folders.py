@@ -58,12 +58,16 @@ def compared_figures(kind: str, summaries: list[dict]) -> list[dict]:
     figures : one dict per folder, the same names in each (None where a folder has
         none: an older result); the names that no folder has are left out
     """
-    flat = [s | {k: v for k, v in (s.get("final") or {}).items() if k not in s}
-            for s in summaries]  # fmt: skip
-    names = _FIGURES[kind][1] if kind in _FIGURES else [
-        k for k, v in flat[0].items()
-        if k not in _NOT_FIGURES and not isinstance(v, (dict, list))
-    ]  # fmt: skip
+    flat = [s | {k: v for k, v in (s.get("final") or {}).items() if k not in s} for s in summaries]
+    names = (
+        _FIGURES[kind][1]
+        if kind in _FIGURES
+        else [
+            k
+            for k, v in flat[0].items()
+            if k not in _NOT_FIGURES and not isinstance(v, (dict, list))
+        ]
+    )
     names = [n for n in names if _shown(n, flat)]
     return [{n: s.get(n) for n in names} for s in flat]
 
@@ -115,8 +119,10 @@ def write_folders_report(
     body += "<h2>Key figures</h2>" + table(rows, ["Quantity", *labels])
     if picture is not None:
         body += "<h2>Figure</h2>" + figure(Path(picture).read_bytes(), caption("compare.png"))
-    lead = (f"{len(folders)} result folders of {html.escape(kind)} runs side by side; "
-            f"tracktransition {__version__}")  # fmt: skip
+    lead = (
+        f"{len(folders)} result folders of {html.escape(kind)} runs side by side; "
+        f"tracktransition {__version__}"
+    )
     target = Path(out) / "compare.html"
     atomic_write_text(target, page("Comparison of result folders", lead, body))
     return target
