@@ -1,6 +1,5 @@
 site_name: tracktransition
 site_description: Design and assessment of railway track transitions
-repo_url: https://example.invalid/tracktransition
 docs_dir: docs
 strict: true
 theme:
@@ -15,6 +14,8 @@ plugins:
         python:
           paths: [src]
           options:
+            extensions:
+              - scripts/griffe_numpydoc_prose.py:NumpydocProse
             docstring_style: numpy
             show_source: false
             show_root_heading: true
