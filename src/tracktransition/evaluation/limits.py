@@ -73,5 +73,7 @@ def sr_thresholds(line_speed: float) -> dict[str, float]:
     kmh = line_speed * 3.6
     for vmax, a, h, lim in _table_6_3():
         if kmh <= vmax + 1e-9:
-            return {"SR_A": a * 1e-3, "SR_100": h * 1e-3, "SR_lim": lim * 1e-3}
+            # divided, not multiplied by 1e-3: the nearest float to the table's value,
+            # which reads back in mm as written (9 * 1e-3 * 1e3 gives 9.000000000000002)
+            return {"SR_A": a / 1000, "SR_100": h / 1000, "SR_lim": lim / 1000}
     raise AssertionError("Table 6-3 covers every speed")
