@@ -24,8 +24,9 @@ from rich.table import Table
 
 from .. import api
 from ..errors import InputError
-from ..evaluation.summaries import Summary, describe
+from ..evaluation.summaries import Summary, label
 from ..io.provenance import file_sha1
+from ..report.keyfigures import value_text
 from ..units import speed_from, to_si, traffic_axles_from
 
 #: Arguments and options that several commands share.
@@ -191,17 +192,17 @@ def table(*headers: str, title: str | None = None, **kw) -> Table:
 
 
 def summary_table(summary: Summary, title: str, names=None) -> Table:
-    """Key figures as a table: field, value and unit."""
+    """Key figures as a table: each field's label with its unit (as the report names
+    it, "Largest SR value [mm]") and its value."""
     data = summary.to_dict()
-    t = table("quantity", "value", "unit", title=title)
+    t = table("quantity", "value", title=title)
     for k in names or data:
         if k == "case":
             continue
         v = data[k]
         if isinstance(v, list):
             continue
-        unit, _ = describe(type(summary), k)
-        t.add_row(k, "-" if v is None else (f"{v:.4g}" if isinstance(v, float) else str(v)), unit)
+        t.add_row(escape(label(type(summary), k)), value_text(k, v))
     return t
 
 
