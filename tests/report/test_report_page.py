@@ -126,24 +126,31 @@ def _study(folder, rows):
         w.writerows(rows)
 
 
-def test_a_study_table_scrolls_with_readable_headers_and_checks(tmp_path, read_page):
+def test_a_study_is_ranked_with_readable_headers_and_checks(tmp_path, read_page):
     a = sr_thresholds(300 / 3.6)["SR_A"] * 1e3
     lim = sr_thresholds(160 / 3.6)["SR_lim"] * 1e3
     _study(tmp_path, [
-        ["P-300-S-a", "a", "P", "300", "S", f"{a - 0.1}", "", "", "", "0.2", ""],
         ["P-160-S-b", "b", "P", "160", "S", f"{lim + 1}", "1e5", "2e5", "3e5", "0.7", ""],
+        ["P-300-S-a", "a", "P", "300", "S", f"{a - 0.1}", "", "", "", "0.2", ""],
     ])  # fmt: skip
     page = read_page(write_report(tmp_path))
-    (cases,) = page.tables
-    assert cases.scroll
-    assert "Largest SR value [mm]" in cases.head and "Speed [km/h]" in cases.head
-    assert "max_sr_mm" not in cases.head and "Error" not in cases.head  # no case failed
-    assert cases.column("Largest SR value within SR_A") == [("pass", "pass"), ("fail", "fail")]
-    assert cases.column("Largest SR value within SR_lim") == [("pass", "pass"), ("fail", "fail")]
-    assert cases.column("Within DIN EN 16432-2") == [("pass", "pass"), ("fail", "fail")]
-    j = cases.head.index("Largest SR value [mm]")
-    assert cases.head[j + 1] == "Largest SR value within SR_A"  # beside what it checks
-    assert cases.column("SR_A first exceeded at [axle loads]")[0][0] == "not reached"
+    ranking, key = page.tables
+    assert ranking.scroll and key.scroll
+    assert "Largest SR value [mm]" in ranking.head and "Speed [km/h]" in ranking.head
+    assert "max_sr_mm" not in ranking.head and "Error" not in key.head  # no case failed
+    # best first: the smaller SR value, C2 in the study's order
+    assert ranking.column("Key") == [("C2", ""), ("C1", "")]
+    assert ranking.column("Rank") == [("1", "num"), ("2", "num")]
+    assert ranking.column("Largest SR value within SR_A") == [("pass", "pass"), ("fail", "fail")]
+    assert ranking.column("Largest SR value within SR_lim") == [("pass", "pass"), ("fail", "fail")]
+    assert ranking.column("Within DIN EN 16432-2") == [("pass", "pass"), ("fail", "fail")]
+    j = ranking.head.index("Largest SR value [mm]")
+    assert ranking.head[j + 1] == "Largest SR value within SR_A"  # beside what it checks
+    assert ranking.column("SR_A first exceeded at [axle loads]")[0][0] == "not reached"
+    # the key: short label to the full case, in the study's order
+    assert [c for c, _ in key.column("Key")] == ["C1", "C2"]
+    assert [c for c, _ in key.column("Case")] == ["P-160-S-b", "P-300-S-a"]
+    assert "Design" in key.head and "Start side (B: ballasted, S: ballastless)" in key.head
 
 
 def test_the_comparison_with_the_dissertation_is_a_table(tmp_path, read_page):

@@ -20,10 +20,10 @@ from ..errors import InputError
 from ..inputs import design_from_dict, read_toml
 from ..plots.captions import CAPTIONS, DESIGN_CAPTION, caption
 from ..plots.design import design_figure
-from ..plots.study import study_figures
 from .comparison import comparison_html
 from .keyfigures import checked_table, key_figures
-from .markup import figure, page, png, table
+from .markup import figure, page, png
+from .study import study_sections
 
 __all__ = ["write_report"]
 
@@ -67,27 +67,6 @@ def _read_summary(path: Path) -> dict:
     return s
 
 
-def _study(folder: Path) -> list[str]:
-    """A study's cases (with their checks) and the ranking by cost."""
-    rows = _read_csv(folder / "summary.csv")
-    parts = []
-    if rows:
-        cases, note = checked_table(rows)
-        parts.append("<h2>Cases</h2>" + cases + note)
-    if rows and "npv" in rows[0]:
-        parts.insert(0, _ranking(rows))
-    return parts
-
-
-def _study_figures(folder: Path) -> str:
-    if not (folder / "study.nc").exists():
-        return ""
-    figs = study_figures(folder / "study.nc")
-    if not figs:
-        return ""
-    return "<h2>Study figures</h2>" + "".join(figure(png(f), cap) for f, cap in figs)
-
-
 def _tables(folder: Path) -> list[str]:
     parts = []
     for name, heading in _TABLES:
@@ -97,28 +76,6 @@ def _tables(folder: Path) -> list[str]:
             t, note = checked_table(rows)
             parts.append(f"<h2>{html.escape(heading)}</h2>" + t + note)
     return parts
-
-
-def _ranking(rows: list[list[str]]) -> str:
-    """Lifecycle studies: the cases ranked by the NPV of their life-cycle cost."""
-    head = rows[0]
-    col = {k: head.index(k) for k in head}
-    keys = ["construction_cost", "maintenance_cost_discounted", "npv", "interventions",
-            "mean_interval_years"]  # fmt: skip
-
-    def npv(r):
-        try:
-            return float(r[col["npv"]])
-        except ValueError:
-            return float("inf")
-
-    ranked = sorted(rows[1:], key=npv)
-    name = col.get("case", 0)
-    body = [[str(i + 1), r[name], *[r[col[k]] if k in col else "" for k in keys]]
-            for i, r in enumerate(ranked)]  # fmt: skip
-    head = ["Rank", "Case", "Construction", "Maintenance (discounted)", "NPV", "Tampings",
-            "Mean interval [years]"]  # fmt: skip
-    return "<h2>Ranking by life-cycle cost</h2>" + table(body, head)
 
 
 def _design(folder: Path) -> str:
@@ -207,9 +164,9 @@ def write_report(folder: Path, out: Path | None = None) -> Path:
         title = str(s.get("case") or s.get("design") or folder.name)
         parts.append(key_figures(s))
     else:
-        parts += _study(folder)
+        parts += study_sections(folder, _read_csv(folder / "summary.csv"))
     parts += _tables(folder)
-    parts += [comparison_html(folder), _design(folder), _study_figures(folder), _figures(folder)]
+    parts += [comparison_html(folder), _design(folder), _figures(folder)]
     kind = _kind(folder)
     lead = (f"{html.escape(kind[:1].upper() + kind[1:])}; tracktransition {__version__}, from "
             f"{html.escape(str(folder))}")  # fmt: skip

@@ -12,27 +12,18 @@ from ..evaluation.limits import (
     SR_THRESHOLD_NAMES,
     sr_thresholds,
 )
-from ..evaluation.summaries import (
-    UNIT_SUFFIX,
-    CalibrationSummary,
-    LifecycleSummary,
-    LongTermSummary,
-    MinimumLengthSummary,
-    PassSummary,
-    SectionFigures,
-    StaticSummary,
-    Summary,
-    label,
-)
+from ..evaluation.summaries import SectionFigures, Summary
+from ..plots.labels import SUMMARY_CLASSES, suffix_label, summary_label
 from .markup import Cell, table, verdict
 
 __all__ = ["readable", "summary_class", "value_text", "key_figures", "limits", "checked_table"]
 
 #: Summaries in the order a name is looked up in.
-_CLASSES = (LongTermSummary, PassSummary, StaticSummary, LifecycleSummary,
-            MinimumLengthSummary, CalibrationSummary, SectionFigures)  # fmt: skip
+_CLASSES = SUMMARY_CLASSES
 #: Columns of study and search tables that are no summary field.
 _COLUMNS = {
+    "rank": "Rank",
+    "key": "Key",
     "case": "Case",
     "design": "Design",
     "vehicle": "Vehicle",
@@ -74,9 +65,9 @@ def readable(name: str, cls: type[Summary] | None = None) -> str:
     text : the field's label with its unit; a parameter path (with dots) as written;
         other names with spaces for underscores and the unit from the name's ending
     """
-    for c in (cls, *_CLASSES):
-        if c is not None and name in c.units():
-            return label(c, name)
+    text = summary_label(name, cls)
+    if text is not None:
+        return text
     if name in _COLUMNS:
         return _COLUMNS[name]
     for prefix, words in _PREFIXES.items():
@@ -85,12 +76,7 @@ def readable(name: str, cls: type[Summary] | None = None) -> str:
             return words + (rest if rest[1:2].isupper() else rest[:1].lower() + rest[1:])
     if "." in name or " " in name:
         return name
-    for unit, suffix in UNIT_SUFFIX.items():
-        if name.endswith(suffix) and len(name) > len(suffix):
-            name = f"{name[: -len(suffix)].rstrip('_')} [{unit}]"
-            break
-    text = name.replace("_", " ")
-    return text[:1].upper() + text[1:]
+    return suffix_label(name)
 
 
 def value_text(name: str, v) -> str:
