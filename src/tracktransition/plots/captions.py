@@ -58,8 +58,9 @@ CAPTIONS = {
     "lifecycle_sr.png": "Largest SR value (top) and largest settlement (bottom) [mm] against"
     " traffic [MGT], years on the top axis; red lines: the tampings; dotted: the SR"
     " thresholds.",
-    "lifecycle_cost.png": "Cumulative discounted cost against the year of the service life;"
-    " the title gives the net present value.",
+    "lifecycle_cost.png": "Cumulative discounted cost against the year of the service life:"
+    " the construction at year 0 (dot), each year's tampings added at the start of their"
+    " year; the title gives the net present value.",
     "receptance.png": "Point and transfer receptance of the rail |u/F| [m/N] against"
     " frequency [Hz], both on log scales; dots: the resonances; dotted line: the"
     " pinned-pinned frequency of the closed form.",

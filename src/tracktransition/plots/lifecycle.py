@@ -53,11 +53,25 @@ def plot_lifecycle(lc: LifecycleResult, out: Path) -> list[Path]:
     axes[0].set_title(f"{res.case}: {len(res.events)} tampings (red) in {lc.options.years:g} years")
     files.append(save(fig, out / "lifecycle_sr.png"))
     if lc.cost is not None:
-        fig, ax = plt.subplots(figsize=(8, 4))
-        years = np.arange(len(lc.cost.by_year) + 1)
-        ax.step(years, np.concatenate([[0.0], np.cumsum(lc.cost.by_year)]), where="post")
-        ax.set_xlabel("year")
-        ax.set_ylabel(f"cumulative discounted cost [{lc.cost.currency}]")
-        ax.set_title(f"{res.case}: NPV {lc.cost.npv:,.0f} {lc.cost.currency}")
-        files.append(save(fig, out / "lifecycle_cost.png"))
+        files.append(save(_cost_figure(plt, lc), out / "lifecycle_cost.png"))
     return files
+
+
+def _cost_figure(plt, lc: LifecycleResult):
+    """The cumulative discounted cost over the years: the construction at year 0, each
+    year's tampings added from the start of its year."""
+    c = lc.cost
+    cum = np.cumsum(c.by_year)
+    years = np.arange(len(cum) + 1)
+    fig, ax = plt.subplots(figsize=(8, 4))
+    ax.step(years, np.append(cum, cum[-1]), where="post", color="C0")
+    build = float(sum(c.construction.values()))
+    ax.plot([0], [build], "o", color="C1", label=f"construction {build:,.0f} {c.currency}")
+    ax.set_xlim(-0.02 * years[-1], years[-1] * 1.02)
+    ax.set_ylim(0, cum[-1] * 1.08 if cum[-1] > 0 else 1)
+    ax.set_xlabel("year of the service life")
+    ax.set_ylabel(f"cumulative discounted cost [{c.currency}]")
+    ax.set_title(f"{lc.longterm.case}: NPV {c.npv:,.0f} {c.currency}")
+    ax.grid(alpha=0.3)
+    ax.legend(loc="lower right")
+    return fig

@@ -2,13 +2,29 @@
 
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 
 import numpy as np
 
 from .figure import pyplot, save
+from .labels import field_label, variable_label
 
 __all__ = ["plot_optimisation", "plot_sensitivity", "plot_uncertainty"]
+
+
+def _wrapped(text: str, width: int = 55) -> str:
+    return "\n".join(textwrap.wrap(text, width))
+
+
+def _objective_label(output: str) -> str:
+    """An objective's output by its label (a scalarised objective's text as it is)."""
+    return field_label(output) if " " not in output else output
+
+
+def _legend_outside(ax, **kw) -> None:
+    """The legend to the right of the axes, clear of the data."""
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, **kw)
 
 
 def _sign(o) -> float:
@@ -18,7 +34,7 @@ def _sign(o) -> float:
 def _convergence(plt, spec, trials, references):
     from ..studies.optimise import Objective, achievement
 
-    fig, ax = plt.subplots(figsize=(7, 4))
+    fig, ax = plt.subplots(figsize=(9, 4))
     n = [t.number for t in trials if t.feasible]
     if spec.scalarise:
         name = spec.references[0]
@@ -37,15 +53,15 @@ def _convergence(plt, spec, trials, references):
     if bad:
         ax.plot(bad, [ax.get_ylim()[1]] * len(bad), "x", color="0.5", label="infeasible or failed")
     ax.set_xlabel("trial")
-    ax.set_ylabel(o.output)
-    ax.set_title(f"Convergence: {o.direction} {o.output}")
-    ax.legend()
+    ax.set_ylabel(_wrapped(_objective_label(o.output), 40))
+    ax.set_title(_wrapped(f"Convergence of the search: {o.direction} {_objective_label(o.output)}"))
+    _legend_outside(ax)
     return fig
 
 
 def _pareto(plt, spec, trials, front, references):
     a, b = spec.objectives[0].output, spec.objectives[1].output
-    fig, ax = plt.subplots(figsize=(7, 5))
+    fig, ax = plt.subplots(figsize=(9, 5))
     ok = [t for t in trials if t.feasible]
     ax.plot(
         [t.outputs[a] for t in ok],
@@ -62,10 +78,10 @@ def _pareto(plt, spec, trials, front, references):
     for name, outs in references.items():
         if outs.get(a) is not None and outs.get(b) is not None:
             ax.plot(outs[a], outs[b], "*", ms=14, label=f"reference {name}")
-    ax.set_xlabel(a)
-    ax.set_ylabel(b)
+    ax.set_xlabel(_wrapped(field_label(a), 60))
+    ax.set_ylabel(_wrapped(field_label(b), 40))
     ax.set_title("Pareto front of the feasible trials")
-    ax.legend()
+    _legend_outside(ax)
     return fig
 
 
@@ -75,7 +91,7 @@ def _parallel(plt, spec, trials):
     if not nums or not ok:
         return None
     o = spec.objectives[0]
-    fig, ax = plt.subplots(figsize=(max(6, 1.4 * len(nums)), 4.5))
+    fig, ax = plt.subplots(figsize=(max(7, 1.6 * len(nums) + 1.5), 4.8))
     score = np.array([t.outputs[o.output] for t in ok])
     cmap = pyplot().get_cmap("viridis_r" if o.direction == "minimize" else "viridis")
     norm = (score - score.min()) / (np.ptp(score) or 1.0)
@@ -85,15 +101,21 @@ def _parallel(plt, spec, trials):
     ax.set_xticks(range(len(nums)))
     ax.set_xticklabels(
         [
-            f"{v.label.split('.')[-2] if '.' in v.label else v.label}\n"
-            f"[{v.low:g}, {v.high:g}] {v.unit}"
+            f"{_wrapped(variable_label(v.label), 18)}\n{v.low:g} to {v.high:g} {v.unit}"
             for v in nums
         ],
         fontsize=7,
-        rotation=20,
     )
     ax.set_ylabel("position in the range (0 = low, 1 = high)")
-    ax.set_title(f"Parallel coordinates, coloured by {o.output} (dark = better)")
+    lo, hi = score.min(), score.max()
+    bar = fig.colorbar(
+        pyplot().cm.ScalarMappable(
+            norm=pyplot().Normalize(lo, hi if hi > lo else lo + 1), cmap=cmap
+        ),
+        ax=ax,
+    )
+    bar.set_label(_wrapped(field_label(o.output), 30), fontsize=8)
+    ax.set_title(_wrapped(f"Each feasible trial, coloured by {field_label(o.output)}", 70))
     return fig
 
 
@@ -128,17 +150,30 @@ def plot_sensitivity(out: Path, indices) -> list[Path]:
     indices : per output (:class:`~tracktransition.studies.sensitivity.Indices`)
     """
     plt = pyplot()
-    fig, axes = plt.subplots(len(indices), 1, figsize=(8, 2.6 * len(indices) + 0.6), squeeze=False)
+    fig, axes = plt.subplots(len(indices), 1, figsize=(9, 2.6 * len(indices) + 0.6), squeeze=False)
     for ax, ix in zip(axes[:, 0], indices):
         x = np.arange(len(ix.inputs))
         ax.bar(x - 0.2, ix.S1, 0.4, yerr=ix.S1_conf, capsize=3, label="first order S1")
         ax.bar(x + 0.2, ix.ST, 0.4, yerr=ix.ST_conf, capsize=3, label="total ST")
         ax.set_xticks(x)
-        ax.set_xticklabels(ix.inputs, fontsize=7, rotation=15)
+        ax.set_xticklabels([_wrapped(i, 24) for i in ix.inputs], fontsize=7)
         ax.set_ylabel("Sobol index")
-        ax.set_title(f"{ix.output}" + (f" ({ix.n_failed} points failed)" if ix.n_failed else ""))
+        failed = f" ({ix.n_failed} points failed)" if ix.n_failed else ""
+        ax.set_title(_wrapped(field_label(ix.output) + failed, 90), fontsize=10)
         ax.axhline(0, color="k", lw=0.5)
-        ax.legend(fontsize=8)
+        if not np.isfinite(ix.ST).any():
+            why = "failed points" if ix.n_failed else "the output is the same at every point"
+            ax.text(
+                0.5,
+                0.5,
+                f"no indices: {why}",
+                transform=ax.transAxes,
+                ha="center",
+                va="center",
+                fontsize=9,
+                color="0.3",
+            )
+        _legend_outside(ax, fontsize=8)
     return [save(fig, Path(out) / "sobol_indices.png")]
 
 
@@ -152,7 +187,7 @@ def plot_uncertainty(out: Path, stats: dict) -> list[Path]:
     """
     plt = pyplot()
     out = Path(out)
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.2))
     for k, (d, st) in enumerate(stats.items()):
         x = st["grid_mgt"]
         for ax, key, label in (
@@ -169,11 +204,17 @@ def plot_uncertainty(out: Path, stats: dict) -> list[Path]:
     for name, v in first["thresholds_mm"].items():
         axes[0].axhline(v, color="k", ls=":", lw=0.8)
         axes[0].text(0, v, f" {name}", va="bottom", fontsize=7)
-    axes[0].legend(fontsize=7)
+    axes[1].legend(
+        *axes[0].get_legend_handles_labels(),
+        fontsize=7,
+        loc="upper left",
+        bbox_to_anchor=(1.02, 1.0),
+        borderaxespad=0.0,
+    )
     axes[0].set_title("Percentile fan of the largest SR value")
     axes[1].set_title("Percentile fan of the largest gap")
     paths = [save(fig, out / "fan_chart.png")]
-    fig, ax = plt.subplots(figsize=(7, 4.2))
+    fig, ax = plt.subplots(figsize=(9, 4.2))
     for k, (d, st) in enumerate(stats.items()):
         for j, (name, p) in enumerate(st["p_exceed"].items()):
             se = st["p_exceed_se"][name]
@@ -182,10 +223,12 @@ def plot_uncertainty(out: Path, stats: dict) -> list[Path]:
     ax.set_xlabel("traffic [MGT]")
     ax.set_ylabel("probability of exceedance")
     ax.set_ylim(-0.02, 1.02)
-    ax.set_title("Probability that the largest SR value exceeds each threshold (band: 2 SE)")
-    ax.legend(fontsize=7)
+    ax.set_title(
+        _wrapped("Probability that the largest SR value exceeds each threshold (band: 2 SE)")
+    )
+    _legend_outside(ax, fontsize=7)
     paths.append(save(fig, out / "exceedance_probability.png"))
-    fig, ax = plt.subplots(figsize=(7, 4.2))
+    fig, ax = plt.subplots(figsize=(9, 4.2))
     for k, (d, st) in enumerate(stats.items()):
         c = st["convergence"]
         ax.plot(c["n"], c["mean"], color=f"C{k}", label=f"{d}: mean")
@@ -199,7 +242,7 @@ def plot_uncertainty(out: Path, stats: dict) -> list[Path]:
         ax.plot(c["n"], c["P90"], color=f"C{k}", ls="--", label=f"{d}: P90")
     ax.set_xlabel("number of samples")
     ax.set_ylabel("final largest SR value [mm]")
-    ax.set_title("Monte Carlo convergence (band: mean +/- 2 standard errors)")
-    ax.legend(fontsize=7)
+    ax.set_title(_wrapped("Monte Carlo convergence (band: mean +/- 2 standard errors)"))
+    _legend_outside(ax, fontsize=7)
     paths.append(save(fig, out / "mc_convergence.png"))
     return paths

@@ -20,8 +20,10 @@ from ..errors import InputError
 from ..inputs import design_from_dict, read_toml
 from ..plots.captions import CAPTIONS, DESIGN_CAPTION, caption
 from ..plots.design import design_figure
+from .assumptions import assumptions, provenance_details
 from .comparison import comparison_html
 from .keyfigures import checked_table, key_figures
+from .lifecycle import COST_ENTRIES, cost_tables
 from .markup import figure, page, png
 from .study import study_sections
 
@@ -158,15 +160,17 @@ def write_report(folder: Path, out: Path | None = None) -> Path:
         if runs:
             return _index(folder, runs, out)
         raise InputError(f"{folder}: neither summary.json (a run) nor summary.csv (a study)")
-    title, parts = folder.name, []
+    title, parts, end = folder.name, [], ""
     if (folder / "summary.json").exists():
         s = _read_summary(folder / "summary.json")
         title = str(s.get("case") or s.get("design") or folder.name)
-        parts.append(key_figures(s))
+        shown = {k: v for k, v in s.items() if k != "provenance" and k not in COST_ENTRIES}
+        parts += [assumptions(s), key_figures(shown), cost_tables(s)]
+        end = provenance_details(s)
     else:
         parts += study_sections(folder, _read_csv(folder / "summary.csv"))
     parts += _tables(folder)
-    parts += [comparison_html(folder), _design(folder), _figures(folder)]
+    parts += [comparison_html(folder), _design(folder), _figures(folder), end]
     kind = _kind(folder)
     lead = (f"{html.escape(kind[:1].upper() + kind[1:])}; tracktransition {__version__}, from "
             f"{html.escape(str(folder))}")  # fmt: skip

@@ -16,7 +16,15 @@ from ..evaluation.summaries import SectionFigures, Summary
 from ..plots.labels import SUMMARY_CLASSES, suffix_label, summary_label
 from .markup import Cell, table, verdict
 
-__all__ = ["readable", "summary_class", "value_text", "key_figures", "limits", "checked_table"]
+__all__ = [
+    "readable",
+    "summary_class",
+    "value_text",
+    "money",
+    "key_figures",
+    "limits",
+    "checked_table",
+]
 
 #: Summaries in the order a name is looked up in.
 _CLASSES = SUMMARY_CLASSES
@@ -134,12 +142,43 @@ def limits(s: dict) -> list[list]:
     return rows
 
 
-def _scalars(s: dict, cls) -> str:
-    rows = [[readable(k, cls), Cell(value_text(k, v), "num" if isinstance(v, float) else "")]
-            for k, v in s.items()
+def money(v) -> str:
+    """An amount of money as a reader sees it: whole units, thousands separated.
+
+    Parameters
+    ----------
+    v : the amount (None: "-")
+    """
+    return "-" if v is None else f"{v:,.0f}"
+
+
+def _with_currency(text: str, currency: str) -> str:
+    return text.replace("[currency]", f"[{currency}]") if currency else text
+
+
+def _scalar_row(k: str, v, cls, currency: str) -> list:
+    name = _with_currency(readable(k, cls), currency)
+    is_money = cls is not None and cls.units().get(k) == "currency"
+    text = money(v) if is_money and isinstance(v, (int, float)) else value_text(k, v)
+    num = isinstance(v, (int, float)) and not isinstance(v, bool)
+    return [name, Cell(text, "num" if num else "")]
+
+
+def _scalars(s: dict, cls, currency: str = "") -> str:
+    rows = [_scalar_row(k, v, cls, currency) for k, v in s.items()
             if k != "tracktransition_version" and not isinstance(v, dict)
             and not (isinstance(v, list) and v and isinstance(v[0], dict))]  # fmt: skip
     return table(rows, ["Quantity", "Value"])
+
+
+def _by_name(name: str, d: dict) -> str:
+    """A dict of dicts (the reference designs of a search) as one table, a row each."""
+    head = list(dict.fromkeys(k for v in d.values() for k in v))
+    cls = summary_class(head)
+    rows = [[k, *[Cell(value_text(h, v.get(h)), "num") for h in head]] for k, v in d.items()]
+    return f"<h3>{html.escape(readable(name))}</h3>" + table(
+        rows, ["Name", *[readable(h, cls) for h in head]]
+    )
 
 
 def _records(name: str, items: list[dict]) -> str:
@@ -151,32 +190,42 @@ def _records(name: str, items: list[dict]) -> str:
     return f"<h3>{html.escape(readable(name))}</h3>" + table(rows, [readable(k, cls) for k in head])
 
 
+def _checks(checks: list) -> str:
+    if not checks:
+        return ""
+    return (
+        "<h3>Against the limits</h3>"
+        + table(checks, ["Criterion", "Limit", "Value", "Result", "Note"])
+        + '<p class="note">SR value: peak-to-peak of the chord measurement of the '
+        "loaded level (eq. 16); thresholds of Table 6-3 at the line speed.</p>"
+        * any("SR" in r[0] for r in checks)
+    )
+
+
 def key_figures(s: dict) -> str:
     """The key figures of a run's summary as HTML: the checks against the limits, the
-    scalar figures, and each nested summary or list of summaries as its own table.
+    scalar figures, and each nested summary or list of summaries as its own table
+    (with its checks, the final state of a service life say); amounts of money in
+    whole units of the summary's ``currency``.
 
     Parameters
     ----------
     s : the summary (as summary.json holds it)
     """
     cls = summary_class(s)
-    out = "<h2>Key figures</h2>"
+    currency = s.get("currency") if isinstance(s.get("currency"), str) else ""
     checks = limits(s)
-    if checks:
-        out += (
-            "<h3>Against the limits</h3>"
-            + table(checks, ["Criterion", "Limit", "Value", "Result", "Note"])
-            + '<p class="note">SR value: peak-to-peak of the chord measurement of the '
-            "loaded level (eq. 16); thresholds of Table 6-3 at the line speed.</p>"
-            * any("SR" in r[0] for r in checks)
-        )
-    out += "<h3>Values</h3>" * bool(checks) + _scalars(s, cls)
+    out = "<h2>Key figures</h2>" + _checks(checks)
+    out += "<h3>Values</h3>" * bool(checks) + _scalars(s, cls, currency)
     for k, v in s.items():
         if isinstance(v, list) and v and all(isinstance(x, dict) for x in v):
             out += _records(k, v)
+        elif isinstance(v, dict) and v and all(isinstance(x, dict) for x in v.values()):
+            out += _by_name(k, v)
         elif isinstance(v, dict) and v:
             sub = summary_class(v)
-            out += f"<h3>{html.escape(readable(k))}</h3>" + _scalars(v, sub)
+            out += f"<h3>{html.escape(readable(k))}</h3>" + _checks(limits(v))
+            out += _scalars(v, sub, currency)
     return out
 
 

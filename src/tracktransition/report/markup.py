@@ -22,6 +22,7 @@ STYLE = (
     "font-size:13px;vertical-align:top}td{white-space:nowrap}"
     "th{background:#f3f3f3;text-align:left;min-width:5em}"
     "td.num{text-align:right;font-variant-numeric:tabular-nums}"
+    "td.wrap{white-space:normal;min-width:24em;max-width:60em}"
     "td.pass{background:#dff3df;color:#14501a;font-weight:bold}"
     "td.fail{background:#f8dcdc;color:#7a1010;font-weight:bold}"
     "figure{margin:1.2em 0}img{max-width:100%;height:auto}"
