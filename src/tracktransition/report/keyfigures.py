@@ -190,7 +190,7 @@ def _records(name: str, items: list[dict]) -> str:
     return f"<h3>{html.escape(readable(name))}</h3>" + table(rows, [readable(k, cls) for k in head])
 
 
-def _checks(checks: list) -> str:
+def _checks_html(checks: list) -> str:
     if not checks:
         return ""
     return (
@@ -215,7 +215,7 @@ def key_figures(s: dict) -> str:
     cls = summary_class(s)
     currency = s.get("currency") if isinstance(s.get("currency"), str) else ""
     checks = limits(s)
-    out = "<h2>Key figures</h2>" + _checks(checks)
+    out = "<h2>Key figures</h2>" + _checks_html(checks)
     out += "<h3>Values</h3>" * bool(checks) + _scalars(s, cls, currency)
     for k, v in s.items():
         if isinstance(v, list) and v and all(isinstance(x, dict) for x in v):
@@ -224,7 +224,7 @@ def key_figures(s: dict) -> str:
             out += _by_name(k, v)
         elif isinstance(v, dict) and v:
             sub = summary_class(v)
-            out += f"<h3>{html.escape(readable(k))}</h3>" + _checks(limits(v))
+            out += f"<h3>{html.escape(readable(k))}</h3>" + _checks_html(limits(v))
             out += _scalars(v, sub, currency)
     return out
 
