@@ -25,6 +25,13 @@ from .comparison import comparison_html
 from .keyfigures import checked_table, key_figures
 from .lifecycle import COST_ENTRIES, cost_tables
 from .markup import figure, page, png
+from .search import (
+    readable_indices,
+    search_summary,
+    sensitivity_warnings,
+    variable_names,
+    warnings_html,
+)
 from .study import study_sections
 
 __all__ = ["write_report"]
@@ -74,8 +81,10 @@ def _tables(folder: Path) -> list[str]:
     for name, heading in _TABLES:
         f = folder / name
         rows = _read_csv(f) if f.exists() else []
+        if name == "indices.csv":
+            rows = readable_indices(rows)
         if rows:
-            t, note = checked_table(rows)
+            t, note = checked_table(rows, variable_names(folder) if name == "trials.csv" else None)
             parts.append(f"<h2>{html.escape(heading)}</h2>" + t + note)
     return parts
 
@@ -165,6 +174,9 @@ def write_report(folder: Path, out: Path | None = None) -> Path:
         s = _read_summary(folder / "summary.json")
         title = str(s.get("case") or s.get("design") or folder.name)
         shown = {k: v for k, v in s.items() if k != "provenance" and k not in COST_ENTRIES}
+        if (folder / "indices.csv").exists():
+            parts.append(warnings_html(sensitivity_warnings(s, _read_csv(folder / "indices.csv"))))
+        shown = search_summary(shown, variable_names(folder))
         parts += [assumptions(s), key_figures(shown), cost_tables(s)]
         end = provenance_details(s)
     else:

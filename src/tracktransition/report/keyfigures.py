@@ -280,7 +280,7 @@ def _checks(head: list[str], body: list[dict]) -> tuple[dict, str]:
     return checks, note
 
 
-def checked_table(rows: list[list[str]]) -> tuple[str, str]:
+def checked_table(rows: list[list[str]], names: dict[str, str] | None = None) -> tuple[str, str]:
     """A study or search table (CSV rows, header first) with readable headers and the
     pass/fail columns its columns allow: each SR threshold where the table has the
     largest SR value and the speed, DIN EN 16432-2 where it has the largest adjacent
@@ -289,6 +289,8 @@ def checked_table(rows: list[list[str]]) -> tuple[str, str]:
     Parameters
     ----------
     rows : the CSV rows, the header first
+    names : headers to show for some columns (an optimisation's variables with their
+        units), in place of :func:`readable`
 
     Returns
     -------
@@ -301,14 +303,14 @@ def checked_table(rows: list[list[str]]) -> tuple[str, str]:
         head = [k for k in head if k != "error"]
     checks, note = _checks(head, body)
     cls = summary_class(head)
-    names, cells = [], [[] for _ in body]
+    shown, cells = [], [[] for _ in body]
     for k in head:
-        names.append(readable(k, cls))
+        shown.append((names or {}).get(k) or readable(k, cls))
         for row, r in zip(cells, body):
             row.append(_cell(k, r.get(k, "")))
         if k in checks:
-            names += checks[k][0]
+            shown += checks[k][0]
             for row, r in zip(cells, body):
                 row += checks[k][1](r)
     html_note = f'<p class="note">{html.escape(note.strip())}</p>' if note else ""
-    return table(cells, names), html_note
+    return table(cells, shown), html_note

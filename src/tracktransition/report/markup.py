@@ -28,6 +28,7 @@ STYLE = (
     "figure{margin:1.2em 0}img{max-width:100%;height:auto}"
     "figcaption{font-size:13px;color:#444;max-width:900px}"
     "pre{overflow-x:auto;background:#f7f7f7;padding:6px}p.note{font-size:13px;color:#444}"
+    "div.warn{background:#fff4d6;border-left:4px solid #e0a000;padding:4px 12px;margin:1em 0}"
 )
 
 
