@@ -21,8 +21,9 @@ import sys
 from pathlib import Path
 
 #: Each image that did not load, and each table that runs past the page's right edge
-#: with no ancestor that scrolls it (overflow-x auto or scroll), and whether the page
-#: itself scrolls sideways.
+#: with no ancestor that scrolls it (overflow-x auto or scroll), whether the page
+#: itself scrolls sideways, and the headings on the first screen (the viewport's
+#: height from the top).
 _CHECKS = """() => {
   const width = document.documentElement.clientWidth;
   const broken = [...document.images]
@@ -40,8 +41,12 @@ _CHECKS = """() => {
   const overflowing = tables
     .filter(t => t.getBoundingClientRect().right > width + 1 && !scrolls(t))
     .map(t => (t.querySelector("th") || t).textContent.slice(0, 40));
+  const first_screen = [...document.querySelectorAll("h2, h3")]
+    .filter(h => h.getBoundingClientRect().top < window.innerHeight)
+    .map(h => h.textContent);
   return {images: document.images.length, broken, tables: tables.length, overflowing,
-          page_scrolls_sideways: document.documentElement.scrollWidth > width + 1};
+          page_scrolls_sideways: document.documentElement.scrollWidth > width + 1,
+          first_screen};
 }"""
 
 
@@ -72,7 +77,8 @@ def check_report(page_path: Path, screenshot: Path, width: int = 1280,
     Returns
     -------
     checks : counts of images and tables, the broken images, the tables that overflow
-        without a scrolling wrapper, and whether the page scrolls sideways
+        without a scrolling wrapper, whether the page scrolls sideways, and the
+        headings on the first screen
     """
     from playwright.sync_api import sync_playwright
 
@@ -135,6 +141,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{p}: {line}")
         print(f"{p}: {checks['images']} images, {checks['tables']} tables, "
               f"{len(bad)} problems; screenshot {name}")  # fmt: skip
+        print(f"{p}: on the first screen: {'; '.join(checks['first_screen'])}")
     return 1 if n_bad else 0
 
 

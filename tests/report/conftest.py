@@ -30,6 +30,14 @@ class Page:
     loose_images: int = 0
     pre: list = field(default_factory=list)
     headings: list = field(default_factory=list)
+    #: the page in reading order: ("h2" or "h3", text), ("table", its index), ("figure", ...)
+    order: list = field(default_factory=list)
+    details: int = 0  # folded blocks
+
+    def before(self, kind: str, index: int = 0) -> list:
+        """What the page shows before its ``index``-th element of a kind."""
+        k = [i for i, (what, _) in enumerate(self.order) if what == kind]
+        return self.order[: k[index]] if len(k) > index else list(self.order)
 
     def table_with(self, header: str) -> Table:
         return next(t for t in self.tables if header in t.head)
@@ -52,9 +60,13 @@ class _Reader(HTMLParser):
         self.stack.append((tag, a))
         if tag == "table":
             scroll = any(t == "div" and "scroll" in (b.get("class") or "") for t, b in self.stack)
+            self.page.order.append(("table", len(self.page.tables)))
             self.page.tables.append(Table(scroll=scroll))
         elif tag == "figure":
+            self.page.order.append(("figure", len(self.page.figures)))
             self.page.figures.append({"imgs": 0, "caption": None})
+        elif tag == "details":
+            self.page.details += 1
         elif tag == "tr":
             if any(t == "tbody" for t, _ in self.stack):
                 self.page.tables[-1].rows.append([])
@@ -81,6 +93,7 @@ class _Reader(HTMLParser):
             self.page.pre.append(self.text)
         elif tag in ("h2", "h3"):
             self.page.headings.append(self.text)
+            self.page.order.append((tag, self.text))
         if tag in ("th", "td", "figcaption", "pre", "h2", "h3"):
             self.text = None
 

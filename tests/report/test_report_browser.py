@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 
 from tracktransition.plots.figure import pyplot, save
+from tracktransition.report import write_report
 
 pytest.importorskip("playwright.sync_api")
 SCRIPT = Path(__file__).resolve().parents[2] / "scripts" / "check_report_browser.py"
@@ -46,3 +47,11 @@ def test_the_check_finds_a_broken_image_and_a_table_off_the_page(tmp_path):
     assert checks["broken"] == ["gone"] and checks["overflowing"] == ["wide"]
     assert any("image not loaded" in p for p in found)
     assert any("not in a scrolling wrapper: wide" in p for p in found)
+
+
+def test_a_study_of_32_cases_shows_its_ranking_on_the_first_screen(study_folder, tmp_path):
+    page = write_report(study_folder)
+    checks = browser.check_report(page, tmp_path / "study.png", width=1280)
+    assert browser.problems(checks) == []
+    assert checks["first_screen"][0] == "Ranking"
+    assert checks["images"] == 2  # the key-figure bars and the histories of a few cases
