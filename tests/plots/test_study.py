@@ -106,3 +106,67 @@ def test_the_ranking_puts_failed_cases_last_and_breaks_ties_by_the_next_figure()
     assert r.order == (3, 2, 0, 1) and r.unranked == (1,)
     assert rank_cases({"npv": ["", "5", "2"], "max_sr_mm": [1, 2, 3]}).order == (2, 1, 0)
     assert rank_cases({"minimum_length_m": [3, 2]}).criterion == ""
+
+
+def test_a_life_cycle_study_draws_its_cost_per_case_by_keys(tmp_path):
+    records = []
+    for i in range(8):
+        build, maint = 20000.0 + 1000 * i, 30000.0 - 2500 * i
+        s = {
+            "interventions": 8 - i,
+            "mean_interval_years": 3.0 + i,
+            "construction_cost": build,
+            "maintenance_cost_discounted": maint,
+            "npv": build + maint,
+        }
+        records.append(
+            {
+                "name": f"P-300-S-case-{i}",
+                "design": "benchmark",
+                "vehicle": "P",
+                "speed_kmh": 300.0,
+                "direction": "S",
+                "summary": s,
+                "error": None,
+            }
+        )
+    gather(records, tmp_path)
+    ((fig, cap),) = study_figures(tmp_path / "study.nc")
+    ax = fig.axes[0]
+    npv = [r["summary"]["npv"] for r in records]
+    keys = case_keys(len(records))
+    assert [t.get_text() for t in ax.get_yticklabels()] == [keys[i] for i in np.argsort(npv)]
+    assert "cheapest at the top" in cap
+    assert texts_outside(fig) == [] and legends_over_data(fig) == []
+    pyplot().close(fig)
+
+
+def test_the_minimum_length_figure_keeps_its_legend_off_the_curves(tmp_path):
+    records = []
+    for sp in (160.0, 200.0, 250.0, 300.0):
+        for dh in (5.0, 10.0):
+            s = {
+                "settlement_difference_mm": dh,
+                "minimum_length_m": sp / 10 + dh,
+                "din_en_16432_2_m": 0.5 * sp / 3.6,
+                "evaluations": 6,
+            }
+            records.append(
+                {
+                    "name": f"P-{sp:.0f}-{dh:g}",
+                    "design": "ideal-transition",
+                    "vehicle": "P",
+                    "speed_kmh": sp,
+                    "direction": "B",
+                    "summary": s,
+                    "error": None,
+                    "ramp": "ballast",
+                }
+            )
+    gather(records, tmp_path)
+    ((fig, _),) = study_figures(tmp_path / "study.nc")
+    assert texts_outside(fig) == [] and legends_over_data(fig) == []
+    # one colour per settlement difference: ours (solid) beside the dissertation's (dashed)
+    styles = {(line.get_color(), line.get_linestyle()) for line in fig.axes[0].lines}
+    assert len(styles) == len(fig.axes[0].lines)
+    pyplot().close(fig)

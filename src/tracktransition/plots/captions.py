@@ -72,8 +72,8 @@ CAPTIONS = {
     "pareto_front.png": "The two objectives of every feasible trial (grey), the Pareto front"
     " (red) and the reference designs (stars).",
     "parallel_coordinates.png": "Each feasible trial as a line through the position of each"
-    " numeric variable in its range (0: low, 1: high), coloured by the first objective"
-    " (dark: better).",
+    " numeric variable in its range (0: low, 1: high; each axis names its variable and"
+    " range), coloured by the first objective (colour bar).",
     "sobol_indices.png": "Sobol indices of each input, first order S1 and total ST with"
     " their confidence intervals, one panel per output.",
     "fan_chart.png": "Percentile bands over the Monte Carlo samples (P10 to P90, line: P50)"

@@ -40,6 +40,17 @@ _COLUMNS = {
     "error": "Error",
     "wall_s": "Run time [s]",
     "tracktransition_version": "tracktransition version",
+    # the tampings of a service life (MaintenanceEvent.to_dict)
+    "reason": "Reason",
+    "trigger_mm": "Trigger [mm]",
+    "sr_before_mm": "Largest SR value before [mm]",
+    "sr_after_mm": "Largest SR value after [mm]",
+    "max_settlement_before_mm": "Largest settlement before [mm]",
+    "start_m": "Tamped from x [m]",
+    "end_m": "Tamped to x [m]",
+    "sleepers": "Sleepers tamped",
+    "length_m": "Tamped length [m]",
+    "year": "Year",
 }
 #: Prefixes of the key figures of a search (``best max_sr_mm``).
 _PREFIXES = {"best ": "Best trial: ", "largest ST of ": "Largest total Sobol index of "}
