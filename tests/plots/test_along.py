@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from figure_checks import legends_over_data, texts_outside
 
 import tracktransition.plots.longterm as plots_longterm
 from tracktransition.evaluation.limits import sr_thresholds
@@ -78,7 +79,10 @@ def test_long_term_profiles_are_drawn_against_x(layout, tmp_path, monkeypatch):
         assert ax.get_xlabel() == "x [m]", name
         assert np.array_equal(ax.lines[0].get_xdata(), layout.x[d]), name
         assert f"direction of travel, {TRAVEL_TEXT['S']}" in [t.get_text() for t in ax.texts]
-    for fig in drawn.values():
+    for name, fig in drawn.items():
+        fig.tight_layout()  # as save() lays them out
+        assert texts_outside(fig) == [], name
+        assert legends_over_data(fig) == [], name
         pyplot().close(fig)
 
 
