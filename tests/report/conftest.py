@@ -2,10 +2,14 @@
 cells with their CSS class, whether inside a scrolling wrapper), its figures (images and
 captions) and its preformatted blocks."""
 
+import importlib.util
 from dataclasses import dataclass, field
 from html.parser import HTMLParser
+from pathlib import Path
 
 import pytest
+
+from tracktransition.io.study_files import gather
 
 
 @dataclass
@@ -26,6 +30,14 @@ class Page:
     loose_images: int = 0
     pre: list = field(default_factory=list)
     headings: list = field(default_factory=list)
+    #: the page in reading order: ("h2" or "h3", text), ("table", its index), ("figure", ...)
+    order: list = field(default_factory=list)
+    details: int = 0  # folded blocks
+
+    def before(self, kind: str, index: int = 0) -> list:
+        """What the page shows before its ``index``-th element of a kind."""
+        k = [i for i, (what, _) in enumerate(self.order) if what == kind]
+        return self.order[: k[index]] if len(k) > index else list(self.order)
 
     def table_with(self, header: str) -> Table:
         return next(t for t in self.tables if header in t.head)
@@ -48,9 +60,13 @@ class _Reader(HTMLParser):
         self.stack.append((tag, a))
         if tag == "table":
             scroll = any(t == "div" and "scroll" in (b.get("class") or "") for t, b in self.stack)
+            self.page.order.append(("table", len(self.page.tables)))
             self.page.tables.append(Table(scroll=scroll))
         elif tag == "figure":
+            self.page.order.append(("figure", len(self.page.figures)))
             self.page.figures.append({"imgs": 0, "caption": None})
+        elif tag == "details":
+            self.page.details += 1
         elif tag == "tr":
             if any(t == "tbody" for t, _ in self.stack):
                 self.page.tables[-1].rows.append([])
@@ -77,6 +93,7 @@ class _Reader(HTMLParser):
             self.page.pre.append(self.text)
         elif tag in ("h2", "h3"):
             self.page.headings.append(self.text)
+            self.page.order.append((tag, self.text))
         if tag in ("th", "td", "figcaption", "pre", "h2", "h3"):
             self.text = None
 
@@ -89,3 +106,20 @@ def read_page():
         return r.page
 
     return read
+
+
+def _synthetic():
+    """tests/plots/synthetic_study.py, the made-up study the figures are tested on."""
+    path = Path(__file__).resolve().parents[1] / "plots" / "synthetic_study.py"
+    spec = importlib.util.spec_from_file_location("synthetic_study", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+@pytest.fixture(scope="session")
+def study_folder(tmp_path_factory):
+    """A made-up 32-case long-term study, gathered as ``study`` writes it."""
+    out = tmp_path_factory.mktemp("study32")
+    gather(_synthetic().study_records(32), out)
+    return out

@@ -65,8 +65,9 @@ CAPTIONS = {
     "lifecycle_sr.png": "Largest SR value (top) and largest settlement (bottom) [mm] against"
     " traffic [MGT], years on the top axis; red lines: the tampings; dotted: the SR"
     " thresholds.",
-    "lifecycle_cost.png": "Cumulative discounted cost against the year of the service life;"
-    " the title gives the net present value.",
+    "lifecycle_cost.png": "Cumulative discounted cost against the year of the service life:"
+    " the construction at year 0 (dot), each year's tampings added at the start of their"
+    " year; the title gives the net present value.",
     "receptance.png": "Point and transfer receptance of the rail |u/F| [m/N] against"
     " frequency [Hz], both on log scales; dots: the resonances; dotted line: the"
     " pinned-pinned frequency of the closed form.",
@@ -78,8 +79,8 @@ CAPTIONS = {
     "pareto_front.png": "The two objectives of every feasible trial (grey), the Pareto front"
     " (red) and the reference designs (stars).",
     "parallel_coordinates.png": "Each feasible trial as a line through the position of each"
-    " numeric variable in its range (0: low, 1: high), coloured by the first objective"
-    " (dark: better).",
+    " numeric variable in its range (0: low, 1: high; each axis names its variable and"
+    " range), coloured by the first objective (colour bar).",
     "sobol_indices.png": "Sobol indices of each input, first order S1 and total ST with"
     " their confidence intervals, one panel per output.",
     "fan_chart.png": "Percentile bands over the Monte Carlo samples (P10 to P90, line: P50)"

@@ -20,10 +20,19 @@ from ..errors import InputError
 from ..inputs import design_from_dict, read_toml
 from ..plots.captions import CAPTIONS, DESIGN_CAPTION, caption
 from ..plots.design import design_figure
-from ..plots.study import study_figures
+from .assumptions import assumptions, provenance_details
 from .comparison import comparison_html
 from .keyfigures import checked_table, key_figures
-from .markup import figure, page, png, table
+from .lifecycle import COST_ENTRIES, cost_tables
+from .markup import figure, page, png
+from .search import (
+    readable_indices,
+    search_summary,
+    sensitivity_warnings,
+    variable_names,
+    warnings_html,
+)
+from .study import study_sections
 
 __all__ = ["write_report"]
 
@@ -67,58 +76,17 @@ def _read_summary(path: Path) -> dict:
     return s
 
 
-def _study(folder: Path) -> list[str]:
-    """A study's cases (with their checks) and the ranking by cost."""
-    rows = _read_csv(folder / "summary.csv")
-    parts = []
-    if rows:
-        cases, note = checked_table(rows)
-        parts.append("<h2>Cases</h2>" + cases + note)
-    if rows and "npv" in rows[0]:
-        parts.insert(0, _ranking(rows))
-    return parts
-
-
-def _study_figures(folder: Path) -> str:
-    if not (folder / "study.nc").exists():
-        return ""
-    figs = study_figures(folder / "study.nc")
-    if not figs:
-        return ""
-    return "<h2>Study figures</h2>" + "".join(figure(png(f), cap) for f, cap in figs)
-
-
 def _tables(folder: Path) -> list[str]:
     parts = []
     for name, heading in _TABLES:
         f = folder / name
         rows = _read_csv(f) if f.exists() else []
+        if name == "indices.csv":
+            rows = readable_indices(rows)
         if rows:
-            t, note = checked_table(rows)
+            t, note = checked_table(rows, variable_names(folder) if name == "trials.csv" else None)
             parts.append(f"<h2>{html.escape(heading)}</h2>" + t + note)
     return parts
-
-
-def _ranking(rows: list[list[str]]) -> str:
-    """Lifecycle studies: the cases ranked by the NPV of their life-cycle cost."""
-    head = rows[0]
-    col = {k: head.index(k) for k in head}
-    keys = ["construction_cost", "maintenance_cost_discounted", "npv", "interventions",
-            "mean_interval_years"]  # fmt: skip
-
-    def npv(r):
-        try:
-            return float(r[col["npv"]])
-        except ValueError:
-            return float("inf")
-
-    ranked = sorted(rows[1:], key=npv)
-    name = col.get("case", 0)
-    body = [[str(i + 1), r[name], *[r[col[k]] if k in col else "" for k in keys]]
-            for i, r in enumerate(ranked)]  # fmt: skip
-    head = ["Rank", "Case", "Construction", "Maintenance (discounted)", "NPV", "Tampings",
-            "Mean interval [years]"]  # fmt: skip
-    return "<h2>Ranking by life-cycle cost</h2>" + table(body, head)
 
 
 def _design(folder: Path) -> str:
@@ -201,15 +169,20 @@ def write_report(folder: Path, out: Path | None = None) -> Path:
         if runs:
             return _index(folder, runs, out)
         raise InputError(f"{folder}: neither summary.json (a run) nor summary.csv (a study)")
-    title, parts = folder.name, []
+    title, parts, end = folder.name, [], ""
     if (folder / "summary.json").exists():
         s = _read_summary(folder / "summary.json")
         title = str(s.get("case") or s.get("design") or folder.name)
-        parts.append(key_figures(s))
+        shown = {k: v for k, v in s.items() if k != "provenance" and k not in COST_ENTRIES}
+        if (folder / "indices.csv").exists():
+            parts.append(warnings_html(sensitivity_warnings(s, _read_csv(folder / "indices.csv"))))
+        shown = search_summary(shown, variable_names(folder))
+        parts += [assumptions(s), key_figures(shown), cost_tables(s)]
+        end = provenance_details(s)
     else:
-        parts += _study(folder)
+        parts += study_sections(folder, _read_csv(folder / "summary.csv"))
     parts += _tables(folder)
-    parts += [comparison_html(folder), _design(folder), _study_figures(folder), _figures(folder)]
+    parts += [comparison_html(folder), _design(folder), _figures(folder), end]
     kind = _kind(folder)
     lead = (f"{html.escape(kind[:1].upper() + kind[1:])}; tracktransition {__version__}, from "
             f"{html.escape(str(folder))}")  # fmt: skip

@@ -12,27 +12,26 @@ from ..evaluation.limits import (
     SR_THRESHOLD_NAMES,
     sr_thresholds,
 )
-from ..evaluation.summaries import (
-    UNIT_SUFFIX,
-    CalibrationSummary,
-    LifecycleSummary,
-    LongTermSummary,
-    MinimumLengthSummary,
-    PassSummary,
-    SectionFigures,
-    StaticSummary,
-    Summary,
-    label,
-)
+from ..evaluation.summaries import SectionFigures, Summary
+from ..plots.labels import SUMMARY_CLASSES, suffix_label, summary_label
 from .markup import Cell, table, verdict
 
-__all__ = ["readable", "summary_class", "value_text", "key_figures", "limits", "checked_table"]
+__all__ = [
+    "readable",
+    "summary_class",
+    "value_text",
+    "money",
+    "key_figures",
+    "limits",
+    "checked_table",
+]
 
 #: Summaries in the order a name is looked up in.
-_CLASSES = (LongTermSummary, PassSummary, StaticSummary, LifecycleSummary,
-            MinimumLengthSummary, CalibrationSummary, SectionFigures)  # fmt: skip
+_CLASSES = SUMMARY_CLASSES
 #: Columns of study and search tables that are no summary field.
 _COLUMNS = {
+    "rank": "Rank",
+    "key": "Key",
     "case": "Case",
     "design": "Design",
     "vehicle": "Vehicle",
@@ -41,6 +40,17 @@ _COLUMNS = {
     "error": "Error",
     "wall_s": "Run time [s]",
     "tracktransition_version": "tracktransition version",
+    # the tampings of a service life (MaintenanceEvent.to_dict)
+    "reason": "Reason",
+    "trigger_mm": "Trigger [mm]",
+    "sr_before_mm": "Largest SR value before [mm]",
+    "sr_after_mm": "Largest SR value after [mm]",
+    "max_settlement_before_mm": "Largest settlement before [mm]",
+    "start_m": "Tamped from x [m]",
+    "end_m": "Tamped to x [m]",
+    "sleepers": "Sleepers tamped",
+    "length_m": "Tamped length [m]",
+    "year": "Year",
 }
 #: Prefixes of the key figures of a search (``best max_sr_mm``).
 _PREFIXES = {"best ": "Best trial: ", "largest ST of ": "Largest total Sobol index of "}
@@ -74,9 +84,9 @@ def readable(name: str, cls: type[Summary] | None = None) -> str:
     text : the field's label with its unit; a parameter path (with dots) as written;
         other names with spaces for underscores and the unit from the name's ending
     """
-    for c in (cls, *_CLASSES):
-        if c is not None and name in c.units():
-            return label(c, name)
+    text = summary_label(name, cls)
+    if text is not None:
+        return text
     if name in _COLUMNS:
         return _COLUMNS[name]
     for prefix, words in _PREFIXES.items():
@@ -85,12 +95,7 @@ def readable(name: str, cls: type[Summary] | None = None) -> str:
             return words + (rest if rest[1:2].isupper() else rest[:1].lower() + rest[1:])
     if "." in name or " " in name:
         return name
-    for unit, suffix in UNIT_SUFFIX.items():
-        if name.endswith(suffix) and len(name) > len(suffix):
-            name = f"{name[: -len(suffix)].rstrip('_')} [{unit}]"
-            break
-    text = name.replace("_", " ")
-    return text[:1].upper() + text[1:]
+    return suffix_label(name)
 
 
 def value_text(name: str, v) -> str:
@@ -148,12 +153,43 @@ def limits(s: dict) -> list[list]:
     return rows
 
 
-def _scalars(s: dict, cls) -> str:
-    rows = [[readable(k, cls), Cell(value_text(k, v), "num" if isinstance(v, float) else "")]
-            for k, v in s.items()
+def money(v) -> str:
+    """An amount of money as a reader sees it: whole units, thousands separated.
+
+    Parameters
+    ----------
+    v : the amount (None: "-")
+    """
+    return "-" if v is None else f"{v:,.0f}"
+
+
+def _with_currency(text: str, currency: str) -> str:
+    return text.replace("[currency]", f"[{currency}]") if currency else text
+
+
+def _scalar_row(k: str, v, cls, currency: str) -> list:
+    name = _with_currency(readable(k, cls), currency)
+    is_money = cls is not None and cls.units().get(k) == "currency"
+    text = money(v) if is_money and isinstance(v, (int, float)) else value_text(k, v)
+    num = isinstance(v, (int, float)) and not isinstance(v, bool)
+    return [name, Cell(text, "num" if num else "")]
+
+
+def _scalars(s: dict, cls, currency: str = "") -> str:
+    rows = [_scalar_row(k, v, cls, currency) for k, v in s.items()
             if k != "tracktransition_version" and not isinstance(v, dict)
             and not (isinstance(v, list) and v and isinstance(v[0], dict))]  # fmt: skip
     return table(rows, ["Quantity", "Value"])
+
+
+def _by_name(name: str, d: dict) -> str:
+    """A dict of dicts (the reference designs of a search) as one table, a row each."""
+    head = list(dict.fromkeys(k for v in d.values() for k in v))
+    cls = summary_class(head)
+    rows = [[k, *[Cell(value_text(h, v.get(h)), "num") for h in head]] for k, v in d.items()]
+    return f"<h3>{html.escape(readable(name))}</h3>" + table(
+        rows, ["Name", *[readable(h, cls) for h in head]]
+    )
 
 
 def _records(name: str, items: list[dict]) -> str:
@@ -165,32 +201,42 @@ def _records(name: str, items: list[dict]) -> str:
     return f"<h3>{html.escape(readable(name))}</h3>" + table(rows, [readable(k, cls) for k in head])
 
 
+def _checks_html(checks: list) -> str:
+    if not checks:
+        return ""
+    return (
+        "<h3>Against the limits</h3>"
+        + table(checks, ["Criterion", "Limit", "Value", "Result", "Note"])
+        + '<p class="note">SR value: peak-to-peak of the chord measurement of the '
+        "loaded level (eq. 16); thresholds of Table 6-3 at the line speed.</p>"
+        * any("SR" in r[0] for r in checks)
+    )
+
+
 def key_figures(s: dict) -> str:
     """The key figures of a run's summary as HTML: the checks against the limits, the
-    scalar figures, and each nested summary or list of summaries as its own table.
+    scalar figures, and each nested summary or list of summaries as its own table
+    (with its checks, the final state of a service life say); amounts of money in
+    whole units of the summary's ``currency``.
 
     Parameters
     ----------
     s : the summary (as summary.json holds it)
     """
     cls = summary_class(s)
-    out = "<h2>Key figures</h2>"
+    currency = s.get("currency") if isinstance(s.get("currency"), str) else ""
     checks = limits(s)
-    if checks:
-        out += (
-            "<h3>Against the limits</h3>"
-            + table(checks, ["Criterion", "Limit", "Value", "Result", "Note"])
-            + '<p class="note">SR value: peak-to-peak of the chord measurement of the '
-            "loaded level (eq. 16); thresholds of Table 6-3 at the line speed.</p>"
-            * any("SR" in r[0] for r in checks)
-        )
-    out += "<h3>Values</h3>" * bool(checks) + _scalars(s, cls)
+    out = "<h2>Key figures</h2>" + _checks_html(checks)
+    out += "<h3>Values</h3>" * bool(checks) + _scalars(s, cls, currency)
     for k, v in s.items():
         if isinstance(v, list) and v and all(isinstance(x, dict) for x in v):
             out += _records(k, v)
+        elif isinstance(v, dict) and v and all(isinstance(x, dict) for x in v.values()):
+            out += _by_name(k, v)
         elif isinstance(v, dict) and v:
             sub = summary_class(v)
-            out += f"<h3>{html.escape(readable(k))}</h3>" + _scalars(v, sub)
+            out += f"<h3>{html.escape(readable(k))}</h3>" + _checks_html(limits(v))
+            out += _scalars(v, sub, currency)
     return out
 
 
@@ -245,7 +291,7 @@ def _checks(head: list[str], body: list[dict]) -> tuple[dict, str]:
     return checks, note
 
 
-def checked_table(rows: list[list[str]]) -> tuple[str, str]:
+def checked_table(rows: list[list[str]], names: dict[str, str] | None = None) -> tuple[str, str]:
     """A study or search table (CSV rows, header first) with readable headers and the
     pass/fail columns its columns allow: each SR threshold where the table has the
     largest SR value and the speed, DIN EN 16432-2 where it has the largest adjacent
@@ -254,6 +300,8 @@ def checked_table(rows: list[list[str]]) -> tuple[str, str]:
     Parameters
     ----------
     rows : the CSV rows, the header first
+    names : headers to show for some columns (an optimisation's variables with their
+        units), in place of :func:`readable`
 
     Returns
     -------
@@ -266,14 +314,14 @@ def checked_table(rows: list[list[str]]) -> tuple[str, str]:
         head = [k for k in head if k != "error"]
     checks, note = _checks(head, body)
     cls = summary_class(head)
-    names, cells = [], [[] for _ in body]
+    shown, cells = [], [[] for _ in body]
     for k in head:
-        names.append(readable(k, cls))
+        shown.append((names or {}).get(k) or readable(k, cls))
         for row, r in zip(cells, body):
             row.append(_cell(k, r.get(k, "")))
         if k in checks:
-            names += checks[k][0]
+            shown += checks[k][0]
             for row, r in zip(cells, body):
                 row += checks[k][1](r)
     html_note = f'<p class="note">{html.escape(note.strip())}</p>' if note else ""
-    return table(cells, names), html_note
+    return table(cells, shown), html_note
