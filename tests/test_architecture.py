@@ -3,7 +3,8 @@
 The layers, lowest first (a module may import its own layer and those below, never
 one above; the stages of the pipeline, then the edges):
 
-0. foundation: version, units, errors, registries, catalogue, atomic writes, result checks
+0. foundation: version, units, errors, registries, catalogue, atomic writes, result checks,
+   content digests
 1. model: input dataclasses; messages (their validation errors in engineers' words)
 2. track, vehicle, geometry, inputs (designs from data, laid out)
 3. static (Module I)
@@ -26,7 +27,7 @@ import pytest
 SRC = Path(__file__).resolve().parents[1] / "src" / "tracktransition"
 
 LAYERS = [
-    {"_version", "_atomic", "errors", "units", "registry", "catalog", "plausibility"},
+    {"_version", "_atomic", "errors", "units", "registry", "catalog", "plausibility", "digest"},
     {"model", "messages"},
     {"track", "vehicle", "geometry", "inputs"},
     {"static"},

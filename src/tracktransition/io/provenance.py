@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from .._version import __version__
+from ..digest import array_digest
 
 __all__ = [
     "recording_command_line",
@@ -68,17 +69,6 @@ def file_sha1(path) -> str:
     path : the file
     """
     return hashlib.sha1(Path(path).read_bytes()).hexdigest()
-
-
-def array_digest(a) -> dict:
-    """A short description of an array: its shape and the SHA-1 of its bytes.
-
-    Parameters
-    ----------
-    a : the array (converted to float64)
-    """
-    arr = np.ascontiguousarray(np.asarray(a, float))
-    return {"shape": list(arr.shape), "sha1": hashlib.sha1(arr.tobytes()).hexdigest()}
 
 
 def described(value):

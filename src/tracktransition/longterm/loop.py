@@ -24,6 +24,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .._version import __version__
+from ..digest import canonical
 from ..dynamics.run import PassResult, run_pass
 from ..dynamics.setup import (
     DynamicsError,
@@ -314,7 +315,8 @@ def _input_key(
     law: SettlementLaw,
     maintenance: MaintenancePolicy = NEVER,
 ) -> str:
-    extra = {} if maintenance == NEVER else {"maintenance": repr(maintenance)}
+    # content, not repr: numpy shortens the repr of a long irregularity profile
+    extra = {} if maintenance == NEVER else {"maintenance": canonical(maintenance)}
     blob = json.dumps(
         extra
         | {
@@ -322,7 +324,7 @@ def _input_key(
             "vehicle": fingerprint(vehicle),
             "speed": speed,
             "direction": direction,
-            "pass": repr(pass_opt),
+            "pass": canonical(pass_opt),
             "options": {k: v for k, v in asdict(opt).items() if k != "max_reevaluations"},
             "law": fingerprint(law),
             "version": __version__,

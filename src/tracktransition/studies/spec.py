@@ -28,6 +28,7 @@ from pydantic import ValidationError
 
 from .. import catalog
 from .._version import __version__
+from ..digest import canonical
 from ..dynamics.setup import PassOptions
 from ..errors import InputError
 from ..inputs import (
@@ -118,7 +119,8 @@ class Case:
 
     @property
     def key(self) -> str:
-        """Hash of the full input and the package version: the cache key."""
+        """Hash of the full input and the package version: the cache key (arrays, such
+        as an irregularity profile, by their content)."""
         blob = json.dumps(
             {
                 "kind": self.kind,
@@ -126,14 +128,13 @@ class Case:
                 "vehicle": fingerprint(self.vehicle),
                 "speed": self.speed,
                 "direction": self.direction,
-                "pass": repr(self.pass_options),
+                "pass": canonical(self.pass_options),
                 "options": None if self.options is None else asdict(self.options),
                 "law": None if self.law is None else fingerprint(self.law),
-                "extra": self.extra,
+                "extra": canonical(self.extra),
                 "version": __version__,
             },
             sort_keys=True,
-            default=str,
         )
         return hashlib.sha256(blob.encode()).hexdigest()[:20]
 
