@@ -41,7 +41,7 @@ _MODULES = {
     "settlement": ("SettlementLaw", "VarandasLaw"),
     "dynamics.setup": ("PassOptions",),
     "longterm.loop": ("LongTermOptions",),
-    "errors": ("InputError",),
+    "errors": ("TrackTransitionError", "InputError", "NumericalError", "TrackTransitionWarning"),
     "evaluation.summaries": (
         "PassSummary", "StaticSummary", "LongTermSummary", "MinimumLengthSummary",
         "CalibrationSummary",

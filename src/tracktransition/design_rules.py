@@ -6,6 +6,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from .errors import InputError
 from .evaluation.limits import din_minimum_transition_length
 from .model.design import Design, Pad
 from .static.equilibrium import loaded_equilibrium, self_weight_equilibrium
@@ -54,9 +55,9 @@ def eq17_target_deflections(n: int, s_ballasted: float, s_ballastless: float) ->
     shared equally among the n + 1 steps.
     """
     if not (isinstance(n, (int, np.integer)) and n >= 1):
-        raise ValueError("subsections: must be a whole number >= 1")
+        raise InputError("subsections: must be a whole number >= 1")
     if not (s_ballasted > 0 and s_ballastless > 0):
-        raise ValueError("end deflections: must be positive")
+        raise InputError("end deflections: must be positive")
     i = np.arange(1, n + 1)
     return s_ballasted + (s_ballastless - s_ballasted) * i / (n + 1)
 
@@ -144,7 +145,7 @@ def pad_stiffness_for_deflection(
 
     Raises
     ------
-    ValueError
+    InputError
         When no pad stiffness in ``bracket`` reaches the target.
     """
 
@@ -154,7 +155,7 @@ def pad_stiffness_for_deflection(
     lo, hi = bracket
     f_lo, f_hi = f(lo), f(hi)
     if f_lo < 0 or f_hi > 0:
-        raise ValueError(
+        raise InputError(
             f"target deflection {target * 1e3:.3f} mm: not reachable with pads between "
             f"{lo / 1e6:g} and {hi / 1e6:g} kN/mm on {bedding_modulus / 1e9:g} N/mm^3 "
             f"(deflections {(f_hi + target) * 1e3:.3f} to {(f_lo + target) * 1e3:.3f} mm)"
@@ -201,7 +202,7 @@ def design_pads(
     """
     k = np.broadcast_to(np.asarray(bedding_modulus, float), (n,)).copy()
     if np.any(k <= 0):
-        raise ValueError("bedding modulus: must be positive")
+        raise InputError("bedding modulus: must be positive")
     s = eq17_target_deflections(n, s_ballasted, s_ballastless)
     pads = np.array([pad_stiffness_for_deflection(si, ki, load, template) for si, ki in zip(s, k)])
     return PadDesign(target_deflection=s, bedding_modulus=k, pad_stiffness=pads, load=load)

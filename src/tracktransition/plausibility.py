@@ -19,6 +19,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .errors import NumericalError
+
 __all__ = ["ImplausibleResult", "MAX_DEFLECTION", "MAX_FORCE_FACTOR", "MAX_SETTLEMENT",
            "check_static", "check_pass", "check_longterm"]  # fmt: skip
 
@@ -30,7 +32,7 @@ MAX_FORCE_FACTOR = 20.0
 MAX_SETTLEMENT = 1.0
 
 
-class ImplausibleResult(RuntimeError):
+class ImplausibleResult(NumericalError):
     """A result that is not finite or not physical; the message says what and where."""
 
 

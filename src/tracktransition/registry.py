@@ -17,12 +17,14 @@ from __future__ import annotations
 from collections.abc import Callable, Iterator
 from typing import Generic, TypeVar
 
+from .errors import TrackTransitionError
+
 __all__ = ["Registry", "RegistryError"]
 
 T = TypeVar("T")
 
 
-class RegistryError(KeyError):
+class RegistryError(TrackTransitionError, KeyError):
     """An unknown name; the message lists the known ones."""
 
     def __str__(self) -> str:  # KeyError would quote the message

@@ -10,6 +10,7 @@ from .forward import MovingLoadDeflection, moving_load_deflection
 from .identify import (
     DEFAULT_BOUNDS,
     DEFAULT_REGULARIZATION,
+    CalibrationError,
     CalibrationResult,
     calibrate,
     hanging_suspected,
@@ -20,6 +21,7 @@ __all__ = [
     "calibrate",
     "calibrated_design",
     "CalibrationResult",
+    "CalibrationError",
     "hanging_suspected",
     "moving_load_deflection",
     "MovingLoadDeflection",

@@ -9,7 +9,7 @@ import numpy as np
 from ..model.design import Design
 from ..track.components import SubgradeSupport
 from ..track.layout import in_range, resolve_layout
-from .identify import CalibrationResult
+from .identify import CalibrationError, CalibrationResult
 
 __all__ = ["calibrated_design"]
 
@@ -43,16 +43,16 @@ def calibrated_design(
 
     Raises
     ------
-    ValueError
+    CalibrationError
         When the result's seats do not lie where the design has them.
     """
     lay = resolve_layout(design)
     try:
         idx = lay.seat_indices(result.seats)
     except KeyError as exc:
-        raise ValueError(f"result does not fit the design: {exc.args[0]}") from None
+        raise CalibrationError(f"result does not fit the design: {exc.args[0]}") from None
     if not np.allclose(lay.x[idx], result.x, atol=1e-6):
-        raise ValueError("result does not fit the design: its seat positions differ")
+        raise CalibrationError("result does not fit the design: its seat positions differ")
     cal = result.calibrated & lay.has_ballast[idx]
     seats, idx = result.seats[cal], idx[cal]
     values = np.asarray(result.bedding_modulus, float)[cal]

@@ -38,6 +38,7 @@ from typing import Literal
 
 import numpy as np
 
+from ..errors import InputError
 from ..model.design import Design
 from ..track.assembly import ModelOptions, assemble
 from ..track.components import BoundLayer
@@ -46,6 +47,7 @@ from .forward import moving_load_deflection
 from .schemes import METHODS, Problem
 
 __all__ = [
+    "CalibrationError",
     "CalibrationResult",
     "calibrate",
     "hanging_suspected",
@@ -54,6 +56,12 @@ __all__ = [
 ]
 
 log = logging.getLogger(__name__)
+
+
+class CalibrationError(InputError):
+    """A calibration that cannot be made as asked: the measurement, an option, or a
+    result that does not fit the design (the message names the field)."""
+
 
 #: Default weight of the neighbour term per method [-] (see the schemes).
 DEFAULT_REGULARIZATION = {"fixed-point": 1.0, "fixed-point-row-sum": 1.0, "least-squares": 1.0}
@@ -102,26 +110,28 @@ class CalibrationResult:
 
 
 def _measured_index(layout: SeatLayout, measured, by: str | None, x_tol: float) -> np.ndarray:
-    """Array indices of the measured seats; ValueError naming a seat off the track."""
+    """Array indices of the measured seats; CalibrationError naming a seat off the track."""
     m = np.asarray(measured)
     if m.ndim != 1:
-        raise ValueError("measured: expected a one-dimensional array of seat numbers or positions")
+        raise CalibrationError(
+            "measured: expected a one-dimensional array of seat numbers or positions"
+        )
     if by is None:
         by = "seat" if np.issubdtype(m.dtype, np.integer) else "x"
     if by == "seat":
         try:
             return layout.seat_indices(m)
         except KeyError as exc:
-            raise ValueError(f"measured: {exc.args[0]}") from None
+            raise CalibrationError(f"measured: {exc.args[0]}") from None
     if by != "x":
-        raise ValueError(f"by: expected 'seat' or 'x', got {by!r}")
+        raise CalibrationError(f"by: expected 'seat' or 'x', got {by!r}")
     xs = layout.x[layout.in_design]
     first = int(np.flatnonzero(layout.in_design)[0])
     out = np.empty(len(m), int)
     for k, xv in enumerate(m.astype(float)):
         j = int(np.argmin(np.abs(xs - xv)))
         if not np.isfinite(xv) or abs(xs[j] - xv) > x_tol:
-            raise ValueError(
+            raise CalibrationError(
                 f"measured: no rail seat of the design track [{xs[0]:g}, {xs[-1]:g}] m at "
                 f"x = {xv:g} m (nearest: seat {layout.number[first + j]} at {xs[j]:g} m)"
             )
@@ -132,23 +142,23 @@ def _measured_index(layout: SeatLayout, measured, by: str | None, x_tol: float) 
 def _check_inputs(layout: SeatLayout, idx: np.ndarray, deflection, wheel_load: float):
     w = np.asarray(deflection, float)
     if not (np.isfinite(wheel_load) and wheel_load > 0):
-        raise ValueError(f"wheel_load: must be a positive force [N], got {wheel_load!r}")
+        raise CalibrationError(f"wheel_load: must be a positive force [N], got {wheel_load!r}")
     if w.shape != idx.shape:
-        raise ValueError(
+        raise CalibrationError(
             f"deflection: expected {idx.size} values (one per measured seat), got {w.size}"
         )
     seats = layout.number[idx]
     dup = seats[np.flatnonzero(np.diff(np.sort(seats)) == 0)]
     if dup.size:
-        raise ValueError(f"measured: rail seat {dup[0]} is given more than once")
+        raise CalibrationError(f"measured: rail seat {dup[0]} is given more than once")
     bad = ~(np.isfinite(w) & (w > 0))
     if bad.any():
-        raise ValueError(
+        raise CalibrationError(
             f"deflection at rail seat {seats[bad][0]}: must be a positive "
             f"(downward) deflection [m], got {w[bad][0]!r}"
         )
     if not layout.has_ballast[idx].any():
-        raise ValueError(
+        raise CalibrationError(
             "measured: no measured seat is on ballasted track, so there is no subgrade to calibrate"
         )
     return w
@@ -269,7 +279,7 @@ def calibrate(
 
     Raises
     ------
-    ValueError
+    CalibrationError
         Empty measurement, a seat off the design track (named), a seat given twice,
         a non-positive deflection (seat named) or wheel load, no ballasted seat.
 
@@ -313,19 +323,19 @@ def calibrate(
 
 
 def _checked_options(method, measured, bounds, regularization, max_iter):
-    """(lower, upper bound [N/m^3], regularization weight); ValueError naming the option."""
+    """(lower, upper bound [N/m^3], regularization weight); CalibrationError naming the option."""
     if method not in METHODS:
-        raise ValueError(f"method: expected one of {', '.join(METHODS)}, got {method!r}")
+        raise CalibrationError(f"method: expected one of {', '.join(METHODS)}, got {method!r}")
     if np.asarray(measured).size == 0:
-        raise ValueError("measured: empty measurement (no rail seat given)")
+        raise CalibrationError("measured: empty measurement (no rail seat given)")
     lo, hi = float(bounds[0]), float(bounds[1])
     if not (0 < lo < hi and np.isfinite(hi)):
-        raise ValueError(f"bounds: need 0 < lower < upper, got {bounds!r}")
+        raise CalibrationError(f"bounds: need 0 < lower < upper, got {bounds!r}")
     mu = DEFAULT_REGULARIZATION[method] if regularization is None else float(regularization)
     if not (mu >= 0 and np.isfinite(mu)):
-        raise ValueError("regularization: must be a non-negative number")
+        raise CalibrationError("regularization: must be a non-negative number")
     if not (isinstance(max_iter, (int, np.integer)) and max_iter >= 1):
-        raise ValueError("max_iter: must be a positive integer")
+        raise CalibrationError("max_iter: must be a positive integer")
     return lo, hi, mu
 
 

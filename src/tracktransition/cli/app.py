@@ -23,7 +23,7 @@ from rich.progress import (
 from rich.table import Table
 
 from .. import api
-from ..errors import InputError
+from ..errors import InputError, TrackTransitionError
 from ..evaluation.summaries import Summary, describe
 from ..io.provenance import file_sha1
 from ..units import speed_from, to_si, traffic_axles_from
@@ -103,7 +103,7 @@ err_console = Console(stderr=True)
 EXIT_INPUT, EXIT_SOLVER = 2, 3
 
 
-class Fail(Exception):
+class Fail(TrackTransitionError):
     """End the command with a message and an exit code."""
 
     def __init__(self, message: str, code: int = EXIT_INPUT):

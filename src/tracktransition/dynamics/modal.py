@@ -15,6 +15,7 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 
+from ..errors import InputError
 from ..track.assembly import TrackSystem
 from ..track.beam import assemble_beam
 from ..track.elements import NonlinearElements, spring_triplets
@@ -43,7 +44,7 @@ def rail_modes(track: TrackSystem, cutoff_hz: float = 1000.0) -> RailModes:
     from the rail's length.
     """
     if not cutoff_hz > 0:
-        raise ValueError("cutoff: must be positive")
+        raise InputError("cutoff: must be positive")
     n = 2 * len(track.rail_x)
     m = track.M[:n, :n].toarray()  # the rail's own mass: nothing else sits on its DoFs
     r, c, kv, _, _ = assemble_beam(track.rail_x, 0, track.rail_ei, 1.0, False, 0.0)
@@ -77,7 +78,7 @@ def reduce(track: TrackSystem, modes: RailModes) -> ModalSystem:
     K, C, M = red(track.K), red(track.C), red(track.M)
     off = M - np.diag(np.diag(M))
     if np.abs(off).max() > 1e-9 * np.abs(np.diag(M)).max():
-        raise ValueError("modal rail: the other masses must be lumped (use lumped_mass)")
+        raise InputError("modal rail: the other masses must be lumped (use lumped_mass)")
     return ModalSystem(
         modes=modes, other=other, K=K, C=C, m_diag=np.diag(M).copy(), f=T.T @ track.f_gravity
     )

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import TrackTransitionWarning
 from ..plausibility import check_pass
 from ..registry import RegistryError
 from ..track.critical_speed import CRITICAL_FRACTION, critical_speed
@@ -114,11 +115,11 @@ def _check_size(setup: PassSetup, n_steps: int, dt: float) -> None:
         )
 
 
-class ResolutionWarning(UserWarning):
+class ResolutionWarning(TrackTransitionWarning):
     """A time step too coarse for a mode of the track: the result may depend on it."""
 
 
-class CriticalSpeedWarning(UserWarning):
+class CriticalSpeedWarning(TrackTransitionWarning):
     """A run faster than :data:`~tracktransition.track.critical_speed.CRITICAL_FRACTION` of
     the track's critical speed: the moving-load response grows steeply there."""
 

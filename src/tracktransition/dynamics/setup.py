@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InputError, NumericalError
 from ..model.design import Design
 from ..model.vehicle import Vehicle
 from ..static.equilibrium import StaticState, loaded_equilibrium, self_weight_equilibrium
@@ -38,7 +39,7 @@ __all__ = [
 DEFAULT_MARGIN = 3.6
 
 
-class DynamicsError(RuntimeError):
+class DynamicsError(NumericalError):
     """A run that diverged or failed in contact; the message says when and where."""
 
 
@@ -47,7 +48,7 @@ class DynamicsError(RuntimeError):
 MIN_RAIL_MODES_HZ = 500.0
 
 
-class PassInputError(ValueError):
+class PassInputError(InputError):
     """A run that cannot be set up as asked (the message names the field)."""
 
 

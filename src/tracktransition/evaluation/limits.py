@@ -12,6 +12,7 @@ from functools import lru_cache
 import numpy as np
 
 from .. import catalog
+from ..errors import InputError
 
 __all__ = [
     "DIN_EN_16432_2_MAX_DEFLECTION_DIFFERENCE",
@@ -38,7 +39,7 @@ def din_minimum_transition_length(speed: float) -> float:
     Eq. (1) of the dissertation.
     """
     if not speed > 0:
-        raise ValueError("speed: must be positive")
+        raise InputError("speed: must be positive")
     return 0.5 * speed
 
 

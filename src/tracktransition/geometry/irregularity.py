@@ -62,6 +62,8 @@ from types import MappingProxyType
 
 import numpy as np
 
+from ..errors import InputError
+
 __all__ = [
     "GermanSpectrum",
     "FRASpectrum",
@@ -107,7 +109,7 @@ class GermanSpectrum:
 
     def __post_init__(self):
         if not (self.a_v > 0 and self.omega_c > 0 and self.omega_r > 0):
-            raise ValueError("GermanSpectrum: a_v, omega_c and omega_r must be > 0")
+            raise InputError("GermanSpectrum: a_v, omega_c and omega_r must be > 0")
 
     def __call__(self, omega: np.ndarray) -> np.ndarray:
         """S(Omega) [m^2/(rad/m)] at wavenumbers Omega [rad/m]."""
@@ -132,7 +134,7 @@ class FRASpectrum:
 
     def __post_init__(self):
         if not (self.a_v > 0 and self.omega_c > 0 and self.k > 0):
-            raise ValueError("FRASpectrum: a_v, omega_c and k must be > 0")
+            raise InputError("FRASpectrum: a_v, omega_c and k must be > 0")
 
     def __call__(self, omega: np.ndarray) -> np.ndarray:
         """S(Omega) [m^2/(rad/m)] at wavenumbers Omega [rad/m]."""
@@ -159,12 +161,12 @@ def _spectrum(spec: SpectrumLike, arg: str) -> Callable[[np.ndarray], np.ndarray
         try:
             return SPECTRA[spec]
         except KeyError:
-            raise ValueError(
+            raise InputError(
                 f"{arg}: unknown spectrum {spec!r}; known: {', '.join(sorted(SPECTRA))}"
             ) from None
     if callable(spec):
         return spec
-    raise ValueError(
+    raise InputError(
         f"{arg}: expected a spectrum name or a callable S(omega), got {type(spec).__name__}"
     )
 
@@ -172,7 +174,7 @@ def _spectrum(spec: SpectrumLike, arg: str) -> Callable[[np.ndarray], np.ndarray
 def _evaluate(s: Callable[[np.ndarray], np.ndarray], omega: np.ndarray, arg: str) -> np.ndarray:
     out = np.asarray(s(omega), float)
     if out.shape != omega.shape or not np.all(np.isfinite(out)) or np.any(out < 0):
-        raise ValueError(
+        raise InputError(
             f"{arg}: the spectrum must return finite values >= 0 of the shape of omega"
         )
     return out
@@ -182,9 +184,9 @@ def _number(value, arg: str) -> float:
     try:
         v = float(value)
     except (TypeError, ValueError):
-        raise ValueError(f"{arg} must be a real number, got {value!r}") from None
+        raise InputError(f"{arg} must be a real number, got {value!r}") from None
     if not math.isfinite(v):
-        raise ValueError(f"{arg} must be finite, got {v}")
+        raise InputError(f"{arg} must be finite, got {v}")
     return v
 
 
@@ -193,9 +195,9 @@ def _band(wavelength_min, wavelength_max) -> tuple[float, float]:
     lmin = _number(wavelength_min, "wavelength_min")
     lmax = _number(wavelength_max, "wavelength_max")
     if lmin <= 0:
-        raise ValueError(f"wavelength_min must be > 0 [m], got {lmin}")
+        raise InputError(f"wavelength_min must be > 0 [m], got {lmin}")
     if not lmin < lmax:
-        raise ValueError(f"wavelength_min must be < wavelength_max, got {lmin} >= {lmax} [m]")
+        raise InputError(f"wavelength_min must be < wavelength_max, got {lmin} >= {lmax} [m]")
     return 2 * np.pi / lmax, 2 * np.pi / lmin
 
 
@@ -214,7 +216,7 @@ def psd(name: SpectrumLike, omega) -> np.ndarray:
     s = _spectrum(name, "name")
     w = np.asarray(omega, float)
     if not np.all(np.isfinite(w)) or np.any(w < 0):
-        raise ValueError("omega must be finite and >= 0 [rad/m]")
+        raise InputError("omega must be finite and >= 0 [rad/m]")
     return np.asarray(s(w), float)
 
 
@@ -299,16 +301,16 @@ def generate(
     lo, hi = _band(wavelength_min, wavelength_max)
     scale = _number(amplitude_scale, "amplitude_scale")
     if length <= 0:
-        raise ValueError(f"length must be > 0 [m], got {length}")
+        raise InputError(f"length must be > 0 [m], got {length}")
     if not 0 < dx < 0.5 * float(wavelength_min):
-        raise ValueError(
+        raise InputError(
             f"dx must satisfy 0 < dx < wavelength_min/2 = "
             f"{0.5 * float(wavelength_min)} [m], got {dx}"
         )
     if dx > length:
-        raise ValueError(f"dx must not exceed length ({length} m), got {dx}")
+        raise InputError(f"dx must not exceed length ({length} m), got {dx}")
     if scale < 0:
-        raise ValueError(f"amplitude_scale must be >= 0, got {scale}")
+        raise InputError(f"amplitude_scale must be >= 0, got {scale}")
 
     from scipy import fft
 
@@ -378,19 +380,19 @@ def periodogram(x, eta, segment_length: float | None = None) -> tuple[np.ndarray
     x = np.asarray(x, float)
     eta = np.asarray(eta, float)
     if x.ndim != 1 or x.size < 4:
-        raise ValueError("x must be 1-D with at least 4 points")
+        raise InputError("x must be 1-D with at least 4 points")
     if eta.shape != x.shape:
-        raise ValueError(f"eta must have the shape of x {x.shape}, got {eta.shape}")
+        raise InputError(f"eta must have the shape of x {x.shape}, got {eta.shape}")
     steps = np.diff(x)
     dx = steps.mean()
     if not dx > 0 or np.abs(steps - dx).max() > 1e-6 * dx:
-        raise ValueError("x must increase with a constant spacing")
+        raise InputError("x must increase with a constant spacing")
     if segment_length is None:
         nperseg = x.size
     else:
         nperseg = int(round(_number(segment_length, "segment_length") / dx))
         if not 4 <= nperseg <= x.size:
-            raise ValueError(
+            raise InputError(
                 f"segment_length must lie between 4 dx and the profile length "
                 f"({x[-1] - x[0] + dx} m), got {segment_length}"
             )

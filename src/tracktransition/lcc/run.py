@@ -15,6 +15,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..dynamics.setup import PassOptions
+from ..errors import InputError
 from ..evaluation.summaries import LifecycleSummary
 from ..longterm.loop import CheckpointStore, LongTermOptions, LongTermResult, run_longterm
 from ..longterm.maintenance import MaintenancePolicy
@@ -44,9 +45,9 @@ class LifecycleOptions:
 
     def __post_init__(self):
         if not (self.rate > 0 and math.isfinite(self.rate)):
-            raise ValueError("traffic_rate: must be positive and finite")
+            raise InputError("traffic_rate: must be positive and finite")
         if not (self.years > 0 and math.isfinite(self.years)):
-            raise ValueError("years: the horizon must be positive and finite")
+            raise InputError("years: the horizon must be positive and finite")
 
     @property
     def traffic_axles(self) -> float:

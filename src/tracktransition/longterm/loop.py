@@ -33,6 +33,7 @@ from ..dynamics.setup import (
     boundary_seats_for_full_passage,
     case_name,
 )
+from ..errors import InputError, TrackTransitionError
 from ..evaluation.limits import sr_thresholds
 from ..evaluation.quality import (
     chord_versine,
@@ -93,11 +94,11 @@ HISTORY = (
 )
 
 
-class CheckpointError(ValueError):
+class CheckpointError(TrackTransitionError, ValueError):
     """A checkpoint that cannot be read or belongs to other inputs."""
 
 
-class MaintenanceError(ValueError):
+class MaintenanceError(InputError):
     """A maintenance policy that cannot work on this track (the message says why)."""
 
 

@@ -17,10 +17,12 @@ import os
 import warnings
 from typing import NamedTuple
 
+from ..errors import TrackTransitionWarning
+
 __all__ = ["BOUNDS", "Bound", "BoundsWarning", "check_bounds", "max_seats"]
 
 
-class BoundsWarning(UserWarning):
+class BoundsWarning(TrackTransitionWarning):
     """A value outside the usual range of track engineering (possible, but unusual)."""
 
 

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InputError
 from ..track.assembly import TrackSystem
 from .newton import StaticConvergenceError, internal_forces, solve_static
 
@@ -50,7 +51,7 @@ def support_gap(system: TrackSystem, settlement: np.ndarray | None) -> np.ndarra
 
     Raises
     ------
-    ValueError
+    InputError
         For a settlement of the wrong length or with non-finite values.
 
     Notes
@@ -61,12 +62,12 @@ def support_gap(system: TrackSystem, settlement: np.ndarray | None) -> np.ndarra
     if settlement is not None:
         s = np.asarray(settlement, float)
         if s.shape != gap.shape:
-            raise ValueError(
+            raise InputError(
                 f"settlement: expected {gap.size} values (one per rail seat, "
                 f"boundary seats included), got {s.size}"
             )
         if not np.all(np.isfinite(s)):
-            raise ValueError("settlement: contains non-finite values")
+            raise InputError("settlement: contains non-finite values")
         gap = gap + s
     return gap
 

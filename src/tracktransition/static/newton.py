@@ -19,6 +19,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from ..errors import NumericalError
 from ..track.assembly import TrackSystem
 from ..track.elements import element_forces, spring_triplets
 
@@ -39,7 +40,7 @@ EXACT_RTOL = 1e-6
 LINE_SEARCH_TOL = 0.5
 
 
-class StaticConvergenceError(RuntimeError):
+class StaticConvergenceError(NumericalError):
     """The static equilibrium could not be found; the message says why and where."""
 
 

@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InputError
 from ..track.assembly import TrackSystem
 from .equilibrium import StaticState, loaded_equilibrium, self_weight_equilibrium
 
@@ -48,7 +49,7 @@ def track_stiffness(
     with Module I (§5.3).
     """
     if not load > 0:
-        raise ValueError("load: must be positive")
+        raise InputError("load: must be positive")
     cache: dict = {}
     base = self_weight_equilibrium(system, settlement, cache=cache)
     lay = system.layout

@@ -22,6 +22,7 @@ import numpy as np
 from ..dynamics.rigid_rail import rigid_rail_run
 from ..dynamics.run import run_pass
 from ..dynamics.setup import PassOptions, PassScenario
+from ..errors import InputError
 from ..evaluation.limits import din_minimum_transition_length
 from ..evaluation.wheel_rail import pass_summary
 from ..track.layout import resolve_layout
@@ -67,12 +68,12 @@ def din_en_16432_2_length(speed: float) -> float:
 def _ramp(layout, depth: float, length: float, shape: str):
     """``f(x)``, the ramp's depth [m] at positions x; the ballasted seats; the kinks [m]."""
     if shape not in SHAPES:
-        raise ValueError(f"shape: must be 'linear' or 'cosine', not '{shape}'")
+        raise InputError(f"shape: must be 'linear' or 'cosine', not '{shape}'")
     ballasted = layout.has_ballast
     d = np.flatnonzero(layout.in_design)
     slab = d[~ballasted[d]]
     if slab.size == 0 or not ballasted[d].any():
-        raise ValueError("design: the ideal transition needs ballasted and ballastless track")
+        raise InputError("design: the ideal transition needs ballasted and ballastless track")
     # the interface: midway between the last ballasted and the first ballastless seat
     if layout.x[slab[0]] > layout.x[d[ballasted[d]][0]]:
         x0, sign = 0.5 * (layout.x[slab[0]] + layout.x[slab[0] - 1]), -1.0
@@ -102,7 +103,7 @@ def ramp_settlement(layout, depth: float, length: float, shape: str = "linear") 
 
     Raises
     ------
-    ValueError
+    InputError
         For an unknown shape, or a design without both ballasted and ballastless track.
 
     Notes
@@ -165,7 +166,7 @@ def dynamic_factor_for_length(
 
     Raises
     ------
-    ValueError
+    InputError
         For an unknown ``ramp``, or ``"rail"`` with an irregularity already in
         ``options``.
 
@@ -183,7 +184,7 @@ def dynamic_factor_for_length(
         )
     elif ramp == "rail":
         if options.irregularity is not None:
-            raise ValueError(
+            raise InputError(
                 "ramp: 'rail' puts the ramp into the rail irregularity, "
                 "which the pass options already set"
             )
@@ -191,7 +192,7 @@ def dynamic_factor_for_length(
         sc = PassScenario(design, vehicle, speed, "S")
         options = replace(options, irregularity=(x, eta))
     else:
-        raise ValueError(f"ramp: must be one of {', '.join(RAMPS)}, not '{ramp}'")
+        raise InputError(f"ramp: must be one of {', '.join(RAMPS)}, not '{ramp}'")
     r = run_pass(sc, options, cache=cache)
     return pass_summary(r).dynamic_factor_percent
 

@@ -16,6 +16,7 @@ from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
+from ..errors import InputError
 from ..model.design import POSITION_TOL, Design
 
 __all__ = [
@@ -32,7 +33,7 @@ __all__ = [
 ]
 
 
-class LayoutError(ValueError):
+class LayoutError(InputError):
     """A design that validates field by field but cannot be laid out."""
 
 

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import InputError
+
 __all__ = ["hertz_constant", "hertz_force", "hertz_deflection"]
 
 
@@ -23,7 +25,7 @@ def hertz_constant(wheel_radius: float) -> float:
     Zhai, W. (2020). Vehicle-Track Coupled Dynamics. Springer (conical tread).
     """
     if not wheel_radius > 0:
-        raise ValueError("wheel_radius: must be positive")
+        raise InputError("wheel_radius: must be positive")
     return 4.57 * wheel_radius ** (-0.149) * 1e-8
 
 
