@@ -43,6 +43,7 @@ nav:
   - Which design, how sure: search.md
   - Speed: speed.md
   - Input bounds: bounds.md
+  - Plug-ins: plugins.md
   - Development: development.md
   - API reference:
       - Overview: api/index.md

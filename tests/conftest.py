@@ -11,6 +11,7 @@ from typer.testing import CliRunner
 
 from tracktransition.cli import main
 from tracktransition.inputs import load_design
+from tracktransition.registry import scoped_registrations
 from tracktransition.track.assembly import build_track
 
 
@@ -22,6 +23,14 @@ def standard_design():
 @pytest.fixture(scope="session")
 def standard_system(standard_design):
     return build_track(standard_design)
+
+
+@pytest.fixture
+def registries():
+    """What the test registers (a toy law, component, integrator, output) is
+    unregistered after it."""
+    with scoped_registrations():
+        yield
 
 
 @dataclass

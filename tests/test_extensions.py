@@ -1,6 +1,7 @@
 """A new settlement law and a new component type, each one class and its registration,
 written here as a user would write them, and used by a long-term and a static case, a
-design file, a study and the command line."""
+design file, a study and the command line. They are registered for this module only
+(``scoped_registrations``), so that no other test sees them."""
 
 from dataclasses import replace
 from typing import Literal
@@ -19,6 +20,7 @@ from tracktransition.model.design import (
     Component,
     PositiveStiffness,
 )  # fmt: skip
+from tracktransition.registry import scoped_registrations
 from tracktransition.settlement import SettlementLaw
 from tracktransition.static import track_stiffness
 from tracktransition.studies.spec import expand
@@ -36,7 +38,6 @@ class _Linear:
         return k * self.per_block
 
 
-@SETTLEMENT_LAWS.register
 @dataclass(frozen=True, config=CONFIG)
 class LinearLaw(SettlementLaw):
     """Settlement linear in the cycles, proportional to the load: ``rate`` per cycle of
@@ -65,7 +66,6 @@ class LinearLaw(SettlementLaw):
         return {"settlement": np.array(arrays["settlement"]), "factor": np.asarray(factor, float)}
 
 
-@COMPONENTS.register
 @dataclass(frozen=True, config=CONFIG)
 class ExtraSeatSpring(Component):
     """A uniform extra spring in parallel with the rail pads over a range."""
@@ -76,6 +76,16 @@ class ExtraSeatSpring(Component):
 
     def apply(self, seats, mask):
         seats.pad_k[mask] += self.stiffness
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _registered():
+    """The registration a user writes as ``@SETTLEMENT_LAWS.register`` above the class,
+    undone after this module."""
+    with scoped_registrations():
+        SETTLEMENT_LAWS.register(LinearLaw)
+        COMPONENTS.register(ExtraSeatSpring)
+        yield
 
 
 def _with_spring(design, k):

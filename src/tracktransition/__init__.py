@@ -9,11 +9,15 @@ first use, so that importing the package stays quick.
 from importlib import import_module
 
 from ._version import __version__
+from .registry import load_plugins
 
 # the built-in section, component and settlement-law types register themselves
 from .settlement import varandas as _varandas  # noqa: F401
 from .track import components as _components  # noqa: F401
 from .track import sections as _sections  # noqa: F401
+
+# then the plug-ins of installed packages (their entry points, tracktransition.*)
+load_plugins()
 
 #: The modules of the public names.
 _MODULES = {
@@ -33,6 +37,7 @@ _MODULES = {
         "SETTLEMENT_LAWS",
     ),
     "model.vehicle": ("Vehicle",),
+    "registry": ("scoped_registrations",),
     "track.sections": ("BallastedSection", "BallastlessSection", "SpringSection"),
     "track.components": (
         "AuxiliaryRail", "BoundLayer", "UnderSleeperPad", "GluedBallast", "UnderBallastMat",

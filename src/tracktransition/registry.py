@@ -1,4 +1,5 @@
-"""Registries: named choices (section and component types, integrators, settlement laws).
+"""Registries: named choices (section and component types, integrators, settlement laws,
+the outputs of searches).
 
 A registry maps a name to an object (usually a class) and answers an unknown name
 with a message that lists the known ones, so that a typo in an input file names the
@@ -8,24 +9,64 @@ field and the choices. Registering is one line beside the new class::
     @dataclass(frozen=True)
     class MyComponent(Component): ...
 
-Listeners (for example the design schema, which must learn new component types) are
-told of every registration.
+A name is registered once: a second, different entry under a taken name is refused
+unless the call says ``replace=True``, so that a plug-in cannot replace a built-in
+unseen. :func:`scoped_registrations` undoes, at the end of a block, whatever was
+registered in it (tests use it, so that their toy types do not stay registered).
+
+Plug-ins are packages that name their entries in an entry-point group of their
+``pyproject.toml`` (:data:`GROUPS`)::
+
+    [project.entry-points."tracktransition.laws"]
+    linear = "my_package.laws:LinearLaw"
+
+Each entry point is loaded once, the first time its registry is looked up after
+:func:`load_plugins` (which ``import tracktransition`` calls); the loaded object is
+registered under its own name (the registry's key of it, else the entry point's
+name), or, where the entry point names a module, importing it registers what it
+defines. Listeners (for example the design schema, which must learn new component
+types) are told of every change.
 """
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Callable, Iterator
-from typing import Generic, TypeVar
+from contextlib import ExitStack, contextmanager
+from importlib import metadata
+from types import ModuleType
+from typing import ClassVar, Generic, TypeVar
 
 from .errors import TrackTransitionError
 
-__all__ = ["Registry", "RegistryError"]
+__all__ = [
+    "Registry",
+    "RegistryError",
+    "GROUPS",
+    "load_plugins",
+    "scoped_registrations",
+]
+
+log = logging.getLogger(__name__)
 
 T = TypeVar("T")
 
+#: The entry-point groups of plug-ins, by what their entries are.
+GROUPS = {
+    "section type": "tracktransition.sections",
+    "component type": "tracktransition.components",
+    "settlement law": "tracktransition.laws",
+    "algorithm": "tracktransition.integrators",
+    "output": "tracktransition.outputs",
+}
+
+#: Every registry, in creation order (for :func:`scoped_registrations`).
+_ALL: list[Registry] = []
+
 
 class RegistryError(TrackTransitionError, KeyError):
-    """An unknown name; the message lists the known ones."""
+    """An unknown name (the message lists the known ones), a name taken by another
+    entry, or a plug-in that cannot be loaded."""
 
     def __str__(self) -> str:  # KeyError would quote the message
         return str(self.args[0])
@@ -39,21 +80,30 @@ class Registry(Generic[T]):
     what : what the entries are, for messages ("settlement law")
     key : how to read an entry's name when it is registered without one (for
         example the default of a class's ``type`` field)
+    group : the entry-point group of its plug-ins; None: the one :data:`GROUPS` gives
+        for ``what``, if any
     """
 
-    def __init__(self, what: str, key: Callable[[T], str] | None = None):
+    #: Whether registries load their plug-ins on lookup (set by :func:`load_plugins`).
+    plugins_enabled: ClassVar[bool] = False
+
+    def __init__(self, what: str, key: Callable[[T], str] | None = None, group: str | None = None):
         self.what = what
         self._key = key
+        self.group = group if group is not None else GROUPS.get(what)
         self._entries: dict[str, T] = {}
         self._listeners: list[Callable[[], None]] = []
+        self._plugins_loaded = False
+        _ALL.append(self)
 
-    def register(self, entry: T | None = None, *, name: str | None = None):
+    def register(self, entry: T | None = None, *, name: str | None = None, replace: bool = False):
         """Register ``entry`` under ``name`` (or its own key); usable as a decorator.
 
         Parameters
         ----------
         entry : the object to register; None: return a decorator that registers
         name : the name; None: the registry's ``key`` of the entry
+        replace : whether an entry registered under the same name may be replaced
 
         Returns
         -------
@@ -61,29 +111,85 @@ class Registry(Generic[T]):
 
         Raises
         ------
-        ValueError
-            When the entry ends up without a name.
+        RegistryError
+            When the entry ends up without a name, or its name is another entry's and
+            ``replace`` is not set. Registering the same object again is a no-op.
         """
 
         def add(obj: T) -> T:
             n = name if name is not None else (self._key(obj) if self._key else None)
             if not isinstance(n, str) or not n:
-                raise ValueError(f"{self.what}: an entry needs a name")
+                raise RegistryError(f"{self.what}: an entry needs a name")
+            old = self._entries.get(n)
+            if old is obj:
+                return obj
+            if old is not None and not replace:
+                raise RegistryError(
+                    f"{self.what} {n!r} is already registered ({_origin(old)}); "
+                    "register with replace=True to replace it"
+                )
+            if old is not None:
+                log.info("%s %r: %s replaces %s", self.what, n, _origin(obj), _origin(old))
             self._entries[n] = obj
-            for listener in self._listeners:
-                listener()
+            self._changed()
             return obj
 
         return add if entry is None else add(entry)
 
     def on_change(self, listener: Callable[[], None]) -> None:
-        """Call ``listener`` after every registration.
+        """Call ``listener`` after every change of the entries.
 
         Parameters
         ----------
         listener : called without arguments
         """
         self._listeners.append(listener)
+
+    def _changed(self) -> None:
+        for listener in self._listeners:
+            listener()
+
+    @contextmanager
+    def scoped(self):
+        """Within the block, registrations as usual; afterwards, the entries as they
+        were before it (listeners are told)."""
+        before, loaded = dict(self._entries), self._plugins_loaded
+        try:
+            yield self
+        finally:
+            self._plugins_loaded = loaded
+            if list(self._entries.items()) != list(before.items()):
+                self._entries = before
+                self._changed()
+
+    def load_plugins(self) -> None:
+        """Load the plug-ins of this registry's entry-point group (once).
+
+        Raises
+        ------
+        RegistryError
+            For a plug-in that cannot be imported or whose entry cannot be
+            registered (the message names the plug-in and its package).
+        """
+        if self._plugins_loaded or self.group is None:
+            return
+        self._plugins_loaded = True  # first: a plug-in's own lookups must not recurse
+        for ep in metadata.entry_points(group=self.group):
+            where = f"plug-in {ep.name!r} ({ep.value}) of {self.group}"
+            if ep.dist is not None:
+                where += f", from the package {ep.dist.name}"
+            try:
+                obj = ep.load()
+                if not isinstance(obj, ModuleType) and obj not in self._entries.values():
+                    self.register(obj, name=None if self._key else ep.name)
+            except Exception as exc:
+                raise RegistryError(f"{where}: {exc}") from exc
+            log.debug("loaded %s", where)
+
+    def _lookup(self) -> dict[str, T]:
+        if Registry.plugins_enabled and not self._plugins_loaded:
+            self.load_plugins()
+        return self._entries
 
     def get(self, name: str) -> T:
         """The entry called ``name``.
@@ -97,26 +203,63 @@ class Registry(Generic[T]):
         RegistryError
             For an unknown name; the message lists the known ones.
         """
+        entries = self._lookup()
         try:
-            return self._entries[name]
+            return entries[name]
         except (KeyError, TypeError):
             raise RegistryError(
-                f"unknown {self.what} {name!r}; known: {', '.join(self._entries) or 'none'}"
+                f"unknown {self.what} {name!r}; known: {', '.join(entries) or 'none'}"
             ) from None
 
     def names(self) -> list[str]:
         """The registered names, in registration order."""
-        return list(self._entries)
+        return list(self._lookup())
 
     def items(self) -> list[tuple[str, T]]:
         """The (name, entry) pairs, in registration order."""
-        return list(self._entries.items())
+        return list(self._lookup().items())
 
     def __contains__(self, name: object) -> bool:
-        return name in self._entries
+        return name in self._lookup()
 
     def __iter__(self) -> Iterator[str]:
-        return iter(self._entries)
+        return iter(list(self._lookup()))
 
     def __len__(self) -> int:
-        return len(self._entries)
+        return len(self._lookup())
+
+
+def _origin(obj) -> str:
+    """Where an entry comes from, for messages: its module and name."""
+    module = getattr(obj, "__module__", None) or type(obj).__module__
+    name = getattr(obj, "__qualname__", None) or type(obj).__qualname__
+    return f"{module}.{name}"
+
+
+def load_plugins() -> None:
+    """Load the plug-ins of every registry now, and those of a registry created later
+    on its first lookup.
+
+    Raises
+    ------
+    RegistryError
+        For a plug-in that cannot be loaded (named with its package).
+    """
+    Registry.plugins_enabled = True
+    for registry in list(_ALL):
+        registry.load_plugins()
+
+
+@contextmanager
+def scoped_registrations(*registries: Registry):
+    """Within the block, registrations as usual; afterwards, the entries of
+    ``registries`` (default: every registry) as they were before it.
+
+    Parameters
+    ----------
+    *registries : the registries to restore; none: all of them
+    """
+    with ExitStack() as stack:
+        for registry in registries or list(_ALL):
+            stack.enter_context(registry.scoped())
+        yield
