@@ -60,7 +60,7 @@ def validate_as_written(cls: type, data: dict):
     pydantic.ValidationError
         For an invalid value (format it with :func:`format_validation_error`).
     """
-    return cls.__pydantic_validator__.validate_python(data, context=FROM_FILE)
+    return cls.__pydantic_validator__.validate_python(data, context=FROM_FILE)  # type: ignore[attr-defined]
 
 
 def read_toml(path: str | Path) -> dict:

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import types
 import typing
+from collections.abc import Mapping
 from dataclasses import is_dataclass
 from typing import Annotated, Any, Literal, Union, get_args, get_origin
 
@@ -87,9 +88,10 @@ def _is_noise(part) -> bool:
 
 def _walk(root: type | None, loc: tuple) -> tuple[str, _Node | None, _Node | None]:
     """The location as the user writes it, the node it names and the node above."""
-    node = _Node(root, (), _ROOTS.get(getattr(root, "__name__", ""), "table"))
+    top = _Node(root, (), _ROOTS.get(getattr(root, "__name__", ""), "table"))
     if root is not None and hasattr(root, "law"):
-        node = node._replace(noun="settlement law")
+        top = top._replace(noun="settlement law")
+    node: _Node | None = top
     parent, out = None, ""
     for part in loc:
         if _is_noise(part):
@@ -151,7 +153,7 @@ def _bound(node: _Node | None, limit) -> str:
     return f"{limit}"
 
 
-def _union_tag(e: dict, node: _Node | None) -> tuple[str, str]:
+def _union_tag(e: Mapping[str, Any], node: _Node | None) -> tuple[str, str]:
     one_of = _one_of(_strip(node.tp, node.meta)[1]) if node is not None else None
     what = one_of.registry.what if one_of is not None else "type"
     tag = e["ctx"]["discriminator"].strip("'")
@@ -164,7 +166,7 @@ def _union_tag(e: dict, node: _Node | None) -> tuple[str, str]:
     return tag, f"{_shown(given)} is not a {what}; the known ones are: {names}"
 
 
-def describe_problem(e: dict, root: type | None) -> str:
+def describe_problem(e: Mapping[str, Any], root: type | None) -> str:
     """One pydantic error as ``field.path: problem; expectation``.
 
     Parameters
@@ -193,8 +195,11 @@ def describe_problem(e: dict, root: type | None) -> str:
         rel = {"greater_than": "above", "greater_than_equal": "at least",
                "less_than": "below", "less_than_equal": "at most"}[kind]  # fmt: skip
         limit = next(iter(e.get("ctx", {}).values()), None)
-        msg = {("greater_than", 0): "must be positive", ("greater_than_equal", 0): "must be 0 or "
-               "more"}.get((kind, limit), f"must be {rel} {_bound(node, limit)}")  # fmt: skip
+        plain: dict[tuple[str, Any], str] = {
+            ("greater_than", 0): "must be positive",
+            ("greater_than_equal", 0): "must be 0 or more",
+        }
+        msg = plain.get((kind, limit), f"must be {rel} {_bound(node, limit)}")
         msg += f", not {_shown(e['input'])}" if "input" in e else ""
     elif kind in ("too_short", "too_long"):
         ctx = e.get("ctx", {})

@@ -99,9 +99,9 @@ def moving_load_deflection(
     changed = np.flatnonzero(
         ~((active == active0[:, None]).all(0) & (segs == segs0[:, None]).all(0))
     )
-    for c in changed:
-        st = loaded_equilibrium(system, base, [(system.layout.x[index[c]], load)], cache=cache)
-        dU[:, c] = st.u - base.u
+    for j in changed:
+        st = loaded_equilibrium(system, base, [(system.layout.x[index[j]], load)], cache=cache)
+        dU[:, j] = st.u - base.u
     w = dU[system.seat_rail_dof[index], np.arange(len(index))]
     lay = system.layout
     k = lay.subgrade_k[params]

@@ -232,7 +232,7 @@ def calibrate(
     measured,
     deflection,
     wheel_load: float,
-    method: Literal["fixed-point", "fixed-point-row-sum", "least-squares"] = "fixed-point",
+    method: str = "fixed-point",
     *,
     by: Literal["seat", "x"] | None = None,
     regularization: float | None = None,

@@ -144,7 +144,8 @@ def main(argv: list[str] | None = None) -> None:
         _interrupted(sys.argv[1:] if argv is None else argv)
     except Exception as exc:
         # Usage errors of the (vendored) click inside typer: show them without a traceback.
-        if hasattr(exc, "show") and isinstance(getattr(exc, "exit_code", None), int):
+        code = getattr(exc, "exit_code", None)
+        if hasattr(exc, "show") and isinstance(code, int):
             exc.show()
-            sys.exit(exc.exit_code)
+            sys.exit(code)
         raise

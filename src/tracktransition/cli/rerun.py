@@ -55,7 +55,7 @@ def rerun_arguments(argv: list[str], folder: Path, out: Path, prov: dict) -> lis
     """
     group = typer.main.get_command(app)
     name, *rest = argv
-    cmd = group.commands.get(name)
+    cmd = getattr(group, "commands", {}).get(name)  # the app is a group of commands
     if cmd is None:
         raise Fail(f"{folder}: the recorded command '{name}' is not one of this version's")
     params = dict(cmd.make_context(name, list(rest), resilient_parsing=True).params)

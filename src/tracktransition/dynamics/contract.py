@@ -122,10 +122,12 @@ def run_in_chunks(
 ) -> Histories:
     """Call a kernel ``step(i0, i1, outputs)`` over chunks of steps, check its status."""
     nw, nm = setup.n_wheels, len(setup.monitor_index)
-    out = kern.Outputs(
-        *(np.zeros((n_steps, nw)) for _ in range(4)),
-        *(np.zeros((n_steps, nm)) for _ in range(3)),
-        np.zeros(n_steps, np.int64),
+    out = kern.Outputs._make(
+        [
+            *(np.zeros((n_steps, nw)) for _ in range(4)),
+            *(np.zeros((n_steps, nm)) for _ in range(3)),
+            np.zeros(n_steps, np.int64),
+        ]
     )
     chunk = setup.options.chunk
     for i0 in range(0, n_steps, chunk):

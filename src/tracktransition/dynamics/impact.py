@@ -98,7 +98,7 @@ def kink_impedance(design, vehicle, seat: int | None = None) -> KinkImpedance:
         seat = int(idx[len(idx) // 2])
     elif not 0 <= seat < lay.n:
         raise InputError(f"seat: index {seat} outside the track's seats 0..{lay.n - 1}")
-    k = float(track_stiffness(system, q, seats=[seat]).stiffness[0])
+    k = float(track_stiffness(system, q, seats=np.array([seat])).stiffness[0])
     rail = design.rail
     beta = (k / (8 * rail.youngs_modulus * rail.second_moment)) ** (1 / 3)
     spacing = float(np.mean(np.diff(lay.x[max(seat - 1, 0) : seat + 2])))

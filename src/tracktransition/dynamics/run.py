@@ -128,7 +128,7 @@ def _check_critical_speed(setup: PassSetup) -> None:
     lay = setup.track.layout
     rail = setup.scenario.design.rail
     seats = np.flatnonzero(lay.in_design)
-    v = min(critical_speed(lay, i, setup.track.rail_ei, rail.mass_per_length) for i in seats)
+    v = min(critical_speed(lay, int(i), setup.track.rail_ei, rail.mass_per_length) for i in seats)
     speed = setup.scenario.speed
     if speed > CRITICAL_FRACTION * v:
         warnings.warn(

@@ -9,6 +9,7 @@ Cuthill-McKee gives here); the kernels solve with band Cholesky factors.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import scipy.linalg as sla
@@ -74,7 +75,8 @@ def band_factor(a: sp.spmatrix) -> tuple[np.ndarray, np.ndarray]:
 
 def shared_pattern(*mats: sp.spmatrix):
     """CSR index arrays of the union pattern and the values of each matrix on it."""
-    pattern = sum(abs(sp.csr_matrix(m)) for m in mats).tocsr()
+    total: Any = sum(abs(sp.csr_matrix(m)) for m in mats)  # a sparse matrix: mats is not empty
+    pattern = total.tocsr()
     pattern.sort_indices()
     r = np.repeat(np.arange(pattern.shape[0]), np.diff(pattern.indptr))
     c = pattern.indices

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .limits import sr_thresholds
 
@@ -104,7 +105,7 @@ def sr_profile(x: np.ndarray, versine: np.ndarray, window: float = CHORD_A + CHO
     return out
 
 
-def first_exceedance(traffic: np.ndarray, value: np.ndarray, threshold: float) -> float | None:
+def first_exceedance(traffic: ArrayLike, value: ArrayLike, threshold: float) -> float | None:
     """Traffic at which ``value`` first exceeds ``threshold`` (linear between points).
 
     Parameters

@@ -10,6 +10,7 @@ from __future__ import annotations
 import os
 import tempfile
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -50,7 +51,7 @@ class NpzCheckpoint:
         cp : the state of the long-term run after a re-evaluation
         """
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        arrays = {f"law_{k}": np.asarray(v) for k, v in cp.law_state.items()}
+        arrays: dict[str, Any] = {f"law_{k}": np.asarray(v) for k, v in cp.law_state.items()}
         arrays |= {f"history_{k}": np.asarray(cp.history[k], float) for k in HISTORY}
         arrays |= {f"rule_{k}": np.asarray(v) for k, v in cp.rule_state.items()}
         arrays |= {f"event_{k}": np.asarray(v, float) for k, v in cp.events.items()}

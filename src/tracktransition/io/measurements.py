@@ -90,7 +90,7 @@ def read_measurement_csv(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
     missing = ([] if where else ["'seat' or 'x_m'"]) + (
         [] if "deflection_mm" in header else ["'deflection_mm'"]
     )
-    if missing:
+    if missing or where is None:
         raise InputError(
             f"{p}, line {rows[0][0]}: missing column {' and '.join(missing)} "
             f"(header: {', '.join(header)})"

@@ -248,10 +248,10 @@ def read_profile_csv(path: Path, value_column: str = "eta_mm") -> tuple[np.ndarr
             ys.append(y * 1e-3)
     if len(xs) < 2:
         raise InputError(f"{path}: needs at least two rows")
-    x = np.array(xs)
-    if np.any(np.diff(x) <= 0):
+    positions = np.array(xs)
+    if np.any(np.diff(positions) <= 0):
         raise InputError(f"{path}: x_m must increase strictly")
-    return x, np.array(ys)
+    return positions, np.array(ys)
 
 
 def static_dataset(system: TrackSystem, result: StiffnessResult, design: Design, summary: Summary):

@@ -96,7 +96,7 @@ def write_optimisation(out: Path, spec, trials, front, designs: dict, references
         for t in trials
     ]
     write_table(out / "trials.csv", rows)
-    data = {}
+    data: dict[str, tuple] = {}
     for k in [*[v.label for v in spec.variables], *[o.output for o in spec.objectives]]:
         col = [r.get(k) for r in rows]
         name = k.replace("/", " per ")  # HDF5 reads '/' as a group separator

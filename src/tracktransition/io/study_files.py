@@ -63,7 +63,7 @@ def gather(
                                        {"parameter_path": p})  # fmt: skip
     if any("ramp" in r for r in records):  # minimum-length: where the ramp lies
         coords["ramp"] = ("case", [r.get("ramp", "") for r in records])
-    data = {}
+    data: dict[str, tuple] = {}
     for c in cols:
         data[c] = (
             "case",

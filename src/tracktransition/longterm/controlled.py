@@ -209,7 +209,7 @@ class ControlledRule:
 
     def state(self) -> dict[str, np.ndarray]:
         """What the rule has learnt, as arrays for a checkpoint."""
-        jac = self.jac.toarray() if sp.issparse(self.jac) else self.jac
+        jac = self.jac if isinstance(self.jac, np.ndarray) else self.jac.toarray()
         return {"jac": jac.copy(), "rejected": np.array(self.rejected)}
 
     def restore(self, arrays: dict[str, np.ndarray]) -> None:
@@ -239,7 +239,7 @@ class ControlledRule:
         """
         nn = float(ds @ ds)
         if nn > 1e-18:
-            if sp.issparse(self.jac):
+            if not isinstance(self.jac, np.ndarray):  # sparse until the first update
                 self.jac = self.jac.toarray()
             self.jac += np.outer(dp - self.jac @ ds, ds / nn)
 

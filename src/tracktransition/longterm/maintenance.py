@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Annotated
+from typing import Annotated, Any
 
 import numpy as np
 from pydantic import BeforeValidator, Field, model_validator
@@ -188,7 +188,7 @@ def events_from_arrays(arrays: dict[str, np.ndarray]) -> list[MaintenanceEvent]:
     n = len(arrays["axle_loads"])
     out = []
     for i in range(n):
-        v = {f: float(arrays[f][i]) for f in EVENT_FIELDS}
+        v: dict[str, Any] = {f: float(arrays[f][i]) for f in EVENT_FIELDS}
         v["reason"] = "trigger" if v["reason"] > 0.5 else "interval"
         v["sleepers"] = int(v["sleepers"])
         out.append(MaintenanceEvent(**v))

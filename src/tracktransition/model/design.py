@@ -28,7 +28,7 @@ import json
 import math
 from dataclasses import field
 from itertools import pairwise
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 from pydantic import ConfigDict, Field, TypeAdapter, model_validator
 from pydantic.dataclasses import dataclass, rebuild_dataclass
@@ -65,14 +65,24 @@ POSITION_TOL = 1e-6
 #: Longest name of a design, section or component [characters].
 MAX_NAME = 200
 
-Length = Quantity("m")
-PositiveLength = Annotated[Quantity("m"), Field(gt=0)]
-PositiveStiffness = Annotated[Quantity("N/m", "kN/mm"), Field(gt=0)]
-Damping = Annotated[Quantity("N*s/m", "kN*s/m"), Field(ge=0)]
-PositiveMass = Annotated[Quantity("kg"), Field(gt=0)]
-PositiveModulus = Annotated[Quantity("Pa", "N/mm^2"), Field(gt=0)]
-PositiveDensity = Annotated[Quantity("kg/m^3"), Field(gt=0)]
-PositiveBedding = Annotated[Quantity("N/m^3", "N/mm^3"), Field(gt=0)]
+if TYPE_CHECKING:  # a type checker reads no call as a type: to it, these are floats
+    Length = float
+    PositiveLength = float
+    PositiveStiffness = float
+    Damping = float
+    PositiveMass = float
+    PositiveModulus = float
+    PositiveDensity = float
+    PositiveBedding = float
+else:
+    Length = Quantity("m")
+    PositiveLength = Annotated[Quantity("m"), Field(gt=0)]
+    PositiveStiffness = Annotated[Quantity("N/m", "kN/mm"), Field(gt=0)]
+    Damping = Annotated[Quantity("N*s/m", "kN*s/m"), Field(ge=0)]
+    PositiveMass = Annotated[Quantity("kg"), Field(gt=0)]
+    PositiveModulus = Annotated[Quantity("Pa", "N/mm^2"), Field(gt=0)]
+    PositiveDensity = Annotated[Quantity("kg/m^3"), Field(gt=0)]
+    PositiveBedding = Annotated[Quantity("N/m^3", "N/mm^3"), Field(gt=0)]
 
 
 @dataclass(frozen=True, config=_CFG)
@@ -289,7 +299,8 @@ class Section:
     @property
     def n_seats(self) -> int:
         """Rail seats of the section, its first one excepted [-]."""
-        return int(round(self.length / self.seat_spacing))
+        n = self.length / self.seat_spacing  # type: ignore[attr-defined]  # of every section type
+        return int(round(n))
 
     def apply(self, seats, mask) -> None:
         """Set the properties of the seats ``mask`` of a SeatEditor.
@@ -413,7 +424,7 @@ class Design:
 
 
 def _rebuild() -> None:
-    rebuild_dataclass(Design, force=True)
+    rebuild_dataclass(Design, force=True)  # type: ignore[arg-type]  # a pydantic dataclass
 
 
 for _registry in (SECTIONS, COMPONENTS, SETTLEMENT_LAWS):

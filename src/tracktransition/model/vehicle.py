@@ -8,20 +8,28 @@ of a full vehicle is its total mass times g over 8 wheels.
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import TYPE_CHECKING, Annotated, Literal
 
 from pydantic import ConfigDict, Field, model_validator
 from pydantic.dataclasses import dataclass
 
+from ..errors import InputError
 from ..units import Quantity
 
 __all__ = ["Vehicle"]
 
-_Mass = Annotated[Quantity("kg"), Field(gt=0)]
-_Inertia = Annotated[Quantity("kg*m^2"), Field(gt=0)]
-_Stiff = Annotated[Quantity("N/m", "kN/mm"), Field(gt=0)]
-_Damp = Annotated[Quantity("N*s/m", "kN*s/m"), Field(ge=0)]
-_Len = Annotated[Quantity("m"), Field(gt=0)]
+if TYPE_CHECKING:  # a type checker reads no call as a type: to it, these are floats
+    _Mass = float
+    _Inertia = float
+    _Stiff = float
+    _Damp = float
+    _Len = float
+else:
+    _Mass = Annotated[Quantity("kg"), Field(gt=0)]
+    _Inertia = Annotated[Quantity("kg*m^2"), Field(gt=0)]
+    _Stiff = Annotated[Quantity("N/m", "kN/mm"), Field(gt=0)]
+    _Damp = Annotated[Quantity("N*s/m", "kN*s/m"), Field(ge=0)]
+    _Len = Annotated[Quantity("m"), Field(gt=0)]
 
 
 @dataclass(frozen=True, config=ConfigDict(extra="forbid"))
@@ -68,7 +76,21 @@ class Vehicle:
         """Mass of the whole vehicle [kg] (bogie model: bogie and its two wheelsets)."""
         if self.kind == "bogie":
             return self.bogie_mass + 2 * self.wheelset_mass
-        return self.car_body_mass + 2 * self.bogie_mass + 4 * self.wheelset_mass
+        return self.car_body()[0] + 2 * self.bogie_mass + 4 * self.wheelset_mass
+
+    def car_body(self) -> tuple[float, float, float]:
+        """The car body of a passenger or freight vehicle: (mass [kg], pitch inertia
+        [kg m^2], bogie semi-spacing [m]).
+
+        Raises
+        ------
+        InputError
+            For the bogie model, which has none.
+        """
+        mc, jc, l2 = self.car_body_mass, self.car_body_pitch_inertia, self.bogie_semi_spacing
+        if mc is None or jc is None or l2 is None:  # the validator requires them otherwise
+            raise InputError(f"vehicle '{self.name}': the {self.kind} model has no car body")
+        return mc, jc, l2
 
     def wheel_load(self, gravity: float = 9.81) -> float:
         """Static wheel load [N]: given, or total mass * g / 8 for a full vehicle.

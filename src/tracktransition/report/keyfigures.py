@@ -29,8 +29,10 @@ from .markup import Cell, table, verdict
 __all__ = ["readable", "summary_class", "value_text", "key_figures", "limits", "checked_table"]
 
 #: Summaries in the order a name is looked up in.
-_CLASSES = (LongTermSummary, PassSummary, StaticSummary, LifecycleSummary,
-            MinimumLengthSummary, CalibrationSummary, SectionFigures)  # fmt: skip
+_CLASSES: tuple[type[Summary], ...] = (
+    LongTermSummary, PassSummary, StaticSummary, LifecycleSummary, MinimumLengthSummary,
+    CalibrationSummary, SectionFigures,
+)  # fmt: skip
 #: Columns of study and search tables that are no summary field.
 _COLUMNS = {
     "case": "Case",
@@ -266,7 +268,8 @@ def checked_table(rows: list[list[str]]) -> tuple[str, str]:
         head = [k for k in head if k != "error"]
     checks, note = _checks(head, body)
     cls = summary_class(head)
-    names, cells = [], [[] for _ in body]
+    names: list[str] = []
+    cells: list[list] = [[] for _ in body]
     for k in head:
         names.append(readable(k, cls))
         for row, r in zip(cells, body):

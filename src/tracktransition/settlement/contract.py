@@ -26,6 +26,7 @@ is then selectable by name from a design file (``[settlement] law = "..."``), a 
 from __future__ import annotations
 
 import copy
+from collections.abc import Sequence
 from dataclasses import fields
 from typing import Any, Protocol
 
@@ -42,6 +43,11 @@ __all__ = [
     "make_law",
     "law_fields",
 ]
+
+
+#: The loads of one block: ``loads[j]`` are the amplitudes on sleeper j, one per axle
+#: of a train run [N] (an array with a row per sleeper, or a list of arrays).
+Loads = np.ndarray | Sequence[np.ndarray]
 
 
 class BlockSettlement(Protocol):
@@ -72,7 +78,7 @@ class SettlementLaw:
         """
         raise NotImplementedError
 
-    def block(self, state: Any, loads: list[np.ndarray]) -> BlockSettlement:
+    def block(self, state: Any, loads: Loads) -> BlockSettlement:
         """Increments for repetitions of one block of loads.
 
         Parameters
@@ -87,7 +93,7 @@ class SettlementLaw:
         """
         raise NotImplementedError
 
-    def add(self, state: Any, loads: list[np.ndarray], k: float) -> None:
+    def add(self, state: Any, loads: Loads, k: float) -> None:
         """Add k repetitions of the block to the history (in place).
 
         Parameters

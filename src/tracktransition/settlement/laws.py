@@ -379,7 +379,7 @@ def load_path_curves(
     dem = {c: [0.0] for c in DEMHARTER_CASES}
     h = LoadHistogram(par)
     n_done, s_sato = 0.0, 0.0
-    dem_state = {c: ([], []) for c in DEMHARTER_CASES}
+    dem_state: dict[str, tuple[list, list]] = {c: ([], []) for c in DEMHARTER_CASES}
     for f, k in zip(amplitudes, cycles):
         steps = np.unique(np.round(np.geomspace(1, k, points))).astype(float)
         prev = 0.0

@@ -267,18 +267,18 @@ class VarandasState:
         capacity : levels per sleeper to start with [-]
         """
         n = len(scale)
-        z = [np.zeros((n, capacity)) for _ in range(4)]
-        return cls(*z, np.zeros(n, np.int64), np.asarray(scale, float))
+        levels, counts, pw, hc = (np.zeros((n, capacity)) for _ in range(4))
+        return cls(levels, counts, pw, hc, np.zeros(n, np.int64), np.asarray(scale, float))
 
     @property
-    def arrays(self) -> tuple:
+    def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(levels, counts, pw, hc, nlev), the form the kernels take."""
         return self.levels, self.counts, self.pw, self.hc, self.nlev
 
     def copy(self) -> VarandasState:
         """An independent copy."""
-        a = [x.copy() for x in self.arrays]
-        return VarandasState(*a, self.scale)
+        levels, counts, pw, hc, nlev = (x.copy() for x in self.arrays)
+        return VarandasState(levels, counts, pw, hc, nlev, self.scale)
 
     def reset(self, rows: np.ndarray) -> None:
         """Empty the histories of ``rows`` (their gamma / M stays).
@@ -324,7 +324,10 @@ class VarandasBlock:
     def __init__(self, law: VarandasLaw, state: VarandasState, loads: np.ndarray):
         self.prefix = harmonic_prefix(law.beta)
         self.beta, self.scale = law.beta, state.scale
-        self.arrays = kernel.prepare_block(state.arrays, loads, law.alpha)
+        #: (w, old, unit, h_old, offsets) of :func:`~._varandas_kernel.prepare_block`
+        self.arrays: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray] = (
+            kernel.prepare_block(state.arrays, loads, law.alpha)
+        )
 
     subsets = True  #: answers increments(k, rows)
 

@@ -214,7 +214,7 @@ def settled_start(system: TrackSystem, gap: np.ndarray) -> np.ndarray:
 
 
 def _newton(system, f_ext, gap, u, rtol, max_iter, cache) -> NewtonResult:
-    fnorm = max(np.linalg.norm(f_ext), 1.0)
+    fnorm = max(float(np.linalg.norm(f_ext)), 1.0)
     n_fact = 0
 
     def residual(v):

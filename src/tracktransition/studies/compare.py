@@ -39,7 +39,7 @@ def reference_for(study: str, rec: dict) -> dict:
         return dict(ref.SCENARIOS.get(rec["design"], {}))
     if study == "minimum-length":
         dh = int(round(rec["summary"]["settlement_difference_mm"])) if rec.get("summary") else None
-        v = ref.TABLE_6_10_MIN_LENGTH_M.get((sp, dh))
+        v = None if dh is None else ref.TABLE_6_10_MIN_LENGTH_M.get((sp, dh))
         return {} if v is None else {"minimum_length_m": float(v)}
     return {}
 

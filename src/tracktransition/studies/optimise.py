@@ -189,7 +189,8 @@ def _constraints(table) -> tuple[Constraint, ...]:
             bounds[k] = None if v is None else float(v)
         if bounds["max"] is None and bounds["min"] is None:
             raise StudyError(f"{where}: give max, min or both")
-        if None not in bounds.values() and bounds["min"] > bounds["max"]:
+        lo, hi = bounds["min"], bounds["max"]
+        if lo is not None and hi is not None and lo > hi:
             raise StudyError(f"{where}: min is above max")
         out.append(Constraint(name, **bounds))
     return tuple(out)

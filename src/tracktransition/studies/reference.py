@@ -57,6 +57,8 @@ quantity, where the value was read (in the files, each such quantity is written
 
 from __future__ import annotations
 
+from typing import Any
+
 from .. import catalog
 
 __all__ = [
@@ -107,7 +109,7 @@ def _split(table: dict) -> tuple[dict, dict]:
     )
 
 
-def _grid(t: dict) -> dict[tuple[int, int], int]:
+def _grid(t: dict) -> dict[tuple[int, int], float]:
     """A speed [km/h] x ΔH [mm] table -> {(speed_kmh, dH_mm): min_length_m}."""
     return {
         (v, dh): length
@@ -196,7 +198,7 @@ TRANSITION_LENGTH_STUDY: dict[str, object] = {
 # -- ranking of the chapter 6 designs --------------------------------------------
 _rank = _read("ranking")
 #: ``best``, ``order`` (best-to-worst tiers, tuples of designs) and ``statements``.
-RANKING: dict[str, object] = {
+RANKING: dict[str, Any] = {
     "best": _rank["best"],
     "order": tuple(tuple(t) for t in _rank["order"]),
     "statements": tuple(_rank["statements"]),

@@ -30,7 +30,7 @@ from ..evaluation.static import static_summary
 from ..evaluation.summaries import STUDY_COLUMNS, MinimumLengthSummary
 from ..evaluation.wheel_rail import pass_summary
 from ..lcc.run import run_lifecycle
-from ..longterm.loop import run_longterm
+from ..longterm.loop import LongTermOptions, run_longterm
 from ..plausibility import check_static
 from ..static.stiffness import track_stiffness
 from ..track.assembly import build_track
@@ -105,6 +105,13 @@ def _static(case: Case) -> dict:
     }
 
 
+def _loop(case: Case) -> LongTermOptions:
+    """The loop options of a long-term or life-cycle case (which always has them)."""
+    if case.options is None:
+        raise StudyError(f"{case.name}: a {case.kind} case needs its loop options")
+    return case.options
+
+
 def _compute(case: Case) -> dict:
     if case.kind == "static":
         return _static(case)
@@ -120,7 +127,7 @@ def _compute(case: Case) -> dict:
             options=case.pass_options,
             ramp=ex["ramp"],
         )
-        s = MinimumLengthSummary(
+        ms = MinimumLengthSummary(
             minimum_length_m=m.length,
             settlement_difference_mm=ex["depth"] * 1e3,
             limit_percent=ex["limit_percent"],
@@ -129,7 +136,7 @@ def _compute(case: Case) -> dict:
         )
         return {
             "ramp": ex["ramp"],
-            "summary": s.to_dict(),
+            "summary": ms.to_dict(),
             "evaluations": m.evaluations,
             "note": m.note,
         }
@@ -149,7 +156,7 @@ def _compute(case: Case) -> dict:
     if case.kind == "lifecycle":
         ex = dict(case.extra)
         lc = run_lifecycle(case.design, case.vehicle, case.speed, case.direction, ex["life"],
-                           ex["costs"], case.options, case.pass_options, law=case.law)  # fmt: skip
+                           ex["costs"], _loop(case), case.pass_options, law=case.law)  # fmt: skip
         res = lc.longterm
         figures = lc.figures().to_dict()
         extra = {
@@ -158,7 +165,7 @@ def _compute(case: Case) -> dict:
         }
     else:
         res = run_longterm(case.design, case.vehicle, case.speed, case.direction,
-                           case.options, case.pass_options, law=case.law)  # fmt: skip
+                           _loop(case), case.pass_options, law=case.law)  # fmt: skip
         figures, extra = {}, {}
     s = {k: _finite(v) for k, v in (res.summary().to_dict() | figures).items()}
     return extra | {

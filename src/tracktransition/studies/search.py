@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, fields
+from typing import Any
 
 from .. import catalog
 from ..errors import InputError
@@ -361,7 +362,7 @@ def _value_in(ddict: dict, added: set, var: Variable):
         return None
     if path.endswith(".present"):  # in the design as it is, not added by [[base.components]]
         return split_path(path)[2] not in added
-    node = ddict
+    node: Any = ddict
     try:
         for seg in split_path(path)[1:]:
             if isinstance(node, list):
@@ -382,4 +383,5 @@ def _value_in(ddict: dict, added: set, var: Variable):
         x = to_si(node, var.unit) if var.unit else float(node)
     except (ValueError, TypeError):
         return None
-    return min(max(x, var.low), var.high)
+    lo, hi = var.low, var.high  # a range's: set where there are no choices
+    return x if lo is None or hi is None else min(max(x, lo), hi)

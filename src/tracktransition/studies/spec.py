@@ -22,6 +22,7 @@ import json
 import tomllib
 from dataclasses import asdict, dataclass, fields, replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from pydantic import ValidationError
@@ -64,7 +65,7 @@ KINDS = ("pass", "longterm", "minimum-length", "lifecycle", "static")
 #: The fields of a study's [irregularity] table (a rail profile drawn from a PSD).
 _IRREGULARITY = {"spectrum": None, "seed": 1, "scale": 1.0}
 #: The fields of a lifecycle study's [lifecycle] table, with their defaults.
-_LIFE = {"traffic_rate": "25 MGT/year", "years": 30.0, "maintenance": "SR_100",
+_LIFE: dict[str, Any] = {"traffic_rate": "25 MGT/year", "years": 30.0, "maintenance": "SR_100",
          "costs": "example", "tamp_start": None, "tamp_end": None,
          "extra_settlement": "0 mm"}  # fmt: skip
 #: SI unit of the loop and pass options that carry one (others are plain numbers or words)
@@ -586,7 +587,7 @@ def _case(common: _Common, dn, ddict, design, vn, vdict, speed, direction, ramp,
         law = settlement_law
     pass_options = _built(PassOptions, popt, origin)
     name = f"{vn}-{speed * 3.6:.0f}-{direction}-{dn}" + (f" [{label}]" if label else "")
-    extra = () if source is None else (("irregularity", source),)
+    extra: tuple = () if source is None else (("irregularity", source),)
     if common.life is not None:
         extra += (("life", common.life[0]), ("costs", common.life[1]))
     if kind == "static":
@@ -709,7 +710,7 @@ def single_case(base: dict, values: dict, components: tuple = (), name: str | No
     speed = _parsed(speed_from, values.pop("speed", lists["speeds"][0]), "speed")
     edits = components or any(p.split(".", 1)[0] in ("design", "layout") for p in values)
     ddict = design_to_dict(design) if edits else None  # as written only when it changes
-    if edits:
+    if ddict is not None:
         ddict["components"] = list(ddict.get("components", [])) + [dict(c) for c in components]
     for path in [p for p in values if p.endswith(".present")]:
         if path not in values:
@@ -720,6 +721,7 @@ def single_case(base: dict, values: dict, components: tuple = (), name: str | No
         segs = split_path(path)
         if segs[:2] != ["design", "components"] or len(segs) != 4:
             raise StudyError(f"'{path}': .present is a field of design.components.<name>")
+        assert ddict is not None  # a .present path is a design edit
         i = _resolve_segment(ddict["components"], segs[2], path)
         if not keep:  # the component's other values go with it
             del ddict["components"][i]

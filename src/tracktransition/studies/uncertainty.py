@@ -27,6 +27,7 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -224,14 +225,14 @@ def sample_components(spec: UncertaintySpec, design, i: int) -> tuple:
     lay = resolve_layout(design)
     x = lay.x[lay.in_design]
     f_seed, g_seed, _ = _seeds(spec.seed, i)
-    comp = {
+    comp: dict[str, Any] = {
         "type": "seat_scatter",
         "name": f"sample {i}",
         "start": f"{x[0]:.6f} m",
         "end": f"{x[-1]:.6f} m",
         "x": [f"{v:.6f} m" for v in x],
     }
-    if spec.cv is not None:
+    if spec.cv is not None and spec.correlation_length is not None:  # both or neither
         b = bedding_field(x, spec.cv, spec.correlation_length, f_seed, spec.model)
         if spec.mean is not None:
             own = lay.support_bedding[lay.in_design]
@@ -338,7 +339,7 @@ def statistics(spec: UncertaintySpec, records: list[dict]) -> dict:
     to_mgt = AXLE_LOAD_TONNES * 1e3 / 1e9
     speed = speed_from(spec.base.get("speeds", [300])[0])
     limits = sr_thresholds(speed)
-    out = {
+    out: dict[str, Any] = {
         "grid_mgt": grid * to_mgt,
         "n": len(ok),
         "failed": len(records) - len(ok),

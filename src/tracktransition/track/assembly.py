@@ -320,7 +320,9 @@ def assemble(
     ballast_dof[layout.has_ballast] = dof + np.arange(nbal)
     n_dof = dof + nbal
 
-    k_t, m_t, c_t = ([], [], []), ([], [], []), ([], [], [])
+    k_t: tuple[list, list, list] = ([], [], [])
+    m_t: tuple[list, list, list] = ([], [], [])
+    c_t: tuple[list, list, list] = ([], [], [])
     f = np.zeros(n_dof)
     timo = rail_timoshenko if options.rail_beam == "timoshenko" else None
     if options.rail_beam == "timoshenko" and timo is None:

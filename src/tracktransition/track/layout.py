@@ -13,6 +13,7 @@ place in the list.
 from __future__ import annotations
 
 from dataclasses import dataclass, fields, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -192,6 +193,10 @@ class SeatEditor:
         n = len(x)
         for name, init in _SEAT_ARRAYS.items():
             setattr(self, name, np.full(n, init, dtype=bool if isinstance(init, bool) else float))
+
+    if TYPE_CHECKING:  # the per-seat arrays are set by name, from _SEAT_ARRAYS
+
+        def __getattr__(self, name: str) -> np.ndarray: ...
 
     def set(self, mask: np.ndarray, **values) -> None:
         """Set per-seat properties (scalars) at the seats ``mask``.

@@ -65,16 +65,17 @@ def _spring(K, i, j, k, ai=0.0, aj=0.0, pi=None, pj=None):
 def _two_stage(v: Vehicle, g: float):
     """10 DoF: car body, two bogies (bounce, pitch), four wheels (eqs. 18-22)."""
     names = ("u_c", "phi_c", "u_t1", "phi_t1", "u_t2", "phi_t2", "u_w1", "u_w2", "u_w3", "u_w4")
+    car_mass, car_inertia, l2 = v.car_body()
     mc, jc, mb, jb, mw = (
-        v.car_body_mass / 2,
-        v.car_body_pitch_inertia / 2,
+        car_mass / 2,
+        car_inertia / 2,
         v.bogie_mass / 2,
         v.bogie_pitch_inertia / 2,
         v.wheelset_mass / 2,
     )
     M = np.diag([mc, jc, mb, jb, mb, jb, mw, mw, mw, mw])
     K, C = np.zeros((10, 10)), np.zeros((10, 10))
-    l2, l1 = v.bogie_semi_spacing, v.wheelset_semi_spacing
+    l1 = v.wheelset_semi_spacing
     for bogie, a in ((2, l2), (4, -l2)):  # bogie 1 ahead of the car body centre
         _spring(K, bogie, 0, v.secondary_stiffness, aj=a, pj=1)
         _spring(C, bogie, 0, v.secondary_damping, aj=a, pj=1)
@@ -96,9 +97,10 @@ def _freight(v: Vehicle, g: float):
     secondary (central) suspension carries the car body.
     """
     names = ("u_c", "phi_c", "u_t1", "phi_t1", "u_t2", "phi_t2")
-    l2, l1 = v.bogie_semi_spacing, v.wheelset_semi_spacing
+    car_mass, car_inertia, l2 = v.car_body()
+    l1 = v.wheelset_semi_spacing
     mw = v.wheelset_mass / 2
-    mc, jc = v.car_body_mass / 2, v.car_body_pitch_inertia / 2
+    mc, jc = car_mass / 2, car_inertia / 2
     mb = v.bogie_mass / 2 + 2 * mw
     jb = v.bogie_pitch_inertia / 2 + 2 * mw * l1**2
     M = np.diag([mc, jc, mb, jb, mb, jb])
