@@ -9,6 +9,7 @@ import typer
 
 from .. import api
 from ..dynamics.setup import PassInputError, PassOptions
+from ..evaluation.limits import SR_THRESHOLD_NAMES
 from ..longterm.loop import CheckpointError, LongTermOptions, MaintenanceError
 from .app import (
     DesignArg,
@@ -30,8 +31,8 @@ from .app import (
 )
 
 _MAINT = (
-    "when to tamp: never, SR_A, SR_100, SR_lim (the largest SR exceeds it), an SR value "
-    "('3 mm'), or an interval ('50 MGT', '4 years')"
+    f"when to tamp: never, {', '.join(SR_THRESHOLD_NAMES)} (the largest SR exceeds it), an SR "
+    "value ('3 mm'), or an interval ('50 MGT', '4 years')"
 )
 _RATE = "traffic rate: a mass per time ('25 MGT/year') or axle loads per time ('3000 / day')"
 

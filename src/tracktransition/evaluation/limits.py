@@ -1,13 +1,16 @@
 """Limits of the standards the dissertation evaluates against (SI units).
 
 DIN EN 16432-2: the minimum transition length (eq. 1) and the largest design
-deflection difference between adjacent subsections. Ril 821.2001: the SR thresholds
-of the longitudinal level by line speed (Table 6-3), as a data file of the catalogue.
+deflection difference between adjacent subsections. Ril 821.2001: the SR levels of
+the longitudinal level by line speed (Table 6-3), a data file of the catalogue with
+one row per level (:data:`SR_LEVELS`); the summaries' figures, the maintenance
+triggers, the outputs of the searches and the checks of the reports are made from
+it, so that a new level is one row of that file.
 """
 
 from __future__ import annotations
 
-from functools import lru_cache
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -17,14 +20,53 @@ from ..errors import InputError
 __all__ = [
     "DIN_EN_16432_2_MAX_DEFLECTION_DIFFERENCE",
     "din_minimum_transition_length",
+    "SRLevel",
+    "SR_LEVELS",
+    "SR_SPEED_BANDS_KMH",
     "sr_thresholds",
     "SR_THRESHOLD_NAMES",
 ]
 
 #: Largest design deflection difference between adjacent subsections [m].
 DIN_EN_16432_2_MAX_DEFLECTION_DIFFERENCE = 0.5e-3
-#: The thresholds of Table 6-3, in their order.
-SR_THRESHOLD_NAMES = ("SR_A", "SR_100", "SR_lim")
+
+
+@dataclass(frozen=True)
+class SRLevel:
+    """One SR level of the longitudinal level (a row of Table 6-3).
+
+    Attributes
+    ----------
+    name : its name in results and inputs, e.g. "SR_A"
+    label : what exceeding it means
+    values_mm : the threshold in each speed band of :data:`SR_SPEED_BANDS_KMH` [mm]
+    source : where the values come from
+    """
+
+    name: str
+    label: str
+    values_mm: tuple[float, ...]
+    source: str
+
+
+def _read_levels() -> tuple[tuple[float, ...], tuple[SRLevel, ...]]:
+    table = catalog.read("reference", "table-6-3")
+    bands = tuple(np.inf if v == "inf" else float(v) for v in table["speed_kmh_max"])
+    levels = tuple(
+        SRLevel(r["name"], r["label"], tuple(float(v) for v in r["values_mm"]), r["source"])
+        for r in table["levels"]
+    )
+    bad = [lv.name for lv in levels if len(lv.values_mm) != len(bands)]
+    if bad:
+        raise AssertionError(f"table-6-3: {', '.join(bad)} need one value per speed band")
+    return bands, levels
+
+
+#: Upper line speed of each band of Table 6-3, inclusive (the last: inf) [km/h].
+#: The SR levels of Table 6-3 (Ril 821.2001), in their order.
+SR_SPEED_BANDS_KMH, SR_LEVELS = _read_levels()
+#: The names of the SR levels, in their order.
+SR_THRESHOLD_NAMES = tuple(level.name for level in SR_LEVELS)
 
 
 def din_minimum_transition_length(speed: float) -> float:
@@ -43,20 +85,8 @@ def din_minimum_transition_length(speed: float) -> float:
     return 0.5 * speed
 
 
-@lru_cache(maxsize=1)
-def _table_6_3() -> tuple:
-    rows = catalog.read("reference", "table-6-3")["rows"]
-    return tuple(
-        (
-            np.inf if r["speed_kmh_max"] == "inf" else float(r["speed_kmh_max"]),
-            *(float(r[k]) for k in SR_THRESHOLD_NAMES),
-        )
-        for r in rows
-    )
-
-
 def sr_thresholds(line_speed: float) -> dict[str, float]:
-    """SR thresholds SR_A, SR_100, SR_lim of Table 6-3 (Ril 821.2001) for a line speed.
+    """The thresholds of the SR levels of Table 6-3 (Ril 821.2001) at a line speed.
 
     Parameters
     ----------
@@ -64,7 +94,7 @@ def sr_thresholds(line_speed: float) -> dict[str, float]:
 
     Returns
     -------
-    thresholds : ``{"SR_A": ..., "SR_100": ..., "SR_lim": ...}`` [m]
+    thresholds : each level's threshold by its name (``{"SR_A": ..., ...}``) [m]
 
     Notes
     -----
@@ -72,7 +102,5 @@ def sr_thresholds(line_speed: float) -> dict[str, float]:
     faults by line speed band (the band's upper speed inclusive).
     """
     kmh = line_speed * 3.6
-    for vmax, a, h, lim in _table_6_3():
-        if kmh <= vmax + 1e-9:
-            return {"SR_A": a * 1e-3, "SR_100": h * 1e-3, "SR_lim": lim * 1e-3}
-    raise AssertionError("Table 6-3 covers every speed")
+    band = next(i for i, vmax in enumerate(SR_SPEED_BANDS_KMH) if kmh <= vmax + 1e-9)
+    return {level.name: level.values_mm[band] * 1e-3 for level in SR_LEVELS}

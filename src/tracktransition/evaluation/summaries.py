@@ -14,6 +14,8 @@ from __future__ import annotations
 from dataclasses import MISSING, dataclass, field, fields
 from typing import Any
 
+from .limits import SR_LEVELS, SR_THRESHOLD_NAMES
+
 __all__ = [
     "Summary",
     "figure",
@@ -228,7 +230,28 @@ class StaticSummary(Summary):
     )
 
 
+def _with_sr_levels(cls):
+    """Add to a summary class, per SR level (:data:`~.limits.SR_LEVELS`, in its order),
+    the traffic at which the largest SR value first exceeds it (``<level>_exceeded_at_
+    axle_loads`` and ``..._mgt``), then each level's threshold (``<level>_mm``)."""
+    added = []
+    for lv in SR_LEVELS:
+        when = f"traffic at which the largest SR value first exceeds {lv.name} ({lv.source})"
+        first = f"{lv.name} first exceeded at"
+        added.append((f"{lv.name}_exceeded_at_axle_loads", "axle loads", when, first))
+        added.append((f"{lv.name}_exceeded_at_mgt", "MGT", "the same in MGT", first))
+    for lv in SR_LEVELS:
+        text = f"{lv.name} at the line speed ({lv.source})"
+        added.append((f"{lv.name}_mm", "mm", text, f"threshold {lv.name} ({lv.source})"))
+    for name, unit, text, short in added:
+        cls.__annotations__[name] = "float | None"
+        default = None if unit == "mm" else MISSING  # the thresholds may be unknown
+        setattr(cls, name, figure(unit, text, default, label=short))
+    return cls
+
+
 @dataclass(frozen=True)
+@_with_sr_levels
 class LongTermSummary(Summary):
     """Long-term run (Modules I-IV, §6.2): the state after the traffic."""
 
@@ -249,46 +272,8 @@ class LongTermSummary(Summary):
     completed: bool = figure(
         "", "whether the run reached its traffic (or its stop)", label="run completed"
     )
-    SR_A_exceeded_at_axle_loads: float | None = figure(
-        "axle loads",
-        "traffic at which the largest SR value first exceeds SR_A (Table 6-3)",
-        label="SR_A first exceeded at",
-    )
-    SR_A_exceeded_at_mgt: float | None = figure(
-        "MGT", "the same in MGT", label="SR_A first exceeded at"
-    )
-    SR_100_exceeded_at_axle_loads: float | None = figure(
-        "axle loads",
-        "traffic at which it first exceeds SR_100",
-        label="SR_100 first exceeded at",
-    )
-    SR_100_exceeded_at_mgt: float | None = figure(
-        "MGT",
-        "the same in MGT",
-        label="SR_100 first exceeded at",
-    )
-    SR_lim_exceeded_at_axle_loads: float | None = figure(
-        "axle loads",
-        "traffic at which it first exceeds SR_lim",
-        label="SR_lim first exceeded at",
-    )
-    SR_lim_exceeded_at_mgt: float | None = figure(
-        "MGT",
-        "the same in MGT",
-        label="SR_lim first exceeded at",
-    )
-    SR_A_mm: float | None = figure(
-        "mm",
-        "SR_A at the line speed (Table 6-3, Ril 821.2001)",
-        None,
-        label="threshold SR_A (Table 6-3)",
-    )
-    SR_100_mm: float | None = figure(
-        "mm", "SR_100 at the line speed (Table 6-3)", None, label="threshold SR_100 (Table 6-3)"
-    )
-    SR_lim_mm: float | None = figure(
-        "mm", "SR_lim at the line speed (Table 6-3)", None, label="threshold SR_lim (Table 6-3)"
-    )
+    # then, per SR level of Table 6-3: when it is first exceeded and its threshold
+    # (:func:`_with_sr_levels`)
 
 
 @dataclass(frozen=True)
@@ -353,9 +338,7 @@ STUDY_COLUMNS = select(
     "unsupported_sleepers",
     "max_sr_mm",
     "reevaluations",
-    "SR_A_exceeded_at_axle_loads",
-    "SR_100_exceeded_at_axle_loads",
-    "SR_lim_exceeded_at_axle_loads",
+    *(f"{name}_exceeded_at_axle_loads" for name in SR_THRESHOLD_NAMES),
     "settlement_difference_mm",
     "minimum_length_m",
     "din_en_16432_2_m",

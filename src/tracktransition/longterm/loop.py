@@ -34,7 +34,7 @@ from ..dynamics.setup import (
     case_name,
 )
 from ..errors import InputError, TrackTransitionError
-from ..evaluation.limits import sr_thresholds
+from ..evaluation.limits import SR_THRESHOLD_NAMES, sr_thresholds
 from ..evaluation.quality import (
     chord_versine,
     first_exceedance,
@@ -153,8 +153,9 @@ class LongTermOptions:
         for name in ("delta_s", "tolerance", "substep", "max_step"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name}: must be positive")
-        if self.stop_at not in (None, "SR_A", "SR_100", "SR_lim"):
-            raise ValueError("stop_at: must be SR_A, SR_100 or SR_lim")
+        if self.stop_at is not None and self.stop_at not in SR_THRESHOLD_NAMES:
+            *rest, last = SR_THRESHOLD_NAMES
+            raise ValueError(f"stop_at: must be {', '.join(rest)} or {last}")
         if self.reevaluation not in RULES:
             raise ValueError("reevaluation: must be 'controlled' or 'literal'")
         if not (isinstance(self.max_reevaluations, int) and self.max_reevaluations >= 1):

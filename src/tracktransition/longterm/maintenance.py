@@ -27,14 +27,15 @@ from pydantic import BeforeValidator, Field, model_validator
 from pydantic.dataclasses import dataclass as pydantic_dataclass
 
 from ..errors import InputError
+from ..evaluation.limits import SR_THRESHOLD_NAMES
 from ..messages import describe_problem
 from ..model.design import CONFIG
 from ..units import SECONDS_PER_YEAR, Quantity, to_si, traffic_axles_from
 
 __all__ = ["MaintenancePolicy", "MaintenanceEvent", "NEVER", "TRIGGERS", "policy_from_text"]
 
-#: Triggers by name: the SR thresholds of Table 6-3.
-TRIGGERS = ("SR_A", "SR_100", "SR_lim")
+#: Triggers by name: the SR levels of Table 6-3 (:data:`~..evaluation.limits.SR_LEVELS`).
+TRIGGERS = SR_THRESHOLD_NAMES
 
 
 def _trigger(value):
@@ -250,6 +251,6 @@ def _interval_or_trigger(text: str, rate: float | None) -> dict:
             return {"interval": v / SECONDS_PER_YEAR * rate}
         return {"trigger": v}
     raise InputError(
-        f"maintenance: cannot read {text!r}: give never, SR_A, SR_100, SR_lim, an SR value "
+        f"maintenance: cannot read {text!r}: give never, {', '.join(TRIGGERS)}, an SR value "
         "('3 mm'), a traffic interval ('50 MGT') or a time interval ('4 years')"
     )

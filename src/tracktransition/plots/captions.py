@@ -6,6 +6,8 @@ the histories, then the rest.
 
 from __future__ import annotations
 
+from ..evaluation.limits import SR_THRESHOLD_NAMES
+
 __all__ = ["CAPTIONS", "DESIGN_CAPTION", "caption"]
 
 _ALONG = (
@@ -13,6 +15,8 @@ _ALONG = (
     " named above the plot"
 )
 _TRAVEL = "; red arrow: the direction of travel."
+#: The SR levels, as the text names them ("SR_A, SR_100 and SR_lim").
+_LEVELS = " and ".join([", ".join(SR_THRESHOLD_NAMES[:-1]), SR_THRESHOLD_NAMES[-1]])
 
 #: The design drawing that the report makes from design.toml.
 DESIGN_CAPTION = (
@@ -53,7 +57,7 @@ CAPTIONS = {
     " against x [m] (Fig. 3-17); triangles: seats where a hanging sleeper is suspected."
     " Shaded bands: the design's sections.",
     "sr_development.png": "Largest SR value [mm] against traffic [axle loads, log scale],"
-    " one point per train run; dashed lines: the thresholds SR_A, SR_100 and SR_lim of"
+    f" one point per train run; dashed lines: the thresholds {_LEVELS} of"
     " Table 6-3 at the line speed.",
     "lifecycle_sr.png": "Largest SR value (top) and largest settlement (bottom) [mm] against"
     " traffic [MGT], years on the top axis; red lines: the tampings; dotted: the SR"

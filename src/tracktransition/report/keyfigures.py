@@ -9,6 +9,7 @@ import math
 
 from ..evaluation.limits import (
     DIN_EN_16432_2_MAX_DEFLECTION_DIFFERENCE,
+    SR_LEVELS,
     SR_THRESHOLD_NAMES,
     sr_thresholds,
 )
@@ -46,7 +47,7 @@ _COLUMNS = {
 }
 #: Prefixes of the key figures of a search (``best max_sr_mm``).
 _PREFIXES = {"best ": "Best trial: ", "largest ST of ": "Largest total Sobol index of "}
-_SR_SOURCE = "Table 6-3, Ril 821.2001"
+_SR_SOURCE = " / ".join(dict.fromkeys(level.source for level in SR_LEVELS))
 _DIN = DIN_EN_16432_2_MAX_DEFLECTION_DIFFERENCE * 1e3  # [mm]
 
 

@@ -136,11 +136,10 @@ STANDARD_STATIC_5_3: dict[str, float] = _short["standard_static_5_3"]
 # -- §6.2.2 Table 6-3 ----------------------------------------------------------
 #: SR_A, SR_100, SR_lim [mm] keyed by the band's upper speed [km/h] (inclusive;
 #: None = v > 230 km/h, "inf" in the file).
+_sr = _read("table-6-3")
 TABLE_6_3_SR_THRESHOLDS_MM: dict[int | None, dict[str, float]] = {
-    (None if r["speed_kmh_max"] == "inf" else r["speed_kmh_max"]): {
-        q: r[q] for q in ("SR_A", "SR_100", "SR_lim")
-    }
-    for r in _read("table-6-3")["rows"]
+    (None if v == "inf" else v): {lv["name"]: lv["values_mm"][i] for lv in _sr["levels"]}
+    for i, v in enumerate(_sr["speed_kmh_max"])
 }
 
 # -- §6.5.1 scenarios 1-3 --------------------------------------------------------

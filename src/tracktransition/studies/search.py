@@ -24,6 +24,7 @@ from typing import Any
 
 from .. import catalog
 from ..errors import InputError
+from ..evaluation.limits import SR_THRESHOLD_NAMES
 from ..evaluation.summaries import (
     LifecycleSummary,
     LongTermSummary,
@@ -96,7 +97,7 @@ def _register_summary_fields() -> None:
 
 
 _register_summary_fields()
-for _level in ("SR_A", "SR_100", "SR_lim"):
+for _level in SR_THRESHOLD_NAMES:
     OUTPUTS.register(
         Output(
             f"mgt_to_{_level}",
