@@ -9,7 +9,7 @@ writes). For example::
     import tracktransition as tt
 
     run = tt.train_run("standard", "P", speed="300 km/h", direction="B")
-    run.summary.dynamic_factor_percent      # 2.877...
+    run.summary.dynamic_factor_percent      # the dynamic factor [%]
     lt = tt.long_term("benchmark", traffic="10 MGT")
     lt.summary.max_settlement_mm
 

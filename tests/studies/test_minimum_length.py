@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
+from tracktransition.evaluation.limits import din_minimum_transition_length
 from tracktransition.inputs import load_design, load_vehicle
 from tracktransition.studies.minimum_length import (
-    din_en_16432_2_length,
     dynamic_factor_for_length,
     minimum_length,
     ramp_profile,
@@ -27,7 +27,7 @@ def test_ramp_runs_from_the_slab_to_the_full_depth():
 
 
 def test_din_rule_is_half_the_speed_in_metres_per_second():
-    assert din_en_16432_2_length(300 / 3.6) == pytest.approx(41.67, abs=0.01)
+    assert din_minimum_transition_length(300 / 3.6) == pytest.approx(41.67, abs=0.01)
 
 
 def test_minimum_length_is_the_root_of_the_dynamic_factor():

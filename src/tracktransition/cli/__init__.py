@@ -2,7 +2,9 @@
 
 The commands parse their options, call the library (:mod:`tracktransition.api`) and
 print; one module per command group. :func:`main` turns known errors into a message
-and an exit code (2: bad input, 1: a solver that failed), without a traceback.
+and an exit code, without a traceback: 2 bad input, 3 a numerical failure of the model
+(or failed cases of a study), 1 a ``rerun`` whose key figures differ, 130 an
+interrupted command; any other error is a bug and shows its traceback (exit 1).
 """
 
 from __future__ import annotations

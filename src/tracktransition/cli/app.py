@@ -98,8 +98,9 @@ def _options(
 out_console = Console()
 err_console = Console(stderr=True)
 
-#: Exit codes: bad input (2), a numerical failure of the model (3); 1 is left to
-#: unexpected errors (a bug: please report the traceback).
+#: Exit codes: bad input (2), a numerical failure of the model or failed cases of a
+#: study (3); 1 is a rerun that differs (:mod:`.rerun`) or an unexpected error (a bug:
+#: please report the traceback); 130 an interrupted command.
 EXIT_INPUT, EXIT_SOLVER = 2, 3
 
 

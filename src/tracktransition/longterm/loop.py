@@ -1,13 +1,23 @@
 """The long-term loop of Fig. 2-2 / Fig. 6-2 (§6.2.1).
 
-Module I with the current settlement (gaps, unloaded geometry), Module II (one pass;
-one load cycle per axle, its load the axle's peak sleeper-ballast force), Module III
-(a settlement law, :mod:`tracktransition.settlement`), Module IV (the evaluation of
-each state). A new pass is made only when the largest settlement increment since the
-last one reaches delta_s; in between the loads are taken as unchanged, and the number
-of passes until then is found by bisection on the law's closed form. Every
-re-evaluation can be handed to a checkpoint store, from which ``resume`` continues
-with the same result as an uninterrupted run; the loop itself writes no file.
+Module I with the current settlement (gaps, unloaded geometry), Module II (one train
+run over the whole design; one load cycle per axle, its load the axle's peak
+sleeper-ballast force), Module III (a settlement law, :mod:`tracktransition.settlement`),
+Module IV (the evaluation of each state: gaps, dynamic factor, SR values and when each
+SR level is first exceeded). Between two train runs the settlement grows under a
+re-evaluation rule (:class:`LongTermOptions`):
+
+- "controlled" (the default, :mod:`~.controlled`): the loads of the last run are
+  carried forward with the track's linear response to settlement, and the step to the
+  next run follows an estimate of its error, as an ODE solver chooses its step;
+- "literal" (§6.2.1 as written): the loads are held until the largest settlement
+  increment since the last run reaches delta_s, the number of passes until then found
+  on the law's closed form (:func:`~.controlled.passes_until`).
+
+A maintenance policy (:mod:`~.maintenance`) tamps the track on the way. Every
+re-evaluation can be handed to a checkpoint store, whose key hashes the inputs' content,
+and ``resume`` continues from it with the same result as an uninterrupted run; the loop
+itself writes no file.
 """
 
 from __future__ import annotations

@@ -64,8 +64,8 @@ class VarandasLaw(SettlementLaw):
         this fraction of the cycles at or above the upper one are kept as one
         (:func:`~._varandas_kernel.add_block`), which bounds the histories to about a
         hundred levels; against exact histories (0) the settlement after 2 million
-        cycles of drifting, noisy or cyclic loads moved by at most 0.03 %
-        (tests/settlement/test_varandas.py) [-]
+        cycles of drifting or noisy loads stays within the tolerance that
+        tests/settlement/test_varandas.py asserts [-]
 
     Notes
     -----

@@ -23,7 +23,6 @@ from ..dynamics.rigid_rail import rigid_rail_run
 from ..dynamics.run import run_pass
 from ..dynamics.setup import PassOptions, PassScenario
 from ..errors import InputError
-from ..evaluation.limits import din_minimum_transition_length
 from ..evaluation.wheel_rail import pass_summary
 from ..track.layout import resolve_layout
 from ..vehicle.model import build_vehicle
@@ -34,7 +33,6 @@ __all__ = [
     "dynamic_factor_for_length",
     "minimum_length",
     "MinimumLength",
-    "din_en_16432_2_length",
     "RAMPS",
     "SHAPES",
 ]
@@ -48,21 +46,6 @@ RAMPS = ("ballast", "rail", "rigid")
 RIGID_LEAD_IN, RIGID_RUN_OUT = 2.0, 10.0
 #: the ramp's shape: constant gradient, or a half cosine without kinks
 SHAPES = ("linear", "cosine")
-
-
-def din_en_16432_2_length(speed: float) -> float:
-    """Eq. (1) of DIN EN 16432-2: L = 0.5 V, V in m/s, L in m.
-
-    Parameters
-    ----------
-    speed : maximal line speed V [m/s]
-
-    Notes
-    -----
-    Eq. (1) of the dissertation; see
-    :func:`~tracktransition.evaluation.limits.din_minimum_transition_length`.
-    """
-    return din_minimum_transition_length(speed)
 
 
 def _ramp(layout, depth: float, length: float, shape: str):

@@ -205,7 +205,6 @@ class UnderSleeperPad(Component):
         seats.contact_k[mask] = seats.series(
             seats.contact_k[mask], self.bedding_modulus * seats.sleeper_area[mask]
         )
-        seats.usp[mask] = True
         seats.settlement_load_factor[mask] *= self.settlement_load_factor
 
 

@@ -26,7 +26,6 @@ __all__ = [
     "update_element_forces",
     "element_states",
     "curve_slopes",
-    "no_elements",
 ]
 
 
@@ -81,12 +80,6 @@ class NonlinearElements(NamedTuple):
         new = np.asarray(new, np.int64)
         m = lambda d: np.where(d >= 0, new[np.maximum(d, 0)], -1).astype(np.int64)  # noqa: E731
         return self._replace(c_s=m(self.c_s), c_b=m(self.c_b), f_r=m(self.f_r), f_s=m(self.f_s))
-
-
-def no_elements() -> NonlinearElements:
-    """An empty table."""
-    i, f = np.zeros(0, np.int64), np.zeros(0)
-    return NonlinearElements(i, i, f, f, f, i, i, f, i, i, f, f)
 
 
 @njit(cache=True)

@@ -88,7 +88,6 @@ class SeatLayout:
     initial_gap: np.ndarray  #: prescribed under-sleeper gap, open under self-weight [m]
     settlement_factor: np.ndarray  #: glued ballast factor on settlement [-]
     settlement_load_factor: np.ndarray  #: USP factor on the settling load [-]
-    usp: np.ndarray  #: True where an under-sleeper pad is fitted
     aux_rails: tuple[AuxRailLayout, ...]
 
     @property
@@ -165,7 +164,6 @@ _SEAT_ARRAYS = {
     "initial_gap": 0.0,
     "settlement_factor": 1.0,
     "settlement_load_factor": 1.0,
-    "usp": False,
 }
 
 
