@@ -2,7 +2,9 @@
 
 The commands parse their options, call the library (:mod:`tracktransition.api`) and
 print; one module per command group. :func:`main` turns known errors into a message
-and an exit code (2: bad input, 1: a solver that failed), without a traceback.
+and an exit code, without a traceback: 2 bad input, 3 a numerical failure of the model
+(or failed cases of a study), 1 a ``rerun`` whose key figures differ, 130 an
+interrupted command; any other error is a bug and shows its traceback (exit 1).
 """
 
 from __future__ import annotations
@@ -145,7 +147,8 @@ def main(argv: list[str] | None = None) -> None:
         _interrupted(sys.argv[1:] if argv is None else argv)
     except Exception as exc:
         # Usage errors of the (vendored) click inside typer: show them without a traceback.
-        if hasattr(exc, "show") and isinstance(getattr(exc, "exit_code", None), int):
+        code = getattr(exc, "exit_code", None)
+        if hasattr(exc, "show") and isinstance(code, int):
             exc.show()
-            sys.exit(exc.exit_code)
+            sys.exit(code)
         raise

@@ -26,9 +26,9 @@ from rich.table import Column, Table
 from rich.text import Text
 
 from .. import api
-from ..errors import InputError
+from ..errors import InputError, TrackTransitionError
 from ..evaluation.summaries import Summary, label
-from ..geometry.defects import RailDip
+from ..geometry.defects import DEFAULT_HALF_LENGTH, RailDip
 from ..io.provenance import file_sha1
 from ..report.keyfigures import value_text
 from ..units import speed_from, to_si, traffic_axles_from
@@ -104,12 +104,13 @@ def _options(
 out_console = Console()
 err_console = Console(stderr=True)
 
-#: Exit codes: bad input (2), a numerical failure of the model (3); 1 is left to
-#: unexpected errors (a bug: please report the traceback).
+#: Exit codes: bad input (2), a numerical failure of the model or failed cases of a
+#: study (3); 1 is a rerun that differs (:mod:`.rerun`) or an unexpected error (a bug:
+#: please report the traceback); 130 an interrupted command.
 EXIT_INPUT, EXIT_SOLVER = 2, 3
 
 
-class Fail(Exception):
+class Fail(TrackTransitionError):
     """End the command with a message and an exit code."""
 
     def __init__(self, message: str, code: int = EXIT_INPUT):
@@ -187,11 +188,11 @@ def dips(values: list[str] | None, option: str = "--dip") -> tuple:
             )
         x = quantity(parts[0], "m", f"{option} position", positive=False)
         angle = _angle(parts[1], f"{option} angle")
-        ramp = {}
+        ramp = DEFAULT_HALF_LENGTH
         if len(parts) == 3:
-            ramp["half_length"] = quantity(parts[2], "m", f"{option} ramp length")
+            ramp = quantity(parts[2], "m", f"{option} ramp length")
         try:
-            out.append(RailDip(x, angle, **ramp))
+            out.append(RailDip(x, angle, ramp))
         except InputError as exc:
             raise Fail(f"{option}: {exc}") from None
     return tuple(out)

@@ -8,6 +8,7 @@ from typing import Annotated
 import typer
 from rich.markup import escape
 
+from ..evaluation.limits import SR_THRESHOLD_NAMES
 from ..io.folders import KINDS, folder_kind, read_curves, read_summary
 from ..io.results import write_csv
 from ..plots.compare import plot_comparison
@@ -32,7 +33,8 @@ def _labels(folders: list[Path]) -> list[str]:
 
 def _chunks(labels: list[str], rows: list[list[str]], width: int) -> list[list[int]]:
     """The folders' columns in groups that fit ``width`` beside the quantity column."""
-    groups, used = [[]], _QUANTITY + _EDGE + 1
+    groups: list[list[int]] = [[]]
+    used = _QUANTITY + _EDGE + 1
     for i, lab in enumerate(labels):
         w = min(_VALUE, max(len(lab), *(len(r[i + 1]) for r in rows))) + _EDGE
         if groups[-1] and used + w > width:
@@ -62,10 +64,10 @@ def _thresholds(kind: str, summaries: list[dict]) -> dict | None:
     if kind not in ("longterm", "lifecycle"):
         return None
     each = [s.get("final") or s for s in summaries]
-    thr = [{n: s.get(f"{n}_mm") for n in ("SR_A", "SR_100", "SR_lim")} for s in each]
+    thr = [{n: s.get(f"{n}_mm") for n in SR_THRESHOLD_NAMES} for s in each]
     if any(t != thr[0] for t in thr) or None in thr[0].values():
         return None
-    return {n: v * 1e-3 for n, v in thr[0].items()}
+    return {n: float(v or 0.0) / 1000 for n, v in thr[0].items()}  # None excluded above
 
 
 def _kinds(folders: list[Path]) -> str:
@@ -102,8 +104,9 @@ def compare(
     write_csv(files[0], ["quantity", *labels], [[n, *(f[n] for f in figures)] for n in figures[0]])
     picture = None
     if plots:
-        curves = {lab: read_curves(f, kind) for lab, f in zip(labels, folders)}
-        if all(c is not None for c in curves.values()):
+        read = {lab: read_curves(f, kind) for lab, f in zip(labels, folders)}
+        curves = {lab: c for lab, c in read.items() if c is not None}
+        if len(curves) == len(read):
             picture = plot_comparison(kind, curves, out, _thresholds(kind, summaries))
             files += [picture] if picture else []
     files.append(write_folders_report(out, kind, labels, folders, figures, picture))

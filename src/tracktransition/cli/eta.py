@@ -42,7 +42,7 @@ class Estimate:
         if growth not in GROWTH:
             raise ValueError(f"growth: must be one of {', '.join(GROWTH)}")
         self.total, self.growth = total, growth
-        self.first = None  # the first count above 0
+        self.first: float | None = None  # the first count above 0
         self.done, self.worked = 0.0, 0.0  # count and working time [s] at the last update
 
     def share(self, done: float) -> float:

@@ -106,7 +106,8 @@ def _front_tables(r, width: int) -> list:
     first = min(max(map(len, rows), default=8), max(20, width // 2))
     widths = [max(len(h), *(len(c) for c in cells)) + 3 for h, cells in cols]
     title = "best trial" if len(r.spec.objectives) == 1 else "Pareto front"
-    tables, start = [], 0
+    tables: list = []
+    start = 0
     while start < len(cols) or not tables:
         room, stop = width - first - 7, start
         while stop < len(cols) and (stop == start or room - widths[stop] >= 0):

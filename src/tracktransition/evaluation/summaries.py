@@ -14,6 +14,8 @@ from __future__ import annotations
 from dataclasses import MISSING, dataclass, field, fields
 from typing import Any
 
+from .limits import SR_LEVELS, SR_THRESHOLD_NAMES
+
 __all__ = [
     "Summary",
     "figure",
@@ -278,9 +280,41 @@ class StaticSummary(Summary):
     )
 
 
+def _with_sr_levels(cls):
+    """Add to a summary class, per SR level (:data:`~.limits.SR_LEVELS`, in its order),
+    the traffic at which the largest SR value first exceeds it (``<level>_exceeded_at_
+    axle_loads`` and ``..._mgt``), then each level's threshold (``<level>_mm``)."""
+    added = []
+    for lv in SR_LEVELS:
+        when = f"traffic at which the largest SR value first exceeds {lv.name} ({lv.source})"
+        first = f"{lv.name} first exceeded at"
+        added.append((f"{lv.name}_exceeded_at_axle_loads", "axle loads", when, first))
+        added.append((f"{lv.name}_exceeded_at_mgt", "MGT", "the same in MGT", first))
+    for lv in SR_LEVELS:
+        text = f"{lv.name} at the line speed ({lv.source})"
+        added.append((f"{lv.name}_mm", "mm", text, f"threshold {lv.name} ({lv.source})"))
+    for name, unit, text, short in added:
+        cls.__annotations__[name] = "float | None"
+        default = None if unit == "mm" else MISSING  # the thresholds may be unknown
+        setattr(cls, name, figure(unit, text, default, label=short))
+    return cls
+
+
+def _with_sr_years(cls):
+    """Add to a summary class, per SR level, the year in which the largest SR value first
+    exceeds it (``<level>_exceeded_at_years``; None without a traffic rate)."""
+    for lv in SR_LEVELS:
+        name = f"{lv.name}_exceeded_at_years"
+        cls.__annotations__[name] = "float | None"
+        text = f"year in which {lv.name} is first exceeded"
+        setattr(cls, name, figure("years", text, None, label=f"{lv.name} first exceeded in"))
+    return cls
+
+
 @dataclass(frozen=True)
-class LongTermSummary(Summary):
-    """Long-term run (Modules I-IV, §6.2): the state after the traffic."""
+@_with_sr_levels
+class _LongTermState(Summary):
+    """The state after the traffic (the first fields of :class:`LongTermSummary`)."""
 
     case: str = figure("", "case name", label="case")
     axle_loads: float = figure("axle loads", "traffic", label="traffic")
@@ -299,46 +333,16 @@ class LongTermSummary(Summary):
     completed: bool = figure(
         "", "whether the run reached its traffic (or its stop)", label="run completed"
     )
-    SR_A_exceeded_at_axle_loads: float | None = figure(
-        "axle loads",
-        "traffic at which the largest SR value first exceeds SR_A (Table 6-3)",
-        label="SR_A first exceeded at",
-    )
-    SR_A_exceeded_at_mgt: float | None = figure(
-        "MGT", "the same in MGT", label="SR_A first exceeded at"
-    )
-    SR_100_exceeded_at_axle_loads: float | None = figure(
-        "axle loads",
-        "traffic at which it first exceeds SR_100",
-        label="SR_100 first exceeded at",
-    )
-    SR_100_exceeded_at_mgt: float | None = figure(
-        "MGT",
-        "the same in MGT",
-        label="SR_100 first exceeded at",
-    )
-    SR_lim_exceeded_at_axle_loads: float | None = figure(
-        "axle loads",
-        "traffic at which it first exceeds SR_lim",
-        label="SR_lim first exceeded at",
-    )
-    SR_lim_exceeded_at_mgt: float | None = figure(
-        "MGT",
-        "the same in MGT",
-        label="SR_lim first exceeded at",
-    )
-    SR_A_mm: float | None = figure(
-        "mm",
-        "SR_A at the line speed (Table 6-3, Ril 821.2001)",
-        None,
-        label="threshold SR_A (Table 6-3)",
-    )
-    SR_100_mm: float | None = figure(
-        "mm", "SR_100 at the line speed (Table 6-3)", None, label="threshold SR_100 (Table 6-3)"
-    )
-    SR_lim_mm: float | None = figure(
-        "mm", "SR_lim at the line speed (Table 6-3)", None, label="threshold SR_lim (Table 6-3)"
-    )
+    # then, per SR level of Table 6-3: when it is first exceeded and its threshold
+    # (:func:`_with_sr_levels`)
+
+
+@dataclass(frozen=True)
+@_with_sr_years
+class LongTermSummary(_LongTermState):
+    """Long-term run (Modules I-IV, §6.2): the state after the traffic, the SR levels
+    of Table 6-3 and when each was first exceeded, and the transition's own figures."""
+
     # The transition's own figures (evaluation.transition); None where a track has no
     # boundary between settling and non-settling seats, or a result no profiles.
     differential_settlement_mm: float | None = figure(
@@ -387,15 +391,7 @@ class LongTermSummary(Summary):
     years: float | None = figure(
         "years", "the traffic in years at that rate", None, label="service time"
     )
-    SR_A_exceeded_at_years: float | None = figure(
-        "years", "year in which SR_A is first exceeded", None, label="SR_A first exceeded in"
-    )
-    SR_100_exceeded_at_years: float | None = figure(
-        "years", "year in which SR_100 is first exceeded", None, label="SR_100 first exceeded in"
-    )
-    SR_lim_exceeded_at_years: float | None = figure(
-        "years", "year in which SR_lim is first exceeded", None, label="SR_lim first exceeded in"
-    )
+    # then, per SR level: the year in which it is first exceeded (:func:`_with_sr_years`)
 
 
 @dataclass(frozen=True)
@@ -465,9 +461,7 @@ STUDY_COLUMNS = select(
     "max_gap_at_m",
     "max_wrc_force_at_m",
     "reevaluations",
-    "SR_A_exceeded_at_axle_loads",
-    "SR_100_exceeded_at_axle_loads",
-    "SR_lim_exceeded_at_axle_loads",
+    *(f"{name}_exceeded_at_axle_loads" for name in SR_THRESHOLD_NAMES),
     "settlement_difference_mm",
     "minimum_length_m",
     "din_en_16432_2_m",

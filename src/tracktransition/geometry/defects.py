@@ -94,7 +94,13 @@ class RailDip:
 
 
 def dip_profile(dips: Sequence[RailDip], x: np.ndarray) -> np.ndarray:
-    """The irregularity of several dips at ``x`` (they add) [m]."""
+    """The irregularity of several dips at ``x`` (they add) [m].
+
+    Parameters
+    ----------
+    dips : the dips
+    x : positions [m]
+    """
     x = np.asarray(x, float)
     return sum((d.profile(x) for d in dips), np.zeros_like(x))
 

@@ -1,13 +1,23 @@
 """The long-term loop of Fig. 2-2 / Fig. 6-2 (§6.2.1).
 
-Module I with the current settlement (gaps, unloaded geometry), Module II (one pass;
-one load cycle per axle, its load the axle's peak sleeper-ballast force), Module III
-(a settlement law, :mod:`tracktransition.settlement`), Module IV (the evaluation of
-each state). A new pass is made only when the largest settlement increment since the
-last one reaches delta_s; in between the loads are taken as unchanged, and the number
-of passes until then is found by bisection on the law's closed form. Every
-re-evaluation can be handed to a checkpoint store, from which ``resume`` continues
-with the same result as an uninterrupted run; the loop itself writes no file.
+Module I with the current settlement (gaps, unloaded geometry), Module II (one train
+run over the whole design; one load cycle per axle, its load the axle's peak
+sleeper-ballast force), Module III (a settlement law, :mod:`tracktransition.settlement`),
+Module IV (the evaluation of each state: gaps, dynamic factor, SR values and when each
+SR level is first exceeded). Between two train runs the settlement grows under a
+re-evaluation rule (:class:`LongTermOptions`):
+
+- "controlled" (the default, :mod:`~.controlled`): the loads of the last run are
+  carried forward with the track's linear response to settlement, and the step to the
+  next run follows an estimate of its error, as an ODE solver chooses its step;
+- "literal" (§6.2.1 as written): the loads are held until the largest settlement
+  increment since the last run reaches delta_s, the number of passes until then found
+  on the law's closed form (:func:`~.controlled.passes_until`).
+
+A maintenance policy (:mod:`~.maintenance`) tamps the track on the way. Every
+re-evaluation can be handed to a checkpoint store, whose key hashes the inputs' content,
+and ``resume`` continues from it with the same result as an uninterrupted run; the loop
+itself writes no file.
 """
 
 from __future__ import annotations
@@ -24,6 +34,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .._version import __version__
+from ..digest import canonical
 from ..dynamics.run import PassResult, run_pass
 from ..dynamics.setup import (
     DynamicsError,
@@ -32,7 +43,8 @@ from ..dynamics.setup import (
     boundary_seats_for_full_passage,
     case_name,
 )
-from ..evaluation.limits import sr_thresholds
+from ..errors import InputError, TrackTransitionError
+from ..evaluation.limits import SR_THRESHOLD_NAMES, sr_thresholds
 from ..evaluation.quality import (
     chord_versine,
     first_exceedance,
@@ -93,11 +105,11 @@ HISTORY = (
 )
 
 
-class CheckpointError(ValueError):
+class CheckpointError(TrackTransitionError, ValueError):
     """A checkpoint that cannot be read or belongs to other inputs."""
 
 
-class MaintenanceError(ValueError):
+class MaintenanceError(InputError):
     """A maintenance policy that cannot work on this track (the message says why)."""
 
 
@@ -152,8 +164,9 @@ class LongTermOptions:
         for name in ("delta_s", "tolerance", "substep", "max_step"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name}: must be positive")
-        if self.stop_at not in (None, "SR_A", "SR_100", "SR_lim"):
-            raise ValueError("stop_at: must be SR_A, SR_100 or SR_lim")
+        if self.stop_at is not None and self.stop_at not in SR_THRESHOLD_NAMES:
+            *rest, last = SR_THRESHOLD_NAMES
+            raise ValueError(f"stop_at: must be {', '.join(rest)} or {last}")
         if self.reevaluation not in RULES:
             raise ValueError("reevaluation: must be 'controlled' or 'literal'")
         if not (isinstance(self.max_reevaluations, int) and self.max_reevaluations >= 1):
@@ -331,7 +344,8 @@ def _input_key(
     law: SettlementLaw,
     maintenance: MaintenancePolicy = NEVER,
 ) -> str:
-    extra = {} if maintenance == NEVER else {"maintenance": repr(maintenance)}
+    # content, not repr: numpy shortens the repr of a long irregularity profile
+    extra = {} if maintenance == NEVER else {"maintenance": canonical(maintenance)}
     blob = json.dumps(
         extra
         | {
@@ -339,7 +353,7 @@ def _input_key(
             "vehicle": fingerprint(vehicle),
             "speed": speed,
             "direction": direction,
-            "pass": repr(pass_opt),
+            "pass": canonical(pass_opt),
             "options": {k: v for k, v in asdict(opt).items() if k != "max_reevaluations"},
             "law": fingerprint(law),
             "version": __version__,

@@ -6,6 +6,8 @@ the histories, then the rest.
 
 from __future__ import annotations
 
+from ..evaluation.limits import SR_THRESHOLD_NAMES
+
 __all__ = ["CAPTIONS", "DESIGN_CAPTION", "caption"]
 
 _ALONG = (
@@ -13,6 +15,8 @@ _ALONG = (
     " named above the plot"
 )
 _TRAVEL = "; red arrow: the direction of travel."
+#: The SR levels, as the text names them ("SR_A, SR_100 and SR_lim").
+_LEVELS = " and ".join([", ".join(SR_THRESHOLD_NAMES[:-1]), SR_THRESHOLD_NAMES[-1]])
 
 #: The design drawing that the report makes from design.toml.
 DESIGN_CAPTION = (
@@ -54,7 +58,7 @@ CAPTIONS = {
     " Shaded bands: the design's sections.",
     "sr_development.png": "Largest SR value [mm] against traffic [MGT], one point per"
     " train run (years on the top axis when the run has a traffic rate); dashed lines:"
-    " the thresholds SR_A, SR_100 and SR_lim of Table 6-3 at the line speed.",
+    f" the thresholds {_LEVELS} of Table 6-3 at the line speed.",
     "differential_settlement.png": "Differential settlement across the transition (top:"
     " the open track far from it minus the structure at the boundary) [mm] and the"
     " largest settlement gradient between adjacent seats (bottom) [mm/m] against traffic"

@@ -61,6 +61,7 @@ def _cost_figure(plt, lc: LifecycleResult):
     """The cumulative discounted cost over the years: the construction at year 0, each
     year's tampings added from the start of its year."""
     c = lc.cost
+    assert c is not None  # drawn only for a life with costs
     cum = np.cumsum(c.by_year)
     years = np.arange(len(cum) + 1)
     fig, ax = plt.subplots(figsize=(8, 4))

@@ -132,7 +132,8 @@ def _differential(res: LongTermResult, out: Path, traffic_rate: float | None) ->
     gradient against traffic [MGT]."""
     fig, (top, bottom) = _plt().subplots(2, 1, figsize=(6, 5.4), sharex=True)
     mgt = _mgt(res)
-    diff, grad = differential_settlement_history(res.seat_x, res.settlement, res.settles)
+    settles = res.settles if res.settles is not None else np.ones(len(res.seat_x), bool)
+    diff, grad = differential_settlement_history(res.seat_x, res.settlement, settles)
     top.plot(mgt, diff * 1e3, marker=".", lw=1)
     top.set(ylabel="differential\nsettlement [mm]", title=res.case)
     bottom.plot(mgt, grad * 1e3, marker=".", lw=1, color="tab:red")

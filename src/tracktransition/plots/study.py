@@ -16,7 +16,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ..evaluation.limits import DIN_EN_16432_2_MAX_DEFLECTION_DIFFERENCE, sr_thresholds
+from ..evaluation.limits import (
+    DIN_EN_16432_2_MAX_DEFLECTION_DIFFERENCE,
+    SR_THRESHOLD_NAMES,
+    sr_thresholds,
+)
 from ..evaluation.summaries import LongTermSummary, label
 from ..studies.ranking import Ranking, case_keys, rank_cases, shown_cases
 from ..studies.reference import TABLE_6_10_MIN_LENGTH_M
@@ -100,15 +104,15 @@ def _thresholds_drawn(ax, speeds: np.ndarray, y: np.ndarray) -> list[tuple]:
     """The SR thresholds: lines where every case has one speed, else a tick per bar at
     its own; returns (handle, text) for the legend."""
     uniq = np.unique(speeds)
-    out = []
-    for j, name in enumerate(("SR_A", "SR_100", "SR_lim")):
+    out: list = []
+    for j, name in enumerate(SR_THRESHOLD_NAMES):
         colour = list(PASS_COLOURS.values())[j + 1]
         if len(uniq) == 1:
             v = sr_thresholds(float(uniq[0]) / 3.6)[name] * 1e3
             out.append((ax.axvline(v, color=colour, ls="--", lw=1.2), f"{name} = {v:g} mm"))
         else:
-            v = [sr_thresholds(float(s) / 3.6)[name] * 1e3 for s in speeds]
-            (h,) = ax.plot(v, y, "|", color=colour, ms=9, mew=1.5)
+            each = [sr_thresholds(float(s) / 3.6)[name] * 1e3 for s in speeds]
+            (h,) = ax.plot(each, y, "|", color=colour, ms=9, mew=1.5)
             out.append((h, f"{name} at the case's speed"))
     return out
 
@@ -160,7 +164,8 @@ def _key_figure_bars(ds, ranking: Ranking, keys: list[str], plt) -> list:
             layout="constrained",
             figsize=(1.0 + 2.6 * len(part), 0.21 * len(order) + 1.9),
         )
-        used, lines = set(), []
+        used: set = set()
+        lines: list = []
         for ax, col in zip(axes[0], part):
             u, ln = _bar_panel(ax, ds, col, order, speeds)
             used, lines = used | u, lines + ln
@@ -341,7 +346,8 @@ def study_figures(path: Path, ranking: Ranking | None = None) -> list[tuple[obje
     with xr.open_dataset(path, engine="h5netcdf") as ds:
         keys = case_keys(ds.sizes["case"])
         if ranking is None:
-            ranking = rank_cases({k: ds[k].values for k in ds.data_vars if ds[k].dims == ("case",)})
+            columns = {str(k): ds[k].values for k in ds.data_vars if ds[k].dims == ("case",)}
+            ranking = rank_cases(columns)
         if "minimum_length_m" in ds:
             return _minimum_length(ds, plt)
         out += _key_figure_bars(ds, ranking, keys, plt)

@@ -88,7 +88,7 @@ def law_text(law: dict) -> str:
     """
     name = str(law.get("law", "?"))
     try:
-        known = SETTLEMENT_LAWS.get(name).__pydantic_fields__
+        known = getattr(SETTLEMENT_LAWS.get(name), "__pydantic_fields__", {})
     except (RegistryError, AttributeError):
         known = {}
     parts = []

@@ -9,6 +9,7 @@ import math
 
 from ..evaluation.limits import (
     DIN_EN_16432_2_MAX_DEFLECTION_DIFFERENCE,
+    SR_LEVELS,
     SR_THRESHOLD_NAMES,
     sr_thresholds,
 )
@@ -27,7 +28,7 @@ __all__ = [
 ]
 
 #: Summaries in the order a name is looked up in.
-_CLASSES = SUMMARY_CLASSES
+_CLASSES: tuple[type[Summary], ...] = SUMMARY_CLASSES
 #: Columns of study and search tables that are no summary field.
 _COLUMNS = {
     "rank": "Rank",
@@ -54,7 +55,7 @@ _COLUMNS = {
 }
 #: Prefixes of the key figures of a search (``best max_sr_mm``).
 _PREFIXES = {"best ": "Best trial: ", "largest ST of ": "Largest total Sobol index of "}
-_SR_SOURCE = "Table 6-3, Ril 821.2001"
+_SR_SOURCE = " / ".join(dict.fromkeys(level.source for level in SR_LEVELS))
 _DIN = DIN_EN_16432_2_MAX_DEFLECTION_DIFFERENCE * 1e3  # [mm]
 
 
@@ -224,7 +225,7 @@ def key_figures(s: dict) -> str:
     s : the summary (as summary.json holds it)
     """
     cls = summary_class(s)
-    currency = s.get("currency") if isinstance(s.get("currency"), str) else ""
+    currency = str(s["currency"]) if isinstance(s.get("currency"), str) else ""
     checks = limits(s)
     out = "<h2>Key figures</h2>" + _checks_html(checks)
     out += "<h3>Values</h3>" * bool(checks) + _scalars(s, cls, currency)
@@ -314,7 +315,8 @@ def checked_table(rows: list[list[str]], names: dict[str, str] | None = None) ->
         head = [k for k in head if k != "error"]
     checks, note = _checks(head, body)
     cls = summary_class(head)
-    shown, cells = [], [[] for _ in body]
+    shown: list[str] = []
+    cells: list[list] = [[] for _ in body]
     for k in head:
         shown.append((names or {}).get(k) or readable(k, cls))
         for row, r in zip(cells, body):

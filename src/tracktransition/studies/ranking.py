@@ -14,6 +14,8 @@ import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
+import numpy as np
+
 __all__ = ["CRITERIA", "REFERENCE_DESIGNS", "Ranking", "rank_cases", "shown_cases", "case_keys"]
 
 #: The figures a study is ranked by, in order of precedence (each: smaller is better).
@@ -53,7 +55,7 @@ def _value(x) -> float:
     return v
 
 
-def rank_cases(figures: Mapping[str, Sequence]) -> Ranking:
+def rank_cases(figures: Mapping[str, Sequence | np.ndarray]) -> Ranking:
     """Rank the cases of a study by :data:`CRITERIA`.
 
     Parameters

@@ -160,7 +160,12 @@ def _problem(inputs) -> dict:
 
 
 def point_count(spec: SensitivitySpec) -> int:
-    """The number of points (cases) of a sensitivity analysis: N (D + 2)."""
+    """The number of points (cases) of a sensitivity analysis: N (D + 2).
+
+    Parameters
+    ----------
+    spec : the analysis (:func:`read_sensitivity`)
+    """
     return spec.samples * (len(spec.inputs) + 2)
 
 

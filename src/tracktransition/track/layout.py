@@ -13,9 +13,11 @@ place in the list.
 from __future__ import annotations
 
 from dataclasses import dataclass, fields, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..errors import InputError
 from ..model.design import POSITION_TOL, Design
 
 __all__ = [
@@ -32,7 +34,7 @@ __all__ = [
 ]
 
 
-class LayoutError(ValueError):
+class LayoutError(InputError):
     """A design that validates field by field but cannot be laid out."""
 
 
@@ -86,7 +88,6 @@ class SeatLayout:
     initial_gap: np.ndarray  #: prescribed under-sleeper gap, open under self-weight [m]
     settlement_factor: np.ndarray  #: glued ballast factor on settlement [-]
     settlement_load_factor: np.ndarray  #: USP factor on the settling load [-]
-    usp: np.ndarray  #: True where an under-sleeper pad is fitted
     aux_rails: tuple[AuxRailLayout, ...]
 
     @property
@@ -163,7 +164,6 @@ _SEAT_ARRAYS = {
     "initial_gap": 0.0,
     "settlement_factor": 1.0,
     "settlement_load_factor": 1.0,
-    "usp": False,
 }
 
 
@@ -191,6 +191,10 @@ class SeatEditor:
         n = len(x)
         for name, init in _SEAT_ARRAYS.items():
             setattr(self, name, np.full(n, init, dtype=bool if isinstance(init, bool) else float))
+
+    if TYPE_CHECKING:  # the per-seat arrays are set by name, from _SEAT_ARRAYS
+
+        def __getattr__(self, name: str) -> np.ndarray: ...
 
     def set(self, mask: np.ndarray, **values) -> None:
         """Set per-seat properties (scalars) at the seats ``mask``.
