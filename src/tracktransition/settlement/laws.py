@@ -15,6 +15,7 @@ form (Euler-Maclaurin beyond a few thousand terms).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -71,21 +72,20 @@ class VarandasParameters:
                 raise ValueError(f"{name}: must be positive")
 
 
-_prefix_cache: dict[float, np.ndarray] = {}
+#: Betas whose partial sums are kept: a run uses one or two, a fit (settlement.fit)
+#: tries a new beta at every step and must not keep them all.
+_PREFIX_KEPT = 8
 
 
+@lru_cache(maxsize=_PREFIX_KEPT)
 def harmonic_prefix(beta: float) -> np.ndarray:
-    """The exact partial sums H_beta(0..4096) [-] (kept per beta).
+    """The exact partial sums H_beta(0..4096) [-] (kept for the last few betas).
 
     Parameters
     ----------
     beta : exponent [-]
     """
-    p = _prefix_cache.get(beta)
-    if p is None:
-        p = np.concatenate([[0.0], np.cumsum(np.arange(1, _EXACT + 1, dtype=float) ** -beta)])
-        _prefix_cache[beta] = p
-    return p
+    return np.concatenate([[0.0], np.cumsum(np.arange(1, _EXACT + 1, dtype=float) ** -beta)])
 
 
 def _tail(m, beta):

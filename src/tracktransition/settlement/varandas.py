@@ -9,7 +9,7 @@ from a numba kernel (:class:`VarandasBlock`), the same closed form as the one-sl
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Annotated, ClassVar, Literal
 
 import numpy as np
 from pydantic import Field
@@ -75,6 +75,17 @@ class VarandasLaw(SettlementLaw):
     ----------
     Varandas, Holscher & Silva (2014), for the default of n0.
     """
+
+    #: What a fit to a settlement test may free (:mod:`~tracktransition.settlement.fit`),
+    #: each name with the fields it sets: a test has one support, so its gamma is the
+    #: same in all three classes.
+    fit_parameters: ClassVar[dict[str, tuple[str, ...]]] = {
+        "gamma": ("gamma_stiff", "gamma_normal", "gamma_soft"),
+        "alpha": ("alpha",),
+        "beta": ("beta",),
+        "n0": ("n0",),
+        "f0": ("f0",),
+    }
 
     law: Literal["varandas"] = "varandas"
     f0: Annotated[Quantity("N", "kN"), Field(gt=0)] = 50e3
