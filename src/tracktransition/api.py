@@ -24,9 +24,11 @@ import hashlib
 import json
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
+from pydantic import ValidationError
 
 from . import catalog
 from ._atomic import atomic_write_text
@@ -46,31 +48,39 @@ from .evaluation.summaries import (
 )
 from .evaluation.wheel_rail import pass_summary
 from .geometry.irregularity import track_profile
-from .inputs import load_design, load_vehicle
+from .inputs import format_validation_error, load_design, load_vehicle, validate_as_written
 from .io.checkpoint import NpzCheckpoint
 from .io.files import design_to_toml, vehicle_to_toml
+from .io.fit_files import fit_dataset, fit_summary, model_cycles, write_fit_results
 from .io.lifecycle_files import lifecycle_dataset, write_lifecycle_results
 from .io.longterm_files import longterm_dataset, write_longterm_results
 from .io.measurements import write_calibration_csv
 from .io.pass_files import pass_dataset, write_pass_results
-from .io.provenance import run_provenance
+from .io.provenance import file_sha1, run_provenance
 from .io.results import read_profile_csv, static_dataset, write_static_results, write_summary_json
 from .io.search_files import write_optimisation, write_sensitivity, write_uncertainty
+from .io.settlement_tests import TestFile, phase_from_text, read_settlement_test
 from .io.study_files import gather
 from .lcc import CostModel, LifecycleOptions, LifecycleResult, read_costs, run_lifecycle
 from .longterm.loop import LongTermOptions, LongTermResult, run_longterm
 from .longterm.maintenance import MaintenancePolicy, policy_from_text
-from .model.design import Design, fingerprint
+from .model.design import SETTLEMENT_LAWS, Design, fingerprint
 from .model.vehicle import Vehicle
 from .plausibility import check_static
 from .plots.calibration import plot_calibration
 from .plots.dynamics import plot_pass
+from .plots.fit import plot_fit
 from .plots.lifecycle import plot_lifecycle
 from .plots.longterm import plot_longterm
 from .plots.search import plot_optimisation, plot_sensitivity, plot_uncertainty
 from .plots.static import plot_static
+from .registry import RegistryError
 from .settlement.contract import SettlementLaw, make_law
+from .settlement.fit import LawFit, expand_groups
+from .settlement.fit import fit_law as _fit_law
 from .settlement.laws import N0, VarandasParameters, load_path_curves
+from .settlement.measured import SettlementTest, law_settlement
+from .settlement.posterior import credible_band, sample_posterior
 from .static.stiffness import StiffnessResult, track_stiffness
 from .studies.compare import REPRODUCIBLE, compare
 from .studies.optimise import (
@@ -123,6 +133,8 @@ __all__ = [
     "Optimisation",
     "Sensitivity",
     "Uncertainty",
+    "fit_law",
+    "SettlementFit",
 ]
 
 #: A speed given as a bare number above this is surely not in m/s [m/s].
@@ -953,3 +965,156 @@ def uncertainty(
     write_uncertainty(out, spec, stats)
     plot_uncertainty(out, stats)
     return Uncertainty(spec, records, stats, out)
+
+
+@dataclass(frozen=True)
+class SettlementFit:
+    """A settlement law fitted to a settlement test (§4.2), with its uncertainty.
+
+    ``fit`` holds, per curve, the fitted parameters with their covariance and interval
+    (and the posterior draws when sampled), and the spread between the curves.
+    """
+
+    fit: LawFit
+    provenance: dict = field(default_factory=dict)  #: what it was computed from
+
+    @property
+    def summary(self) -> dict:
+        """The fit as plain data in display units (summary.json without the provenance)."""
+        return fit_summary(self.fit)
+
+    @property
+    def laws(self) -> dict[str, SettlementLaw]:
+        """The fitted law of each curve, by the curve's name (for the long-term runs)."""
+        return {c.curve: c.law for c in self.fit.curves}
+
+    @cached_property
+    def model(self) -> tuple[np.ndarray, np.ndarray]:
+        """The fitted law of every curve on a fine grid: cycles [-], (curves, grid) [m]."""
+        t = self.fit.test
+        grid = model_cycles(t)
+        runs = [law_settlement(c.law, t.phases, grid, t.bedding) for c in self.fit.curves]
+        return grid, np.array(runs)
+
+    @cached_property
+    def band(self) -> np.ndarray | None:
+        """The posterior credible band of every curve on the grid, (curves, 2, grid) [m]."""
+        if not self.fit.posterior:
+            return None
+        grid = self.model[0]
+        return np.array([credible_band(self.fit, k, grid) for k in range(len(self.fit.curves))])
+
+    def to_xarray(self):
+        """The fit as an xarray Dataset (:func:`~tracktransition.io.fit_files.fit_dataset`)."""
+        return fit_dataset(self.fit, *self.model, self.band)
+
+    def save(self, out: str | Path, plots: bool = True) -> list[Path]:
+        """Write summary.json, fit.nc, gamma_scatter.toml (a spread of gamma) and fit.png.
+
+        Parameters
+        ----------
+        out : output folder
+        plots : also write the figure of the fit over the data, with the residuals
+
+        Returns
+        -------
+        files : the paths of the files written
+        """
+        out = Path(out)
+        files = write_fit_results(out, self.fit, self.to_xarray(), self.provenance)
+        if plots:
+            files.append(plot_fit(self.fit, *self.model, out / "fit.png", self.band))
+        return files
+
+
+def _start_law(law, table: dict, params: dict) -> SettlementLaw:
+    """The law a fit starts from: ``law`` (an object or a name), the test file's [law]
+    table (values as written), then ``params`` (SI numbers or strings with units)."""
+    try:
+        if isinstance(law, SettlementLaw):
+            base = law
+        else:
+            name = law or table.get("law") or "varandas"
+            if table.get("law", name) != name:
+                raise InputError(f"law: '{name}', but the test file's [law] is '{table['law']}'")
+            cls = SETTLEMENT_LAWS.get(name)
+            data = {k: v for k, v in table.items() if k != "law"}
+            base = validate_as_written(cls, expand_groups(cls, data))
+        return make_law(base=base, **expand_groups(type(base), params)) if params else base
+    except RegistryError as exc:
+        raise InputError(f"law: {exc}") from None
+    except TypeError as exc:
+        raise InputError(f"the settlement law: {exc}") from None
+    except ValidationError as exc:
+        raise InputError(format_validation_error(exc, "the settlement law")) from None
+
+
+def fit_law(
+    test: SettlementTest | str | Path,
+    law: SettlementLaw | str | None = None,
+    free=("gamma", "alpha", "beta"),
+    shared=(),
+    *,
+    level: float = 0.95,
+    posterior: bool = False,
+    walkers: int = 32,
+    steps: int = 1000,
+    burn: int | None = None,
+    seed: int = 0,
+    phases=None,
+    contact_area: float | str | None = None,
+    bedding: float | str | None = None,
+    **params,
+) -> SettlementFit:
+    """Fit a settlement law to a settlement test (§4.2): least squares, optionally a posterior.
+
+    Parameters
+    ----------
+    test : a test, a TOML test file, a CSV of curves (with ``phases``), or a catalogue
+        name (``demharter-synthetic``)
+    law : the law to fit: an object, a registered name, or None (the test file's
+        ``[law]``, else ``"varandas"``)
+    free : the parameters to fit (for Varandas: gamma, alpha, beta, n0, f0)
+    shared : those of ``free`` with one value for all curves (a joint fit)
+    level : level of the intervals [-]
+    posterior : also sample the posterior with emcee (diagnostics by ArviZ)
+    walkers, steps, burn, seed : the sampler's settings
+        (:func:`~tracktransition.settlement.posterior.sample_posterior`)
+    phases : for a CSV, the load sequence: ``"CYCLES:LOAD"`` strings or tables
+        ``{cycles, force | pressure}`` with units
+    contact_area : for a CSV whose phases give a pressure [m^2] (or with a unit)
+    bedding : for a CSV, the support below the ballast [N/m^3] (or with a unit)
+    **params
+        Start values (free) and fixed values of the law, SI numbers or strings with
+        units (``n0=1e5``, ``f0="50 kN"``).
+
+    Raises
+    ------
+    InputError
+        A bad test or file (naming the field, or the line and column), an unknown law
+        or parameter, too few points for what is freed.
+    """
+    if isinstance(test, SettlementTest):
+        tf = TestFile(test, {}, test.name)
+    else:
+        rows = [phase_from_text(p) if isinstance(p, str) else p for p in phases or ()]
+        tf = read_settlement_test(test, rows or None, contact_area, bedding)
+    start = _start_law(law, tf.law, params)
+    fit = _fit_law(start, tf.test, free, shared, level)
+    if posterior:
+        try:
+            fit = sample_posterior(fit, walkers, steps, burn, seed)
+        except ValueError as exc:
+            raise InputError(str(exc)) from None
+    sampler = {"walkers": walkers, "steps": steps, "burn": burn, "seed": seed}
+    prov = run_provenance(
+        "fit-law",
+        test=tf.origin,
+        test_files={str(f): file_sha1(f) for f in tf.files},
+        settlement_law=start,
+        free=list(fit.free),
+        shared=list(fit.shared),
+        level=level,
+        posterior=sampler if posterior else None,
+    )
+    return SettlementFit(fit, prov)

@@ -1,7 +1,8 @@
 """Built-in catalogue: rails, fastenings, vehicles and designs of the dissertation.
 
 Entries are TOML data files in the folders beside this module, addressed by name
-(the file name without ``.toml``).
+(the file name without ``.toml``); an entry may name a data file beside it (a
+settlement test its CSV curves), read with :func:`companion`.
 """
 
 from __future__ import annotations
@@ -9,10 +10,10 @@ from __future__ import annotations
 import tomllib
 from importlib import resources
 
-__all__ = ["KINDS", "names", "read", "text"]
+__all__ = ["KINDS", "names", "read", "text", "companion"]
 
 KINDS = ("designs", "vehicles", "rails", "fastenings", "load_paths", "studies", "reference",
-         "costs")  # fmt: skip
+         "costs", "settlement_tests")  # fmt: skip
 #: What one entry of each kind is called in messages.
 ENTRY = {
     "designs": "design",
@@ -23,6 +24,7 @@ ENTRY = {
     "studies": "study",
     "reference": "reference table",
     "costs": "cost file",
+    "settlement_tests": "settlement test",
 }
 
 
@@ -74,3 +76,22 @@ def read(kind: str, name: str) -> dict:
     name : entry name (the file name without ``.toml``)
     """
     return tomllib.loads(text(kind, name))
+
+
+def companion(kind: str, filename: str) -> str:
+    """The text of a data file beside the entries of one kind (a settlement test's CSV).
+
+    Parameters
+    ----------
+    kind : catalogue kind, one of :data:`KINDS`
+    filename : the file's name in the kind's folder
+
+    Raises
+    ------
+    KeyError
+        If there is no such file.
+    """
+    f = _folder(kind) / filename
+    if "/" in filename or "\\" in filename or not f.is_file():
+        raise KeyError(f"no file {filename!r} among the {ENTRY[kind]} entries")
+    return f.read_text(encoding="utf-8")

@@ -42,6 +42,7 @@ from .measured import SettlementTest, law_settlement
 __all__ = [
     "fit_parameters",
     "parameter_unit",
+    "expand_groups",
     "law_values",
     "with_values",
     "CurveFit",
@@ -91,6 +92,22 @@ def parameter_unit(law_cls: type, name: str) -> QuantitySpec | None:
     """
     first = fit_parameters(law_cls)[name][0]
     return quantity_spec(law_cls.__pydantic_fields__[first].metadata)
+
+
+def expand_groups(law_cls: type, values: dict) -> dict:
+    """Values keyed by fit parameter (``gamma``) as values keyed by the law's fields.
+
+    Parameters
+    ----------
+    law_cls : a settlement law class
+    values : parameter or field names to values (other names pass unchanged)
+
+    Returns
+    -------
+    values : one entry per field
+    """
+    groups = fit_parameters(law_cls)
+    return {f: v for n, v in values.items() for f in groups.get(n, (n,))}
 
 
 def law_values(law: SettlementLaw, names) -> np.ndarray:

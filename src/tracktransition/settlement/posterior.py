@@ -29,9 +29,10 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .fit import SEARCH_RANGE, LawFit, _residuals, _slots, law_values
+from .fit import SEARCH_RANGE, LawFit, _residuals, _slots, law_values, with_values
+from .measured import law_settlement
 
-__all__ = ["Posterior", "sample_posterior", "RHAT_MAX", "ESS_MIN"]
+__all__ = ["Posterior", "sample_posterior", "credible_band", "RHAT_MAX", "ESS_MIN"]
 
 #: Largest R-hat of a converged parameter [-].
 RHAT_MAX = 1.01
@@ -223,3 +224,37 @@ def sample_posterior(
             )
         )
     return replace(fit, posterior=tuple(out))
+
+
+def credible_band(fit: LawFit, curve: int, cycles, draws: int = 200, seed: int = 0) -> np.ndarray:
+    """The credible band of one curve's fitted law: the law run for posterior draws.
+
+    Parameters
+    ----------
+    fit : a fit with its posterior (:func:`sample_posterior`)
+    curve : the curve's index in the test
+    cycles : where to answer [-]
+    draws : posterior draws to run the law for [-]
+    seed : seed of the choice of draws [-]
+
+    Returns
+    -------
+    band : lower and upper end of the equal-tailed band of the fit's level, (2, len(cycles))
+        [m]; without the measurement noise
+    """
+    c = fit.curves[curve]
+    post = next(p for p in fit.posterior if c.curve in p.curves)
+    samples = post.curve_samples(c.curve, fit.free)
+    pick = np.random.default_rng(seed).choice(len(samples), min(draws, len(samples)), False)
+    runs = np.array(
+        [
+            law_settlement(
+                with_values(fit.start, fit.free, samples[k]),
+                fit.test.phases,
+                cycles,
+                fit.test.bedding,
+            )
+            for k in pick
+        ]
+    )
+    return np.quantile(runs, [0.5 - c.level / 2, 0.5 + c.level / 2], axis=0)
