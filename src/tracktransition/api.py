@@ -1035,9 +1035,9 @@ def _start_law(law, table: dict, params: dict) -> SettlementLaw:
             base = law
         else:
             name = law or table.get("law") or "varandas"
+            cls = SETTLEMENT_LAWS.get(name)
             if table.get("law", name) != name:
                 raise InputError(f"law: '{name}', but the test file's [law] is '{table['law']}'")
-            cls = SETTLEMENT_LAWS.get(name)
             data = {k: v for k, v in table.items() if k != "law"}
             base = validate_as_written(cls, expand_groups(cls, data))
         return make_law(base=base, **expand_groups(type(base), params)) if params else base

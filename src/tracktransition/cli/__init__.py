@@ -25,6 +25,7 @@ from . import (  # noqa: F401
     catalogue,
     dynamics,
     explore,
+    fit,
     lifecycle,
     longterm,
     rerun,

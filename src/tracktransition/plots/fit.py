@@ -46,7 +46,7 @@ def fit_figure(fit: LawFit, grid: np.ndarray, model: np.ndarray, band=None):
             )
         top.plot(grid / 1e6, model[k] * 1e3, color=col, lw=1.2)
         top.plot(c.cycles / 1e6, c.measured * 1e3, "o", ms=3.5, color=col, label=c.curve)
-        bottom.plot(c.cycles / 1e6, c.residual * 1e3, "o-", ms=3, lw=0.6, color=col)
+        bottom.plot(c.cycles / 1e6, c.residual * 1e3, "o", ms=3, color=col)
     for end in fit.test.phase_ends[:-1]:
         for ax in (top, bottom):
             ax.axvline(end / 1e6, color="0.5", ls="--", lw=0.8)

@@ -471,7 +471,7 @@ def fit_law(
     curves = [f for p in problems for f in _curve_fits(law, test, free, shared, p, level)]
     for f in curves:
         if not f.identified.all():
-            log.warning(
+            log.info(
                 "%s: %s not identified by the test",
                 f.curve,
                 ", ".join(n for n, ok in zip(f.names, f.identified) if not ok),
