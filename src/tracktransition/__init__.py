@@ -23,7 +23,7 @@ _MODULES = {
         "reproduce", "calibrate", "design_pads",
         "pad_deflection_curves", "rail_irregularity", "StaticAnalysis", "TrainRun", "LongTerm",
         "Study", "Calibration", "Lifecycle", "optimise", "sensitivity", "uncertainty",
-        "Optimisation", "Sensitivity", "Uncertainty",
+        "Optimisation", "Sensitivity", "Uncertainty", "fit_law", "SettlementFit",
     ),
     "studies.search": ("OUTPUTS",),
     "longterm.maintenance": ("MaintenancePolicy",),
