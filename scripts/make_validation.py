@@ -1087,6 +1087,159 @@ def rigid_rail_rows(path: Path, folder: Path) -> list[str]:
     return [head.rstrip("\n")] + rows + [""]
 
 
+FIT_LAW = """\
+### §4.2: the law fitted to a settlement test (synthetic)
+
+`scripts/run_fit_law.py` (docs/data/fit_law.json, version {version}) makes settlement
+curves with the tool itself, Table 4-2's law (F0 = 50 kN, N0 = 1e5, alpha = 0.6,
+beta = 0.82, gamma = 5 mm) run through the long-term loop's law contract under
+Demharter's load sequence (0.5 million cycles at 0.2 N/mm^2, then 0.3 million at
+0.3 N/mm^2 on 2826 cm^2: {f1:.1f} and {f2:.1f} kN), {points} points per curve with
+Gaussian noise of {noise} mm, and fits gamma, alpha and beta back (`tracktransition
+fit-law`: least squares in ln p, covariance from the Jacobian, Student-t intervals).
+Table 4-2 states no uncertainty of its own, so the check is that the fit's 95 %
+intervals cover the truth as often as they should.
+
+| check | result |
+|---|---|
+| one constant load ({fc:g} kN), no noise, gamma and beta free: relative error of gamma, beta | {ge:.1e}, {be:.1e} (largest residual {res:.1e} mm) |
+| the same with alpha free as well | not identified: {closed_missing} (only gamma (F/F0)^(alpha+1) is seen) |
+| {tests} noisy single curves: 95 % intervals covering Table 4-2, gamma / alpha / beta | {cov} (a binomial count of {tests} at 95 % lies in {blo:.0f}-{bhi:.0f} % with 95 % probability) |
+| median half-width of the 95 % interval, gamma / alpha / beta | {hw} |
+| gamma with N0, or with F0, free as well | not identified: {n0_missing}; {f0_missing} (the law sees only gamma / M, eq. 13) |
+| least squares per curve | {wall:.2f} s |
+
+Six repetitions (the catalogue's `demharter-synthetic`), gamma drawn log-normal with
+mean 5 mm and CV {gcv:g}, fitted one by one and with alpha and beta shared (one value
+for all six, jointly):
+
+| repetition | true gamma [mm] | gamma alone [mm] (95 %) | gamma, alpha and beta shared [mm] (95 %) |
+|---|---|---|---|
+"""
+
+FIT_LAW_SPREAD = """\
+The spread of gamma between the six: the CV of the six true values is {true_cv:.3f}; the
+fitted log-normal CV is {cv_alone:.3f} (90 % interval {lo_a:.2f}-{hi_a:.2f}) alone and
+{cv_shared:.3f} ({lo_s:.2f}-{hi_s:.2f}) shared, with alpha = {alpha:.4f} and beta = {beta:.4f}
+shared; from six values its 90 % interval spans a factor of {span:.1f}. This is what
+`gamma_scatter.toml` writes for an uncertainty file (`[settlement] gamma_cv`).
+
+Posterior of repetition 1 (emcee, {walkers} walkers, {steps} steps, {burn} burn-in,
+{wall_post:.0f} s; ArviZ with the walkers as chains; acceptance {acc:.2f}, autocorrelation
+{tau_lo:.0f}-{tau_hi:.0f} steps):
+
+| parameter | least squares (95 %) | posterior median (95 %) | R-hat | ESS bulk |
+|---|---|---|---|---|
+"""
+
+FIT_LAW_FIG_4_2 = """\
+**What a fit to the six tests of Fig. 4-2 would need.** The figure is lost with the
+dissertation's figures, and with it Demharter's six measured curves; they must be
+digitised from the original (Demharter 1982, the source §4.2 cites): settlement
+against cycles for each test, with readings through the first thousand cycles (where
+beta shows) and on both sides of the change of load at 0.5 million cycles (where alpha
+shows: under one load gamma and alpha cannot be told apart, as above), the
+force or pressure of each phase, and the reading at zero. The digitising error is then
+part of the noise sigma, which the fit estimates. `tracktransition fit-law TEST.toml
+--shared alpha,beta` gives gamma per test and their log-normal CV, with an interval as
+wide as six values allow. Two points of §4.2 decide how the numbers carry into the
+track: Table 4-2's gamma of 5 mm is one curve "in the range" of the six, not a fit to
+each; and Demharter found settlement under mixed traffic about twice the laboratory's,
+which the dissertation takes into gamma = 10 mm for normal support, a factor on the
+mean gamma that need not change its CV. A fitted gamma belongs to its N0 and F0 (here
+1e5 and 50 kN, Table 4-2; the package's default N0 is 1e6): only gamma / M is fitted.
+"""
+
+
+def _gamma_cell(c: dict) -> str:
+    """A repetition's fitted gamma and its interval [mm]."""
+    return f"{c['values'][0] * 1e3:.3f} ({c['lower'][0] * 1e3:.3f}-{c['upper'][0] * 1e3:.3f})"
+
+
+def fit_law_rows(path: Path) -> list[str]:
+    """The synthetic §4.2 fit: closed form, coverage, repetitions, posterior."""
+    if not path.exists():
+        return ["The §4.2 fit is not computed: run scripts/run_fit_law.py.", ""]
+    from scipy import stats
+
+    d = json.loads(path.read_text())
+    cf, cov, rep, post = d["closed_form"], d["coverage"], d["repetitions"], d["posterior"]
+    names = ("gamma", "alpha", "beta")
+    blo, bhi = (100 * stats.binom.ppf(q, cov["tests"], 0.95) / cov["tests"] for q in (0.025, 0.975))
+    missing = lambda flags: ", ".join(n for n, ok in flags.items() if not ok)  # noqa: E731
+    head = FIT_LAW.format(
+        version=d["version"],
+        f1=56.52,
+        f2=84.78,
+        points=d["points_per_curve"],
+        noise=d["noise_mm"],
+        fc=cf["force_kN"],
+        ge=cf["gamma_rel_error"],
+        be=cf["beta_rel_error"],
+        res=cf["max_residual_mm"],
+        closed_missing=missing(cf["alpha_free_identified"]),
+        tests=cov["tests"],
+        cov=" / ".join(f"{100 * cov['covered'][n]:.0f} %" for n in names),
+        blo=blo,
+        bhi=bhi,
+        hw=" / ".join(f"±{100 * cov['median_half_width_rel'][n]:.2g} %" for n in names),
+        n0_missing=", ".join(d["not_identified"]["gamma+n0"]),
+        f0_missing=", ".join(d["not_identified"]["gamma+f0"]),
+        wall=cov["wall_s_per_fit"],
+        gcv=d["gamma_cv"],
+    )
+    rows = []
+    for g, a, s in zip(
+        rep["true_gamma_mm"], rep["alone"]["curves"], rep["shared_alpha_beta"]["curves"]
+    ):
+        rows.append(f"| {a['name']} | {g:.3f} | {_gamma_cell(a)} | {_gamma_cell(s)} |")
+    sh, al = rep["shared_alpha_beta"], rep["alone"]
+    tau = post["autocorrelation_steps"].values()
+    spread = FIT_LAW_SPREAD.format(
+        true_cv=rep["true_gamma_cv_sample"],
+        cv_alone=al["gamma_cv_lognormal"],
+        lo_a=al["gamma_cv_interval_90"][0],
+        hi_a=al["gamma_cv_interval_90"][1],
+        cv_shared=sh["gamma_cv_lognormal"],
+        lo_s=sh["gamma_cv_interval_90"][0],
+        hi_s=sh["gamma_cv_interval_90"][1],
+        alpha=sh["curves"][0]["values"][1],
+        beta=sh["curves"][0]["values"][2],
+        walkers=post["walkers"],
+        steps=post["steps"],
+        burn=post["burn"],
+        wall_post=post["wall_s"],
+        acc=post["acceptance"],
+        span=sh["gamma_cv_interval_90"][1] / sh["gamma_cv_interval_90"][0],
+        tau_lo=min(tau),
+        tau_hi=max(tau),
+    )
+    prow = []
+    for n in (*names, "sigma"):
+        st = post["stats"][n]
+        f = 1e3 if n in ("gamma", "sigma") else 1.0
+        ls = post["least_squares"].get(n)
+        ls_text = (
+            "-"
+            if ls is None
+            else f"{ls['value'] * f:.4g} ({ls['lower'] * f:.4g}-{ls['upper'] * f:.4g})"
+        )
+        unit = " [mm]" if f != 1.0 else ""
+        prow.append(
+            f"| {n}{unit} | {ls_text} | {st['median'] * f:.4g} ({st['lower'] * f:.4g}-"
+            f"{st['upper'] * f:.4g}) | {st['r_hat']:.3f} | {st['ess_bulk']:.0f} |"
+        )
+    rule = "R-hat <= 1.05, ESS >= 400 and 50 autocorrelation times (docs/cli.md)"
+    verdict = f"All four pass {rule}." if post["converged"] else f"Not all pass {rule}."
+    return (
+        [head.rstrip("\n")]
+        + rows
+        + ["", spread.rstrip("\n")]
+        + prow
+        + ["", verdict, "", FIT_LAW_FIG_4_2.rstrip("\n"), ""]
+    )
+
+
 def _md(text: str) -> str:
     """Square brackets of case names escaped, so that Markdown does not read links."""
     return text.replace("[", "\\[").replace("]", "\\]")
@@ -1177,6 +1330,7 @@ def main() -> None:
     text += table(gaps_as_settlement_variant())
     c6, note = chapter6_checks(Path("docs/data/chapter6.json"))
     text += [LONGTERM.format(data_note=note), ""] + table(law_checks()) + table(c6)
+    text += fit_law_rows(Path("docs/data/fit_law.json"))
     text += reevaluation_rows(Path("docs/data/reevaluation.json"))
     text += df_variant_rows(Path("docs/data/df_variants.json"))
     text += lifecycle_rows(Path("docs/data/lifecycle.json"))

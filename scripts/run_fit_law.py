@@ -49,7 +49,7 @@ SEED = 4
 COVERAGE_TESTS = 100
 #: The posterior's steps per walker and burn-in: the walkers start in the least-squares
 #: ellipse, so a short burn-in; emcee asks for 50 autocorrelation times after it.
-STEPS, BURN = 4000, 500
+STEPS, BURN = 3000, 500
 
 
 def demharter_cycles() -> np.ndarray:

@@ -152,12 +152,12 @@ def test_a_short_posterior_reports_its_diagnostics(cli, tmp_path):
     post = s["curves"][0]["posterior"]
     assert set(post) == {"gamma", "alpha", "beta", "sigma"}
     for q in post.values():
-        assert {"mean", "r_hat", "ess_bulk", "ess_tail", "lower", "upper"} <= set(q)
+        assert {"mean", "r_hat", "ess_bulk", "ess_tail", "tau", "lower", "upper"} <= set(q)
         assert q["lower"] <= q["median"] <= q["upper"]
-    assert s["posterior"][0]["walkers"] == 8 and s["posterior"][0]["burn"] == 30
+    assert s["posterior"][0]["walkers"] == 8 and s["posterior"][0]["burn"] == 15
     assert "posterior of" in res.stdout
     with xr.open_dataset(tmp_path / "out" / "fit.nc", engine="h5netcdf") as ds:
-        assert ds.posterior_samples.shape == (1, 8 * 30, 3)
+        assert ds.posterior_samples.shape == (1, 8 * 45, 3)
         assert np.all(ds.posterior_lower.values <= ds.posterior_upper.values)
 
 
@@ -221,3 +221,16 @@ def test_the_figure_keeps_its_legend_off_the_data_and_nothing_clipped():
         e = t.get_window_extent(r)
         if e.width > 0:
             assert box.x0 - 1 <= e.x0 and e.x1 <= box.x1 + 1, t.get_text()
+
+
+def test_rerun_repeats_a_fit_from_its_provenance(cli, tmp_path):
+    out = tmp_path / "fit"
+    assert (
+        cli(
+            "fit-law", "demharter-synthetic", "--free", "gamma,beta", "--no-plots", "--out", out
+        ).returncode
+        == 0
+    )
+    res = cli("rerun", out)
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert "reproduced" in res.stdout

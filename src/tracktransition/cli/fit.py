@@ -96,7 +96,9 @@ def fit_law(
         bool, typer.Option(help="also sample the posterior (emcee; ArviZ's R-hat and ESS)")
     ] = False,
     walkers: Annotated[int, typer.Option(help="posterior: emcee walkers")] = 32,
-    steps: Annotated[int, typer.Option(help="posterior: steps per walker (half burn-in)")] = 2000,
+    steps: Annotated[
+        int, typer.Option(help="posterior: steps per walker (a quarter burn-in)")
+    ] = 2000,
     seed: Annotated[int, typer.Option(help="posterior: seed")] = 0,
     out: Annotated[Path, typer.Option(help="output folder")] = Path("results/fit-law"),
     plots: Annotated[bool, typer.Option(help="write the figure")] = True,

@@ -359,7 +359,8 @@ def _pad(sub: np.ndarray, where: np.ndarray) -> np.ndarray:
 
 
 def _solve(law, test, free, shared, curves):
-    """Least squares of one problem: (slots, theta, covariance, identified, sigma, result)."""
+    """Least squares of one problem: its unknowns, theta, covariance, identified flags,
+    sigma, degrees of freedom, scipy's answer and the forward-model evaluations."""
     slots = _slots(free, shared, curves)
     start = law_values(law, free)
     theta0 = np.log([start[free.index(n)] for _, n in slots])

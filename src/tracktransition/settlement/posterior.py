@@ -2,16 +2,24 @@
 
 The unknowns of each least-squares problem of :mod:`~.fit` (one curve, or all curves
 with their shared parameters), theta = ln p, and the noise level ln sigma, are sampled
-by emcee's affine-invariant ensemble sampler from
+by emcee's ensemble sampler from
 
     ln P = -n ln sigma - r.r / (2 sigma^2) + const,
 
 with flat priors on theta within the fit's search range (p from its start value
 divided to multiplied by :data:`~.fit.SEARCH_RANGE`: log-uniform) and on ln sigma
-(Jeffreys' prior). The walkers start around the least-squares answer. ArviZ gives the
-diagnostics, the walkers taken as chains: the rank-normalised split R-hat and the bulk
-and tail effective sample sizes; a parameter counts as converged below
-:data:`RHAT_MAX` with at least :data:`ESS_MIN` bulk draws (Vehtari et al. 2021). A
+(Jeffreys' prior). The walkers start around the least-squares answer and move by
+differential evolution (80 %) and its snooker variant (20 %), which the emcee
+documentation suggests for a few correlated parameters: their autocorrelation comes
+out a few times shorter than with the default stretch move.
+
+ArviZ gives the diagnostics, the walkers taken as chains: the rank-normalised split
+R-hat and the bulk and tail effective sample sizes. A quantity counts as converged
+with R-hat at most :data:`RHAT_MAX`, at least :data:`ESS_MIN` bulk draws, and at least
+:data:`TAU_MIN` autocorrelation times after the burn-in (emcee's own rule for its
+estimate). R-hat's 1.01 of Vehtari et al. (2021) is meant for independent chains; an
+ensemble's walkers are not, and read as chains they stay a little above it however long
+they run, so the looser 1.05 stands here beside the two rules on the draws. A
 parameter that the test does not determine wanders over its prior and fails them.
 
 References
@@ -32,12 +40,14 @@ import numpy as np
 from .fit import SEARCH_RANGE, LawFit, _residuals, _slots, law_values, with_values
 from .measured import law_settlement
 
-__all__ = ["Posterior", "sample_posterior", "credible_band", "RHAT_MAX", "ESS_MIN"]
+__all__ = ["Posterior", "sample_posterior", "credible_band", "RHAT_MAX", "ESS_MIN", "TAU_MIN"]
 
-#: Largest R-hat of a converged parameter [-].
-RHAT_MAX = 1.01
-#: Fewest bulk effective draws of a converged parameter [-].
+#: Largest R-hat of a converged quantity [-] (see the module text).
+RHAT_MAX = 1.05
+#: Fewest bulk effective draws of a converged quantity [-].
 ESS_MIN = 400
+#: Fewest autocorrelation times after the burn-in of a converged quantity [-].
+TAU_MIN = 50
 #: Range of the noise level's prior [m].
 _SIGMA_RANGE = (1e-9, 1.0)
 
@@ -55,7 +65,7 @@ class Posterior:
     level : level of the intervals [-]
     stats : per label: ``mean``, ``sd``, ``median``, ``lower``, ``upper`` (the
         equal-tailed interval of ``level``) [SI], ``r_hat``, ``ess_bulk``,
-        ``ess_tail`` [-], ``converged``
+        ``ess_tail`` [-], ``tau`` (autocorrelation time) [steps], ``converged``
     acceptance : mean acceptance fraction of the walkers [-]
     autocorrelation : emcee's integrated autocorrelation time per quantity [steps]
         (emcee asks for at least 50 of them after the burn-in before it trusts them)
@@ -121,7 +131,7 @@ def _start(fit: LawFit, slots, curves, walkers: int, rng) -> np.ndarray:
     return np.array(theta) + rng.standard_normal((walkers, len(theta))) * np.array(sd)
 
 
-def _diagnostics(labels, samples, level):
+def _diagnostics(labels, samples, level, tau):
     """Mean, sd, median, interval, R-hat and ESS per label (ArviZ, walkers as chains)."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", FutureWarning)  # ArviZ announces its refactor
@@ -132,6 +142,7 @@ def _diagnostics(labels, samples, level):
     tail = az.ess(data, method="tail")
     q = (0.5 - level / 2, 0.5, 0.5 + level / 2)
     out = {}
+    long_enough = samples.shape[1] >= TAU_MIN * np.asarray(tau)
     for k, lab in enumerate(labels):
         x = samples[:, :, k].ravel()
         lo, med, hi = np.quantile(x, q)
@@ -145,7 +156,8 @@ def _diagnostics(labels, samples, level):
             "r_hat": r,
             "ess_bulk": eb,
             "ess_tail": et,
-            "converged": bool(r <= RHAT_MAX and eb >= ESS_MIN),
+            "tau": float(tau[k]),
+            "converged": bool(r <= RHAT_MAX and eb >= ESS_MIN and long_enough[k]),
         }
     return out
 
@@ -159,10 +171,13 @@ def _sample_problem(fit, curves, walkers, steps, burn, seed, level):
     span = math.log(SEARCH_RANGE)
     x0 = _start(fit, slots, curves, walkers, np.random.default_rng(seed))
     log_p = _log_probability(fit, slots, curves, (theta0 - span, theta0 + span))
-    sampler = emcee.EnsembleSampler(walkers, x0.shape[1], log_p)
+    moves = [(emcee.moves.DEMove(), 0.8), (emcee.moves.DESnookerMove(), 0.2)]
+    sampler = emcee.EnsembleSampler(walkers, x0.shape[1], log_p, moves=moves)
     sampler.random_state = np.random.RandomState(seed).get_state()
     sampler.run_mcmc(x0, steps, progress=False)
-    chain = np.exp(np.swapaxes(sampler.get_chain(discard=burn), 0, 1))  # (walkers, draws, k)
+    kept = sampler.get_chain(discard=burn)  # (draws, walkers, k), in ln p
+    tau = emcee.autocorr.integrated_time(kept, tol=0)  # an estimate; the rule is checked below
+    chain = np.exp(np.swapaxes(kept, 0, 1))  # (walkers, draws, k)
     names = [fit.test.curves[c].name for c in curves]
     labels = [
         n if c is None or len(curves) == 1 else f"{n}[{names[curves.index(c)]}]" for c, n in slots
@@ -172,11 +187,9 @@ def _sample_problem(fit, curves, walkers, steps, burn, seed, level):
         labels=tuple(labels),
         samples=chain,
         level=level,
-        stats=_diagnostics(labels, chain, level),
+        stats=_diagnostics(labels, chain, level, tau),
         acceptance=float(np.mean(sampler.acceptance_fraction)),
-        autocorrelation=np.asarray(
-            emcee.autocorr.integrated_time(sampler.get_chain(discard=burn), tol=0)
-        ),  # an estimate only, no warning
+        autocorrelation=np.asarray(tau),
         steps=steps,
         burn=burn,
     )
@@ -196,7 +209,8 @@ def sample_posterior(
     fit : the least-squares fit (:func:`~.fit.fit_law`)
     walkers : emcee walkers, at least twice the sampled quantities [-]
     steps : steps per walker [-]
-    burn : steps discarded at the start; None: half of ``steps`` [-]
+    burn : steps discarded at the start; None: a quarter of ``steps`` (the walkers start
+        in the least-squares ellipse) [-]
     seed : seed of the walkers' start and of the sampler [-]
 
     Returns
@@ -208,7 +222,7 @@ def sample_posterior(
     ValueError
         Too few walkers or steps, or a burn-in that leaves fewer than 10 steps.
     """
-    burn = steps // 2 if burn is None else int(burn)
+    burn = steps // 4 if burn is None else int(burn)
     if steps - burn < 10 or burn < 0:
         raise ValueError("steps, burn: at least 10 steps must remain after the burn-in")
     joint = bool(fit.shared)
