@@ -1107,7 +1107,7 @@ intervals cover the truth as often as they should.
 | {tests} noisy single curves: 95 % intervals covering Table 4-2, gamma / alpha / beta | {cov} (a binomial count of {tests} at 95 % lies in {blo:.0f}-{bhi:.0f} % with 95 % probability) |
 | median half-width of the 95 % interval, gamma / alpha / beta | {hw} |
 | gamma with N0, or with F0, free as well | not identified: {n0_missing}; {f0_missing} (the law sees only gamma / M, eq. 13) |
-| least squares per curve | {wall:.2f} s |
+| least squares per curve, CPU time | {cpu:.2f} s |
 
 Six repetitions (the catalogue's `demharter-synthetic`), gamma drawn log-normal with
 mean 5 mm and CV {gcv:g}, fitted one by one and with alpha and beta shared (one value
@@ -1124,8 +1124,9 @@ fitted log-normal CV is {cv_alone:.3f} (90 % interval {lo_a:.2f}-{hi_a:.2f}) alo
 shared; from six values its 90 % interval spans a factor of {span:.1f}. This is what
 `gamma_scatter.toml` writes for an uncertainty file (`[settlement] gamma_cv`).
 
-Posterior of repetition 1 (emcee, {walkers} walkers, {steps} steps, {burn} burn-in,
-{wall_post:.0f} s; ArviZ with the walkers as chains; acceptance {acc:.2f}, autocorrelation
+Posterior of repetition 1 (emcee, {walkers} walkers, {steps} steps, {burn} burn-in:
+{cpu_post:.0f} s of CPU, {wall_post:.0f} s on a machine of {cores} cores at a load of
+{load:.1f}; ArviZ with the walkers as chains; acceptance {acc:.2f}, autocorrelation
 {tau_lo:.0f}-{tau_hi:.0f} steps):
 
 | parameter | least squares (95 %) | posterior median (95 %) | R-hat | ESS bulk |
@@ -1185,7 +1186,7 @@ def fit_law_rows(path: Path) -> list[str]:
         hw=" / ".join(f"±{100 * cov['median_half_width_rel'][n]:.2g} %" for n in names),
         n0_missing=", ".join(d["not_identified"]["gamma+n0"]),
         f0_missing=", ".join(d["not_identified"]["gamma+f0"]),
-        wall=cov["wall_s_per_fit"],
+        cpu=cov["cpu_s_per_fit"],
         gcv=d["gamma_cv"],
     )
     rows = []
@@ -1209,6 +1210,9 @@ def fit_law_rows(path: Path) -> list[str]:
         steps=post["steps"],
         burn=post["burn"],
         wall_post=post["wall_s"],
+        cpu_post=post["cpu_s"],
+        cores=d["machine"]["cores"],
+        load=d["machine"]["load_average_1min"],
         acc=post["acceptance"],
         span=sh["gamma_cv_interval_90"][1] / sh["gamma_cv_interval_90"][0],
         tau_lo=min(tau),

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import time
 from pathlib import Path
 
@@ -126,7 +127,7 @@ def closed_form() -> dict:
 def coverage() -> dict:
     """Single synthetic curves: how often the 95 % intervals cover Table 4-2."""
     truth = np.array([5e-3, 0.6, 0.82])
-    hits, width, t0 = np.zeros(3), [], time.perf_counter()
+    hits, width, t0, c0 = np.zeros(3), [], time.perf_counter(), time.process_time()
     for seed in range(COVERAGE_TESTS):
         test, _ = synthetic(1000 + seed, 1, 0.0)
         c = fit_law(START, test, FREE).curves[0]
@@ -137,6 +138,7 @@ def coverage() -> dict:
         "covered": dict(zip(FREE, (hits / COVERAGE_TESTS).tolist())),
         "median_half_width_rel": dict(zip(FREE, np.median(width, axis=0).tolist())),
         "wall_s_per_fit": (time.perf_counter() - t0) / COVERAGE_TESTS,
+        "cpu_s_per_fit": (time.process_time() - c0) / COVERAGE_TESTS,
     }
 
 
@@ -174,15 +176,16 @@ def repetitions(test, gammas) -> dict:
 def posterior(test) -> dict:
     """emcee on the first repetition; ArviZ's diagnostics beside the least squares."""
     one = SettlementTest(test.name, test.phases, test.curves[:1])
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     f = sample_posterior(fit_law(START, one, FREE), walkers=32, steps=STEPS, burn=BURN, seed=1)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     p, c = f.posterior[0], f.curves[0]
     return {
         "walkers": 32,
         "steps": STEPS,
         "burn": p.burn,
         "wall_s": wall,
+        "cpu_s": cpu,
         "acceptance": p.acceptance,
         "converged": p.converged,
         "autocorrelation_steps": dict(zip(p.labels, p.autocorrelation.tolist())),
@@ -192,6 +195,11 @@ def posterior(test) -> dict:
             for n, v, (lo, hi) in zip(c.names, c.value, c.interval)
         },
     }
+
+
+def machine() -> dict:
+    """Cores and load of this machine while the timings were taken."""
+    return {"cores": os.cpu_count(), "load_average_1min": os.getloadavg()[0]}
 
 
 def main() -> None:
@@ -204,6 +212,7 @@ def main() -> None:
     shipped = api.fit_law("demharter-synthetic", free=FREE, shared=["alpha", "beta"])
     data = {
         "version": __version__,
+        "machine": machine(),
         "table_4_2": TABLE_4_2,
         "noise_mm": NOISE * 1e3,
         "gamma_cv": GAMMA_CV,
