@@ -1117,6 +1117,12 @@ for all six, jointly):
 |---|---|---|---|
 """
 
+FIT_LAW_COVERED = """\
+The intervals cover the true gamma of {alone} of the six alone and {shared} shared: shared
+exponents narrow each gamma's interval, and tie their errors together through the one
+alpha and beta.
+"""
+
 FIT_LAW_SPREAD = """\
 The spread of gamma between the six: the CV of the six true values is {true_cv:.3f}; the
 fitted log-normal CV is {cv_alone:.3f} (90 % interval {lo_a:.2f}-{hi_a:.2f}) alone and
@@ -1195,6 +1201,13 @@ def fit_law_rows(path: Path) -> list[str]:
     ):
         rows.append(f"| {a['name']} | {g:.3f} | {_gamma_cell(a)} | {_gamma_cell(s)} |")
     sh, al = rep["shared_alpha_beta"], rep["alone"]
+    covered = {
+        k: sum(
+            c["lower"][0] <= g * 1e-3 <= c["upper"][0]
+            for g, c in zip(rep["true_gamma_mm"], r["curves"])
+        )
+        for k, r in (("alone", al), ("shared", sh))
+    }
     tau = post["autocorrelation_steps"].values()
     spread = FIT_LAW_SPREAD.format(
         true_cv=rep["true_gamma_cv_sample"],
@@ -1238,6 +1251,7 @@ def fit_law_rows(path: Path) -> list[str]:
     return (
         [head.rstrip("\n")]
         + rows
+        + ["", FIT_LAW_COVERED.format(**covered).rstrip("\n")]
         + ["", spread.rstrip("\n")]
         + prow
         + ["", verdict, "", FIT_LAW_FIG_4_2.rstrip("\n"), ""]
