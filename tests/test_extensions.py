@@ -2,6 +2,7 @@
 written here as a user would write them, and used by a long-term and a static case, a
 design file, a study and the command line."""
 
+import json
 from dataclasses import replace
 from typing import Literal
 
@@ -20,6 +21,7 @@ from tracktransition.model.design import (
     PositiveStiffness,
 )  # fmt: skip
 from tracktransition.settlement import SettlementLaw
+from tracktransition.settlement.fit import fit_parameters
 from tracktransition.static import track_stiffness
 from tracktransition.studies.spec import expand
 from tracktransition.track.assembly import build_track
@@ -143,3 +145,29 @@ def test_a_toy_law_is_chosen_from_a_design_file_a_study_and_the_command_line(tmp
     assert out.returncode == 0, out.stderr
     bad = cli("longterm", "scenario-2", "--law", "exponential", "--out", str(tmp_path / "b"))
     bad.assert_input_error("unknown settlement law 'exponential'")
+
+
+def test_a_toy_law_is_fitted_to_a_settlement_test(tmp_path, cli):
+    """fit-law takes any registered law: its float fields are what a fit may free."""
+    assert set(fit_parameters(LinearLaw)) == {"rate", "f0"}
+    n = np.array([0.0, 1e3, 1e4, 1e5])
+    (tmp_path / "t.csv").write_text(
+        "cycles,s [mm]\n" + "".join(f"{k:.0f},{3e-9 * k * 2 * 1e3:.9g}\n" for k in n)
+    )
+    out = tmp_path / "out"
+    res = cli(
+        "fit-law",
+        tmp_path / "t.csv",
+        "--law",
+        "linear",
+        "--free",
+        "rate",
+        "--phase",
+        "100000:100 kN",
+        "--no-plots",
+        "--out",
+        out,
+    )
+    assert res.returncode == 0, res.stderr
+    rate = json.loads((out / "summary.json").read_text())["curves"][0]["parameters"]["rate"]
+    assert rate["unit"] == "mm" and rate["value"] == pytest.approx(3e-6, rel=1e-6)
