@@ -1118,7 +1118,7 @@ for all six, jointly):
 """
 
 FIT_LAW_COVERED = """\
-The intervals cover the true gamma of {alone} of the six alone and {shared} shared: shared
+The intervals cover the true gamma of {alone} of 6 alone and {shared} of 6 shared: shared
 exponents narrow each gamma's interval, and tie their errors together through the one
 alpha and beta.
 """

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from conftest import run_cli
 from tracktransition import api, catalog
 from tracktransition.studies.uncertainty import read_uncertainty
 
@@ -27,8 +28,6 @@ def _true_gammas() -> list[float]:
 
 @pytest.fixture(scope="module")
 def shipped(tmp_path_factory):
-    from conftest import run_cli
-
     out = tmp_path_factory.mktemp("fit") / "out"
     res = run_cli("fit-law", "demharter-synthetic", "--out", out)
     return res, out
