@@ -28,6 +28,7 @@ from . import (  # noqa: F401
     compare,
     dynamics,
     explore,
+    fit,
     lifecycle,
     longterm,
     rerun,
