@@ -12,6 +12,7 @@ from ._version import __version__
 
 # the built-in section, component and settlement-law types register themselves
 from .settlement import varandas as _varandas  # noqa: F401
+from .track import bridge as _bridge  # noqa: F401
 from .track import components as _components  # noqa: F401
 from .track import sections as _sections  # noqa: F401
 

@@ -123,7 +123,8 @@ def _springs(n: int, a, b, k) -> sp.csr_matrix:
 
 
 def dof_positions(track: TrackSystem) -> tuple[np.ndarray, np.ndarray]:
-    """Position [m] and kind (0 rail, 1 auxiliary rail, 2 sleeper, 3 ballast) of each DoF."""
+    """Position [m] and kind (0 rail, 1 auxiliary rail, 2 sleeper, 3 ballast, 4 deck or
+    slab) of each DoF."""
     n = track.n_dof
     x, kind = np.zeros(n), np.zeros(n)
     nr = len(track.rail_x)
@@ -136,11 +137,14 @@ def dof_positions(track: TrackSystem) -> tuple[np.ndarray, np.ndarray]:
     b = track.ballast_dof >= 0
     x[track.ballast_dof[b]] = track.layout.x[b]
     kind[track.ballast_dof[b]] = 3
+    for xd, d0 in zip(track.deck_x, track.deck_dof0):
+        x[d0 : d0 + 2 * len(xd) : 2] = x[d0 + 1 : d0 + 2 * len(xd) : 2] = xd
+        kind[d0 : d0 + 2 * len(xd)] = 4
     return x, kind
 
 
 def position_order(track: TrackSystem) -> np.ndarray:
-    """DoFs sorted by position, then by kind (rail, auxiliary rail, sleeper, ballast)."""
+    """DoFs sorted by position, then by kind (rail, auxiliary rail, sleeper, ballast, deck)."""
     x, kind = dof_positions(track)
     return np.lexsort((np.arange(track.n_dof), kind, x)).astype(np.int64)
 

@@ -72,7 +72,7 @@ def support_gap(system: TrackSystem, settlement: np.ndarray | None) -> np.ndarra
 
 
 def _open_gap(system: TrackSystem, u: np.ndarray, delta: np.ndarray) -> np.ndarray:
-    b = system.ballast_dof
+    b = system.elements.c_b  # the ballast mass, a deck node or the ground (-1)
     ballast = np.where(b >= 0, u[np.maximum(b, 0)], 0.0)
     return np.maximum(0.0, delta - (u[system.sleeper_dof] - ballast))
 
@@ -105,7 +105,7 @@ def _with_prescribed_gaps(system: TrackSystem, delta: np.ndarray, cache, max_ite
 
 def _state(system: TrackSystem, u: np.ndarray, gap: np.ndarray, iterations: int) -> StaticState:
     st = internal_forces(system, u, gap)
-    b = system.ballast_dof
+    b = system.elements.c_b  # the ballast mass, a deck node or the ground (-1)
     ballast = np.where(b >= 0, u[np.maximum(b, 0)], 0.0)
     rail = u[system.seat_rail_dof]
     sleeper = u[system.sleeper_dof]

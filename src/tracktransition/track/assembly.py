@@ -2,10 +2,14 @@
 
 Degrees of freedom, z positive downwards: main-rail nodes (deflection, slope), then
 auxiliary-rail nodes, then one vertical DoF per sleeper (rail-seat mass) and one per
-ballast mass. The linear part (rail beams, rail pads, ballast-subgrade springs, ballast
-shear springs) is assembled into ``K``, ``C`` and ``M``; the non-linear elements are
-kept as element tables: the sleeper-support contact of eq. (2) and the auxiliary-rail
-fastenings (:mod:`.elements`).
+ballast mass, then the nodes of the beams under the track (bridge decks, approach
+slabs: deflection, slope), which only designs with such a beam have. The linear part
+(rail and deck beams, rail pads, ballast-subgrade springs, ballast shear springs,
+bearings and deck foundations) is assembled into ``K``, ``C`` and ``M``; the
+non-linear elements are kept as element tables: the sleeper-support contact of eq. (2)
+and the auxiliary-rail fastenings (:mod:`.elements`). Over a deck, the track's support
+(the ballast-subgrade spring, or the contact of a slab or lumped spring) rests on the
+deck node under the seat instead of the ground.
 """
 
 from __future__ import annotations
@@ -91,6 +95,17 @@ class TrackSystem:
     aux_dof0: tuple[int, ...]  #: first DoF of each auxiliary rail
     #: main-rail shear flexibility EI / (kappa G A) [m^2]; 0: Euler-Bernoulli rail
     rail_shear: float = 0.0
+    deck_x: tuple[np.ndarray, ...] = ()  #: node positions of each deck or slab [m]
+    deck_dof0: tuple[int, ...] = ()  #: first DoF of each deck or slab
+
+    def deck_deflection(self, u: np.ndarray) -> tuple[np.ndarray, ...]:
+        """Deflection of each deck or slab at its nodes [m] (``deck_x``).
+
+        Parameters
+        ----------
+        u : displacement of all DoFs [m, rad]
+        """
+        return tuple(u[d0 : d0 + 2 * len(x) : 2] for d0, x in zip(self.deck_dof0, self.deck_x))
 
     @property
     def seat_rail_dof(self) -> np.ndarray:
@@ -216,10 +231,35 @@ def _aux_meshes(layout: SeatLayout, ne: int, dof: int):
     return aux_x, aux_dof0, dof
 
 
+def _deck_meshes(layout: SeatLayout, dof: int):
+    """Node positions and first DoF of each deck, the support DoF under each seat
+    (-1: the ground) and the next free DoF."""
+    deck_x, deck_dof0 = [], []
+    support = np.full(layout.n, -1)
+    for d in layout.decks:
+        deck_x.append(d.x)
+        deck_dof0.append(dof)
+        support[d.seats] = dof + 2 * d.seat_node
+        dof += 2 * len(d.x)
+    return deck_x, deck_dof0, support, dof
+
+
+def _deck_triplets(layout: SeatLayout, deck_dof0, k_t, c_t) -> None:
+    """Add the supports (bearings, hinges) and foundation springs of the decks."""
+    for d, d0 in zip(layout.decks, deck_dof0):
+        w = d0 + 2 * np.arange(len(d.x))
+        ground = np.full(len(d.x), -1)
+        _add(k_t, spring_triplets(w[d.support_node], ground[d.support_node], d.support_k))
+        _add(c_t, spring_triplets(w[d.support_node], ground[d.support_node], d.support_c))
+        _add(k_t, spring_triplets(w, ground, d.foundation_k))
+        _add(c_t, spring_triplets(w, ground, d.foundation_c))
+
+
 def _element_table(
-    layout: SeatLayout, aux_x, aux_dof0, sleeper_dof, contact_k, contact_c, ballast_dof
+    layout: SeatLayout, aux_x, aux_dof0, sleeper_dof, contact_k, contact_c, support_dof
 ) -> NonlinearElements:
-    """The element table: a contact under every sleeper, a curve at every fastening."""
+    """The element table: a contact under every sleeper (on its ballast mass, deck node or
+    the ground), a curve at every fastening."""
     fr, fs, fcurve, curves = [], [], [], []
     for ia, (a, xa, d0) in enumerate(zip(layout.aux_rails, aux_x, aux_dof0)):
         node = np.searchsorted(xa, layout.x[a.seats] - 1e-9)
@@ -236,7 +276,7 @@ def _element_table(
     f = np.zeros(len(cid))
     return NonlinearElements(
         c_s=sleeper_dof.astype(np.int64),
-        c_b=ballast_dof.astype(np.int64),
+        c_b=support_dof.astype(np.int64),
         c_k=contact_k.astype(float),
         c_c=contact_c.astype(float),
         c_gap=np.zeros(layout.n),
@@ -262,11 +302,21 @@ def _beam_triplets(beams, lumped: bool, gravity: float, k_t, m_t, c_t, f) -> Non
 
 
 def _seat_triplets(
-    layout: SeatLayout, rail_dof, sleeper_dof, ballast_dof, gravity: float, k_t, m_t, c_t, f
+    layout: SeatLayout,
+    rail_dof,
+    sleeper_dof,
+    ballast_dof,
+    deck_dof,
+    gravity: float,
+    k_t,
+    m_t,
+    c_t,
+    f,
 ) -> None:
-    """Add the rail pads, subgrade and ballast shear springs and the seat masses."""
+    """Add the rail pads, subgrade and ballast shear springs and the seat masses; the
+    subgrade springs go to ``deck_dof`` (-1: the ground)."""
     b = layout.has_ballast
-    ground = np.full(int(b.sum()), -1)
+    ground = deck_dof[b]
     _add(k_t, spring_triplets(rail_dof, sleeper_dof, layout.pad_k))
     _add(c_t, spring_triplets(rail_dof, sleeper_dof, layout.pad_c))
     _add(k_t, spring_triplets(ballast_dof[b], ground, layout.subgrade_k[b]))
@@ -318,7 +368,7 @@ def assemble(
     ballast_dof = np.full(n, -1)
     nbal = int(layout.has_ballast.sum())
     ballast_dof[layout.has_ballast] = dof + np.arange(nbal)
-    n_dof = dof + nbal
+    deck_x, deck_dof0, deck_dof, n_dof = _deck_meshes(layout, dof + nbal)
 
     k_t, m_t, c_t = ([], [], []), ([], [], []), ([], [], [])
     f = np.zeros(n_dof)
@@ -329,9 +379,15 @@ def assemble(
         (d0, xa, a.youngs_modulus * a.second_moment, a.mass_per_length,
          (a.rayleigh_alpha, a.rayleigh_beta), None)
         for d0, xa, a in zip(aux_dof0, aux_x, layout.aux_rails)
+    ] + [
+        (d0, d.x, d.bending_stiffness, d.mass_per_length, (d.rayleigh_alpha, d.rayleigh_beta),
+         None)
+        for d0, d in zip(deck_dof0, layout.decks)
     ]  # fmt: skip
     _beam_triplets(beams, options.lumped_mass, gravity, k_t, m_t, c_t, f)
-    _seat_triplets(layout, 2 * seat_rail_node, sleeper_dof, ballast_dof, gravity, k_t, m_t, c_t, f)
+    seat_dofs = (2 * seat_rail_node, sleeper_dof, ballast_dof, deck_dof)
+    _seat_triplets(layout, *seat_dofs, gravity, k_t, m_t, c_t, f)
+    _deck_triplets(layout, deck_dof0, k_t, c_t)
 
     def mat(t):
         r, c, v = t
@@ -339,14 +395,15 @@ def assemble(
             (np.concatenate(v), (np.concatenate(r), np.concatenate(c))), shape=(n_dof, n_dof)
         )
 
+    support_dof = np.where(ballast_dof >= 0, ballast_dof, deck_dof)
     elements = _element_table(
-        layout, aux_x, aux_dof0, sleeper_dof, layout.contact_k, layout.contact_c, ballast_dof
+        layout, aux_x, aux_dof0, sleeper_dof, layout.contact_k, layout.contact_c, support_dof
     )
     return TrackSystem(
         layout=layout, n_dof=n_dof, K=mat(k_t), C=mat(c_t), M=mat(m_t), f_gravity=f,
         rail_x=rail_x, rail_ei=rail_ei, seat_rail_node=seat_rail_node, sleeper_dof=sleeper_dof,
         ballast_dof=ballast_dof, elements=elements, aux_x=tuple(aux_x), aux_dof0=tuple(aux_dof0),
-        rail_shear=timo[0] if timo else 0.0,
+        rail_shear=timo[0] if timo else 0.0, deck_x=tuple(deck_x), deck_dof0=tuple(deck_dof0),
     )  # fmt: skip
 
 

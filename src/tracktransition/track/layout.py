@@ -21,6 +21,7 @@ from ..model.design import POSITION_TOL, Design
 __all__ = [
     "SeatLayout",
     "AuxRailLayout",
+    "DeckLayout",
     "SeatEditor",
     "resolve_layout",
     "travel_sign",
@@ -51,6 +52,31 @@ class AuxRailLayout:
     rayleigh_beta: float  #: [s]
     curve_deflection: np.ndarray  #: fastening curve, rail relative to sleeper, down + [m]
     curve_force: np.ndarray  #: fastening force, compression + [N]
+
+
+@dataclass(frozen=True)
+class DeckLayout:
+    """A beam under the track (a bridge deck span, an approach slab), half-track values.
+
+    The track's support at the seats ``seats`` (the ballast-subgrade spring, or the
+    contact of a slab or a lumped spring) rests on the beam's node ``seat_node`` instead
+    of the ground; the beam rests on its supports (bearings, a hinge) and on its
+    foundation springs, both to the ground.
+    """
+
+    name: str
+    x: np.ndarray  #: node positions, increasing [m]
+    seats: np.ndarray  #: indices into the seat arrays of the seats resting on it
+    seat_node: np.ndarray  #: node under each of ``seats`` [-]
+    bending_stiffness: float  #: EI of the half track's share [N m^2]
+    mass_per_length: float  #: of the half track's share [kg/m]
+    rayleigh_alpha: float  #: [1/s]
+    rayleigh_beta: float  #: [s]
+    support_node: np.ndarray  #: nodes on a support (bearing, hinge) [-]
+    support_k: np.ndarray  #: stiffness of each support, half track [N/m]
+    support_c: np.ndarray  #: damping of each support, half track [N s/m]
+    foundation_k: np.ndarray  #: spring to the ground at each node [N/m]
+    foundation_c: np.ndarray  #: damper to the ground at each node [N s/m]
 
 
 @dataclass(frozen=True)
@@ -88,6 +114,8 @@ class SeatLayout:
     settlement_load_factor: np.ndarray  #: USP factor on the settling load [-]
     usp: np.ndarray  #: True where an under-sleeper pad is fitted
     aux_rails: tuple[AuxRailLayout, ...]
+    #: beams under the track (bridge decks, approach slabs); none on plain earthworks
+    decks: tuple[DeckLayout, ...] = ()
 
     @property
     def n(self) -> int:
@@ -188,6 +216,7 @@ class SeatEditor:
         self.in_design = in_design
         self.label = ""
         self.aux_rails: list[AuxRailLayout] = []
+        self.decks: list[DeckLayout] = []
         n = len(x)
         for name, init in _SEAT_ARRAYS.items():
             setattr(self, name, np.full(n, init, dtype=bool if isinstance(init, bool) else float))
@@ -228,6 +257,26 @@ class SeatEditor:
         rail : the auxiliary rail's extent, seats, beam properties and curve
         """
         self.aux_rails.append(rail)
+
+    def add_deck(self, deck: DeckLayout) -> None:
+        """Add a beam under the track that the seats ``deck.seats`` rest on.
+
+        Parameters
+        ----------
+        deck : the beam's nodes, seats, properties, supports and foundation
+
+        Raises
+        ------
+        LayoutError
+            When one of its seats already rests on another beam.
+        """
+        taken = np.isin(deck.seats, np.concatenate([d.seats for d in self.decks] + [[]]))
+        if taken.any():
+            self.fail(
+                f"the rail seat at {self.x[deck.seats[taken][0]]:g} m already rests on "
+                "another deck or slab"
+            )
+        self.decks.append(deck)
 
     @staticmethod
     def series(a, b):
@@ -341,6 +390,7 @@ def _finished(design, seats: SeatEditor, x, sec, in_design, nb: int, n_design: i
         section=sec,
         section_names=tuple(s.name for s in design.sections),
         aux_rails=tuple(seats.aux_rails),
+        decks=tuple(seats.decks),
         **arrays,
     )
 
