@@ -96,6 +96,8 @@ KINDS_OF_QUANTITY = {
     "kg/m^3": ("a density", "7850 kg/m^3"),
     "kg/m": ("a mass per length", "60.2 kg/m"),
     "kg*m^2": ("a moment of inertia", "500 kg*m^2"),
+    "N*m^2": ("a bending stiffness", "40000 MN*m^2"),
+    "N*s/m^3": ("a damping per area", "35 kN*s/m^3"),
     "Pa": ("a modulus or a pressure", "210000 N/mm^2"),
     "1/s": ("a rate", "3000 / day"),
     "m/s": ("a speed", "300 km/h"),

@@ -29,7 +29,7 @@ SPAN, MID = END - START, 0.5 * (START + END)
 P = 1.0e5  # [N]
 
 
-def deck_design(shear=0.0, bearing=1e13, mass=MASS, section=None, **deck):
+def deck_design(shear=0.0, bearing=1e13, mass=MASS, section=None, camber=False, **deck):
     sec = section or BallastedSection(
         pad=Pad(65e6), length=60.0, ballast=Ballast(shear_stiffness=shear)
     )
@@ -39,6 +39,7 @@ def deck_design(shear=0.0, bearing=1e13, mass=MASS, section=None, **deck):
         bending_stiffness=EI,
         mass_per_length=mass,
         bearing_stiffness=bearing,
+        camber=camber,
         **deck,
     )
     return Design(sections=[sec], components=[d])
@@ -107,6 +108,22 @@ def test_ballast_shear_springs_act_as_a_string_on_the_deck():
     mid = np.argmin(np.abs(x - MID))
     q = 0.5 * MASS * 9.81
     assert (w2 - w1)[mid] == pytest.approx(string_beam_uniform(q, SPAN, 0.5 * EI, t), rel=5e-3)
+
+
+def test_a_cambered_deck_is_level_under_self_weight():
+    """With its precamber the deck does not bend under the dead load: it goes down by
+    the compression of its bearings, R / k_b with R = q L / 2 (q the deck's and the
+    track's weight), less what the rail and the ballast shear springs at its ends carry
+    to the abutments (a few per cent)."""
+    kb = 5e9
+    _, w, _, track = deck_response(deck_design(bearing=kb, shear=7.84e7, camber=True))
+    q = (0.5 * MASS + track_mass_per_length(track)) * 9.81
+    settle = 0.5 * q * SPAN / (0.5 * kb)
+    assert w[0] == pytest.approx(settle, rel=0.03)
+    _, w0, _, _ = deck_response(deck_design(bearing=kb, shear=7.84e7))
+    sag = w0.max() - w0[0]  # built straight, it sags under the same load
+    assert sag > 5e-3
+    assert np.abs(w - w[0]).max() < 0.01 * sag
 
 
 def track_mass_per_length(track):

@@ -67,7 +67,28 @@ def static(
         f"unsupported sleepers: {summary.unsupported_sleepers}, "
         f"largest gap {summary.max_gap_mm:.3f} mm"
     )
+    if res.system.deck_x:
+        out_console.print(_deck_table(res))
     written(out, files)
+
+
+def _deck_table(res: api.StaticAnalysis):
+    """Largest deflection of each bridge deck or approach slab."""
+    t = table(
+        "deck or slab",
+        "under self-weight [mm]",
+        "under the load [mm]",
+        title="bridge decks and approach slabs: largest deflection (the load over any seat)",
+    )
+    system = res.system
+    self_weight = system.deck_deflection(res.result.base.u)
+    for i, deck in enumerate(system.layout.decks):
+        t.add_row(
+            deck.name,
+            f"{self_weight[i].max() * 1e3:.3f}",
+            f"{res.result.deck_deflection[:, i].max() * 1e3:.3f}",
+        )
+    return t
 
 
 @app.command("design-pads")

@@ -36,8 +36,9 @@ def static_summary(
     """Key figures of the static analysis per section, with the DIN EN 16432-2 check.
 
     Deflection and stiffness at the middle seat of each section, the largest
-    deflection difference of adjacent sections against DIN EN 16432-2, and the gaps
-    under self-weight.
+    deflection difference of adjacent sections against DIN EN 16432-2, the gaps
+    under self-weight, and with a bridge deck or approach slab its largest deflection
+    under self-weight and under the load.
 
     Parameters
     ----------
@@ -88,4 +89,16 @@ def static_summary(
         unsupported_sleepers=int(base.unsupported[m].sum()),
         max_newton_iterations=int(result.newton_iterations.max()),
         min_critical_speed_kmh=min(vcr.values()) if vcr else None,
+        **_deck_figures(system, result),
     )
+
+
+def _deck_figures(system: TrackSystem, result: StiffnessResult) -> dict:
+    """The deck deflections of the summary [mm]; none without a deck."""
+    if not system.deck_x:
+        return {}
+    w0 = max(w.max() for w in system.deck_deflection(result.base.u))
+    return {
+        "deck_self_weight_deflection_mm": float(w0 * 1e3),
+        "deck_load_deflection_mm": float(np.max(result.deck_deflection) * 1e3),
+    }

@@ -226,6 +226,19 @@ class StaticSummary(Summary):
     min_critical_speed_kmh: float | None = figure(
         "km/h", "lowest critical speed of the sections (track structure, no soil waves)", None
     )
+    deck_self_weight_deflection_mm: float | None = figure(
+        "mm",
+        "largest deflection of a bridge deck or approach slab under self-weight (none: no deck)",
+        None,
+        label="deck deflection under self-weight",
+    )
+    deck_load_deflection_mm: float | None = figure(
+        "mm",
+        "largest deflection of a bridge deck or approach slab under the point load, over any "
+        "seat (none: no deck)",
+        None,
+        label="deck deflection under the load",
+    )
 
 
 @dataclass(frozen=True)

@@ -76,6 +76,28 @@ BOUNDS: dict[tuple[str, str], Bound] = {
                                                   (0.03e9, 0.6e9), "USP 0.1-0.2 N/mm^3"),
     ("UnderBallastMat", "bedding_modulus"): Bound("N/mm^3", _N_MM3, (0.0, 1e12),
                                                   (0.01e9, 0.6e9), "UBM about 0.02-0.2"),
+    # bridges and culverts: typical values of practice, per track (docs/model.md)
+    ("BridgeDeck", "bending_stiffness"): Bound("MN*m^2", 1e6, (0.0, 1e14), (1e9, 1e12),
+                                               "20 m concrete spans 1e10-1e11 N m^2"),
+    ("BridgeDeck", "mass_per_length"): Bound("t/m", 1e3, (0.0, 1e6), (2e3, 5e4),
+                                             "concrete decks 5-25 t/m per track"),
+    ("BridgeDeck", "bearing_stiffness"): Bound("kN/mm", _KN_MM, (0.0, 1e14), (5e8, 1e12),
+                                               "elastomeric 1-5 GN/m each, pot stiffer"),
+    ("BridgeDeck", "bedding_modulus"): Bound("N/mm^3", _N_MM3, (0.0, 1e14), (0.1e9, 1e11),
+                                             "concrete under ballast 10 N/mm^3"),
+    ("ApproachSlab", "bending_stiffness"): Bound("MN*m^2", 1e6, (0.0, 1e13), (1e7, 1e10),
+                                                 "0.25-0.4 m slabs, 3-6 m wide"),
+    ("ApproachSlab", "mass_per_length"): Bound("t/m", 1e3, (0.0, 1e6), (500.0, 2e4),
+                                               "3 t/m per track"),
+    ("ApproachSlab", "width"): Bound("m", 1.0, (0.0, 50.0), (2.0, 15.0), "4 m per track"),
+    ("ApproachSlab", "backfill_bedding"): Bound("N/mm^3", _N_MM3, (0.0, 1e12),
+                                                (0.02e9, 0.6e9), "as the subgrade"),
+    ("ApproachSlab", "hinge_stiffness"): Bound("kN/mm", _KN_MM, (0.0, 1e14), (5e8, 1e12),
+                                               "a concrete corbel, as a bearing"),
+    ("ApproachSlab", "bedding_modulus"): Bound("N/mm^3", _N_MM3, (0.0, 1e14), (0.1e9, 1e11),
+                                               "concrete under ballast 10 N/mm^3"),
+    ("Abutment", "bedding_modulus"): Bound("N/mm^3", _N_MM3, (0.0, 1e14), (0.1e9, 1e11),
+                                           "concrete under ballast 10 N/mm^3"),
 }  # fmt: skip
 
 #: Default of the largest number of rail seats of a design, boundary seats included.

@@ -25,6 +25,9 @@ class StiffnessResult:
     stiffness: np.ndarray  #: F / (s_F - s_0) [N/m]
     base: StaticState  #: the self-weight state
     newton_iterations: np.ndarray  #: per load case [-]
+    #: largest deflection of each bridge deck or approach slab under the load, per load
+    #: case (load cases, decks) [m]; None without a deck
+    deck_deflection: np.ndarray | None = None
 
 
 def track_stiffness(
@@ -55,10 +58,13 @@ def track_stiffness(
     idx = np.flatnonzero(lay.in_design) if seats is None else np.asarray(seats, int)
     defl = np.empty(len(idx))
     iters = np.empty(len(idx), int)
+    deck = np.empty((len(idx), len(system.deck_x))) if system.deck_x else None
     for k, i in enumerate(idx):
         st = loaded_equilibrium(system, base, [(lay.x[i], load)], cache=cache)
         defl[k] = st.rail[i] - base.rail[i]
         iters[k] = st.iterations
+        if deck is not None:
+            deck[k] = [w.max() for w in system.deck_deflection(st.u - base.u)]
     return StiffnessResult(
         load=load,
         seats=idx,
@@ -66,4 +72,5 @@ def track_stiffness(
         stiffness=load / defl,
         base=base,
         newton_iterations=iters,
+        deck_deflection=deck,
     )

@@ -30,7 +30,14 @@ from .beam import (
 from .elements import NonlinearElements, spring_triplets
 from .layout import SeatLayout, resolve_layout
 
-__all__ = ["ModelOptions", "RAIL_BEAMS", "TrackSystem", "assemble", "build_track"]
+__all__ = [
+    "ModelOptions",
+    "RAIL_BEAMS",
+    "TrackSystem",
+    "assemble",
+    "build_track",
+    "camber_load",
+]
 
 #: Beam theories of the main rail: the dissertation's Euler-Bernoulli beam (eqs. 24-27),
 #: or a Timoshenko beam with shear deformation and rotary inertia, which matters above
@@ -255,6 +262,44 @@ def _deck_triplets(layout: SeatLayout, deck_dof0, k_t, c_t) -> None:
         _add(c_t, spring_triplets(w, ground, d.foundation_c))
 
 
+def camber_load(deck, seat_weight: np.ndarray, gravity: float) -> np.ndarray:
+    """The load that stands for a deck's precamber, on the deck's DoFs [N, N m].
+
+    Parameters
+    ----------
+    deck : the deck (:class:`~tracktransition.track.layout.DeckLayout`)
+    seat_weight : dead load of the track at each seat on the deck [N]
+    gravity : gravitational acceleration [m/s^2]
+
+    Returns
+    -------
+    f : load on the deck's DoFs (deflection, slope at each node) [N, N m]
+
+    Notes
+    -----
+    A precamber as a load-balancing prestress: the deck's dead load D (its own weight
+    as the consistent load of its elements, the track's weight at the seat nodes)
+    upwards, and the reactions T of the deck on rigid supports under D downwards at its
+    support nodes, over the bearings. Under self-weight and this load together the deck
+    carries only T, straight into its bearings: it does not bend, and the bearings
+    carry the whole dead load as before.
+    """
+    n = 2 * len(deck.x)
+    r, c, k, _, (fd, fv) = assemble_beam(
+        deck.x, 0, deck.bending_stiffness, deck.mass_per_length, False, gravity
+    )
+    kb = sp.csr_matrix((k, (r, c)), shape=(n, n)).toarray()
+    dead = np.zeros(n)
+    np.add.at(dead, fd, fv)
+    np.add.at(dead, 2 * deck.seat_node, seat_weight)
+    fixed = 2 * np.unique(deck.support_node)
+    free = np.setdiff1d(np.arange(n), fixed)
+    u = np.linalg.solve(kb[np.ix_(free, free)], dead[free])
+    out = -dead
+    out[fixed] += dead[fixed] - kb[np.ix_(fixed, free)] @ u
+    return out
+
+
 def _element_table(
     layout: SeatLayout, aux_x, aux_dof0, sleeper_dof, contact_k, contact_c, support_dof
 ) -> NonlinearElements:
@@ -388,6 +433,11 @@ def assemble(
     seat_dofs = (2 * seat_rail_node, sleeper_dof, ballast_dof, deck_dof)
     _seat_triplets(layout, *seat_dofs, gravity, k_t, m_t, c_t, f)
     _deck_triplets(layout, deck_dof0, k_t, c_t)
+    for d, d0 in zip(layout.decks, deck_dof0):
+        if d.camber:
+            bay = np.gradient(layout.x)[d.seats]  # the rail's share of each seat
+            weight = layout.sleeper_mass[d.seats] + layout.ballast_mass[d.seats] + rail_m * bay
+            f[d0 : d0 + 2 * len(d.x)] += camber_load(d, weight * gravity, gravity)
 
     def mat(t):
         r, c, v = t

@@ -127,6 +127,9 @@ class BridgeDeck(Component):
     #: concrete of 20 m span or more (1.0 %); as stiffness-proportional damping [-]
     damping_ratio: DampingRatio = 0.01
     bedding_modulus: PositiveBedding = DECK_SURFACE_BEDDING
+    #: built with a precamber that the dead load (deck and track) takes out, so that
+    #: the deck is level under self-weight; False: built straight, it sags under it
+    camber: bool = True
 
     requires_seats = False
 
@@ -203,6 +206,7 @@ class BridgeDeck(Component):
                     support_c=np.full(node.size, 0.5 * self.bearing_damping),
                     foundation_k=np.zeros(x.size),
                     foundation_c=np.zeros(x.size),
+                    camber=self.camber,
                 )
             )
 

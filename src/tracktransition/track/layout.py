@@ -77,6 +77,8 @@ class DeckLayout:
     support_c: np.ndarray  #: damping of each support, half track [N s/m]
     foundation_k: np.ndarray  #: spring to the ground at each node [N/m]
     foundation_c: np.ndarray  #: damper to the ground at each node [N s/m]
+    #: built with the camber that the dead load takes out: level under self-weight
+    camber: bool = False
 
 
 @dataclass(frozen=True)
