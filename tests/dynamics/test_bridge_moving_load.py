@@ -116,3 +116,17 @@ def test_moving_force_amplification_matches_fryba(alpha):
     )  # 0.05-0.5 %: the rail spreads the force over a few seats
     # the amplification itself: above 1 and, at the critical speed, about pi / 2 in mode 1
     assert daf_closed > 1.0
+
+
+@pytest.mark.parametrize("direction", ["B", "S"])
+def test_train_run_over_a_deck_solves_the_whole_ringing_deck(direction):
+    """Newmark solves only the stretch of track that moves; behind the train the deck
+    still rings, so it must not be held at rest: the run's wheel-rail forces are those of
+    the solve over the whole track every step (rest_tolerance 0)."""
+    from tracktransition.dynamics.run import PassOptions, PassScenario, run_pass
+    from tracktransition.inputs import load_design, load_vehicle
+
+    sc = PassScenario(load_design("bridge"), load_vehicle("P"), 300 / 3.6, direction)
+    local = run_pass(sc, PassOptions())
+    whole = run_pass(sc, PassOptions(rest_tolerance=0.0))
+    np.testing.assert_allclose(local.force, whole.force, rtol=1e-3)

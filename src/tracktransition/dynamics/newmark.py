@@ -28,6 +28,10 @@ SOLVE_EPS = 1e-10
 TOL_G = 1e-4
 #: Iterations on the non-linear elements within one step [-].
 MAX_ITER = 60
+#: Largest rest tolerance in a design with a bridge deck or approach slab [-]: the
+#: wheel-rail forces then stay as close to a solve over the whole track as on plain
+#: earthworks at the default (tests/dynamics/test_bridge_moving_load.py).
+DECK_REST_TOLERANCE = 1e-4
 
 
 @dataclass(frozen=True)
@@ -142,8 +146,13 @@ class Newmark:
         wheels = kern.Wheels(
             track.rail_x, arrays.rail_dof, track.rail_ei, *setup.irregularity, track.rail_shear
         )
-        tol = Tolerances(TOL_G * veh.static_wheel_load, SOLVE_EPS, self.rest_tolerance, MAX_ITER,
-                         self.wake_length)  # fmt: skip
+        # a bridge deck rings on for seconds after the train has left it, and swings as a
+        # whole under it in steps far smaller than the rail's under the wheels: over a
+        # deck no wake is held at rest and the rest tolerance is at most DECK_REST_TOLERANCE
+        deck = bool(track.deck_x)
+        wake = np.inf if deck else self.wake_length
+        rest = min(self.rest_tolerance, DECK_REST_TOLERANCE) if deck else self.rest_tolerance
+        tol = Tolerances(TOL_G * veh.static_wheel_load, SOLVE_EPS, rest, MAX_ITER, wake)
         mo = motion(setup)
         return run_in_chunks(
             setup,

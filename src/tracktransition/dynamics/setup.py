@@ -76,10 +76,13 @@ class PassOptions:
     chunk : steps per kernel call (progress granularity)
     rest_tolerance : Newmark only: track DoFs whose increment in a step is below this
         fraction of the step's largest are taken to be at rest, so that each step
-        works only on the stretch of track that moves (0: the whole track every step)
+        works only on the stretch of track that moves (0: the whole track every step);
+        at most 1e-4 in a design with a bridge deck or approach slab
     wake_length : Newmark only: the track farther than this from the outermost wheels
         is held at rest [m]; without it an undamped auxiliary rail keeps the wake
-        moving and the stretch that is solved grows behind the vehicle
+        moving and the stretch that is solved grows behind the vehicle. Not used in a
+        design with a bridge deck or approach slab, whose vibration outlasts the train's
+        passage
     rail_modes_hz : Zhai only: represent the main rail by its modes up to this
         frequency (the dissertation: 1000 Hz) instead of its nodal DoFs
     rail_beam : the main rail's beam theory, one of
