@@ -120,7 +120,7 @@ class BridgeDeck(Component):
     spans: tuple[PositiveLength, ...] = ()
     continuous: bool = False
     #: vertical stiffness of one bearing line (all bearings under the track): two
-    #: laminated elastomeric bearings of about 2.5 kN/mm each, per 1000 kN/mm [N/m]
+    #: laminated elastomeric bearings of about 2 500 kN/mm each [N/m]
     bearing_stiffness: PositiveStiffness = 5.0e9
     bearing_damping: Damping = 0.0
     #: damping ratio of the first bending mode: EN 1991-2, Table 6.6, prestressed
