@@ -16,11 +16,11 @@ import pytest
 
 from tracktransition.errors import InputError
 from tracktransition.inputs import design_from_dict
-from tracktransition.model.design import Ballast, Design, Pad
+from tracktransition.model.design import Ballast, Design, Pad, Subgrade
 from tracktransition.static import self_weight_equilibrium
 from tracktransition.static.newton import solve_static
 from tracktransition.track.assembly import build_track
-from tracktransition.track.bridge import BridgeDeck, simply_supported_frequency
+from tracktransition.track.bridge import ApproachSlab, BridgeDeck, simply_supported_frequency
 from tracktransition.track.layout import LayoutError, resolve_layout
 from tracktransition.track.sections import BallastedSection, BallastlessSection
 
@@ -223,3 +223,39 @@ def test_bad_input():
     table["components"][0]["bending_stiffness"] = "-4e4 MN*m^2"
     with pytest.raises(InputError, match="bending_stiffness"):
         design_from_dict(table, "test")
+
+
+def slab_response(at_node):
+    """Deflection increment of a 12 m approach slab under P on its node ``at_node`` [m],
+    and the slab's foundation k [N/m^2] and beta [1/m], half track. The track around the
+    slab stands on an all but vanishing subgrade (1e-4 N/mm^3) and has no ballast shear
+    springs, so that the slab alone carries the load."""
+    ei, width, kf = 3.3e8, 4.0, 0.25e9
+    sec = BallastedSection(
+        pad=Pad(65e6),
+        length=60.0,
+        ballast=Ballast(shear_stiffness=0.0),
+        subgrade=Subgrade(bedding_modulus=1e5),
+    )
+    slab = ApproachSlab(
+        start=18.3, end=30.3, bending_stiffness=ei, width=width, backfill_bedding=kf
+    )
+    track = build_track(Design(sections=[sec], components=[slab]))
+    base = self_weight_equilibrium(track)
+    f = track.f_gravity.copy()
+    f[track.deck_dof0[0] + 2 * at_node] += P
+    loaded = solve_static(track, f, base.gap_input, u0=base.u)
+    dw = track.deck_deflection(loaded.u)[0] - track.deck_deflection(base.u)[0]
+    k = kf * 0.5 * width
+    return dw, track.deck_x[0], k, (k / (4 * 0.5 * ei)) ** 0.25
+
+
+def test_approach_slab_is_a_beam_on_the_backfill():
+    """Hetenyi's beam on an elastic foundation: P beta / (2 k) under a load far from both
+    ends (beta x of about 6 from each), 2 P beta / k under a load at the free end."""
+    dw, x, k, beta = slab_response(10)
+    assert beta * min(x[10] - x[0], x[-1] - x[10]) > 5
+    assert dw[10] == pytest.approx(P * beta / (2 * k), rel=5e-3)
+    dw, _, k, beta = slab_response(0)
+    assert dw[0] == pytest.approx(2 * P * beta / k, rel=5e-3)
+    assert dw[-1] < 0.01 * dw[0]  # the hinge on the abutment hardly moves

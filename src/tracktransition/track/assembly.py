@@ -252,14 +252,18 @@ def _deck_meshes(layout: SeatLayout, dof: int):
 
 
 def _deck_triplets(layout: SeatLayout, deck_dof0, k_t, c_t) -> None:
-    """Add the supports (bearings, hinges) and foundation springs of the decks."""
+    """Add the supports (bearings, hinges) and Winkler foundations of the decks; a
+    foundation's element matrix is the consistent one, k_f times the integral of
+    N^T N (the element mass matrix of eq. 26 with k_f for the mass per length)."""
     for d, d0 in zip(layout.decks, deck_dof0):
-        w = d0 + 2 * np.arange(len(d.x))
-        ground = np.full(len(d.x), -1)
-        _add(k_t, spring_triplets(w[d.support_node], ground[d.support_node], d.support_k))
-        _add(c_t, spring_triplets(w[d.support_node], ground[d.support_node], d.support_c))
-        _add(k_t, spring_triplets(w, ground, d.foundation_k))
-        _add(c_t, spring_triplets(w, ground, d.foundation_c))
+        w = d0 + 2 * d.support_node
+        ground = np.full(len(w), -1)
+        _add(k_t, spring_triplets(w, ground, d.support_k))
+        _add(c_t, spring_triplets(w, ground, d.support_c))
+        for target, modulus in ((k_t, d.foundation_k), (c_t, d.foundation_c)):
+            if modulus > 0:
+                r, c, _, m_e, _ = assemble_beam(d.x, d0, 1.0, modulus, False, 0.0)
+                _add(target, ([r], [c], [m_e]))
 
 
 def camber_load(deck, seat_weight: np.ndarray, gravity: float) -> np.ndarray:

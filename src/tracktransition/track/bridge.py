@@ -77,12 +77,6 @@ def simply_supported_frequency(span: float, bending_stiffness: float, mass: floa
     return math.pi / (2.0 * span**2) * math.sqrt(bending_stiffness / mass)
 
 
-def _tributary(x: np.ndarray) -> np.ndarray:
-    """Length of beam each node carries: half of each neighbouring element [m]."""
-    half = 0.5 * np.diff(x)
-    return np.concatenate([half, [0.0]]) + np.concatenate([[0.0], half])
-
-
 def _beam_nodes(seat_x: np.ndarray, a: float, b: float) -> np.ndarray:
     """Nodes of a beam over [a, b]: its ends and the seats on it, a seat within
     ``POSITION_TOL`` of an end sharing its node [m]."""
@@ -204,8 +198,8 @@ class BridgeDeck(Component):
                     support_node=node,
                     support_k=np.full(node.size, 0.5 * self.bearing_stiffness),
                     support_c=np.full(node.size, 0.5 * self.bearing_damping),
-                    foundation_k=np.zeros(x.size),
-                    foundation_c=np.zeros(x.size),
+                    foundation_k=0.0,
+                    foundation_c=0.0,
                     camber=self.camber,
                 )
             )
@@ -219,8 +213,8 @@ class ApproachSlab(Component):
     An Euler-Bernoulli beam under the track from ``start`` to ``end`` with a node under
     every rail seat on it; at the abutment end (``hinge``: "end" or "start") it rests
     on the abutment's corbel, a stiff vertical spring with the rotation free; along its
-    length on the backfill, springs of the backfill's bedding modulus over the slab's
-    width. At the ballasted seats on it the bedding below the ballast becomes the
+    length on the backfill, a Winkler foundation of the backfill's bedding modulus over
+    the slab's width. At the ballasted seats on it the bedding below the ballast becomes the
     slab's concrete surface (``bedding_modulus``), as on a bridge deck.
 
     Defaults: a 0.30 m thick, 4.0 m wide C30/37 slab (E = 33 kN/mm^2: EI = 330 MN m^2,
@@ -262,7 +256,7 @@ class ApproachSlab(Component):
             seats.fail("an approach slab must carry at least two rail seats")
         seats.support_bedding[mask & seats.has_ballast] = self.bedding_modulus
         x = _beam_nodes(seats.x[idx], self.start, self.end)
-        area = 0.5 * self.width * _tributary(x)
+        half_width = 0.5 * self.width
         hinge = np.array([x.size - 1 if self.hinge == "end" else 0])
         seats.add_deck(
             DeckLayout(
@@ -277,8 +271,8 @@ class ApproachSlab(Component):
                 support_node=hinge,
                 support_k=np.array([0.5 * self.hinge_stiffness]),
                 support_c=np.zeros(1),
-                foundation_k=self.backfill_bedding * area,
-                foundation_c=self.backfill_damping * area,
+                foundation_k=self.backfill_bedding * half_width,
+                foundation_c=self.backfill_damping * half_width,
             )
         )
 

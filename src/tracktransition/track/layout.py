@@ -61,7 +61,7 @@ class DeckLayout:
     The track's support at the seats ``seats`` (the ballast-subgrade spring, or the
     contact of a slab or a lumped spring) rests on the beam's node ``seat_node`` instead
     of the ground; the beam rests on its supports (bearings, a hinge) and on its
-    foundation springs, both to the ground.
+    Winkler foundation, both to the ground.
     """
 
     name: str
@@ -75,8 +75,8 @@ class DeckLayout:
     support_node: np.ndarray  #: nodes on a support (bearing, hinge) [-]
     support_k: np.ndarray  #: stiffness of each support, half track [N/m]
     support_c: np.ndarray  #: damping of each support, half track [N s/m]
-    foundation_k: np.ndarray  #: spring to the ground at each node [N/m]
-    foundation_c: np.ndarray  #: damper to the ground at each node [N s/m]
+    foundation_k: float  #: Winkler foundation along the beam, half track [N/m^2]
+    foundation_c: float  #: its damping, half track [N s/m^2]
     #: built with the camber that the dead load takes out: level under self-weight
     camber: bool = False
 
