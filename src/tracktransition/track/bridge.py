@@ -118,7 +118,7 @@ class BridgeDeck(Component):
     bearing_stiffness: PositiveStiffness = 5.0e9
     bearing_damping: Damping = 0.0
     #: damping ratio of the first bending mode: EN 1991-2, Table 6.6, prestressed
-    #: concrete of 20 m span or more (1.0 %); as stiffness-proportional damping [-]
+    #: concrete of 20 m span or more (1.0 %); as mass-proportional damping [-]
     damping_ratio: DampingRatio = 0.01
     bedding_modulus: PositiveBedding = DECK_SURFACE_BEDDING
     #: built with a precamber that the dead load (deck and track) takes out, so that
@@ -171,7 +171,9 @@ class BridgeDeck(Component):
         fewer than two rail seats.
         """
         seats.support_bedding[mask & seats.has_ballast] = self.bedding_modulus
-        beta = self.damping_ratio / (math.pi * self.first_frequency())
+        # mass-proportional: zeta at f1, less above, and no limit on an explicit step
+        # (stiffness-proportional damping of the deck's stiff high modes would bind it)
+        alpha = 4.0 * math.pi * self.damping_ratio * self.first_frequency()
         spans = self.span_bounds
         groups = [(spans[0][0], spans[-1][1])] if self.continuous else spans
         for a, b in groups:
@@ -193,8 +195,8 @@ class BridgeDeck(Component):
                     seat_node=_nodes_at(x, seats.x[idx]),
                     bending_stiffness=0.5 * self.bending_stiffness,
                     mass_per_length=0.5 * self.mass_per_length,
-                    rayleigh_alpha=0.0,
-                    rayleigh_beta=beta,
+                    rayleigh_alpha=alpha,
+                    rayleigh_beta=0.0,
                     support_node=node,
                     support_k=np.full(node.size, 0.5 * self.bearing_stiffness),
                     support_c=np.full(node.size, 0.5 * self.bearing_damping),
