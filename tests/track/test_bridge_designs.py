@@ -1,5 +1,6 @@
 """The bridge and culvert designs of the catalogue, run as a user runs them."""
 
+import csv
 import json
 import math
 
@@ -101,3 +102,50 @@ mass_per_length = "10 t/m"
     r = cli("static", text, "--out", tmp_path / "out")
     r.assert_input_error("spans: they add up to 20.5 m")
     assert not (tmp_path / "out").exists()
+
+
+DECK = """
+name = "bad"
+[[sections]]
+type = "ballasted"
+length = "30 m"
+pad = { stiffness = "65 kN/mm" }
+[[components]]
+type = "bridge_deck"
+start = "10 m"
+end = "END"
+bending_stiffness = "40000 MN*m^2"
+mass_per_length = "10 t/m"
+"""
+
+
+@pytest.mark.parametrize(
+    "end, extra, words",
+    [
+        ("10.5 m", "", "the span from 10 to 10.5 m carries fewer than two rail seats"),
+        (
+            "20.3 m",
+            '[[components]]\ntype = "approach_slab"\nstart = "15.3 m"\nend = "25.3 m"\n',
+            "components[1] 'approach slab': the rail seat at 15.6 m already rests on another",
+        ),
+    ],
+)
+def test_a_deck_that_cannot_be_laid_out_is_refused(cli, tmp_path, end, extra, words):
+    f = tmp_path / "bad.toml"
+    f.write_text(DECK.replace("END", end) + extra)
+    r = cli("static", f, "--out", tmp_path / "out")
+    r.assert_input_error(words)
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.slow
+def test_long_term_over_the_bridge(cli, tmp_path):
+    """The long-term loop over a deck: the ballast on the deck settles too (on its stiff
+    bedding class, less than on the embankment)."""
+    r = cli("longterm", "bridge", "--traffic", "5 MGT", "--out", tmp_path, "--no-plots")
+    assert r.returncode == 0, r.stderr
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["completed"] and s["max_settlement_mm"] > 0
+    rows = list(csv.DictReader((tmp_path / "settlement.csv").open()))
+    at = {round(float(r["x_m"]), 1): float(r["settlement_mm"]) for r in rows}
+    assert 0 < at[55.2] < at[15.0]  # middle of the deck, and of the embankment
