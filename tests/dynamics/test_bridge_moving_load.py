@@ -21,7 +21,7 @@ from scipy.sparse.linalg import spsolve
 
 from tracktransition.dynamics.linear import newmark_linear
 from tracktransition.dynamics.system import linearised
-from tracktransition.model.design import Ballast, Design, Pad
+from tracktransition.model.design import Ballast, Design, Pad, Subgrade
 from tracktransition.static import self_weight_equilibrium
 from tracktransition.track.assembly import build_track
 from tracktransition.track.bridge import BridgeDeck, simply_supported_frequency
@@ -75,8 +75,16 @@ def test_fryba_static_limit():
     )
 
 
-def deck_track():
-    sec = BallastedSection(pad=Pad(65e6), length=60.0, ballast=Ballast(shear_stiffness=0.0))
+def deck_track(track_damping=True):
+    """The deck under ballasted track; without ``track_damping`` the pads, ballast and
+    subgrade have no dampers either."""
+    if track_damping:
+        pad, ballast, subgrade = Pad(65e6), Ballast(shear_stiffness=0.0), Subgrade()
+    else:
+        pad = Pad(65e6, damping=0.0)
+        ballast = Ballast(shear_stiffness=0.0, damping=0.0, shear_damping=0.0)
+        subgrade = Subgrade(damping=0.0)
+    sec = BallastedSection(pad=pad, length=60.0, ballast=ballast, subgrade=subgrade)
     deck = BridgeDeck(
         start=START,
         end=END,
@@ -116,6 +124,50 @@ def test_moving_force_amplification_matches_fryba(alpha):
     )  # 0.05-0.5 %: the rail spreads the force over a few seats
     # the amplification itself: above 1 and, at the critical speed, about pi / 2 in mode 1
     assert daf_closed > 1.0
+
+
+def test_a_row_of_forces_at_the_resonance_speed():
+    """Four equal forces 8 m apart at v = f1 d, the speed at which each force arrives
+    one period of the first mode after the one before it (the resonance of railway
+    bridges, EN 1991-2 §6.4.4): the superposition of Fryba's solution for each force,
+    against Newmark's scheme on the assembled track; the amplification grows from force
+    to force. The track's dampers are off here: at resonance even their small share of
+    the deck's damping shows (1.6 % less amplification with them)."""
+    track = deck_track(track_damping=False)
+    K, C, M = linearised(track, self_weight_equilibrium(track))
+    lay = track.layout
+    on = lay.decks[0].seats
+    m = 0.5 * MASS + 60.21 + float(np.mean(lay.sleeper_mass[on] + lay.ballast_mass[on])) / 0.6
+    f1 = simply_supported_frequency(SPAN, 0.5 * EI, m)
+    d, n_forces = 8.0, 4
+    v = f1 * d
+    t_end = (SPAN + (n_forces - 1) * d) / v + 0.5 / f1
+    n = 1500
+    dt = t_end / n
+    mid = track.deck_dof0[0] + 2 * int(np.argmin(np.abs(track.deck_x[0] - MID)))
+
+    def force(t):
+        f = np.zeros(track.n_dof)
+        for k in range(n_forces):
+            x = START + v * t - k * d
+            if START <= x <= END:
+                f += track.rail_load(x, P)
+        return f
+
+    zero = np.zeros(track.n_dof)
+    w = newmark_linear(M, C, K, force, zero, zero, dt, n)[:, mid]
+    w_static = spsolve(K.tocsc(), track.rail_load(MID, P))[mid]
+    t = dt * np.arange(n + 1)
+    closed = sum(
+        np.where(
+            t >= k * d / v, fryba_midspan(np.maximum(t - k * d / v, 0.0), v, SPAN, 0.5 * EI, m), 0.0
+        )
+        for k in range(n_forces)
+    )
+    w0 = P * SPAN**3 / (48 * 0.5 * EI)
+    assert w.max() / w_static == pytest.approx(closed.max() / w0, rel=0.01)
+    # resonance: far above what one force gives at this speed
+    assert closed.max() / w0 > 1.5 * fryba_midspan(t, v, SPAN, 0.5 * EI, m).max() / w0
 
 
 @pytest.mark.parametrize("direction", ["B", "S"])
