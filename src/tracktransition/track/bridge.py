@@ -171,40 +171,46 @@ class BridgeDeck(Component):
         fewer than two rail seats.
         """
         seats.support_bedding[mask & seats.has_ballast] = self.bedding_modulus
-        # mass-proportional: zeta at f1, less above, and no limit on an explicit step
-        # (stiffness-proportional damping of the deck's stiff high modes would bind it)
-        alpha = 4.0 * math.pi * self.damping_ratio * self.first_frequency()
         spans = self.span_bounds
-        groups = [(spans[0][0], spans[-1][1])] if self.continuous else spans
-        for a, b in groups:
+        beams = [(spans[0][0], spans[-1][1])] if self.continuous else spans
+        for a, b in beams:
             idx = np.flatnonzero(
                 mask & (seats.x > a + POSITION_TOL) & (seats.x <= b + POSITION_TOL)
             )
             if idx.size < 2:
                 seats.fail(f"the span from {a:g} to {b:g} m carries fewer than two rail seats")
-            x = _beam_nodes(seats.x[idx], a, b)
-            lines = [
-                e for sa, sb in spans for e in (sa, sb) if a - POSITION_TOL <= e <= b + POSITION_TOL
-            ]
-            node = np.unique(_nodes_at(x, lines))
-            seats.add_deck(
-                DeckLayout(
-                    name=self.name if len(groups) == 1 else f"{self.name} ({a:g}-{b:g} m)",
-                    x=x,
-                    seats=idx,
-                    seat_node=_nodes_at(x, seats.x[idx]),
-                    bending_stiffness=0.5 * self.bending_stiffness,
-                    mass_per_length=0.5 * self.mass_per_length,
-                    rayleigh_alpha=alpha,
-                    rayleigh_beta=0.0,
-                    support_node=node,
-                    support_k=np.full(node.size, 0.5 * self.bearing_stiffness),
-                    support_c=np.full(node.size, 0.5 * self.bearing_damping),
-                    foundation_k=0.0,
-                    foundation_c=0.0,
-                    camber=self.camber,
-                )
-            )
+            name = self.name if len(beams) == 1 else f"{self.name} ({a:g}-{b:g} m)"
+            seats.add_deck(self._beam(name, seats.x, idx, a, b))
+
+    def _beam(self, name: str, seat_x: np.ndarray, idx: np.ndarray, a: float, b: float):
+        """The half track's share of one beam over [a, b] carrying the seats ``idx``."""
+        x = _beam_nodes(seat_x[idx], a, b)
+        lines = [
+            e
+            for span in self.span_bounds
+            for e in span
+            if a - POSITION_TOL <= e <= b + POSITION_TOL
+        ]
+        node = np.unique(_nodes_at(x, lines))
+        # mass-proportional: zeta at f1, less above, and no limit on an explicit step
+        # (stiffness-proportional damping of the deck's stiff high modes would bind it)
+        alpha = 4.0 * math.pi * self.damping_ratio * self.first_frequency()
+        return DeckLayout(
+            name=name,
+            x=x,
+            seats=idx,
+            seat_node=_nodes_at(x, seat_x[idx]),
+            bending_stiffness=0.5 * self.bending_stiffness,
+            mass_per_length=0.5 * self.mass_per_length,
+            rayleigh_alpha=alpha,
+            rayleigh_beta=0.0,
+            support_node=node,
+            support_k=np.full(node.size, 0.5 * self.bearing_stiffness),
+            support_c=np.full(node.size, 0.5 * self.bearing_damping),
+            foundation_k=0.0,
+            foundation_c=0.0,
+            camber=self.camber,
+        )
 
 
 @COMPONENTS.register
