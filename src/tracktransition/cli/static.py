@@ -68,6 +68,8 @@ def static(
         f"largest gap {summary.max_gap_mm:.3f} mm"
     )
     _hanging(summary)
+    if res.system.deck_x:
+        out_console.print(_deck_table(res))
     written(out, files)
 
 
@@ -85,6 +87,26 @@ def _hanging(s) -> None:
         f"{s.hanging_step_at_m:.2f} m against {s.hanging_step_against}; DIN EN 16432-2 "
         f"limit {s.din_en_16432_2_limit_mm:g} mm {ok}"
     )
+
+
+def _deck_table(res: api.StaticAnalysis):
+    """Largest deflection of each bridge deck or approach slab."""
+    t = table(
+        "deck or slab",
+        "under self-weight [mm]",
+        "under the load [mm]",
+        title="bridge decks and approach slabs: largest deflection (the load over any seat)",
+    )
+    system, load = res.system, res.result.deck_deflection
+    assert load is not None  # computed for every design with a deck
+    self_weight = system.deck_deflection(res.result.base.u)
+    for i, deck in enumerate(system.layout.decks):
+        t.add_row(
+            deck.name,
+            f"{self_weight[i].max() * 1e3:.3f}",
+            f"{load[:, i].max() * 1e3:.3f}",
+        )
+    return t
 
 
 @app.command("design-pads")

@@ -95,7 +95,8 @@ def static_summary(
     Deflection and stiffness at the middle seat of each section, the largest
     deflection difference of adjacent sections against DIN EN 16432-2, the gaps
     under self-weight, the largest deflection of any seat and the step at the
-    hanging sleepers against DIN EN 16432-2 (:func:`hanging_steps`).
+    hanging sleepers against DIN EN 16432-2 (:func:`hanging_steps`), and with a bridge
+    deck or approach slab its largest deflection under self-weight and under the load.
 
     Parameters
     ----------
@@ -147,4 +148,16 @@ def static_summary(
         max_newton_iterations=int(result.newton_iterations.max()),
         min_critical_speed_kmh=min(vcr.values()) if vcr else None,
         **hanging_steps(system, result, limit),
+        **_deck_figures(system, result),
     )
+
+
+def _deck_figures(system: TrackSystem, result: StiffnessResult) -> dict:
+    """The deck deflections of the summary [mm]; none without a deck."""
+    if not system.deck_x or result.deck_deflection is None:
+        return {}
+    w0 = max(w.max() for w in system.deck_deflection(result.base.u))
+    return {
+        "deck_self_weight_deflection_mm": float(w0 * 1e3),
+        "deck_load_deflection_mm": float(np.max(result.deck_deflection) * 1e3),
+    }

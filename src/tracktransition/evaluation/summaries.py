@@ -279,6 +279,20 @@ class StaticSummary(Summary):
         label="deflection step at the hanging sleepers within DIN EN 16432-2",
     )
 
+    deck_self_weight_deflection_mm: float | None = figure(
+        "mm",
+        "largest deflection of a bridge deck or approach slab under self-weight (none: no deck)",
+        None,
+        label="deck deflection under self-weight",
+    )
+    deck_load_deflection_mm: float | None = figure(
+        "mm",
+        "largest deflection of a bridge deck or approach slab under the point load, over any "
+        "seat (none: no deck)",
+        None,
+        label="deck deflection under the load",
+    )
+
 
 def _with_sr_levels(cls):
     """Add to a summary class, per SR level (:data:`~.limits.SR_LEVELS`, in its order),
