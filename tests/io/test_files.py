@@ -30,7 +30,7 @@ EXPECTED = {
 
 
 #: Designs of this tool beyond the dissertation.
-OURS = {"graded"}
+OURS = {"graded", "bridge", "bridge-approach-slab", "culvert"}
 
 
 def test_catalogue_holds_the_dissertation_designs():

@@ -40,8 +40,10 @@ def test_a_lifecycle_study_ranks_designs_by_npv(tmp_path):
     assert build["L123_U2"] > build["benchmark"] > 0
     assert npv["L123_U2"] > build["L123_U2"]
     page = write_report(tmp_path).read_text()
-    assert "Ranking by life-cycle cost" in page and "life-cycle cost per case" in page
-    first = page.index("Ranking by life-cycle cost")
+    assert (
+        "<h2>Ranking</h2>" in page and "Ranked by" in page and "net present value" in page.lower()
+    )
+    first = page.index("<h2>Ranking</h2>")
     assert page.index("benchmark", first) < page.index("L123_U2", first)  # cheaper first
 
 
