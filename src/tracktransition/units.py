@@ -43,6 +43,7 @@ __all__ = [
     "split_quantity",
     "point_load_from",
     "no_unit_message",
+    "unit_problem",
     "UNITS_RULE",
     "FROM_FILE",
     "AXLE_LOAD_TONNES",
@@ -206,19 +207,100 @@ def to_si(value: Any, si_unit: str, bare: str = "si") -> float:
         if number == 0:
             return 0.0
         raise ValueError(no_unit_message(value, si_unit))
+    if unit:
+        problem = unit_problem(unit, si_unit)
+        if problem:
+            word, example = kind_of_quantity(si_unit)
+            want = f"write {word} with its unit alone, such as '{example}'"
+            raise ValueError(
+                f"{value!r}: {problem}; "
+                + (want if si_unit else "a factor, ratio or count is a bare number")
+            )
     ureg = _registry()
     try:
         q = ureg.Quantity(number, unit)
         target = ureg.Quantity(1.0, si_unit)
+        same = q.dimensionality == target.dimensionality
     except Exception as exc:  # pint's unit parser: any failure is a bad unit
         raise ValueError(f"cannot read {value!r} as a quantity ({exc})") from None
-    if q.dimensionality != target.dimensionality:
+    if not same:
         word, example = kind_of_quantity(si_unit)
         raise ValueError(f"{value!r} is not {word}: expected one such as '{example}'")
     out = float(q.to(si_unit).magnitude)
     if not math.isfinite(out):
         raise ValueError(f"{value!r} is out of the range of numbers")
     return out
+
+
+#: The words of a unit as written: letters, with the symbols pint knows.
+_UNIT_WORD = re.compile(r"[A-Za-z\u00b5\u03bc\u00b0\u03a9]+")
+
+
+@lru_cache(maxsize=512)
+def _word_kind(word: str) -> tuple[str, float]:
+    """What one word of a unit is: ("dimensional" | "angle" | "dimensionless" |
+    "logarithmic" | "offset" | "unknown", its factor to SI).
+
+    An angle (radian, degree, gon, turn, mrad) is dimensionless to pint: it is told
+    apart by its root unit. A unit built on a dimensionless one (rpm: turns per
+    minute, baud: bits per second) counts as dimensionless: it carries a factor.
+    """
+    if word == "dimensionless":  # pint drops it without a word
+        return "dimensionless", 1.0
+    ureg = _registry()
+    try:
+        name = ureg.get_name(word)
+        multiplicative = ureg._is_multiplicative(name)
+        factor, root = ureg.get_root_units(name)
+    except Exception:  # pint's parser says what is wrong with an unknown word
+        return "unknown", 1.0
+    if not multiplicative:
+        converter = type(ureg._units[name].converter).__name__ if name in ureg._units else ""
+        return ("logarithmic" if "Log" in converter else "offset"), 1.0
+    roots = dict(root._units)
+    if roots == {"radian": 1}:
+        return "angle", float(factor)
+    if not roots or any(not ureg.get_dimensionality(r) for r in roots):
+        return "dimensionless", float(factor)
+    return "dimensional", float(factor)
+
+
+def unit_problem(unit: str, si_unit: str) -> str:
+    """What is wrong with a unit as written for a field of ``si_unit``; "" if nothing.
+
+    The unit of a quantity has exactly the dimension of its field and no
+    dimensionless factor: '65 kN/mm percent' (0.65 kN/mm), '27 kN/mm B' (B is the
+    byte, 8 bits), ppm, pi, count or an angle after a stiffness would change the
+    number without a word, and a logarithmic unit (dB, octave, decade, Np) has no
+    factor at all. An angle field (``"radian"``) takes exactly one angle unit.
+
+    Parameters
+    ----------
+    unit : the unit as written, e.g. ``"kN/mm"``
+    si_unit : the field's SI unit, e.g. ``"N/m"``; ``""`` for a dimensionless value
+
+    Returns
+    -------
+    problem : e.g. "'percent' is a dimensionless factor (0.01)", or ""
+    """
+    words = _UNIT_WORD.findall(unit)
+    kinds = [(w, *_word_kind(w)) for w in words]
+    for w, kind, _ in kinds:
+        if kind in ("logarithmic", "offset"):
+            scale = "a logarithmic unit" if kind == "logarithmic" else "a unit with an offset"
+            return f"'{w}' is {scale}, which no field of this tool takes"
+    angles = [(w, f) for w, kind, f in kinds if kind == "angle"]
+    if si_unit == "radian":
+        if len(angles) == 1 and len(words) == 1 and not re.search(r"[/^*]", unit):
+            return ""
+        if not angles:
+            return "" if not words else f"'{unit}' is not an angle unit (mrad, degree)"
+    word = kind_of_quantity(si_unit)[0] if si_unit else "a factor"
+    for w, kind, f in kinds:
+        if kind in ("dimensionless", "angle"):
+            what = "an angle" if kind == "angle" else "a dimensionless factor"
+            return f"'{w}' is {what} (x {f:.6g}) and no part of {word}"
+    return ""
 
 
 def _written(value: Any) -> str:

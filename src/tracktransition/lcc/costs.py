@@ -40,7 +40,7 @@ from ..errors import InputError
 from ..inputs import read_toml
 from ..model.design import COMPONENTS, Design
 from ..track.layout import resolve_layout
-from ..units import to_si
+from ..units import to_si, unit_problem
 
 __all__ = ["CostModel", "Price", "CostBreakdown", "load_costs", "construction_cost", "life_cost"]
 
@@ -87,6 +87,11 @@ def _price(value, field_: str, currency: str, per: tuple[str | None, ...]) -> Pr
     if unit.strip() in _COUNTS and _COUNTS[unit.strip()] in per:
         return Price(amount, _COUNTS[unit.strip()])
     for si, dim in (("m", "m"), ("s", "s")):
+        if dim in per and unit_problem(unit, si):
+            raise InputError(
+                f"{field_}: {unit_problem(unit, si)}; write a price per {dim} "
+                f"such as '180 {currency}/{dim}'"
+            )
         if dim in per:
             try:
                 return Price(amount / to_si(f"1 {unit}", si), dim)
@@ -155,6 +160,15 @@ def _rate(value, field_: str) -> float:
     return r
 
 
+def _table(data: dict, key: str) -> dict:
+    """The table ``key`` of a cost file ({} if it is not there)."""
+    value = data.get(key, {})
+    if not isinstance(value, dict):
+        what = "a list" if isinstance(value, list) else repr(value)[:40]
+        raise InputError(f"{key}: expected a table ([{key}] with one price per item), not {what}")
+    return value
+
+
 def load_costs(data: dict, source: str = "") -> CostModel:
     """A cost model from the contents of a cost file.
 
@@ -178,7 +192,7 @@ def load_costs(data: dict, source: str = "") -> CostModel:
         raise InputError("currency: give the currency of the prices as an ISO code ('EUR')")
     rate = _rate(data.get("discount_rate", 0.0), "discount_rate")
     constr, pads = {}, []
-    for k, v in (data.get("construction") or {}).items():
+    for k, v in _table(data, "construction").items():
         if k == "rail_pads":
             pads = _pads(v, cur)
             continue
@@ -188,7 +202,7 @@ def load_costs(data: dict, source: str = "") -> CostModel:
                 + ", ".join(COMPONENTS.names())
             )
         constr[k] = _price(v, f"construction.{k}", cur, ("m", "sleeper"))
-    tamp = dict(data.get("tamping") or {})
+    tamp = _table(data, "tamping")
     items = {"fixed": (None, "event"), "per_metre": ("m",), "possession_hour": ("s",),
              "speed_restriction": (None, "event")}  # fmt: skip
     got = {}
