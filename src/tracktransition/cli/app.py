@@ -12,7 +12,6 @@ from typing import Annotated, Any
 
 import typer
 from rich.console import Console
-from rich.markup import escape
 from rich.progress import (
     BarColumn,
     Progress,
@@ -21,6 +20,7 @@ from rich.progress import (
     TimeRemainingColumn,
 )
 from rich.table import Table
+from rich.text import Text
 
 from .. import api
 from ..errors import InputError
@@ -95,8 +95,18 @@ def _options(
         warnings.simplefilter("error", BoundsWarning)
 
 
-out_console = Console()
-err_console = Console(stderr=True)
+#: The consoles print text as written: names, paths and messages come from the user and
+#: may hold brackets ('[/]', '[mm]') that rich would read as markup; nothing here styles
+#: text with markup. A status line or a progress bar's description is markup to rich
+#: whatever the console says: :func:`status` and :func:`progress` pass it as plain text.
+out_console = Console(markup=False)
+err_console = Console(stderr=True, markup=False)
+
+
+def status(text: str):
+    """A spinner with ``text`` as written (rich reads a status string as markup)."""
+    return out_console.status(Text(text))
+
 
 #: Exit codes: bad input (2), a numerical failure of the model (3); 1 is left to
 #: unexpected errors (a bug: please report the traceback).
@@ -184,10 +194,9 @@ def labelled(run, source: dict):
 
 
 def table(*headers: str, title: str | None = None, **kw) -> Table:
-    """A rich table whose headers and title are shown as written: rich would read a unit
-    in brackets ('[mm]') as markup and drop it."""
-    return Table(*(escape(h) for h in headers), title=None if title is None else escape(title),
-                 **kw)  # fmt: skip
+    """A rich table whose headers, title and cells are shown as written (the consoles
+    read no markup: a unit in brackets, '[mm]', or a name such as '[/]' stays as it is)."""
+    return Table(*headers, title=title, **kw)
 
 
 def summary_table(summary: Summary, title: str, names=None) -> Table:
@@ -282,7 +291,7 @@ def progress(description: str, total: float | None, unit: str):
         yield _P()
         return
     with Progress(
-        TextColumn("{task.description}"),
+        TextColumn("{task.description}", markup=False),
         BarColumn(),
         TextColumn(f"{{task.completed:,.0f}} / {{task.total:,.0f}} {unit}"),
         TimeElapsedColumn(),
@@ -324,5 +333,6 @@ __all__ = [
     "irregularity",
     "summary_table",
     "written",
+    "status",
     "InputError",
 ]

@@ -29,6 +29,7 @@ from .app import (
     out_console,
     quantity,
     speed,
+    status,
     summary_table,
     table,
     written,
@@ -104,7 +105,7 @@ def pass_cmd(
     )
     try:
         with Progress(
-            TextColumn("{task.description}"),
+            TextColumn("{task.description}", markup=False),
             BarColumn(),
             TextColumn("{task.percentage:>3.0f}%"),
             TimeRemainingColumn(),
@@ -154,7 +155,7 @@ def receptance(
     from ..plots.dynamics import plot_receptance
 
     d = api.load_design(design)
-    with out_console.status(f"receptance of '{d.name}' at seat {seat}"):
+    with status(f"receptance of '{d.name}' at seat {seat}"):
         rec = compute(d, seat, at, rail_beam=rail_beam)
     files = write_receptance(out, rec)
     if plots:

@@ -14,7 +14,7 @@ from ..io.tables import write_pad_curves, write_pad_design
 from ..plots.static import plot_pad_curves
 from ..track.assembly import build_track
 from ..units import point_load_from
-from .app import Fail, RailBeamOpt, app, out_console, parsed, quantity, table, written
+from .app import Fail, RailBeamOpt, app, out_console, parsed, quantity, status, table, written
 
 
 @app.command()
@@ -35,7 +35,7 @@ def static(
     f = parsed(point_load_from, load, "--load")
     d = api.load_design(design)
     s = read_settlement_csv(settlement, build_track(d)) if settlement else None
-    with out_console.status(f"static analysis of '{d.name}'"):
+    with status(f"static analysis of '{d.name}'"):
         res = api.static_analysis(d, f, settlement=s, rail_beam=rail_beam)
     files = res.save(out, plots=plots)
     summary = res.summary

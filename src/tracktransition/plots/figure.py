@@ -7,10 +7,16 @@ __all__ = ["pyplot", "save"]
 
 
 def pyplot():
-    """matplotlib.pyplot with the Agg backend."""
+    """matplotlib.pyplot with the Agg backend, text drawn as written.
+
+    Titles and legends carry names from the user's files ('a $\\frac$ b'): matplotlib
+    would read text between dollar signs as mathtext and fail at saving; no figure
+    here uses mathtext.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
+    matplotlib.rcParams["text.parse_math"] = False
     import matplotlib.pyplot as plt
 
     return plt
