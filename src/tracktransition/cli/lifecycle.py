@@ -9,7 +9,12 @@ import typer
 
 from .. import api
 from ..dynamics.setup import PassInputError, PassOptions
-from ..longterm.loop import CheckpointError, LongTermOptions, MaintenanceError
+from ..longterm.loop import (
+    CheckpointError,
+    LongTermOptions,
+    MaintenanceError,
+    require_settling_seats,
+)
 from .app import (
     DesignArg,
     DirectionOpt,
@@ -69,6 +74,7 @@ def lifecycle(
 ) -> None:
     """Life-cycle cost: the long term over a service life, tamping by a policy."""
     d, v = api.load_design(design), api.load_vehicle(vehicle)
+    require_settling_seats(d)
     sp, di = speed(speed_), direction(direction_)
     try:
         rate = api.traffic_rate_from(traffic_rate)

@@ -12,7 +12,7 @@ from .. import api, catalog
 from ..dynamics.setup import PassInputError, PassOptions
 from ..inputs import format_validation_error, read_toml
 from ..io.tables import write_settlement_curves
-from ..longterm.loop import CheckpointError, LongTermOptions
+from ..longterm.loop import CheckpointError, LongTermOptions, require_settling_seats
 from ..plots.settlement import plot_settlement_laws
 from ..registry import RegistryError
 from ..settlement.contract import make_law
@@ -92,6 +92,7 @@ def _longterm(
     restart: bool = False,
 ) -> None:
     d = api.load_design(design)
+    require_settling_seats(d)
     v = api.load_vehicle(vehicle)
     sp, di = speed(speed_), direction(direction_)
     ds = quantity(delta_s, "m", "--delta-s")

@@ -32,6 +32,7 @@ from ..dynamics.setup import (
     boundary_seats_for_full_passage,
     case_name,
 )
+from ..errors import InputError
 from ..evaluation.limits import sr_thresholds
 from ..evaluation.quality import (
     chord_versine,
@@ -68,6 +69,7 @@ __all__ = [
     "MaintenanceError",
     "run_longterm",
     "settling_seats",
+    "require_settling_seats",
     "module_iv",
     "HISTORY",
     "RULES",
@@ -263,6 +265,39 @@ def settling_seats(layout: SeatLayout) -> np.ndarray:
     return np.flatnonzero(layout.has_ballast & layout.in_design & (layout.settlement_factor > 0))
 
 
+def require_settling_seats(design: Design) -> np.ndarray:
+    """The design seats whose ballast settles; refuse a design without any.
+
+    The long-term loop settles ballast only (§4): a design with no ballasted seat (a
+    slab or spring support throughout, such as ``step-20-200``) or with all its
+    ballast glued has nothing that settles, and its long-term result would be its first
+    train run repeated. It is refused before any work, rather than run to a settlement
+    of zero everywhere that a reader could take for a result.
+
+    Parameters
+    ----------
+    design : the design
+
+    Returns
+    -------
+    index : array indices of the settling seats into the layout's seats [-]
+
+    Raises
+    ------
+    InputError
+        When no seat of the design settles.
+    """
+    settles = settling_seats(resolve_layout(design))
+    if settles.size == 0:
+        raise InputError(
+            f"design '{design.name}': no rail seat has ballast that settles (no ballasted "
+            "section, or all its ballast glued), so there is no long-term behaviour to "
+            "compute: the long-term analysis settles ballast only (§4); use `static` or "
+            "`pass` for this design"
+        )
+    return settles
+
+
 def module_iv(r: PassResult, settlement: np.ndarray, gap: np.ndarray, layout: SeatLayout) -> dict:
     """Module IV on one state: loaded level, chord versine, SR, forces, gaps.
 
@@ -455,6 +490,7 @@ def run_longterm(
         A train run or a static solve that failed; the message says at which traffic,
         and that the checkpoint of the last re-evaluation is intact.
     """
+    require_settling_seats(design)  # before any work
     law = law or design.settlement or default_law()
     key = _input_key(design, vehicle, speed, direction, pass_options, opt, law, maintenance)
     if maintenance.active and opt.stop_at is not None:

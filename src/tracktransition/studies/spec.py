@@ -38,7 +38,7 @@ from ..inputs import (
     read_toml,
     vehicle_from_dict,
 )
-from ..longterm.loop import LongTermOptions
+from ..longterm.loop import LongTermOptions, require_settling_seats
 from ..model.design import Design, fingerprint
 from ..model.vehicle import Vehicle
 from ..registry import RegistryError
@@ -581,6 +581,7 @@ def _case(common: _Common, dn, ddict, design, vn, vdict, speed, direction, ramp,
     options = law = None
     loop, settlement_law = _settlement(design, sopt, origin)  # checked whatever the kind
     if kind in ("longterm", "lifecycle"):
+        require_settling_seats(design)
         options = _built(LongTermOptions, dict(loop, traffic_axles=common.traffic), origin)
         law = settlement_law
     pass_options = _built(PassOptions, popt, origin)
