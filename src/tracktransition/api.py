@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -584,14 +585,19 @@ def settlement_curves(amplitudes, cycles, gamma: float | str = 5e-3, n0: float =
     gamma, n0 : Varandas' gamma [m] and N0 [-] (Table 4-3)
     """
     amps = [_quantity(a, "N", "amplitude") for a in amplitudes]
-    cyc = [float(c) for c in cycles]
-    if len(amps) != len(cyc) or not amps or min(cyc) <= 0:
+    try:
+        cyc = [float(c) for c in cycles if not isinstance(c, bool)]
+    except (TypeError, ValueError):
+        cyc = []
+    if len(amps) != len(cyc) or not amps or not all(0 < c < math.inf for c in cyc):
         raise InputError(
             "load path: 'amplitude' and 'cycles' need the same, non-zero length and positive values"
         )
-    return load_path_curves(
-        amps, cyc, VarandasParameters(gamma=_quantity(gamma, "m", "gamma"), n0=n0)
-    )
+    try:
+        par = VarandasParameters(gamma=_quantity(gamma, "m", "gamma"), n0=float(n0))
+    except (TypeError, ValueError) as exc:
+        raise InputError(str(exc)) from None
+    return load_path_curves(amps, cyc, par)
 
 
 @dataclass(frozen=True)

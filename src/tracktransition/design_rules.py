@@ -8,6 +8,7 @@ import numpy as np
 
 from .evaluation.limits import din_minimum_transition_length
 from .model.design import Design, Pad
+from .model.limits import check_limit
 from .static.equilibrium import loaded_equilibrium, self_weight_equilibrium
 from .track.assembly import ModelOptions, build_track
 from .track.components import hbl_bedding_modulus
@@ -199,6 +200,7 @@ def design_pads(
     The target deflections are those of eq. (17), see :func:`eq17_target_deflections`;
     each pad stiffness comes from :func:`pad_stiffness_for_deflection`.
     """
+    check_limit("subsections", n, "subsections", "one root search per subsection")
     k = np.broadcast_to(np.asarray(bedding_modulus, float), (n,)).copy()
     if np.any(k <= 0):
         raise ValueError("bedding modulus: must be positive")

@@ -23,8 +23,9 @@ from pydantic import TypeAdapter, ValidationError
 from . import catalog
 from .errors import InputError
 from .messages import format_validation_error
-from .model.bounds import check_bounds
+from .model.bounds import check_bounds, check_fields
 from .model.design import Design
+from .model.limits import check_limit
 from .model.vehicle import Vehicle
 from .track.layout import LayoutError, resolve_layout
 from .units import FROM_FILE
@@ -117,6 +118,22 @@ def _resolve_references(data: dict) -> dict:
     return data
 
 
+def _check_sizes(data: dict, origin: str) -> None:
+    """Refuse a design with more sections, components or curve points than the limits
+    (:data:`~tracktransition.model.limits.LIMITS`) before it is validated: validating
+    21 000 sections takes minutes."""
+    for key, lim in (("sections", "sections"), ("components", "components")):
+        items = data.get(key)
+        if isinstance(items, list):
+            check_limit(lim, len(items), f"{origin}: {key}")
+            for i, c in enumerate(items):
+                curve = c.get("fastening") if isinstance(c, dict) else None
+                for k in ("deflection", "force") if isinstance(curve, dict) else ():
+                    if isinstance(curve.get(k), list):
+                        check_limit("curve_points", len(curve[k]),
+                                    f"{origin}: {key}[{i}].fastening.{k}")  # fmt: skip
+
+
 def design_from_dict(data: dict, origin: str = "design") -> Design:
     """Validate a design given as a dict, as read from a file (catalogue references allowed).
 
@@ -137,10 +154,11 @@ def design_from_dict(data: dict, origin: str = "design") -> Design:
     """
     if not isinstance(data, dict):
         raise InputError(f"{origin}: expected a table of design fields")
+    _check_sizes(data, origin)
     try:
         design = validate_as_written(Design, _resolve_references(data))
     except ValidationError as exc:
-        raise InputError(format_validation_error(exc, origin, Design)) from None
+        raise InputError(format_validation_error(exc, origin, Design, data)) from None
     try:
         resolve_layout(design)
     except LayoutError as exc:
@@ -165,9 +183,11 @@ def vehicle_from_dict(data: dict, origin: str = "vehicle") -> Vehicle:
     if not isinstance(data, dict):
         raise InputError(f"{origin}: expected a table of vehicle fields")
     try:
-        return validate_as_written(Vehicle, data)
+        vehicle = validate_as_written(Vehicle, data)
     except ValidationError as exc:
         raise InputError(format_validation_error(exc, origin, Vehicle)) from None
+    check_fields(vehicle, warn=True)  # unusual values of a vehicle from outside
+    return vehicle
 
 
 def read_source(kind: str, source: str | Path) -> tuple[dict, str]:

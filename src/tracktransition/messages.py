@@ -19,6 +19,7 @@ from typing import Annotated, Any, Literal, Union, get_args, get_origin
 
 from pydantic import ValidationError
 
+from .model.bounds import item_label
 from .model.design import COMPONENTS, SECTIONS, SETTLEMENT_LAWS, Design
 from .model.vehicle import Vehicle
 from .units import QuantitySpec, format_quantity, kind_of_quantity
@@ -85,22 +86,42 @@ def _is_noise(part) -> bool:
     return isinstance(part, str) and (part.startswith("function-") or "[" in part)
 
 
-def _walk(root: type | None, loc: tuple) -> tuple[str, _Node | None, _Node | None]:
-    """The location as the user writes it, the node it names and the node above."""
+def _walk(
+    root: type | None, loc: tuple, data: Any = None
+) -> tuple[str, _Node | None, _Node | None]:
+    """The location as the user writes it, the node it names and the node above.
+
+    With the input as read (``data``), an entry of a list is named by its name where
+    that is unique: ``sections['open track'].pad.stiffness``, not ``sections[0]``.
+    """
     node = _Node(root, (), _ROOTS.get(getattr(root, "__name__", ""), "table"))
     if root is not None and hasattr(root, "law"):
         node = node._replace(noun="settlement law")
-    parent, out = None, ""
+    parent, out, raw = None, "", data
     for part in loc:
         if _is_noise(part):
             continue
         nxt = _step(node, part) if node is not None else None
         is_tag = node is not None and _one_of(_strip(node.tp, node.meta)[1]) is not None
         if not is_tag:  # a tag pydantic puts in the path is not written by the user
-            out += f"[{part}]" if isinstance(part, int) else ("." if out else "") + str(part)
+            if isinstance(part, int):
+                named = isinstance(raw, list) and 0 <= part < len(raw)
+                out += item_label(raw, part, "") if named else f"[{part}]"
+            else:
+                out += ("." if out else "") + str(part)
             parent = node
+            raw = _below(raw, part)
         node = nxt
     return out, node, parent
+
+
+def _below(raw: Any, part) -> Any:
+    """The part of the input as read below one location part (None where it ends)."""
+    if isinstance(raw, dict) and isinstance(part, str):
+        return raw.get(part)
+    if isinstance(raw, list) and isinstance(part, int) and 0 <= part < len(raw):
+        return raw[part]
+    return None
 
 
 def _quantity(meta: tuple) -> QuantitySpec | None:
@@ -164,19 +185,20 @@ def _union_tag(e: dict, node: _Node | None) -> tuple[str, str]:
     return tag, f"{_shown(given)} is not a {what}; the known ones are: {names}"
 
 
-def describe_problem(e: dict, root: type | None) -> str:
+def describe_problem(e: dict, root: type | None, data: Any = None) -> str:
     """One pydantic error as ``field.path: problem; expectation``.
 
     Parameters
     ----------
     e : one entry of :meth:`pydantic.ValidationError.errors`
     root : the class validated (locations are read against its annotations), or None
+    data : the input as read, to name list entries by their names (None: by index)
 
     Returns
     -------
     line : the problem in engineers' words
     """
-    where, node, parent = _walk(root, tuple(e["loc"]))
+    where, node, parent = _walk(root, tuple(e["loc"]), data)
     kind, msg = e["type"], e["msg"].removeprefix("Value error, ").removeprefix("Assertion failed, ")
     want = expected(node)
     if kind in ("union_tag_invalid", "union_tag_not_found"):
@@ -196,6 +218,8 @@ def describe_problem(e: dict, root: type | None) -> str:
         msg = {("greater_than", 0): "must be positive", ("greater_than_equal", 0): "must be 0 or "
                "more"}.get((kind, limit), f"must be {rel} {_bound(node, limit)}")  # fmt: skip
         msg += f", not {_shown(e['input'])}" if "input" in e else ""
+    elif kind == "finite_number":
+        msg = f"must be a finite number, not {_shown(e.get('input'))}"
     elif kind in ("too_short", "too_long"):
         ctx = e.get("ctx", {})
         n = ctx.get("min_length") if kind == "too_short" else ctx.get("max_length")
@@ -218,7 +242,9 @@ def _shown(value) -> str:
     return repr(value)[:60]
 
 
-def format_validation_error(exc: ValidationError, origin: str, root: type | None = None) -> str:
+def format_validation_error(
+    exc: ValidationError, origin: str, root: type | None = None, data: Any = None
+) -> str:
     """A pydantic validation error as one line per problem: ``field: message``.
 
     Parameters
@@ -227,6 +253,8 @@ def format_validation_error(exc: ValidationError, origin: str, root: type | None
     origin : where the input came from, for the first line (a file, a catalogue entry)
     root : the class validated (a design, a vehicle, a settlement law); None: found by
         the error's title among the design's, the vehicle's and the registered classes
+    data : the input as read: a section or component is then named by its name
+        (``sections['open track']``) where that is unique
 
     Returns
     -------
@@ -235,7 +263,7 @@ def format_validation_error(exc: ValidationError, origin: str, root: type | None
     root = root or _class_named(exc.title)
     lines = [f"invalid input in {origin}:"]
     for e in exc.errors(include_url=False):
-        line = f"  {describe_problem(e, root)}"
+        line = f"  {describe_problem(e, root, data)}"
         if line not in lines:
             lines.append(line)
     return "\n".join(lines)

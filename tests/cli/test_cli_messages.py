@@ -88,7 +88,7 @@ def test_a_bad_vehicle_file_and_a_bare_number_in_a_study(cli, tmp_path):
     s.write_text('kind = "static"\ndesigns = ["standard"]\n[parameters]\n'
                  '"design.sections.0.pad.stiffness" = [65]\n', encoding="utf-8")  # fmt: skip
     said = _said(cli("study", s, "--out", tmp_path / "s"))
-    assert "sections[0].pad.stiffness: 65 has no unit" in said
+    assert "sections['ballasted track'].pad.stiffness: 65 has no unit" in said
 
 
 @pytest.mark.parametrize(

@@ -34,11 +34,11 @@ def test_no_built_in_design_is_unusual():
     "path, value, words",
     [
         (("rail", "density"), "1e30 kg/m^3", "rail.density"),
-        (("sections", 0, "pad", "stiffness"), "6.5e-08 kN/mm", "sections[0].pad.stiffness"),
-        (("sections", 0, "ballast", "thickness"), "350 km", "sections[0].ballast.thickness"),
-        (("sections", 0, "length"), "1e7 m", "sections[0].length"),
-        (("sections", 0, "seat_spacing"), "1e-6 m", "sections[0].seat_spacing"),
-        (("sections", 0, "seat_spacing"), "1e-300 m", "sections[0].seat_spacing"),
+        (("sections", 0, "pad", "stiffness"), "6.5e-08 kN/mm", "sections['ballasted track'].pad.stiffness"),
+        (("sections", 0, "ballast", "thickness"), "350 km", "sections['ballasted track'].ballast.thickness"),
+        (("sections", 0, "length"), "1e7 m", "sections['ballasted track'].length"),
+        (("sections", 0, "seat_spacing"), "1e-6 m", "sections['ballasted track'].seat_spacing"),
+        (("sections", 0, "seat_spacing"), "1e-300 m", "sections['ballasted track'].seat_spacing"),
     ],
 )
 def test_impossible_values_are_refused_at_once(path, value, words):
@@ -47,7 +47,7 @@ def test_impossible_values_are_refused_at_once(path, value, words):
 
 
 def test_unusual_values_are_warned_of():
-    with pytest.warns(BoundsWarning, match=r"sections\[0\].pad.stiffness: 3000 kN/mm"):
+    with pytest.warns(BoundsWarning, match=r"sections\['ballasted track'\].pad.stiffness: 3000 kN/mm"):
         design_from_dict(_edit(("sections", 0, "pad", "stiffness"), "3000 kN/mm"))
 
 

@@ -148,10 +148,54 @@ def traffic(value: str) -> float:
 
 
 def direction(value: str) -> str:
+    """The start side as given by --direction: B (ballasted) or S (ballastless)."""
     d = value.upper()
     if d not in ("B", "S"):
-        raise Fail("--direction: must be B or S")
+        raise Fail(
+            f"--direction: must be B (start on the ballasted side) or S (on the ballastless "
+            f"side), not {value!r}"
+        )
     return d
+
+
+#: The options of the run commands by the library field they set: a library message
+#: that starts with the field ("time_step: ...") is shown with the option the user typed.
+OPTIONS = {
+    "time_step": "--time-step",
+    "elements_per_bay": "--elements-per-bay",
+    "rail_beam": "--rail-beam",
+    "algorithm": "--algorithm",
+    "monitor_seats": "--monitor",
+    "rail_modes_hz": "--rail-modes",
+    "direction": "--direction",
+    "speed": "--speed",
+    "traffic": "--traffic",
+    "delta_s": "--delta-s",
+    "tolerance": "--tolerance",
+    "reevaluation": "--rule",
+    "traffic_rate": "--traffic-rate",
+    "years": "--years",
+    "maintenance": "--maintenance",
+    "n0": "--n0",
+    "seat": "--seat",
+    "at": "--at",
+}
+
+
+def as_option(message: str) -> str:
+    """A library message on a command's options, its leading field named as the option.
+
+    Parameters
+    ----------
+    message : e.g. "time_step: must lie in (0, 0.01]"
+
+    Returns
+    -------
+    message : e.g. "--time-step: must lie in (0, 0.01]"; unchanged when it starts with
+        no field of :data:`OPTIONS`
+    """
+    field, sep, rest = message.partition(":")
+    return f"{OPTIONS[field]}:{rest}" if sep and field in OPTIONS else message
 
 
 def irregularity(design, profile, spectrum, seed: int, scale: float):
@@ -330,6 +374,8 @@ __all__ = [
     "speed",
     "traffic",
     "direction",
+    "as_option",
+    "OPTIONS",
     "irregularity",
     "summary_table",
     "written",

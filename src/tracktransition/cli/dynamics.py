@@ -23,6 +23,8 @@ from .app import (
     SpeedOpt,
     VehicleOpt,
     app,
+    as_option,
+    direction,
     err_console,
     irregularity_source,
     labelled,
@@ -90,19 +92,22 @@ def pass_cmd(
     dt = None if time_step is None else quantity(time_step, "s", "--time-step")
     if not 1 <= elements_per_bay <= 64:
         raise Fail("--elements-per-bay: must be between 1 and 64")
-    sp = speed(speed_)
+    sp, di = speed(speed_), direction(direction_)
     modes = None if rail_modes is None else quantity(rail_modes, "1/s", "--rail-modes")
     irr = irregularity_option(d, irregularity, spectrum, seed, irregularity_scale)
     source = irregularity_source(irregularity, spectrum, seed, irregularity_scale)
-    opts = PassOptions(
-        algorithm=algorithm,
-        time_step=dt,
-        elements_per_bay=elements_per_bay,
-        rail_beam=rail_beam,
-        monitor_seats=monitor_seats(monitor),
-        rail_modes_hz=modes,
-        irregularity=irr,
-    )
+    try:
+        opts = PassOptions(
+            algorithm=algorithm,
+            time_step=dt,
+            elements_per_bay=elements_per_bay,
+            rail_beam=rail_beam,
+            monitor_seats=monitor_seats(monitor),
+            rail_modes_hz=modes,
+            irregularity=irr,
+        )
+    except PassInputError as exc:
+        raise Fail(as_option(str(exc))) from None
     try:
         with Progress(
             TextColumn("{task.description}", markup=False),
@@ -117,14 +122,14 @@ def pass_cmd(
                 d,
                 v,
                 sp,
-                direction_.upper(),
+                di,
                 opts,
                 progress=lambda i, n: bar.update(task, completed=i, total=n),
                 notes={"irregularity_source": source},
             )
             run = labelled(run, source)
     except (PassInputError, KeyError) as exc:
-        raise Fail(str(exc).strip("'\"")) from None
+        raise Fail(as_option(str(exc).strip("'\""))) from None
     files = run.save(out, plots=plots)
     out_console.print(summary_table(run.summary, run.summary.case, SHOWN))
     s = run.summary

@@ -15,6 +15,7 @@ from ..longterm.loop import (
     MaintenanceError,
     require_settling_seats,
 )
+from ..model.limits import check_limit
 from .app import (
     DesignArg,
     DirectionOpt,
@@ -24,6 +25,7 @@ from .app import (
     SpeedOpt,
     VehicleOpt,
     app,
+    as_option,
     direction,
     guard_checkpoint,
     out_console,
@@ -82,7 +84,12 @@ def lifecycle(
         raise Fail(f"--traffic-rate: {exc}") from None
     if not (years > 0 and years < 1e3):
         raise Fail("--years: the horizon must be positive (and below 1000 years)")
+    check_limit("traffic_axles", rate * years, "--traffic-rate x --years",
+                "a lower traffic rate or fewer years")  # fmt: skip
     policy = _policy(maintenance, rate, tamp_start, tamp_end, extra_settlement)
+    if policy.interval is not None:
+        check_limit("tampings", rate * years / policy.interval, "--maintenance",
+                    "a longer interval between tampings")  # fmt: skip
     cost = api.read_costs(costs)
     ckpt = out / "checkpoint.npz"
     guard_checkpoint(ckpt, resume, restart)
@@ -92,7 +99,7 @@ def lifecycle(
                                PassOptions(), checkpoint=ckpt, resume=resume,
                                progress=lambda a, b: bar.update(a))  # fmt: skip
     except (PassInputError, CheckpointError, MaintenanceError) as exc:
-        raise Fail(str(exc)) from None
+        raise Fail(as_option(str(exc))) from None
     files = lc.save(out, plots=plots)
     out_console.print(_table(lc.summary))
     written(out, files + [ckpt])

@@ -10,6 +10,7 @@ from pydantic import ValidationError
 
 from .. import api, catalog
 from ..dynamics.setup import PassInputError, PassOptions
+from ..errors import InputError
 from ..inputs import format_validation_error, read_toml
 from ..io.tables import write_settlement_curves
 from ..longterm.loop import CheckpointError, LongTermOptions, require_settling_seats
@@ -30,6 +31,7 @@ from .app import (
     SpeedOpt,
     VehicleOpt,
     app,
+    as_option,
     direction,
     guard_checkpoint,
     irregularity_source,
@@ -69,7 +71,8 @@ def _law(design, name: str | None, n0: float | None):
     except TypeError:
         raise Fail(f"--n0: the settlement law '{name}' has no N0") from None
     except ValidationError as exc:
-        raise Fail(format_validation_error(exc, "the settlement law").replace("\n", " ")) from None
+        msg = format_validation_error(exc, "the settlement law").replace("\n", " ")
+        raise Fail(msg.replace(" n0:", " --n0:") if n0 is not None else msg) from None
 
 
 def _longterm(
@@ -102,8 +105,7 @@ def _longterm(
             traffic_axles=traffic(traffic_), delta_s=ds, reevaluation=rule, tolerance=tol
         )
     except ValueError as exc:
-        msg = str(exc).replace("reevaluation:", "--rule:").replace("delta_s:", "--delta-s:")
-        raise Fail(msg.replace("tolerance:", "--tolerance:")) from None
+        raise Fail(as_option(str(exc))) from None
     settlement_law = _law(d, law, n0)
     irr = irregularity_option(d, irregularity, spectrum, seed, 1.0)
     source = irregularity_source(irregularity, spectrum, seed, 1.0)
@@ -129,7 +131,7 @@ def _longterm(
             )
             lt = labelled(lt, source)
     except (PassInputError, CheckpointError) as exc:
-        raise Fail(str(exc)) from None
+        raise Fail(as_option(str(exc))) from None
     files = lt.save(out, plots=plots)
     out_console.print(summary_table(lt.summary, lt.summary.case))
     written(out, files + [ckpt])
@@ -220,7 +222,10 @@ def settlement_laws(
     if isinstance(amps, list):  # a file's amplitudes carry their unit ('30 kN')
         amps = [parsed(lambda x: to_si(x, "N", bare="refused"), x, "load path: amplitude")
                 for x in amps]  # fmt: skip
-    curves = api.settlement_curves(amps, cycles, quantity(gamma, "m", "--gamma"), n0)
+    try:
+        curves = api.settlement_curves(amps, cycles, quantity(gamma, "m", "--gamma"), n0)
+    except InputError as exc:
+        raise Fail(str(exc).replace("n0:", "--n0:", 1)) from None
     files = [
         write_settlement_curves(out / "settlement_laws.csv", curves),
         plot_settlement_laws(

@@ -11,6 +11,7 @@ import typer
 from .. import api
 from ..io.results import read_settlement_csv
 from ..io.tables import write_pad_curves, write_pad_design
+from ..model.limits import check_limit
 from ..plots.static import plot_pad_curves
 from ..track.assembly import build_track
 from ..units import point_load_from
@@ -96,6 +97,7 @@ def design_pads(
     """Rail-seat stiffness design of §6.5.2: eq. (17) targets, pads by root search."""
     if subsections < 1:
         raise Fail("--subsections: must be at least 1")
+    check_limit("subsections", subsections, "--subsections")
     beds = [quantity(b, "N/m^3", "--bedding") for b in (bedding or ["0.10 N/mm^3"])]
     if len(beds) not in (1, subsections):
         raise Fail(f"--bedding: give one value or {subsections} values, got {len(beds)}")

@@ -11,13 +11,13 @@ from __future__ import annotations
 
 import logging
 import math
-import os
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
+from ..model.limits import LIMITS, limit
 from ..plausibility import check_pass
 from ..registry import RegistryError
 from ..track.critical_speed import CRITICAL_FRACTION, critical_speed
@@ -86,29 +86,22 @@ def _integrator(options: PassOptions):
 
 
 #: Largest number of time steps of one run (``TRACKTRANSITION_MAX_STEPS``) [-].
-DEFAULT_MAX_STEPS = 2_000_000
+DEFAULT_MAX_STEPS = int(LIMITS["steps"].default)
 #: Largest memory the histories of one run may take (``TRACKTRANSITION_MAX_MEMORY_GB``).
-DEFAULT_MAX_MEMORY_GB = 4.0
-
-
-def _limit(name: str, default: float) -> float:
-    try:
-        return float(os.environ.get(name, default))
-    except ValueError:
-        return default
+DEFAULT_MAX_MEMORY_GB = LIMITS["memory_gb"].default
 
 
 def _check_size(setup: PassSetup, n_steps: int, dt: float) -> None:
     """Refuse a run whose step count or history memory exceeds the limits, before any
     history is allocated."""
-    max_steps = _limit("TRACKTRANSITION_MAX_STEPS", DEFAULT_MAX_STEPS)
+    max_steps, max_gb = limit("steps"), limit("memory_gb")
     per_step = 8 * (8 * setup.n_wheels + 4 * len(setup.monitor_seats) + 4)
     gb = n_steps * per_step / 1e9
-    if n_steps > max_steps or gb > _limit("TRACKTRANSITION_MAX_MEMORY_GB", DEFAULT_MAX_MEMORY_GB):
+    if n_steps > max_steps or gb > max_gb:
         raise PassInputError(
             f"time_step: {n_steps:,} steps of {dt * 1e3:.3g} ms over {setup.distance:,.0f} m "
             f"(histories about {gb:.2g} GB) exceed the limits of {max_steps:,.0f} steps and "
-            f"{_limit('TRACKTRANSITION_MAX_MEMORY_GB', DEFAULT_MAX_MEMORY_GB):g} GB "
+            f"{max_gb:g} GB "
             "(TRACKTRANSITION_MAX_STEPS, TRACKTRANSITION_MAX_MEMORY_GB): a longer step, a "
             "shorter design or a higher speed"
         )

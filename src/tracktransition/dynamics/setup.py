@@ -9,12 +9,12 @@ read it and never change it (its arrays are read-only).
 from __future__ import annotations
 
 import math
-import os
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..model.design import Design
+from ..model.limits import LIMITS, limit
 from ..model.vehicle import Vehicle
 from ..static.equilibrium import StaticState, loaded_equilibrium, self_weight_equilibrium
 from ..track.assembly import RAIL_BEAMS, ModelOptions, TrackSystem, build_track
@@ -293,6 +293,13 @@ def _monitors(track: TrackSystem, design: Design, seats) -> tuple[np.ndarray, np
     design_idx = np.flatnonzero(lay.in_design)
     if seats is not None:
         numbers = np.asarray(seats, int)
+        design_numbers = lay.number[design_idx]
+        outside = [int(m) for m in numbers if m not in design_numbers]
+        if outside:
+            raise PassInputError(
+                f"monitor_seats: seat {outside[0]} is not a seat of the design (its seats are "
+                f"numbered {int(design_numbers.min())} to {int(design_numbers.max())})"
+            )
     else:
         numbers = np.array(
             [
@@ -312,15 +319,12 @@ def _frozen(*arrays: np.ndarray) -> None:
 
 #: Largest number of degrees of freedom of a dynamic track model
 #: (``TRACKTRANSITION_MAX_DOF``) [-]; the standard design has about 1 100.
-DEFAULT_MAX_DOF = 200_000
+DEFAULT_MAX_DOF = int(LIMITS["dof"].default)
 
 
 def max_dof() -> int:
     """The DoF limit: ``TRACKTRANSITION_MAX_DOF`` if set, else :data:`DEFAULT_MAX_DOF`."""
-    try:
-        return int(os.environ.get("TRACKTRANSITION_MAX_DOF", DEFAULT_MAX_DOF))
-    except ValueError:
-        return DEFAULT_MAX_DOF
+    return int(limit("dof"))
 
 
 def _check_dof(design: Design, elements_per_bay: int) -> None:

@@ -19,6 +19,7 @@ from ..evaluation.summaries import LifecycleSummary
 from ..longterm.loop import CheckpointStore, LongTermOptions, LongTermResult, run_longterm
 from ..longterm.maintenance import MaintenancePolicy
 from ..model.design import Design
+from ..model.limits import check_limit
 from ..model.vehicle import Vehicle
 from ..settlement.contract import SettlementLaw
 from ..units import AXLE_LOAD_TONNES
@@ -47,6 +48,11 @@ class LifecycleOptions:
             raise ValueError("traffic_rate: must be positive and finite")
         if not (self.years > 0 and math.isfinite(self.years)):
             raise ValueError("years: the horizon must be positive and finite")
+        check_limit("traffic_axles", self.traffic_axles, "traffic_rate x years",
+                    "a lower traffic rate or fewer years")  # fmt: skip
+        if self.maintenance.interval is not None:
+            check_limit("tampings", self.traffic_axles / self.maintenance.interval,
+                        "maintenance", "a longer interval between tampings")  # fmt: skip
 
     @property
     def traffic_axles(self) -> float:

@@ -43,6 +43,7 @@ from ..evaluation.quality import (
 from ..evaluation.summaries import LongTermSummary
 from ..evaluation.wheel_rail import pass_summary
 from ..model.design import Design, fingerprint
+from ..model.limits import LIMITS
 from ..model.vehicle import Vehicle
 from ..plausibility import check_longterm
 from ..settlement.contract import SettlementLaw, default_law
@@ -102,6 +103,11 @@ class MaintenanceError(ValueError):
     """A maintenance policy that cannot work on this track (the message says why)."""
 
 
+#: The smallest settlement steps and tolerances of the loop [m]: below them the train
+#: runs (one per step or more) grow without bound; 0.01 mm is a twentieth of §6.2.1's
+#: 0.2 mm, 0.001 mm a twentieth of the default tolerance.
+SMALLEST_STEPS = {"delta_s": 1e-5, "tolerance": 1e-6, "substep": 1e-6, "max_step": 1e-5}
+
 #: The re-evaluation rules; "settlement" is the older name of "literal".
 RULES = ("controlled", "literal")
 
@@ -135,7 +141,7 @@ class LongTermOptions:
 
     traffic_axles: float = 4.1e6
     delta_s: float = 0.2e-3
-    max_reevaluations: int = 5000
+    max_reevaluations: int = int(LIMITS["reevaluations"].default)
     stop_at: str | None = None
     reevaluation: str = "controlled"
     tolerance: float = 0.02e-3
@@ -153,12 +159,20 @@ class LongTermOptions:
         for name in ("delta_s", "tolerance", "substep", "max_step"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name}: must be positive")
+        for name, low in SMALLEST_STEPS.items():
+            if getattr(self, name) < low:
+                raise ValueError(
+                    f"{name}: {getattr(self, name) * 1e3:.3g} mm is below {low * 1e3:g} mm, the "
+                    "smallest step this tool takes (each step costs a train run or more; "
+                    "§6.2.1 uses 0.2 mm)"
+                )
         if self.stop_at not in (None, "SR_A", "SR_100", "SR_lim"):
             raise ValueError("stop_at: must be SR_A, SR_100 or SR_lim")
         if self.reevaluation not in RULES:
             raise ValueError("reevaluation: must be 'controlled' or 'literal'")
-        if not (isinstance(self.max_reevaluations, int) and self.max_reevaluations >= 1):
-            raise ValueError("max_reevaluations: must be a whole number >= 1")
+        top = int(LIMITS["reevaluations"].default)
+        if not (isinstance(self.max_reevaluations, int) and 1 <= self.max_reevaluations <= top):
+            raise ValueError(f"max_reevaluations: must be a whole number from 1 to {top}")
 
 
 @dataclass

@@ -36,6 +36,7 @@ from pydantic_core import core_schema
 
 from ..registry import Registry
 from ..units import Quantity
+from .limits import check_limit
 
 __all__ = [
     "Rail",
@@ -58,7 +59,9 @@ __all__ = [
 ]
 
 #: Configuration of every input dataclass: unknown fields are errors.
-CONFIG = ConfigDict(extra="forbid")
+#: Every input dataclass: no unknown field, no NaN or infinity in a plain number (a
+#: factor, an exponent, a count: ``n0 = inf`` would settle nothing without a word).
+CONFIG = ConfigDict(extra="forbid", allow_inf_nan=False)
 _CFG = CONFIG
 #: Tolerance for comparing positions along the track [m].
 POSITION_TOL = 1e-6
@@ -209,6 +212,7 @@ class Fastening:
     @model_validator(mode="after")
     def _curve(self):
         d, f = list(self.deflection), list(self.force)
+        check_limit("curve_points", len(d), "fastening curve: deflection")
         if len(d) != len(f) or len(d) < 2:
             raise ValueError(
                 "fastening curve: 'deflection' and 'force' need the same length (>= 2)"

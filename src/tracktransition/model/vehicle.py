@@ -14,6 +14,7 @@ from pydantic import ConfigDict, Field, model_validator
 from pydantic.dataclasses import dataclass
 
 from ..units import Quantity
+from .bounds import check_fields
 
 __all__ = ["Vehicle"]
 
@@ -24,7 +25,7 @@ _Damp = Annotated[Quantity("N*s/m", "kN*s/m"), Field(ge=0)]
 _Len = Annotated[Quantity("m"), Field(gt=0)]
 
 
-@dataclass(frozen=True, config=ConfigDict(extra="forbid"))
+@dataclass(frozen=True, config=ConfigDict(extra="forbid", allow_inf_nan=False))
 class Vehicle:
     """Rail vehicle parameters.
 
@@ -61,6 +62,11 @@ class Vehicle:
                     )
         elif self.static_wheel_load is None:
             raise ValueError(f"vehicle '{self.name}': a bogie model needs 'static_wheel_load'")
+        return self
+
+    @model_validator(mode="after")
+    def _bounds(self):
+        check_fields(self)  # the hard ranges of model.bounds
         return self
 
     @property

@@ -14,6 +14,7 @@ form (Euler-Maclaurin beyond a few thousand terms).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -40,6 +41,10 @@ _EXACT = 4096
 #: the chapter 6 benchmark settles as the dissertation reports; Table 4-3 prints 1e5
 #: (docs/validation.md shows both). Every default in the package is this one.
 N0 = 1e6
+#: The largest reference number of cycles [-]: 10 000 times the most traffic a run
+#: takes (:data:`~tracktransition.units.MAX_TRAFFIC_AXLES`); beyond it the law settles
+#: nothing measurable.
+MAX_N0 = 1e12
 
 
 @dataclass(frozen=True)
@@ -56,7 +61,8 @@ class VarandasParameters:
     Raises
     ------
     ValueError
-        For a parameter that is not positive.
+        For a parameter that is not positive and finite, or an n0 outside
+        [1, :data:`MAX_N0`] (H_beta(n0) of eq. 13 is zero below one cycle).
     """
 
     gamma: float = 10e-3
@@ -67,8 +73,14 @@ class VarandasParameters:
 
     def __post_init__(self):
         for name in ("gamma", "f0", "n0", "alpha", "beta"):
-            if not getattr(self, name) > 0:
-                raise ValueError(f"{name}: must be positive")
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and v > 0 and math.isfinite(v)):
+                raise ValueError(f"{name}: must be positive and finite, not {v!r}")
+        if not 1 <= self.n0 <= MAX_N0:
+            raise ValueError(
+                f"n0: {self.n0:g} cycles is outside [1, {MAX_N0:g}] (the reference number "
+                "of cycles of eq. 13; Table 4-3: 1e5, the package's default 1e6)"
+            )
 
 
 _prefix_cache: dict[float, np.ndarray] = {}

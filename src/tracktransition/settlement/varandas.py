@@ -19,7 +19,7 @@ from ..model.design import CONFIG, SETTLEMENT_LAWS
 from ..units import Quantity
 from . import _varandas_kernel as kernel
 from .contract import SettlementLaw
-from .laws import N0, VarandasParameters, harmonic_prefix, varandas_normalisation
+from .laws import MAX_N0, N0, VarandasParameters, harmonic_prefix, varandas_normalisation
 
 __all__ = ["VarandasLaw", "VarandasState", "VarandasBlock"]
 
@@ -78,9 +78,9 @@ class VarandasLaw(SettlementLaw):
 
     law: Literal["varandas"] = "varandas"
     f0: Annotated[Quantity("N", "kN"), Field(gt=0)] = 50e3
-    n0: _Positive = N0
-    alpha: _Positive = 0.6
-    beta: _Positive = 0.82
+    n0: Annotated[float, Field(ge=1, le=MAX_N0)] = N0
+    alpha: Annotated[float, Field(gt=0, le=10)] = 0.6
+    beta: Annotated[float, Field(gt=0, le=10)] = 0.82
     gamma_stiff: Annotated[Quantity("m", "mm"), Field(gt=0)] = 5e-3
     gamma_normal: Annotated[Quantity("m", "mm"), Field(gt=0)] = 10e-3
     gamma_soft: Annotated[Quantity("m", "mm"), Field(gt=0)] = 15e-3

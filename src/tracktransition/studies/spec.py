@@ -19,6 +19,7 @@ import copy
 import hashlib
 import itertools
 import json
+import math
 import tomllib
 from dataclasses import asdict, dataclass, fields, replace
 from pathlib import Path
@@ -40,6 +41,7 @@ from ..inputs import (
 )
 from ..longterm.loop import LongTermOptions, require_settling_seats
 from ..model.design import Design, fingerprint
+from ..model.limits import check_limit
 from ..model.vehicle import Vehicle
 from ..registry import RegistryError
 from ..settlement.contract import SETTLEMENT_LAWS, SettlementLaw, default_law, make_law
@@ -639,6 +641,12 @@ def expand(study: dict) -> list[Case]:
     _check_fields(study)
     kind = study.get("kind", "pass")
     lists, params = _lists(study), _parameters(study)
+    ramps = _ramp_cases(study)
+    n = len(ramps) * math.prod(len(v) for v in [*lists.values(), *params.values()])
+    try:  # before any design is read
+        check_limit("study_cases", n, "study", "fewer values in its lists, or several studies")
+    except InputError as exc:
+        raise StudyError(str(exc)) from None
     common = _common(study, kind)
     designs, vehicles = _sources(lists)
     # only a case that varies the design needs it as editable data
@@ -651,7 +659,7 @@ def expand(study: dict) -> list[Case]:
         lists["vehicles"],
         lists["speeds"],
         lists["directions"],
-        _ramp_cases(study),
+        ramps,
         *[params[p] for p in pnames],
     ):
         speed = _parsed(speed_from, sp, "speeds")
