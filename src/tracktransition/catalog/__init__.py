@@ -6,10 +6,11 @@ Entries are TOML data files in the folders beside this module, addressed by name
 
 from __future__ import annotations
 
+import difflib
 import tomllib
 from importlib import resources
 
-__all__ = ["KINDS", "names", "read", "text"]
+__all__ = ["KINDS", "names", "read", "text", "did_you_mean"]
 
 KINDS = ("designs", "vehicles", "rails", "fastenings", "load_paths", "studies", "reference",
          "costs")  # fmt: skip
@@ -30,6 +31,25 @@ def _folder(kind: str):
     if kind not in KINDS:
         raise ValueError(f"unknown catalogue kind {kind!r}; known: {', '.join(KINDS)}")
     return resources.files(__package__) / kind
+
+
+def did_you_mean(name: str, known) -> str:
+    """" (did you mean 'standard'?)" for the known name closest to ``name``, or "".
+
+    Parameters
+    ----------
+    name : the name as written
+    known : the names there are
+
+    Returns
+    -------
+    text : to follow "unknown design 'standrad'"; "" when no name is close
+    """
+    known = list(known)
+    by_case = {k.lower(): k for k in known}
+    close = [by_case[name.lower()]] if name.lower() in by_case else []
+    close = close or difflib.get_close_matches(name, known, n=1, cutoff=0.6)
+    return f" (did you mean {close[0]!r}?)" if close else ""
 
 
 def names(kind: str) -> list[str]:
@@ -61,7 +81,9 @@ def text(kind: str, name: str) -> str:
     """
     f = _folder(kind) / f"{name}.toml"
     if not f.is_file():
-        raise KeyError(f"unknown {ENTRY[kind]} {name!r}; known: {', '.join(names(kind))}")
+        known = names(kind)
+        raise KeyError(f"unknown {ENTRY[kind]} {name!r}{did_you_mean(name, known)}; known: "
+                       f"{', '.join(known)}")  # fmt: skip
     return f.read_text(encoding="utf-8")
 
 

@@ -363,22 +363,48 @@ def _input_key(
     law: SettlementLaw,
     maintenance: MaintenancePolicy = NEVER,
 ) -> str:
+    """The checkpoint key: a hash of each input, ``design=1f3a...;vehicle=...``, so that
+    a checkpoint of other inputs can say which input differs (:func:`_differing`)."""
     extra = {} if maintenance == NEVER else {"maintenance": repr(maintenance)}
-    blob = json.dumps(
-        extra
-        | {
-            "design": fingerprint(design),
-            "vehicle": fingerprint(vehicle),
-            "speed": speed,
-            "direction": direction,
-            "pass": repr(pass_opt),
-            "options": {k: v for k, v in asdict(opt).items() if k != "max_reevaluations"},
-            "law": fingerprint(law),
-            "version": __version__,
-        },
-        sort_keys=True,
+    parts = extra | {
+        "design": fingerprint(design),
+        "vehicle": fingerprint(vehicle),
+        "speed": speed,
+        "direction": direction,
+        "pass": repr(pass_opt),
+        "options": {k: v for k, v in asdict(opt).items() if k != "max_reevaluations"},
+        "law": fingerprint(law),
+        "version": __version__,
+    }
+    return ";".join(
+        f"{k}={hashlib.sha256(json.dumps(v, sort_keys=True).encode()).hexdigest()[:16]}"
+        for k, v in sorted(parts.items())
     )
-    return hashlib.sha256(blob.encode()).hexdigest()
+
+
+#: What each part of the checkpoint key is, in the words of the command line.
+_KEY_PARTS = {
+    "design": "the design",
+    "vehicle": "the vehicle (--vehicle)",
+    "speed": "the speed (--speed)",
+    "direction": "the start side (--direction)",
+    "pass": "the train-run options (irregularity, time step)",
+    "options": "the long-term options (--traffic, --rule, --delta-s, --tolerance)",
+    "law": "the settlement law (--law, --n0, the design's settlement table)",
+    "version": "the version of tracktransition",
+    "maintenance": "the maintenance policy (--maintenance, --traffic-rate, the tamped extent)",
+}
+
+
+def _differing(old: str, new: str) -> str:
+    """Which inputs of two checkpoint keys differ, in words ("" if it cannot tell)."""
+    a, b = (dict(p.split("=", 1) for p in k.split(";") if "=" in p) for k in (old, new))
+    if not a:  # a key of an older version: one hash of everything
+        return ""
+    names = [_KEY_PARTS.get(k, k) for k in sorted(set(a) | set(b)) if a.get(k) != b.get(k)]
+    if len(names) == 1:
+        return f"{names[0]} differs"
+    return "; ".join(names[:-1]) + f" and {names[-1]} differ"
 
 
 def _design_gap(r: PassResult, layout: SeatLayout) -> np.ndarray:
@@ -413,9 +439,15 @@ def _restore(
     if cp is None:
         return None
     if cp.key != key:
+        which = _differing(str(cp.key), key)
         raise CheckpointError(
-            f"{store}: the checkpoint belongs to other inputs (design, "
-            "vehicle, speed, options, settlement law or version differ)"
+            f"{store}: the checkpoint belongs to other inputs: "
+            + (
+                f"{which} from the run that wrote it"
+                if which
+                else "the design, vehicle, speed, options, settlement law or version differ"
+            )
+            + "; give the inputs of that run, or --restart to start afresh"
         )
     try:
         state = law.from_arrays(cp.law_state, bedding, factor)
