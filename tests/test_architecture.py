@@ -26,7 +26,7 @@ import pytest
 SRC = Path(__file__).resolve().parents[1] / "src" / "tracktransition"
 
 LAYERS = [
-    {"_version", "_atomic", "errors", "units", "registry", "catalog", "plausibility"},
+    {"_version", "_startup", "_atomic", "errors", "units", "registry", "catalog", "plausibility"},
     {"model", "messages"},
     {"track", "vehicle", "geometry", "inputs"},
     {"static"},

@@ -8,6 +8,8 @@ first use, so that importing the package stays quick.
 
 from importlib import import_module
 
+# first: a Ctrl-C while the command line imports is held for cli.main to answer
+from . import _startup  # noqa: F401
 from ._version import __version__
 
 # the built-in section, component and settlement-law types register themselves

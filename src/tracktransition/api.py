@@ -46,7 +46,7 @@ from .evaluation.summaries import (
     StaticSummary,
 )
 from .evaluation.wheel_rail import pass_summary
-from .geometry.irregularity import track_profile
+from .geometry.irregularity import MAX_SCALE, track_profile
 from .inputs import load_design, load_vehicle
 from .io.checkpoint import NpzCheckpoint
 from .io.files import design_to_toml, vehicle_to_toml
@@ -220,8 +220,8 @@ def rail_irregularity(
     """
     if profile is not None and spectrum is not None:
         raise InputError("irregularity and spectrum: give one of them")
-    if not np.isfinite(scale) or scale < 0:
-        raise InputError("irregularity scale: must be a finite number >= 0")
+    if not 0 <= scale <= MAX_SCALE:  # a NaN too
+        raise InputError(f"irregularity scale: must lie within 0 and {MAX_SCALE:g}, not {scale!r}")
     if profile is not None:
         x, eta = read_profile_csv(Path(profile))
         return x, scale * eta

@@ -11,8 +11,10 @@ import logging
 import sys
 import warnings
 
+import numpy as np
 import typer
 
+from .._startup import release_interrupts
 from .._version import __version__
 from ..dynamics.setup import DynamicsError, PassInputError
 from ..errors import InputError
@@ -120,6 +122,8 @@ def main(argv: list[str] | None = None) -> None:
     """Entry point: run the app on ``argv`` (default: the command line), turning known
     errors into messages and exit codes."""
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
+    if release_interrupts():  # Ctrl-C while the command line was starting
+        _interrupted(sys.argv[1:] if argv is None else argv)
     try:
         _check_out(sys.argv[1:] if argv is None else argv)
         args = sys.argv[1:] if argv is None else list(argv)
@@ -138,6 +142,9 @@ def main(argv: list[str] | None = None) -> None:
         _exit(f"{exc}; --strict makes an unusual value an error", EXIT_INPUT)
     except (StaticConvergenceError, DynamicsError, ImplausibleResult) as exc:
         _exit(f"numerical failure: {exc}", EXIT_SOLVER)
+    except np.linalg.LinAlgError as exc:  # scipy.linalg's is the same class
+        _exit(f"numerical failure: the track's equations are singular ({exc}): a support, "
+              "pad or rail far too soft or too stiff against the others", EXIT_SOLVER)  # fmt: skip
     except (typer.Exit, SystemExit) as exc:
         sys.exit(getattr(exc, "exit_code", getattr(exc, "code", 0)))
     except typer.Abort:

@@ -4,7 +4,6 @@ options with units into SI numbers, and printing key figures."""
 from __future__ import annotations
 
 import dataclasses
-import math
 from collections.abc import Callable
 from contextlib import contextmanager
 from pathlib import Path
@@ -25,6 +24,7 @@ from rich.text import Text
 from .. import api
 from ..errors import InputError
 from ..evaluation.summaries import Summary, describe
+from ..geometry.irregularity import MAX_SCALE
 from ..io.provenance import file_sha1
 from ..units import speed_from, to_si, traffic_axles_from
 
@@ -202,8 +202,8 @@ def irregularity(design, profile, spectrum, seed: int, scale: float):
     """The rail irregularity of --irregularity FILE or --spectrum NAME (x, eta) or None."""
     if profile is not None and spectrum is not None:
         raise Fail("--irregularity and --spectrum: give one of them")
-    if not math.isfinite(scale) or scale < 0:
-        raise Fail("--irregularity-scale: must be a finite number >= 0")
+    if not 0 <= scale <= MAX_SCALE:  # a NaN too
+        raise Fail(f"--irregularity-scale: must lie within 0 and {MAX_SCALE:g}, not {scale!r}")
     try:
         return api.rail_irregularity(design, profile, spectrum, seed, scale)
     except InputError as exc:

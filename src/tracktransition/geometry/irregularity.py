@@ -67,6 +67,7 @@ __all__ = [
     "FRASpectrum",
     "SPECTRA",
     "PROFILE_MARGIN",
+    "MAX_SCALE",
     "track_profile",
     "psd",
     "band_variance",
@@ -328,6 +329,11 @@ def generate(
     eta = fft.irfft(half, n=m)[:n] * (0.5 * m)
     log.debug("irregularity: %d components, dOmega = %.3g rad/m, %d samples", k.size, d_omega, n)
     return dx * np.arange(n), scale * eta
+
+
+#: The largest factor on an irregularity's amplitude [-]: a thousandfold a measured or
+#: drawn profile (millimetres) is already a metre; beyond it the contact overflows.
+MAX_SCALE = 1e3
 
 
 #: A profile drawn for a run reaches this far beyond the outer seats [m]: the wheels of

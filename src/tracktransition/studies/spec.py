@@ -31,6 +31,7 @@ from .. import catalog
 from .._version import __version__
 from ..dynamics.setup import PassOptions
 from ..errors import InputError
+from ..geometry.irregularity import MAX_SCALE
 from ..inputs import (
     design_from_dict,
     design_to_dict,
@@ -403,7 +404,11 @@ def _irregularity(design: Design, table: dict | None, values: dict, origin: str)
     seed, scale = v["seed"], v["scale"]
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise StudyError(f"{origin}: irregularity.seed: expected a whole number >= 0")
-    if isinstance(scale, bool) or not isinstance(scale, (int, float)) or not 0 <= scale < 1e3:
+    if (
+        isinstance(scale, bool)
+        or not isinstance(scale, (int, float))
+        or not 0 <= scale <= MAX_SCALE
+    ):
         raise StudyError(f"{origin}: irregularity.scale: expected a number >= 0")
     lay = resolve_layout(design)
     try:

@@ -1,0 +1,57 @@
+"""A Ctrl-C in the first seconds of the command line (the imports) gives the usual
+message and exit code 130, never a KeyboardInterrupt traceback or an ImportError."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+SRC = str(Path(__file__).resolve().parents[2] / "src")
+#: A Ctrl-C the moment the package is imported, as the command line imports it.
+HELD = (
+    "import os, signal, sys\n"
+    "sys.argv[0] = 'tracktransition'\n"
+    "import tracktransition\n"
+    "os.kill(os.getpid(), signal.SIGINT)\n"
+    "from tracktransition.cli import main\n"
+    "main(['static', 'benchmark', '--out', sys.argv[1]])\n"
+)
+
+
+def _env():
+    return dict(os.environ, PYTHONPATH=SRC + os.pathsep + os.environ.get("PYTHONPATH", ""))
+
+
+def test_a_ctrl_c_during_the_imports_is_answered_when_the_command_line_starts(tmp_path):
+    args = [sys.executable, "-c", HELD, str(tmp_path / "out")]
+    r = subprocess.run(args, check=False, env=_env(), capture_output=True, text=True, timeout=300)
+    assert r.returncode == 130, r.stderr
+    assert "interrupted (Ctrl-C)" in r.stderr and "Traceback" not in r.stderr, r.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_python_session_keeps_its_ctrl_c():
+    code = ("import signal, tracktransition\n"
+            "assert signal.getsignal(signal.SIGINT) is signal.default_int_handler\n")  # fmt: skip
+    args = [sys.executable, "-c", code]
+    r = subprocess.run(args, check=False, env=_env(), capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("delay", [0.3, 1.0, 2.0])
+def test_a_real_ctrl_c_early_in_the_command_is_clean(tmp_path, delay):
+    exe = Path(sys.executable).with_name("tracktransition")
+    if not exe.exists():
+        pytest.skip("the entry point is not installed")
+    p = subprocess.Popen([str(exe), "static", "benchmark", "--out", str(tmp_path / "o")],
+                         env=_env(), stderr=subprocess.PIPE, text=True)  # fmt: skip
+    time.sleep(delay)
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=300)
+    assert p.returncode in (0, 130), err
+    assert "Traceback" not in err and "ImportError" not in err, err
