@@ -28,9 +28,15 @@ from ..static.equilibrium import self_weight_equilibrium
 from ..track.assembly import ModelOptions, TrackSystem, build_track
 from .system import linearised
 
-__all__ = ["Receptance", "receptance", "pinned_pinned_frequency", "POINTS"]
+__all__ = ["Receptance", "receptance", "pinned_pinned_frequency", "POINTS", "ELEMENTS_PER_BAY"]
 
 POINTS = ("seat", "midspan")
+#: Default rail elements per bay by beam theory: the receptance near the pinned-pinned
+#: frequency within 0.1 % of the converged (fine-mesh) one. The cubic Euler-Bernoulli
+#: element converges as h^4 (4 per bay suffice; 1 puts the pinned-pinned frequency 11 %
+#: high); the Timoshenko element with its linear shear converges as h^2 and needs 16
+#: (tests/dynamics/test_receptance_mesh.py measures both).
+ELEMENTS_PER_BAY = {"euler-bernoulli": 4, "timoshenko": 16}
 
 
 @dataclass(frozen=True)
@@ -116,8 +122,9 @@ def receptance(
     seat : design seat number (1..N)
     at : "seat" (over the seat) or "midspan" (between it and the next)
     frequencies : [Hz]; None: 400 points from 10 Hz to 3 kHz, evenly on a log scale
-    elements_per_bay : rail elements per bay; None: 4 (the pinned-pinned frequency
-        within 0.1 %; 1 would put it 11 % high)
+    elements_per_bay : rail elements per bay; None: :data:`ELEMENTS_PER_BAY` of the
+        rail beam (4 Euler-Bernoulli, 16 Timoshenko: the receptance near the
+        pinned-pinned frequency within 0.1 % of a fine mesh's)
     rail_beam : the main rail's beam theory,
         :data:`~tracktransition.track.assembly.RAIL_BEAMS`
 
@@ -133,7 +140,8 @@ def receptance(
     if f.size == 0 or not np.all(np.isfinite(f)) or np.any(f <= 0):
         raise InputError("frequencies: positive, finite values [Hz]")
     try:
-        options = ModelOptions(elements_per_bay or 4, False, rail_beam)
+        options = ModelOptions(elements_per_bay or ELEMENTS_PER_BAY.get(rail_beam, 4), False,
+                               rail_beam)  # fmt: skip
     except ValueError as exc:
         raise InputError(str(exc)) from None
     track = build_track(design, options)
