@@ -119,25 +119,25 @@ BOUNDS: dict[tuple[str, str], Bound] = {
     ("GradedSubgrade", "bedding_end"): _SUBGRADE._replace(note="0.16 N/mm^3 (§6.8)"),
     ("GradedPads", "stiffness_start"): _PAD_K._replace(note="60 kN/mm (§6.8)"),
     ("GradedPads", "stiffness_end"): _PAD_K._replace(note="27 kN/mm (§6.8)"),
-    ("Vehicle", "car_body_mass"): Bound("kg", 1.0, (10.0, 1e6), (5e3, 2e5),
+    ("Vehicle", "car_body_mass"): Bound("kg", 1.0, (1e-2, 1e6), (5e3, 2e5),
                                         "16.9-93.6 t (Table 3-3)"),
-    ("Vehicle", "car_body_pitch_inertia"): Bound("kg*m^2", 1.0, (1.0, 1e9), (1e4, 1e8),
+    ("Vehicle", "car_body_pitch_inertia"): Bound("kg*m^2", 1.0, (1e-3, 1e9), (1e4, 1e8),
                                                  "4.6e4-4.4e6 kg*m^2 (Table 3-3)"),
-    ("Vehicle", "bogie_mass"): Bound("kg", 1.0, (1.0, 1e5), (500.0, 1e4), "1.5-4.7 t"),
-    ("Vehicle", "bogie_pitch_inertia"): Bound("kg*m^2", 1.0, (0.1, 1e7), (500.0, 2e4),
+    ("Vehicle", "bogie_mass"): Bound("kg", 1.0, (1e-2, 1e5), (500.0, 1e4), "1.5-4.7 t"),
+    ("Vehicle", "bogie_pitch_inertia"): Bound("kg*m^2", 1.0, (1e-3, 1e7), (500.0, 2e4),
                                               "1560-4033 kg*m^2"),
-    ("Vehicle", "wheelset_mass"): Bound("kg", 1.0, (1.0, 1e5), (300.0, 4e3), "500-1950 kg"),
-    ("Vehicle", "primary_stiffness"): Bound("kN/mm", _KN_MM, (1e2, 1e11), (1e5, 1e8),
+    ("Vehicle", "wheelset_mass"): Bound("kg", 1.0, (1e-2, 1e5), (300.0, 4e3), "500-1950 kg"),
+    ("Vehicle", "primary_stiffness"): Bound("kN/mm", _KN_MM, (1e-3, 1e11), (1e5, 1e8),
                                             "2.4-13 kN/mm"),
     ("Vehicle", "primary_damping"): _DAMPING._replace(usual=(0.0, 1e6), note="4-90 kN*s/m"),
-    ("Vehicle", "secondary_stiffness"): Bound("kN/mm", _KN_MM, (1e2, 1e11), (1e4, 1e8),
+    ("Vehicle", "secondary_stiffness"): Bound("kN/mm", _KN_MM, (1e-3, 1e11), (1e4, 1e8),
                                               "0.45-6.2 kN/mm"),
     ("Vehicle", "secondary_damping"): _DAMPING._replace(usual=(0.0, 1e6), note="20-100 kN*s/m"),
-    ("Vehicle", "wheelset_semi_spacing"): Bound("m", 1.0, (0.05, 50.0), (0.5, 2.0),
+    ("Vehicle", "wheelset_semi_spacing"): Bound("m", 1.0, (0.01, 100.0), (0.5, 2.0),
                                                 "0.9-1.5 m (half the wheelbase)"),
-    ("Vehicle", "bogie_semi_spacing"): Bound("m", 1.0, (0.1, 100.0), (2.0, 15.0),
+    ("Vehicle", "bogie_semi_spacing"): Bound("m", 1.0, (0.01, 200.0), (2.0, 15.0),
                                              "4.05-5.7 m (half the bogie distance)"),
-    ("Vehicle", "wheel_radius"): Bound("m", 1.0, (0.05, 5.0), (0.3, 0.6), "0.42-0.52 m"),
+    ("Vehicle", "wheel_radius"): Bound("m", 1.0, (0.01, 5.0), (0.3, 0.6), "0.42-0.52 m"),
     ("Vehicle", "static_wheel_load"): Bound("kN", 1e3, (100.0, 1e7), (2e4, 2e5),
                                             "95-125 kN"),
 }  # fmt: skip
@@ -228,8 +228,8 @@ def _geometry(design) -> None:
                 f"section ({s.length:g} m)"
             )
         sl = getattr(s, "sleeper", None)
-        if sl is None:
-            continue
+        if sl is None or getattr(s, "ballast", None) is None:
+            continue  # a sleeper on a spring is a mass: its width enters nothing
         if not sl.width < s.seat_spacing:
             raise ValueError(
                 f"{where}.sleeper.width: {sl.width:g} m is not less than the seat spacing "
