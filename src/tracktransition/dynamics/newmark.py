@@ -17,7 +17,7 @@ from ._newmark_kernel import (
     newmark_run,
 )
 from .contract import INTEGRATORS, Histories, monitor, motion, run_in_chunks
-from .setup import PassInputError, PassOptions, PassSetup
+from .setup import PassInputError, PassOptions, PassSetup, moving_window
 from .system import DynamicArrays, band_factor, prepare, rail_columns, shared_pattern
 
 __all__ = ["Newmark", "SOLVE_EPS", "TOL_G"]
@@ -143,7 +143,7 @@ class Newmark:
             track.rail_x, arrays.rail_dof, track.rail_ei, *setup.irregularity, track.rail_shear
         )
         tol = Tolerances(TOL_G * veh.static_wheel_load, SOLVE_EPS, self.rest_tolerance, MAX_ITER,
-                         self.wake_length)  # fmt: skip
+                         moving_window(setup, self.wake_length))  # fmt: skip
         mo = motion(setup)
         return run_in_chunks(
             setup,

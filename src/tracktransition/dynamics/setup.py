@@ -8,6 +8,7 @@ read it and never change it (its arrays are read-only).
 
 from __future__ import annotations
 
+import logging
 import math
 from dataclasses import dataclass
 
@@ -18,6 +19,7 @@ from ..model.limits import LIMITS, limit
 from ..model.vehicle import Vehicle
 from ..static.equilibrium import StaticState, loaded_equilibrium, self_weight_equilibrium
 from ..track.assembly import RAIL_BEAMS, ModelOptions, TrackSystem, build_track
+from ..track.critical_speed import decay_length
 from ..track.layout import travel_sign
 from ..vehicle.contact import hertz_deflection
 from ..vehicle.model import VehicleModel, build_vehicle, vehicle_static_state
@@ -32,7 +34,11 @@ __all__ = [
     "case_name",
     "boundary_seats_for_full_passage",
     "DEFAULT_MARGIN",
+    "moving_window",
+    "WAKE_DECAY_LENGTHS",
 ]
+
+log = logging.getLogger(__name__)
 
 #: Default distance of the vehicle from the design track at start and end (§5.4) [m].
 DEFAULT_MARGIN = 3.6
@@ -79,7 +85,10 @@ class PassOptions:
         works only on the stretch of track that moves (0: the whole track every step)
     wake_length : Newmark only: the track farther than this from the outermost wheels
         is held at rest [m]; without it an undamped auxiliary rail keeps the wake
-        moving and the stretch that is solved grows behind the vehicle
+        moving and the stretch that is solved grows behind the vehicle. Lengthened to
+        :data:`WAKE_DECAY_LENGTHS` decay lengths of the track's moving-load response
+        where that is longer (:func:`moving_window`: a lightly damped track near or
+        above its critical speed)
     rail_modes_hz : Zhai only: represent the main rail by its modes up to this
         frequency (the dissertation: 1000 Hz) instead of its nodal DoFs
     rail_beam : the main rail's beam theory, one of
@@ -395,3 +404,38 @@ def build_setup(sc: PassScenario, options: PassOptions, lumped_mass: bool) -> Pa
         setup.monitor_index,
     )
     return setup
+
+
+#: The moving window of the Newmark solver holds at least this many decay lengths of the
+#: track's moving-load response on each side of the wheels [-]: exp(-7) < 1e-3.
+WAKE_DECAY_LENGTHS = 7.0
+
+
+def moving_window(setup: PassSetup, wake_length: float) -> float:
+    """The window of the Newmark solver: ``wake_length``, lengthened where the track's
+    response to the moving train decays more slowly [m].
+
+    The decay length (:func:`~tracktransition.track.critical_speed.decay_length`, the
+    slowest design seat) is a fraction of a seat bay's metres below the critical speed,
+    so the default 20 m holds it many times over; near and above the critical speed a
+    lightly damped track carries waves far behind the train, which a short window
+    would cut off. The window then reaches :data:`WAKE_DECAY_LENGTHS` decay lengths
+    (at most the whole track: an undamped wave train does not decay).
+
+    Parameters
+    ----------
+    setup : the run
+    wake_length : the window asked for [m]
+    """
+    lay = setup.track.layout
+    seats = np.flatnonzero(lay.in_design)
+    rail = setup.scenario.design.rail
+    need = WAKE_DECAY_LENGTHS * decay_length(
+        lay, seats, setup.track.rail_ei, rail.mass_per_length, setup.speed
+    )
+    if need <= wake_length:
+        return wake_length
+    whole = float(lay.x[-1] - lay.x[0])
+    log.info("moving window lengthened from %.1f m to %.1f m (decay length %.1f m)",
+             wake_length, min(need, whole), need / WAKE_DECAY_LENGTHS)  # fmt: skip
+    return min(need, whole)

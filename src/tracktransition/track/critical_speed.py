@@ -11,6 +11,18 @@ single-layer estimate: the pad, the sleeper support and the ballast-subgrade spr
 series, smeared over the seat spacing, and every mass of the seat (half sleeper,
 ballast) moving with the rail. It is the track structure's critical speed; the ground
 itself is not modelled, and on soft soil its Rayleigh-wave speed is lower and governs.
+
+With a viscous foundation (c per length) the steady deflection in the moving frame
+xi = x - v t solves EI w'''' + m v^2 w'' - c v w' + k w = P delta(xi) (Fryba 1999,
+ch. 1); it is a sum of exp(s xi) over the roots s of EI s^4 + m v^2 s^2 - c v s + k = 0,
+and falls off over the decay length 1 / min |Re s|. Below the critical speed that is
+about 1/beta, beta = (k / 4 EI)^(1/4); above it, lightly damped waves trail the load
+far behind, and without damping they do not decay at all.
+
+References
+----------
+Fryba, L. (1999). Vibration of Solids and Structures under Moving Loads, 3rd ed.
+Thomas Telford, London.
 """
 
 from __future__ import annotations
@@ -19,7 +31,14 @@ import math
 
 import numpy as np
 
-__all__ = ["critical_speed", "beam_critical_speed", "CRITICAL_FRACTION"]
+__all__ = [
+    "critical_speed",
+    "beam_critical_speed",
+    "beam_decay_length",
+    "seat_beam",
+    "decay_length",
+    "CRITICAL_FRACTION",
+]
 
 #: A run faster than this share of the critical speed gets a warning: the dynamic
 #: amplification of the moving-load deflection grows steeply beyond about 70 % of it.
@@ -38,6 +57,54 @@ def beam_critical_speed(k: float, ei: float, m: float) -> float:
     return (4.0 * k * ei / (m * m)) ** 0.25
 
 
+def beam_decay_length(k: float, ei: float, m: float, c: float, v: float) -> float:
+    """Decay length of the steady deflection under a load moving at ``v`` along a beam
+    on a viscous Winkler foundation [m]: 1 / min |Re s| over the roots of
+    EI s^4 + m v^2 s^2 - c v s + k = 0 (inf where a wave does not decay).
+
+    Parameters
+    ----------
+    k : foundation modulus per length [N/m^2]
+    ei : bending stiffness [N m^2]
+    m : mass per length [kg/m]
+    c : foundation damping per length [N s/m^2]
+    v : speed of the load [m/s]
+    """
+    s = np.roots([ei, 0.0, m * v * v, -c * v, k])
+    slowest = float(np.min(np.abs(s.real)))
+    # a real part at the roundoff of the roots is an undamped wave
+    return 1.0 / slowest if slowest > 1e-9 * float(np.max(np.abs(s))) else math.inf
+
+
+def seat_beam(layout, seat: int, rail_mass: float) -> tuple[float, float, float]:
+    """The beam on a foundation that a rail seat smears over its spacing (single layer).
+
+    The pad, the sleeper support and the ballast-subgrade spring act in series; their
+    dampers are carried with them (Kelvin elements in series: c = k^2 sum c_i / k_i^2
+    at low frequency), and every mass of the seat moves with the rail.
+
+    Parameters
+    ----------
+    layout : the track's :class:`~tracktransition.track.layout.SeatLayout`
+    seat : seat index
+    rail_mass : mass of the rail per length [kg/m]
+
+    Returns
+    -------
+    k, m, c : foundation modulus [N/m^2], mass [kg/m] and damping [N s/m^2] per length
+    """
+    i = int(seat)
+    pairs = [(layout.pad_k[i], layout.pad_c[i]), (layout.contact_k[i], layout.contact_c[i])]
+    if layout.has_ballast[i]:
+        pairs.append((layout.subgrade_k[i], layout.subgrade_c[i]))
+    pairs = [(float(k), float(c)) for k, c in pairs if k > 0 and math.isfinite(k)]
+    k_seat = 1.0 / sum(1.0 / k for k, _ in pairs)
+    c_seat = k_seat**2 * sum(c / k**2 for k, c in pairs)
+    spacing = float(np.mean(np.diff(layout.x[max(i - 1, 0) : i + 2])))
+    m = rail_mass + (layout.sleeper_mass[i] + layout.ballast_mass[i]) / spacing
+    return k_seat / spacing, float(m), c_seat / spacing
+
+
 def critical_speed(layout, seat: int, rail_ei: float, rail_mass: float) -> float:
     """Critical speed of the track at a rail seat (single-layer estimate) [m/s].
 
@@ -48,13 +115,20 @@ def critical_speed(layout, seat: int, rail_ei: float, rail_mass: float) -> float
     rail_ei : bending stiffness of the rail [N m^2]
     rail_mass : mass of the rail per length [kg/m]
     """
-    i = int(seat)
-    springs = [layout.pad_k[i], layout.contact_k[i]]
-    if layout.has_ballast[i]:
-        springs.append(layout.subgrade_k[i])
-    springs = [s for s in springs if s > 0 and math.isfinite(s)]
-    k_seat = 1.0 / sum(1.0 / s for s in springs)
-    x = layout.x
-    spacing = float(np.mean(np.diff(x[max(i - 1, 0) : i + 2])))
-    m = rail_mass + (layout.sleeper_mass[i] + layout.ballast_mass[i]) / spacing
-    return beam_critical_speed(k_seat / spacing, rail_ei, m)
+    k, m, _ = seat_beam(layout, seat, rail_mass)
+    return beam_critical_speed(k, rail_ei, m)
+
+
+def decay_length(layout, seats, rail_ei: float, rail_mass: float, speed: float) -> float:
+    """The longest decay length of the moving-load response over ``seats`` [m].
+
+    Parameters
+    ----------
+    layout : the track's :class:`~tracktransition.track.layout.SeatLayout`
+    seats : seat indices
+    rail_ei : bending stiffness of the rail [N m^2]
+    rail_mass : mass of the rail per length [kg/m]
+    speed : speed of the train [m/s]
+    """
+    beams = {seat_beam(layout, i, rail_mass) for i in seats}  # few distinct seats
+    return max(beam_decay_length(k, rail_ei, m, c, speed) for k, m, c in beams)
