@@ -75,7 +75,7 @@ def test_speeds_and_modal_cut_offs_beyond_the_bounds(cli, tmp_path):
         "beyond 600 km/h"
     )
     r = cli("pass", "benchmark", "--algorithm", "zhai", "--rail-modes", "1 Hz", "--out", tmp_path)
-    r.assert_input_error("rail_modes_hz")
+    r.assert_input_error("--rail-modes: must lie in [500, 100000]")
 
 
 def test_wheel_lift_off_is_reported(cli, tmp_path, benchmark_toml):

@@ -126,13 +126,14 @@ def test_round_trips_through_toml_with_units():
 @pytest.mark.parametrize(
     "change, words",
     [
-        ({"bedding_modulus": "0 N/mm^3"}, "components[0].bedding_modulus"),
+        ({"bedding_modulus": "0 N/mm^3"}, "components['soft patch'].bedding_modulus"),
         ({"bedding_modulus": "0.1 kN/mm"}, "is not a bedding modulus"),
         ({"start": "6.1 m", "end": "6.5 m"}, "no rail seat"),
         ({"end": "30 m"}, "outside"),
     ],
 )
 def test_bad_component_names_the_field(change, words):
-    with pytest.raises(InputError, match=r"components\[0\]") as e:
+    # a field by the component's name, the layout by its index and name
+    with pytest.raises(InputError, match=r"components(\[0\]|\['soft patch'\])") as e:
         design([PATCH | change])
     assert words in str(e.value)
