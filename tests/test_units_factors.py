@@ -88,3 +88,16 @@ def test_the_units_engineers_write_have_no_problem(unit, si_unit):
 def test_an_offset_unit_is_refused():
     with pytest.raises(ValueError, match="'degC' is a unit with an offset"):
         to_si("20 degC", "m")
+
+
+@pytest.mark.parametrize(
+    "parse, text, word",
+    [("speed_from", "300 km/h percent", "'percent'"), ("speed_from", "83 m/s dB", "'dB'"),
+     ("traffic_rate_from", "25 MGT/year percent", "'percent'"),
+     ("traffic_axles_from", "80 MGT B", "'B'")],
+)  # fmt: skip
+def test_speeds_and_traffic_name_the_word_too(parse, text, word):
+    from tracktransition import units
+
+    with pytest.raises(ValueError, match=word):
+        getattr(units, parse)(text)

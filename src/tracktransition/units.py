@@ -44,6 +44,7 @@ __all__ = [
     "point_load_from",
     "no_unit_message",
     "unit_problem",
+    "UnitWordError",
     "UNITS_RULE",
     "FROM_FILE",
     "AXLE_LOAD_TONNES",
@@ -153,6 +154,10 @@ def no_unit_message(value: Any, si_unit: str) -> str:
     )
 
 
+class UnitWordError(ValueError):
+    """A unit with a dimensionless, angle or logarithmic word (:func:`unit_problem`)."""
+
+
 def _bare(context) -> str:
     """What a bare number is under a validation context: "refused" or "si"."""
     refused = isinstance(context, dict) and context.get("bare_numbers") == "refused"
@@ -212,7 +217,7 @@ def to_si(value: Any, si_unit: str, bare: str = "si") -> float:
         if problem:
             word, example = kind_of_quantity(si_unit)
             want = f"write {word} with its unit alone, such as '{example}'"
-            raise ValueError(
+            raise UnitWordError(
                 f"{value!r}: {problem}; "
                 + (want if si_unit else "a factor, ratio or count is a bare number")
             )
@@ -426,7 +431,9 @@ def _speed_with_unit(value: Any) -> float:
             # "300 km/h" is exactly the bare 300: both divided by 3.6
             return to_si(value.strip()[:-4] + " m/s", "m/s") / 3.6
         return to_si(value, "m/s")
-    except ValueError:
+    except ValueError as exc:
+        if isinstance(exc, UnitWordError):  # say which word
+            raise
         raise ValueError(f"cannot read {value!r} as a speed: {SPEED_RULE}") from None
 
 
@@ -478,7 +485,9 @@ def traffic_rate_from(value, axle_load_tonnes: float = AXLE_LOAD_TONNES) -> floa
         raise ValueError(f"expected a rate such as '25 MGT/year' or '3000 / day', got {value!r}")
     try:
         n = to_si(value, "kg/s") * SECONDS_PER_YEAR / (axle_load_tonnes * 1e3)
-    except ValueError:
+    except ValueError as exc:
+        if isinstance(exc, UnitWordError):  # say which word
+            raise
         try:
             n = to_si(value, "1/s") * SECONDS_PER_YEAR
         except ValueError:

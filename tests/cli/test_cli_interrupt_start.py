@@ -55,3 +55,17 @@ def test_a_real_ctrl_c_early_in_the_command_is_clean(tmp_path, delay):
     _, err = p.communicate(timeout=300)
     assert p.returncode in (0, 130), err
     assert "Traceback" not in err and "ImportError" not in err, err
+
+
+def test_a_ctrl_c_inside_a_pydantic_serializer_is_an_interruption(cli, tmp_path, monkeypatch):
+    # pydantic-core turns a KeyboardInterrupt in a serializer into a
+    # PydanticSerializationError (a ValueError): optimise ended in its traceback
+    from tracktransition import units
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(units, "format_quantity", interrupted)
+    r = cli("static", "benchmark", "--out", tmp_path / "out", "--no-plots")
+    assert r.returncode == 130, r.stderr
+    assert "interrupted (Ctrl-C)" in r.stderr and "Traceback" not in r.stderr, r.stderr

@@ -44,6 +44,20 @@ def version() -> None:
     out_console.print(__version__)
 
 
+def _is_interrupt(exc: BaseException) -> bool:
+    """A Ctrl-C that a library turned into another error: pydantic-core reports a
+    KeyboardInterrupt raised inside a serializer (a quantity written with its unit) as
+    "PydanticSerializationError: Error calling function ...: KeyboardInterrupt"."""
+    while exc is not None:
+        if isinstance(exc, KeyboardInterrupt):
+            return True
+        text = str(exc)
+        if "Error calling function" in text and "KeyboardInterrupt" in text:
+            return True
+        exc = exc.__cause__ or exc.__context__
+    return False
+
+
 def _exit(message: str, code: int):
     err_console.print(f"error: {message}", markup=False, highlight=False)
     sys.exit(code)
@@ -135,8 +149,12 @@ def main(argv: list[str] | None = None) -> None:
     except KeyboardInterrupt:
         _interrupted(sys.argv[1:] if argv is None else argv)
     except Fail as exc:
+        if _is_interrupt(exc):  # a Ctrl-C inside pydantic, turned into a message
+            _interrupted(sys.argv[1:] if argv is None else argv)
         _exit(str(exc), exc.code)
     except (InputError, PassInputError) as exc:
+        if _is_interrupt(exc):
+            _interrupted(sys.argv[1:] if argv is None else argv)
         _exit(str(exc), EXIT_INPUT)
     except BoundsWarning as exc:  # --strict
         _exit(f"{exc}; --strict makes an unusual value an error", EXIT_INPUT)
@@ -150,6 +168,8 @@ def main(argv: list[str] | None = None) -> None:
     except typer.Abort:
         _interrupted(sys.argv[1:] if argv is None else argv)
     except Exception as exc:
+        if _is_interrupt(exc):
+            _interrupted(sys.argv[1:] if argv is None else argv)
         # Usage errors of the (vendored) click inside typer: show them without a traceback.
         if hasattr(exc, "show") and isinstance(getattr(exc, "exit_code", None), int):
             exc.show()
