@@ -11,7 +11,7 @@ import math
 
 import pytest
 
-from tracktransition.units import to_si, unit_problem
+from tracktransition.units import UnitWordError, to_si, unit_problem
 
 DIMENSIONLESS = ["percent", "ppm", "pi", "count", "bit", "B", "byte", "dimensionless"]
 ANGLES = ["degree", "deg", "turn", "gon", "radian", "rad", "mrad", "arcmin"]
@@ -28,7 +28,7 @@ def test_a_dimensionless_or_logarithmic_word_after_a_unit_is_refused(word, text,
     msg = str(e.value)
     assert f"'{word}'" in msg, msg
     assert "with its unit alone" in msg, msg
-    assert type(e.value) is ValueError  # not pint's AttributeError of a logarithmic unit
+    assert type(e.value) is UnitWordError  # not pint's AttributeError of a logarithmic unit
 
 
 @pytest.mark.parametrize("word", DIMENSIONLESS)
