@@ -135,3 +135,22 @@ def test_the_literal_rule_with_a_nanometre_step_is_refused_by_the_command(cli, t
     r = cli("longterm", "benchmark", "--rule", "literal", "--delta-s", "1e-9 mm",
             "--out", tmp_path / "out", "--no-plots")  # fmt: skip
     r.assert_input_error("--delta-s: 1e-09 mm is below 0.01 mm")
+
+
+@pytest.mark.parametrize(
+    "reader, name, count, words",
+    [("sensitivity", "sensitivity-benchmark", 2**16, "samples: 65536 x (2 x"),
+     ("uncertainty", "uncertainty-transition", 20_000, "samples: 20000 x 2 design(s)"),
+     ("optimise", "optimise-transition", 100_000, "trials: expected a whole number from 1 to")],
+)  # fmt: skip
+def test_a_search_beyond_the_case_limit_is_refused_when_it_is_read(reader, name, count, words):
+    from tracktransition import catalog
+    from tracktransition.studies.optimise import read_optimisation
+    from tracktransition.studies.sensitivity import read_sensitivity
+    from tracktransition.studies.uncertainty import read_uncertainty
+
+    read = {"sensitivity": read_sensitivity, "uncertainty": read_uncertainty,
+            "optimise": read_optimisation}[reader]  # fmt: skip
+    with _fast(), pytest.raises(StudyError) as e:
+        read(catalog.read("studies", name), count)
+    assert words in str(e.value)

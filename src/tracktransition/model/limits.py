@@ -55,7 +55,8 @@ LIMITS: dict[str, Limit] = {
                            why="settlement in 0.2 mm steps (§6.2.1) to 1 m"),
     "tampings": Limit("tampings of one life cycle", 1_000, None,
                       why="a tamping a month for 80 years"),
-    "study_cases": Limit("cases of one study", 20_000, "TRACKTRANSITION_MAX_CASES",
+    "study_cases": Limit("cases of one study, optimisation, Sobol' design or uncertainty "
+                         "analysis", 20_000, "TRACKTRANSITION_MAX_CASES",
                          why="the dissertation's studies have up to 100"),
     "subsections": Limit("transition subsections of a pad design (design-pads)", 100, None,
                          why="§6.5.2 uses 3"),

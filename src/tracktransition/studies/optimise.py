@@ -29,6 +29,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from ..evaluation.summaries import StaticSummary
+from ..model.limits import limit
 from .runner import open_cluster, run_study, workers_of
 from .search import (
     base_table,
@@ -217,7 +218,8 @@ def read_optimisation(table: dict, trials: int | None = None) -> OptimisationSpe
         )
     base, comps = base_table(table)
     variables = tuple(parse_variables(table.get("variables"), "variables"))
-    n = check_count(table.get("trials", 50) if trials is None else trials, "trials")
+    n = check_count(table.get("trials", 50) if trials is None else trials, "trials", 1,
+                    int(limit("study_cases")))  # fmt: skip
     sampler = table.get("sampler", "tpe")
     if sampler not in SAMPLERS:
         raise StudyError(f"sampler: one of {', '.join(SAMPLERS)}, not {sampler!r}")

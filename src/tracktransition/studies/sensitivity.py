@@ -21,6 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import InputError
+from ..model.limits import check_limit
 from .runner import run_study
 from .search import (
     Variable,
@@ -122,6 +124,12 @@ def read_sensitivity(table: dict, samples: int | None = None) -> SensitivitySpec
     n = check_count(table.get("samples", 32) if samples is None else samples, "samples", 2, 2**16)
     if n & (n - 1):
         raise StudyError(f"samples: a power of 2 (the Sobol' sequence's balance), not {n}")
+    points = n * (2 * len(inputs) + 2)  # Saltelli's scheme: N (2 D + 2) points
+    try:
+        check_limit("study_cases", points, f"samples: {n} x (2 x {len(inputs)} inputs + 2)",
+                    "a smaller N")  # fmt: skip
+    except InputError as exc:
+        raise StudyError(str(exc)) from None
     outs = table.get("outputs", ["max_sr_mm"])
     if isinstance(outs, str):
         outs = [outs]

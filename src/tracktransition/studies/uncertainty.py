@@ -30,7 +30,9 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import InputError
 from ..evaluation.limits import SR_THRESHOLD_NAMES, sr_thresholds
+from ..model.limits import check_limit
 from ..track.layout import resolve_layout
 from ..units import speed_from, to_si, traffic_rate_from
 from .runner import run_study
@@ -158,6 +160,11 @@ def read_uncertainty(table: dict, samples: int | None = None) -> UncertaintySpec
         irregularity=irr,
         traffic_rate=None if table.get("traffic_rate") is None else _rate(table["traffic_rate"]),
     )
+    try:
+        check_limit("study_cases", spec.samples * len(spec.designs),
+                    f"samples: {spec.samples} x {len(spec.designs)} design(s)")  # fmt: skip
+    except InputError as exc:
+        raise StudyError(str(exc)) from None
     if (spec.cv is None) != (spec.correlation_length is None):
         raise StudyError("subgrade: give both cv and correlation_length")
     if spec.cv is None and spec.gamma_cv is None and irr is None:
