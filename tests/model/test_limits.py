@@ -40,7 +40,7 @@ def test_an_environment_limit_must_be_a_positive_number(monkeypatch, text):
 def test_an_environment_limit_replaces_the_default(monkeypatch):
     monkeypatch.setenv("TRACKTRANSITION_MAX_CASES", "12")
     assert limit("study_cases") == 12.0
-    with pytest.raises(InputError, match="study: 13 cases of one study, more than the limit"):
+    with pytest.raises(InputError, match=r"study: 13 cases of one study, .* more than the limit"):
         check_limit("study_cases", 13, "study")
 
 
