@@ -130,6 +130,8 @@ def test_no_built_in_vehicle_is_unusual():
 @pytest.mark.parametrize(
     "path, value, words",
     [(("sections", 0, "ballast", "thickness"), "1e-320 m", "ballast.thickness"),
+     (("sections", 0, "seat_spacing"), "1e-320 m", "seat_spacing: .* infinitely many"),
+     (("sections", 3, "seat_spacing"), "5e-324 m", "seat_spacing"),
      (("sections", 0, "sleeper", "width"), "1e-320 m", "sleeper.width"),
      (("sections", 0, "ballast", "angle"), "1e-300 degree", "ballast.angle"),
      (("sections", 0, "subgrade", "damping"), "1e30 kN*s/m", "subgrade.damping")],

@@ -283,6 +283,11 @@ class Section:
     @model_validator(mode="after")
     def _whole_bays(self):
         n = self.length / self.seat_spacing
+        if not math.isfinite(n):  # a subnormal spacing: round() would overflow
+            raise ValueError(
+                f"seat_spacing: {self.seat_spacing:g} m makes infinitely many seat bays of the "
+                f"{self.length:g} m (it must be at least 0.01 m)"
+            )
         if abs(n - round(n)) > 1e-6 * max(1.0, n) or round(n) < 1:
             raise ValueError(
                 f"section '{self.name}': length {self.length:g} m is not a whole number (>= 1) "
