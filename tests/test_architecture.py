@@ -27,7 +27,17 @@ import pytest
 SRC = Path(__file__).resolve().parents[1] / "src" / "tracktransition"
 
 LAYERS = [
-    {"_version", "_atomic", "errors", "units", "registry", "catalog", "plausibility", "digest"},
+    {
+        "_version",
+        "_startup",
+        "_atomic",
+        "errors",
+        "units",
+        "registry",
+        "catalog",
+        "plausibility",
+        "digest",
+    },
     {"model", "messages"},
     {"track", "vehicle", "geometry", "inputs"},
     {"static"},

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from functools import cached_property
@@ -48,7 +49,7 @@ from .evaluation.summaries import (
 )
 from .evaluation.wheel_rail import pass_summary
 from .geometry.defects import RailDip, with_dips
-from .geometry.irregularity import track_profile
+from .geometry.irregularity import MAX_SCALE, track_profile
 from .inputs import format_validation_error, load_design, load_vehicle, validate_as_written
 from .io.checkpoint import NpzCheckpoint
 from .io.files import design_to_toml, vehicle_to_toml
@@ -236,8 +237,8 @@ def rail_irregularity(
     """
     if profile is not None and spectrum is not None:
         raise InputError("irregularity and spectrum: give one of them")
-    if not np.isfinite(scale) or scale < 0:
-        raise InputError("irregularity scale: must be a finite number >= 0")
+    if not 0 <= scale <= MAX_SCALE:  # a NaN too
+        raise InputError(f"irregularity scale: must lie within 0 and {MAX_SCALE:g}, not {scale!r}")
     base = None
     if profile is not None:
         x, eta = read_profile_csv(Path(profile))
@@ -622,14 +623,19 @@ def settlement_curves(amplitudes, cycles, gamma: float | str = 5e-3, n0: float =
     gamma, n0 : Varandas' gamma [m] and N0 [-] (Table 4-3)
     """
     amps = [_quantity(a, "N", "amplitude") for a in amplitudes]
-    cyc = [float(c) for c in cycles]
-    if len(amps) != len(cyc) or not amps or min(cyc) <= 0:
+    try:
+        cyc = [float(c) for c in cycles if not isinstance(c, bool)]
+    except (TypeError, ValueError):
+        cyc = []
+    if len(amps) != len(cyc) or not amps or not all(0 < c < math.inf for c in cyc):
         raise InputError(
             "load path: 'amplitude' and 'cycles' need the same, non-zero length and positive values"
         )
-    return load_path_curves(
-        amps, cyc, VarandasParameters(gamma=_quantity(gamma, "m", "gamma"), n0=n0)
-    )
+    try:
+        par = VarandasParameters(gamma=_quantity(gamma, "m", "gamma"), n0=float(n0))
+    except (TypeError, ValueError) as exc:
+        raise InputError(str(exc)) from None
+    return load_path_curves(amps, cyc, par)
 
 
 @dataclass(frozen=True)

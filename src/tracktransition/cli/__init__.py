@@ -13,8 +13,10 @@ import logging
 import sys
 import warnings
 
+import numpy as np
 import typer
 
+from .._startup import release_interrupts
 from .._version import __version__
 from ..dynamics.setup import DynamicsError, PassInputError
 from ..errors import InputError
@@ -44,6 +46,20 @@ __all__ = ["app", "main"]
 def version() -> None:
     """Print the version."""
     out_console.print(__version__)
+
+
+def _is_interrupt(exc: BaseException | None) -> bool:
+    """A Ctrl-C that a library turned into another error: pydantic-core reports a
+    KeyboardInterrupt raised inside a serializer (a quantity written with its unit) as
+    "PydanticSerializationError: Error calling function ...: KeyboardInterrupt"."""
+    while exc is not None:
+        if isinstance(exc, KeyboardInterrupt):
+            return True
+        text = str(exc)
+        if "Error calling function" in text and "KeyboardInterrupt" in text:
+            return True
+        exc = exc.__cause__ or exc.__context__
+    return False
 
 
 def _exit(message: str, code: int):
@@ -124,6 +140,8 @@ def main(argv: list[str] | None = None) -> None:
     """Entry point: run the app on ``argv`` (default: the command line), turning known
     errors into messages and exit codes."""
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
+    if release_interrupts():  # Ctrl-C while the command line was starting
+        _interrupted(sys.argv[1:] if argv is None else argv)
     try:
         _check_out(sys.argv[1:] if argv is None else argv)
         args = sys.argv[1:] if argv is None else list(argv)
@@ -135,18 +153,27 @@ def main(argv: list[str] | None = None) -> None:
     except KeyboardInterrupt:
         _interrupted(sys.argv[1:] if argv is None else argv)
     except Fail as exc:
+        if _is_interrupt(exc):  # a Ctrl-C inside pydantic, turned into a message
+            _interrupted(sys.argv[1:] if argv is None else argv)
         _exit(str(exc), exc.code)
     except (InputError, PassInputError) as exc:
+        if _is_interrupt(exc):
+            _interrupted(sys.argv[1:] if argv is None else argv)
         _exit(str(exc), EXIT_INPUT)
     except BoundsWarning as exc:  # --strict
         _exit(f"{exc}; --strict makes an unusual value an error", EXIT_INPUT)
     except (StaticConvergenceError, DynamicsError, ImplausibleResult) as exc:
         _exit(f"numerical failure: {exc}", EXIT_SOLVER)
+    except np.linalg.LinAlgError as exc:  # scipy.linalg's is the same class
+        _exit(f"numerical failure: the track's equations are singular ({exc}): a support, "
+              "pad or rail far too soft or too stiff against the others", EXIT_SOLVER)  # fmt: skip
     except (typer.Exit, SystemExit) as exc:
         sys.exit(getattr(exc, "exit_code", getattr(exc, "code", 0)))
     except typer.Abort:
         _interrupted(sys.argv[1:] if argv is None else argv)
     except Exception as exc:
+        if _is_interrupt(exc):
+            _interrupted(sys.argv[1:] if argv is None else argv)
         # Usage errors of the (vendored) click inside typer: show them without a traceback.
         code = getattr(exc, "exit_code", None)
         if hasattr(exc, "show") and isinstance(code, int):

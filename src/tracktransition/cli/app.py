@@ -13,7 +13,6 @@ from typing import Annotated, Any
 
 import typer
 from rich.console import Console
-from rich.markup import escape
 from rich.progress import (
     BarColumn,
     Progress,
@@ -29,6 +28,7 @@ from .. import api
 from ..errors import InputError, TrackTransitionError
 from ..evaluation.summaries import Summary, label
 from ..geometry.defects import DEFAULT_HALF_LENGTH, RailDip
+from ..geometry.irregularity import MAX_SCALE
 from ..io.provenance import file_sha1
 from ..report.keyfigures import value_text
 from ..units import speed_from, to_si, traffic_axles_from
@@ -101,8 +101,18 @@ def _options(
         warnings.simplefilter("error", BoundsWarning)
 
 
-out_console = Console()
-err_console = Console(stderr=True)
+#: The consoles print text as written: names, paths and messages come from the user and
+#: may hold brackets ('[/]', '[mm]') that rich would read as markup; nothing here styles
+#: text with markup. A status line or a progress bar's description is markup to rich
+#: whatever the console says: :func:`status` and :func:`progress` pass it as plain text.
+out_console = Console(markup=False)
+err_console = Console(stderr=True, markup=False)
+
+
+def status(text: str):
+    """A spinner with ``text`` as written (rich reads a status string as markup)."""
+    return out_console.status(Text(text))
+
 
 #: Exit codes: bad input (2), a numerical failure of the model or failed cases of a
 #: study (3); 1 is a rerun that differs (:mod:`.rerun`) or an unexpected error (a bug:
@@ -145,10 +155,55 @@ def traffic(value: str) -> float:
 
 
 def direction(value: str) -> str:
+    """The start side as given by --direction: B (ballasted) or S (ballastless)."""
     d = value.upper()
     if d not in ("B", "S"):
-        raise Fail("--direction: must be B or S")
+        raise Fail(
+            f"--direction: must be B (start on the ballasted side) or S (on the ballastless "
+            f"side), not {value!r}"
+        )
     return d
+
+
+#: The options of the run commands by the library field they set: a library message
+#: that starts with the field ("time_step: ...") is shown with the option the user typed.
+OPTIONS = {
+    "time_step": "--time-step",
+    "elements_per_bay": "--elements-per-bay",
+    "rail_beam": "--rail-beam",
+    "algorithm": "--algorithm",
+    "monitor_seats": "--monitor",
+    "rail_modes_hz": "--rail-modes",
+    "direction": "--direction",
+    "speed": "--speed",
+    "traffic": "--traffic",
+    "stop_at": "--stop-at",
+    "delta_s": "--delta-s",
+    "tolerance": "--tolerance",
+    "reevaluation": "--rule",
+    "traffic_rate": "--traffic-rate",
+    "years": "--years",
+    "maintenance": "--maintenance",
+    "n0": "--n0",
+    "seat": "--seat",
+    "at": "--at",
+}
+
+
+def as_option(message: str) -> str:
+    """A library message on a command's options, its leading field named as the option.
+
+    Parameters
+    ----------
+    message : e.g. "time_step: must lie in (0, 0.01]"
+
+    Returns
+    -------
+    message : e.g. "--time-step: must lie in (0, 0.01]"; unchanged when it starts with
+        no field of :data:`OPTIONS`
+    """
+    field, sep, rest = message.partition(":")
+    return f"{OPTIONS[field]}:{rest}" if sep and field in OPTIONS else message
 
 
 #: The units of an angle in a --dip option, in radians.
@@ -203,8 +258,8 @@ def irregularity(design, profile, spectrum, seed: int, scale: float, dips_: tupl
     options (x, eta), or None."""
     if profile is not None and spectrum is not None:
         raise Fail("--irregularity and --spectrum: give one of them")
-    if not math.isfinite(scale) or scale < 0:
-        raise Fail("--irregularity-scale: must be a finite number >= 0")
+    if not 0 <= scale <= MAX_SCALE:  # a NaN too
+        raise Fail(f"--irregularity-scale: must lie within 0 and {MAX_SCALE:g}, not {scale!r}")
     try:
         return api.rail_irregularity(design, profile, spectrum, seed, scale, dips_)
     except InputError as exc:
@@ -250,10 +305,9 @@ def labelled(run, source: dict):
 
 
 def table(*headers: str, title: str | None = None, **kw) -> Table:
-    """A rich table whose headers and title are shown as written: rich would read a unit
-    in brackets ('[mm]') as markup and drop it."""
-    return Table(*(escape(h) for h in headers), title=None if title is None else escape(title),
-                 **kw)  # fmt: skip
+    """A rich table whose headers, title and cells are shown as written (the consoles
+    read no markup: a unit in brackets, '[mm]', or a name such as '[/]' stays as it is)."""
+    return Table(*headers, title=title, **kw)
 
 
 def summary_table(summary: Summary, title: str, names=None) -> Table:
@@ -267,7 +321,7 @@ def summary_table(summary: Summary, title: str, names=None) -> Table:
         v = data[k]
         if isinstance(v, list):
             continue
-        t.add_row(escape(label(type(summary), k)), value_text(k, v))
+        t.add_row(label(type(summary), k), value_text(k, v))
     return t
 
 
@@ -386,7 +440,7 @@ def progress(description: str, total: float | None, unit: str, growth: str = "li
         yield _P()
         return
     with Progress(
-        TextColumn("{task.description}", table_column=_SHRINKS),
+        TextColumn("{task.description}", markup=False, table_column=_SHRINKS),
         BarColumn(bar_width=10, table_column=Column(width=10)),
         _Count(unit),
         TimeElapsedColumn(table_column=Column(no_wrap=True, min_width=7)),
@@ -425,8 +479,11 @@ __all__ = [
     "speed",
     "traffic",
     "direction",
+    "as_option",
+    "OPTIONS",
     "irregularity",
     "summary_table",
     "written",
+    "status",
     "InputError",
 ]

@@ -23,13 +23,16 @@ from .app import (
     SpeedOpt,
     VehicleOpt,
     app,
+    as_option,
     dips,
+    direction,
     err_console,
     irregularity_source,
     labelled,
     out_console,
     quantity,
     speed,
+    status,
     summary_table,
     table,
     written,
@@ -95,23 +98,26 @@ def pass_cmd(
     dt = None if time_step is None else quantity(time_step, "s", "--time-step")
     if not 1 <= elements_per_bay <= 64:
         raise Fail("--elements-per-bay: must be between 1 and 64")
-    sp = speed(speed_)
+    sp, di = speed(speed_), direction(direction_)
     modes = None if rail_modes is None else quantity(rail_modes, "1/s", "--rail-modes")
     dips_ = dips(dip)
     irr = irregularity_option(d, irregularity, spectrum, seed, irregularity_scale, dips_)
     source = irregularity_source(irregularity, spectrum, seed, irregularity_scale, dips_)
-    opts = PassOptions(
-        algorithm=algorithm,
-        time_step=dt,
-        elements_per_bay=elements_per_bay,
-        rail_beam=rail_beam,
-        monitor_seats=monitor_seats(monitor),
-        rail_modes_hz=modes,
-        irregularity=irr,
-    )
+    try:
+        opts = PassOptions(
+            algorithm=algorithm,
+            time_step=dt,
+            elements_per_bay=elements_per_bay,
+            rail_beam=rail_beam,
+            monitor_seats=monitor_seats(monitor),
+            rail_modes_hz=modes,
+            irregularity=irr,
+        )
+    except PassInputError as exc:
+        raise Fail(as_option(str(exc))) from None
     try:
         with Progress(
-            TextColumn("{task.description}"),
+            TextColumn("{task.description}", markup=False),
             BarColumn(),
             TextColumn("{task.percentage:>3.0f}%"),
             TimeRemainingColumn(),
@@ -123,14 +129,14 @@ def pass_cmd(
                 d,
                 v,
                 sp,
-                direction_.upper(),
+                di,
                 opts,
                 progress=lambda i, n: bar.update(task, completed=i, total=n),
                 notes={"irregularity_source": source},
             )
             run = labelled(run, source)
     except (PassInputError, KeyError) as exc:
-        raise Fail(str(exc).strip("'\"")) from None
+        raise Fail(as_option(str(exc).strip("'\""))) from None
     files = run.save(out, plots=plots)
     out_console.print(summary_table(run.summary, run.summary.case, SHOWN))
     s = run.summary
@@ -161,7 +167,7 @@ def receptance(
     from ..plots.dynamics import plot_receptance
 
     d = api.load_design(design)
-    with out_console.status(f"receptance of '{d.name}' at seat {seat}"):
+    with status(f"receptance of '{d.name}' at seat {seat}"):
         rec = compute(d, seat, at, rail_beam=rail_beam)
     files = write_receptance(out, rec)
     if plots:

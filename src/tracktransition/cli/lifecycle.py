@@ -10,7 +10,13 @@ import typer
 from .. import api
 from ..dynamics.setup import PassInputError, PassOptions
 from ..evaluation.limits import SR_THRESHOLD_NAMES
-from ..longterm.loop import CheckpointError, LongTermOptions, MaintenanceError
+from ..longterm.loop import (
+    CheckpointError,
+    LongTermOptions,
+    MaintenanceError,
+    require_settling_seats,
+)
+from ..model.limits import check_limit
 from .app import (
     DesignArg,
     DirectionOpt,
@@ -20,6 +26,7 @@ from .app import (
     SpeedOpt,
     VehicleOpt,
     app,
+    as_option,
     direction,
     guard_checkpoint,
     out_console,
@@ -70,6 +77,7 @@ def lifecycle(
 ) -> None:
     """Life-cycle cost: the long term over a service life, tamping by a policy."""
     d, v = api.load_design(design), api.load_vehicle(vehicle)
+    require_settling_seats(d)
     sp, di = speed(speed_), direction(direction_)
     try:
         rate = api.traffic_rate_from(traffic_rate)
@@ -77,7 +85,12 @@ def lifecycle(
         raise Fail(f"--traffic-rate: {exc}") from None
     if not (years > 0 and years < 1e3):
         raise Fail("--years: the horizon must be positive (and below 1000 years)")
+    check_limit("traffic_axles", rate * years, "--traffic-rate x --years",
+                "a lower traffic rate or fewer years")  # fmt: skip
     policy = _policy(maintenance, rate, tamp_start, tamp_end, extra_settlement)
+    if policy.interval is not None:
+        check_limit("tampings", rate * years / policy.interval, "--maintenance",
+                    "a longer interval between tampings")  # fmt: skip
     cost = api.read_costs(costs)
     ckpt = out / "checkpoint.npz"
     guard_checkpoint(ckpt, resume, restart)
@@ -87,7 +100,7 @@ def lifecycle(
                                PassOptions(), checkpoint=ckpt, resume=resume,
                                progress=lambda a, b: bar.update(a))  # fmt: skip
     except (PassInputError, CheckpointError, MaintenanceError) as exc:
-        raise Fail(str(exc)) from None
+        raise Fail(as_option(str(exc))) from None
     files = lc.save(out, plots=plots)
     out_console.print(_table(lc.summary))
     written(out, files + [ckpt])

@@ -10,9 +10,10 @@ from pydantic import ValidationError
 
 from .. import api, catalog
 from ..dynamics.setup import PassInputError, PassOptions
+from ..errors import InputError
 from ..inputs import format_validation_error, read_toml
 from ..io.tables import write_settlement_curves
-from ..longterm.loop import CheckpointError, LongTermOptions
+from ..longterm.loop import CheckpointError, LongTermOptions, require_settling_seats
 from ..plots.settlement import plot_settlement_laws
 from ..registry import RegistryError
 from ..settlement.contract import make_law
@@ -30,6 +31,7 @@ from .app import (
     SpeedOpt,
     VehicleOpt,
     app,
+    as_option,
     direction,
     guard_checkpoint,
     irregularity_source,
@@ -77,7 +79,8 @@ def _law(design, name: str | None, n0: float | None):
     except TypeError:
         raise Fail(f"--n0: the settlement law '{name}' has no N0") from None
     except ValidationError as exc:
-        raise Fail(format_validation_error(exc, "the settlement law").replace("\n", " ")) from None
+        msg = format_validation_error(exc, "the settlement law").replace("\n", " ")
+        raise Fail(msg.replace(" n0:", " --n0:") if n0 is not None else msg) from None
 
 
 def _options(traffic_: str, delta_s: str, rule: str, tolerance: str, stop_at: str | None):
@@ -93,9 +96,7 @@ def _options(traffic_: str, delta_s: str, rule: str, tolerance: str, stop_at: st
             stop_at=stop_at,
         )
     except ValueError as exc:
-        msg = str(exc).replace("reevaluation:", "--rule:").replace("delta_s:", "--delta-s:")
-        msg = msg.replace("stop_at:", "--stop-at:")
-        raise Fail(msg.replace("tolerance:", "--tolerance:")) from None
+        raise Fail(as_option(str(exc))) from None
 
 
 #: Figures of a long-term summary that only a run with a traffic rate has.
@@ -130,6 +131,7 @@ def _longterm(
     traffic_rate: str | None = None,
 ) -> None:
     d = api.load_design(design)
+    require_settling_seats(d)
     v = api.load_vehicle(vehicle)
     sp, di = speed(speed_), direction(direction_)
     opt = _options(traffic_, delta_s, rule, tolerance, stop_at)
@@ -163,7 +165,7 @@ def _longterm(
             )
             lt = labelled(lt, source)
     except (PassInputError, CheckpointError) as exc:
-        raise Fail(str(exc)) from None
+        raise Fail(as_option(str(exc))) from None
     files = lt.save(out, plots=plots)
     shown = [k for k in lt.summary.to_dict() if rate is not None or k not in _IN_YEARS]
     out_console.print(summary_table(lt.summary, lt.summary.case, shown))
@@ -259,7 +261,10 @@ def settlement_laws(
     if isinstance(amps, list):  # a file's amplitudes carry their unit ('30 kN')
         amps = [parsed(lambda x: to_si(x, "N", bare="refused"), x, "load path: amplitude")
                 for x in amps]  # fmt: skip
-    curves = api.settlement_curves(amps, cycles, quantity(gamma, "m", "--gamma"), n0)
+    try:
+        curves = api.settlement_curves(amps, cycles, quantity(gamma, "m", "--gamma"), n0)
+    except InputError as exc:
+        raise Fail(str(exc).replace("n0:", "--n0:", 1)) from None
     files = [
         write_settlement_curves(out / "settlement_laws.csv", curves),
         plot_settlement_laws(

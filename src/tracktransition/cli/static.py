@@ -11,10 +11,11 @@ import typer
 from .. import api
 from ..io.results import read_settlement_csv
 from ..io.tables import write_pad_curves, write_pad_design
+from ..model.limits import check_limit
 from ..plots.static import plot_pad_curves
 from ..track.assembly import build_track
 from ..units import point_load_from
-from .app import Fail, RailBeamOpt, app, out_console, parsed, quantity, table, written
+from .app import Fail, RailBeamOpt, app, out_console, parsed, quantity, status, table, written
 
 
 @app.command()
@@ -35,7 +36,7 @@ def static(
     f = parsed(point_load_from, load, "--load")
     d = api.load_design(design)
     s = read_settlement_csv(settlement, build_track(d)) if settlement else None
-    with out_console.status(f"static analysis of '{d.name}'"):
+    with status(f"static analysis of '{d.name}'"):
         res = api.static_analysis(d, f, settlement=s, rail_beam=rail_beam)
     files = res.save(out, plots=plots)
     summary = res.summary
@@ -135,6 +136,7 @@ def design_pads(
     """Rail-seat stiffness design of §6.5.2: eq. (17) targets, pads by root search."""
     if subsections < 1:
         raise Fail("--subsections: must be at least 1")
+    check_limit("subsections", subsections, "--subsections")
     beds = [quantity(b, "N/m^3", "--bedding") for b in (bedding or ["0.10 N/mm^3"])]
     if len(beds) not in (1, subsections):
         raise Fail(f"--bedding: give one value or {subsections} values, got {len(beds)}")

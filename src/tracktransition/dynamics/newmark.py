@@ -17,7 +17,7 @@ from ._newmark_kernel import (
     newmark_run,
 )
 from .contract import INTEGRATORS, Histories, monitor, motion, run_in_chunks
-from .setup import PassInputError, PassOptions, PassSetup
+from .setup import PassInputError, PassOptions, PassSetup, moving_window
 from .system import DynamicArrays, band_factor, prepare, rail_columns, shared_pattern
 
 __all__ = ["Newmark", "SOLVE_EPS", "TOL_G"]
@@ -148,9 +148,10 @@ class Newmark:
         )
         # a bridge deck rings on for seconds after the train has left it, and swings as a
         # whole under it in steps far smaller than the rail's under the wheels: over a
-        # deck no wake is held at rest and the rest tolerance is at most DECK_REST_TOLERANCE
+        # deck no wake is held at rest and the rest tolerance is at most DECK_REST_TOLERANCE;
+        # elsewhere the window follows the decay of the track's response (moving_window)
         deck = bool(track.deck_x)
-        wake = np.inf if deck else self.wake_length
+        wake = np.inf if deck else moving_window(setup, self.wake_length)
         rest = min(self.rest_tolerance, DECK_REST_TOLERANCE) if deck else self.rest_tolerance
         tol = Tolerances(TOL_G * veh.static_wheel_load, SOLVE_EPS, rest, MAX_ITER, wake)
         mo = motion(setup)

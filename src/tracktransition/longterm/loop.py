@@ -55,6 +55,7 @@ from ..evaluation.summaries import LongTermSummary
 from ..evaluation.transition import transition_figures
 from ..evaluation.wheel_rail import pass_summary
 from ..model.design import Design, fingerprint
+from ..model.limits import LIMITS
 from ..model.vehicle import Vehicle
 from ..plausibility import check_longterm
 from ..settlement.contract import SettlementLaw, default_law
@@ -81,6 +82,7 @@ __all__ = [
     "MaintenanceError",
     "run_longterm",
     "settling_seats",
+    "require_settling_seats",
     "module_iv",
     "HISTORY",
     "RULES",
@@ -112,6 +114,11 @@ class CheckpointError(TrackTransitionError, ValueError):
 class MaintenanceError(InputError):
     """A maintenance policy that cannot work on this track (the message says why)."""
 
+
+#: The smallest settlement steps and tolerances of the loop [m]: below them the train
+#: runs (one per step or more) grow without bound; 0.01 mm is a twentieth of §6.2.1's
+#: 0.2 mm, 0.001 mm a twentieth of the default tolerance.
+SMALLEST_STEPS = {"delta_s": 1e-5, "tolerance": 1e-6, "substep": 1e-6, "max_step": 1e-5}
 
 #: The re-evaluation rules; "settlement" is the older name of "literal".
 RULES = ("controlled", "literal")
@@ -146,7 +153,7 @@ class LongTermOptions:
 
     traffic_axles: float = 4.1e6
     delta_s: float = 0.2e-3
-    max_reevaluations: int = 5000
+    max_reevaluations: int = int(LIMITS["reevaluations"].default)
     stop_at: str | None = None
     reevaluation: str = "controlled"
     tolerance: float = 0.02e-3
@@ -164,13 +171,21 @@ class LongTermOptions:
         for name in ("delta_s", "tolerance", "substep", "max_step"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name}: must be positive")
+        for name, low in SMALLEST_STEPS.items():
+            if getattr(self, name) < low:
+                raise ValueError(
+                    f"{name}: {getattr(self, name) * 1e3:.3g} mm is below {low * 1e3:g} mm, the "
+                    "smallest step this tool takes (each step costs a train run or more; "
+                    "§6.2.1 uses 0.2 mm)"
+                )
         if self.stop_at is not None and self.stop_at not in SR_THRESHOLD_NAMES:
             *rest, last = SR_THRESHOLD_NAMES
             raise ValueError(f"stop_at: must be {', '.join(rest)} or {last}")
         if self.reevaluation not in RULES:
             raise ValueError("reevaluation: must be 'controlled' or 'literal'")
-        if not (isinstance(self.max_reevaluations, int) and self.max_reevaluations >= 1):
-            raise ValueError("max_reevaluations: must be a whole number >= 1")
+        top = int(LIMITS["reevaluations"].default)
+        if not (isinstance(self.max_reevaluations, int) and 1 <= self.max_reevaluations <= top):
+            raise ValueError(f"max_reevaluations: must be a whole number from 1 to {top}")
 
 
 @dataclass
@@ -293,6 +308,39 @@ def settling_seats(layout: SeatLayout) -> np.ndarray:
     return np.flatnonzero(layout.has_ballast & layout.in_design & (layout.settlement_factor > 0))
 
 
+def require_settling_seats(design: Design) -> np.ndarray:
+    """The design seats whose ballast settles; refuse a design without any.
+
+    The long-term loop settles ballast only (§4): a design with no ballasted seat (a
+    slab or spring support throughout, such as ``step-20-200``) or with all its
+    ballast glued has nothing that settles, and its long-term result would be its first
+    train run repeated. It is refused before any work, rather than run to a settlement
+    of zero everywhere that a reader could take for a result.
+
+    Parameters
+    ----------
+    design : the design
+
+    Returns
+    -------
+    index : array indices of the settling seats into the layout's seats [-]
+
+    Raises
+    ------
+    InputError
+        When no seat of the design settles.
+    """
+    settles = settling_seats(resolve_layout(design))
+    if settles.size == 0:
+        raise InputError(
+            f"design '{design.name}': no rail seat has ballast that settles (no ballasted "
+            "section, or all its ballast glued), so there is no long-term behaviour to "
+            "compute: the long-term analysis settles ballast only (§4); use `static` or "
+            "`pass` for this design"
+        )
+    return settles
+
+
 def module_iv(r: PassResult, settlement: np.ndarray, gap: np.ndarray, layout: SeatLayout) -> dict:
     """Module IV on one state: loaded level, chord versine, SR, forces, gaps.
 
@@ -344,23 +392,52 @@ def _input_key(
     law: SettlementLaw,
     maintenance: MaintenancePolicy = NEVER,
 ) -> str:
-    # content, not repr: numpy shortens the repr of a long irregularity profile
+    """The checkpoint key: a hash of each input, ``design=1f3a...;vehicle=...``, so that
+    a checkpoint of other inputs can say which input differs (:func:`_differing`).
+
+    Options are hashed by their content (:func:`~tracktransition.digest.canonical`),
+    never their repr: numpy shortens the repr of a long irregularity profile.
+    """
     extra = {} if maintenance == NEVER else {"maintenance": canonical(maintenance)}
-    blob = json.dumps(
-        extra
-        | {
-            "design": fingerprint(design),
-            "vehicle": fingerprint(vehicle),
-            "speed": speed,
-            "direction": direction,
-            "pass": canonical(pass_opt),
-            "options": {k: v for k, v in asdict(opt).items() if k != "max_reevaluations"},
-            "law": fingerprint(law),
-            "version": __version__,
-        },
-        sort_keys=True,
+    parts = extra | {
+        "design": fingerprint(design),
+        "vehicle": fingerprint(vehicle),
+        "speed": speed,
+        "direction": direction,
+        "pass": canonical(pass_opt),
+        "options": {k: v for k, v in asdict(opt).items() if k != "max_reevaluations"},
+        "law": fingerprint(law),
+        "version": __version__,
+    }
+    return ";".join(
+        f"{k}={hashlib.sha256(json.dumps(v, sort_keys=True).encode()).hexdigest()[:16]}"
+        for k, v in sorted(parts.items())
     )
-    return hashlib.sha256(blob.encode()).hexdigest()
+
+
+#: What each part of the checkpoint key is, in the words of the command line.
+_KEY_PARTS = {
+    "design": "the design",
+    "vehicle": "the vehicle (--vehicle)",
+    "speed": "the speed (--speed)",
+    "direction": "the start side (--direction)",
+    "pass": "the train-run options (irregularity, time step)",
+    "options": "the long-term options (--traffic, --rule, --delta-s, --tolerance)",
+    "law": "the settlement law (--law, --n0, the design's settlement table)",
+    "version": "the version of tracktransition",
+    "maintenance": "the maintenance policy (--maintenance, --traffic-rate, the tamped extent)",
+}
+
+
+def _differing(old: str, new: str) -> str:
+    """Which inputs of two checkpoint keys differ, in words ("" if it cannot tell)."""
+    a, b = (dict(p.split("=", 1) for p in k.split(";") if "=" in p) for k in (old, new))
+    if not a:  # a key of an older version: one hash of everything
+        return ""
+    names = [_KEY_PARTS.get(k, k) for k in sorted(set(a) | set(b)) if a.get(k) != b.get(k)]
+    if len(names) == 1:
+        return f"{names[0]} differs"
+    return "; ".join(names[:-1]) + f" and {names[-1]} differ"
 
 
 def _design_gap(r: PassResult, layout: SeatLayout) -> np.ndarray:
@@ -395,9 +472,15 @@ def _restore(
     if cp is None:
         return None
     if cp.key != key:
+        which = _differing(str(cp.key), key)
         raise CheckpointError(
-            f"{store}: the checkpoint belongs to other inputs (design, "
-            "vehicle, speed, options, settlement law or version differ)"
+            f"{store}: the checkpoint belongs to other inputs: "
+            + (
+                f"{which} from the run that wrote it"
+                if which
+                else "the design, vehicle, speed, options, settlement law or version differ"
+            )
+            + "; give the inputs of that run, or --restart to start afresh"
         )
     try:
         state = law.from_arrays(cp.law_state, bedding, factor)
@@ -486,6 +569,7 @@ def run_longterm(
         A train run or a static solve that failed; the message says at which traffic,
         and that the checkpoint of the last re-evaluation is intact.
     """
+    require_settling_seats(design)  # before any work
     law = law or design.settlement or default_law()
     key = _input_key(design, vehicle, speed, direction, pass_options, opt, law, maintenance)
     if maintenance.active and opt.stop_at is not None:

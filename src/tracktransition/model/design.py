@@ -36,6 +36,7 @@ from pydantic_core import core_schema
 
 from ..registry import Registry
 from ..units import Quantity
+from .limits import check_limit
 
 __all__ = [
     "Rail",
@@ -58,7 +59,9 @@ __all__ = [
 ]
 
 #: Configuration of every input dataclass: unknown fields are errors.
-CONFIG = ConfigDict(extra="forbid")
+#: Every input dataclass: no unknown field, no NaN or infinity in a plain number (a
+#: factor, an exponent, a count: ``n0 = inf`` would settle nothing without a word).
+CONFIG = ConfigDict(extra="forbid", allow_inf_nan=False)
 _CFG = CONFIG
 #: Tolerance for comparing positions along the track [m].
 POSITION_TOL = 1e-6
@@ -219,6 +222,7 @@ class Fastening:
     @model_validator(mode="after")
     def _curve(self):
         d, f = list(self.deflection), list(self.force)
+        check_limit("curve_points", len(d), "fastening curve: deflection")
         if len(d) != len(f) or len(d) < 2:
             raise ValueError(
                 "fastening curve: 'deflection' and 'force' need the same length (>= 2)"
@@ -289,6 +293,11 @@ class Section:
     @model_validator(mode="after")
     def _whole_bays(self):
         n = self.length / self.seat_spacing
+        if not math.isfinite(n):  # a subnormal spacing: round() would overflow
+            raise ValueError(
+                f"seat_spacing: {self.seat_spacing:g} m makes infinitely many seat bays of the "
+                f"{self.length:g} m (it must be at least 0.01 m)"
+            )
         if abs(n - round(n)) > 1e-6 * max(1.0, n) or round(n) < 1:
             raise ValueError(
                 f"section '{self.name}': length {self.length:g} m is not a whole number (>= 1) "

@@ -15,6 +15,7 @@ from pydantic.dataclasses import dataclass
 
 from ..errors import InputError
 from ..units import Quantity
+from .bounds import check_fields
 
 __all__ = ["Vehicle"]
 
@@ -32,7 +33,7 @@ else:
     _Len = Annotated[Quantity("m"), Field(gt=0)]
 
 
-@dataclass(frozen=True, config=ConfigDict(extra="forbid"))
+@dataclass(frozen=True, config=ConfigDict(extra="forbid", allow_inf_nan=False))
 class Vehicle:
     """Rail vehicle parameters.
 
@@ -69,6 +70,11 @@ class Vehicle:
                     )
         elif self.static_wheel_load is None:
             raise ValueError(f"vehicle '{self.name}': a bogie model needs 'static_wheel_load'")
+        return self
+
+    @model_validator(mode="after")
+    def _bounds(self):
+        check_fields(self)  # the hard ranges of model.bounds
         return self
 
     @property

@@ -19,6 +19,7 @@ import copy
 import hashlib
 import itertools
 import json
+import math
 import tomllib
 from dataclasses import asdict, dataclass, fields, replace
 from pathlib import Path
@@ -32,6 +33,7 @@ from .._version import __version__
 from ..digest import canonical
 from ..dynamics.setup import PassOptions
 from ..errors import InputError
+from ..geometry.irregularity import MAX_SCALE
 from ..inputs import (
     design_from_dict,
     design_to_dict,
@@ -40,8 +42,9 @@ from ..inputs import (
     read_toml,
     vehicle_from_dict,
 )
-from ..longterm.loop import LongTermOptions
+from ..longterm.loop import LongTermOptions, require_settling_seats
 from ..model.design import Design, fingerprint
+from ..model.limits import check_limit
 from ..model.vehicle import Vehicle
 from ..registry import RegistryError
 from ..settlement.contract import SETTLEMENT_LAWS, SettlementLaw, default_law, make_law
@@ -403,7 +406,11 @@ def _irregularity(design: Design, table: dict | None, values: dict, origin: str)
     seed, scale = v["seed"], v["scale"]
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise StudyError(f"{origin}: irregularity.seed: expected a whole number >= 0")
-    if isinstance(scale, bool) or not isinstance(scale, (int, float)) or not 0 <= scale < 1e3:
+    if (
+        isinstance(scale, bool)
+        or not isinstance(scale, (int, float))
+        or not 0 <= scale <= MAX_SCALE
+    ):
         raise StudyError(f"{origin}: irregularity.scale: expected a number >= 0")
     lay = resolve_layout(design)
     try:
@@ -583,6 +590,7 @@ def _case(common: _Common, dn, ddict, design, vn, vdict, speed, direction, ramp,
     options = law = None
     loop, settlement_law = _settlement(design, sopt, origin)  # checked whatever the kind
     if kind in ("longterm", "lifecycle"):
+        require_settling_seats(design)
         options = _built(LongTermOptions, dict(loop, traffic_axles=common.traffic), origin)
         law = settlement_law
     pass_options = _built(PassOptions, popt, origin)
@@ -640,6 +648,12 @@ def expand(study: dict) -> list[Case]:
     _check_fields(study)
     kind = study.get("kind", "pass")
     lists, params = _lists(study), _parameters(study)
+    ramps = _ramp_cases(study)
+    n = len(ramps) * math.prod(len(v) for v in [*lists.values(), *params.values()])
+    try:  # before any design is read
+        check_limit("study_cases", n, "study", "fewer values in its lists, or several studies")
+    except InputError as exc:
+        raise StudyError(str(exc)) from None
     common = _common(study, kind)
     designs, vehicles = _sources(lists)
     # only a case that varies the design needs it as editable data
@@ -652,7 +666,7 @@ def expand(study: dict) -> list[Case]:
         lists["vehicles"],
         lists["speeds"],
         lists["directions"],
-        _ramp_cases(study),
+        ramps,
         *[params[p] for p in pnames],
     ):
         speed = _parsed(speed_from, sp, "speeds")
