@@ -21,7 +21,6 @@ available for finer control.
 from __future__ import annotations
 
 import hashlib
-import json
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -29,11 +28,12 @@ from pathlib import Path
 import numpy as np
 
 from . import catalog
-from ._atomic import atomic_write_text
+from ._atomic import atomic_write_text, strict_json
 from ._version import __version__
 from .calibration import CalibrationResult, calibrated_design
 from .calibration import calibrate as _calibrate
 from .design_rules import PadDesign, design_pads, pad_deflection_curves
+from .dynamics.receptance import Receptance, receptance
 from .dynamics.run import PassResult, run_pass
 from .dynamics.setup import PassOptions, PassScenario
 from .errors import InputError
@@ -54,7 +54,13 @@ from .io.longterm_files import longterm_dataset, write_longterm_results
 from .io.measurements import write_calibration_csv
 from .io.pass_files import pass_dataset, write_pass_results
 from .io.provenance import run_provenance
-from .io.results import read_profile_csv, static_dataset, write_static_results, write_summary_json
+from .io.results import (
+    read_profile_csv,
+    static_dataset,
+    write_receptance,
+    write_static_results,
+    write_summary_json,
+)
 from .io.search_files import write_optimisation, write_sensitivity, write_uncertainty
 from .io.study_files import gather
 from .lcc import CostModel, LifecycleOptions, LifecycleResult, read_costs, run_lifecycle
@@ -64,7 +70,7 @@ from .model.design import Design, fingerprint
 from .model.vehicle import Vehicle
 from .plausibility import check_static
 from .plots.calibration import plot_calibration
-from .plots.dynamics import plot_pass
+from .plots.dynamics import plot_pass, plot_receptance
 from .plots.lifecycle import plot_lifecycle
 from .plots.longterm import plot_longterm
 from .plots.search import plot_optimisation, plot_sensitivity, plot_uncertainty
@@ -97,6 +103,7 @@ __all__ = [
     "load_vehicle",
     "static_analysis",
     "train_run",
+    "rail_receptance",
     "long_term",
     "lifecycle",
     "maintenance_policy",
@@ -113,6 +120,7 @@ __all__ = [
     "REPRODUCIBLE",
     "StaticAnalysis",
     "TrainRun",
+    "RailReceptance",
     "LongTerm",
     "Lifecycle",
     "Study",
@@ -377,6 +385,76 @@ def train_run(
     prov = run_provenance("pass", **_design_items(d), **_run_items(v, sc.speed, direction),
                           pass_options=options, settlement=settlement, **(notes or {}))  # fmt: skip
     return TrainRun(d, run, prov)
+
+
+@dataclass(frozen=True)
+class RailReceptance:
+    """The rail's point and transfer receptance at a seat, and its resonances."""
+
+    design: Design
+    result: Receptance
+    provenance: dict = field(default_factory=dict)  #: what it was computed from
+
+    @property
+    def summary(self) -> dict:
+        """Where it was taken, the pinned-pinned frequency and the resonances (units in
+        the names)."""
+        r = self.result
+        return {
+            "case": f"{self.design.name} seat {r.seat} ({r.at})",
+            "design": self.design.name, "seat": r.seat, "at": r.at,
+            "rail_beam": r.rail_beam, "x_load_m": r.x_load, "x_transfer_m": r.x_transfer,
+            "pinned_pinned_hz": r.pinned_pinned_hz,
+            "resonances": [{"resonance": n, "frequency_hz": f, "receptance_m_per_n": h}
+                           for n, f, h in r.resonances],
+        }  # fmt: skip
+
+    def save(self, out: str | Path, plots: bool = True) -> list[Path]:
+        """Write receptance.csv, receptance.nc, summary.json and design.toml into
+        ``out``.
+
+        Parameters
+        ----------
+        out : output folder
+        plots : also write receptance.png
+
+        Returns
+        -------
+        files : the paths of the files written
+        """
+        out = Path(out)
+        files = write_receptance(out, self.result)
+        write_summary_json(out / "summary.json", self.summary, self.provenance)
+        atomic_write_text(out / "design.toml", design_to_toml(self.design))
+        files += [out / "summary.json", out / "design.toml"]
+        if plots:
+            files.append(plot_receptance(self.result, out / "receptance.png"))
+        return files
+
+
+def rail_receptance(
+    design: Design | str, seat: int, at: str = "seat", rail_beam: str = "euler-bernoulli"
+) -> RailReceptance:
+    """The rail's point and transfer receptance, 10 Hz to 3 kHz, at a seat or at the
+    mid-span after it (:func:`~tracktransition.dynamics.receptance.receptance`).
+
+    Parameters
+    ----------
+    design : a design, or its catalogue name or TOML file
+    seat : design seat number (1..N)
+    at : "seat" (over the seat) or "midspan" (between it and the next)
+    rail_beam : the main rail's beam theory: "euler-bernoulli" or "timoshenko"
+
+    Raises
+    ------
+    InputError
+        For an unknown point or rail beam, or a seat outside the design.
+    """
+    d = _design(design)
+    rec = receptance(d, seat, at, rail_beam=rail_beam)
+    prov = run_provenance("receptance", **_design_items(d), seat=seat, at=at,
+                          rail_beam=rail_beam)  # fmt: skip
+    return RailReceptance(d, rec, prov)
 
 
 @dataclass(frozen=True)
@@ -705,7 +783,7 @@ def reproduce(
     atomic_write_text(out / "comparison.md", md)
     for fname, text in files.items():
         atomic_write_text(out / fname, text)
-    data = json.dumps(
+    data = strict_json(
         {
             "name": name,
             "version": __version__,

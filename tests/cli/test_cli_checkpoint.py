@@ -3,6 +3,8 @@ checkpoint as it was; a killed write leaves no debris; the file follows the umas
 
 import os
 import stat
+import subprocess
+import sys
 
 import pytest
 
@@ -58,15 +60,24 @@ def test_restart_and_resume_both_finish(cli, unfinished):
     assert again.returncode == 0, again.stderr
 
 
+def _dead_pid() -> int:
+    p = subprocess.Popen([sys.executable, "-c", "pass"])
+    p.wait()
+    return p.pid
+
+
 def test_no_debris_and_the_umask_is_followed(unfinished):
-    debris = unfinished.parent / ".checkpoint.killed.npz"
-    debris.write_bytes(b"")  # what a kill during a write leaves
+    # what a process killed during a write leaves; another process's write in progress
+    debris = unfinished.parent / f".checkpoint.npz.{_dead_pid()}.0badcafe.tmp"
+    busy = unfinished.parent / f".checkpoint.npz.{os.getppid()}.0badcafe.tmp"
+    for f in (debris, busy):
+        f.write_bytes(b"")
     store = NpzCheckpoint(unfinished)
     old = os.umask(0o022)
     try:
         store.save(store.load())
     finally:
         os.umask(old)
-    assert not debris.exists()
-    assert not list(unfinished.parent.glob(".checkpoint.*.npz"))
+    assert not debris.exists() and busy.exists()
+    assert sorted(unfinished.parent.glob(".checkpoint.npz.*.tmp")) == [busy]
     assert stat.S_IMODE(unfinished.stat().st_mode) == 0o644

@@ -137,4 +137,5 @@ def test_an_out_folder_with_results_is_announced(cli, tmp_path):
     out = tmp_path / "o"
     assert "note:" not in cli("static", "benchmark", "--no-plots", "--out", out).stderr
     r = cli("static", "benchmark", "--no-plots", "--out", out)
-    assert "note:" in r.stderr and "replaced, others stay" in " ".join(r.stderr.split())
+    text = " ".join(r.stderr.split())
+    assert "note:" in text and "this run's results replace them" in text

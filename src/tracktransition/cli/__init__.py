@@ -1,18 +1,23 @@
 """Command line: ``tracktransition``. Only this package prints.
 
 The commands parse their options, call the library (:mod:`tracktransition.api`) and
-print; one module per command group. :func:`main` turns known errors into a message
-and an exit code (2: bad input, 1: a solver that failed), without a traceback.
+print; one module per command group. :func:`main` runs a command in its results folder
+(:mod:`.outfolder`) and turns known errors into a message and an exit code (2: bad
+input, 3: a numerical failure, 4: a file system that refused, 130: Ctrl-C; 1 is left
+to bugs), without a traceback.
 """
 
 from __future__ import annotations
 
+import errno
 import logging
 import sys
 import warnings
+from contextlib import nullcontext
 
 import typer
 
+from .._atomic import WriteError
 from .._version import __version__
 from ..dynamics.setup import DynamicsError, PassInputError
 from ..errors import InputError
@@ -31,7 +36,8 @@ from . import (  # noqa: F401
     static,
     studies,
 )
-from .app import EXIT_INPUT, EXIT_SOLVER, Fail, app, err_console, out_console
+from .app import EXIT_INPUT, EXIT_SOLVER, EXIT_WRITE, Fail, app, err_console, out_console
+from .outfolder import resolve, results_folder
 
 __all__ = ["app", "main"]
 
@@ -77,59 +83,28 @@ def _interrupted(argv: list[str]) -> None:
     sys.exit(EXIT_INTERRUPTED)
 
 
-def _check_out(argv) -> None:
-    """Refuse an --out that names a file before anything is computed."""
-    from pathlib import Path
-
-    args = [str(a) for a in argv]
-    for i, a in enumerate(args):
-        value = args[i + 1] if a == "--out" and i + 1 < len(args) else None
-        if a.startswith("--out="):
-            value = a.split("=", 1)[1]
-        if value is not None and Path(value).exists() and not Path(value).is_dir():
-            raise Fail(f"--out: '{value}' is a file; give a folder (it is created if missing)")
-        if value is not None and Path(value).is_dir():
-            _say_what_happens(Path(value), next((a for a in args if not a.startswith("-")), ""))
-
-
-#: Commands whose --out keeps finished cases for the next run.
-_CACHING = ("study", "reproduce", "optimise", "sensitivity", "uncertainty")
-
-
-def _say_what_happens(out, command: str) -> None:
-    """A note when --out already holds results: what this run will do with them."""
-    names = sorted(p.name for p in out.iterdir() if not p.name.startswith("."))
-    if not names:
-        return
-    if command in _CACHING:
-        cases = out / "cases"
-        n = len(list(cases.glob("*.json"))) if cases.is_dir() else 0
-        msg = f"{out} holds {n} finished case(s): those of this run are reused, not recomputed"
-    elif command in ("longterm", "lifecycle", "run"):
-        msg = (f"{out} already holds results ({', '.join(names[:4])}"
-               f"{', ...' if len(names) > 4 else ''}): a finished or unfinished checkpoint "
-               "is kept unless --resume or --restart says otherwise; files of this run "
-               "replace those of the same name, others stay")  # fmt: skip
-    else:
-        msg = (f"{out} already holds {len(names)} file(s): those of the same name are "
-               "replaced, others stay")  # fmt: skip
-    err_console.print(f"note: {msg}", markup=False, highlight=False)
+def _overwrite(args: list[str]) -> tuple[list[str], bool]:
+    """``args`` without ``--overwrite`` (an option of every command that writes a
+    results folder, handled here), and whether it was given."""
+    rest = [a for a in args if a != "--overwrite"]
+    return rest, len(rest) != len(args)
 
 
 def main(argv: list[str] | None = None) -> None:
     """Entry point: run the app on ``argv`` (default: the command line), turning known
     errors into messages and exit codes."""
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
+    args, overwrite = _overwrite(sys.argv[1:] if argv is None else [str(a) for a in argv])
     try:
-        _check_out(sys.argv[1:] if argv is None else argv)
-        args = sys.argv[1:] if argv is None else list(argv)
-        with warnings.catch_warnings(), recording_command_line(args):  # for one command
+        found = resolve(args)
+        folder = results_folder(*found, args, overwrite) if found else nullcontext()
+        with warnings.catch_warnings(), recording_command_line(args), folder:  # one command
             warnings.showwarning = _warning  # --strict and the one-line form
-            rc = app(args=argv, standalone_mode=False)
-        if rc == EXIT_INTERRUPTED:  # typer's answer to Ctrl-C
-            _interrupted(sys.argv[1:] if argv is None else argv)
+            rc = app(args=args, standalone_mode=False)
+            if rc == EXIT_INTERRUPTED:  # typer's answer to Ctrl-C
+                raise KeyboardInterrupt
     except KeyboardInterrupt:
-        _interrupted(sys.argv[1:] if argv is None else argv)
+        _interrupted(args)
     except Fail as exc:
         _exit(str(exc), exc.code)
     except (InputError, PassInputError) as exc:
@@ -141,10 +116,22 @@ def main(argv: list[str] | None = None) -> None:
     except (typer.Exit, SystemExit) as exc:
         sys.exit(getattr(exc, "exit_code", getattr(exc, "code", 0)))
     except typer.Abort:
-        _interrupted(sys.argv[1:] if argv is None else argv)
+        _interrupted(args)
+    except OSError as exc:
+        _exit(_refused(exc), EXIT_WRITE)
     except Exception as exc:
         # Usage errors of the (vendored) click inside typer: show them without a traceback.
         if hasattr(exc, "show") and isinstance(getattr(exc, "exit_code", None), int):
             exc.show()
             sys.exit(exc.exit_code)
         raise
+
+
+def _refused(exc: OSError) -> str:
+    """A file system's refusal in words: the file and the cause."""
+    if isinstance(exc, WriteError):
+        return f"{exc}; nothing half-written was left"
+    cause = exc.strerror or str(exc)
+    code = errno.errorcode.get(exc.errno or 0, "")
+    where = f"{exc.filename}: " if exc.filename else ""
+    return f"the file system refused: {where}{cause}{f' ({code})' if code else ''}"

@@ -85,6 +85,13 @@ def _options(
             "--version", help="print the version and exit", is_eager=True, callback=_version
         ),
     ] = False,
+    overwrite: Annotated[
+        bool,
+        typer.Option(
+            "--overwrite",
+            help="replace the results of another run in --out (also after the command)",
+        ),
+    ] = False,
 ) -> None:
     """Design and assess railway track transitions."""
     import warnings
@@ -98,9 +105,10 @@ def _options(
 out_console = Console()
 err_console = Console(stderr=True)
 
-#: Exit codes: bad input (2), a numerical failure of the model (3); 1 is left to
-#: unexpected errors (a bug: please report the traceback).
-EXIT_INPUT, EXIT_SOLVER = 2, 3
+#: Exit codes: bad input (2), a numerical failure of the model (3), a file system that
+#: refused to write (4: full, read-only, no permission); 1 is left to unexpected errors
+#: (a bug: please report the traceback).
+EXIT_INPUT, EXIT_SOLVER, EXIT_WRITE = 2, 3, 4
 
 
 class Fail(Exception):
@@ -220,11 +228,8 @@ def guard_checkpoint(ckpt: Path, resume: bool, restart: bool) -> None:
         return
     try:
         cp = NpzCheckpoint(ckpt).load()
-    except CheckpointError:
-        raise Fail(
-            f"{ckpt}: a checkpoint that cannot be read is there: give --restart to start "
-            "afresh (it is replaced once the new run has written its own)"
-        ) from None
+    except CheckpointError as exc:
+        raise Fail(restart_hint(exc)) from None
     if cp is None or cp.completed:
         return
     done = cp.history["traffic"][-1] if len(cp.history["traffic"]) else 0.0
@@ -232,6 +237,12 @@ def guard_checkpoint(ckpt: Path, resume: bool, restart: bool) -> None:
         f"{ckpt}: the checkpoint of an unfinished run (at {done:,.0f} axle loads) is there: "
         "give --resume to continue it, or --restart to start afresh"
     )
+
+
+def restart_hint(exc: Exception) -> str:
+    """The message of a checkpoint that cannot be continued, with what to do."""
+    return (f"{exc}; give --restart to start afresh (the checkpoint is replaced once the "
+            "new run has written its own)")  # fmt: skip
 
 
 class _Lines:
@@ -314,8 +325,10 @@ __all__ = [
     "err_console",
     "Fail",
     "guard_checkpoint",
+    "restart_hint",
     "EXIT_INPUT",
     "EXIT_SOLVER",
+    "EXIT_WRITE",
     "parsed",
     "quantity",
     "speed",

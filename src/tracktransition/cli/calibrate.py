@@ -11,6 +11,7 @@ from .. import api
 from ..calibration import METHODS
 from ..io.measurements import read_measurement_csv
 from .app import Fail, app, err_console, out_console, quantity, summary_table, written
+from .outfolder import publish
 
 
 @app.command()
@@ -43,7 +44,7 @@ def calibrate(
         cal = api.calibrate(d, pos, defl, f, method, regularization=regularization)
     except ValueError as exc:
         raise Fail(f"{measurement}: {exc}") from None
-    files = cal.save(out, plots=plots)
+    files = publish(out, lambda d: cal.save(d, plots=plots))
     out_console.print(summary_table(cal.summary, f"calibration of {d.name}"))
     if not cal.result.converged:
         err_console.print(

@@ -34,6 +34,7 @@ from .app import (
     written,
 )
 from .app import irregularity as irregularity_option
+from .outfolder import publish
 
 _ALGORITHM = "newmark (algorithm 2) or zhai (algorithm 1)"
 _TIME_STEP = "time step, e.g. '0.2 ms'; default from accuracy / stability"
@@ -124,7 +125,7 @@ def pass_cmd(
             run = labelled(run, source)
     except (PassInputError, KeyError) as exc:
         raise Fail(str(exc).strip("'\"")) from None
-    files = run.save(out, plots=plots)
+    files = publish(out, lambda d: run.save(d, plots=plots))
     out_console.print(summary_table(run.summary, run.summary.case, SHOWN))
     s = run.summary
     if s.contact_lost_ms > 0:
@@ -149,16 +150,11 @@ def receptance(
     plots: PlotsOpt = True,
 ) -> None:
     """Rail receptance, point and transfer, 10 Hz to 3 kHz, with the resonances."""
-    from ..dynamics.receptance import receptance as compute
-    from ..io.results import write_receptance
-    from ..plots.dynamics import plot_receptance
-
     d = api.load_design(design)
     with out_console.status(f"receptance of '{d.name}' at seat {seat}"):
-        rec = compute(d, seat, at, rail_beam=rail_beam)
-    files = write_receptance(out, rec)
-    if plots:
-        files.append(plot_receptance(rec, Path(out) / "receptance.png"))
+        res = api.rail_receptance(d, seat, at, rail_beam=rail_beam)
+    files = publish(out, lambda folder: res.save(folder, plots=plots))
+    rec = res.result
     t = table("resonance", "frequency [Hz]", "receptance [m/N]",
               title=f"{d.name}, seat {seat} ({at})")  # fmt: skip
     for name, f, h in rec.resonances:

@@ -24,10 +24,12 @@ from .app import (
     out_console,
     progress,
     quantity,
+    restart_hint,
     speed,
     table,
     written,
 )
+from .outfolder import checkpoint_path, finish_run
 
 _MAINT = (
     "when to tamp: never, SR_A, SR_100, SR_lim (the largest SR exceeds it), an SR value "
@@ -78,18 +80,21 @@ def lifecycle(
         raise Fail("--years: the horizon must be positive (and below 1000 years)")
     policy = _policy(maintenance, rate, tamp_start, tamp_end, extra_settlement)
     cost = api.read_costs(costs)
-    ckpt = out / "checkpoint.npz"
+    ckpt = checkpoint_path(out, resume)
     guard_checkpoint(ckpt, resume, restart)
     try:
         with progress(f"{d.name}: {years:g} years", rate * years, "axle loads") as bar:
             lc = api.lifecycle(d, v, sp, di, rate, years, policy, cost, LongTermOptions(),
                                PassOptions(), checkpoint=ckpt, resume=resume,
                                progress=lambda a, b: bar.update(a))  # fmt: skip
-    except (PassInputError, CheckpointError, MaintenanceError) as exc:
+    except (PassInputError, MaintenanceError) as exc:
         raise Fail(str(exc)) from None
-    files = lc.save(out, plots=plots)
+    except CheckpointError as exc:
+        raise Fail(restart_hint(exc)) from None
+    lc.save(ckpt.parent, plots=plots)
+    files = finish_run(ckpt.parent, out)
     out_console.print(_table(lc.summary))
-    written(out, files + [ckpt])
+    written(out, files)
 
 
 def _table(s: dict):

@@ -38,6 +38,7 @@ from .app import (
     parsed,
     progress,
     quantity,
+    restart_hint,
     speed,
     summary_table,
     table,
@@ -45,6 +46,7 @@ from .app import (
     written,
 )
 from .app import irregularity as irregularity_option
+from .outfolder import checkpoint_path, finish_run, publish
 
 _TRAFFIC = "axle loads, or a mass such as '80 MGT' (19.5 t per axle)"
 _LAW = "settlement law (default: the design's, else varandas)"
@@ -106,9 +108,8 @@ def _longterm(
     settlement_law = _law(d, law, n0)
     irr = irregularity_option(d, irregularity, spectrum, seed, 1.0)
     source = irregularity_source(irregularity, spectrum, seed, 1.0)
-    ckpt = out / "checkpoint.npz"
+    ckpt = checkpoint_path(out, resume)
     guard_checkpoint(ckpt, resume, restart)
-    out.mkdir(parents=True, exist_ok=True)
     try:
         with progress(f"{d.name}: {v.name} at {sp * 3.6:.0f} km/h", opt.traffic_axles,
                       "axle loads") as bar:  # fmt: skip
@@ -127,11 +128,14 @@ def _longterm(
                 notes={"irregularity_source": source},
             )
             lt = labelled(lt, source)
-    except (PassInputError, CheckpointError) as exc:
+    except PassInputError as exc:
         raise Fail(str(exc)) from None
-    files = lt.save(out, plots=plots)
+    except CheckpointError as exc:
+        raise Fail(restart_hint(exc)) from None
+    lt.save(ckpt.parent, plots=plots)
+    files = finish_run(ckpt.parent, out)
     out_console.print(summary_table(lt.summary, lt.summary.case))
-    written(out, files + [ckpt])
+    written(out, files)
 
 
 @app.command()
@@ -220,12 +224,11 @@ def settlement_laws(
         amps = [parsed(lambda x: to_si(x, "N", bare="refused"), x, "load path: amplitude")
                 for x in amps]  # fmt: skip
     curves = api.settlement_curves(amps, cycles, quantity(gamma, "m", "--gamma"), n0)
-    files = [
-        write_settlement_curves(out / "settlement_laws.csv", curves),
-        plot_settlement_laws(
-            curves, f"load path {data.get('name', load_path)}", out / "settlement_laws.png"
-        ),
-    ]
+    title = f"load path {data.get('name', load_path)}"
+    files = publish(out, lambda d: [
+        write_settlement_curves(d / "settlement_laws.csv", curves),
+        plot_settlement_laws(curves, title, d / "settlement_laws.png"),
+    ])  # fmt: skip
     t = table("law", "final settlement [mm]")
     for k, v in curves.items():
         if k != "cycles":

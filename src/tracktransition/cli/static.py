@@ -15,6 +15,7 @@ from ..plots.static import plot_pad_curves
 from ..track.assembly import build_track
 from ..units import point_load_from
 from .app import Fail, RailBeamOpt, app, out_console, parsed, quantity, table, written
+from .outfolder import publish
 
 
 @app.command()
@@ -37,7 +38,7 @@ def static(
     s = read_settlement_csv(settlement, build_track(d)) if settlement else None
     with out_console.status(f"static analysis of '{d.name}'"):
         res = api.static_analysis(d, f, settlement=s, rail_beam=rail_beam)
-    files = res.save(out, plots=plots)
+    files = publish(out, lambda d: res.save(d, plots=plots))
     summary = res.summary
     t = table(
         "section",
@@ -125,9 +126,9 @@ def design_pads(
         # one curve per modulus, however it was written ('0.16 N/mm^3' is 1.6e8 less 3e-8)
         curve_beds = sorted({float(f"{b:.9g}") for b in beds} | {1.0e8, 1.6e8})
         curves = api.pad_deflection_curves(pads, curve_beds, f)
-        files = [
-            write_pad_design(out / "pad_design.csv", res),
-            write_pad_curves(out / "pad_curves.csv", pads, curve_beds, curves),
-            plot_pad_curves(pads, curve_beds, curves, out / "pad_curves.png"),
-        ]
+        files = publish(out, lambda d: [
+            write_pad_design(d / "pad_design.csv", res),
+            write_pad_curves(d / "pad_curves.csv", pads, curve_beds, curves),
+            plot_pad_curves(pads, curve_beds, curves, d / "pad_curves.png"),
+        ])  # fmt: skip
         written(out, files)

@@ -2,26 +2,22 @@
 
 :class:`NpzCheckpoint` is the :class:`~tracktransition.longterm.CheckpointStore` the
 command line and the Python API hand to the long-term loop. The file is replaced
-atomically, so that it is always either the previous or the new checkpoint.
+atomically, so that it is always either the previous or the new checkpoint, and every
+field is checked when it is read back (:func:`~tracktransition.longterm.loop.
+check_checkpoint`).
 """
 
 from __future__ import annotations
 
-import os
-import tempfile
+import io
 from pathlib import Path
 
 import numpy as np
 
-from ..longterm.loop import HISTORY, Checkpoint, CheckpointError
+from .._atomic import atomic_write_bytes, remove_stale_temporaries
+from ..longterm.loop import HISTORY, Checkpoint, CheckpointError, check_checkpoint
 
 __all__ = ["NpzCheckpoint"]
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
 
 
 class NpzCheckpoint:
@@ -48,18 +44,21 @@ class NpzCheckpoint:
         Parameters
         ----------
         cp : the state of the long-term run after a re-evaluation
+
+        Raises
+        ------
+        WriteError
+            When the file system refuses (the previous checkpoint stays).
         """
-        self.path.parent.mkdir(parents=True, exist_ok=True)
         arrays = {f"law_{k}": np.asarray(v) for k, v in cp.law_state.items()}
         arrays |= {f"history_{k}": np.asarray(cp.history[k], float) for k in HISTORY}
         arrays |= {f"rule_{k}": np.asarray(v) for k, v in cp.rule_state.items()}
         arrays |= {f"event_{k}": np.asarray(v, float) for k, v in cp.events.items()}
-        for stale in self.path.parent.glob(".checkpoint.*.npz"):  # left by a killed write
-            stale.unlink(missing_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=self.path.parent, prefix=".checkpoint.", suffix=".npz")
-        os.close(fd)
+        if self.path.parent.is_dir():  # what a killed write left
+            remove_stale_temporaries(self.path.parent, self.path.name)
+        buf = io.BytesIO()
         np.savez(
-            tmp,
+            buf,
             key=np.array(cp.key),
             law=np.array(cp.law),
             settlement=cp.settlement,
@@ -70,8 +69,7 @@ class NpzCheckpoint:
             completed=np.array(cp.completed),
             **arrays,
         )
-        os.chmod(tmp, 0o666 & ~_umask())  # as the other results (mkstemp makes it 0600)
-        os.replace(tmp, self.path)
+        atomic_write_bytes(self.path, buf.getbuffer())
 
     def load(self) -> Checkpoint | None:
         """The stored checkpoint, or None when there is no file.
@@ -79,10 +77,18 @@ class NpzCheckpoint:
         Raises
         ------
         CheckpointError
-            For a truncated or foreign file.
+            For a truncated or foreign file, or one with a damaged field (named).
         """
         if not self.path.exists():
             return None
+        cp = self._read()
+        try:
+            check_checkpoint(cp)
+        except CheckpointError as exc:
+            raise CheckpointError(f"{self.path}: {exc}") from None
+        return cp
+
+    def _read(self) -> Checkpoint:
         try:
             with np.load(self.path, allow_pickle=False) as z:
                 return Checkpoint(
@@ -101,7 +107,5 @@ class NpzCheckpoint:
                 )
         except Exception as exc:  # a truncated or foreign file
             raise CheckpointError(
-                f"{self.path}: cannot read the checkpoint "
-                f"({exc.__class__.__name__}: {exc}); delete it to start "
-                "afresh"
+                f"{self.path}: cannot read the checkpoint ({exc.__class__.__name__}: {exc})"
             ) from None

@@ -3,11 +3,11 @@ summary.json (events, intervals, costs, NPV)."""
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
 
+from .._atomic import strict_json
 from ..lcc.run import LifecycleResult
 from ..model.design import Design
 from .longterm_files import longterm_dataset, write_run_folder
@@ -43,7 +43,7 @@ def lifecycle_dataset(lc: LifecycleResult, design: Design):
         c = lc.cost
         ds["cost_discounted"] = (("year",), c.by_year, {"units": c.currency})
         ds["cost_undiscounted"] = (("year",), c.undiscounted_by_year, {"units": c.currency})
-    ds.attrs["lifecycle_summary_json"] = json.dumps(lc.summary())
+    ds.attrs["lifecycle_summary_json"] = strict_json(lc.summary())
     return ds
 
 

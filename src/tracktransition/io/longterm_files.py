@@ -2,18 +2,18 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
 
+from .._atomic import strict_json
 from .._version import __version__
 from ..longterm.loop import LongTermResult
 from ..model.design import Design
 from ..units import AXLE_LOAD_TONNES
 from .files import design_to_toml
 from .provenance import provenance_json
-from .results import atomic_write_text, write_summary_json
+from .results import atomic_write_text, write_netcdf, write_summary_json
 
 __all__ = ["write_longterm_results", "write_run_folder", "write_settlement_csv"]
 
@@ -68,7 +68,7 @@ def longterm_dataset(res: LongTermResult, design: Design):
             "case": res.case,
             "tracktransition_version": __version__,
             "design_toml": design_to_toml(design),
-            "summary_json": json.dumps(res.summary().to_dict()),
+            "summary_json": strict_json(res.summary().to_dict()),
             "settlement_law": res.law,
         },
     )
@@ -141,9 +141,7 @@ def write_run_folder(
     out.mkdir(parents=True, exist_ok=True)
     if provenance:
         dataset.attrs["provenance_json"] = provenance_json(provenance)
-    tmp = out / f".{nc_name}.part"
-    dataset.to_netcdf(tmp, engine="h5netcdf")
-    tmp.replace(out / nc_name)
+    write_netcdf(dataset, out / nc_name)
     data = write_summary_json(out / "summary.json", summary, provenance)
     atomic_write_text(out / "design.toml", design_to_toml(design))
     if provenance and provenance.get("vehicle_toml"):

@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
 
+from .._atomic import strict_json
 from .._version import __version__
 from ..dynamics.run import PassResult
 from ..evaluation.summaries import PassSummary
@@ -99,7 +99,7 @@ def pass_dataset(result: PassResult, design: Design, summary: PassSummary):
             "static_wheel_load_N": result.static_wheel_load,
             "tracktransition_version": __version__,
             "design_toml": design_to_toml(design),
-            "summary_json": json.dumps(summary.to_dict()),
+            "summary_json": strict_json(summary.to_dict()),
         },
     )
     return ds

@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import dataclasses
 import hashlib
-import json
 import shlex
 from contextlib import contextmanager
 from contextvars import ContextVar
@@ -22,6 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._atomic import strict_json
 from .._version import __version__
 
 __all__ = [
@@ -131,4 +131,4 @@ def provenance_json(provenance: dict | None) -> str:
     ----------
     provenance : the provenance dict
     """
-    return json.dumps(provenance or {}, sort_keys=True)
+    return strict_json(provenance or {}, sort_keys=True)

@@ -4,13 +4,15 @@
 from __future__ import annotations
 
 import csv
+import errno
 import io
-import json
+import os
+import shutil
 from pathlib import Path
 
 import numpy as np
 
-from .._atomic import atomic_write_text
+from .._atomic import WriteError, atomic_write_bytes, atomic_write_text, strict_json
 from .._version import __version__
 from ..errors import InputError
 from ..evaluation.summaries import Summary
@@ -26,6 +28,7 @@ __all__ = [
     "read_settlement_csv",
     "read_profile_csv",
     "atomic_write_text",
+    "write_netcdf",
     "write_summary_json",
     "write_csv",
     "STATIC_COLUMNS",
@@ -54,8 +57,41 @@ def write_summary_json(path: Path, summary: Summary | dict, provenance: dict | N
     }
     if provenance:
         data["provenance"] = provenance
-    atomic_write_text(Path(path), json.dumps(data, indent=2) + "\n")
+    atomic_write_text(Path(path), strict_json(data, indent=2) + "\n")
     return data
+
+
+def write_netcdf(dataset, path: Path) -> Path:
+    """Write an xarray Dataset as NetCDF-4 (h5netcdf), complete or not at all.
+
+    The file is made in memory and then written as bytes (:func:`atomic_write_bytes`):
+    HDF5 writing straight to a full disk can crash the process, a plain write of bytes
+    fails with an error that names the file.
+
+    Parameters
+    ----------
+    dataset : the Dataset
+    path : the NetCDF file
+
+    Returns
+    -------
+    path : ``path``
+
+    Raises
+    ------
+    WriteError
+        When the file system refuses, or has less free space than the file needs.
+    """
+    path = Path(path)
+    data = dataset.to_netcdf(engine="h5netcdf")
+    try:
+        free = shutil.disk_usage(path.parent if path.parent.exists() else Path.cwd()).free
+    except OSError:
+        free = None
+    if free is not None and free < len(data):
+        raise WriteError(path, OSError(errno.ENOSPC, os.strerror(errno.ENOSPC)))
+    atomic_write_bytes(path, data)
+    return path
 
 
 def _utf8(path: Path):
@@ -290,7 +326,7 @@ def static_dataset(system: TrackSystem, result: StiffnessResult, design: Design,
             "load_N": result.load,
             "tracktransition_version": __version__,
             "design_toml": design_to_toml(design),
-            "summary_json": json.dumps(summary.to_dict()),
+            "summary_json": strict_json(summary.to_dict()),
         },
     )
 
@@ -322,9 +358,7 @@ def write_receptance(out: Path, rec) -> list[Path]:
         coords={"frequency": ("frequency", rec.frequency, {"units": "Hz"})},
         attrs={"units": "m/N", "seat": rec.seat, "at": rec.at, "x_load_m": rec.x_load,
                "x_transfer_m": rec.x_transfer, "pinned_pinned_hz": rec.pinned_pinned_hz,
-               "rail_beam": rec.rail_beam, "resonances": json.dumps(rec.resonances)},
+               "rail_beam": rec.rail_beam, "resonances": strict_json(rec.resonances)},
     )  # fmt: skip
-    tmp = out / ".receptance.nc.part"
-    ds.to_netcdf(tmp, engine="h5netcdf")
-    tmp.replace(out / "receptance.nc")
+    write_netcdf(ds, out / "receptance.nc")
     return [out / "receptance.csv", out / "receptance.nc"]

@@ -10,17 +10,16 @@ from __future__ import annotations
 
 import csv
 import io
-import json
 import math
 from pathlib import Path
 
 import numpy as np
 
-from .._atomic import atomic_write_text
+from .._atomic import atomic_write_text, strict_json
 from .._version import __version__
 from ..studies.search import OUTPUTS
 from .files import design_to_toml
-from .results import write_summary_json
+from .results import write_netcdf, write_summary_json
 
 __all__ = ["write_table", "write_optimisation", "write_sensitivity", "write_uncertainty"]
 
@@ -113,12 +112,12 @@ def write_optimisation(out: Path, spec, trials, front, designs: dict, references
         coords={"trial": [t.number for t in trials]},
         attrs={
             "tracktransition_version": __version__,
-            "optimisation": json.dumps(spec.table, default=str),
+            "optimisation": strict_json(spec.table, default=str),
         },
     )
     for k, a in _units(o.output for o in spec.objectives).items():
         ds[k.replace("/", " per ")].attrs.update(a)
-    ds.to_netcdf(out / "trials.nc", engine="h5netcdf")
+    write_netcdf(ds, out / "trials.nc")
     for n, d in designs.items():
         folder = out / ("best" if n == front[0].number else "pareto")
         name = "design.toml" if folder.name == "best" else f"trial-{n}.toml"
@@ -174,10 +173,10 @@ def write_sensitivity(out: Path, spec, points: np.ndarray, values: dict, indices
             "tracktransition_version": __version__,
             "samples": spec.samples,
             "confidence": spec.confidence,
-            "units": json.dumps({v.label: v.unit for v in spec.inputs}),
+            "units": strict_json({v.label: v.unit for v in spec.inputs}),
         },
     )
-    ds.to_netcdf(out / "sensitivity.nc", engine="h5netcdf")
+    write_netcdf(ds, out / "sensitivity.nc")
     summary = {
         "case": f"sensitivity {spec.name}",
         "inputs": len(names),
@@ -265,7 +264,7 @@ def write_uncertainty(out: Path, spec, stats: dict) -> dict:
         coords={"design": designs, "mgt": first["grid_mgt"]},
         attrs={"tracktransition_version": __version__, "samples": spec.samples, "seed": spec.seed},
     )
-    ds.to_netcdf(out / "uncertainty.nc", engine="h5netcdf")
+    write_netcdf(ds, out / "uncertainty.nc")
     summary = {"case": f"uncertainty {spec.name}", "samples": spec.samples, "designs": designs}
     for d in designs:
         st = stats[d]

@@ -2,17 +2,16 @@
 
 from __future__ import annotations
 
-import json
-import os
 from pathlib import Path
 
 import numpy as np
 import tomli_w
 
-from .._atomic import atomic_write_text
+from .._atomic import atomic_write_text, strict_json
 from .._version import __version__
 from ..evaluation.summaries import STUDY_COLUMNS as SUMMARY_COLUMNS
 from .provenance import provenance_json
+from .results import write_netcdf
 
 __all__ = ["gather"]
 
@@ -96,14 +95,12 @@ def gather(
         coords=coords,
         attrs={
             "tracktransition_version": __version__,
-            "study": json.dumps(study or {}, default=str),
+            "study": strict_json(study or {}, default=str),
             "provenance_json": provenance_json(provenance),
         },
     )
     _write_study_toml(out, study)
-    tmp = out / ".study.nc.tmp"
-    ds.to_netcdf(tmp, engine="h5netcdf")
-    os.replace(tmp, out / "study.nc")
+    write_netcdf(ds, out / "study.nc")
     head = ["case", "design", "vehicle", "speed_kmh", "direction", *pnames, *cols, "error"]
     lines = [",".join(head)]
     for r in records:

@@ -65,6 +65,7 @@ __all__ = [
     "Checkpoint",
     "CheckpointStore",
     "CheckpointError",
+    "check_checkpoint",
     "MaintenanceError",
     "run_longterm",
     "settling_seats",
@@ -249,6 +250,97 @@ class CheckpointStore(Protocol):
         ...
 
 
+#: History entries that may hold NaN: the force of a seat no wheel was evaluated over,
+#: the versine of a seat beyond the chord's reach, the dynamic factor and CV of a run
+#: without an evaluated wheel.
+_MAY_BE_NAN = ("dynamic_factor", "cv", "force", "versine")
+
+
+def _damaged(field_: str, problem: str) -> CheckpointError:
+    return CheckpointError(f"the checkpoint is damaged: '{field_}' {problem}")
+
+
+def _check_array(name: str, a, ndim: int, allow_nan: bool = False) -> np.ndarray:
+    a = np.asarray(a)
+    if a.ndim != ndim or not np.issubdtype(a.dtype, np.number):
+        raise _damaged(name, f"has shape {a.shape} ({a.dtype}); expected {ndim} dimension(s)")
+    bad = np.isinf(a) if allow_nan else ~np.isfinite(a)
+    if bad.any():
+        raise _damaged(name, f"holds {a[bad][0]!r} at {np.argwhere(bad)[0].tolist()}")
+    return a
+
+
+def _check_scalars(cp: Checkpoint) -> None:
+    step, nxt, start = float(cp.step), float(cp.next_stop), float(cp.cycle_start)
+    if not (math.isfinite(step) and step > 0):
+        raise _damaged("step", f"is {step!r}; it must be a finite positive settlement step")
+    if not (isinstance(cp.passes_done, (int, np.integer)) and cp.passes_done >= 0):
+        raise _damaged("passes_done", f"is {cp.passes_done!r}; it must be a count >= 0")
+    if math.isnan(nxt) or nxt <= 0:
+        raise _damaged("next_stop", f"is {nxt!r}; it must be positive (or inf)")
+    if not (math.isfinite(start) and start >= 0):
+        raise _damaged("cycle_start", f"is {start!r}; it must be finite and >= 0")
+
+
+def _check_history(history: dict, n_design: int | None) -> int:
+    """The history's length after checking its entries agree; see check_checkpoint."""
+    missing = [k for k in HISTORY if k not in history]
+    if missing:
+        raise _damaged(f"history_{missing[0]}", "is missing")
+    lengths = {}
+    for k in HISTORY:
+        profile = k in ("settlement", "gap", "force", "level", "versine")
+        a = _check_array(f"history_{k}", history[k], 2 if profile else 1, k in _MAY_BE_NAN)
+        lengths[k] = a.shape[0]
+        if profile and n_design is not None and a.shape[1] != n_design:
+            raise _damaged(f"history_{k}", f"has {a.shape[1]} seats; this track has {n_design}")
+    if len(set(lengths.values())) != 1 or lengths["traffic"] < 1:
+        text = ", ".join(f"{k} {n}" for k, n in lengths.items())
+        raise _damaged("history", f"entries have different lengths ({text})")
+    t = np.asarray(history["traffic"], float)
+    if t[0] < 0 or np.any(np.diff(t) < 0):
+        raise _damaged("history_traffic", "does not grow from zero or more")
+    return lengths["traffic"]
+
+
+def check_checkpoint(cp: Checkpoint, in_design: np.ndarray | None = None) -> None:
+    """Check every field of a checkpoint before a run continues from it.
+
+    The scalars are finite and in range (the step positive), every array has its
+    dimensions and holds finite numbers (NaN only where a history may hold it), the
+    histories have one length, and the settlement is that of the last re-evaluation.
+    With ``in_design``, the settlement and the profiles also fit the track.
+
+    Parameters
+    ----------
+    cp : the checkpoint
+    in_design : which of the track's seats are design seats (boolean, one per seat);
+        None: sizes are not checked against a track
+
+    Raises
+    ------
+    CheckpointError
+        Naming the first field that is damaged and how.
+    """
+    _check_scalars(cp)
+    s = _check_array("settlement", cp.settlement, 1)
+    n_design = None if in_design is None else int(np.count_nonzero(in_design))
+    if in_design is not None and len(s) != len(in_design):
+        raise _damaged("settlement", f"has {len(s)} seats; this track has {len(in_design)}")
+    _check_history(cp.history, n_design)
+    last = np.asarray(cp.history["settlement"], float)[-1]
+    own = s[in_design] if in_design is not None else None
+    if own is not None and not np.array_equal(own, last):
+        raise _damaged("settlement", "differs from the last re-evaluation's (history_settlement)")
+    for group, arrays in (("law", cp.law_state), ("rule", cp.rule_state),
+                          ("event", cp.events)):  # fmt: skip
+        for k, v in arrays.items():
+            a = np.asarray(v)
+            _check_array(f"{group}_{k}", a, a.ndim, allow_nan=group == "event")
+    if cp.events and len({len(np.asarray(v)) for v in cp.events.values()}) != 1:
+        raise _damaged("event", "entries have different lengths")
+
+
 def settling_seats(layout: SeatLayout) -> np.ndarray:
     """Indices of the design seats whose ballast settles (ballast, factor > 0).
 
@@ -359,10 +451,15 @@ def _restore(
     res: LongTermResult,
     bedding: np.ndarray,
     factor: np.ndarray,
+    in_design: np.ndarray,
 ) -> _Loop | None:
     cp = store.load()
     if cp is None:
         return None
+    try:
+        check_checkpoint(cp, in_design)
+    except CheckpointError as exc:
+        raise CheckpointError(f"{store}: {exc}") from None
     if cp.key != key:
         raise CheckpointError(
             f"{store}: the checkpoint belongs to other inputs (design, "
@@ -476,9 +573,10 @@ def run_longterm(
         direction=direction,
         thresholds=sr_thresholds(speed),
     )
-    loop = (_restore(store, key, law, res, bedding, factor) if resume and store else None) or _Loop(
-        np.zeros(layout.n), law.start(bedding, factor), 0, opt.delta_s
-    )
+    restored = None
+    if resume and store:
+        restored = _restore(store, key, law, res, bedding, factor, layout.in_design)
+    loop = restored or _Loop(np.zeros(layout.n), law.start(bedding, factor), 0, opt.delta_s)
     run = _Run(PassScenario(design, vehicle, speed, direction), pass_options, layout, settles,
                store, res, loop, maintenance=maintenance)  # fmt: skip
     trigger = run.check_maintenance()

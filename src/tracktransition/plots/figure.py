@@ -3,6 +3,11 @@ drawn (matplotlib takes a while to import, and most commands draw nothing)."""
 
 from __future__ import annotations
 
+import io
+from pathlib import Path
+
+from .._atomic import atomic_write_bytes
+
 __all__ = ["pyplot", "save"]
 
 
@@ -17,7 +22,8 @@ def pyplot():
 
 
 def save(fig, path, dpi: int = 120):
-    """Lay out, write and close a figure.
+    """Lay out, write and close a figure; the image file is complete or absent (drawn
+    in memory, then written atomically: a full disk leaves no truncated image).
 
     Parameters
     ----------
@@ -28,8 +34,17 @@ def save(fig, path, dpi: int = 120):
     Returns
     -------
     path : ``path``, as given
+
+    Raises
+    ------
+    WriteError
+        When the file system refuses the image.
     """
-    fig.tight_layout()
-    fig.savefig(path, dpi=dpi)
-    pyplot().close(fig)
+    try:
+        fig.tight_layout()
+        buf = io.BytesIO()
+        fig.savefig(buf, dpi=dpi, format=Path(path).suffix.lstrip(".") or "png")
+    finally:
+        pyplot().close(fig)
+    atomic_write_bytes(path, buf.getbuffer())
     return path

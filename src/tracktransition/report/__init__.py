@@ -35,6 +35,7 @@ _KINDS = (
     ("pass.nc", "one train run (Module II)"),
     ("static.csv", "a static analysis (Module I)"),
     ("calibrated.csv", "a calibration of the subgrade (§3.4)"),
+    ("receptance.csv", "a rail receptance"),
     ("trials.csv", "an optimisation"),
     ("indices.csv", "a sensitivity analysis"),
     ("uncertainty.csv", "an uncertainty analysis"),

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .._atomic import atomic_write_text
+from .._atomic import atomic_write_text, strict_json
 from ..dynamics.run import run_pass
 from ..dynamics.setup import PassScenario
 from ..evaluation.limits import din_minimum_transition_length
@@ -179,7 +179,7 @@ def _compute(case: Case) -> dict:
 
 
 def _write_json(path: Path, data: dict) -> None:
-    atomic_write_text(path, json.dumps(data, indent=1, default=_finite))
+    atomic_write_text(path, strict_json(data, indent=1, default=_finite))
 
 
 def cached(out: Path, case: Case) -> dict | None:
