@@ -136,7 +136,10 @@ def atomic_write_bytes(path: str | Path, data: bytes | memoryview) -> None:
             os.close(fd)
         os.replace(tmp, path)
     except OSError as exc:
-        tmp.unlink(missing_ok=True)
+        try:
+            tmp.unlink(missing_ok=True)
+        except OSError:  # never made (no folder)
+            pass
         raise WriteError(path, exc) from None
 
 

@@ -6,6 +6,7 @@ import stat
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from tracktransition.inputs import load_design, load_vehicle
@@ -81,3 +82,45 @@ def test_no_debris_and_the_umask_is_followed(unfinished):
     assert not debris.exists() and busy.exists()
     assert sorted(unfinished.parent.glob(".checkpoint.npz.*.tmp")) == [busy]
     assert stat.S_IMODE(unfinished.stat().st_mode) == 0o644
+
+
+def _corrupt(path, field, change):
+    with np.load(path) as z:
+        arrays = {k: z[k].copy() for k in z.files}
+    arrays[field] = change(arrays[field])
+    np.savez(path, **arrays)
+
+
+def _nan_first(a):
+    a = np.array(a, float)
+    a.flat[0] = np.nan
+    return a
+
+
+@pytest.mark.parametrize(
+    "field, change, words",
+    [
+        ("step", lambda a: np.array(np.nan), "'step' is nan"),
+        ("settlement", _nan_first, "'settlement' holds nan"),
+        ("settlement", lambda a: a[:-1], "'settlement' has 306 seats"),
+        ("history_traffic", lambda a: a[:-1], "history' entries have different lengths"),
+    ],
+)
+def test_a_damaged_checkpoint_is_refused_and_asks_for_restart(cli, unfinished, field, change,
+                                                              words):  # fmt: skip
+    _corrupt(unfinished, field, change)
+    before = unfinished.read_bytes()
+    r = cli(*ARGS, "--out", unfinished.parent, "--resume")
+    r.assert_input_error(words)
+    assert "give --restart to start afresh" in " ".join(r.stderr.split())
+    plain = cli(*ARGS, "--out", unfinished.parent)  # no flag: refused as well
+    assert plain.returncode == 2 and "--restart" in plain.stderr
+    assert unfinished.read_bytes() == before
+    assert not (unfinished.parent / "summary.json").exists()
+
+
+def test_a_damaged_checkpoint_is_replaced_by_restart(cli, unfinished):
+    _corrupt(unfinished, "step", lambda a: np.array(np.nan))
+    r = cli(*ARGS, "--out", unfinished.parent, "--restart", "--no-plots")
+    assert r.returncode == 0, r.stderr
+    assert NpzCheckpoint(unfinished).load().completed

@@ -56,6 +56,7 @@ __all__ = [
     "checkpoint_path",
     "run_work_folder",
     "current",
+    "overwrite_given",
 ]
 
 #: Options that do not make a run another run: where it goes, how it is continued or
@@ -96,11 +97,17 @@ class RunFolder:
 
 
 _CURRENT: ContextVar[RunFolder | None] = ContextVar("run_folder", default=None)
+_OVERWRITE: ContextVar[bool] = ContextVar("overwrite", default=False)
 
 
 def current() -> RunFolder | None:
     """The results folder of the command running now (None outside one)."""
     return _CURRENT.get()
+
+
+def overwrite_given() -> bool:
+    """Whether the command running now was given --overwrite."""
+    return _OVERWRITE.get()
 
 
 def resolve(args: list[str]) -> tuple[str, dict] | None:
@@ -341,22 +348,26 @@ def results_folder(command: str, params: dict, argv: list[str], overwrite: bool 
     run : the RunFolder, or None for a command without a results folder
     """
     out = params.get("out")
-    if command in UNMANAGED or out is None:
-        yield None
-        return
-    out = Path(out)
-    lock, top, run = _prepare(out, command, params, argv, overwrite)
-    token = _CURRENT.set(run)
+    given = _OVERWRITE.set(overwrite)
     try:
-        yield run
-        _finish(run)
-    except BaseException:
-        _discard(run)
-        raise
+        if command in UNMANAGED or out is None:
+            yield None
+            return
+        out = Path(out)
+        lock, top, run = _prepare(out, command, params, argv, overwrite)
+        token = _CURRENT.set(run)
+        try:
+            yield run
+            _finish(run)
+        except BaseException:
+            _discard(run)
+            raise
+        finally:
+            _CURRENT.reset(token)
+            lock.release()
+            _unmake(out, top)
     finally:
-        _CURRENT.reset(token)
-        lock.release()
-        _unmake(out, top)
+        _OVERWRITE.reset(given)
 
 
 def _protected() -> frozenset[Path]:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import shlex
 from pathlib import Path
 from typing import Annotated
 
@@ -12,6 +13,7 @@ import typer
 from .._version import __version__
 from ..io.provenance import file_sha1, recording_command_line
 from .app import Fail, app, err_console, out_console, table
+from .outfolder import overwrite_given, resolve, results_folder
 
 #: Exit code of a rerun whose key figures differ from the recorded ones.
 EXIT_DIFFERENT = 1
@@ -54,7 +56,14 @@ def rerun_arguments(argv: list[str], folder: Path, out: Path, prov: dict) -> lis
     and --restart are dropped; every other option keeps its recorded value.
     """
     group = typer.main.get_command(app)
-    name, *rest = argv
+    argv = list(argv)
+    while argv and argv[0].startswith("-"):  # global options (--strict) change no number
+        argv.pop(0)
+    name, *rest = argv or [""]
+    if name == "rerun":
+        raise Fail(f"{folder}: the recorded command is itself a rerun "
+                   f"({shlex.join(['tracktransition', *argv])}); rerun the folder it "
+                   "names instead")  # fmt: skip
     cmd = group.commands.get(name)
     if cmd is None:
         raise Fail(f"{folder}: the recorded command '{name}' is not one of this version's")
@@ -108,12 +117,17 @@ def rerun(
         raise Fail(f"{folder}: the run was made from Python, not from the command line, "
                    "so no command is recorded; repeat it with its provenance's values")  # fmt: skip
     target = out or folder / "rerun"
+    if target.resolve() == folder.resolve():
+        raise Fail(f"--out: {target} is the folder being rerun; its results are what the "
+                   "rerun is compared with: give another folder")  # fmt: skip
     args = rerun_arguments(argv, folder, target, prov)
     if prov.get("tracktransition_version") != __version__:
         err_console.print(f"note: recorded with version {prov.get('tracktransition_version')}, "
                           f"rerun with {__version__}")  # fmt: skip
-    out_console.print("rerun: tracktransition " + " ".join(args), markup=False, highlight=False)
-    with recording_command_line(args):
+    out_console.print("rerun: " + shlex.join(["tracktransition", *args]), markup=False,
+                      highlight=False)  # fmt: skip
+    found = resolve(args) or (args[0], {})
+    with recording_command_line(args), results_folder(*found, args, overwrite_given()):
         app(args=args, standalone_mode=False)
     _compare(folder, target)
 

@@ -96,7 +96,7 @@ class NpzCheckpoint:
                     law=str(z["law"]),
                     settlement=z["settlement"].copy(),
                     law_state={k[4:]: z[k].copy() for k in z.files if k.startswith("law_")},
-                    passes_done=int(z["passes_done"]),
+                    passes_done=z["passes_done"][()].item(),  # checked to be a count
                     step=float(z["step"]),
                     history={k: z[f"history_{k}"].copy() for k in HISTORY},
                     next_stop=float(z["next_stop"]),

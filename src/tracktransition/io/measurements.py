@@ -10,11 +10,13 @@ that names the file and, for a bad value, its line.
 from __future__ import annotations
 
 import csv
+import io
 import math
 from pathlib import Path
 
 import numpy as np
 
+from .._atomic import atomic_write_text
 from ..calibration import CalibrationResult
 from ..errors import InputError
 
@@ -130,7 +132,7 @@ def write_calibration_csv(path: str | Path, result: CalibrationResult) -> Path:
     path : the file written
     """
     p = Path(path)
-    with p.open("w", newline="", encoding="utf-8") as f:
+    with io.StringIO(newline="") as f:
         out = csv.writer(f)
         out.writerow(CALIBRATION_COLUMNS)
         for s, x, k, wm, wc, h in zip(
@@ -151,4 +153,5 @@ def write_calibration_csv(path: str | Path, result: CalibrationResult) -> Path:
                     str(bool(h)).lower(),
                 ]
             )
+        atomic_write_text(p, f.getvalue())
     return p

@@ -266,7 +266,7 @@ def _check_array(name: str, a, ndim: int, allow_nan: bool = False) -> np.ndarray
         raise _damaged(name, f"has shape {a.shape} ({a.dtype}); expected {ndim} dimension(s)")
     bad = np.isinf(a) if allow_nan else ~np.isfinite(a)
     if bad.any():
-        raise _damaged(name, f"holds {a[bad][0]!r} at {np.argwhere(bad)[0].tolist()}")
+        raise _damaged(name, f"holds {float(a[bad][0])} at {np.argwhere(bad)[0].tolist()}")
     return a
 
 
