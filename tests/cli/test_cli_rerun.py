@@ -87,3 +87,38 @@ def test_study_reruns_from_its_own_study_toml(cli, tmp_path):
     r = cli("rerun", out)
     assert r.returncode == 0, r.stderr
     assert "reproduced: all 1 cases" in r.stdout
+
+
+def test_rerun_never_writes_over_its_source_folder(cli, tmp_path):
+    st = tmp_path / "st"
+    assert cli("static", "standard", "--load", "100 kN", "--out", st, "--no-plots").returncode == 0
+    before = {p.name: p.read_bytes() for p in st.iterdir() if p.is_file()}
+    cli("rerun", st, "--out", st).assert_input_error("is the folder being rerun")
+    cli("rerun", st, "--out", st / ".." / "st").assert_input_error("is the folder being rerun")
+    assert {p.name: p.read_bytes() for p in st.iterdir() if p.is_file()} == before
+
+
+def test_a_recorded_rerun_is_refused_not_repeated(cli, tmp_path):
+    st = tmp_path / "st"
+    assert cli("static", "standard", "--out", st, "--no-plots").returncode == 0
+    data = json.loads((st / "summary.json").read_text())
+    data["provenance"]["command_line"] = ["rerun", str(st)]
+    (st / "summary.json").write_text(json.dumps(data))
+    cli("rerun", st).assert_input_error("the recorded command is itself a rerun")
+    assert not (st / "rerun").exists()
+
+
+def test_rerun_prints_a_command_that_can_be_pasted(cli, tmp_path):
+    import shlex
+
+    st = tmp_path / "st"
+    assert cli("static", "standard", "--load", "100 kN", "--out", st, "--no-plots").returncode == 0
+    r = cli("rerun", st)
+    assert r.returncode == 0, r.stderr
+    line = next(x for x in r.stdout.splitlines() if x.startswith("rerun: "))
+    args = shlex.split(line.removeprefix("rerun: "))
+    assert args[:3] == ["tracktransition", "static", f"{st}/design.toml"]
+    assert args[args.index("--load") + 1] == "100 kN"
+    assert args[args.index("--out") + 1] == str(st / "rerun")
+    # pasted, it is the same run: it may replace the rerun's results
+    assert cli(*args[1:]).returncode == 0

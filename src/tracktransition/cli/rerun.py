@@ -124,8 +124,9 @@ def rerun(
     if prov.get("tracktransition_version") != __version__:
         err_console.print(f"note: recorded with version {prov.get('tracktransition_version')}, "
                           f"rerun with {__version__}")  # fmt: skip
+    # one line, not wrapped, so that it can be pasted into a shell
     out_console.print("rerun: " + shlex.join(["tracktransition", *args]), markup=False,
-                      highlight=False)  # fmt: skip
+                      highlight=False, soft_wrap=True)  # fmt: skip
     found = resolve(args) or (args[0], {})
     with recording_command_line(args), results_folder(*found, args, overwrite_given()):
         app(args=args, standalone_mode=False)

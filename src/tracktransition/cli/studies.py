@@ -129,8 +129,11 @@ def report(
         Path, typer.Argument(help="result folder of pass, longterm, run, study or reproduce")
     ],
     out: Annotated[
-        Path | None, typer.Option(help="HTML file (default: FOLDER/report.html)")
+        Path | None,
+        typer.Option(help="HTML file, or a folder for report.html (default: FOLDER/report.html)"),
     ] = None,
 ) -> None:
     """One self-contained HTML report of a result folder (opens offline)."""
+    if out is not None and out.is_dir():
+        out = out / "report.html"
     out_console.print(f"written: {write_report(folder, out)}")
