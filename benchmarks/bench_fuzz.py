@@ -1,12 +1,14 @@
 """Ten thousand fuzzed inputs (tests/cli/fuzz.py), counted by outcome class.
 
     python benchmarks/bench_fuzz.py [--cases 10000] [--processes 2]
-        [--out docs/data/fuzz.json]
+        [--out docs/data/fuzz.json] [--kinds all|files]
 
 Each process draws its share of the cases with its own seed; the JSON holds the count
-of every outcome class (ok, refused, and the defect classes: traceback, hang,
-accepted-nonfinite, nonphysical-written, bad-exit, written-on-failure), per kind of
-case (design file, study file, command line), and up to five examples of each defect.
+of every outcome class (ok, refused, and the defect classes of tests/cli/fuzz.py and
+fuzz_files.py), per kind of case (design file, study file, command line; results
+folder: a second writer, a damaged checkpoint, a file system that refuses), and up to
+five examples of each defect. ``--kinds files`` draws the results-folder kinds only
+(they take a run or two of a command each, and are one case in 25 of ``all``).
 """
 
 from __future__ import annotations
@@ -24,10 +26,11 @@ sys.path[:0] = [str(ROOT / "tests" / "cli"), str(ROOT / "tests")]
 
 
 def _share(args) -> dict:
-    n, seed = args
+    n, seed, kinds = args
     import warnings
 
     from fuzz import CASES, DEFECTS, run_case
+    from fuzz_files import FILE_CASES
     from hypothesis import HealthCheck, given, settings
     from hypothesis import seed as hseed
 
@@ -39,7 +42,7 @@ def _share(args) -> dict:
         @hseed(chunk_seed)
         @settings(max_examples=size, deadline=None, database=None,
                   suppress_health_check=list(HealthCheck))  # fmt: skip
-        @given(CASES)
+        @given(FILE_CASES if kinds == "files" else CASES)
         def draw(case):
             try:
                 outcome, detail = run_case(case)
@@ -73,11 +76,12 @@ def main() -> None:
     ap.add_argument("--cases", type=int, default=10_000)
     ap.add_argument("--processes", type=int, default=2)
     ap.add_argument("--out", type=Path, default=ROOT / "docs" / "data" / "fuzz.json")
+    ap.add_argument("--kinds", choices=["all", "files"], default="all")
     a = ap.parse_args()
     t0 = time.perf_counter()
     per = [a.cases // a.processes + (i < a.cases % a.processes) for i in range(a.processes)]
     with mp.get_context("spawn").Pool(a.processes) as pool:
-        parts = pool.map(_share, [(n, 1000 + i) for i, n in enumerate(per)])
+        parts = pool.map(_share, [(n, 1000 + i, a.kinds) for i, n in enumerate(per)])
     counts: Counter = Counter()
     examples: dict = {}
     for p in parts:
@@ -89,7 +93,7 @@ def main() -> None:
         by_class[k.split(":", 1)[1]] += v
     data = {"cases": sum(v for k, v in counts.items() if not k.startswith("harness:")),
             "wall_s": time.perf_counter() - t0,
-            "processes": a.processes,
+            "processes": a.processes, "kinds": a.kinds,
             "by_class": dict(by_class), "by_kind_and_class": dict(sorted(counts.items())),
             "defect_examples": examples}  # fmt: skip
     a.out.write_text(json.dumps(data, indent=1) + "\n")

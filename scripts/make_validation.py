@@ -436,8 +436,22 @@ quantities such as an unbalanced parenthesis, a decimal comma or a doubled sign)
 removed or added; the same for a small static study; bad values of `--load`, `--speed`
 and `--traffic`. Every case must either run to finite, physical results (exit 0) or be
 refused cleanly (exit 2 or 3, a message, no traceback, nothing in `--out`); a NaN or an
-infinity left in the input must never give exit 0. The default test run draws 200
-cases the same way."""
+infinity left in the input must never give exit 0. One case in 25 is of the results
+folder (`tests/cli/fuzz_files.py`): a second writer on the folder (a lock held, or left
+by a killed run, of garbage or of another host), `--resume` from a checkpoint with a
+field damaged, and a file system that refuses a command's N-th write (no space, quota,
+too large, read-only, no permission, I/O error). The default test run draws 200 cases
+the same way and 15 of the results folder."""
+
+#: Columns of the fuzzing table: the kinds of case, as the benchmark names them.
+FUZZ_KINDS = {"design": "design files", "study": "study files", "command": "command lines",
+              "folder": "second writers", "checkpoint": "damaged checkpoints",
+              "refusal": "refused writes"}  # fmt: skip
+#: Rows: the outcome classes (the defect classes from "traceback" down).
+FUZZ_CLASSES = ["ok", "refused", "unwritable", "traceback", "hang", "accepted-nonfinite",
+                "nonphysical-written", "bad-exit", "written-on-failure",
+                "written-while-locked", "lock-left", "resumed-from-damaged",
+                "checkpoint-changed", "half-written", "unnamed-refusal", "escaped"]  # fmt: skip
 
 
 def fuzz_rows(path: Path) -> list[str]:
@@ -445,14 +459,14 @@ def fuzz_rows(path: Path) -> list[str]:
     if not path.exists():
         return ["Fuzzing benchmark not run: python benchmarks/bench_fuzz.py.", ""]
     d = json.loads(path.read_text())
+    c = d["by_kind_and_class"]
+    kinds = [k for k in FUZZ_KINDS if any(key.startswith(f"{k}:") for key in c)]
     lines = [FUZZ.format(cases=d["cases"], minutes=d["wall_s"] / 60,
                          processes=d.get("processes", 2)), "",
-             "| outcome | design files | study files | command lines | all |",
-             "|---|---|---|---|---|"]  # fmt: skip
-    kinds = ("design", "study", "command")
-    names = ["ok", "refused", "unwritable", "traceback", "hang", "accepted-nonfinite",
-             "nonphysical-written", "bad-exit", "written-on-failure", "escaped"]  # fmt: skip
-    c = d["by_kind_and_class"]
+             "| outcome | " + " | ".join(FUZZ_KINDS[k] for k in kinds) + " | all |",
+             "|---|" + "---|" * (len(kinds) + 1)]  # fmt: skip
+    seen = {key.split(":", 1)[1] for key in c if key.split(":", 1)[0] in kinds}
+    names = FUZZ_CLASSES + sorted(seen - set(FUZZ_CLASSES))
     for n in names:
         row = [c.get(f"{k}:{n}", 0) for k in kinds]
         lines.append(f"| {n} | " + " | ".join(map(str, row)) + f" | {sum(row)} |")

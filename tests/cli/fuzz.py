@@ -13,6 +13,10 @@ under a time limit and sorts the outcome into one class:
   that is not finite or not physical), ``bad-exit`` (another exit code, or a refusal
   without a message), ``written-on-failure`` (a refusal that left files in ``--out``).
 
+The kinds of the results folder (a second writer, a damaged checkpoint, a file system
+that refuses a write) and their defect classes are in fuzz_files.py; they are drawn
+once in every :data:`FILE_SHARE` cases (each takes a run or two of a command).
+
 tests/cli/test_fuzz.py runs 200 cases by default; benchmarks/bench_fuzz.py
 runs ten thousand and counts the classes.
 """
@@ -31,6 +35,7 @@ from contextlib import contextmanager
 from pathlib import Path
 
 import tomli_w
+from fuzz_files import FILE_CASES, FILE_DEFECTS, RUNNERS
 from hypothesis import strategies as st
 
 from conftest import run_cli
@@ -38,7 +43,7 @@ from tracktransition import catalog
 
 DESIGNS = ("standard", "benchmark", "ideal-transition", "L123_U2", "gaps-25-27")
 DEFECTS = ("traceback", "hang", "accepted-nonfinite", "nonphysical-written", "bad-exit",
-           "written-on-failure")  # fmt: skip
+           "written-on-failure") + FILE_DEFECTS  # fmt: skip
 #: Seconds a case may take (a valid static run takes about half a second).
 TIME_LIMIT = 60
 
@@ -246,16 +251,25 @@ def command_case(draw):
     return "command", (command, option, value), nonfinite
 
 
-CASES = st.one_of(design_case(), design_case(), study_case(), command_case())
+INPUT_CASES = st.one_of(design_case(), design_case(), study_case(), command_case())
+#: One case in this many is of the results folder (fuzz_files.py).
+FILE_SHARE = 25
+CASES = st.integers(1, FILE_SHARE).flatmap(lambda i: FILE_CASES if i == 1 else INPUT_CASES)
 
 
 def run_case(case) -> tuple[str, str]:
     """Write the case's file into a fresh folder, run it, classify the outcome."""
     what, data, _ = case
-    nonfinite = has_nonfinite(data)
+    nonfinite = what not in RUNNERS and has_nonfinite(data)
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         out = tmp / "out"
+        if what in RUNNERS:
+            with time_limit(TIME_LIMIT * 4):
+                try:
+                    return RUNNERS[what](data, out)
+                except TimeoutError:
+                    return "hang", repr(data)
         if what == "command":
             command, option, value = data
             args = [command, "benchmark" if command != "pass" else "ideal-transition",

@@ -84,10 +84,12 @@ def test_no_debris_and_the_umask_is_followed(unfinished):
     assert stat.S_IMODE(unfinished.stat().st_mode) == 0o644
 
 
-def _corrupt(path, field, change):
+def _corrupt(path, field, change, digests=True):
     with np.load(path) as z:
         arrays = {k: z[k].copy() for k in z.files}
     arrays[field] = change(arrays[field])
+    if not digests:  # as a file written before digests: the fields' own checks
+        arrays.pop("digests")
     np.savez(path, **arrays)
 
 
@@ -98,17 +100,19 @@ def _nan_first(a):
 
 
 @pytest.mark.parametrize(
-    "field, change, words",
+    "field, change, digests, words",
     [
-        ("step", lambda a: np.array(np.nan), "'step' is nan"),
-        ("settlement", _nan_first, "'settlement' holds nan"),
-        ("settlement", lambda a: a[:-1], "'settlement' has 306 seats"),
-        ("history_traffic", lambda a: a[:-1], "history' entries have different lengths"),
+        ("step", lambda a: np.array(np.nan), True, "'step' is not as written"),
+        ("step", lambda a: a * 2, True, "'step' is not as written"),
+        ("step", lambda a: np.array(np.nan), False, "'step' is nan"),
+        ("settlement", _nan_first, False, "'settlement' holds nan"),
+        ("settlement", lambda a: a[:-1], False, "'settlement' has 306 seats"),
+        ("history_traffic", lambda a: a[:-1], False, "history' entries have different lengths"),
     ],
 )
 def test_a_damaged_checkpoint_is_refused_and_asks_for_restart(cli, unfinished, field, change,
-                                                              words):  # fmt: skip
-    _corrupt(unfinished, field, change)
+                                                              digests, words):  # fmt: skip
+    _corrupt(unfinished, field, change, digests)
     before = unfinished.read_bytes()
     r = cli(*ARGS, "--out", unfinished.parent, "--resume")
     r.assert_input_error(words)

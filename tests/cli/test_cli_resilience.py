@@ -14,6 +14,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from tracktransition.io.folders import LOCK, WORK
+
 pytestmark = [
     pytest.mark.slow,
     pytest.mark.skipif(not hasattr(signal, "SIGKILL"), reason="needs SIGKILL"),
@@ -31,10 +33,10 @@ HOOK = textwrap.dedent(
     mode, n = sys.argv[1], int(sys.argv[2])
     seen = [0]
     if mode == "checkpoint":
-        import tracktransition.io.checkpoint as ck
+        import tracktransition._atomic as ck
         real = os.replace
         def replace(src, dst):
-            if ".checkpoint." in str(src):
+            if ".checkpoint.npz." in str(src):
                 seen[0] += 1
                 if seen[0] == n:
                     os.kill(os.getpid(), signal.SIGKILL)
@@ -88,18 +90,22 @@ def _same(a, b):
 def test_killed_while_writing_a_checkpoint(tmp_path, uninterrupted, n):
     r = _run(*LONGTERM, "--out", tmp_path, "--no-plots", hook=("checkpoint", str(n)))
     assert r.returncode == -signal.SIGKILL
-    assert list(tmp_path.glob(".checkpoint.*.npz")), "the kill left its temporary file"
+    assert list(tmp_path.rglob(".checkpoint.npz.*.tmp")), "the kill left its temporary file"
     assert not (tmp_path / "summary.json").exists()
     r = _run(*LONGTERM, "--out", tmp_path, "--no-plots", "--resume")
     assert r.returncode == 0, r.stderr
-    assert not list(tmp_path.glob(".checkpoint.*.npz"))  # cleaned up on resume
+    assert "took over the lock of a run that no longer runs" in " ".join(r.stderr.split())
+    assert not list(tmp_path.rglob(".checkpoint.npz.*.tmp"))  # cleaned up on resume
+    assert not (tmp_path / WORK).exists() and not (tmp_path / LOCK).exists()
     _same(uninterrupted, tmp_path)
 
 
 def test_killed_while_writing_the_final_results(tmp_path, uninterrupted):
     r = _run(*LONGTERM, "--out", tmp_path, "--no-plots", hook=("final", "0"))
     assert r.returncode == -signal.SIGKILL
-    assert (tmp_path / "longterm.nc").exists() and not (tmp_path / "summary.json").exists()
+    # the new files are kept apart until all are written: none is in the folder yet
+    assert (tmp_path / WORK / "longterm.nc").exists()
+    assert not (tmp_path / "longterm.nc").exists() and not (tmp_path / "summary.json").exists()
     r = _run(*LONGTERM, "--out", tmp_path, "--no-plots", "--resume")
     assert r.returncode == 0, r.stderr
     _same(uninterrupted, tmp_path)

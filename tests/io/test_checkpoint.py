@@ -1,5 +1,6 @@
 """A damaged checkpoint is refused before a run continues from it, naming the field:
-every array is checked for its shape, finiteness and agreement with the others."""
+a field not as written (its digest differs), and, in a file without digests, every
+array checked for its shape, finiteness and agreement with the others."""
 
 import numpy as np
 import pytest
@@ -22,8 +23,12 @@ def good(tmp_path_factory):
         return {k: z[k].copy() for k in z.files}
 
 
-def _damaged(tmp_path, arrays, **changes):
+def _damaged(tmp_path, arrays, digests=False, **changes):
+    """The checkpoint with fields changed; without its digests unless asked (as a file
+    written before digests, or by another program), so that the field checks act."""
     data = dict(arrays) | changes
+    if not digests:
+        data.pop("digests")
     path = tmp_path / "checkpoint.npz"
     np.savez(path, **data)
     return NpzCheckpoint(path)
@@ -35,8 +40,28 @@ def _resume(store):
 
 
 def test_a_sound_checkpoint_reads_back(tmp_path, good):
-    cp = _damaged(tmp_path, good).load()
-    assert cp.step > 0 and len(cp.history["traffic"]) == 3 and not cp.completed
+    for digests in (True, False):
+        cp = _damaged(tmp_path, good, digests=digests).load()
+        assert cp.step > 0 and len(cp.history["traffic"]) == 3 and not cp.completed
+
+
+@pytest.mark.parametrize(
+    "field, change",
+    [
+        ("step", lambda a: a * 2),  # plausible values: only the digest can tell
+        ("law_counts", lambda a: a[::-1]),
+        ("history_max_sr", lambda a: a * 1.001),
+        ("rule_jac", lambda a: -a),
+        ("key", lambda a: np.array(str(a).upper())),
+    ],
+)
+def test_a_field_not_as_written_is_named_however_plausible(tmp_path, good, field, change):
+    with pytest.raises(CheckpointError) as e:
+        _damaged(tmp_path, good, digests=True, **{field: change(good[field])}).load()
+    assert f"the checkpoint is damaged: '{field}' is not as written" in str(e.value)
+    with pytest.raises(CheckpointError, match="'settlement', 'step' are not as written"):
+        _damaged(tmp_path, good, digests=True, step=good["step"] * 2,
+                 settlement=good["settlement"] * 2).load()  # fmt: skip
 
 
 def _with_nan(a, index=0):
@@ -62,6 +87,8 @@ def _with_nan(a, index=0):
         ("history_gap", "short", "different lengths"),
         ("history_dynamic_factor", "inf", "'history_dynamic_factor' holds inf"),
         ("history_traffic", "decreasing", "'history_traffic' does not grow"),
+        ("history_max_gap", "scaled", "'history_max_gap' does not agree with the profiles"),
+        ("history_unsupported", "scaled", "'history_unsupported' does not agree"),
         ("law_levels", "nan", "'law_levels' holds nan"),
         ("rule_jac", "inf", "'rule_jac' holds inf"),
     ],
@@ -75,6 +102,7 @@ def test_a_damaged_field_is_named(tmp_path, good, field, value, words):
             "2d": lambda: a.reshape(1, -1),
             "short": lambda: a[:-1],
             "decreasing": lambda: a[::-1],
+            "scaled": lambda: a * 2 + 1,
         }[value]()
     with pytest.raises(CheckpointError) as e:
         _damaged(tmp_path, good, **{field: value}).load()

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import errno
 import logging
+import shlex
 import sys
 import warnings
 from contextlib import nullcontext
@@ -49,7 +50,8 @@ def version() -> None:
 
 
 def _exit(message: str, code: int):
-    err_console.print(f"error: {message}", markup=False, highlight=False)
+    # one line, not wrapped by rich: a path in it stays whole, to be copied
+    err_console.print(f"error: {message}", markup=False, highlight=False, soft_wrap=True)
     sys.exit(code)
 
 
@@ -72,14 +74,15 @@ def _interrupted(argv: list[str]) -> None:
     """Say what an interrupted command kept and how to continue it; exit 130."""
     args = [str(a) for a in argv]
     command = next((a for a in args if not a.startswith("-")), "")
-    again = " ".join(["tracktransition", *args])
+    again = shlex.join(["tracktransition", *args])
     if command in _RESUME and "--resume" not in args:
         hint = f"continue with: {again} --resume"
     elif command in ("study", "reproduce", "optimise", "sensitivity", "uncertainty"):
         hint = f"finished cases are kept; run again to continue: {again}"
     else:
         hint = "nothing was written"
-    err_console.print(f"interrupted (Ctrl-C); {hint}", markup=False, highlight=False)
+    err_console.print(f"interrupted (Ctrl-C); {hint}", markup=False, highlight=False,
+                      soft_wrap=True)  # fmt: skip
     sys.exit(EXIT_INTERRUPTED)
 
 

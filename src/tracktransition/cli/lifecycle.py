@@ -29,7 +29,7 @@ from .app import (
     table,
     written,
 )
-from .outfolder import checkpoint_path, finish_run
+from .outfolder import checkpoint_path, finish_run, named_in
 
 _MAINT = (
     "when to tamp: never, SR_A, SR_100, SR_lim (the largest SR exceeds it), an SR value "
@@ -91,7 +91,8 @@ def lifecycle(
         raise Fail(str(exc)) from None
     except CheckpointError as exc:
         raise Fail(restart_hint(exc)) from None
-    lc.save(ckpt.parent, plots=plots)
+    with named_in(out, ckpt.parent):
+        lc.save(ckpt.parent, plots=plots)
     files = finish_run(ckpt.parent, out)
     out_console.print(_table(lc.summary))
     written(out, files)

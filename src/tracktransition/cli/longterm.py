@@ -46,7 +46,7 @@ from .app import (
     written,
 )
 from .app import irregularity as irregularity_option
-from .outfolder import checkpoint_path, finish_run, publish
+from .outfolder import checkpoint_path, finish_run, named_in, publish
 
 _TRAFFIC = "axle loads, or a mass such as '80 MGT' (19.5 t per axle)"
 _LAW = "settlement law (default: the design's, else varandas)"
@@ -132,7 +132,8 @@ def _longterm(
         raise Fail(str(exc)) from None
     except CheckpointError as exc:
         raise Fail(restart_hint(exc)) from None
-    lt.save(ckpt.parent, plots=plots)
+    with named_in(out, ckpt.parent):
+        lt.save(ckpt.parent, plots=plots)
     files = finish_run(ckpt.parent, out)
     out_console.print(summary_table(lt.summary, lt.summary.case))
     written(out, files)

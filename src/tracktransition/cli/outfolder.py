@@ -57,6 +57,7 @@ __all__ = [
     "run_work_folder",
     "current",
     "overwrite_given",
+    "named_in",
 ]
 
 #: Options that do not make a run another run: where it goes, how it is continued or
@@ -94,6 +95,14 @@ class RunFolder:
     argv: list[str]
     previous: dict | None = None  #: the manifest of the results there before
     before: dict = field(default_factory=dict)  #: the folder's files before the run
+    committed: set[str] = field(default_factory=set)  #: files moved in from a work folder
+
+    def record(self, targets) -> None:
+        """Write the manifest of the files about to be moved in (before the move: a
+        full disk then stops the run with the folder as it was)."""
+        root = self.out.resolve()
+        self.committed |= {Path(t).resolve().relative_to(root).as_posix() for t in targets}
+        write_manifest(self.out, self.argv, self.identity, self.committed)
 
 
 _CURRENT: ContextVar[RunFolder | None] = ContextVar("run_folder", default=None)
@@ -259,7 +268,7 @@ def _finish(run: RunFolder) -> None:
     """After a run that succeeded: the earlier run's files it did not write go, and
     the manifest records this run."""
     after = snapshot(run.out)
-    mine = {k for k, v in after.items() if run.before.get(k) != v}
+    mine = {k for k, v in after.items() if run.before.get(k) != v} | run.committed
     root = run.out.resolve()
     inputs = {p.relative_to(root).as_posix() for p in run.inputs if p.is_relative_to(root)}
     old = set((run.previous or {}).get("files") or [])
@@ -269,7 +278,7 @@ def _finish(run: RunFolder) -> None:
         if not rel.startswith(CACHE) and (run.out / rel).is_file():
             (run.out / rel).unlink()
             _prune(run.out, (run.out / rel).parent)
-    if mine:
+    if mine != run.committed:  # files written straight into the folder (studies)
         write_manifest(run.out, run.argv, run.identity, mine)
 
 
@@ -376,8 +385,10 @@ def _protected() -> frozenset[Path]:
 
 
 def _commit(work: Path, out: Path) -> list[Path]:
+    run = current()
+    record = run.record if run is not None and Path(out) == run.out else None
     try:
-        return commit(work, out, _protected())
+        return commit(work, out, _protected(), before_moving=record)
     except FileExistsError as exc:
         shutil.rmtree(work, ignore_errors=True)
         raise Fail(f"--out: the run would replace its input file {exc.args[0]}; give a "
@@ -401,11 +412,24 @@ def publish(out: Path, write: Callable[[Path], list[Path]]) -> list[Path]:
     out.mkdir(parents=True, exist_ok=True)
     work = Path(tempfile.mkdtemp(dir=out, prefix=_STAGE))
     try:
-        write(work)
+        with named_in(out, work):
+            write(work)
     except BaseException:
         shutil.rmtree(work, ignore_errors=True)
         raise
     return _commit(work, out)
+
+
+@contextmanager
+def named_in(out: Path, work: Path):
+    """Within the block, a refused write in ``work`` names the file it was to become
+    in ``out``."""
+    try:
+        yield
+    except WriteError as exc:
+        if not exc.path.is_relative_to(work):
+            raise
+        raise WriteError(Path(out) / exc.path.relative_to(work), exc.cause) from None
 
 
 def run_work_folder(out: Path) -> Path:

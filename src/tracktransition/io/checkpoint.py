@@ -2,14 +2,18 @@
 
 :class:`NpzCheckpoint` is the :class:`~tracktransition.longterm.CheckpointStore` the
 command line and the Python API hand to the long-term loop. The file is replaced
-atomically, so that it is always either the previous or the new checkpoint, and every
-field is checked when it is read back (:func:`~tracktransition.longterm.loop.
-check_checkpoint`).
+atomically, so that it is always either the previous or the new checkpoint. It carries
+the SHA-256 of every field (``digests``), so that a field changed or corrupted after
+the writing is found and named when it is read back, however plausible its new value;
+every field is then checked for its shape and range (:func:`~tracktransition.longterm.
+loop.check_checkpoint`), which also covers files without digests.
 """
 
 from __future__ import annotations
 
+import hashlib
 import io
+import json
 from pathlib import Path
 
 import numpy as np
@@ -18,6 +22,33 @@ from .._atomic import atomic_write_bytes, remove_stale_temporaries
 from ..longterm.loop import HISTORY, Checkpoint, CheckpointError, check_checkpoint
 
 __all__ = ["NpzCheckpoint"]
+
+
+def _digest(a: np.ndarray) -> str:
+    """The SHA-256 of an array's type, shape and bytes."""
+    h = hashlib.sha256(f"{a.dtype.str}{a.shape}".encode())  # (ascontiguousarray makes 0-d 1-d)
+    h.update(np.ascontiguousarray(a).tobytes())
+    return h.hexdigest()
+
+
+def _check_digests(z) -> None:
+    """Raise CheckpointError naming the fields whose content is not as written."""
+    if "digests" not in z.files:  # written before digests: the field checks alone
+        return
+    try:
+        written = json.loads(str(z["digests"]))
+    except ValueError:
+        raise CheckpointError("the checkpoint is damaged: 'digests' is not readable") from None
+    names = sorted(set(written) | (set(z.files) - {"digests"}))
+    bad = [n for n in names if n not in z.files or n not in written
+           or _digest(z[n]) != written[n]]  # fmt: skip
+    if bad:
+        raise CheckpointError(
+            "the checkpoint is damaged: "
+            + ", ".join(f"'{n}'" for n in bad)
+            + (" is" if len(bad) == 1 else " are")
+            + " not as written (changed, missing or added after the run saved it)"
+        )
 
 
 class NpzCheckpoint:
@@ -56,19 +87,19 @@ class NpzCheckpoint:
         arrays |= {f"event_{k}": np.asarray(v, float) for k, v in cp.events.items()}
         if self.path.parent.is_dir():  # what a killed write left
             remove_stale_temporaries(self.path.parent, self.path.name)
+        arrays |= {
+            "key": np.array(cp.key),
+            "law": np.array(cp.law),
+            "settlement": np.asarray(cp.settlement),
+            "passes_done": np.array(cp.passes_done),
+            "step": np.array(cp.step),
+            "next_stop": np.array(cp.next_stop),
+            "cycle_start": np.array(cp.cycle_start),
+            "completed": np.array(cp.completed),
+        }
+        digests = json.dumps({k: _digest(v) for k, v in arrays.items()}, sort_keys=True)
         buf = io.BytesIO()
-        np.savez(
-            buf,
-            key=np.array(cp.key),
-            law=np.array(cp.law),
-            settlement=cp.settlement,
-            passes_done=np.array(cp.passes_done),
-            step=np.array(cp.step),
-            next_stop=np.array(cp.next_stop),
-            cycle_start=np.array(cp.cycle_start),
-            completed=np.array(cp.completed),
-            **arrays,
-        )
+        np.savez(buf, digests=np.array(digests), **arrays)
         atomic_write_bytes(self.path, buf.getbuffer())
 
     def load(self) -> Checkpoint | None:
@@ -91,6 +122,10 @@ class NpzCheckpoint:
     def _read(self) -> Checkpoint:
         try:
             with np.load(self.path, allow_pickle=False) as z:
+                try:
+                    _check_digests(z)
+                except CheckpointError as exc:
+                    raise CheckpointError(f"{self.path}: {exc}") from None
                 return Checkpoint(
                     key=str(z["key"]),
                     law=str(z["law"]),
@@ -105,6 +140,8 @@ class NpzCheckpoint:
                     cycle_start=float(z["cycle_start"]) if "cycle_start" in z.files else 0.0,
                     completed=bool(z["completed"]) if "completed" in z.files else False,
                 )
+        except CheckpointError:
+            raise
         except Exception as exc:  # a truncated or foreign file
             raise CheckpointError(
                 f"{self.path}: cannot read the checkpoint ({exc.__class__.__name__}: {exc})"

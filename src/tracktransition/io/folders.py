@@ -168,10 +168,14 @@ class FolderLock:
     def _record(self, fd: int) -> None:
         me = Holder(os.getpid(), socket.gethostname(), self.command,
                     time.strftime("%Y-%m-%dT%H:%M:%S%z"))  # fmt: skip
-        os.ftruncate(fd, 0)
-        os.lseek(fd, 0, os.SEEK_SET)
-        os.write(fd, (json.dumps(asdict(me)) + "\n").encode())
-        os.fsync(fd)
+        try:
+            os.ftruncate(fd, 0)
+            os.lseek(fd, 0, os.SEEK_SET)
+            os.write(fd, (json.dumps(asdict(me)) + "\n").encode())
+            os.fsync(fd)
+        except OSError:
+            self.path.unlink(missing_ok=True)
+            raise
 
     def release(self) -> None:
         """Let go of the lock and remove the lock file."""
@@ -218,7 +222,7 @@ def snapshot(folder: str | Path) -> dict[str, tuple[int, int]]:
     return out
 
 
-def commit(work: str | Path, out: str | Path, protected=()) -> list[Path]:
+def commit(work: str | Path, out: str | Path, protected=(), before_moving=None) -> list[Path]:
     """Move the files a run made in ``work`` into ``out`` (sub-folders kept), then
     remove ``work``.
 
@@ -227,6 +231,8 @@ def commit(work: str | Path, out: str | Path, protected=()) -> list[Path]:
     work : the work folder (the run's files, temporary files left out)
     out : the results folder
     protected : files that must not be replaced (the run's inputs)
+    before_moving : called with the files' future paths before any is moved (to
+        write what needs space first: renames need none)
 
     Returns
     -------
@@ -244,6 +250,8 @@ def commit(work: str | Path, out: str | Path, protected=()) -> list[Path]:
     for t in targets:
         if t.resolve() in keep:
             raise FileExistsError(t)
+    if before_moving is not None:
+        before_moving(targets)
     for src, t in zip(made, targets):
         t.parent.mkdir(parents=True, exist_ok=True)
         os.replace(src, t)

@@ -227,7 +227,10 @@ class ControlledRule:
         jac = np.asarray(arrays["jac"], float)
         if jac.shape != self.jac.shape:
             raise ValueError("the load sensitivity does not match this track")
-        self.jac, self.rejected = jac.copy(), int(arrays["rejected"])
+        n = np.asarray(arrays["rejected"])
+        if n.shape != () or n.dtype.kind not in "iuf" or not (n >= 0 and n == np.floor(n)):
+            raise ValueError(f"the count of rejected steps is {n.tolist()!r}")
+        self.jac, self.rejected = jac.copy(), int(n)
 
     def learn(self, ds: np.ndarray, dp: np.ndarray) -> None:
         """Broyden's update of J from a settlement change and the load change it made.

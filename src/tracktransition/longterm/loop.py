@@ -300,6 +300,13 @@ def _check_history(history: dict, n_design: int | None) -> int:
     t = np.asarray(history["traffic"], float)
     if t[0] < 0 or np.any(np.diff(t) < 0):
         raise _damaged("history_traffic", "does not grow from zero or more")
+    s, g = np.asarray(history["settlement"], float), np.asarray(history["gap"], float)
+    derived = {"max_settlement": s.max(axis=1, initial=-np.inf),
+               "max_gap": g.max(axis=1, initial=-np.inf),
+               "unsupported": [unsupported_sleepers(row) for row in g]}  # fmt: skip
+    for k, v in derived.items():
+        if s.shape[1] and not np.array_equal(np.asarray(history[k], float), v):
+            raise _damaged(f"history_{k}", "does not agree with the profiles it is taken from")
     return lengths["traffic"]
 
 
@@ -467,7 +474,7 @@ def _restore(
         )
     try:
         state = law.from_arrays(cp.law_state, bedding, factor)
-    except (ValueError, KeyError, IndexError) as exc:
+    except (ValueError, KeyError, IndexError, TypeError) as exc:
         raise CheckpointError(
             f"{store}: the checkpoint does not match this track ({exc})"
         ) from None
@@ -482,7 +489,11 @@ def _restore(
             if a.ndim == 1
             else [row.copy() for row in a],
         )
-    res.events = events_from_arrays(cp.events)
+    try:
+        res.events = events_from_arrays(cp.events)
+    except (ValueError, KeyError, IndexError, TypeError) as exc:
+        raise CheckpointError(f"{store}: the checkpoint's maintenance events are damaged "
+                              f"({exc})") from None  # fmt: skip
     log.info("resumed at %.0f axle loads", res.traffic[-1])
     return _Loop(cp.settlement.copy(), state, cp.passes_done, cp.step, cp.next_stop,
                  cp.rule_state, cp.cycle_start)  # fmt: skip
@@ -631,7 +642,7 @@ def _rule(run: _Run, law: SettlementLaw, opt: LongTermOptions, trigger: float):
     if run.loop.rule_state:
         try:
             rule.restore(run.loop.rule_state)
-        except (ValueError, KeyError) as exc:
+        except (ValueError, KeyError, IndexError, TypeError) as exc:
             raise CheckpointError(
                 f"{run.store}: the checkpoint does not match this track ({exc})"
             ) from None

@@ -225,6 +225,8 @@ class VarandasLaw(SettlementLaw):
         nlev = np.diff(offs)
         if np.any(nlev < 0) or offs[-1] != len(arrays["levels"]):
             raise ValueError("the load histories are inconsistent")
+        if np.any(np.asarray(arrays["levels"]) < 0) or np.any(np.asarray(arrays["counts"]) < 0):
+            raise ValueError("the load histories hold a negative load or count")
         state.grow(int(nlev.max(initial=0)))
         for i in range(len(nlev)):
             state.levels[i, : nlev[i]] = arrays["levels"][offs[i] : offs[i + 1]]
