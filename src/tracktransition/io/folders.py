@@ -260,7 +260,12 @@ def commit(work: str | Path, out: str | Path, protected=(), before_moving=None) 
 
 
 def read_manifest(folder: str | Path) -> dict | None:
-    """The manifest of the run whose results ``folder`` holds, or None."""
+    """The manifest of the run whose results ``folder`` holds, or None.
+
+    Parameters
+    ----------
+    folder : the results folder
+    """
     try:
         data = json.loads((Path(folder) / MANIFEST).read_text(encoding="utf-8"))
     except (OSError, ValueError):
