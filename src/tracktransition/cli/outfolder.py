@@ -11,7 +11,8 @@ Every command that writes a results folder runs inside :func:`results_folder`:
   refused unless ``--overwrite``; the same command with the same inputs may replace its
   own results (``tracktransition run`` twice in a row). The results replaced go
   entirely: the files of the earlier run that this one does not write are removed
-  once this one has finished, so that a folder holds one run.
+  once this one has finished, so that a folder holds one run. (``reproduce`` gathers
+  a folder per study under its --out: it is locked, but neither refused nor cleared.)
 - A run's files are made in a hidden work folder and moved into the folder when all
   are written (:func:`publish`); a long-term run keeps its checkpoint there until it
   finishes (:func:`checkpoint_path`), so that interrupting a second run of a finished
@@ -67,6 +68,9 @@ IGNORED = frozenset({"out", "resume", "restart", "plots", "scheduler", "workers"
 #: Commands whose --out is not a results folder they own (report writes one HTML file;
 #: rerun manages its target itself).
 UNMANAGED = frozenset({"report", "rerun"})
+#: Commands whose --out gathers a folder per run (reproduce NAME writes OUT/NAME, each
+#: whole): locked while they write, but neither refused nor cleared by another.
+GATHERING = frozenset({"reproduce"})
 #: Names of the files results use: an input of such a name inside --out would be
 #: replaced by the run's own.
 RESULT_NAMES = frozenset({
@@ -332,7 +336,7 @@ def _prepare(out: Path, command: str, params: dict, argv: list[str], overwrite: 
                               f"({stale})", markup=False, highlight=False)  # fmt: skip
         _sweep(out)
         ident = identity(command, params)
-        previous = _check_previous(out, ident, overwrite)
+        previous = _check_previous(out, ident, overwrite or command in GATHERING)
         _say_what_happens(out, command)
         return lock, top, RunFolder(out, inputs, ident, list(argv), previous, snapshot(out))
     except BaseException:
@@ -367,7 +371,8 @@ def results_folder(command: str, params: dict, argv: list[str], overwrite: bool 
         token = _CURRENT.set(run)
         try:
             yield run
-            _finish(run)
+            if command not in GATHERING:
+                _finish(run)
         except BaseException:
             _discard(run)
             raise
