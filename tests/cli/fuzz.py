@@ -23,6 +23,10 @@ counts that would never end: a tamping every second, a nanometre settlement step
 100 000 pad subsections). A unit word or a count beyond its limit that is accepted
 (exit 0) is a defect too: ``accepted-unit-word``, ``accepted-unbounded``.
 
+The kinds of the results folder (a second writer, a damaged checkpoint, a file system
+that refuses a write) and their defect classes are in fuzz_files.py; they are drawn
+once in every :data:`FILE_SHARE` cases (each takes a run or two of a command).
+
 tests/cli/test_fuzz.py runs 200 cases by default; benchmarks/bench_fuzz.py
 runs ten thousand and counts the classes.
 """
@@ -41,6 +45,7 @@ from contextlib import contextmanager
 from pathlib import Path
 
 import tomli_w
+from fuzz_files import FILE_CASES, FILE_DEFECTS, RUNNERS
 from hypothesis import strategies as st
 
 from conftest import run_cli
@@ -49,7 +54,7 @@ from tracktransition import catalog
 DESIGNS = ("standard", "benchmark", "ideal-transition", "L123_U2", "gaps-25-27")
 DEFECTS = ("traceback", "hang", "accepted-nonfinite", "nonphysical-written", "bad-exit",
            "written-on-failure", "accepted-unit-word", "accepted-unbounded",
-           "accepted-impossible", "accepted-bad")  # fmt: skip
+           "accepted-impossible", "accepted-bad") + FILE_DEFECTS  # fmt: skip
 #: Seconds a case may take (a valid static run takes about half a second).
 TIME_LIMIT = 60
 
@@ -420,7 +425,7 @@ def command_case(draw):
     return "command", args, expected
 
 
-CASES = st.one_of(
+INPUT_CASES = st.one_of(
     design_case(),
     design_case(),
     study_case(),
@@ -429,6 +434,9 @@ CASES = st.one_of(
     count_case(),
     study_limit_case(),
 )
+#: One case in this many is of the results folder (fuzz_files.py).
+FILE_SHARE = 25
+CASES = st.integers(1, FILE_SHARE).flatmap(lambda i: FILE_CASES if i == 1 else INPUT_CASES)
 
 
 def run_case(case) -> tuple[str, str]:
@@ -437,6 +445,12 @@ def run_case(case) -> tuple[str, str]:
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         out = tmp / "out"
+        if what in RUNNERS:
+            with time_limit(TIME_LIMIT * 4):
+                try:
+                    return RUNNERS[what](data, out)
+                except TimeoutError:
+                    return "hang", repr(data)
         if what == "command":
             return classify([*data, "--out", out], expected, out)
         if has_nonfinite(data):

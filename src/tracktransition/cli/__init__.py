@@ -1,21 +1,26 @@
 """Command line: ``tracktransition``. Only this package prints.
 
 The commands parse their options, call the library (:mod:`tracktransition.api`) and
-print; one module per command group. :func:`main` turns known errors into a message
-and an exit code, without a traceback: 2 bad input, 3 a numerical failure of the model
-(or failed cases of a study), 1 a ``rerun`` whose key figures differ, 130 an
-interrupted command; any other error is a bug and shows its traceback (exit 1).
+print; one module per command group. :func:`main` runs a command in its results folder
+(:mod:`.outfolder`) and turns known errors into a message and an exit code, without a
+traceback: 2 bad input, 3 a numerical failure of the model (or failed cases of a
+study), 4 a file system that refused a write, 1 a ``rerun`` whose key figures differ,
+130 an interrupted command; any other error is a bug and shows its traceback (exit 1).
 """
 
 from __future__ import annotations
 
+import errno
 import logging
+import shlex
 import sys
 import warnings
+from contextlib import nullcontext
 
 import numpy as np
 import typer
 
+from .._atomic import WriteError
 from .._startup import release_interrupts
 from .._version import __version__
 from ..dynamics.setup import DynamicsError, PassInputError
@@ -37,7 +42,8 @@ from . import (  # noqa: F401
     static,
     studies,
 )
-from .app import EXIT_INPUT, EXIT_SOLVER, Fail, app, err_console, out_console
+from .app import EXIT_INPUT, EXIT_SOLVER, EXIT_WRITE, Fail, app, err_console, out_console
+from .outfolder import resolve, results_folder
 
 __all__ = ["app", "main"]
 
@@ -63,7 +69,8 @@ def _is_interrupt(exc: BaseException | None) -> bool:
 
 
 def _exit(message: str, code: int):
-    err_console.print(f"error: {message}", markup=False, highlight=False)
+    # one line, not wrapped by rich: a path in it stays whole, to be copied
+    err_console.print(f"error: {message}", markup=False, highlight=False, soft_wrap=True)
     sys.exit(code)
 
 
@@ -86,54 +93,23 @@ def _interrupted(argv: list[str]) -> None:
     """Say what an interrupted command kept and how to continue it; exit 130."""
     args = [str(a) for a in argv]
     command = next((a for a in args if not a.startswith("-")), "")
-    again = " ".join(["tracktransition", *args])
+    again = shlex.join(["tracktransition", *args])
     if command in _RESUME and "--resume" not in args:
         hint = f"continue with: {again} --resume"
     elif command in ("study", "reproduce", "optimise", "sensitivity", "uncertainty"):
         hint = f"finished cases are kept; run again to continue: {again}"
     else:
         hint = "nothing was written"
-    err_console.print(f"interrupted (Ctrl-C); {hint}", markup=False, highlight=False)
+    err_console.print(f"interrupted (Ctrl-C); {hint}", markup=False, highlight=False,
+                      soft_wrap=True)  # fmt: skip
     sys.exit(EXIT_INTERRUPTED)
 
 
-def _check_out(argv) -> None:
-    """Refuse an --out that names a file before anything is computed."""
-    from pathlib import Path
-
-    args = [str(a) for a in argv]
-    for i, a in enumerate(args):
-        value = args[i + 1] if a == "--out" and i + 1 < len(args) else None
-        if a.startswith("--out="):
-            value = a.split("=", 1)[1]
-        if value is not None and Path(value).exists() and not Path(value).is_dir():
-            raise Fail(f"--out: '{value}' is a file; give a folder (it is created if missing)")
-        if value is not None and Path(value).is_dir():
-            _say_what_happens(Path(value), next((a for a in args if not a.startswith("-")), ""))
-
-
-#: Commands whose --out keeps finished cases for the next run.
-_CACHING = ("study", "reproduce", "optimise", "sensitivity", "uncertainty")
-
-
-def _say_what_happens(out, command: str) -> None:
-    """A note when --out already holds results: what this run will do with them."""
-    names = sorted(p.name for p in out.iterdir() if not p.name.startswith("."))
-    if not names:
-        return
-    if command in _CACHING:
-        cases = out / "cases"
-        n = len(list(cases.glob("*.json"))) if cases.is_dir() else 0
-        msg = f"{out} holds {n} finished case(s): those of this run are reused, not recomputed"
-    elif command in ("longterm", "lifecycle", "run"):
-        msg = (f"{out} already holds results ({', '.join(names[:4])}"
-               f"{', ...' if len(names) > 4 else ''}): a finished or unfinished checkpoint "
-               "is kept unless --resume or --restart says otherwise; files of this run "
-               "replace those of the same name, others stay")  # fmt: skip
-    else:
-        msg = (f"{out} already holds {len(names)} file(s): those of the same name are "
-               "replaced, others stay")  # fmt: skip
-    err_console.print(f"note: {msg}", markup=False, highlight=False)
+def _overwrite(args: list[str]) -> tuple[list[str], bool]:
+    """``args`` without ``--overwrite`` (an option of every command that writes a
+    results folder, handled here), and whether it was given."""
+    rest = [a for a in args if a != "--overwrite"]
+    return rest, len(rest) != len(args)
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -142,16 +118,17 @@ def main(argv: list[str] | None = None) -> None:
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
     if release_interrupts():  # Ctrl-C while the command line was starting
         _interrupted(sys.argv[1:] if argv is None else argv)
+    args, overwrite = _overwrite(sys.argv[1:] if argv is None else [str(a) for a in argv])
     try:
-        _check_out(sys.argv[1:] if argv is None else argv)
-        args = sys.argv[1:] if argv is None else list(argv)
-        with warnings.catch_warnings(), recording_command_line(args):  # for one command
+        found = resolve(args)
+        folder = results_folder(*found, args, overwrite) if found else nullcontext()
+        with warnings.catch_warnings(), recording_command_line(args), folder:  # one command
             warnings.showwarning = _warning  # --strict and the one-line form
-            rc = app(args=argv, standalone_mode=False)
-        if rc == EXIT_INTERRUPTED:  # typer's answer to Ctrl-C
-            _interrupted(sys.argv[1:] if argv is None else argv)
+            rc = app(args=args, standalone_mode=False)
+            if rc == EXIT_INTERRUPTED:  # typer's answer to Ctrl-C
+                raise KeyboardInterrupt
     except KeyboardInterrupt:
-        _interrupted(sys.argv[1:] if argv is None else argv)
+        _interrupted(args)
     except Fail as exc:
         if _is_interrupt(exc):  # a Ctrl-C inside pydantic, turned into a message
             _interrupted(sys.argv[1:] if argv is None else argv)
@@ -170,7 +147,9 @@ def main(argv: list[str] | None = None) -> None:
     except (typer.Exit, SystemExit) as exc:
         sys.exit(getattr(exc, "exit_code", getattr(exc, "code", 0)))
     except typer.Abort:
-        _interrupted(sys.argv[1:] if argv is None else argv)
+        _interrupted(args)
+    except OSError as exc:
+        _exit(_refused(exc), EXIT_WRITE)
     except Exception as exc:
         if _is_interrupt(exc):
             _interrupted(sys.argv[1:] if argv is None else argv)
@@ -180,3 +159,13 @@ def main(argv: list[str] | None = None) -> None:
             exc.show()
             sys.exit(code)
         raise
+
+
+def _refused(exc: OSError) -> str:
+    """A file system's refusal in words: the file and the cause."""
+    if isinstance(exc, WriteError):
+        return f"{exc}; nothing half-written was left"
+    cause = exc.strerror or str(exc)
+    code = errno.errorcode.get(exc.errno or 0, "")
+    where = f"{exc.filename}: " if exc.filename else ""
+    return f"the file system refused: {where}{cause}{f' ({code})' if code else ''}"

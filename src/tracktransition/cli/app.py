@@ -91,6 +91,13 @@ def _options(
             "--version", help="print the version and exit", is_eager=True, callback=_version
         ),
     ] = False,
+    overwrite: Annotated[
+        bool,
+        typer.Option(
+            "--overwrite",
+            help="replace the results of another run in --out (also after the command)",
+        ),
+    ] = False,
 ) -> None:
     """Design and assess railway track transitions."""
     import warnings
@@ -115,9 +122,10 @@ def status(text: str):
 
 
 #: Exit codes: bad input (2), a numerical failure of the model or failed cases of a
-#: study (3); 1 is a rerun that differs (:mod:`.rerun`) or an unexpected error (a bug:
-#: please report the traceback); 130 an interrupted command.
-EXIT_INPUT, EXIT_SOLVER = 2, 3
+#: study (3), a file system that refused to write (4: full, read-only, no permission);
+#: 1 is a rerun that differs (:mod:`.rerun`) or an unexpected error (a bug: please
+#: report the traceback); 130 an interrupted command.
+EXIT_INPUT, EXIT_SOLVER, EXIT_WRITE = 2, 3, 4
 
 
 class Fail(TrackTransitionError):
@@ -340,11 +348,8 @@ def guard_checkpoint(ckpt: Path, resume: bool, restart: bool) -> None:
         return
     try:
         cp = NpzCheckpoint(ckpt).load()
-    except CheckpointError:
-        raise Fail(
-            f"{ckpt}: a checkpoint that cannot be read is there: give --restart to start "
-            "afresh (it is replaced once the new run has written its own)"
-        ) from None
+    except CheckpointError as exc:
+        raise Fail(restart_hint(exc)) from None
     if cp is None or cp.completed:
         return
     done = cp.history["traffic"][-1] if len(cp.history["traffic"]) else 0.0
@@ -357,6 +362,14 @@ def guard_checkpoint(ckpt: Path, resume: bool, restart: bool) -> None:
 def _note(description: str, text: str) -> None:
     """A line of a progress display on stderr, never wrapped (a log is read by lines)."""
     err_console.print(f"{description}: {text}", markup=False, highlight=False, soft_wrap=True)
+
+
+def restart_hint(exc: Exception) -> str:
+    """The message of a checkpoint that cannot be continued, with what to do."""
+    return (
+        f"{exc}; give --restart to start afresh (the checkpoint is replaced once the "
+        "new run has written its own)"
+    )
 
 
 class _Lines:
@@ -472,8 +485,10 @@ __all__ = [
     "err_console",
     "Fail",
     "guard_checkpoint",
+    "restart_hint",
     "EXIT_INPUT",
     "EXIT_SOLVER",
+    "EXIT_WRITE",
     "parsed",
     "quantity",
     "speed",

@@ -9,7 +9,7 @@ import typer
 from rich.markup import escape
 
 from ..evaluation.limits import SR_THRESHOLD_NAMES
-from ..io.folders import KINDS, folder_kind, read_curves, read_summary
+from ..io.readback import KINDS, folder_kind, read_curves, read_summary
 from ..io.results import write_csv
 from ..plots.compare import plot_comparison
 from ..report.folders import compared_figures, figure_rows, write_folders_report

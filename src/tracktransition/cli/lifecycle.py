@@ -32,10 +32,12 @@ from .app import (
     out_console,
     progress,
     quantity,
+    restart_hint,
     speed,
     table,
     written,
 )
+from .outfolder import checkpoint_path, finish_run, named_in
 
 _MAINT = (
     f"when to tamp: never, {', '.join(SR_THRESHOLD_NAMES)} (the largest SR exceeds it), an SR "
@@ -92,18 +94,22 @@ def lifecycle(
         check_limit("tampings", rate * years / policy.interval, "--maintenance",
                     "a longer interval between tampings")  # fmt: skip
     cost = api.read_costs(costs)
-    ckpt = out / "checkpoint.npz"
+    ckpt = checkpoint_path(out, resume)
     guard_checkpoint(ckpt, resume, restart)
     try:
         with progress(f"{d.name}: {years:g} years", rate * years, "axle loads") as bar:
             lc = api.lifecycle(d, v, sp, di, rate, years, policy, cost, LongTermOptions(),
                                PassOptions(), checkpoint=ckpt, resume=resume,
                                progress=lambda a, b: bar.update(a))  # fmt: skip
-    except (PassInputError, CheckpointError, MaintenanceError) as exc:
+    except (PassInputError, MaintenanceError) as exc:
         raise Fail(as_option(str(exc))) from None
-    files = lc.save(out, plots=plots)
+    except CheckpointError as exc:
+        raise Fail(restart_hint(exc)) from None
+    with named_in(out, ckpt.parent):
+        lc.save(ckpt.parent, plots=plots)
+    files = finish_run(ckpt.parent, out)
     out_console.print(_table(lc.summary))
-    written(out, files + [ckpt])
+    written(out, files)
 
 
 def _table(s: dict):

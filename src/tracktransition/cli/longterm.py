@@ -40,6 +40,7 @@ from .app import (
     parsed,
     progress,
     quantity,
+    restart_hint,
     speed,
     summary_table,
     table,
@@ -47,6 +48,7 @@ from .app import (
     written,
 )
 from .app import irregularity as irregularity_option
+from .outfolder import checkpoint_path, finish_run, named_in, publish
 
 _TRAFFIC = "axle loads, or a mass such as '80 MGT' (19.5 t per axle)"
 _LAW = "settlement law (default: the design's, else varandas)"
@@ -141,9 +143,8 @@ def _longterm(
     settlement_law = _law(d, law, n0)
     irr = irregularity_option(d, irregularity, spectrum, seed, 1.0)
     source = irregularity_source(irregularity, spectrum, seed, 1.0)
-    ckpt = out / "checkpoint.npz"
+    ckpt = checkpoint_path(out, resume)
     guard_checkpoint(ckpt, resume, restart)
-    out.mkdir(parents=True, exist_ok=True)
     try:
         # each train run's step of traffic is larger than the last: geometric growth
         with progress(f"{d.name}: {v.name} at {sp * 3.6:.0f} km/h", opt.traffic_axles,
@@ -164,12 +165,16 @@ def _longterm(
                 traffic_rate=rate,
             )
             lt = labelled(lt, source)
-    except (PassInputError, CheckpointError) as exc:
+    except PassInputError as exc:
         raise Fail(as_option(str(exc))) from None
-    files = lt.save(out, plots=plots)
+    except CheckpointError as exc:
+        raise Fail(restart_hint(exc)) from None
+    with named_in(out, ckpt.parent):
+        lt.save(ckpt.parent, plots=plots)
+    files = finish_run(ckpt.parent, out)
     shown = [k for k in lt.summary.to_dict() if rate is not None or k not in _IN_YEARS]
     out_console.print(summary_table(lt.summary, lt.summary.case, shown))
-    written(out, files + [ckpt])
+    written(out, files)
 
 
 @app.command()
@@ -265,12 +270,14 @@ def settlement_laws(
         curves = api.settlement_curves(amps, cycles, quantity(gamma, "m", "--gamma"), n0)
     except InputError as exc:
         raise Fail(str(exc).replace("n0:", "--n0:", 1)) from None
-    files = [
-        write_settlement_curves(out / "settlement_laws.csv", curves),
-        plot_settlement_laws(
-            curves, f"load path {data.get('name', load_path)}", out / "settlement_laws.png"
-        ),
-    ]
+    title = f"load path {data.get('name', load_path)}"
+    files = publish(
+        out,
+        lambda d: [
+            write_settlement_curves(d / "settlement_laws.csv", curves),
+            plot_settlement_laws(curves, title, d / "settlement_laws.png"),
+        ],
+    )
     t = table("law", "final settlement [mm]")
     for k, v in curves.items():
         if k != "cycles":

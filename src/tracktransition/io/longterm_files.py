@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
 
+from .._atomic import strict_json
 from .._version import __version__
 from ..evaluation.transition import differential_settlement_history
 from ..longterm.loop import LongTermResult
@@ -14,7 +14,7 @@ from ..model.design import Design
 from ..units import AXLE_LOAD_TONNES
 from .files import design_to_toml
 from .provenance import provenance_json
-from .results import atomic_write_text, write_summary_json
+from .results import atomic_write_text, write_netcdf, write_summary_json
 
 __all__ = ["write_longterm_results", "write_run_folder", "write_settlement_csv"]
 
@@ -71,7 +71,7 @@ def longterm_dataset(res: LongTermResult, design: Design, traffic_rate: float | 
             "case": res.case,
             "tracktransition_version": __version__,
             "design_toml": design_to_toml(design),
-            "summary_json": json.dumps(res.summary(traffic_rate).to_dict()),
+            "summary_json": strict_json(res.summary(traffic_rate).to_dict()),
             "settlement_law": res.law,
         },
     )
@@ -172,9 +172,7 @@ def write_run_folder(
     out.mkdir(parents=True, exist_ok=True)
     if provenance:
         dataset.attrs["provenance_json"] = provenance_json(provenance)
-    tmp = out / f".{nc_name}.part"
-    dataset.to_netcdf(tmp, engine="h5netcdf")
-    tmp.replace(out / nc_name)
+    write_netcdf(dataset, out / nc_name)
     data = write_summary_json(out / "summary.json", summary, provenance)
     atomic_write_text(out / "design.toml", design_to_toml(design))
     if provenance and provenance.get("vehicle_toml"):

@@ -85,7 +85,7 @@ def plot_comparison(
     Parameters
     ----------
     kind : the folders' kind ("longterm", "lifecycle", "pass", "static")
-    curves : label to the folder's curves (:func:`~tracktransition.io.folders.read_curves`)
+    curves : label to the folder's curves (:func:`~tracktransition.io.readback.read_curves`)
     out : output folder
     thresholds : SR thresholds to draw [m], by name; None: none
 
