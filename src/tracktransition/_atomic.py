@@ -21,6 +21,8 @@ import os
 import secrets
 from pathlib import Path
 
+from .errors import TrackTransitionError
+
 __all__ = [
     "WriteError",
     "atomic_write_text",
@@ -33,7 +35,7 @@ __all__ = [
 ]
 
 
-class WriteError(OSError):
+class WriteError(TrackTransitionError, OSError):
     """A result file the file system refused to write (the message names it and why)."""
 
     def __init__(self, path: str | Path, cause: OSError):

@@ -29,6 +29,8 @@ from typing import Annotated, Any
 import numpy as np
 from pydantic import BeforeValidator, PlainSerializer
 
+from .errors import InputError
+
 __all__ = [
     "Quantity",
     "QuantitySpec",
@@ -156,7 +158,7 @@ def no_unit_message(value: Any, si_unit: str) -> str:
     )
 
 
-class UnitWordError(ValueError):
+class UnitWordError(InputError):
     """A unit with a dimensionless, angle or logarithmic word (:func:`unit_problem`)."""
 
 

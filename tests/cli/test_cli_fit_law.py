@@ -36,7 +36,7 @@ def shipped(tmp_path_factory):
 def test_the_shipped_example_gives_back_the_gamma_it_was_made_from(shipped):
     res, out = shipped
     assert res.returncode == 0, res.stderr
-    assert {p.name for p in out.iterdir()} == {
+    assert {p.name for p in out.iterdir() if not p.name.startswith(".")} == {
         "summary.json",
         "fit.nc",
         "fit.png",

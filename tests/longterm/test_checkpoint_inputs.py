@@ -37,7 +37,7 @@ def test_the_message_names_the_input_that_differs(inputs, changed, words):
         changed = {"design": load_design("standard")}
     store = SimpleNamespace(load=lambda: SimpleNamespace(key=_key(inputs)))
     with pytest.raises(CheckpointError) as e:
-        _restore(store, _key(inputs, **changed), inputs["law"], None, None, None)
+        _restore(store, _key(inputs, **changed), inputs["law"], None, None, None, None)
     msg = str(e.value)
     assert words in msg, msg
     others = {"the vehicle", "the speed", "the start side", "the design", "the version"} - {
@@ -53,4 +53,4 @@ def test_equal_inputs_give_equal_keys(inputs):
 def test_an_old_key_of_one_hash_gives_the_general_message(inputs):
     store = SimpleNamespace(load=lambda: SimpleNamespace(key="ab" * 32))
     with pytest.raises(CheckpointError, match="the design, vehicle, speed, options"):
-        _restore(store, _key(inputs), inputs["law"], None, None, None)
+        _restore(store, _key(inputs), inputs["law"], None, None, None, None)

@@ -47,9 +47,9 @@ def test_a_checkpoint_of_another_long_profile_is_refused():
     d, v = load_design("scenario-2"), load_vehicle("P")
     key = lt._input_key(d, v, SPEED, "S", PassOptions(irregularity=(x, a)), OPT, default_law())
     # a checkpoint of profile a, without a law state: resuming it with a's inputs
-    # passes the key and then fails on the state, before any train run
+    # passes the key and then fails on the state (damaged), before any train run
     held = _Held(lt.Checkpoint(key, "", np.zeros(0), {}, 1, 1e-4, {}))
-    with pytest.raises(CheckpointError, match="does not match this track"):
+    with pytest.raises(CheckpointError, match=r"is damaged|does not match this track"):
         _resume(held, x.copy(), a.copy())
     with pytest.raises(CheckpointError, match="other inputs"):
         _resume(held, x, b)

@@ -315,7 +315,8 @@ def labelled(run, source: dict):
 def table(*headers: str, title: str | None = None, **kw) -> Table:
     """A rich table whose headers, title and cells are shown as written (the consoles
     read no markup: a unit in brackets, '[mm]', or a name such as '[/]' stays as it is)."""
-    return Table(*headers, title=title, **kw)
+    columns = [Column(header=Text(h)) for h in headers]  # Text: never read as markup
+    return Table(*columns, title=None if title is None else Text(title), **kw)
 
 
 def summary_table(summary: Summary, title: str, names=None) -> Table:
@@ -329,7 +330,7 @@ def summary_table(summary: Summary, title: str, names=None) -> Table:
         v = data[k]
         if isinstance(v, list):
             continue
-        t.add_row(label(type(summary), k), value_text(k, v))
+        t.add_row(Text(label(type(summary), k)), Text(value_text(k, v)))
     return t
 
 

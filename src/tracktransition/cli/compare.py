@@ -6,7 +6,7 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
-from rich.markup import escape
+from rich.text import Text
 
 from ..evaluation.limits import SR_THRESHOLD_NAMES
 from ..io.readback import KINDS, folder_kind, read_curves, read_summary
@@ -55,7 +55,7 @@ def _print_tables(labels: list[str], rows: list[list[str]]) -> None:
         for c in t.columns[1:]:
             c.justify, c.overflow, c.max_width = "right", "fold", _VALUE
         for r in rows:  # shown as written: rich would take "[mm]" for markup
-            t.add_row(escape(r[0]), *(escape(r[i + 1]) for i in group))
+            t.add_row(Text(r[0]), *(Text(r[i + 1]) for i in group))
         out_console.print(t)
 
 

@@ -26,6 +26,7 @@ from pathlib import Path
 
 from .._atomic import atomic_write_text, pid_alive, strict_json
 from .._version import __version__
+from ..errors import TrackTransitionError
 
 try:
     import fcntl
@@ -72,7 +73,7 @@ class Holder:
             return None
 
 
-class FolderBusy(Exception):
+class FolderBusy(TrackTransitionError):
     """The folder is locked by another run that is still running."""
 
     def __init__(self, folder: Path, holder: Holder | None):

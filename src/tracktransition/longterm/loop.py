@@ -571,10 +571,6 @@ def _restore(
     cp = store.load()
     if cp is None:
         return None
-    try:
-        check_checkpoint(cp, in_design)
-    except CheckpointError as exc:
-        raise CheckpointError(f"{store}: {exc}") from None
     if cp.key != key:
         which = _differing(str(cp.key), key)
         raise CheckpointError(
@@ -586,6 +582,10 @@ def _restore(
             )
             + "; give the inputs of that run, or --restart to start afresh"
         )
+    try:
+        check_checkpoint(cp, in_design)
+    except CheckpointError as exc:
+        raise CheckpointError(f"{store}: {exc}") from None
     try:
         state = law.from_arrays(cp.law_state, bedding, factor)
     except (ValueError, KeyError, IndexError, TypeError) as exc:
@@ -682,12 +682,7 @@ def run_longterm(
     key = _input_key(design, vehicle, speed, direction, pass_options, opt, law, maintenance)
     if maintenance.active and opt.stop_at is not None:
         raise MaintenanceError("stop_at: a run with a maintenance policy does not stop at SR")
-    # every axle passes every design seat (one load cycle per axle and seat): the run
-    # needs the whole vehicle off the design at both ends, on a longer boundary track
-    pass_options = replace(pass_options, full_passage=True)
-    nb = boundary_seats_for_full_passage(design, vehicle, pass_options.margin)
-    if nb != design.boundary_seats:
-        design = replace(design, boundary_seats=nb)
+    design, pass_options = _for_full_passage(design, vehicle, pass_options)
     layout = resolve_layout(design)
     settles = settling_seats(layout)
     bedding, factor = layout.support_bedding[settles], layout.settlement_factor[settles]
@@ -744,6 +739,19 @@ def run_longterm(
     if store is not None and res.completed:
         store.save(_checkpoint(key, law, res, loop, completed=True))
     return res
+
+
+def _for_full_passage(
+    design: Design, vehicle: Vehicle, pass_options: PassOptions
+) -> tuple[Design, PassOptions]:
+    """The design and options of the loop's train runs: every axle passes every design
+    seat (one load cycle per axle and seat), so the whole vehicle starts and ends off
+    the design, on a longer boundary track where needed."""
+    pass_options = replace(pass_options, full_passage=True)
+    nb = boundary_seats_for_full_passage(design, vehicle, pass_options.margin)
+    if nb != design.boundary_seats:
+        design = replace(design, boundary_seats=nb)
+    return design, pass_options
 
 
 def _rule(run: _Run, law: SettlementLaw, opt: LongTermOptions, trigger: float):

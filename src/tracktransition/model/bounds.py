@@ -121,6 +121,12 @@ BOUNDS: dict[tuple[str, str], Bound] = {
                                                "20 m concrete spans 1e10-1e11 N m^2"),
     ("BridgeDeck", "mass_per_length"): Bound("t/m", 1e3, (0.0, 1e6), (2e3, 5e4),
                                              "concrete decks 5-25 t/m per track"),
+    ("BridgeDeck", "bearing_damping"): _DAMPING._replace(
+        usual=(0.0, 1e7), note="0 by default: the deck's own damping is its ratio"
+    ),
+    ("ApproachSlab", "backfill_damping"): Bound(
+        "kN*s/m^3", 1e3, (0.0, 1e9), (0.0, 1e6), "35 kN*s/m^3 (App. 3-3, per area)", True
+    ),
     ("BridgeDeck", "bearing_stiffness"): Bound("kN/mm", _KN_MM, (0.0, 1e14), (5e8, 1e12),
                                                "elastomeric 1-5 GN/m each, pot stiffer"),
     ("BridgeDeck", "bedding_modulus"): Bound("N/mm^3", _N_MM3, (0.0, 1e14), (0.1e9, 1e11),
