@@ -62,7 +62,12 @@ MAX_TRAFFIC_AXLES = 1e8
 def _registry():
     import pint
 
-    ureg = pint.UnitRegistry()
+    try:
+        # pint keeps its parsed definitions in the user's cache folder: building the
+        # registry from them takes a tenth of parsing the definition files again
+        ureg = pint.UnitRegistry(cache_folder=":auto:")
+    except Exception:  # an unwritable or damaged cache: parse the definitions
+        ureg = pint.UnitRegistry()
     # Traffic in million gross tonnes, used by the long-term modules.
     ureg.define("MGT = 1e9 * kilogram")
     return ureg

@@ -15,7 +15,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from ..vehicle.model import VehicleModel, vehicle_static_state
 
@@ -101,6 +100,8 @@ def rigid_rail_run(
     u0, _ = _static(model)
     t_end = distance / speed
     t = np.arange(0.0, t_end, time_step)
+    from scipy.integrate import solve_ivp  # here: scipy.integrate imports slowly
+
     sol = solve_ivp(rhs, (0.0, t_end), np.concatenate([u0, np.zeros(n)]), method="RK45",
                     t_eval=t, max_step=time_step, rtol=1e-8, atol=1e-12)  # fmt: skip
     p = np.stack([force(sol.y[:n, k], tk) for k, tk in enumerate(sol.t)])
