@@ -10,13 +10,25 @@ import numpy as np
 
 from ..lcc.run import LifecycleResult
 from ..model.design import Design
-from .longterm_files import longterm_dataset, write_run_folder
+from .longterm_files import longterm_contents, write_run_folder
+from .netcdf import Contents, to_xarray
 
-__all__ = ["lifecycle_dataset", "write_lifecycle_results"]
+__all__ = ["lifecycle_contents", "lifecycle_dataset", "write_lifecycle_results"]
 
 
 def lifecycle_dataset(lc: LifecycleResult, design: Design):
-    """The long-term history with years, the events and the cost as a Dataset.
+    """The life-cycle result as an xarray Dataset (:func:`lifecycle_contents`).
+
+    Parameters
+    ----------
+    lc : the life-cycle result
+    design : the design it ran on
+    """
+    return to_xarray(lifecycle_contents(lc, design))
+
+
+def lifecycle_contents(lc: LifecycleResult, design: Design) -> Contents:
+    """The long-term history with years, the events and the cost: lifecycle.nc's contents.
 
     Parameters
     ----------
@@ -25,24 +37,25 @@ def lifecycle_dataset(lc: LifecycleResult, design: Design):
 
     Returns
     -------
-    dataset : the long-term dataset (:func:`~.longterm_files.longterm_dataset`) plus
-        ``years`` along ``reevaluation``, the events along ``event`` and the cost by
-        year along ``year``; units in the attributes
+    contents : the long-term contents (:func:`~.longterm_files.longterm_contents`)
+        plus ``years`` along ``reevaluation``, the events along ``event`` and the cost
+        by year along ``year``; units in the attributes
     """
-    ds = longterm_dataset(lc.longterm, design)
+    ds = longterm_contents(lc.longterm, design)
     res = lc.longterm
     ev = res.events
-    ds["years"] = (("reevaluation",), lc.years(res.traffic), {"units": "year"})
-    ds["event_axle_loads"] = (("event",), np.array([e.axle_loads for e in ev], float))
-    ds["event_years"] = (("event",), lc.years([e.axle_loads for e in ev]), {"units": "year"})
+    v = ds.data_vars
+    v["years"] = (("reevaluation",), lc.years(res.traffic), {"units": "year"})
+    v["event_axle_loads"] = (("event",), np.array([e.axle_loads for e in ev], float))
+    v["event_years"] = (("event",), lc.years([e.axle_loads for e in ev]), {"units": "year"})
     for name in ("sr_before", "sr_after", "settlement_before", "length"):
         unit = "m"
-        ds[f"event_{name}"] = (("event",), np.array([getattr(e, name) for e in ev], float),
+        v[f"event_{name}"] = (("event",), np.array([getattr(e, name) for e in ev], float),
                                {"units": unit})  # fmt: skip
     if lc.cost is not None:
         c = lc.cost
-        ds["cost_discounted"] = (("year",), c.by_year, {"units": c.currency})
-        ds["cost_undiscounted"] = (("year",), c.undiscounted_by_year, {"units": c.currency})
+        v["cost_discounted"] = (("year",), c.by_year, {"units": c.currency})
+        v["cost_undiscounted"] = (("year",), c.undiscounted_by_year, {"units": c.currency})
     ds.attrs["lifecycle_summary_json"] = json.dumps(lc.summary())
     return ds
 
@@ -63,5 +76,5 @@ def write_lifecycle_results(
     -------
     summary : the summary as written to summary.json
     """
-    return write_run_folder(out, "lifecycle.nc", lifecycle_dataset(lc, design), lc.summary(),
+    return write_run_folder(out, "lifecycle.nc", lifecycle_contents(lc, design), lc.summary(),
                             design, provenance)  # fmt: skip

@@ -12,14 +12,32 @@ from ..longterm.loop import LongTermResult
 from ..model.design import Design
 from ..units import AXLE_LOAD_TONNES
 from .files import design_to_toml
+from .netcdf import Contents, to_xarray, write_netcdf
 from .provenance import provenance_json
 from .results import atomic_write_text, write_summary_json
 
-__all__ = ["write_longterm_results", "write_run_folder", "write_settlement_csv"]
+__all__ = [
+    "longterm_contents",
+    "longterm_dataset",
+    "write_longterm_results",
+    "write_run_folder",
+    "write_settlement_csv",
+]
 
 
 def longterm_dataset(res: LongTermResult, design: Design):
-    """The long-term histories and profiles as an xarray Dataset (SI units).
+    """The long-term histories and profiles as an xarray Dataset (:func:`longterm_contents`).
+
+    Parameters
+    ----------
+    res : the result of the long-term loop
+    design : the design it ran on
+    """
+    return to_xarray(longterm_contents(res, design))
+
+
+def longterm_contents(res: LongTermResult, design: Design) -> Contents:
+    """The long-term histories and profiles as the contents of longterm.nc (SI units).
 
     Parameters
     ----------
@@ -28,14 +46,12 @@ def longterm_dataset(res: LongTermResult, design: Design):
 
     Returns
     -------
-    dataset : scalars along ``reevaluation``, profiles along ``reevaluation`` and
+    contents : scalars along ``reevaluation``, profiles along ``reevaluation`` and
         ``seat``; units in the variables' attributes
     """
-    import xarray as xr
-
     r = np.arange(len(res.traffic))
     prof = lambda name: (("reevaluation", "seat"), np.asarray(getattr(res, name)))  # noqa: E731
-    return xr.Dataset(
+    return Contents(
         {
             "axle_loads": (("reevaluation",), np.asarray(res.traffic)),
             "mgt": (
@@ -90,7 +106,7 @@ def write_longterm_results(
     -------
     summary : the summary as written to summary.json
     """
-    data = write_run_folder(out, "longterm.nc", longterm_dataset(res, design), res.summary(),
+    data = write_run_folder(out, "longterm.nc", longterm_contents(res, design), res.summary(),
                             design, provenance)  # fmt: skip
     write_settlement_csv(Path(out) / "settlement.csv", res)
     return data
@@ -118,7 +134,12 @@ def write_settlement_csv(path: Path, res: LongTermResult) -> Path:
 
 
 def write_run_folder(
-    out: Path, nc_name: str, dataset, summary, design: Design, provenance: dict | None = None
+    out: Path,
+    nc_name: str,
+    contents: Contents,
+    summary,
+    design: Design,
+    provenance: dict | None = None,
 ) -> dict:
     """Write a run's NetCDF file (atomically), summary.json and design.toml into ``out``;
     with a provenance, also vehicle.toml (the vehicle as run) and the provenance in the
@@ -128,7 +149,7 @@ def write_run_folder(
     ----------
     out : output folder (created if missing)
     nc_name : the NetCDF file's name
-    dataset : the xarray Dataset to write
+    contents : what the NetCDF file holds
     summary : the key figures (a summary object or a dict)
     design : the design the run was made on
     provenance : what the run was computed from (:mod:`.provenance`)
@@ -140,9 +161,9 @@ def write_run_folder(
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     if provenance:
-        dataset.attrs["provenance_json"] = provenance_json(provenance)
+        contents.attrs["provenance_json"] = provenance_json(provenance)
     tmp = out / f".{nc_name}.part"
-    dataset.to_netcdf(tmp, engine="h5netcdf")
+    write_netcdf(tmp, contents)
     tmp.replace(out / nc_name)
     data = write_summary_json(out / "summary.json", summary, provenance)
     atomic_write_text(out / "design.toml", design_to_toml(design))

@@ -1,4 +1,5 @@
-"""Result files of a train run: NetCDF histories (xarray, h5netcdf) and summary.json."""
+"""Result files of a train run: NetCDF histories (h5netcdf; xarray on request) and
+summary.json."""
 
 from __future__ import annotations
 
@@ -13,12 +14,25 @@ from ..evaluation.summaries import PassSummary
 from ..model.design import Design
 from .files import design_to_toml
 from .longterm_files import write_run_folder
+from .netcdf import Contents, to_xarray
 
-__all__ = ["pass_dataset", "write_pass_results"]
+__all__ = ["pass_contents", "pass_dataset", "write_pass_results"]
 
 
 def pass_dataset(result: PassResult, design: Design, summary: PassSummary):
-    """The histories of a run as an xarray Dataset (SI units in the attributes).
+    """The histories of a run as an xarray Dataset (:func:`pass_contents`).
+
+    Parameters
+    ----------
+    result : the histories of the train run
+    design : the design it ran on
+    summary : its key figures
+    """
+    return to_xarray(pass_contents(result, design, summary))
+
+
+def pass_contents(result: PassResult, design: Design, summary: PassSummary) -> Contents:
+    """The histories of a run as the contents of pass.nc (SI units in the attributes).
 
     Parameters
     ----------
@@ -28,13 +42,11 @@ def pass_dataset(result: PassResult, design: Design, summary: PassSummary):
 
     Returns
     -------
-    dataset : histories along ``time`` and ``wheelset`` or ``monitor_seat``, peak
+    contents : histories along ``time`` and ``wheelset`` or ``monitor_seat``, peak
         forces along ``seat``
     """
-    import xarray as xr
-
     wheel = np.arange(1, result.force.shape[1] + 1)
-    ds = xr.Dataset(
+    return Contents(
         {
             "wheel_x": (("time", "wheelset"), result.wheel_x, {"units": "m"}),
             "wheel_seat": (("time", "wheelset"), result.wheel_seat, {"units": "1"}),
@@ -102,7 +114,6 @@ def pass_dataset(result: PassResult, design: Design, summary: PassSummary):
             "summary_json": json.dumps(summary.to_dict()),
         },
     )
-    return ds
 
 
 def write_pass_results(
@@ -126,5 +137,5 @@ def write_pass_results(
     -------
     summary : the summary as written to summary.json
     """
-    return write_run_folder(out, "pass.nc", pass_dataset(result, design, summary), summary,
+    return write_run_folder(out, "pass.nc", pass_contents(result, design, summary), summary,
                             design, provenance)  # fmt: skip
