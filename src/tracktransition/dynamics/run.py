@@ -224,7 +224,8 @@ def run_pass(
     options : numerical choices
     progress : called with (steps done, steps) after every chunk of steps
     cache : a dict kept by the caller between runs over the same design with the same
-        options; it holds the factorised implicit matrix. Settlement changes the gaps
+        options; it holds the assembled track and vehicle, the static tangents'
+        factorisations and the factorised implicit matrix. Settlement changes the gaps
         and, where it moves a fastening onto another branch of its curve, the reference
         slopes in that matrix; the matrix is then factorised afresh.
 
@@ -239,12 +240,15 @@ def run_pass(
     """
     integ = _integrator(options)
     lumped = integ.lumped_mass if options.lumped_mass is None else bool(options.lumped_mass)
-    setup = build_setup(sc, options, lumped)
+    setup = build_setup(sc, options, lumped, cache)
     plan = integ.prepare(setup)
     dt = _time_step(integ, setup, plan, options)
     n_steps = int(math.ceil(setup.distance / (sc.speed * dt)))
     _check_size(setup, n_steps, dt)
-    _check_critical_speed(setup)
+    if cache is None or cache.get("critical_speed_checked") != sc.speed:
+        _check_critical_speed(setup)  # the track's structure, not its settlement
+        if cache is not None:
+            cache["critical_speed_checked"] = sc.speed
     log.info("%s: %d steps of %.3g s, %d DoFs", integ.name, n_steps, dt, setup.track.n_dof)
     hist = integ.run(
         setup,

@@ -17,6 +17,7 @@ import numpy as np
 from ..model.design import Design
 from ..model.vehicle import Vehicle
 from ..static.equilibrium import StaticState, loaded_equilibrium, self_weight_equilibrium
+from ..static.newton import Factorisations
 from ..track.assembly import RAIL_BEAMS, ModelOptions, TrackSystem, build_track
 from ..track.layout import travel_sign
 from ..vehicle.contact import hertz_deflection
@@ -254,10 +255,12 @@ def _irr(irr, x):
     return float(np.interp(x, irr[0], irr[1]))
 
 
-def _static_start(track: TrackSystem, veh: VehicleModel, sc: PassScenario, wheel_x, irr):
-    base = self_weight_equilibrium(track, sc.settlement)
+def _static_start(
+    track: TrackSystem, veh: VehicleModel, sc: PassScenario, wheel_x, irr, factors=None
+):
+    base = self_weight_equilibrium(track, sc.settlement, cache=factors)
     w = veh.static_wheel_load
-    st = loaded_equilibrium(track, base, [(x, w) for x in wheel_x])
+    st = loaded_equilibrium(track, base, [(x, w) for x in wheel_x], cache=factors)
     eta = np.array([_irr(irr, x) for x in wheel_x])
     uw = (
         np.array([track.rail_deflection(st.u, x, w) for x in wheel_x])
@@ -343,8 +346,42 @@ def _check_dof(design: Design, elements_per_bay: int) -> None:
         )
 
 
-def build_setup(sc: PassScenario, options: PassOptions, lumped_mass: bool) -> PassSetup:
+def _models(sc: PassScenario, options: PassOptions, lumped_mass: bool, cache: dict | None):
+    """The assembled track and the vehicle model, from ``cache`` when it holds them for
+    this design, vehicle and discretisation (the train runs of a long-term run)."""
+    key = (sc.design, sc.vehicle, options.elements_per_bay, lumped_mass, options.rail_beam)
+    kept = cache.get("models") if cache is not None else None
+    if (
+        kept is not None
+        and kept[0][0] is key[0]
+        and kept[0][1] is key[1]
+        and kept[0][2:] == key[2:]
+    ):
+        return kept[1]
+    _check_dof(sc.design, options.elements_per_bay)
+    track = build_track(
+        sc.design, ModelOptions(options.elements_per_bay, lumped_mass, options.rail_beam)
+    )
+    models = track, build_vehicle(sc.vehicle, sc.design.gravity)
+    if cache is not None:
+        cache["models"] = (key, models)
+        cache["static"] = Factorisations()  # tangents of this track only
+    return models
+
+
+def build_setup(
+    sc: PassScenario, options: PassOptions, lumped_mass: bool, cache: dict | None = None
+) -> PassSetup:
     """Track and vehicle in static equilibrium at the start position (Module I).
+
+    Parameters
+    ----------
+    sc : design, vehicle, speed, direction and settlement
+    options : numerical choices
+    lumped_mass : lumped (True) or consistent rail mass
+    cache : a dict kept between runs over the same design and vehicle (see
+        :func:`~tracktransition.dynamics.run.run_pass`): the assembled track, the
+        vehicle model and the static tangents' factorisations by contact state
 
     Raises
     ------
@@ -352,15 +389,12 @@ def build_setup(sc: PassScenario, options: PassOptions, lumped_mass: bool) -> Pa
         A vehicle longer than the track, wheels off the modelled rail, a profile
         shorter than the run, an unknown monitored seat.
     """
-    _check_dof(sc.design, options.elements_per_bay)
-    track = build_track(
-        sc.design, ModelOptions(options.elements_per_bay, lumped_mass, options.rail_beam)
-    )
-    veh = build_vehicle(sc.vehicle, sc.design.gravity)
+    track, veh = _models(sc, options, lumped_mass, cache)
     sgn, x_lead0, distance = _geometry(track, veh, sc, options.margin, options.full_passage)
     irr = _check_irregularity(options, veh, sgn, x_lead0, distance)
     wheel_x0 = x_lead0 - sgn * veh.wheel_offset
-    st, uv0, base = _static_start(track, veh, sc, wheel_x0, options.irregularity)
+    factors = cache.get("static") if cache is not None else None
+    st, uv0, base = _static_start(track, veh, sc, wheel_x0, options.irregularity, factors)
     w = veh.static_wheel_load
     numbers, index = _monitors(track, sc.design, options.monitor_seats)
     setup = PassSetup(

@@ -13,6 +13,7 @@ states have settled; factorisations are cached by contact state.
 from __future__ import annotations
 
 import logging
+from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
@@ -25,6 +26,7 @@ from ..track.elements import element_forces, spring_triplets
 __all__ = [
     "StaticConvergenceError",
     "NewtonResult",
+    "Factorisations",
     "ElementState",
     "solve_static",
     "internal_forces",
@@ -41,6 +43,35 @@ LINE_SEARCH_TOL = 0.5
 
 class StaticConvergenceError(RuntimeError):
     """The static equilibrium could not be found; the message says why and where."""
+
+
+class Factorisations(OrderedDict):
+    """Tangent factorisations by contact state, the ``maxsize`` used last kept.
+
+    A dict for :func:`solve_static`'s ``cache`` that many solves of one track can
+    share (the train runs of a long-term run: each state's Newton iteration passes
+    through some of the contact states of the one before).
+
+    Parameters
+    ----------
+    maxsize : factorisations kept [-]
+    """
+
+    def __init__(self, maxsize: int = 64):
+        super().__init__()
+        self.maxsize = maxsize
+
+    def get(self, key, default=None):
+        if key in self:
+            self.move_to_end(key)
+            return self[key]
+        return default
+
+    def __setitem__(self, key, value):
+        super().__setitem__(key, value)
+        self.move_to_end(key)
+        while len(self) > self.maxsize:
+            self.popitem(last=False)
 
 
 @dataclass(frozen=True)
