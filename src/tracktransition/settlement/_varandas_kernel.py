@@ -43,6 +43,20 @@ def harmonic(m, beta, prefix):
 
 
 @njit(cache=True)
+def _descending(loads, out):
+    """``loads`` sorted in descending order into ``out`` (insertion sort: a block holds
+    a few axles, and numba compiles np.sort's quicksort for seconds)."""
+    for i in range(loads.shape[0]):
+        x = loads[i]
+        j = i
+        while j > 0 and out[j - 1] < x:
+            out[j] = out[j - 1]
+            j -= 1
+        out[j] = x
+    return out
+
+
+@njit(cache=True)
 def _merge(st, s, loads, a1, lv, old, unit, pwm, hm):
     """Merge sleeper s's levels with a block's loads (> 0), descending.
 
@@ -53,7 +67,7 @@ def _merge(st, s, loads, a1, lv, old, unit, pwm, hm):
     levels, counts, pw, hc = st[0][s], st[1][s], st[2][s], st[3][s]
     n_old = st[4][s]
     na = loads.shape[0]
-    new = np.sort(loads)[::-1]
+    new = _descending(loads, np.empty(loads.shape[0]))
     i, j, m = 0, 0, 0
     while i < n_old or (j < na and new[j] > 0.0):
         take_old = j >= na or new[j] <= 0.0 or (i < n_old and levels[i] >= new[j])
