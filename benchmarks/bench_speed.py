@@ -17,6 +17,14 @@ source tree on its path, warm (numba cache filled by a first run) unless it says
 - `tracktransition pass standard --no-plots`: wall, and the share of it spent
   importing.
 
+``--ensemble`` measures the targets of the ensemble work instead (baseline
+``--ensemble-baseline``, by default the commit before it), CPU time throughout
+(``time.process_time``, the children's rusage for whole processes; the machine is
+shared): the scattered long-term run against the smooth one with the breakdown of
+:mod:`bench_scatter`, a member's set-up, one pass over `standard`, the whole process of
+`tracktransition pass standard --no-plots`, the compilation of a cold start, and
+estimates of the shipped uncertainty example and optimisation from the members' costs.
+
 Absolute times on shared machines drift: compare the two columns of one run.
 """
 
@@ -25,6 +33,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -190,12 +199,185 @@ def render(out: dict) -> str:
         lines.append(f"| {name} | {TARGETS.get(name, '')} | {_cells(b, keys[kind])} | "
                      f"{_cells(n, keys[kind])} | {ratio} |")  # fmt: skip
     p = fig.get("pass standard", {}).get("new")
+    lines += render_ensemble(out.get("ensemble", {}))
     if p:
         lines += ["", f"Throughput of one pass: {p['dof_steps_per_cpu_s'] / ROSE[1]:.0f} to "
                   f"{p['dof_steps_per_cpu_s'] / ROSE[0]:.0f} times ROSE's 0.29-0.39 M DoF-steps "
                   "per CPU second (recorded on the same problem in turns on one machine; ROSE "
                   "is not installed here)."]  # fmt: skip
     return "\n".join(lines) + "\n"
+
+
+# ---------------------------------------------------------------- the ensemble targets
+
+#: Scattered samples of the uncertainty example measured, and the designs of the
+#: estimates: members of 32 samples x 2 designs, 150 optimisation trials, 2 workers.
+SAMPLES = (0, 1, 2, 3)
+UNCERTAINTY = {"samples": 32, "designs": ("benchmark", "L123_U2"), "workers": 2}
+OPTIMISATION = {"trials": 150, "design": "L123_U2", "workers": 2}
+
+SHORT_RUN = r"""
+from tracktransition.inputs import load_design, load_vehicle
+import tracktransition.longterm.loop as lt
+lt.run_longterm(load_design("benchmark"), load_vehicle("P"), 300 / 3.6, "S",
+                lt.LongTermOptions(traffic_axles=2e3))
+"""
+
+
+def _child_cpu(cmd: list[str], env: dict) -> float:
+    """CPU seconds (user + system) of a child process running ``cmd``."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    subprocess.run(cmd, env=env, capture_output=True, check=True)
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+
+
+def _process(src: Path, repeat: int = 3) -> dict:
+    """`tracktransition pass standard --no-plots` as a whole process: CPU, best of
+    ``repeat`` after a warm-up run."""
+    env = dict(os.environ, PYTHONPATH=str(src))
+    with tempfile.TemporaryDirectory() as tmp:
+        cmd = [sys.executable, "-m", "tracktransition", "pass", "standard", "--no-plots",
+               "--out", tmp]  # fmt: skip
+        _child_cpu(cmd, env)
+        return {"cpu": min(_child_cpu(cmd, env) for _ in range(repeat))}
+
+
+def _compile(src: Path) -> dict:
+    """Compilation of a cold start: CPU of a short long-term run (every kernel of
+    `tracktransition run`) with an empty numba cache less the same with it filled."""
+    with tempfile.TemporaryDirectory() as cache:
+        env = dict(os.environ, PYTHONPATH=str(src), NUMBA_CACHE_DIR=cache)
+        cmd = [sys.executable, "-c", SHORT_RUN]
+        cold = _child_cpu(cmd, env)
+        warm = min(_child_cpu(cmd, env) for _ in range(2))
+    return {"cold": cold, "warm": warm, "compile": cold - warm}
+
+
+def ensemble(src: Path, samples=SAMPLES) -> dict:
+    """The figures of the ensemble targets for the source tree ``src``."""
+    import bench_scatter
+
+    rows = bench_scatter.in_tree(src, list(samples), [UNCERTAINTY["designs"][1]])
+    out = {"scatter": rows}
+    out["pass"] = _measure(src, _code(PASS, M=1, REPEAT=5))
+    out["process"] = _process(src)
+    out["compile"] = _compile(src)
+    return out
+
+
+def _derived(e: dict) -> dict:
+    """Ratios and estimates from one tree's ensemble figures."""
+    rows = {r["case"]: r for r in e["scatter"]}
+    smooth = rows["smooth"]
+    scattered = [r for k, r in rows.items() if k.startswith("sample")]
+    ratio = [r["cpu_s"] / smooth["cpu_s"] for r in scattered]
+    runs = [r["train_runs"] / smooth["train_runs"] for r in scattered]
+    mean = sum(r["cpu_s"] for r in scattered) / len(scattered)
+    other = rows[f"smooth {UNCERTAINTY['designs'][1]}"]["cpu_s"]
+    u, o = UNCERTAINTY, OPTIMISATION
+    # the other design's samples are taken to cost its smooth run times the benchmark's ratio
+    members = u["samples"] * (mean + other * mean / smooth["cpu_s"])
+    return {
+        "ratio": ratio,
+        "runs_ratio": runs,
+        "mean_ratio": sum(ratio) / len(ratio),
+        "set_up": [r["set_up_s"] + r["case_s"] for r in scattered],
+        "uncertainty_min": members / u["workers"] / 60,
+        "optimisation_min": o["trials"] * other / o["workers"] / 60,
+    }
+
+
+#: The ensemble targets: (name, what is compared, limit or None, how to read the figures).
+ENSEMBLE_TARGETS = (
+    ("scattered 80 MGT / smooth (CPU)", "mean_ratio", 1.5),
+    ("pass standard, warm (CPU)", "pass", 0.08),
+    ("process `pass standard --no-plots`, warm (CPU)", "process", 1.5),
+    ("compilation of a cold start (CPU)", "compile", 10.0),
+    ("uncertainty example, 2 x 32 samples on 2 workers (estimate)", "uncertainty_min", 4.0),
+    ("optimisation, 150 trials on 2 workers (estimate)", "optimisation_min", 5.0),
+)
+
+
+def _ensemble_value(e: dict, key: str) -> tuple[float, str]:
+    d = _derived(e)
+    if key == "mean_ratio":
+        cells = ", ".join(f"{x:.2f}" for x in d["ratio"])
+        return d["mean_ratio"], f"{d['mean_ratio']:.2f} (samples {cells})"
+    if key == "pass":
+        return e["pass"]["cpu"], f"{e['pass']['cpu']:.3f} s (wall {e['pass']['wall']:.3f} s)"
+    if key == "process":
+        return e["process"]["cpu"], f"{e['process']['cpu']:.2f} s"
+    if key == "compile":
+        c = e["compile"]
+        return c[
+            "compile"
+        ], f"{c['compile']:.1f} s (cold {c['cold']:.1f} s, warm {c['warm']:.1f} s)"
+    return d[key], f"{d[key]:.1f} min"
+
+
+def _breakdown(rows: list[dict]) -> list[str]:
+    """Table rows: where each run's CPU time goes."""
+    out = []
+    for r in rows:
+        p = r["parts_s"]
+        runs = p.get("train runs", 0.0)
+        inner = (
+            p.get("run set-up", 0.0) + p.get("implicit matrix", 0.0) + p.get("time stepping", 0.0)
+        )
+        out.append(
+            f"| {r['case']} | {r['cpu_s']:.1f} | {r['train_runs']} ({r['accepted']} accepted, "
+            f"{r['rejected_error']} + {r['rejected_bracket']} discarded) | {r['per_run_s']:.3f} "
+            f"| {p.get('run set-up', 0.0):.2f} / {p.get('implicit matrix', 0.0):.2f} / "
+            f"{p.get('time stepping', 0.0):.2f} / {runs - inner:.2f} "
+            f"| {p.get('settlement integration', 0.0):.2f} ({r['substeps']}) "
+            f"| {p.get('module IV', 0.0):.2f} | {r['set_up_s'] + r.get('case_s', 0.0):.2f} |"
+        )
+    return out
+
+
+def render_ensemble(ens: dict) -> list[str]:
+    """The ensemble section of docs/speed.md."""
+    b, n = ens.get("baseline"), ens.get("new")
+    if not n:
+        return []
+    lines = [
+        "",
+        "## Ensembles",
+        "",
+        f"Baseline: commit `{ens['baseline_rev']}`, measured in the same run on "
+        f"`{ens['machine']}`, CPU seconds (`time.process_time`; whole processes by their "
+        "rusage), since the machine is shared and wall times drift. The scattered run is "
+        "the benchmark to 80 MGT (P-300-S) with the scatter of the shipped uncertainty "
+        "example (`uncertainty-transition`: the subgrade field and gamma CV 0.2), samples "
+        f"{', '.join(str(i) for i in SAMPLES)}; the smooth run the same case without "
+        "scatter. The estimates take the members' CPU times (the other design's samples "
+        "at its smooth run times the benchmark's ratio) and divide by the workers. A "
+        "member's set-up: building its case and key, and its long-term run before the "
+        "first train run plus what that run costs beyond a later one (layout, load "
+        "sensitivity, first factorisations).",
+        "",
+        "| target | limit | baseline | now | met |",
+        "|---|---|---|---|---|",
+    ]
+    for name, key, limit in ENSEMBLE_TARGETS:
+        bt = _ensemble_value(b, key)[1] if b else "-"
+        nv, nt = _ensemble_value(n, key)
+        unit = "" if key == "mean_ratio" else " min" if key.endswith("_min") else " s"
+        met = "yes" if nv <= limit else "no"
+        lines.append(f"| {name} | <= {limit:g}{unit} | {bt} | {nt} | {met} |")
+    head = [
+        "",
+        "| run | CPU / s | train runs | per run / s | run set-up / implicit matrix / "
+        "time stepping / rest of the runs, s | settlement integration, s (substeps) | "
+        "Module IV, s | set-up of the member, s |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for label, tree in (("before (baseline)", b), ("after", n)):
+        if tree:
+            lines += ["", f"Where a long-term run's time goes, {label}:", *head,
+                      *_breakdown(tree["scatter"])]  # fmt: skip
+    return lines
 
 
 def main() -> None:
@@ -207,9 +389,24 @@ def main() -> None:
     ap.add_argument("--markdown", type=Path, default=ROOT / "docs/speed.md")
     ap.add_argument("--render", action="store_true", help="only write --markdown from --out")
     ap.add_argument("--resume", action="store_true", help="keep the figures already in --out")
+    ap.add_argument("--ensemble", action="store_true", help="measure the ensemble targets")
+    ap.add_argument("--ensemble-baseline", default="d46eaa8", help="their baseline commit")
     args = ap.parse_args()
     if args.render:
         args.markdown.write_text(render(json.loads(args.out.read_text())))
+        return
+    if args.ensemble:
+        out = json.loads(args.out.read_text()) if args.out.exists() else {"figures": {}}
+        ens = out.setdefault("ensemble", {})
+        ens.update(baseline_rev=args.ensemble_baseline, machine=os.uname().nodename)
+        trees = {"baseline": _worktree(args.ensemble_baseline), "new": ROOT / "src"}
+        for name, src in trees.items():
+            if args.resume and name in ens:
+                continue
+            ens[name] = ensemble(src)
+            args.out.write_text(json.dumps(out, indent=1))
+            args.markdown.write_text(render(out))
+            print(f"ensemble [{name}] measured", flush=True)
         return
     trees = {"new": ROOT / "src"}
     if not args.skip_baseline:
