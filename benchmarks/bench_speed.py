@@ -200,6 +200,7 @@ def render(out: dict) -> str:
                      f"{_cells(n, keys[kind])} | {ratio} |")  # fmt: skip
     p = fig.get("pass standard", {}).get("new")
     lines += render_ensemble(out.get("ensemble", {}))
+    lines += render_accuracy(ROOT / "docs/data/scatter-accuracy.json")
     if p:
         lines += ["", f"Throughput of one pass: {p['dof_steps_per_cpu_s'] / ROSE[1]:.0f} to "
                   f"{p['dof_steps_per_cpu_s'] / ROSE[0]:.0f} times ROSE's 0.29-0.39 M DoF-steps "
@@ -377,6 +378,68 @@ def render_ensemble(ens: dict) -> list[str]:
         if tree:
             lines += ["", f"Where a long-term run's time goes, {label}:", *head,
                       *_breakdown(tree["scatter"])]  # fmt: skip
+    return lines
+
+
+#: The bounds the controlled rule keeps against the literal one on the smooth designs
+#: (docs/validation.md): (summary field, relative or absolute, bound).
+BOUNDS = (
+    ("max_settlement_mm", "rel", 0.01),
+    ("max_gap_mm", "abs", 0.02),
+    ("dynamic_factor_percent", "abs", 0.3),
+    ("cv_percent", "abs", 0.1),
+    ("max_sr_mm", "rel", 0.02),
+    ("SR_A_exceeded_at_axle_loads", "rel", 0.03),
+    ("SR_100_exceeded_at_axle_loads", "rel", 0.03),
+    ("SR_lim_exceeded_at_axle_loads", "rel", 0.03),
+)
+#: The rules of docs/data/scatter-accuracy.json, as the table names them.
+ACCURACY_RULES = {
+    "controlled-before": "controlled, baseline",
+    "controlled": "controlled, now",
+    "reference-0.025": "literal 0.025 mm",
+}
+
+
+def _difference(value, ref, kind: str, bound: float) -> str:
+    if value is None or ref is None:
+        return "-" if value == ref else "**reached by one only**"
+    d = (value - ref) / ref if kind == "rel" else value - ref
+    text = f"{100 * d:+.2f} %" if kind == "rel" else f"{d:+.3f}"
+    return text if abs(d) <= bound else f"**{text}**"
+
+
+def render_accuracy(path: Path) -> list[str]:
+    """The scattered samples against the literal rule at 0.05 mm (the reference)."""
+    if not path.exists():
+        return []
+    data = json.loads(path.read_text())
+    lines = [
+        "",
+        "### Accuracy on the scattered samples",
+        "",
+        f"From `scripts/run_reevaluation.py --scattered` (`{path.relative_to(ROOT)}`): each "
+        "rule's difference from the literal rule at 0.05 mm (the reference), bold "
+        "outside the bound the controlled rule keeps on the smooth designs; the literal "
+        "rule at 0.025 mm shows how far the reference itself is converged.",
+        "",
+        "| sample | quantity (bound) | reference | " + " | ".join(ACCURACY_RULES.values()) + " |",
+        "|---|---|---|" + "---|" * len(ACCURACY_RULES),
+    ]
+    for case, rules in sorted(data.items()):
+        ref = rules["reference"]["summary"]
+        runs = {r: rules[r]["train_runs"] for r in ("reference", *ACCURACY_RULES) if r in rules}
+        cells = [f"{runs.get(r, '-')}" for r in ACCURACY_RULES]
+        lines.append(f"| {case} | train runs | {runs['reference']} | " + " | ".join(cells) + " |")
+        for key, kind, bound in BOUNDS:
+            shown = f"{100 * bound:g} %" if kind == "rel" else f"{bound:g}"
+            v = ref[key]
+            cells = [
+                _difference(rules[r]["summary"][key], v, kind, bound) if r in rules else ""
+                for r in ACCURACY_RULES
+            ]
+            ref_text = "-" if v is None else f"{v:.4g}"
+            lines.append(f"| | {key} ({shown}) | {ref_text} | " + " | ".join(cells) + " |")
     return lines
 
 

@@ -19,6 +19,12 @@ the reference converged there?) and the controlled rule at a tolerance of 0.01 m
 
 `scripts/make_validation.py` tabulates them. Each finished run is written at once, so
 an interrupted run keeps what it has (``--only`` reruns some).
+
+``--scattered N`` adds the benchmark with the scatter of the shipped uncertainty
+example (``uncertainty-transition``: subgrade field and gamma CV 0.2, log-linear
+gamma), its samples 0 .. N-1 (``benchmark-sample-<i>-S``) and the same case without
+scatter (``benchmark-smooth-S``); `benchmarks/bench_speed.py` tabulates them in
+docs/speed.md (``--out docs/data/scatter-accuracy.json``).
 """
 
 from __future__ import annotations
@@ -54,15 +60,41 @@ def cases() -> dict[str, tuple[str, str, float, str | None]]:
     return out
 
 
+def scattered_case(name: str):
+    """The study case of ``benchmark-sample-<i>-S`` or ``benchmark-smooth-S``."""
+    import tomllib
+
+    from tracktransition import catalog
+    from tracktransition.studies.spec import single_case
+    from tracktransition.studies.uncertainty import read_uncertainty, sample_components
+
+    text = (Path(catalog.__file__).parent / "studies" / "uncertainty-transition.toml").read_text()
+    spec = read_uncertainty(tomllib.loads(text))
+    base = dict(spec.base, designs=["benchmark"])
+    plain = single_case(base, {}, ())
+    if name == "benchmark-smooth-S":
+        return plain
+    i = int(name.split("-")[2])
+    return single_case(base, {}, sample_components(spec, plain.design, i), name)
+
+
 def run_one(name: str, rule: str) -> dict:
     """One long-term run; its summary, wall and CPU time."""
+    from dataclasses import replace
+
     from tracktransition.inputs import load_design, load_vehicle
     from tracktransition.longterm import LongTermOptions, run_longterm
 
-    design, direction, traffic, stop = cases()[name]
-    opt = LongTermOptions(traffic_axles=traffic, stop_at=stop, **RULES[rule])
     t, c = time.perf_counter(), time.process_time()
-    res = run_longterm(load_design(design), load_vehicle("P"), 300 / 3.6, direction, opt)
+    if name.startswith("benchmark-s"):
+        case = scattered_case(name)
+        opt = replace(case.options, **RULES[rule])
+        res = run_longterm(case.design, case.vehicle, case.speed, case.direction, opt,
+                           case.pass_options, law=case.law)  # fmt: skip
+    else:
+        design, direction, traffic, stop = cases()[name]
+        opt = LongTermOptions(traffic_axles=traffic, stop_at=stop, **RULES[rule])
+        res = run_longterm(load_design(design), load_vehicle("P"), 300 / 3.6, direction, opt)
     return {
         "summary": res.summary().to_dict(),
         "wall_s": time.perf_counter() - t,
@@ -80,9 +112,13 @@ def main() -> None:
     ap.add_argument("--only", nargs="*", default=None, help="case names, e.g. benchmark-S")
     ap.add_argument("--rules", nargs="*", default=DEFAULT_RULES, choices=list(RULES))
     ap.add_argument("--workers", type=int, default=1)
+    ap.add_argument("--scattered", type=int, default=0, help="scattered samples to add")
     args = ap.parse_args()
     data = json.loads(args.out.read_text()) if args.out.exists() else {}
-    todo = [(n, r) for r in args.rules for n in cases() if not args.only or n in args.only]
+    names = list(cases())
+    if args.scattered:
+        names = ["benchmark-smooth-S"] + [f"benchmark-sample-{i}-S" for i in range(args.scattered)]
+    todo = [(n, r) for r in args.rules for n in names if not args.only or n in args.only]
     args.out.parent.mkdir(parents=True, exist_ok=True)
     with ProcessPoolExecutor(args.workers) as pool:
         jobs = {pool.submit(run_one, n, r): (n, r) for n, r in todo}
