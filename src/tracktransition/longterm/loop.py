@@ -527,9 +527,9 @@ def _rule(run: _Run, law: SettlementLaw, opt: LongTermOptions, trigger: float):
     if opt.reevaluation != "controlled":
         return None
     rule = _controlled_rule(run, law, opt)
+    rule.origin = run.loop.cycle_start  # the last tamping, also for a resumed run
     if math.isfinite(trigger):
         rule.thresholds = {"trigger": trigger}  # the tamping point is what must be resolved
-        rule.origin = run.loop.cycle_start
     if run.loop.rule_state:
         try:
             rule.restore(run.loop.rule_state)
