@@ -337,6 +337,29 @@ def _breakdown(rows: list[dict]) -> list[str]:
     return out
 
 
+def _where(label: str, rows: list[dict]) -> str:
+    """One sentence: how the scattered runs differ from the smooth one."""
+    smooth = rows[0]
+    sc = [r for r in rows if r["case"].startswith("sample")]
+
+    def span(f):
+        v = [f(r) / f(smooth) for r in sc]
+        return f"{min(v):.1f}-{max(v):.1f}"
+
+    discarded = sum(r["rejected_error"] + r["rejected_bracket"] for r in sc)
+    bracket = sum(r["rejected_bracket"] for r in sc)
+    return (
+        f"Where the scattered runs' time goes ({label}): {span(lambda r: r['train_runs'])} "
+        f"times the smooth run's train runs ({discarded} of {sum(r['train_runs'] for r in sc)}"
+        f" discarded, {bracket} of them to bracket an SR threshold), each "
+        f"{span(lambda r: r['per_run_s'])} times as costly, and "
+        f"{span(lambda r: r['substeps'])} times its substeps of the settlement integration; "
+        f"a member's set-up is {min(r['set_up_s'] + r['case_s'] for r in sc):.2f}-"
+        f"{max(r['set_up_s'] + r['case_s'] for r in sc):.2f} s of its "
+        f"{min(r['cpu_s'] for r in sc):.0f}-{max(r['cpu_s'] for r in sc):.0f} s."
+    )
+
+
 def render_ensemble(ens: dict) -> list[str]:
     """The ensemble section of docs/speed.md."""
     b, n = ens.get("baseline"), ens.get("new")
@@ -358,15 +381,28 @@ def render_ensemble(ens: dict) -> list[str]:
         "first train run plus what that run costs beyond a later one (layout, load "
         "sensitivity, first factorisations).",
         "",
-        "| target | limit | baseline | now | met |",
-        "|---|---|---|---|---|",
+        "| target | limit | baseline | now | met | an earlier run: baseline / now |",
+        "|---|---|---|---|---|---|",
     ]
+    early = ens.get("earlier", {})
     for name, key, limit in ENSEMBLE_TARGETS:
         bt = _ensemble_value(b, key)[1] if b else "-"
         nv, nt = _ensemble_value(n, key)
         unit = "" if key == "mean_ratio" else " min" if key.endswith("_min") else " s"
         met = "yes" if nv <= limit else "no"
-        lines.append(f"| {name} | <= {limit:g}{unit} | {bt} | {nt} | {met} |")
+        again = " / ".join(
+            f"{_ensemble_value(early[t], key)[0]:.3g}" for t in ("baseline", "new") if t in early
+        )
+        lines.append(f"| {name} | <= {limit:g}{unit} | {bt} | {nt} | {met} | {again or '-'} |")
+    lines += [
+        "",
+        "CPU times on this shared machine drift by a third between runs (the last column: "
+        "the same benchmark run earlier the same day); the train runs, discarded runs and "
+        "substeps below do not, and are the evidence of what changed.",
+    ]
+    for label, tree in (("baseline", b), ("now", n)):
+        if tree:
+            lines += ["", _where(label, tree["scatter"])]
     head = [
         "",
         "| run | CPU / s | train runs | per run / s | run set-up / implicit matrix / "
