@@ -74,20 +74,6 @@ def test_threshold_crossings_are_bracketed_closely():
     assert rule.bracket(thr, 1e5, 2.1e-3, 3e5, 2.5e-3) is None
 
 
-def test_a_crossing_is_foreseen_from_the_sr_growth_before_the_train_run():
-    """SR = a + b ln(N): extrapolated in ln N from two states, exactly."""
-    rule, thr = _rule(), {"SR_A": 2e-3, "SR_lim": 9e-3}
-    sr = lambda n: 0.5e-3 + 0.25e-3 * math.log(n / 1e3)  # noqa: E731
-    traffic = [1e4, 2e4]
-    est = 1e3 * math.exp(1.5e-3 / 0.25e-3)  # SR_A at about 403 000 axle loads
-    stop = rule.foresee(thr, traffic, [sr(n) for n in traffic], 1e6)
-    assert stop == pytest.approx(0.995 * est)  # just before the crossing, as bracket ends it
-    # no crossing within the step, a falling SR or one state only: nothing foreseen
-    assert rule.foresee(thr, traffic, [sr(n) for n in traffic], 2e5) is None
-    assert rule.foresee(thr, traffic, [1.9e-3, 1.8e-3], 1e6) is None
-    assert rule.foresee(thr, [1e4], [sr(1e4)], 1e6) is None
-
-
 @pytest.mark.slow
 @pytest.mark.parametrize("design", ["benchmark", "L123_U2"])
 def test_the_controlled_rule_keeps_the_bounds_of_a_converged_literal_run(design):

@@ -26,10 +26,7 @@ Every state in the result is one a train run was made at, so the loads, gaps and
 dynamic factors reported are those of that run. Where an SR threshold is crossed
 within a step wider than 2 % of the traffic, the step is retried to end just before
 and just after the crossing, so that the traffic of the first exceedance
-(interpolated between the two states) is resolved to about 1 %. Most crossings are
-foreseen before the train run that would show them: the largest SR, extrapolated in
-the logarithm of the traffic from the last two states, ends the step there at once,
-so that no train run is made only to be discarded.
+(interpolated between the two states) is resolved to about 1 %.
 """
 
 from __future__ import annotations
@@ -295,50 +292,10 @@ class ControlledRule:
         o = self.origin  # the last tamping: the crossing is resolved within its cycle
         for thr in sorted((self.thresholds or thresholds).values()):
             if sr0 <= thr < sr1 and n1 - n0 > BRACKET * (n1 - o):
-                return self._stop(n0, n0 + (thr - sr0) / (sr1 - sr0) * (n1 - n0))
-        return None
-
-    def _stop(self, n0: float, est: float) -> float:
-        """End of a step from n0 that would cross a threshold at ``est`` too coarsely:
-        just before it, or within ``BRACKET`` after n0 when n0 is that close [axle loads]."""
-        o = self.origin
-        if n0 - o < (1 - BRACKET) * (est - o):
-            return o + 0.995 * (est - o)
-        return o + (1 + BRACKET) * (n0 - o)
-
-    def foresee(self, thresholds: dict, traffic: list, sr: list, n1: float) -> float | None:
-        """:meth:`bracket` on the SR extrapolated to the end of a step, before its train
-        run: where to end the step so that the run is not made only to be discarded.
-
-        The largest SR grows smoothly with the logarithm of the traffic between train
-        runs (as the settlement does); its value at n1 is extrapolated from the last two
-        states of the cycle. A wrong guess costs nothing more than the retry it saves:
-        the train run at the end of the step is still checked by :meth:`bracket`.
-
-        Parameters
-        ----------
-        thresholds : the SR thresholds [m]
-        traffic : traffic of the states so far [axle loads]
-        sr : the largest SR of each [m]
-        n1 : traffic at the end of the step [axle loads]
-
-        Returns
-        -------
-        stop : the traffic to end the step at, as :meth:`bracket` ends a retry, at the
-            crossing of the extrapolated SR; None when no crossing is foreseen or the
-            history is too short to extrapolate
-        """
-        o = self.origin
-        if len(traffic) < 2 or traffic[-2] <= o or traffic[-1] <= traffic[-2]:
-            return None
-        (na, nb), (sa, sb) = traffic[-2:], sr[-2:]
-        slope = (sb - sa) / math.log((nb - o) / (na - o))  # [m] per e-fold of traffic
-        if not slope > 0.0:
-            return None
-        guess = sb + slope * math.log((n1 - o) / (nb - o))
-        for thr in sorted((self.thresholds or thresholds).values()):
-            if sb <= thr < guess and n1 - nb > BRACKET * (n1 - o):
-                return self._stop(nb, o + (nb - o) * math.exp((thr - sb) / slope))
+                est = n0 + (thr - sr0) / (sr1 - sr0) * (n1 - n0)
+                if n0 - o < (1 - BRACKET) * (est - o):
+                    return o + 0.995 * (est - o)
+                return o + (1 + BRACKET) * (n0 - o)
         return None
 
     def advance(self, run, r, remaining: int):
@@ -364,11 +321,6 @@ class ControlledRule:
                 loop.step = max(self.min_step, 0.5 * loop.step)  # beyond the trusted loads
                 continue
             n1 = n0 + path.passes * n_axles
-            if not math.isfinite(loop.next_stop):
-                stop = self.foresee(res.thresholds, res.traffic, res.max_sr, n1)
-                if stop is not None and stop < n1:
-                    loop.next_stop = stop
-                    continue
             settlement = run.spread(path.settlement)
             new = run.train_run(settlement, n1)
             actual = run.loads(new)
