@@ -13,14 +13,35 @@ from ..longterm.loop import LongTermResult
 from ..model.design import Design
 from ..units import AXLE_LOAD_TONNES
 from .files import design_to_toml
+from .netcdf import Contents, to_xarray
 from .provenance import provenance_json
 from .results import atomic_write_text, write_netcdf, write_summary_json
 
-__all__ = ["write_longterm_results", "write_run_folder", "write_settlement_csv"]
+__all__ = [
+    "longterm_contents",
+    "longterm_dataset",
+    "write_longterm_results",
+    "write_run_folder",
+    "write_settlement_csv",
+]
 
 
 def longterm_dataset(res: LongTermResult, design: Design, traffic_rate: float | None = None):
-    """The long-term histories and profiles as an xarray Dataset (SI units).
+    """The long-term histories and profiles as an xarray Dataset (:func:`longterm_contents`).
+
+    Parameters
+    ----------
+    res : the result of the long-term loop
+    design : the design it ran on
+    traffic_rate : traffic per year [axle loads/year]; None: none
+    """
+    return to_xarray(longterm_contents(res, design, traffic_rate))
+
+
+def longterm_contents(
+    res: LongTermResult, design: Design, traffic_rate: float | None = None
+) -> Contents:
+    """The long-term histories and profiles as the contents of longterm.nc (SI units).
 
     Parameters
     ----------
@@ -31,14 +52,12 @@ def longterm_dataset(res: LongTermResult, design: Design, traffic_rate: float | 
 
     Returns
     -------
-    dataset : scalars along ``reevaluation``, profiles along ``reevaluation`` and
+    contents : scalars along ``reevaluation``, profiles along ``reevaluation`` and
         ``seat``; units in the variables' attributes
     """
-    import xarray as xr
-
     r = np.arange(len(res.traffic))
     prof = lambda name: (("reevaluation", "seat"), np.asarray(getattr(res, name)))  # noqa: E731
-    ds = xr.Dataset(
+    contents = Contents(
         {
             "axle_loads": (("reevaluation",), np.asarray(res.traffic)),
             "mgt": (
@@ -75,7 +94,8 @@ def longterm_dataset(res: LongTermResult, design: Design, traffic_rate: float | 
             "settlement_law": res.law,
         },
     )
-    return ds.assign(_transition_histories(res, traffic_rate))
+    contents.data_vars.update(_transition_histories(res, traffic_rate))
+    return contents
 
 
 def _transition_histories(res: LongTermResult, traffic_rate: float | None) -> dict:
@@ -121,8 +141,9 @@ def write_longterm_results(
     -------
     summary : the summary as written to summary.json
     """
-    ds = longterm_dataset(res, design, traffic_rate)
-    data = write_run_folder(out, "longterm.nc", ds, res.summary(traffic_rate), design, provenance)
+    contents = longterm_contents(res, design, traffic_rate)
+    summary = res.summary(traffic_rate)
+    data = write_run_folder(out, "longterm.nc", contents, summary, design, provenance)
     write_settlement_csv(Path(out) / "settlement.csv", res)
     return data
 
@@ -149,7 +170,12 @@ def write_settlement_csv(path: Path, res: LongTermResult) -> Path:
 
 
 def write_run_folder(
-    out: Path, nc_name: str, dataset, summary, design: Design, provenance: dict | None = None
+    out: Path,
+    nc_name: str,
+    contents: Contents,
+    summary,
+    design: Design,
+    provenance: dict | None = None,
 ) -> dict:
     """Write a run's NetCDF file (atomically), summary.json and design.toml into ``out``;
     with a provenance, also vehicle.toml (the vehicle as run) and the provenance in the
@@ -159,7 +185,7 @@ def write_run_folder(
     ----------
     out : output folder (created if missing)
     nc_name : the NetCDF file's name
-    dataset : the xarray Dataset to write
+    contents : what the NetCDF file holds
     summary : the key figures (a summary object or a dict)
     design : the design the run was made on
     provenance : what the run was computed from (:mod:`.provenance`)
@@ -171,8 +197,8 @@ def write_run_folder(
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     if provenance:
-        dataset.attrs["provenance_json"] = provenance_json(provenance)
-    write_netcdf(dataset, out / nc_name)
+        contents.attrs["provenance_json"] = provenance_json(provenance)
+    write_netcdf(contents, out / nc_name)
     data = write_summary_json(out / "summary.json", summary, provenance)
     atomic_write_text(out / "design.toml", design_to_toml(design))
     if provenance and provenance.get("vehicle_toml"):

@@ -21,6 +21,7 @@ from ..static.stiffness import StiffnessResult
 from ..track.assembly import TrackSystem
 from ..track.layout import continue_into_boundary
 from .files import design_to_toml
+from .netcdf import Contents, netcdf_bytes
 
 __all__ = [
     "write_static_results",
@@ -62,7 +63,8 @@ def write_summary_json(path: Path, summary: Summary | dict, provenance: dict | N
 
 
 def write_netcdf(dataset, path: Path) -> Path:
-    """Write an xarray Dataset as NetCDF-4 (h5netcdf), complete or not at all.
+    """Write an xarray Dataset or a result's :class:`~.netcdf.Contents` as NetCDF-4
+    (h5netcdf), complete or not at all.
 
     The file is made in memory and then written as bytes (:func:`atomic_write_bytes`):
     HDF5 writing straight to a full disk can crash the process, a plain write of bytes
@@ -70,7 +72,7 @@ def write_netcdf(dataset, path: Path) -> Path:
 
     Parameters
     ----------
-    dataset : the Dataset
+    dataset : the Dataset, or the contents (written with h5netcdf alone, no xarray)
     path : the NetCDF file
 
     Returns
@@ -83,7 +85,10 @@ def write_netcdf(dataset, path: Path) -> Path:
         When the file system refuses, or has less free space than the file needs.
     """
     path = Path(path)
-    data = dataset.to_netcdf(engine="h5netcdf")
+    if isinstance(dataset, Contents):
+        data = netcdf_bytes(dataset)
+    else:
+        data = dataset.to_netcdf(engine="h5netcdf")
     try:
         free = shutil.disk_usage(path.parent if path.parent.exists() else Path.cwd()).free
     except OSError:
