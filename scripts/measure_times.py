@@ -36,6 +36,8 @@ ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "docs" / "data" / "times.json"
 #: The files with a generated sentence, and the marker around it.
 TARGETS = {"README.md": "times:set-up", "docs/index.md": "times:set-up"}
+#: The test of tests/test_readme.py that checks the files against times.json.
+_OWN_TEST = "test_the_stated_times_are_the_measured_ones"
 #: The page whose example study is timed, and its marker.
 STUDY_PAGE, STUDY_MARKER = "docs/studies.md", "times:study"
 
@@ -79,7 +81,9 @@ def measure(skip_tests: bool, with_study: bool = False) -> dict:
     if "study_example" not in out and DATA.is_file():
         out["study_example"] = json.loads(DATA.read_text()).get("study_example")
     if not skip_tests:
-        tests = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider"]
+        # the one test that reads what this script writes cannot be part of its run
+        own = f"tests/test_readme.py::{_OWN_TEST}"
+        tests = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "--deselect", own]
         out["tests"] = _timed(tests, cwd=ROOT)
     elif DATA.is_file():
         out["tests"] = json.loads(DATA.read_text())["tests"]

@@ -56,3 +56,32 @@ def test_the_readme_links_into_the_documentation():
     pages = re.findall(r"\]\((docs/[^)#]+\.md)\)", _section("Documentation"))
     assert len(pages) >= 5
     assert all((ROOT / p).is_file() for p in pages)
+
+
+def _times_script():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(
+        "measure_times", ROOT / "scripts" / "measure_times.py"
+    )
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_the_stated_times_are_the_measured_ones():
+    """The README and the home page state the times scripts/measure_times.py measured
+    (docs/data/times.json), word for word: none is typed by hand."""
+    import json
+
+    mod = _times_script()
+    data = json.loads((ROOT / "docs" / "data" / "times.json").read_text())
+    sentence = mod.render(data)
+    for name, marker in mod.TARGETS.items():
+        text = (ROOT / name).read_text(encoding="utf-8")
+        assert mod.marked(text, marker, sentence) == text, name
+        assert sentence in text
+    page = (ROOT / mod.STUDY_PAGE).read_text(encoding="utf-8")
+    assert mod.marked(page, mod.STUDY_MARKER, mod.render_study(data)) == page
+    for key in ("run_cold", "run_warm", "tests"):
+        assert data[key]["wall_s"] > 0 and data[key]["cpu_s"] > 0
