@@ -330,13 +330,14 @@ class ConstraintTable(BaseModel):
         return self
 
 
-class SubgradeScatter(BaseModel):
-    """The random field of the subgrade's bedding modulus of a robust objective: its
-    coefficient of variation, correlation length [m], model and mean [N/m^3]."""
+class _RandomField(BaseModel):
+    """A random field of the subgrade's bedding modulus: its coefficient of variation
+    (the subclass's bounds), correlation length [m], model and mean [N/m^3]; the cv
+    and the correlation length go together."""
 
     model_config = _TABLE
 
-    cv: FileCV | None = None
+    cv: float | None = None
     correlation_length: Length | None = None
     model: Model = "exponential"
     mean: Modulus | None = None
@@ -346,6 +347,13 @@ class SubgradeScatter(BaseModel):
         if (self.cv is None) != (self.correlation_length is None):
             raise ValueError("give both cv and correlation_length")
         return self
+
+
+class SubgradeScatter(_RandomField):
+    """The random field of the subgrade's bedding modulus of a robust objective: its
+    coefficient of variation, correlation length [m], model and mean [N/m^3]."""
+
+    cv: FileCV | None = None
 
 
 class SettlementScatter(BaseModel):
@@ -560,21 +568,10 @@ class SensitivityFile(SearchFile):
         return n
 
 
-class UncertaintySubgrade(BaseModel):
+class UncertaintySubgrade(_RandomField):
     """The ``[subgrade]`` table: the log-normal random field of the bedding modulus."""
 
-    model_config = _TABLE
-
     cv: PositiveCV | None = None
-    correlation_length: Length | None = None
-    model: Model = "exponential"
-    mean: Modulus | None = None
-
-    @model_validator(mode="after")
-    def _both(self) -> Self:
-        if (self.cv is None) != (self.correlation_length is None):
-            raise ValueError("give both cv and correlation_length")
-        return self
 
 
 class UncertaintySettlement(BaseModel):
