@@ -49,7 +49,7 @@ from pydantic.dataclasses import dataclass as pydantic_dataclass
 from .. import catalog
 from ..errors import InputError
 from ..inputs import read_toml
-from ..messages import format_validation_error
+from ..messages import format_with_hints
 from ..model.design import COMPONENTS, CONFIG, Design
 from ..track.layout import resolve_layout
 from ..units import FROM_FILE, Quantity, to_si, unit_problem
@@ -285,8 +285,7 @@ def load_costs(data: dict, source: str = "") -> CostModel:
         validator = spec.__pydantic_validator__  # type: ignore[attr-defined]
         f = validator.validate_python(data, context=context)
     except ValidationError as exc:
-        message = format_validation_error(exc, origin, spec, data)
-        raise InputError(_with_hint(message, exc)) from None
+        raise InputError(format_with_hints(exc, origin, spec, data)) from None
     c, t = f.construction, f.tamping
     written = [n for n in data.get("construction", {}) if n != "rail_pads"]  # in the file's order
     constr = {n: getattr(c, n) for n in written if getattr(c, n) is not None}
@@ -297,20 +296,6 @@ def load_costs(data: dict, source: str = "") -> CostModel:
         possession_hours=t.possession_hours, possession_hour=t.possession_hour.amount,
         speed_restriction=t.speed_restriction.amount, source=source,
     )  # fmt: skip
-
-
-def _with_hint(message: str, exc: ValidationError) -> str:
-    """The message with " (did you mean 'x'?)" after each unknown key close to a field."""
-    lines = message.split("\n")
-    for e in exc.errors(include_url=False):
-        if e["type"] not in ("extra_forbidden", "unexpected_keyword_argument"):
-            continue
-        key = str(e["loc"][-1])
-        for i, line in enumerate(lines):
-            m = re.search(r"; the fields are: (.*)$", line)
-            if line.strip().split(":")[0].endswith(key) and m:
-                lines[i] += catalog.did_you_mean(key, m.group(1).split(", "))
-    return "\n".join(lines)
 
 
 def read_costs(path: str | Path) -> CostModel:
