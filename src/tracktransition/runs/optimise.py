@@ -22,14 +22,7 @@ from ..runkind import RunContext, RunKind
 from ..studies.search import trial_case
 from ..studies.search_specs import OptimisationFile
 from ..studies.search_summaries import OptimisationSummary, optimisation_summary
-from .provenance import kind_provenance
-from .searches import (
-    calibration_items,
-    case_counter,
-    check_calibrated,
-    in_process,
-    search_folder,
-)
+from .searches import check_calibrated, given_folder, run_cases, search_provenance
 
 if TYPE_CHECKING:
     from ..assimilation.calibrated import CalibratedTrack
@@ -183,18 +176,18 @@ class OptimiseKind(RunKind):
         search = optimisation_spec(spec)
         if calibration is not None:
             search = with_posterior(search, calibration)
-        progress = case_counter(on_case, context.progress, search.trials, _is_trial)
-        with search_folder(out, context) as folder:
-            done, refs = run_optimisation(
-                search,
-                folder,
-                scheduler=scheduler,
-                workers=workers,
-                serial=in_process(serial, scheduler, workers),
-                progress=progress,
-            )
-        front = best_first(search, done, refs)
-        prov = kind_provenance(
-            self, spec, search=search.name, trials=search.trials, **calibration_items(calibration)
+        done, refs = run_cases(
+            run_optimisation,
+            search,
+            context,
+            out=out,
+            scheduler=scheduler,
+            workers=workers,
+            serial=serial,
+            on_case=on_case,
+            total=search.trials,
+            counts=_is_trial,
         )
-        return Optimisation(search, done, front, refs, None if out is None else Path(out), prov)
+        front = best_first(search, done, refs)
+        prov = search_provenance(self, spec, search.name, calibration, trials=search.trials)
+        return Optimisation(search, done, front, refs, given_folder(out), prov)

@@ -16,16 +16,28 @@ import tempfile
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, TypeVar
 
-from ..runkind import RunContext
+from ..runkind import RunContext, RunKind, Spec
 from ..studies.spec import StudyError
+from .provenance import kind_provenance
 
 if TYPE_CHECKING:
     from ..assimilation.calibrated import CalibratedTrack
     from ..studies.search_specs import SearchFile
 
-__all__ = ["search_folder", "in_process", "case_counter", "check_calibrated", "calibration_items"]
+__all__ = [
+    "search_folder",
+    "in_process",
+    "case_counter",
+    "run_cases",
+    "given_folder",
+    "check_calibrated",
+    "calibration_items",
+    "search_provenance",
+]
+
+T = TypeVar("T")
 
 
 @contextmanager
@@ -88,6 +100,58 @@ def case_counter(
     return one
 
 
+def run_cases(
+    runner: Callable[..., T],
+    search: object,
+    context: RunContext,
+    *,
+    out: str | Path | None,
+    scheduler: str | None,
+    workers: int | None,
+    serial: bool | None,
+    on_case: Callable[[dict], None] | None,
+    total: int,
+    counts: Callable[[dict], bool] | None = None,
+    **more,
+) -> T:
+    """What a search's ``runner`` returns, run on ``search`` in its work folder
+    (:func:`search_folder`), in this process or not (:func:`in_process`), with the
+    callback of :func:`case_counter`.
+
+    Parameters
+    ----------
+    runner : the search's study function, called as ``runner(search, folder, scheduler=,
+        workers=, serial=, progress=, **more)``
+    search : the search as ``runner`` takes it
+    context : the run's context (``checkpoint``, ``progress``)
+    out, scheduler, workers, serial, on_case : as the search kind's ``run`` was given
+    total, counts : as for :func:`case_counter`
+    **more : further arguments of ``runner``
+    """
+    progress = case_counter(on_case, context.progress, total, counts)
+    with search_folder(out, context) as folder:
+        return runner(
+            search,
+            folder,
+            scheduler=scheduler,
+            workers=workers,
+            serial=in_process(serial, scheduler, workers),
+            progress=progress,
+            **more,
+        )
+
+
+def given_folder(out: str | Path | None) -> Path | None:
+    """The work folder a search's result records: the one given (None: a temporary or
+    the context's one, not recorded).
+
+    Parameters
+    ----------
+    out : the folder given; None: none
+    """
+    return None if out is None else Path(out)
+
+
 def check_calibrated(spec: SearchFile, calibration: CalibratedTrack | None) -> None:
     """A search on a calibrated track needs its file read for one, and the other way
     round (:meth:`~tracktransition.studies.search_specs.SearchFile.read`'s
@@ -118,3 +182,20 @@ def calibration_items(calibration: CalibratedTrack | None) -> dict:
     if calibration is None:
         return {}
     return {"calibration": {"folder": calibration.origin, "key": calibration.key}}
+
+
+def search_provenance(
+    kind: RunKind, spec: Spec, name: str, calibration: CalibratedTrack | None, **counts
+) -> dict:
+    """The provenance of a search: its name, its ``counts`` (trials, samples), its
+    calibration's items (:func:`calibration_items`), then the spec.
+
+    Parameters
+    ----------
+    kind : the search's run kind
+    spec : the search file's spec
+    name : the search's name
+    calibration : the calibrated track; None: none
+    **counts : the size of the search
+    """
+    return kind_provenance(kind, spec, search=name, **counts, **calibration_items(calibration))

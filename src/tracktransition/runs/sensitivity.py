@@ -20,8 +20,7 @@ from ..io.folders import locked
 from ..runkind import RunContext, RunKind
 from ..studies.search_specs import SensitivityFile
 from ..studies.search_summaries import SensitivitySummary, sensitivity_summary
-from .provenance import kind_provenance
-from .searches import case_counter, in_process, search_folder
+from .searches import given_folder, run_cases, search_provenance
 
 if TYPE_CHECKING:
     from ..studies.sensitivity import SensitivitySpec
@@ -109,15 +108,16 @@ class SensitivityKind(RunKind):
         on_case : called with each case's record as it is finished or found
         """
         analysis = sensitivity_spec(spec)
-        progress = case_counter(on_case, context.progress, point_count(analysis))
-        with search_folder(out, context) as folder:
-            x, values, indices, _ = run_sensitivity(
-                analysis,
-                folder,
-                scheduler=scheduler,
-                workers=workers,
-                serial=in_process(serial, scheduler, workers),
-                progress=progress,
-            )
-        prov = kind_provenance(self, spec, search=analysis.name, samples=analysis.samples)
-        return Sensitivity(analysis, x, values, indices, None if out is None else Path(out), prov)
+        x, values, indices, _ = run_cases(
+            run_sensitivity,
+            analysis,
+            context,
+            out=out,
+            scheduler=scheduler,
+            workers=workers,
+            serial=serial,
+            on_case=on_case,
+            total=point_count(analysis),
+        )
+        prov = search_provenance(self, spec, analysis.name, None, samples=analysis.samples)
+        return Sensitivity(analysis, x, values, indices, given_folder(out), prov)

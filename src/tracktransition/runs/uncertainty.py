@@ -19,14 +19,7 @@ from ..io.folders import locked
 from ..runkind import RunContext, RunKind
 from ..studies.search_specs import UncertaintyFile
 from ..studies.search_summaries import UncertaintySummary, uncertainty_summary
-from .provenance import kind_provenance
-from .searches import (
-    calibration_items,
-    case_counter,
-    check_calibrated,
-    in_process,
-    search_folder,
-)
+from .searches import check_calibrated, given_folder, run_cases, search_provenance
 
 if TYPE_CHECKING:
     from ..assimilation.calibrated import CalibratedTrack
@@ -130,24 +123,18 @@ class UncertaintyKind(RunKind):
         analysis = uncertainty_spec(spec)
         if calibration is not None:
             analysis = replace(analysis, samples=min(analysis.samples, int(calibration.ran.size)))
-        total = analysis.samples * len(analysis.designs)
-        progress = case_counter(on_case, context.progress, total)
-        with search_folder(out, context) as folder:
-            records = run_uncertainty(
-                analysis,
-                folder,
-                scheduler=scheduler,
-                workers=workers,
-                serial=in_process(serial, scheduler, workers),
-                progress=progress,
-                calibration=calibration,
-            )
-        stats = {d: statistics(analysis, recs) for d, recs in records.items()}
-        prov = kind_provenance(
-            self,
-            spec,
-            search=analysis.name,
-            samples=analysis.samples,
-            **calibration_items(calibration),
+        records = run_cases(
+            run_uncertainty,
+            analysis,
+            context,
+            out=out,
+            scheduler=scheduler,
+            workers=workers,
+            serial=serial,
+            on_case=on_case,
+            total=analysis.samples * len(analysis.designs),
+            calibration=calibration,
         )
-        return Uncertainty(analysis, records, stats, None if out is None else Path(out), prov)
+        stats = {d: statistics(analysis, recs) for d, recs in records.items()}
+        prov = search_provenance(self, spec, analysis.name, calibration, samples=analysis.samples)
+        return Uncertainty(analysis, records, stats, given_folder(out), prov)
