@@ -36,25 +36,27 @@ from tracktransition.evaluation.wheel_rail import pass_summary
 from tracktransition.geometry.defects import WheelFlat
 from tracktransition.geometry.irregularity import generate
 from tracktransition.inputs import design_from_dict, load_design, load_vehicle
-from tracktransition.model.design import Design, Pad, Sleeper, SpringSupport
-from tracktransition.model.vehicle import Vehicle
 from tracktransition.settlement.laws import LoadHistogram, VarandasParameters
-from tracktransition.static import self_weight_equilibrium
-from tracktransition.static.equilibrium import loaded_equilibrium
 from tracktransition.studies.reference import TABLE_6_10_MIN_LENGTH_M
 from tracktransition.track.assembly import ModelOptions, build_track
 from tracktransition.track.components import SubgradeSupport
 from tracktransition.track.layout import resolve_layout
-from tracktransition.track.sections import SpringSection
 from tracktransition.units import AXLE_LOAD_TONNES, traffic_axles_from
 from tracktransition.validation import (
+    SEAT_PAD,
+    SEAT_Q,
+    SEAT_SUPPORT,
     Check,
+    constant_force_vehicle,
     convergence_study,
     dynamic_checks,
     gaps_as_settlement_variant,
     implied_usp_factor,
     noted_deviations,
+    seat_stiffness,
+    seat_track,
     static_checks,
+    static_seat_forces,
 )
 
 #: The prose of the document: Markdown templates, their {placeholders} filled by str.format.
@@ -841,32 +843,10 @@ def defect_rows() -> list[str]:
 
 RAIL_SEAT = _template("rail-seat.md")
 
-#: The uniform track of the rail-seat rows (tests/dynamics/test_rail_seat_force.py): wheel
-#: load [N], pad and support stiffness [N/m] and half-sleeper mass [kg] at a 0.6 m bay.
-SEAT_Q, SEAT_PAD, SEAT_SUPPORT, SEAT_SLEEPER = 50e3, 200e6, 100e6, 150.0
-
-
-def _seat_track(a: float) -> tuple[Design, float]:
-    """The uniform track at bay a (stiffness and mass scaled with it), and the seat's
-    pad and support in series [N/m]."""
-    f = a / 0.6
-    sec = SpringSection(
-        pad=Pad(SEAT_PAD * f),
-        length=30.0,
-        seat_spacing=a,
-        support=SpringSupport(SEAT_SUPPORT * f),
-        sleeper=Sleeper(mass=SEAT_SLEEPER * f),
-    )
-    k = 1 / (1 / (SEAT_PAD * f) + 1 / (SEAT_SUPPORT * f))
-    return Design(sections=[sec], boundary_seats=60), k
-
 
 def _seat_row(a: float) -> str:
-    d, k = _seat_track(a)
-    system = build_track(d)
-    base = self_weight_equilibrium(system)
-    x = system.layout.x[system.layout.in_design]
-    f = loaded_equilibrium(system, base, [(x[len(x) // 2], SEAT_Q)]).pad_force - base.pad_force
+    d, k = seat_track(a), seat_stiffness(a)
+    f, _, _ = static_seat_forces(d)
     ei = d.rail.bending_stiffness
     closed = discrete_support_seat_force(SEAT_Q, a, k, ei)
     zim = zimmermann_seat_force(SEAT_Q, a, k, ei)
@@ -879,34 +859,17 @@ def _seat_row(a: float) -> str:
 
 def _slow_run_row(speed: float) -> str:
     """The largest rail-seat force of a slow train run against the static one."""
-    d, _ = _seat_track(0.6)
-    veh = Vehicle(
-        name="constant load",
-        kind="bogie",
-        bogie_mass=1.0,
-        wheelset_mass=20.0,
-        bogie_pitch_inertia=1.0,
-        primary_stiffness=1e3,
-        primary_damping=0.0,
-        secondary_stiffness=1.0,
-        secondary_damping=0.0,
-        wheelset_semi_spacing=10.0,
-        static_wheel_load=SEAT_Q,
-    )
-    system = build_track(d)
-    base = self_weight_equilibrium(system)
-    lay = system.layout
-    x = lay.x[lay.in_design]
-    static = (
-        loaded_equilibrium(system, base, [(x[len(x) // 2], SEAT_Q)]).pad_force - base.pad_force
-    ).max()
+    d = seat_track(0.6)
+    f, base, _ = static_seat_forces(d)
+    lay = build_track(d).layout
+    veh = constant_force_vehicle(SEAT_Q)
     r = run_pass(PassScenario(d, veh, speed, "B"), PassOptions(time_step=2.5e-4, full_passage=True))
     peak = r.peak_seat_force - base.pad_force[lay.in_design][:, None]
     return (
         f"A train run at {speed * 3.6:g} km/h over the 0.6 m bay (Newmark, 0.25 ms): the "
         f"seats' peak forces under each wheel, self-weight taken off, lie between "
         f"{peak.min() / 1e3:.4f} and {peak.max() / 1e3:.4f} kN against the static "
-        f"{static / 1e3:.4f} kN; the wheel force stays within "
+        f"{f.max() / 1e3:.4f} kN; the wheel force stays within "
         f"{100 * np.abs(r.force / SEAT_Q - 1).max():.3f} % of Q."
     )
 

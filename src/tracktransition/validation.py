@@ -18,11 +18,15 @@ from .dynamics.run import run_pass
 from .dynamics.setup import PassOptions, PassScenario
 from .evaluation.wheel_rail import pass_summary
 from .inputs import load_design, load_vehicle
+from .model.design import Design, Pad, Sleeper, SpringSupport
+from .model.vehicle import Vehicle
+from .static.equilibrium import StaticState, loaded_equilibrium, self_weight_equilibrium
 from .static.stiffness import track_stiffness
 from .track.assembly import build_track
 from .track.ballast import zhai_ballast_mass, zhai_ballast_mass_as_printed
 from .track.components import AuxiliaryRail, UnderSleeperPad
 from .track.layout import resolve_layout
+from .track.sections import SpringSection
 
 __all__ = [
     "Check",
@@ -33,6 +37,14 @@ __all__ = [
     "convergence_study",
     "algorithm_agreement",
     "gaps_as_settlement_variant",
+    "SEAT_Q",
+    "SEAT_PAD",
+    "SEAT_SUPPORT",
+    "SEAT_SLEEPER",
+    "seat_track",
+    "seat_stiffness",
+    "static_seat_forces",
+    "constant_force_vehicle",
 ]
 
 
@@ -453,3 +465,90 @@ def gaps_as_settlement_variant() -> list[Check]:
     for k, (seat, ref) in enumerate(((31, 1.44), (25, 1.31), (26, 0.70))):
         out.append(Check(g, f"elastic sleeper deflection, seat {seat}", "mm", el[k], ref, None))
     return out
+
+
+#: The uniform track of the rail-seat check against the discrete-support closed form
+#: (:func:`~tracktransition.evaluation.components.discrete_support_seat_force`): wheel
+#: load [N], pad and support stiffness [N/m] and half-sleeper mass [kg] at a 0.6 m bay.
+SEAT_Q, SEAT_PAD, SEAT_SUPPORT, SEAT_SLEEPER = 50e3, 200e6, 100e6, 150.0
+
+
+def seat_track(a: float, boundary_seats: int = 60) -> Design:
+    """30 m of seats at spacing ``a`` on springs, the stiffness and mass per length those
+    of the 0.6 m bay (:data:`SEAT_PAD`, :data:`SEAT_SUPPORT`, :data:`SEAT_SLEEPER`).
+
+    Parameters
+    ----------
+    a : the seat spacing [m]
+    boundary_seats : seats of boundary track on each side [-]
+    """
+    f = a / 0.6
+    sec = SpringSection(
+        pad=Pad(SEAT_PAD * f),
+        length=30.0,
+        seat_spacing=a,
+        support=SpringSupport(SEAT_SUPPORT * f),
+        sleeper=Sleeper(mass=SEAT_SLEEPER * f),
+    )
+    return Design(sections=[sec], boundary_seats=boundary_seats)
+
+
+def seat_stiffness(a: float) -> float:
+    """The pad and the support of :func:`seat_track` in series [N/m].
+
+    Parameters
+    ----------
+    a : the seat spacing [m]
+    """
+    f = a / 0.6
+    return 1 / (1 / (SEAT_PAD * f) + 1 / (SEAT_SUPPORT * f))
+
+
+def static_seat_forces(
+    design: Design, load: float = SEAT_Q
+) -> tuple[np.ndarray, StaticState, StaticState]:
+    """The pad forces under a point load over the middle design seat, self-weight
+    taken off.
+
+    Parameters
+    ----------
+    design : the track (:func:`seat_track`)
+    load : the point load [N]
+
+    Returns
+    -------
+    forces : per seat [N]
+    base : the self-weight state
+    loaded : the state under the load (its ``unsupported`` sleepers: none on a linear
+        foundation)
+    """
+    system = build_track(design)
+    base = self_weight_equilibrium(system)
+    x = system.layout.x[system.layout.in_design]
+    loaded = loaded_equilibrium(system, base, [(x[len(x) // 2], load)])
+    return loaded.pad_force - base.pad_force, base, loaded
+
+
+def constant_force_vehicle(load: float, semi_spacing: float = 10.0) -> Vehicle:
+    """A light bogie on soft primary springs, whose wheel force stays at ``load``: a
+    moving constant load (its wheels 2 ``semi_spacing`` apart load the track apart where
+    the characteristic length is short against that).
+
+    Parameters
+    ----------
+    load : the static wheel load [N]
+    semi_spacing : half the distance between its wheelsets [m]
+    """
+    return Vehicle(
+        name="constant load",
+        kind="bogie",
+        bogie_mass=1.0,
+        wheelset_mass=20.0,
+        bogie_pitch_inertia=1.0,
+        primary_stiffness=1e3,
+        primary_damping=0.0,
+        secondary_stiffness=1.0,
+        secondary_damping=0.0,
+        wheelset_semi_spacing=semi_spacing,
+        static_wheel_load=load,
+    )

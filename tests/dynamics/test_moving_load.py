@@ -6,10 +6,10 @@ import pytest
 
 from tracktransition.dynamics.run import PassOptions, PassScenario, run_pass
 from tracktransition.model.design import Design, Pad, Sleeper, SpringSupport
-from tracktransition.model.vehicle import Vehicle
 from tracktransition.static import self_weight_equilibrium
 from tracktransition.track.assembly import build_track
 from tracktransition.track.sections import SpringSection
+from tracktransition.validation import constant_force_vehicle
 from tracktransition.vehicle.contact import hertz_constant, hertz_deflection
 
 A, K_F, C_F, M_S = 0.05, 50e6, 2e5, 1.0  # spacing [m], foundation [N/m^2], [N s/m^2], [kg]
@@ -21,23 +21,6 @@ def steady_state_under_load(v, ei, m, k, c, n=2**18, span=400.0):
     kappa = 2 * np.pi * np.fft.fftfreq(n, d=span / n)
     w_hat = P / (ei * kappa**4 - m * v**2 * kappa**2 + k + 1j * c * v * kappa)
     return float(np.real(np.sum(w_hat)) / span)
-
-
-def constant_force_vehicle():
-    # a light bogie on soft primary springs: in the steady state the wheel force is P
-    return Vehicle(
-        name="constant load",
-        kind="bogie",
-        bogie_mass=1.0,
-        wheelset_mass=20.0,
-        bogie_pitch_inertia=1.0,
-        primary_stiffness=1e3,
-        primary_damping=0.0,
-        secondary_stiffness=1.0,
-        secondary_damping=0.0,
-        wheelset_semi_spacing=15.0,
-        static_wheel_load=P,
-    )
 
 
 @pytest.mark.parametrize("speed", [50.0, 300.0])
@@ -53,7 +36,7 @@ def test_moving_load_matches_the_steady_state(speed):
     # rail rises ahead of and behind the load: the closed form's foundation takes tension.
     design = Design(sections=[sec], boundary_seats=200, gravity=9.81e3)
     r = run_pass(
-        PassScenario(design, constant_force_vehicle(), speed, "B"),
+        PassScenario(design, constant_force_vehicle(P, semi_spacing=15.0), speed, "B"),
         PassOptions(time_step=A / speed / 4),
     )
     sw = self_weight_equilibrium(build_track(design))

@@ -1,7 +1,8 @@
 """The rail-seat (rail pad) force against closed forms of a rail on discrete supports.
 
 An infinite rail on springs k at spacing a under a static load Q over a seat
-(:func:`~tracktransition.evaluation.components.discrete_support_seat_force`): the seat
+(:func:`~tracktransition.evaluation.components.discrete_support_seat_force`; the track
+is :func:`~tracktransition.validation.seat_track`, as docs/validation.md's): the seat
 forces sum to Q. The model's rail (cubic elements between seats) is exact under loads at
 its nodes, and the 36 m of boundary track beyond the design are over fifty
 characteristic lengths L: the static seat forces match the closed form to rounding
@@ -27,50 +28,24 @@ from tracktransition.evaluation.components import (
     discrete_support_seat_force,
     zimmermann_seat_force,
 )
-from tracktransition.model.design import Design, Pad, Sleeper, SpringSupport
-from tracktransition.model.vehicle import Vehicle
-from tracktransition.static import self_weight_equilibrium
-from tracktransition.static.equilibrium import loaded_equilibrium
 from tracktransition.track.assembly import build_track
-from tracktransition.track.sections import SpringSection
+from tracktransition.validation import (
+    SEAT_Q,
+    SEAT_SLEEPER,
+    constant_force_vehicle,
+    seat_stiffness,
+    seat_track,
+    static_seat_forces,
+)
 
-Q = 50e3  # wheel load [N]: the supports' preload (self-weight) keeps them closed
-K_PAD, K_SUPPORT, M_SLEEPER = 200e6, 100e6, 150.0  # per seat at a 0.6 m bay [N/m, kg]
-
-
-def uniform_track(a: float, boundary_seats: int = 60) -> Design:
-    """30 m of seats at spacing a, the foundation per length that of the 0.6 m bay."""
-    f = a / 0.6
-    sec = SpringSection(
-        pad=Pad(K_PAD * f),
-        length=30.0,
-        seat_spacing=a,
-        support=SpringSupport(K_SUPPORT * f),
-        sleeper=Sleeper(mass=M_SLEEPER * f),
-    )
-    return Design(sections=[sec], boundary_seats=boundary_seats)
-
-
-def seat_stiffness(a: float) -> float:
-    """The pad and the support in series, at spacing a [N/m]."""
-    return 1 / (1 / (K_PAD * a / 0.6) + 1 / (K_SUPPORT * a / 0.6))
-
-
-def static_seat_forces(design: Design) -> tuple[np.ndarray, object]:
-    """Pad forces under Q over the middle design seat, self-weight taken off [N]."""
-    system = build_track(design)
-    base = self_weight_equilibrium(system)
-    lay = system.layout
-    x = lay.x[lay.in_design]
-    loaded = loaded_equilibrium(system, base, [(x[len(x) // 2], Q)])
-    assert not loaded.unsupported.any()  # no sleeper lifts off: the foundation is linear
-    return loaded.pad_force - base.pad_force, base
+Q = SEAT_Q  # wheel load [N]: the supports' preload (self-weight) keeps them closed
 
 
 @pytest.mark.parametrize("a", [0.6, 0.3, 0.15])
 def test_static_seat_forces_are_the_discrete_support_closed_form(a):
-    design = uniform_track(a)
-    f, _ = static_seat_forces(design)
+    design = seat_track(a)
+    f, _, loaded = static_seat_forces(design)
+    assert not loaded.unsupported.any()  # no sleeper lifts off: the foundation is linear
     ei = design.rail.bending_stiffness
     assert f.sum() == pytest.approx(Q, rel=1e-9)  # equilibrium of the rail
     closed = discrete_support_seat_force(Q, a, seat_stiffness(a), ei)
@@ -78,7 +53,7 @@ def test_static_seat_forces_are_the_discrete_support_closed_form(a):
 
 
 def test_zimmermann_is_the_limit_of_a_short_bay():
-    ei = uniform_track(0.6).rail.bending_stiffness
+    ei = seat_track(0.6).rail.bending_stiffness
     errors = [
         discrete_support_seat_force(Q, a, seat_stiffness(a), ei)
         / zimmermann_seat_force(Q, a, seat_stiffness(a), ei)
@@ -92,39 +67,22 @@ def test_zimmermann_is_the_limit_of_a_short_bay():
     assert L[0] == pytest.approx(L[1], rel=1e-12)
 
 
-def constant_force_vehicle() -> Vehicle:
-    # a light bogie on soft primary springs: the wheel force stays at Q; its wheels
-    # 20 m apart load the track independently (L is under a metre)
-    return Vehicle(
-        name="constant load",
-        kind="bogie",
-        bogie_mass=1.0,
-        wheelset_mass=20.0,
-        bogie_pitch_inertia=1.0,
-        primary_stiffness=1e3,
-        primary_damping=0.0,
-        secondary_stiffness=1.0,
-        secondary_damping=0.0,
-        wheelset_semi_spacing=10.0,
-        static_wheel_load=Q,
-    )
-
-
 @pytest.mark.parametrize("algorithm", ["newmark", "zhai"])
 def test_a_slow_train_run_gives_the_static_seat_force(algorithm):
     a, speed = 0.6, 10.0
-    design = uniform_track(a)
-    f, base = static_seat_forces(design)
+    design = seat_track(a)
+    f, base, loaded = static_seat_forces(design)
+    assert not loaded.unsupported.any()
     step = 2.5e-4 if algorithm == "newmark" else None  # resolves the pad mode; Zhai's own
     r = run_pass(
-        PassScenario(design, constant_force_vehicle(), speed, "B"),
+        PassScenario(design, constant_force_vehicle(Q), speed, "B"),
         PassOptions(algorithm=algorithm, time_step=step, full_passage=True),
     )
     lay = build_track(design).layout
     peak = r.peak_seat_force - base.pad_force[lay.in_design][:, None]  # every seat, wheel
     ei = design.rail.bending_stiffness
     k_f = seat_stiffness(a) / a
-    m = design.rail.mass_per_length + M_SLEEPER / a
+    m = design.rail.mass_per_length + SEAT_SLEEPER / a
     v_cr = (4 * k_f * ei / m**2) ** 0.25
     wheel = np.abs(r.force / Q - 1).max()
     assert np.abs(peak / f.max() - 1).max() <= wheel + (speed / v_cr) ** 2
@@ -135,9 +93,9 @@ def test_a_slow_train_run_gives_the_static_seat_force(algorithm):
 
 
 def test_the_modal_rail_records_no_seat_force():
-    design = uniform_track(0.6)
+    design = seat_track(0.6)
     r = run_pass(
-        PassScenario(design, constant_force_vehicle(), 10.0, "B"),
+        PassScenario(design, constant_force_vehicle(Q), 10.0, "B"),
         PassOptions(algorithm="zhai", rail_modes_hz=1000.0),
     )
     assert r.peak_seat_force.shape == r.peak_contact_force.shape
