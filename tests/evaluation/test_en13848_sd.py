@@ -5,6 +5,7 @@ them reports the level its standard deviation reaches."""
 
 import math
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -18,7 +19,7 @@ from tracktransition.evaluation.en13848 import (
     largest_sd,
     standard_deviation,
 )
-from tracktransition.inputs import design_from_dict, load_vehicle
+from tracktransition.inputs import load_design, load_vehicle
 from tracktransition.longterm import LongTermOptions, run_longterm
 from tracktransition.runs.longterm import LongTerm
 
@@ -80,30 +81,12 @@ def test_largest_sd_is_that_of_the_d1_figures():
 
 
 #: A short transition (61 m of design, enough for the D1 filter): train runs of a second.
-SHORT = {
-    "name": "short",
-    "boundary_seats": 10,
-    "sections": [
-        {"type": "ballasted", "length": "36 m", "pad": {"stiffness": "65 kN/mm"}},
-        {"type": "ballasted", "length": "9 m", "pad": {"stiffness": "27 kN/mm"}},
-        {
-            "type": "ballastless",
-            "length": "15.6 m",
-            "seat_spacing": "0.65 m",
-            "pad": {"stiffness": "22.5 kN/mm"},
-            "support": {
-                "bedding_modulus": "0.30 N/mm^3",
-                "width": "1.6 m",
-                "mass_per_length": "921.6 kg/m",
-            },
-        },
-    ],
-}
+SHORT = Path(__file__).parents[1] / "data" / "short-transition.toml"
 
 
 @pytest.fixture(scope="module")
 def longterm():
-    d = design_from_dict(SHORT)
+    d = load_design(SHORT)
     opt = LongTermOptions(traffic_axles=2e3, delta_s=0.5e-3, reevaluation="literal")
     return d, run_longterm(d, load_vehicle("P"), 300 / 3.6, "S", opt)
 

@@ -1,17 +1,19 @@
-"""Tamping on the standard deviation of the EN 13848 D1 level (``D1_SD_*``): a policy
-with a D1 SD trigger tamps at a state when and only when the largest standard deviation
-of its loaded level reaches the trigger, on a short transition (train runs of a second);
-the trigger needs the user's standard-deviation limit; the refusals of the D1 trigger
-hold for it; policies without it keep their checkpoint key."""
+"""Tamping on the standard deviation of the EN 13848 D1 level (``D1_SD_*``), on a short
+transition (train runs of a second): a trigger at a state's own standard deviation tamps
+there; the trigger needs the user's standard-deviation limit; one still reached after
+tamping is refused; policies without it keep their checkpoint key. That it tamps when
+and only when the standard deviation reaches it, and the refusals it shares with the D1
+trigger, are tests/longterm/test_maintenance_d1.py's."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from tracktransition.errors import InputError
 from tracktransition.evaluation.en13848 import SpeedClass, largest_sd
-from tracktransition.inputs import design_from_dict, load_vehicle
+from tracktransition.inputs import load_design, load_vehicle
 from tracktransition.longterm import LongTermOptions, run_longterm
 from tracktransition.longterm.loop import MaintenanceError, _policy_key
 from tracktransition.longterm.maintenance import (
@@ -26,35 +28,12 @@ SPEED = 300 / 3.6
 
 #: A short transition: 61 m of design (the D1 filter needs 50 m), soft ballasted track
 #: before slab track; its standard deviation grows with the settlement.
-SHORT = {
-    "name": "short",
-    "boundary_seats": 10,
-    "sections": [
-        {"type": "ballasted", "length": "36 m", "pad": {"stiffness": "65 kN/mm"}},
-        {"type": "ballasted", "length": "9 m", "pad": {"stiffness": "27 kN/mm"}},
-        {
-            "type": "ballastless",
-            "length": "15.6 m",
-            "seat_spacing": "0.65 m",
-            "pad": {"stiffness": "22.5 kN/mm"},
-            "support": {
-                "bedding_modulus": "0.30 N/mm^3",
-                "width": "1.6 m",
-                "mass_per_length": "921.6 kg/m",
-            },
-        },
-    ],
-}
-
-#: (traffic, where the trigger is taken from the plain run's SD history) per rule [axle
-#: loads]: the controlled rule brackets the crossing, the literal one tamps at the first
-#: state at or above the trigger
-CASES = {"literal": (6e3, 2e3), "controlled": (5e3, 2e3)}
+SHORT = Path(__file__).parents[1] / "data" / "short-transition.toml"
 
 
 @pytest.fixture(scope="module")
 def design():
-    return design_from_dict(SHORT)
+    return load_design(SHORT)
 
 
 def _run(design, policy, traffic, rule="literal"):
@@ -66,33 +45,6 @@ def _run(design, policy, traffic, rule="literal"):
 
 def _sd(res) -> np.ndarray:
     return np.array([largest_sd(res.seat_x, lv) for lv in res.level])
-
-
-@pytest.mark.parametrize(
-    "rule",
-    ["literal", pytest.param("controlled", marks=pytest.mark.slow)],  # ~13 s
-)
-def test_a_d1_sd_trigger_tamps_when_and_only_when_the_sd_reaches_it(design, rule):
-    traffic, taken_at = CASES[rule]
-    plain = _run(design, MaintenancePolicy(), traffic, rule)
-    sd = _sd(plain)
-    assert sd[-1] > sd[0]  # the standard deviation grows with the settlement
-    trig = float(np.interp(taken_at, plain.traffic, sd))
-    res = _run(design, MaintenancePolicy(d1_sd_trigger=trig), traffic, rule)
-    assert res.events, "the SD passed the trigger in the plain run, so it must tamp"
-    sd = _sd(res)
-    at = {e.axle_loads for e in res.events}
-    # every state but the last is tamped iff it reaches the trigger: the state after
-    # tamping follows at the same traffic
-    for i, (t, d) in enumerate(zip(res.traffic[:-1], sd[:-1], strict=True)):
-        tamped_next = res.traffic[i + 1] == t
-        assert tamped_next == (d >= trig), (t, d, trig)
-        assert tamped_next == (t in at and not (i > 0 and res.traffic[i - 1] == t))
-    for e in res.events:
-        assert e.reason == "D1_SD" and e.trigger == trig
-        i = res.traffic.index(e.axle_loads)
-        assert sd[i] >= trig > sd[i + 1]
-        assert e.sr_before == res.max_sr[i]
 
 
 def test_equality_counts(design):
@@ -120,11 +72,6 @@ def test_a_d1_sd_trigger_names_its_limit_and_needs_it():
     assert MaintenancePolicy(d1_sd_trigger="1 mm").d1_sd_trigger == pytest.approx(1e-3)
 
 
-def test_a_d1_sd_trigger_the_track_starts_above_is_refused(design):
-    with pytest.raises(MaintenanceError, match=r"maintenance\.d1_sd_trigger: the track starts"):
-        _run(design, MaintenancePolicy(d1_sd_trigger=1e-6), 1e4)
-
-
 def test_a_d1_sd_trigger_still_reached_after_tamping_is_refused(design):
     # a trigger just above the start's SD, the tamping only over the first metres: the
     # settled rest keeps the SD above it
@@ -132,18 +79,6 @@ def test_a_d1_sd_trigger_still_reached_after_tamping_is_refused(design):
     pol = MaintenancePolicy(d1_sd_trigger=1.05 * sd0, start=-1.0, end=2.0)
     with pytest.raises(MaintenanceError, match="still at or above the D1 SD trigger"):
         _run(design, pol, 3e4)
-
-
-def test_a_d1_sd_trigger_on_a_track_too_short_for_the_filter_is_refused():
-    short = design_from_dict(
-        {
-            "name": "short",
-            "boundary_seats": 20,
-            "sections": [{"type": "ballasted", "length": "30 m", "pad": {"stiffness": "65 kN/mm"}}],
-        }
-    )
-    with pytest.raises(MaintenanceError, match=r"maintenance\.d1_sd_trigger: .* too short"):
-        _run(short, MaintenancePolicy(d1_sd_trigger=1e-3), 1e4)
 
 
 def test_keys_and_events_of_policies_without_it_are_those_of_before():
