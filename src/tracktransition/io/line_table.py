@@ -25,7 +25,6 @@ bad table stops the run before anything runs or is written.
 from __future__ import annotations
 
 import copy
-import csv
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -38,6 +37,7 @@ from ..model.vehicle import Vehicle
 from ..studies.line import Horizon, LineError, Transition
 from ..studies.spec import StudyError, set_path, split_path
 from ..units import MAX_TRAFFIC_AXLES, speed_from, to_si, traffic_rate_from
+from .csv_text import csv_file_lines
 from .surveys import read_survey_csv
 
 __all__ = ["read_line_table", "REQUIRED", "OPTIONAL", "OVERRIDE"]
@@ -62,25 +62,16 @@ class _Row:
 
 
 def _csv_rows(path: Path) -> list[_Row]:
-    try:
-        text = path.read_text(encoding="utf-8-sig")
-    except UnicodeDecodeError as exc:
-        raise LineError(f"{path}: not a UTF-8 text file ({exc})") from None
-    lines = [
-        (n, ln)
-        for n, ln in enumerate(text.splitlines(), 1)
-        if ln.strip() and not ln.lstrip().startswith("#")
-    ]
-    rows = list(csv.reader([ln for _, ln in lines], skipinitialspace=True))
+    rows = csv_file_lines(path, LineError)
     if not rows:
         raise LineError(f"{path}: empty table (expected a header: {', '.join(REQUIRED)})")
-    header = [c.strip() for c in rows[0]]
-    _check_header(path, header, f"line {lines[0][0]}")
+    (hline, header), body = rows[0], rows[1:]
+    _check_header(path, header, f"line {hline}")
     out = []
-    for (n, _), row in zip(lines[1:], rows[1:]):
+    for n, row in body:
         if len(row) != len(header):
             raise LineError(f"{path}, line {n}: {len(row)} cells, the header has {len(header)}")
-        out.append(_Row(f"{path}, line {n}", dict(zip(header, (c.strip() for c in row)))))
+        out.append(_Row(f"{path}, line {n}", dict(zip(header, row))))
     return out
 
 

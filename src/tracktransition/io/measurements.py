@@ -19,6 +19,7 @@ import numpy as np
 from .._atomic import atomic_write_text
 from ..calibration import CalibrationResult
 from ..errors import InputError
+from .csv_text import csv_file_lines
 
 __all__ = ["read_measurement_csv", "write_calibration_csv", "CALIBRATION_COLUMNS"]
 
@@ -31,21 +32,6 @@ CALIBRATION_COLUMNS = (
     "computed_mm",
     "hanging_suspected",
 )
-
-
-def _rows(path: Path):
-    """(line number, row) of the non-empty, non-comment lines; header first."""
-    try:
-        text = path.read_text(encoding="utf-8-sig")
-    except UnicodeDecodeError as exc:
-        raise InputError(f"{path}: not a UTF-8 text file ({exc})") from None
-    lines = [
-        (n, ln)
-        for n, ln in enumerate(text.splitlines(), 1)
-        if ln.strip() and not ln.lstrip().startswith("#")
-    ]
-    reader = csv.reader([ln for _, ln in lines], skipinitialspace=True)
-    return [(n, [c.strip() for c in row]) for (n, _), row in zip(lines, reader)]
 
 
 def _number(value: str, column: str, path: Path, line: int) -> float:
@@ -82,7 +68,7 @@ def read_measurement_csv(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
     p = Path(path)
     if not p.is_file():
         raise InputError(f"{p}: no such file")
-    rows = _rows(p)
+    rows = csv_file_lines(p)
     if not rows:
         raise InputError(
             f"{p}: empty file (expected a header with 'seat' or 'x_m' and 'deflection_mm')"

@@ -30,7 +30,6 @@ and column; the numbers come out in SI.
 
 from __future__ import annotations
 
-import csv
 import itertools
 import math
 import re
@@ -44,6 +43,7 @@ from ..errors import InputError
 from ..inputs import read_toml
 from ..settlement.measured import TEST_BEDDING, LoadPhase, SettlementCurve, SettlementTest
 from ..units import to_si
+from .csv_text import csv_lines
 
 __all__ = [
     "TestFile",
@@ -190,17 +190,6 @@ def _length_scale(unit: str) -> float | None:
         return None
 
 
-def _lines(text: str):
-    """(line number, fields) of the non-empty, non-comment lines; header first."""
-    kept = [
-        (n, ln)
-        for n, ln in enumerate(text.splitlines(), 1)
-        if ln.strip() and not ln.lstrip().startswith("#")
-    ]
-    rows = csv.reader([ln for _, ln in kept], skipinitialspace=True)
-    return [(n, [c.strip() for c in row]) for (n, _), row in zip(kept, rows)]
-
-
 def _columns(header: list[str], where: str, line: int):
     """Index of cycles, of the test column (or None), and the settlement columns."""
     names = [_header(c) for c in header]
@@ -317,7 +306,7 @@ def read_curves(text: str, where: str, total: float | None = None) -> tuple:
         column without a unit of length, a value that is not a number, cycles that are
         negative, do not increase within a curve, or pass ``total``.
     """
-    rows = _lines(text)
+    rows = csv_lines(text)
     if not rows:
         raise InputError(
             f"{where}: empty file (expected a header with 'cycles' and 'settlement [mm]')"

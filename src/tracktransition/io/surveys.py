@@ -34,7 +34,8 @@ from ..assimilation.level import LEVEL_FILTERS, filter_names
 from ..catalog import did_you_mean
 from ..errors import InputError
 from ..units import AXLE_LOAD_TONNES
-from .measurements import _number, _rows
+from .csv_text import csv_file_lines
+from .measurements import _number
 
 __all__ = ["SurveyTable", "read_survey_csv", "LEVEL_COLUMNS", "LEVEL_COLUMN"]
 
@@ -207,7 +208,7 @@ def read_survey_csv(
     p = Path(path)
     if not p.is_file():
         raise InputError(f"{p}: no such file")
-    rows = _rows(p)
+    rows = csv_file_lines(p)
     if not rows:
         raise InputError(
             f"{p}: empty file (expected a header with 'seat' or 'x_m', "
