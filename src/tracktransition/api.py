@@ -713,6 +713,15 @@ def _search_table(source, kind: str) -> dict:
     return source if isinstance(source, dict) else load_search(source, kind)
 
 
+def _searched(kind, spec, out, scheduler, workers, serial, progress, **more):
+    """A search of ``kind`` run into ``out`` (its work folder too) and saved there."""
+    result = kind.run(
+        spec, out=out, scheduler=scheduler, workers=workers, serial=serial, on_case=progress, **more
+    )
+    result.save(out)
+    return result
+
+
 @locked
 def optimise(
     source: str | Path | dict,
@@ -747,17 +756,9 @@ def optimise(
     spec = OptimisationFile.read(
         _search_table(source, "optimise"), {"trials": trials}, calibrated=cal is not None
     )
-    result = OptimiseKind().run(
-        spec,
-        out=out,
-        scheduler=scheduler,
-        workers=workers,
-        serial=serial,
-        on_case=progress,
-        calibration=cal,
+    return _searched(
+        OptimiseKind(), spec, out, scheduler, workers, serial, progress, calibration=cal
     )
-    result.save(out)
-    return result
 
 
 @locked
@@ -783,11 +784,7 @@ def sensitivity(
     scheduler, workers, serial, progress : as for :func:`study`
     """
     spec = SensitivityFile.read(_search_table(source, "sensitivity"), {"samples": samples})
-    result = SensitivityKind().run(
-        spec, out=out, scheduler=scheduler, workers=workers, serial=serial, on_case=progress
-    )
-    result.save(out)
-    return result
+    return _searched(SensitivityKind(), spec, out, scheduler, workers, serial, progress)
 
 
 @locked
@@ -823,17 +820,9 @@ def uncertainty(
     spec = UncertaintyFile.read(
         _search_table(source, "uncertainty"), {"samples": samples}, calibrated=cal is not None
     )
-    result = UncertaintyKind().run(
-        spec,
-        out=out,
-        scheduler=scheduler,
-        workers=workers,
-        serial=serial,
-        on_case=progress,
-        calibration=cal,
+    return _searched(
+        UncertaintyKind(), spec, out, scheduler, workers, serial, progress, calibration=cal
     )
-    result.save(out)
-    return result
 
 
 def _calibrated(calibration) -> CalibratedTrack | None:
