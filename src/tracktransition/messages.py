@@ -288,13 +288,7 @@ def format_validation_error(
     -------
     message : a header line, then one indented line per problem (repeats left out)
     """
-    root = root or _class_named(exc.title)
-    lines = [f"invalid input in {origin}:"]
-    for e in exc.errors(include_url=False):
-        line = f"  {describe_problem(e, root, data)}"
-        if line not in lines:
-            lines.append(line)
-    return "\n".join(lines)
+    return _formatted(exc, origin, root, data, hints=False)
 
 
 def format_with_hints(
@@ -311,11 +305,16 @@ def format_with_hints(
     -------
     message : a header line, then one indented line per problem (repeats left out)
     """
+    return _formatted(exc, origin, root, data, hints=True)
+
+
+def _formatted(exc: ValidationError, origin: str, root: type | None, data: Any, hints: bool) -> str:
     root = root or _class_named(exc.title)
     lines = [f"invalid input in {origin}:"]
     for e in exc.errors(include_url=False):
         line = f"  {describe_problem(e, root, data)}"
-        if e["type"] in ("extra_forbidden", "unexpected_keyword_argument") and e["loc"]:
+        unknown = e["type"] in ("extra_forbidden", "unexpected_keyword_argument")
+        if hints and unknown and e["loc"]:
             _, _, parent = _walk(root, tuple(e["loc"]), data)
             known = list(_fields(_strip(parent.tp, parent.meta)[0])) if parent else []
             line += did_you_mean(str(e["loc"][-1]), known)
