@@ -29,6 +29,20 @@ def test_a_mix_reads_back_from_the_spec_json():
     assert len(back.mix.members) == 2
 
 
+@pytest.mark.parametrize("line", [None, 0, 1])
+def test_a_mixs_line_member_reads_back_as_given(line):
+    """A mix that names no line member reads back naming none (not the fastest's
+    index: its line stays "the fastest", whatever the members become)."""
+    from tracktransition.io.traffic_files import read_mix
+    from tracktransition.longterm.traffic import TrafficMix
+
+    given = read_mix("mixed-line")
+    mix = TrafficMix(given.members, given.name, line)
+    back = LongTermSpec.from_json(json.loads(json.dumps(LongTermSpec.build(mix=mix).to_json())))
+    assert back.mix.line == line
+    assert back.mix.line_index == mix.line_index
+
+
 def test_a_lifecycle_spec_takes_a_mix():
     spec = LifecycleSpec.build(mix="mixed-line")
     back = LifecycleSpec.from_json(json.loads(json.dumps(spec.to_json())))

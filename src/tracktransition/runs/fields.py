@@ -266,18 +266,19 @@ def _mix(value) -> TrafficMix | None:
 
 
 def _mix_json(mix: TrafficMix | None) -> Any:
-    """A mix as its file's tables (every member, its vehicle as a table), which reread to it."""
+    """A mix as its file's tables (every member, its vehicle as a table), which reread to it:
+    ``line`` only where the mix names its line member (else the fastest is, read back too)."""
     if mix is None:
         return None
-    return {
-        "name": mix.name,
-        "line": mix.line_member.label,
-        "member": [
-            {"vehicle": _vehicle_json(m.vehicle), "speed": f"{m.speed!r} m/s",
-             "direction": m.direction, "share": m.share, "name": m.label}
-            for m in mix.members
-        ],
-    }  # fmt: skip
+    out: dict[str, Any] = {"name": mix.name}
+    if mix.line is not None:
+        out["line"] = mix.line_member.label
+    out["member"] = [
+        {"vehicle": _vehicle_json(m.vehicle), "speed": f"{m.speed!r} m/s",
+         "direction": m.direction, "share": m.share, "name": m.label}
+        for m in mix.members
+    ]  # fmt: skip
+    return out
 
 
 #: A traffic mix (:mod:`~tracktransition.longterm.traffic`): the object, a catalogue
