@@ -39,7 +39,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any, Literal
 
-from pydantic import Field, ValidationError
+from pydantic import Field, PlainValidator, ValidationError
 from pydantic.dataclasses import dataclass
 
 from ..errors import InputError
@@ -47,14 +47,30 @@ from ..inputs import load_vehicle, read_source, validate_as_written, vehicle_fro
 from ..longterm.traffic import MAX_MEMBERS, Member, TrafficMix, Train
 from ..messages import format_validation_error
 from ..model.design import CONFIG
-from ..units import Quantity
+from ..units import no_unit_message, speed_from, split_quantity
 
 __all__ = ["read_mix", "mix_from_dict"]
+
+
+def _speed(value: Any) -> float:
+    """A member's or a train's speed [m/s] with its unit, read by the rule of every
+    speed (:func:`~tracktransition.units.speed_from`: "300 km/h" is exactly what
+    ``--speed 300`` is, 300 / 3.6); a bare number is refused."""
+    unit = ""
+    if isinstance(value, str):
+        try:
+            unit = split_quantity(value)[1]
+        except ValueError:
+            unit = "?"  # not a number alone: speed_from says what is wrong
+    if not unit and not isinstance(value, bool) and isinstance(value, (int, float, str)):
+        raise ValueError(no_unit_message(value, "m/s"))
+    return speed_from(value)
+
 
 if TYPE_CHECKING:  # a type checker reads no call as a type: to it, a speed is a float
     _Speed = float
 else:
-    _Speed = Annotated[Quantity("m/s", "km/h"), Field(gt=0)]
+    _Speed = Annotated[float, PlainValidator(_speed)]
 _Name = Annotated[str, Field(max_length=200)]
 
 
