@@ -81,6 +81,8 @@ def gather(
     for p in pnames:  # netCDF names take no spaces: the path itself goes in the attributes
         coords[p.replace(" ", "_")] = ("case", [r.get("params", {}).get(p, "") for r in records],
                                        {"parameter_path": p})  # fmt: skip
+    if any("mix" in r for r in records):  # a traffic mix: its name (cases/ hold it whole)
+        coords["mix"] = ("case", [(r.get("mix") or {}).get("name", "") for r in records])
     if any("ramp" in r for r in records):  # minimum-length: where the ramp lies
         coords["ramp"] = ("case", [r.get("ramp", "") for r in records])
     data: dict[str, tuple] = {}

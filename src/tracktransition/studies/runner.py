@@ -76,8 +76,10 @@ def run_case(case: Case) -> dict:
 
 
 def _record(case: Case, error: str | None = None) -> dict:
-    """What identifies a case in its record."""
-    return {
+    """What identifies a case in its record (under a traffic mix, the mix too: its
+    ``describe()``; the vehicle, speed and side are its line member's)."""
+    mix = {} if case.mix is None else {"mix": case.mix.describe()}
+    return mix | {
         "key": case.key,
         "name": case.name,
         "kind": case.kind,
@@ -155,8 +157,8 @@ def _compute(case: Case) -> dict:
             },
         }
     if case.kind == "lifecycle":
-        lc = run_lifecycle(case.design, case.vehicle, case.speed, case.direction, case.life,
-                           case.costs, _loop(case), case.pass_options, law=case.law)  # fmt: skip
+        lc = run_lifecycle(case.design, *case.loop_train, case.life, case.costs, _loop(case),
+                           case.pass_options, law=case.law, mix=case.mix)  # fmt: skip
         res = lc.longterm
         figures = lc.figures().to_dict()
         extra = {
@@ -164,8 +166,8 @@ def _compute(case: Case) -> dict:
             "years": lc.years(res.traffic).tolist(),
         }
     else:
-        res = run_longterm(case.design, case.vehicle, case.speed, case.direction,
-                           _loop(case), case.pass_options, law=case.law)  # fmt: skip
+        res = run_longterm(case.design, *case.loop_train, _loop(case), case.pass_options,
+                           law=case.law, mix=case.mix)  # fmt: skip
         figures, extra = {}, {}
     s = {k: _finite(v) for k, v in (res.summary().to_dict() | figures).items()}
     return extra | {

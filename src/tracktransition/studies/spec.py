@@ -19,13 +19,21 @@ a plug-in's say) names the kind and its spec (:class:`KindStudyFile`): ``kind =
 kind's spec read from the text (:meth:`~tracktransition.runkind.Spec.from_text`),
 refused with the messages of a design file.
 
+A long-term or life-cycle study may run under a traffic mix (``mix``: a catalogue
+mix's name or a mix file, by the rule of the designs, or the mix's tables inline, as
+:mod:`~tracktransition.io.traffic_files` reads them): every case then carries the mix
+instead of a vehicle at a speed, ``vehicles``, ``speeds`` and ``directions`` are left
+out, and ``mix.<...>`` paths vary the mix's tables (``mix.member.freight.share``, by
+index or by name as in the design).
+
 A parameter is addressed by a dotted path: ``design.<...>`` into the design (sections
 and components by index or by name, e.g. ``design.sections.subsection 1.length``),
 ``vehicle.<field>``, ``settlement.<field>`` (a loop option of
 :class:`~tracktransition.longterm.LongTermOptions`, ``law`` for the settlement law's
 name, or a parameter of the law), ``pass.<field>``
 (:class:`~tracktransition.dynamics.setup.PassOptions`), ``irregularity.seed`` or
-``irregularity.scale``, or ``layout.subsection_length``. Values take units as in
+``irregularity.scale``, ``layout.subsection_length``, or ``mix.<...>`` into the mix's
+tables. Values take units as in
 design files. Every case is expanded up front and validated (its tables read again
 with its parameter values, by the same specs), so that a wrong path or value stops
 the study before anything runs. A case carries its design, vehicle, options and law
@@ -75,6 +83,7 @@ from ..inputs import (
     vehicle_from_dict,
 )
 from ..longterm.loop import LongTermOptions, require_settling_seats
+from ..longterm.traffic import TrafficMix
 from ..messages import format_with_hints
 from ..model.design import Design, fingerprint
 from ..model.limits import check_limit
@@ -119,7 +128,7 @@ KINDS = ("pass", "longterm", "minimum-length", "lifecycle", "static")
 _LOOP_UNITS = {"delta_s": "m", "tolerance": "m", "substep": "m", "max_step": "m"}
 _PASS_UNITS = {"time_step": "s", "margin": "m", "rail_modes_hz": "Hz"}
 #: Heads of the parameter paths.
-HEADS = ("design", "vehicle", "settlement", "pass", "layout", "irregularity")
+HEADS = ("design", "vehicle", "settlement", "pass", "layout", "irregularity", "mix")
 
 
 class StudyError(InputError):
@@ -159,6 +168,17 @@ class Case:
     ramp: RampCase | None = None  #: minimum-length: the ramp searched
     spec: Spec | None = None  #: a registered kind's case: its spec
     run_kind: type[RunKind] | None = None  #: a registered kind's case: the kind
+    #: longterm, lifecycle: the traffic mix (``vehicle``, ``speed`` and ``direction``
+    #: are its line member's); None: the vehicle alone
+    mix: TrafficMix | None = None
+
+    @property
+    def loop_train(self) -> tuple[Vehicle | None, float | None, str | None]:
+        """The long-term loop's vehicle, speed [m/s] and side: None each under a mix
+        (whose members run instead), else the case's."""
+        if self.mix is not None:
+            return None, None, None
+        return self.vehicle, self.speed, self.direction
 
     @property
     def extra(self) -> tuple:
@@ -177,6 +197,8 @@ class Case:
                 ("shape", r.shape),
                 ("ramp", r.ramp),
             )
+        if self.mix is not None:  # by content: its members' vehicles, speeds, sides, shares
+            out += (("mix", self.mix.describe()),)
         return out
 
     @property
@@ -256,6 +278,18 @@ def _source_name(entry: str) -> Any:
         BeforeValidator(_as_list),
         AfterValidator(_filled),
     ]
+
+
+def _mix_source(value: Any) -> str | dict:
+    """A mix's catalogue name or file (read later, by the rule of the designs), or its
+    tables (read later too: every problem of the mix is named where it is read)."""
+    if isinstance(value, dict):
+        return value
+    if not isinstance(value, str) or not value.strip() or len(value) > 1000:
+        raise ValueError(
+            f"expected a catalogue mix's name, a mix file or its tables, not {_shown(value)}"
+        )
+    return value
 
 
 def _read_by(parse) -> Any:
@@ -366,6 +400,7 @@ if TYPE_CHECKING:  # a type checker reads no call as a type: to it, these are pl
     _Directions = list[str]
     _Designs = list[str]
     _Vehicles = list[str]
+    _MixSource = str | dict[str, Any]
 else:
     _Length = Quantity("m", "mm")
     _Spectrum = Literal[tuple(SPECTRA)]  # the PSDs by name
@@ -383,6 +418,7 @@ else:
     ]
     _Designs = _source_name("design")
     _Vehicles = _source_name("vehicle")
+    _MixSource = Annotated[str | dict[str, Any], PlainValidator(_mix_source)]
 
 
 @pydantic_dataclass(frozen=True, config=_FILLED)
@@ -450,6 +486,9 @@ class _StudyFields(BaseModel):
     shape: _Shape = "linear"
     ramps: Annotated[list[_Ramp], AfterValidator(_filled)] = Field(default=["ballast"])
     reference: Any = None  #: accepted and not read (older study files name one)
+    #: longterm, lifecycle: the traffic mix, a catalogue mix's name or a mix file (by the
+    #: rule of ``designs``) or its tables; None: each vehicle at each speed
+    mix: _MixSource | None = None
 
 
 #: A study file of a built-in kind: the lists, the parameters and the kind's tables.
@@ -811,6 +850,11 @@ class _Common:
     traffic: float | None
     life: tuple | None
     load: float
+    #: the traffic mix's tables as read, the folder of its vehicle files and the mix
+    #: they make (None each without a mix)
+    mix_tables: dict | None = None
+    mix_folder: Path | None = None
+    mix: TrafficMix | None = None
 
 
 def _common(spec: Any, study: dict) -> _Common:
@@ -820,7 +864,52 @@ def _common(spec: Any, study: dict) -> _Common:
         traffic = life[0].traffic_axles
     tables = {k: study.get(k, {}) for k in ("pass", "settlement")}
     tables["irregularity"] = study.get("irregularity")
-    return _Common(spec.kind, tables, traffic, life, spec.load)
+    mix_tables, folder = _mix_tables(spec)
+    mix = None if mix_tables is None else _read_mix(mix_tables, folder)
+    return _Common(spec.kind, tables, traffic, life, spec.load, mix_tables, folder, mix)
+
+
+def _mix_tables(spec: Any) -> tuple[dict | None, Path | None]:
+    """The study's traffic mix as tables, and the folder its vehicle files are relative
+    to: (None, None) without a mix. A mix is refused in a study of another kind than
+    longterm or lifecycle, and beside ``vehicles``, ``speeds`` or ``directions``."""
+    if spec.mix is None:
+        return None, None
+    if spec.kind not in ("longterm", "lifecycle"):
+        raise StudyError(
+            f"mix: a traffic mix is for a longterm or lifecycle study, not kind '{spec.kind}'"
+        )
+    given = [k for k in ("vehicles", "speeds", "directions") if k in spec.model_fields_set]
+    if given:
+        raise StudyError(
+            f"{given[0]}: not with a mix (its members have their vehicles, speeds and start "
+            "sides): leave it out"
+        )
+    if isinstance(spec.mix, dict):
+        return spec.mix, None
+    try:
+        data, _ = read_source("traffic", spec.mix)
+    except InputError as exc:
+        raise StudyError(f"mix: {exc}") from None
+    p = Path(spec.mix)
+    return data, (p.parent if p.exists() else None)
+
+
+def _read_mix(tables: dict, folder: Path | None, label: str = "") -> TrafficMix:
+    """The traffic mix of a study's tables (a problem named as the field ``mix``, then
+    the mix's own: ``mix: member[0].speed: ...``)."""
+    from ..io.traffic_files import mix_from_dict  # io reads the mix's tables
+
+    origin = "mix" + (f" with {label}" if label else "")
+    try:
+        return mix_from_dict(tables, origin, folder)
+    except InputError as exc:
+        text = str(exc)
+        head = f"invalid input in {origin}:"
+        if text.startswith(head):  # one problem per line: each named as mix's field
+            text = "\n".join(f"{origin}: {line.strip()}" for line in text[len(head) :].splitlines()
+                             if line.strip())  # fmt: skip
+        raise StudyError(text if text.startswith("mix") else f"{origin}: {text}") from None
 
 
 def _case_tables(common: _Common, values: dict, origin: str):
@@ -846,14 +935,20 @@ def _case(
 ) -> Case:
     kind = common.kind
     values: dict[str, dict] = {"settlement": {}, "pass": {}, "irregularity": {}}
+    mix_tables = common.mix_tables
     for path, value in zip(pnames, pv):
         head, rest = path.split(".", 1)
+        if head in ("vehicle", "mix"):
+            _check_mix_path(path, head, common)
         if head == "layout":
             ddict = stretch_subsections(ddict, value, path)
         elif head == "design":
             ddict = set_path(ddict, path, split_path(rest), value)
         elif head == "vehicle":
             vdict = set_path(vdict, path, split_path(rest), value)
+        elif head == "mix":
+            assert mix_tables is not None  # checked: the study has a mix
+            mix_tables = set_path(mix_tables, path, split_path(rest), value)
         else:
             values[head][rest] = value
     label = ", ".join(f"{p}={v}" for p, v in zip(pnames, pv))
@@ -873,7 +968,16 @@ def _case(
         options = _built(LongTermOptions, dict(loop, traffic_axles=common.traffic), origin)
         law = settlement_law
     pass_options = _built(PassOptions, popt, origin)
-    name = f"{vn}-{speed * 3.6:.0f}-{direction}-{dn}" + (f" [{label}]" if label else "")
+    mix = common.mix
+    if mix_tables is not common.mix_tables:  # a case of its own mix parameters
+        assert mix_tables is not None
+        mix = _read_mix(mix_tables, common.mix_folder, label)
+    train = f"{vn}-{speed * 3.6:.0f}-{direction}"
+    if mix is not None:  # the line member's train (its SR thresholds), the mix's name
+        line = mix.line_member
+        vehicle, speed, direction, vn, train = (line.vehicle, line.speed, line.direction,
+                                                line.vehicle.name, mix.name)  # fmt: skip
+    name = f"{train}-{dn}" + (f" [{label}]" if label else "")
     if ramp is not None:
         name += f" [dH={ramp.depth * 1e3:g} mm]"
         name += "" if ramp.ramp == "ballast" else f" [{ramp.ramp} ramp]"
@@ -896,7 +1000,20 @@ def _case(
         costs=costs,
         load=common.load if kind == "static" else None,
         ramp=ramp,
+        mix=mix,
     )
+
+
+def _check_mix_path(path: str, head: str, common: _Common) -> None:
+    """Refuse a vehicle.* path under a mix (its members name their vehicles) and a
+    mix.* path without one."""
+    if head == "vehicle" and common.mix is not None:
+        raise StudyError(
+            f"parameters: '{path}': not with a mix (its members name their vehicles); "
+            "vary the mix's tables by mix.<...> paths"
+        )
+    if head == "mix" and common.mix is None:
+        raise StudyError(f"parameters: '{path}': the study has no mix")
 
 
 def _built(cls, values: dict, origin: str):
@@ -1071,6 +1188,8 @@ def single_case(base: dict, values: dict, components: tuple = (), name: str | No
     designs, vehicles = _sources(spec)
     (dn, design), (vn, vdict) = next(iter(designs.items())), next(iter(vehicles.items()))
     values = dict(values)
+    if "speed" in values and common.mix is not None:
+        raise StudyError("speed: not with a mix (its members have their speeds)")
     speed = (
         _parsed(speed_from, values.pop("speed"), "speed") if "speed" in values else (spec.speeds[0])
     )
