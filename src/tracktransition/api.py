@@ -1098,6 +1098,7 @@ def assimilate(
     serial: bool = True,
     progress: Callable | None = None,
     level_filter: str | None = None,
+    mix: TrafficMix | str | Path | None = None,
 ) -> AssimilationRun:
     """Learn gamma per sleeper (and freed law parameters) from level surveys (ES-MDA).
 
@@ -1125,6 +1126,11 @@ def assimilate(
     progress : called with (stage, member, run) as each member's run is done
     level_filter : the filter of a recording car's ``level_mm`` column ("chord": Ril
         821.2001's, "d1": the EN 13848 D1 band) where the CSV states none
+    mix : the traffic the line carries, a mix or a mix file (as :func:`long_term`):
+        every long-term run of the forward model under it; ``vehicle``, ``speed`` and
+        ``direction`` are then not used (its line member's are recorded). The
+        calibration records the mix: a decision on it runs under the same mix
+        (:meth:`~tracktransition.assimilation.calibrated.CalibratedTrack.check_train`)
 
     Raises
     ------
@@ -1134,11 +1140,15 @@ def assimilate(
     d = _design(design)
     rate = traffic_rate_from(traffic_rate) if isinstance(traffic_rate, str) else traffic_rate
     sd = _quantity(noise, "m", "noise")
-    v = vehicle if isinstance(vehicle, Vehicle) else load_vehicle(vehicle)
-    try:
-        sp = speed_si(speed)
-    except ValueError as exc:
-        raise InputError(f"speed: {exc}") from None
+    if mix is not None:  # the line member's train (the kind's one rule picks it)
+        traffic = LongTermSpec.build(design=d, mix=mix)
+        mix, (v, sp, direction) = traffic.mix, traffic.line()
+    else:
+        v = vehicle if isinstance(vehicle, Vehicle) else load_vehicle(vehicle)
+        try:
+            sp = speed_si(speed)
+        except ValueError as exc:
+            raise InputError(f"speed: {exc}") from None
     if isinstance(law, str):
         law = make_law(law, d.settlement)
     law = law or d.settlement or make_law()
@@ -1151,7 +1161,7 @@ def assimilate(
         except ValueError as exc:
             raise InputError(f"by: {exc}") from None
     opt = options or LongTermOptions(tolerance=0.05e-3)
-    problem = Problem(d, v, sp, direction, opt, pass_options, law, tuple(free))
+    problem = Problem(d, v, sp, direction, opt, pass_options, law, tuple(free), mix=mix)
     store = NpzMemberStore(Path(cache)) if cache is not None else None
     with open_cluster(scheduler, workers, serial) as client:
         a = _assimilate(problem, sv, prior, settings, store=store, client=client,
@@ -1163,6 +1173,8 @@ def assimilate(
                           key=a.key)  # fmt: skip
     if sv.has_level:
         prov["level_filter"] = sv.level_filter
+    if mix is not None:
+        prov["traffic_mix"] = mix.describe()
     return AssimilationRun(a, prov, by, rate, opened)
 
 

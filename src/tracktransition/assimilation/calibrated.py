@@ -7,6 +7,12 @@ and the inputs they were computed with (the design's digest, the train, the law,
 loop's options), so that a life cycle, an uncertainty analysis or a search for a
 remedy runs on the track as measured rather than on a new one.
 
+A calibration made under a traffic mix (``assimilate --mix``) records the mix
+(:meth:`~tracktransition.longterm.traffic.TrafficMix.describe`); a decision on it must
+run under the same traffic (the same members: vehicles, speeds, sides, shares and line
+member; their names aside), and one made with one train without a mix: the state at the
+last survey, and the settlement the posterior learnt, are those of that traffic.
+
 The state of the calibrated track at its last survey is that of a posterior member's
 long-term run to that traffic, with a re-evaluation at every survey as in the
 assimilation (:func:`survey_state`): its settlement, and its law's state (the load
@@ -29,6 +35,7 @@ from ..digest import canonical
 from ..dynamics.setup import PassOptions
 from ..errors import NumericalError
 from ..longterm.loop import LastCheckpoint, LongTermOptions, LoopStart, run_longterm
+from ..longterm.traffic import TrafficMix
 from ..model.design import Design, fingerprint
 from ..model.vehicle import Vehicle
 from ..settlement.contract import SettlementLaw
@@ -42,6 +49,7 @@ __all__ = [
     "design_sha1",
     "vehicle_sha1",
     "pass_options_sha1",
+    "mix_content",
 ]
 
 
@@ -79,6 +87,44 @@ def pass_options_sha1(options: PassOptions) -> str:
     return hashlib.sha1(json.dumps(canonical(options), sort_keys=True).encode()).hexdigest()
 
 
+def mix_content(mix: TrafficMix | dict | None) -> dict | None:
+    """What of a traffic mix a calibration holds a decision to: its members' vehicles
+    (fingerprints), speeds [m/s], sides and shares, and the line member, without the
+    names (:meth:`~tracktransition.longterm.traffic.TrafficMix.describe` less them).
+
+    Parameters
+    ----------
+    mix : a mix, its ``describe()``, or None (one train)
+    """
+    if mix is None:
+        return None
+    d = mix.describe() if isinstance(mix, TrafficMix) else mix
+    return {
+        "line": d["line"],
+        "members": [{k: v for k, v in m.items() if k != "name"} for m in d["members"]],
+    }
+
+
+def _mix_difference(got: dict, want: dict) -> str:
+    """The first difference of two mixes' contents (:func:`mix_content`), as
+    "FIELD: GOT, the calibration's WANT"."""
+    a, b = got["members"], want["members"]
+    if len(a) != len(b):
+        return f"{len(a)} members, the calibration's {len(b)}"
+    for i, (x, y) in enumerate(zip(a, b)):
+        for k in ("vehicle", "speed", "direction", "share"):
+            if x[k] != y[k]:
+                shown = (
+                    (f"'{x[k]['name']}'", f"'{y[k]['name']}' (another vehicle table)")
+                    if k == "vehicle"
+                    else (f"{x[k] * 3.6:g} km/h", f"{y[k] * 3.6:g} km/h")
+                    if k == "speed"
+                    else (repr(x[k]), repr(y[k]))
+                )
+                return f"member[{i}].{k} is {shown[0]}, the calibration's {shown[1]}"
+    return f"the line member is member[{got['line']}], the calibration's member[{want['line']}]"
+
+
 @dataclass(frozen=True)
 class CalibratedTrack:
     """The posterior of an assimilation (m members, k surveys, n settling sleepers).
@@ -103,6 +149,9 @@ class CalibratedTrack:
         (speed [m/s])
     options : the loop's options of the assimilation
     pass_options_sha1 : the digest of its train runs' options
+    mix : the traffic mix of the assimilation (its ``describe()``); None: one train,
+        ``vehicle``; under a mix, ``vehicle``, ``speed`` and ``direction`` are its line
+        member's
     """
 
     origin: str
@@ -123,6 +172,7 @@ class CalibratedTrack:
     direction: str
     options: LongTermOptions
     pass_options_sha1: str
+    mix: dict | None = None
 
     @property
     def members(self) -> int:
@@ -167,15 +217,26 @@ class CalibratedTrack:
                 "give the as-built design the surveys were assimilated on"
             )
 
-    def check_train(self, vehicle: Vehicle, speed: float, direction: str) -> None:
-        """Refuse a train other than the one the calibration's runs carried.
+    def check_train(
+        self, vehicle: Vehicle, speed: float, direction: str, mix: TrafficMix | None = None
+    ) -> None:
+        """Refuse a train, or a traffic mix, other than the one the calibration's runs
+        carried (a mix compared by :func:`mix_content`).
+
+        Parameters
+        ----------
+        vehicle, speed, direction : the run's train (a mix's line member's) [m/s]
+        mix : the run's traffic mix; None: the train alone
 
         Raises
         ------
         CalibratedTrackError
-            Naming the field and both values.
+            Naming the field and both values (for a mix, the first difference).
         """
         cal = f"the calibration {self.origin} was made with"
+        if mix is not None or self.mix is not None:
+            self._check_mix(mix)
+            return
         if vehicle_sha1(vehicle) != self.vehicle_sha1:
             raise CalibratedTrackError(
                 f"vehicle: '{vehicle.name}' is not the vehicle {cal} ('{self.vehicle}')"
@@ -187,6 +248,29 @@ class CalibratedTrack:
         if direction != self.direction:
             raise CalibratedTrackError(
                 f"direction: '{direction}' is not the start side {cal} ('{self.direction}')"
+            )
+
+    def _check_mix(self, mix: TrafficMix | None) -> None:
+        """Refuse a mix where the calibration had one train, no mix where it had one, or
+        another mix than its (see :meth:`check_train`)."""
+        if self.mix is None:
+            raise CalibratedTrackError(
+                f"mix: the calibration {self.origin} was made with one train ('{self.vehicle}' "
+                f"at {self.speed * 3.6:g} km/h from {self.direction}), not a traffic mix: "
+                "leave the mix out, or calibrate under the mix"
+            )
+        name = self.mix.get("name", "mix")
+        if mix is None:
+            raise CalibratedTrackError(
+                f"mix: the calibration {self.origin} was made under the traffic mix '{name}' "
+                f"({len(self.mix['members'])} members): give the same mix"
+            )
+        got, want = mix_content(mix), mix_content(self.mix)
+        assert got is not None and want is not None
+        if got != want:
+            raise CalibratedTrackError(
+                f"mix: '{mix.name}' is not the traffic mix the calibration {self.origin} was "
+                f"made under ('{name}'): {_mix_difference(got, want)}"
             )
 
     def check_law(self, law: SettlementLaw) -> None:
@@ -204,26 +288,29 @@ class CalibratedTrack:
             )
 
     def problem(self, design: Design, vehicle: Vehicle, speed: float, direction: str,
-                pass_options: PassOptions = PassOptions()) -> Problem:  # fmt: skip
+                pass_options: PassOptions = PassOptions(),
+                mix: TrafficMix | None = None) -> Problem:  # fmt: skip
         """The assimilation's forward model on ``design``, after checking that the design
-        and the train are the calibration's.
+        and the train (or the traffic mix) are the calibration's.
 
         Parameters
         ----------
-        design, vehicle : the as-built design and the train
+        design, vehicle : the as-built design and the train (a mix's line member's)
         speed : [m/s]
         direction : start side, "B" or "S"
         pass_options : the train runs' options
+        mix : the traffic mix; None: the train alone
         """
         self.check_design(design)
-        self.check_train(vehicle, speed, direction)
+        self.check_train(vehicle, speed, direction, mix)
         if pass_options_sha1(pass_options) != self.pass_options_sha1:
             raise CalibratedTrackError(
                 f"pass_options: not the train-run options the calibration {self.origin} "
                 "was made with (the state at the last survey would be another's)"
             )
         p = Problem(design, vehicle, self.speed, self.direction, self.options, pass_options,
-                    self.law, self.free, tuple(float(t) for t in self.surveys))  # fmt: skip
+                    self.law, self.free, tuple(float(t) for t in self.surveys),
+                    mix)  # fmt: skip
         if p.n_sleepers != self.params.shape[1] - len(self.free):
             raise CalibratedTrackError(
                 f"design: {p.n_sleepers} settling sleepers, the calibration "
@@ -268,8 +355,8 @@ def survey_state(problem: Problem, params: np.ndarray) -> tuple[Design, Settleme
     design, law = member_design(problem, params[:n]), member_law(problem, params[n:])
     store = LastCheckpoint()
     opt = replace(problem.options, traffic_axles=float(problem.stops[-1]), stop_at=None)
-    run_longterm(design, problem.vehicle, problem.speed, problem.direction, opt,
-                 problem.pass_options, law=law, store=store, stops=problem.stops)  # fmt: skip
+    run_longterm(design, *problem.loop_train, opt, problem.pass_options, law=law, store=store,
+                 stops=problem.stops, mix=problem.mix)  # fmt: skip
     if store.checkpoint is None:  # a run saves at every re-evaluation
         raise NumericalError("calibration: the run to the last survey made no state")
     return design, law, LoopStart.of_checkpoint(store.checkpoint)

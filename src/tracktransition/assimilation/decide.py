@@ -22,6 +22,7 @@ from ..dynamics.setup import PassOptions
 from ..lcc.costs import CostModel
 from ..lcc.run import LifecycleOptions, LifecycleResult, run_lifecycle
 from ..longterm.loop import CheckpointStore, LongTermOptions
+from ..longterm.traffic import TrafficMix
 from ..model.design import Design
 from ..model.vehicle import Vehicle
 from ..units import AXLE_LOAD_TONNES
@@ -71,14 +72,16 @@ def _from(progress, start: float):
     return shown
 
 
-def _life(problem, params, vehicle, speed, direction, life, costs, opt, pass_options,
-          store=None, resume=False, progress=None):  # fmt: skip
-    """A member's life from its state at the last survey: (result, that state)."""
+def _life(problem, params, life, costs, opt, pass_options, store=None, resume=False,
+          progress=None):  # fmt: skip
+    """A member's life from its state at the last survey: (result, that state), under
+    the problem's train or traffic mix."""
     design, law, start = survey_state(problem, params)
     life = replace(life, start=start.traffic)
-    res = run_lifecycle(design, vehicle, speed, direction, life, costs, opt, pass_options,
+    res = run_lifecycle(design, *problem.loop_train, life, costs, opt, pass_options,
                         law=law, store=store, resume=resume,
-                        progress=_from(progress, start.traffic), start=start)  # fmt: skip
+                        progress=_from(progress, start.traffic), start=start,
+                        mix=problem.mix)  # fmt: skip
     return res, start
 
 
@@ -96,6 +99,7 @@ def calibrated_lifecycle(
     store: CheckpointStore | None = None,
     resume: bool = False,
     progress: Callable[[float, float], None] | None = None,
+    mix: TrafficMix | None = None,
 ) -> LifecycleResult:
     """The life of a calibrated track from its last survey (see the module text).
 
@@ -113,6 +117,9 @@ def calibrated_lifecycle(
         spread [-]; 0: the mean's alone
     store, resume : the checkpoint of the mean's life, and whether to resume it
     progress : called with (traffic done, traffic) [axle loads] in the mean's life
+    mix : the traffic mix (checked: the calibration's; ``vehicle``, ``speed`` and
+        ``direction`` its line member's); None: the train alone (a calibration made
+        with one train)
 
     Returns
     -------
@@ -121,10 +128,10 @@ def calibrated_lifecycle(
     Raises
     ------
     CalibratedTrackError
-        Another design or train than the calibration's.
+        Another design, train or traffic mix than the calibration's.
     """
-    problem = calibration.problem(design, vehicle, speed, direction, pass_options)
-    args = (vehicle, speed, direction, life, costs, opt, pass_options)
+    problem = calibration.problem(design, vehicle, speed, direction, pass_options, mix)
+    args = (life, costs, opt, pass_options)
     res, start = _life(problem, calibration.mean_params, *args, store=store, resume=resume,
                        progress=progress)  # fmt: skip
     picked = [int(j) for j in calibration.draw(min(members, calibration.ran.size))]

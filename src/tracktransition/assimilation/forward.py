@@ -7,6 +7,11 @@ long-term loop (:func:`~tracktransition.longterm.loop.run_longterm`) on the desi
 gamma scattered by a ``seat_scatter`` component (as the uncertainty analysis scatters
 it) and the law's parameters changed, re-evaluated at the survey traffics (its
 ``stops``), so that the settlement at each survey is that of a train run there.
+
+Under a traffic mix (:mod:`~tracktransition.longterm.traffic`, the problem's ``mix``)
+the run is the loop's under that mix: every member a train run at each state, its axles
+in the sleepers' load histories with its share; the problem's vehicle, speed and side
+are then the mix's line member's (they set the SR thresholds and name the case).
 """
 
 from __future__ import annotations
@@ -20,6 +25,7 @@ import numpy as np
 
 from ..dynamics.setup import PassOptions
 from ..longterm.loop import LongTermOptions, run_longterm, settling_seats
+from ..longterm.traffic import TrafficMix
 from ..model.design import Design
 from ..model.vehicle import Vehicle
 from ..settlement.contract import SettlementLaw, default_law, make_law
@@ -40,14 +46,15 @@ class Problem:
 
     Attributes
     ----------
-    design, vehicle : the as-built track and the train
-    speed : [m/s]
-    direction : start side, "B" or "S"
+    design, vehicle : the as-built track and the train (a mix's line member's vehicle)
+    speed : [m/s] (a mix's line member's)
+    direction : start side, "B" or "S" (a mix's line member's)
     options : the loop's options (its traffic is replaced per run)
     pass_options : the train runs' options
     law : the settlement law the parameters scale
     free : the freed law parameters, of :data:`SCALARS`
     stops : the survey traffics [axle loads]
+    mix : the traffic the line carries; None: ``vehicle`` alone
     """
 
     design: Design
@@ -59,6 +66,15 @@ class Problem:
     law: SettlementLaw = field(default_factory=default_law)
     free: tuple[str, ...] = ()
     stops: tuple[float, ...] = ()
+    mix: TrafficMix | None = None
+
+    @property
+    def loop_train(self) -> tuple[Vehicle | None, float | None, str | None]:
+        """The loop's vehicle, speed [m/s] and side: None each under a mix (whose members
+        run instead), else the problem's."""
+        if self.mix is not None:
+            return None, None, None
+        return self.vehicle, self.speed, self.direction
 
     @cached_property
     def layout(self) -> SeatLayout:
@@ -186,13 +202,12 @@ def run_member(
         opt = replace(problem.options, traffic_axles=float(traffic), stop_at=stop_at)
         res = run_longterm(
             design,
-            problem.vehicle,
-            problem.speed,
-            problem.direction,
+            *problem.loop_train,
             opt,
             problem.pass_options,
             law=law,
             stops=problem.stops,
+            mix=problem.mix,
         )
     except Exception as exc:  # a member that fails is dropped from the update
         return MemberRun(

@@ -321,6 +321,8 @@ def _key(problem: Problem, surveys: Surveys, prior: Prior, settings: Settings) -
         "settings": asdict(settings),
         "version": __version__,
     }
+    if problem.mix is not None:  # added only under a mix: the keys of one train stay theirs
+        parts["mix"] = problem.mix.describe()
     return hashlib.sha256(json.dumps(parts, sort_keys=True, default=str).encode()).hexdigest()[:20]
 
 

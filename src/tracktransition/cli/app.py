@@ -210,6 +210,7 @@ OPTIONS = {
     "rail_modes_hz": "--rail-modes",
     "direction": "--direction",
     "speed": "--speed",
+    "mix": "--mix",
     "traffic": "--traffic",
     "stop_at": "--stop-at",
     "delta_s": "--delta-s",

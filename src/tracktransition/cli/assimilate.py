@@ -35,6 +35,7 @@ from .app import (
     traffic,
     written,
 )
+from .longterm import MIX_HELP, read_mix_option
 from .outfolder import publish
 
 _MEAS = (
@@ -48,6 +49,10 @@ _FILTER = (
 )
 _REF = "what settlement_mm is measured from: first-survey (its rows read 0) or as-built"
 _FREE = f"law parameters freed besides gamma, comma-separated ({', '.join(SCALARS)})"
+_MIX = (
+    f"{MIX_HELP}; the calibration records it, and lifecycle, uncertainty and optimise on "
+    "it then need the same mix"
+)
 _BY = "P(exceeded) by this traffic ('60 MGT') or date (YYYY-MM-DD); default: the horizon"
 
 
@@ -247,11 +252,16 @@ def assimilate(
     serial: Annotated[bool, typer.Option(help="run the members in this process")] = False,
     out: Annotated[Path, typer.Option(help="output folder")] = Path("results/assimilate"),
     plots: Annotated[bool, typer.Option(help="write the figures")] = True,
+    mix: Annotated[Path | None, typer.Option("--mix", help=_MIX)] = None,
 ) -> None:
     """Learn gamma per sleeper from repeated level surveys (ES-MDA), and forecast SR."""
     d = api.load_design(design)
     require_settling_seats(d)
-    v, sp, di = api.load_vehicle(vehicle), speed(speed_), direction(direction_)
+    traffic_mix = None if mix is None else read_mix_option(mix)
+    if traffic_mix is None:
+        v, sp, di = api.load_vehicle(vehicle), speed(speed_), direction(direction_)
+    else:  # not used (nor read) with a mix: the forward model takes its line member's
+        v, sp, di = "P", "300 km/h", "S"
     rate = _rate(traffic_rate, opened)
     names, sd = _free(free), quantity(noise, "m", "--noise")
     cv = _fitted_cv(prior_fit, sleeper_cv)
@@ -262,7 +272,7 @@ def assimilate(
                                level_filter=level_filter)  # fmt: skip
     run = dict(traffic_rate=rate, opened=opened, free=names, prior=prior, settings=settings,
                by=by_t, options=opt, cache=out / _ensemble(), scheduler=scheduler,
-               workers=workers, serial=serial)  # fmt: skip
+               workers=workers, serial=serial, mix=traffic_mix)  # fmt: skip
     total = members * (iterations + 1)
     with progress(f"{d.name}: {members} members x {iterations + 1} stages", total, "runs") as bar:
         try:

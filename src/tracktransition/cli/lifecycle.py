@@ -20,6 +20,7 @@ from ..longterm.loop import (
 )
 from ..longterm.maintenance import D1_SD_TRIGGERS, D1_TRIGGERS
 from ..model.limits import check_limit
+from ..runs.lifecycle import LifecycleSpec
 from .app import (
     DesignArg,
     DirectionOpt,
@@ -30,17 +31,15 @@ from .app import (
     VehicleOpt,
     app,
     as_option,
-    direction,
     guard_checkpoint,
     out_console,
     progress,
     quantity,
     restart_hint,
-    speed,
     table,
     written,
 )
-from .longterm import LIMITS_HELP, geometry_limits_option, read_mix_option
+from .longterm import LIMITS_HELP, geometry_limits_option, read_mix_option, vehicle_run
 from .longterm import MIX_HELP as _MIX
 from .outfolder import checkpoint_path, finish_run, named_in
 
@@ -53,7 +52,8 @@ _MAINT = (
 )
 _CAL = (
     "an assimilation's output folder: the life of that measured transition from its last "
-    "survey, in the posterior's state there (years from there, no construction cost)"
+    "survey, in the posterior's state there (years from there, no construction cost); "
+    "under the traffic it was made with: the same --mix, or its train without one"
 )
 _RATE = "traffic rate: a mass per time ('25 MGT/year') or axle loads per time ('3000 / day')"
 
@@ -113,11 +113,10 @@ def lifecycle(
     d = api.load_design(design)
     require_settling_seats(d)
     traffic_mix = None if mix is None else read_mix_option(mix)
-    if traffic_mix is None:
-        v, sp, di = api.load_vehicle(vehicle), speed(speed_), direction(direction_)
-    else:  # not used with a mix: its line member's, as the long-term command passes
-        line = traffic_mix.line_member
-        v, sp, di = line.vehicle, line.speed, line.direction
+    # with a mix, --vehicle, --speed and --direction are not used (nor read): the kind's
+    # line (its line member's) is what the limits and the calibration are checked against
+    run = {} if traffic_mix is not None else vehicle_run(vehicle, speed_, direction_)
+    v, sp, di = LifecycleSpec.build(design=d, mix=traffic_mix, **run).line()
     cal = _calibration(calibration, calibration_members, d, v, sp, di, traffic_mix)
     try:
         rate = api.traffic_rate_from(traffic_rate)
@@ -155,20 +154,18 @@ def lifecycle(
 
 
 def _calibration(folder, members: int, d, v, sp, di, mix):
-    """The calibration of --calibration, checked against the design and the train
-    before anything runs or is written (None without the option)."""
+    """The calibration of --calibration, checked against the design and the train or
+    the traffic mix before anything runs or is written (None without the option)."""
     if folder is None:
         if members:
             raise Fail("--calibration-members: needs --calibration")
         return None
-    if mix is not None:
-        raise Fail("--mix: not with --calibration (the calibration's runs carried one train)")
     if not 0 <= members <= 1000:
         raise Fail(f"--calibration-members: from 0 to 1000, not {members}")
     cal = api.read_calibration(folder)
     try:
         cal.check_design(d, "DESIGN")
-        cal.check_train(v, sp, di)
+        cal.check_train(v, sp, di, mix)
     except InputError as exc:
         raise Fail(as_option(str(exc))) from None
     return cal

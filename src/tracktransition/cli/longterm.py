@@ -184,7 +184,7 @@ def _longterm(
     require_settling_seats(d)
     traffic_mix = None if mix is None else read_mix_option(mix)
     # with a mix, --vehicle, --speed and --direction are not used (nor read)
-    run = {} if traffic_mix is not None else _vehicle_run(vehicle, speed_, direction_)
+    run = {} if traffic_mix is not None else vehicle_run(vehicle, speed_, direction_)
     opt = _options(traffic_, delta_s, rule, tolerance, stop_at)
     rate = (
         None if traffic_rate is None else parsed(traffic_rate_from, traffic_rate, "--traffic-rate")
@@ -237,7 +237,7 @@ def _print_summary(lt, in_years: bool, limits: bool, mix: bool) -> None:
         out_console.print(_members_table(lt.summary.members))
 
 
-def _vehicle_run(vehicle: str, speed_: str, direction_: str) -> dict:
+def vehicle_run(vehicle: str, speed_: str, direction_: str) -> dict:
     """The spec's vehicle, speed [m/s] and side from --vehicle, --speed, --direction."""
     return {"vehicle": api.load_vehicle(vehicle), "speed": speed(speed_),
             "direction": direction(direction_)}  # fmt: skip

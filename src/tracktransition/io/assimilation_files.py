@@ -220,9 +220,11 @@ def assimilation_contents(a: Assimilation, provenance: dict | None = None) -> Co
 def _inputs(a: Assimilation) -> dict:
     """The inputs a decision on the calibrated track checks and reuses (attributes):
     the design's and the vehicle's digests (as the provenance's ``design_sha1``), the
-    train, the law, the loop's and the train runs' options."""
+    train (a mix's line member's), the law, the loop's and the train runs' options, and
+    under a traffic mix the mix (``traffic_mix``, its ``describe()`` as JSON)."""
     p = a.problem
-    return {
+    mix = {} if p.mix is None else {"traffic_mix": json.dumps(p.mix.describe(), sort_keys=True)}
+    return mix | {
         "design_sha1": design_sha1(p.design),
         "vehicle": p.vehicle.name,
         "vehicle_sha1": vehicle_sha1(p.vehicle),
@@ -323,6 +325,33 @@ def _level_items(sv) -> dict:
     return {"level_filter": sv.level_filter, "level_observations": n}
 
 
+def _case(a: Assimilation) -> str:
+    """The case's name: vehicle-speed-side, or under a mix the mix's name."""
+    p = a.problem
+    if p.mix is not None:
+        return p.mix.name
+    return f"{p.vehicle.name}-{p.speed * 3.6:.0f}-{p.direction}"
+
+
+def _mix_items(a: Assimilation) -> dict:
+    """The traffic mix of the forward model (nothing without one)."""
+    mix = a.problem.mix
+    if mix is None:
+        return {}
+    shares = mix.axle_shares()
+    return {
+        "traffic_mix": {
+            "name": mix.name,
+            "line_member": mix.line_member.label,
+            "members": [
+                {"member": m.label, "vehicle": m.vehicle.name, "speed_kmh": m.speed * 3.6,
+                 "direction": m.direction, "axle_share": shares[i]}
+                for i, m in enumerate(mix.members)
+            ],
+        }
+    }  # fmt: skip
+
+
 def assimilation_summary(
     a: Assimilation, by: float | None = None, rate: float | None = None, opened: str | None = None
 ) -> dict:
@@ -339,7 +368,8 @@ def assimilation_summary(
     law = a.problem.law
     return {
         "design": a.problem.design.name,
-        "case": f"{a.problem.vehicle.name}-{a.problem.speed * 3.6:.0f}-{a.problem.direction}",
+        "case": _case(a),
+        **_mix_items(a),
         "members": a.settings.members,
         "iterations": a.settings.iterations,
         "failed_members": [int(v) for v in a.failed],
@@ -495,6 +525,19 @@ def _text(v) -> str:
     return v.decode() if isinstance(v, bytes) else str(v)
 
 
+def _mix_attr(attrs: dict, folder: Path) -> dict | None:
+    """The traffic mix an assimilation ran under (its ``describe()``), None: one train."""
+    if "traffic_mix" not in attrs:
+        return None
+    try:
+        mix = json.loads(_text(attrs["traffic_mix"]))
+        if not isinstance(mix, dict) or not isinstance(mix["members"], list):
+            raise ValueError("not a table of members")
+        return mix
+    except (ValueError, KeyError, TypeError) as exc:
+        raise CalibratedTrackError(f"calibration: {folder}: its traffic mix ({exc})") from None
+
+
 def read_calibration(folder: str | Path) -> CalibratedTrack:
     """The posterior of an assimilation's output folder, for the decisions on it.
 
@@ -541,6 +584,7 @@ def read_calibration(folder: str | Path) -> CalibratedTrack:
         direction=text["direction"],
         options=LongTermOptions(**json.loads(text["longterm_options"])),
         pass_options_sha1=text["pass_options_sha1"],
+        mix=_mix_attr(attrs, folder),
     )
     if cal.ran.size == 0:
         raise CalibratedTrackError(f"calibration: {folder}: no posterior member's run finished")

@@ -71,7 +71,8 @@ class LifecycleSpec(LoopSpec):
     mix: MixInput = None
     #: an assimilation's output folder (or its :class:`~tracktransition.assimilation.
     #: calibrated.CalibratedTrack`): the life starts at its last survey, in the posterior's
-    #: state (:mod:`~tracktransition.assimilation.decide`); None: a new track
+    #: state (:mod:`~tracktransition.assimilation.decide`), under the calibration's traffic
+    #: (its mix, or its train without one); None: a new track
     calibration: CalibrationInput = None
     #: posterior members whose lives run besides the mean's, for P10/P50/P90 [-]
     calibration_members: Annotated[int, Field(ge=0, le=1000)] = 0
@@ -169,13 +170,12 @@ class LifecycleKind(RunKind):
 
 
 def _calibrated(spec: LifecycleSpec, v, sp, di, life, cost, opt, law, store, context):
-    """The life of ``spec``'s calibrated track from its last survey."""
-    if spec.mix is not None:
-        raise InputError("mix: not with a calibration (its runs carried one train)")
+    """The life of ``spec``'s calibrated track from its last survey (under the spec's
+    traffic mix, which must be the calibration's, or its train)."""
     cal = spec.calibration
     cal = read_calibration(cal) if not isinstance(cal, CalibratedTrack) else cal
     if spec.law is not None:
         cal.check_law(law)
     return calibrated_lifecycle(cal, spec.design, v, sp, di, life, cost, opt, spec.pass_options,
                                 spec.calibration_members, store, context.resume,
-                                context.progress)  # fmt: skip
+                                context.progress, spec.mix)  # fmt: skip

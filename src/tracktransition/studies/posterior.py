@@ -84,8 +84,8 @@ def posterior_inputs(cal: CalibratedTrack, sample: int | None) -> tuple[tuple, d
 
 
 def check_base(cal: CalibratedTrack, case, what: str = "base") -> None:
-    """Refuse a case whose design or train is not the calibration's, or whose traffic
-    ends before the last survey.
+    """Refuse a case whose design or train (or traffic mix) is not the calibration's,
+    or whose traffic ends before the last survey.
 
     Parameters
     ----------
@@ -100,7 +100,7 @@ def check_base(cal: CalibratedTrack, case, what: str = "base") -> None:
     """
     try:
         cal.check_design(case.design, f"{what}.designs")
-        cal.check_train(case.vehicle, case.speed, case.direction)
+        cal.check_train(case.vehicle, case.speed, case.direction, case.mix)
     except ValueError as exc:
         raise StudyError(str(exc)) from None
     if case.kind not in ("longterm", "lifecycle"):
