@@ -138,3 +138,19 @@ def test_a_mix_on_a_calibration_of_one_train_is_refused(surveys, tmp_path):
     with pytest.raises(CalibratedTrackError, match=r"made with one train .* not a traffic mix"):
         cal.check_train(P, SPEED, "S", ONE)
     cal.check_train(P, SPEED, "S")  # its train: taken
+
+
+def test_a_search_on_the_calibration_takes_a_base_under_its_mix(under_mix, tmp_path):
+    """uncertainty and optimise check their base case (a study table) by check_base: a
+    base naming the calibration's mix is taken, one without a mix refused."""
+    from tracktransition.studies.posterior import check_base
+    from tracktransition.studies.spec import StudyError, single_case
+
+    mix = tmp_path / "one.toml"
+    mix.write_text('name = "one"\n[[member]]\nvehicle = "P"\nspeed = "300 km/h"\n'
+                   'direction = "S"\nshare = 0.7\n')  # fmt: skip
+    cal = read_calibration(under_mix)
+    base = {"kind": "longterm", "designs": [str(DESIGN)], "traffic": 3000}
+    check_base(cal, single_case(dict(base, mix=str(mix)), {}))
+    with pytest.raises(StudyError, match="give the same mix"):
+        check_base(cal, single_case(base, {}))
