@@ -15,8 +15,8 @@ import time
 
 import tracktransition.longterm.loop as loop
 from tracktransition.inputs import load_design, load_vehicle
-from tracktransition.io.traffic_files import read_mix
 from tracktransition.longterm import LongTermOptions, run_longterm
+from tracktransition.longterm.traffic_files import read_mix
 from tracktransition.units import traffic_axles_from
 
 

@@ -390,7 +390,7 @@ def long_term(
     traffic_rate : axle loads per year, or a rate such as "25 MGT/year", for the
         figures and the summary in years; None: in traffic only
     mix : the traffic the line carries (:mod:`~tracktransition.longterm.traffic`), a
-        mix or a mix file (:mod:`~tracktransition.io.traffic_files`): every member a
+        mix or a mix file (:mod:`~tracktransition.longterm.traffic_files`): every member a
         train run at each state, its axles in the load histories with its share of the
         axle passages; ``vehicle``, ``speed`` and ``direction`` are then not used.
         None: ``vehicle`` alone

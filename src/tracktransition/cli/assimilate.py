@@ -197,6 +197,21 @@ def _setup(gamma_cv, sleeper_cv, correlation_length, members, iterations, seed, 
     return prior, settings, opt
 
 
+def _design(design: str):
+    """The design of DESIGN, refused before anything runs without a settling sleeper."""
+    d = api.load_design(design)
+    require_settling_seats(d)
+    return d
+
+
+def _traffic(mix: Path | None, vehicle: str, speed_: str, direction_: str):
+    """(the mix of --mix or None, the train of --vehicle, --speed, --direction): with a
+    mix those are not used (nor read), the forward model takes its line member's."""
+    if mix is not None:
+        return read_mix_option(mix), ("P", "300 km/h", "S")
+    return None, (api.load_vehicle(vehicle), speed(speed_), direction(direction_))
+
+
 @app.command()
 def assimilate(
     design: Annotated[
@@ -255,13 +270,7 @@ def assimilate(
     mix: Annotated[Path | None, typer.Option("--mix", help=_MIX)] = None,
 ) -> None:
     """Learn gamma per sleeper from repeated level surveys (ES-MDA), and forecast SR."""
-    d = api.load_design(design)
-    require_settling_seats(d)
-    traffic_mix = None if mix is None else read_mix_option(mix)
-    if traffic_mix is None:
-        v, sp, di = api.load_vehicle(vehicle), speed(speed_), direction(direction_)
-    else:  # not used (nor read) with a mix: the forward model takes its line member's
-        v, sp, di = "P", "300 km/h", "S"
+    d, (traffic_mix, (v, sp, di)) = _design(design), _traffic(mix, vehicle, speed_, direction_)
     rate = _rate(traffic_rate, opened)
     names, sd = _free(free), quantity(noise, "m", "--noise")
     cv = _fitted_cv(prior_fit, sleeper_cv)

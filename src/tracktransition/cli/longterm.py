@@ -253,7 +253,7 @@ def _what(spec: LongTermSpec) -> str:
 def read_mix_option(path: Path):
     """The traffic mix of --mix FILE (a problem named as the file's field)."""
     try:
-        from ..io.traffic_files import read_mix  # with --mix only
+        from ..longterm.traffic_files import read_mix  # with --mix only
 
         return read_mix(path)
     except InputError as exc:

@@ -45,6 +45,26 @@ def _kind_columns(records: list[dict], known: list[str]) -> list[str]:
     return out
 
 
+def _coords(records: list[dict], pnames: list[str]) -> dict:
+    """The coordinates along ``case``: what identifies each case, its parameter values,
+    a traffic mix's name and a minimum-length case's ramp (where a case has them)."""
+    coords = {
+        "case": [r["name"] for r in records],
+        "design": ("case", [r["design"] for r in records]),
+        "vehicle": ("case", [r["vehicle"] for r in records]),
+        "speed_kmh": ("case", [_number(r["speed_kmh"]) for r in records]),
+        "direction": ("case", [r["direction"] for r in records]),
+    }
+    for p in pnames:  # netCDF names take no spaces: the path itself goes in the attributes
+        coords[p.replace(" ", "_")] = ("case", [r.get("params", {}).get(p, "") for r in records],
+                                       {"parameter_path": p})  # fmt: skip
+    if any("mix" in r for r in records):  # a traffic mix: its name (cases/ hold it whole)
+        coords["mix"] = ("case", [(r.get("mix") or {}).get("name", "") for r in records])
+    if any("ramp" in r for r in records):  # minimum-length: where the ramp lies
+        coords["ramp"] = ("case", [r.get("ramp", "") for r in records])
+    return coords
+
+
 def gather(
     records: list[dict], out: Path, study: dict | None = None, provenance: dict | None = None
 ):
@@ -71,20 +91,7 @@ def gather(
     pnames = sorted({p for r in records for p in r.get("params", {})})
     cols = [c for c in SUMMARY_COLUMNS if any(c in (r.get("summary") or {}) for r in records)]
     cols += _kind_columns(records, cols)
-    coords = {
-        "case": [r["name"] for r in records],
-        "design": ("case", [r["design"] for r in records]),
-        "vehicle": ("case", [r["vehicle"] for r in records]),
-        "speed_kmh": ("case", [_number(r["speed_kmh"]) for r in records]),
-        "direction": ("case", [r["direction"] for r in records]),
-    }
-    for p in pnames:  # netCDF names take no spaces: the path itself goes in the attributes
-        coords[p.replace(" ", "_")] = ("case", [r.get("params", {}).get(p, "") for r in records],
-                                       {"parameter_path": p})  # fmt: skip
-    if any("mix" in r for r in records):  # a traffic mix: its name (cases/ hold it whole)
-        coords["mix"] = ("case", [(r.get("mix") or {}).get("name", "") for r in records])
-    if any("ramp" in r for r in records):  # minimum-length: where the ramp lies
-        coords["ramp"] = ("case", [r.get("ramp", "") for r in records])
+    coords = _coords(records, pnames)
     data: dict[str, tuple] = {}
     for c in cols:
         data[c] = (

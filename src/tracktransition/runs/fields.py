@@ -252,7 +252,7 @@ CostsInput = Annotated[
 
 
 def _mix(value) -> TrafficMix | None:
-    from ..io.traffic_files import mix_from_dict, read_mix
+    from ..longterm.traffic_files import mix_from_dict, read_mix
 
     if value is None or isinstance(value, TrafficMix):
         return value

@@ -21,7 +21,7 @@ refused with the messages of a design file.
 
 A long-term or life-cycle study may run under a traffic mix (``mix``: a catalogue
 mix's name or a mix file, by the rule of the designs, or the mix's tables inline, as
-:mod:`~tracktransition.io.traffic_files` reads them): every case then carries the mix
+:mod:`~tracktransition.longterm.traffic_files` reads them): every case then carries the mix
 instead of a vehicle at a speed, ``vehicles``, ``speeds`` and ``directions`` are left
 out, and ``mix.<...>`` paths vary the mix's tables (``mix.member.freight.share``, by
 index or by name as in the design).
@@ -84,6 +84,7 @@ from ..inputs import (
 )
 from ..longterm.loop import LongTermOptions, require_settling_seats
 from ..longterm.traffic import TrafficMix
+from ..longterm.traffic_files import mix_from_dict
 from ..messages import format_with_hints
 from ..model.design import Design, fingerprint
 from ..model.limits import check_limit
@@ -898,8 +899,6 @@ def _mix_tables(spec: Any) -> tuple[dict | None, Path | None]:
 def _read_mix(tables: dict, folder: Path | None, label: str = "") -> TrafficMix:
     """The traffic mix of a study's tables (a problem named as the field ``mix``, then
     the mix's own: ``mix: member[0].speed: ...``)."""
-    from ..io.traffic_files import mix_from_dict  # io reads the mix's tables
-
     origin = "mix" + (f" with {label}" if label else "")
     try:
         return mix_from_dict(tables, origin, folder)

@@ -44,10 +44,10 @@ from pydantic.dataclasses import dataclass
 
 from ..errors import InputError
 from ..inputs import load_vehicle, read_source, validate_as_written, vehicle_from_dict
-from ..longterm.traffic import MAX_MEMBERS, Member, TrafficMix, Train
 from ..messages import format_validation_error
 from ..model.design import CONFIG
 from ..units import no_unit_message, speed_from, split_quantity
+from .traffic import MAX_MEMBERS, Member, TrafficMix, Train
 
 __all__ = ["read_mix", "mix_from_dict"]
 

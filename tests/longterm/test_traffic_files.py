@@ -1,4 +1,4 @@
-"""Traffic-mix files (io/traffic_files.py): members or trains per day, vehicles from the
+"""Traffic-mix files (longterm/traffic_files.py): members or trains per day, vehicles from the
 catalogue or beside the file, the line member."""
 
 import pytest
@@ -6,8 +6,8 @@ import pytest
 from tracktransition.errors import InputError
 from tracktransition.inputs import load_vehicle
 from tracktransition.io.files import vehicle_to_toml
-from tracktransition.io.traffic_files import mix_from_dict, read_mix
 from tracktransition.longterm.traffic import axles_of
+from tracktransition.longterm.traffic_files import mix_from_dict, read_mix
 
 
 def test_the_catalogue_mixes_read_with_their_shares_and_line():
