@@ -33,8 +33,8 @@ def test_a_mix_reads_back_from_the_spec_json():
 def test_a_mixs_line_member_reads_back_as_given(line):
     """A mix that names no line member reads back naming none (not the fastest's
     index: its line stays "the fastest", whatever the members become)."""
-    from tracktransition.longterm.traffic_files import read_mix
     from tracktransition.longterm.traffic import TrafficMix
+    from tracktransition.longterm.traffic_files import read_mix
 
     given = read_mix("mixed-line")
     mix = TrafficMix(given.members, given.name, line)
