@@ -17,7 +17,7 @@ from pathlib import PurePath
 
 import numpy as np
 
-__all__ = ["array_digest", "canonical", "content_key"]
+__all__ = ["array_digest", "canonical", "content_fields", "content_key"]
 
 
 def array_digest(a) -> dict:
@@ -35,11 +35,28 @@ def array_digest(a) -> dict:
     return {"shape": list(arr.shape), "sha1": hashlib.sha1(arr.tobytes()).hexdigest()}
 
 
+def content_fields(value) -> dict:
+    """A dataclass instance's fields by name, or what its ``__content__()`` gives in
+    their place: a class whose fields changed shape describes itself as before, so
+    that the keys and files made from its description stay the same
+    (:meth:`~tracktransition.dynamics.setup.PassOptions.__content__`).
+
+    Parameters
+    ----------
+    value : a dataclass instance
+    """
+    content = getattr(type(value), "__content__", None)
+    if content is not None:
+        return content(value)
+    return {f.name: getattr(value, f.name) for f in dataclasses.fields(value)}
+
+
 def canonical(value):
     """A JSON-serialisable description of ``value`` that changes whenever its content
     does.
 
-    Dataclass instances become their type's name and their fields, dicts and sequences
+    Dataclass instances become their type's name and their fields
+    (:func:`content_fields`), dicts and sequences
     are described item by item, arrays by :func:`array_digest`, numpy scalars by their
     value; paths and enums by their text and value.
 
@@ -59,7 +76,7 @@ def canonical(value):
     """
     if dataclasses.is_dataclass(value) and not isinstance(value, type):
         cls = type(value)
-        out = {f.name: canonical(getattr(value, f.name)) for f in dataclasses.fields(value)}
+        out = {k: canonical(v) for k, v in content_fields(value).items()}
         return {"__type__": f"{cls.__module__}.{cls.__qualname__}"} | out
     if isinstance(value, dict):
         return {str(k): canonical(v) for k, v in value.items()}

@@ -14,10 +14,16 @@ and four methods, called in this order by :func:`~tracktransition.dynamics.run.r
 ``run(setup, plan, dt, n_steps, progress, cache)``
     the step loop, returning :class:`Histories`.
 
-The registry :data:`INTEGRATORS` maps an ``algorithm`` name to a factory that builds
-the integrator from the :class:`~tracktransition.dynamics.setup.PassOptions` (and
-refuses options it does not support). The built-ins (:data:`BUILT_IN_INTEGRATORS`) and
-a plug-in's come in through entry points of the group ``tracktransition.integrators``.
+The registry :data:`INTEGRATORS` (:mod:`.algorithms`) maps an ``algorithm`` name to a
+factory that builds the integrator from its own options: a frozen dataclass that the
+factory declares with :func:`~.algorithms.takes` and that validates itself
+(:class:`~tracktransition.dynamics.newmark.NewmarkOptions`,
+:class:`~tracktransition.dynamics.zhai.ZhaiOptions`), held by
+:attr:`PassOptions.method <tracktransition.dynamics.setup.PassOptions>`. A factory
+that declares none is called with the whole
+:class:`~tracktransition.dynamics.setup.PassOptions`. The built-ins
+(:data:`BUILT_IN_INTEGRATORS`) and a plug-in's come in through entry points of the
+group ``tracktransition.integrators``.
 """
 
 from __future__ import annotations
@@ -28,12 +34,13 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from ..registry import Registry
 from . import _kernels as kern
-from .setup import DynamicsError, PassOptions, PassSetup
+from .algorithms import BUILT_IN_INTEGRATORS, INTEGRATORS, takes
+from .setup import DynamicsError, PassSetup
 
 __all__ = [
     "Integrator",
+    "takes",
     "Histories",
     "BUILT_IN_INTEGRATORS",
     "INTEGRATORS",
@@ -85,20 +92,6 @@ class Integrator(Protocol):
         progress: Callable[[int], None],
         cache: dict | None,
     ) -> Histories: ...
-
-
-#: The built-in integrators: algorithm -> ``"module:factory"``, as ``pyproject.toml``
-#: declares them in the group ``tracktransition.integrators`` (a test holds the two
-#: equal); loaded as plug-ins are, on the first lookup of :data:`INTEGRATORS`.
-BUILT_IN_INTEGRATORS = {
-    "newmark": "tracktransition.dynamics.newmark:Newmark.from_options",
-    "zhai": "tracktransition.dynamics.zhai:Zhai.from_options",
-}
-
-#: Integrator factories by algorithm name: ``INTEGRATORS.get(name)(options)``.
-INTEGRATORS: Registry[Callable[[PassOptions], Integrator]] = Registry(
-    "algorithm", builtins=BUILT_IN_INTEGRATORS
-)
 
 
 def deck_nodes(track) -> tuple[np.ndarray, np.ndarray]:

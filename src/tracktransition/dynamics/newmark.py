@@ -15,12 +15,13 @@ from ._newmark_kernel import (
     element_compliances,
     newmark_run,
 )
+from .algorithms import takes
 from .contract import Histories, deck_nodes, monitor, motion, run_in_chunks
 from .contract import wheels as wheel_records
-from .setup import PassInputError, PassOptions, PassSetup, flat_time_step, moving_window
+from .setup import PassSetup, check_number, flat_time_step, moving_window
 from .system import DynamicArrays, band_factor, prepare, rail_columns, shared_pattern
 
-__all__ = ["Newmark", "SOLVE_EPS", "TOL_G"]
+__all__ = ["Newmark", "NewmarkOptions", "SOLVE_EPS", "TOL_G"]
 
 #: Relative size below which the local band solve treats the increment as zero [-].
 SOLVE_EPS = 1e-10
@@ -35,13 +36,39 @@ DECK_REST_TOLERANCE = 1e-4
 
 
 @dataclass(frozen=True)
+class NewmarkOptions:
+    """The options of the Newmark method (its factory's, :meth:`Newmark.from_options`).
+
+    rest_tolerance : track DoFs whose increment in a step is below this fraction of the
+        step's largest are taken to be at rest, so that each step works only on the
+        stretch of track that moves (0: the whole track every step); at most
+        :data:`DECK_REST_TOLERANCE` in a design with a bridge deck or approach slab [-]
+    wake_length : the track farther than this from the outermost wheels is held at rest
+        [m]; without it an undamped auxiliary rail keeps the wake moving and the stretch
+        that is solved grows behind the vehicle. Lengthened to
+        :data:`~tracktransition.dynamics.setup.WAKE_DECAY_LENGTHS` decay lengths of the
+        track's moving-load response where that is longer
+        (:func:`~tracktransition.dynamics.setup.moving_window`: a lightly damped track
+        near or above its critical speed). Not used in a design with a bridge deck or
+        approach slab, whose vibration outlasts the train's passage
+    """
+
+    rest_tolerance: float = 1e-3
+    wake_length: float = 20.0
+
+    def __post_init__(self):
+        check_number(self, "rest_tolerance", 0.0, 0.5, lo_open=False)
+        check_number(self, "wake_length", 0.0, 1e4)
+
+
+@dataclass(frozen=True)
 class Newmark:
     """Newmark average acceleration (eqs. 4-5, beta = 1/4, gamma = 1/2).
 
     Unconditionally stable; the non-linear elements enter as pseudo-forces against
     their reference linearisation, iterated within each step until they settle.
 
-    rest_tolerance, wake_length : see :class:`~tracktransition.dynamics.setup.PassOptions`
+    rest_tolerance, wake_length : see :class:`NewmarkOptions`
     """
 
     rest_tolerance: float = 1e-3
@@ -50,9 +77,9 @@ class Newmark:
     lumped_mass = False
 
     @classmethod
-    def from_options(cls, options: PassOptions) -> Newmark:
-        if options.rail_modes_hz is not None:
-            raise PassInputError("rail_modes: a modal rail is an option of algorithm 1 (zhai)")
+    @takes(NewmarkOptions)
+    def from_options(cls, options: NewmarkOptions) -> Newmark:
+        """The integrator of ``options`` (the registered factory of "newmark")."""
         return cls(rest_tolerance=float(options.rest_tolerance),
                    wake_length=float(options.wake_length))  # fmt: skip
 

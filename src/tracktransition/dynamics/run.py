@@ -31,6 +31,7 @@ from .setup import (
     PassSetup,
     build_setup,
     case_name,
+    with_irregularity,
 )
 from .zhai import Zhai
 
@@ -85,13 +86,16 @@ class PassResult:
 
 
 def _integrator(options: PassOptions):
+    """The integrator of ``options.algorithm``, built from its own options (the whole
+    options for a factory that declares none: :mod:`.algorithms`)."""
     try:
         factory = INTEGRATORS.get(options.algorithm)
     except RegistryError:
         raise PassInputError(
             f"algorithm: unknown '{options.algorithm}'; known: {', '.join(INTEGRATORS)}"
         ) from None
-    return factory(options)
+    own = options.integrator_options
+    return factory(options if own is None else own)
 
 
 #: Largest number of time steps of one run (``TRACKTRANSITION_MAX_STEPS``) [-].
@@ -228,8 +232,9 @@ def run_pass(
 
     Parameters
     ----------
-    sc : design, vehicle, speed [m/s], direction and settlement
-    options : numerical choices
+    sc : design, vehicle, speed [m/s], direction, settlement and rail irregularity
+    options : numerical choices (a deprecated ``irregularity`` of theirs is taken as the
+        scenario's; given to both, the run is refused)
     progress : called with (steps done, steps) after every chunk of steps
     cache : a dict kept by the caller between runs over the same design with the same
         options; it holds the assembled track and vehicle, the static tangents'
@@ -246,6 +251,7 @@ def run_pass(
     ImplausibleResult
         A wheel-rail force that is not finite or above 20 static wheel loads.
     """
+    sc, options = with_irregularity(sc, options)
     integ = _integrator(options)
     lumped = integ.lumped_mass if options.lumped_mass is None else bool(options.lumped_mass)
     setup = build_setup(sc, options, lumped, cache)

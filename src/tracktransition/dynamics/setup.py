@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import logging
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields, is_dataclass, replace
+from typing import Any
 
 import numpy as np
 
@@ -19,6 +20,7 @@ from ..geometry.defects import WheelFlat, wheel_flat_profile
 from ..model.design import Design
 from ..model.limits import LIMITS, limit
 from ..model.vehicle import Vehicle
+from ..registry import RegistryError
 from ..static.equilibrium import StaticState, loaded_equilibrium, self_weight_equilibrium
 from ..static.newton import Factorisations
 from ..track.assembly import (
@@ -33,11 +35,16 @@ from ..track.critical_speed import decay_length
 from ..track.layout import travel_sign
 from ..vehicle.contact import hertz_deflection
 from ..vehicle.model import VehicleModel, build_vehicle, vehicle_static_state
+from .algorithms import INTEGRATORS, options_type, owners
 
 __all__ = [
     "PassOptions",
     "PassScenario",
     "PassSetup",
+    "FLAT_DEFAULTS",
+    "check_number",
+    "with_irregularity",
+    "options_content",
     "DynamicsError",
     "PassInputError",
     "build_setup",
@@ -70,7 +77,91 @@ class PassInputError(InputError):
     """A run that cannot be set up as asked (the message names the field)."""
 
 
-@dataclass(frozen=True)
+def check_number(
+    obj, name: str, lo: float, hi: float, lo_open: bool = True, allow_none: bool = False
+) -> None:
+    """Refuse a field of ``obj`` that is not a number in ``(lo, hi]`` (``[lo, hi]``
+    with ``lo_open=False``), naming the field.
+
+    Raises
+    ------
+    PassInputError
+        ``"name: must lie in (lo, hi] (got value)"``, or ``must be a number``.
+    """
+    v = getattr(obj, name)
+    if v is None and allow_none:
+        return
+    if isinstance(v, bool) or not isinstance(v, (int, float, np.number)):
+        raise PassInputError(f"{name}: must be a number (got {v!r})")
+    if not (math.isfinite(v) and (v > lo if lo_open else v >= lo) and v <= hi):
+        raise PassInputError(
+            f"{name}: must lie in {'(' if lo_open else '['}{lo:g}, {hi:g}] (got {v!r})"
+        )
+
+
+#: The built-in integrators' options with their defaults, as :class:`PassOptions` held
+#: them flat before each integrator owned its own (Newmark's: ``rest_tolerance``,
+#: ``wake_length``; Zhai's: ``safety``, ``rail_modes_hz``). Tables, recorded specs,
+#: provenance and the cache and checkpoint keys still describe the options with them.
+FLAT_DEFAULTS = {"safety": 0.7, "rest_tolerance": 1e-3, "wake_length": 20.0, "rail_modes_hz": None}
+#: The options' names in the order the description of :meth:`PassOptions.__content__`
+#: gives them (the order of the fields when they were all flat).
+FLAT_ORDER = (
+    "algorithm", "time_step", "elements_per_bay", "lumped_mass", "margin", "monitor_seats",
+    "irregularity", "safety", "chunk", "rest_tolerance", "wake_length", "rail_modes_hz",
+    "full_passage", "rail_beam", "wheel_flats",
+)  # fmt: skip
+
+
+def _changed(options) -> dict:
+    """The fields of an options dataclass that differ from their defaults."""
+    default = type(options)()
+    return {
+        f.name: getattr(options, f.name)
+        for f in fields(options)
+        if not _same(getattr(options, f.name), getattr(default, f.name))
+    }
+
+
+def _same(a, b) -> bool:
+    return type(a) is type(b) and a == b
+
+
+def _method_options(algorithm: str, method, given: dict):
+    """The integrator's own options of :class:`PassOptions` (None: its defaults)."""
+    if method is None and not given:
+        return None
+    try:
+        cls = options_type(algorithm)
+    except RegistryError:
+        raise PassInputError(
+            f"algorithm: unknown '{algorithm}'; known: {', '.join(INTEGRATORS)}"
+        ) from None
+    if method is not None and not (is_dataclass(method) and not isinstance(method, type)):
+        raise PassInputError(f"method: must be the integrator's options (got {method!r})")
+    if method is not None and (cls is None or not isinstance(method, cls)):
+        given = _changed(method) | given  # another algorithm's (replace(..., algorithm=))
+        method = None
+    names = set() if cls is None else {f.name for f in fields(cls)}
+    for name in sorted(set(given) - names):
+        if name in FLAT_DEFAULTS and _same(given[name], FLAT_DEFAULTS[name]):
+            continue  # a built-in's option at its default: what a table of before holds
+        owner = [a for a in owners(name) if a != algorithm]
+        where = (
+            f"an option of algorithm '{owner[0]}', not of"
+            if owner
+            else "not an option of algorithm"
+        )
+        own = f"its options: {', '.join(sorted(names))}" if names else "it has none of its own"
+        raise PassInputError(f"{name}: {where} '{algorithm}' ({own}) (got {given[name]!r})")
+    given = {k: v for k, v in given.items() if k in names}
+    if cls is None or (method is None and not given):
+        return None
+    out = replace(method if method is not None else cls(), **given)
+    return None if not _changed(out) and type(out) is cls else out
+
+
+@dataclass(frozen=True, init=False)
 class PassOptions:
     """Numerical choices of a run.
 
@@ -90,22 +181,10 @@ class PassOptions:
         of the leading wheel beyond the last at the end [m]
     monitor_seats : seat numbers with sleeper, ballast and rail-moment histories;
         None: the middle seat of every section
-    irregularity : (x [m], eta [m]) rail irregularity profile, downwards positive
-    safety : fraction of the stability limit for Zhai's default step
+    irregularity : deprecated: the rail irregularity is an input of the run
+        (:attr:`PassScenario.irregularity`, the specs' ``irregularity``); given here,
+        :func:`~tracktransition.dynamics.run.run_pass` takes it as the scenario's
     chunk : steps per kernel call (progress granularity)
-    rest_tolerance : Newmark only: track DoFs whose increment in a step is below this
-        fraction of the step's largest are taken to be at rest, so that each step
-        works only on the stretch of track that moves (0: the whole track every step);
-        at most 1e-4 in a design with a bridge deck or approach slab
-    wake_length : Newmark only: the track farther than this from the outermost wheels
-        is held at rest [m]; without it an undamped auxiliary rail keeps the wake
-        moving and the stretch that is solved grows behind the vehicle. Lengthened to
-        :data:`WAKE_DECAY_LENGTHS` decay lengths of the track's moving-load response
-        where that is longer (:func:`moving_window`: a lightly damped track near or
-        above its critical speed). Not used in a design with a bridge deck or approach
-        slab, whose vibration outlasts the train's passage
-    rail_modes_hz : Zhai only: represent the main rail by its modes up to this
-        frequency (the dissertation: 1000 Hz) instead of its nodal DoFs
     rail_beam : the main rail's beam theory, one of
         :data:`~tracktransition.track.assembly.RAIL_BEAMS`: the dissertation's
         "euler-bernoulli", or "timoshenko" (shear and rotary inertia; Newmark with the
@@ -118,6 +197,17 @@ class PassOptions:
         ``margin`` beyond the last (the long-term loop needs this, so that each seat
         takes one load cycle per axle); False: the rear wheel starts and the leading
         wheel ends ``margin`` outside the design (§5.4)
+    method : the integrator's own options, an instance of the class its factory
+        declares (:func:`~tracktransition.dynamics.algorithms.takes`:
+        :class:`~tracktransition.dynamics.newmark.NewmarkOptions`,
+        :class:`~tracktransition.dynamics.zhai.ZhaiOptions`); None: its defaults
+        (:attr:`integrator_options`)
+    **flat : the integrator's options by name, as before they were its own
+        (``PassOptions(rest_tolerance=1e-4)``, ``PassOptions(algorithm="zhai",
+        safety=0.5)``): they update ``method``. One of another algorithm's is refused,
+        naming it; a built-in's at its default is taken as not given (tables written
+        before carry every built-in's). ``options.rest_tolerance`` and the like read
+        them back (the default where the algorithm has no such option).
     """
 
     algorithm: str = "newmark"
@@ -127,34 +217,85 @@ class PassOptions:
     margin: float = DEFAULT_MARGIN
     monitor_seats: tuple[int, ...] | None = None
     irregularity: tuple[np.ndarray, np.ndarray] | None = None
-    safety: float = 0.7
     chunk: int = 2000
-    rest_tolerance: float = 1e-3
-    wake_length: float = 20.0
-    rail_modes_hz: float | None = None
     full_passage: bool = False
     rail_beam: str = "euler-bernoulli"
     wheel_flats: tuple[WheelFlat, ...] = ()
+    method: Any = None
 
-    def __post_init__(self):
+    def __init__(
+        self,
+        algorithm: str = "newmark",
+        time_step: float | None = None,
+        elements_per_bay: int = 1,
+        lumped_mass: bool | None = None,
+        margin: float = DEFAULT_MARGIN,
+        monitor_seats: tuple[int, ...] | None = None,
+        irregularity: tuple[np.ndarray, np.ndarray] | None = None,
+        chunk: int = 2000,
+        full_passage: bool = False,
+        rail_beam: str = "euler-bernoulli",
+        wheel_flats: tuple[WheelFlat, ...] = (),
+        method: Any = None,
+        **flat: Any,
+    ):
+        values = dict(algorithm=algorithm, time_step=time_step,
+                      elements_per_bay=elements_per_bay, lumped_mass=lumped_mass,
+                      margin=margin, monitor_seats=monitor_seats, irregularity=irregularity,
+                      chunk=chunk, full_passage=full_passage, rail_beam=rail_beam,
+                      wheel_flats=wheel_flats)  # fmt: skip
+        for name, value in values.items():
+            object.__setattr__(self, name, value)
+        object.__setattr__(self, "method", _method_options(algorithm, method, flat))
+        self._check()
+
+    def __getattr__(self, name: str):
+        # the flat names of before (options.rest_tolerance): only reached for a name
+        # that is not a field
+        if name in FLAT_DEFAULTS:
+            method = self.__dict__.get("method")
+            return getattr(method, name, FLAT_DEFAULTS[name])
+        raise AttributeError(f"'PassOptions' object has no attribute {name!r}")
+
+    @property
+    def integrator_options(self):
+        """The integrator's own options: :attr:`method`, or the defaults of the class its
+        factory declares; None for a factory that declares none."""
+        if self.method is not None:
+            return self.method
+        cls = options_type(self.algorithm)
+        return None if cls is None else cls()
+
+    @classmethod
+    def table_names(cls, table: dict) -> tuple[str, ...]:
+        """The names a table of the options may give: :data:`FLAT_ORDER` and the fields
+        of the options class of its ``algorithm`` (none for an unknown one)."""
+        try:
+            own = options_type(table.get("algorithm", "newmark"))
+        except (RegistryError, TypeError):
+            own = None
+        return (
+            FLAT_ORDER + tuple(f.name for f in fields(own) if f.name not in FLAT_ORDER)
+            if own
+            else FLAT_ORDER
+        )
+
+    def __content__(self) -> dict:
+        """The options as one flat table, in the order of :data:`FLAT_ORDER` (then a
+        plug-in integrator's own options): what tables, recorded specs, provenance and
+        the cache and checkpoint keys describe, so that they read as before."""
+        own = {} if self.method is None else {f.name: getattr(self.method, f.name)
+                                              for f in fields(self.method)}  # fmt: skip
+        merged = {n: own.get(n, FLAT_DEFAULTS[n]) if n in FLAT_DEFAULTS else getattr(self, n)
+                  for n in FLAT_ORDER}  # fmt: skip
+        return merged | {k: v for k, v in own.items() if k not in merged}
+
+    def _check(self) -> None:
         def bad(name, what):
             raise PassInputError(f"{name}: {what} (got {getattr(self, name)!r})")
 
-        def number(name, lo, hi, lo_open=True, allow_none=False):
-            v = getattr(self, name)
-            if v is None and allow_none:
-                return
-            if isinstance(v, bool) or not isinstance(v, (int, float, np.number)):
-                bad(name, "must be a number")
-            if not (math.isfinite(v) and (v > lo if lo_open else v >= lo) and v <= hi):
-                bad(name, f"must lie in {'(' if lo_open else '['}{lo:g}, {hi:g}]")
-
-        number("time_step", 0.0, 0.01, allow_none=True)
-        number("margin", 0.0, 1e3, lo_open=False)
-        number("safety", 0.0, 1.0)
-        number("rest_tolerance", 0.0, 0.5, lo_open=False)
-        number("wake_length", 0.0, 1e4)
-        number("rail_modes_hz", MIN_RAIL_MODES_HZ, 1e5, lo_open=False, allow_none=True)
+        check_number(self, "time_step", 0.0, 0.01, allow_none=True)
+        check_number(self, "margin", 0.0, 1e3, lo_open=False)
         if self.rail_beam not in RAIL_BEAMS:
             bad("rail_beam", f"must be one of {', '.join(RAIL_BEAMS)}")
         if self.rail_beam == "timoshenko" and (self.algorithm != "newmark" or self.lumped_mass):
@@ -174,13 +315,16 @@ class PassOptions:
 @dataclass(frozen=True)
 class PassScenario:
     """A design, a vehicle, a speed [m/s] and a direction ('B' or 'S'), and optionally
-    the ballast settlement per seat (boundary seats included) [m]."""
+    the ballast settlement per seat (boundary seats included) [m] and the rail
+    irregularity profile (x [m], eta [m], downwards positive), which must cover the
+    run."""
 
     design: Design
     vehicle: Vehicle
     speed: float
     direction: str = "B"
     settlement: np.ndarray | None = None
+    irregularity: tuple[np.ndarray, np.ndarray] | None = None
 
     def __post_init__(self):
         if not (
@@ -192,6 +336,41 @@ class PassScenario:
                 "direction: must be 'B' (start on the ballasted side) or 'S' "
                 "(start on the ballastless side)"
             )
+
+
+def with_irregularity(sc: PassScenario, options: PassOptions) -> tuple[PassScenario, PassOptions]:
+    """The scenario with the irregularity of the deprecated ``options.irregularity``,
+    and the options without it (both unchanged when the options hold none).
+
+    Raises
+    ------
+    PassInputError
+        When both hold one.
+    """
+    if options.irregularity is None:
+        return sc, options
+    if sc.irregularity is not None:
+        raise PassInputError(
+            "irregularity: given twice, to the run and in its options; give it to the run "
+            "only (the options' irregularity is deprecated)"
+        )
+    return replace(sc, irregularity=options.irregularity), replace(options, irregularity=None)
+
+
+def options_content(options: PassOptions, irregularity=None) -> PassOptions:
+    """The options with the run's irregularity folded back in, as they were described
+    (tables, provenance, cache and checkpoint keys) when the options held it.
+
+    Parameters
+    ----------
+    options : the options
+    irregularity : the run's profile (x [m], eta [m]); None: the options' own
+    """
+    if irregularity is None:
+        return options
+    if options.irregularity is not None:
+        raise PassInputError("irregularity: given twice, to the run and in its options")
+    return replace(options, irregularity=irregularity)
 
 
 def case_name(design: Design, vehicle: Vehicle, speed: float, direction: str) -> str:
@@ -317,20 +496,20 @@ def _static_start(
 
 
 def _check_irregularity(
-    options: PassOptions, veh: VehicleModel, sgn: int, x_lead0: float, distance: float
+    irregularity, veh: VehicleModel, sgn: int, x_lead0: float, distance: float
 ) -> tuple[np.ndarray, np.ndarray]:
-    if options.irregularity is None:
+    if irregularity is None:
         return np.zeros(0), np.zeros(0)
     ends = [x_lead0, x_lead0 + sgn * distance]
     need = (min(ends) - veh.length * (sgn > 0), max(ends) + veh.length * (sgn < 0))
-    xi = np.asarray(options.irregularity[0])
+    xi = np.asarray(irregularity[0])
     if xi.size < 2 or xi[0] > need[0] + 1e-9 or xi[-1] < need[1] - 1e-9:
         have = f"{xi[0]:.2f} to {xi[-1]:.2f} m" if xi.size else "nothing"
         raise PassInputError(
             f"irregularity: the profile covers {have}, shorter than the "
             f"run, whose wheels travel from {need[0]:.2f} to {need[1]:.2f} m"
         )
-    return (np.array(options.irregularity[0], float), np.array(options.irregularity[1], float))
+    return np.array(irregularity[0], float), np.array(irregularity[1], float)
 
 
 def _wheel_profile(
@@ -446,8 +625,9 @@ def build_setup(
 
     Parameters
     ----------
-    sc : design, vehicle, speed, direction and settlement
-    options : numerical choices
+    sc : design, vehicle, speed, direction, settlement and irregularity
+    options : numerical choices (a deprecated ``irregularity`` of theirs is taken as
+        the scenario's: :func:`with_irregularity`)
     lumped_mass : lumped (True) or consistent rail mass
     cache : a dict kept between runs over the same design and vehicle (see
         :func:`~tracktransition.dynamics.run.run_pass`): the assembled track, the
@@ -461,14 +641,13 @@ def build_setup(
     """
     track, veh = _models(sc, options, lumped_mass, cache)
     sgn, x_lead0, distance = _geometry(track, veh, sc, options.margin, options.full_passage)
-    irr = _check_irregularity(options, veh, sgn, x_lead0, distance)
+    sc, options = with_irregularity(sc, options)
+    irr = _check_irregularity(sc.irregularity, veh, sgn, x_lead0, distance)
     wheel_x0 = x_lead0 - sgn * veh.wheel_offset
     roll = _wheel_profile(options, track, sc, sgn, wheel_x0)
     factors = cache.get("static") if cache is not None else None
     start_eta = roll[1][:, 0] if roll[0].size else None  # each wheel's own, rolled 0
-    st, uv0, base = _static_start(
-        track, veh, sc, wheel_x0, options.irregularity, factors, start_eta
-    )
+    st, uv0, base = _static_start(track, veh, sc, wheel_x0, sc.irregularity, factors, start_eta)
     w = veh.static_wheel_load
     numbers, index = _monitors(track, sc.design, options.monitor_seats)
     setup = PassSetup(

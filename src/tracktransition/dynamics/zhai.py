@@ -18,10 +18,18 @@ import scipy.sparse as sp
 from ..track.beam import hermite
 from ..track.elements import NonlinearElements, element_forces
 from ._zhai_kernel import Explicit, VehicleExplicit, ZhaiState, zhai_run
+from .algorithms import takes
 from .contract import Histories, deck_nodes, monitor, motion, run_in_chunks
 from .contract import wheels as wheel_records
 from .modal import modal_eigenvalue, rail_modes, reduce, with_reference
-from .setup import DynamicsError, PassInputError, PassOptions, PassSetup, flat_time_step
+from .setup import (
+    MIN_RAIL_MODES_HZ,
+    DynamicsError,
+    PassInputError,
+    PassSetup,
+    check_number,
+    flat_time_step,
+)
 from .system import (
     band_factor,
     largest_eigenvalue,
@@ -31,7 +39,7 @@ from .system import (
     stable_time_step,
 )
 
-__all__ = ["Zhai", "ZhaiModal", "ZhaiPlan"]
+__all__ = ["Zhai", "ZhaiModal", "ZhaiOptions", "ZhaiPlan"]
 
 
 @dataclass(frozen=True)
@@ -57,6 +65,26 @@ def _check(plan: ZhaiPlan, dt: float, what: str) -> None:
 
 
 @dataclass(frozen=True)
+class ZhaiOptions:
+    """The options of Zhai's method (its factory's, :meth:`Zhai.from_options`).
+
+    safety : fraction of the stability limit for the default step [-]
+    rail_modes_hz : represent the main rail by its modes up to this frequency (the
+        dissertation: 1000 Hz; at least
+        :data:`~tracktransition.dynamics.setup.MIN_RAIL_MODES_HZ`) instead of its
+        nodal DoFs [Hz]; None: the nodal rail
+    """
+
+    safety: float = 0.7
+    rail_modes_hz: float | None = None
+
+    def __post_init__(self):
+        check_number(self, "safety", 0.0, 1.0)
+        check_number(self, "rail_modes_hz", MIN_RAIL_MODES_HZ, 1e5, lo_open=False,
+                     allow_none=True)  # fmt: skip
+
+
+@dataclass(frozen=True)
 class Zhai:
     """Zhai's explicit method with the nodal rail.
 
@@ -69,7 +97,10 @@ class Zhai:
     psi = phi = 0.5
 
     @classmethod
-    def from_options(cls, options: PassOptions):
+    @takes(ZhaiOptions)
+    def from_options(cls, options: ZhaiOptions) -> Zhai:
+        """The integrator of ``options`` (the registered factory of "zhai"): the modal
+        rail (:class:`ZhaiModal`) with ``rail_modes_hz``."""
         if options.rail_modes_hz:
             return ZhaiModal(safety=options.safety, cutoff_hz=float(options.rail_modes_hz))
         return cls(safety=options.safety)

@@ -23,7 +23,7 @@ import numpy as np
 
 from .._atomic import strict_json
 from .._version import __version__
-from ..digest import array_digest
+from ..digest import array_digest, content_fields
 
 __all__ = [
     "recording_command_line",
@@ -72,15 +72,16 @@ def file_sha1(path) -> str:
 
 
 def described(value):
-    """A JSON-serialisable description of an option value: dataclasses and dicts field
-    by field, arrays by :func:`array_digest`, other objects by their ``repr``.
+    """A JSON-serialisable description of an option value: dataclasses
+    (:func:`~tracktransition.digest.content_fields`) and dicts field by field, arrays
+    by :func:`array_digest`, other objects by their ``repr``.
 
     Parameters
     ----------
     value : the value
     """
     if dataclasses.is_dataclass(value) and not isinstance(value, type):
-        return {f.name: described(getattr(value, f.name)) for f in dataclasses.fields(value)}
+        return {k: described(v) for k, v in content_fields(value).items()}
     if isinstance(value, dict):
         return {str(k): described(v) for k, v in value.items()}
     if isinstance(value, np.ndarray):

@@ -27,6 +27,7 @@ from typing import Annotated, Any
 import numpy as np
 from pydantic import PlainSerializer, PlainValidator, TypeAdapter, ValidationError, WrapSerializer
 
+from ..digest import content_fields
 from ..errors import InputError
 from ..evaluation.en13848 import GeometryLimits, geometry_limits
 from ..inputs import design_from_dict, design_to_dict, load_design, load_vehicle, vehicle_from_dict
@@ -349,16 +350,20 @@ def options_field(cls: type, units: dict[str, str]):
 
     Parameters
     ----------
-    cls : the dataclass (it validates itself, naming the field)
+    cls : the dataclass (it validates itself, naming the field); one with a
+        ``table_names(table)`` class method takes those names in a table, and is written
+        as :func:`~tracktransition.digest.content_fields` describes it
     units : SI unit of each field that has one; in text, such a field carries its unit
     """
-    names = {f.name for f in fields(cls)}
+    table_names = getattr(cls, "table_names", None)  # the names a table may give
+    own = {f.name for f in fields(cls)}
 
     def read(value, info):
         if isinstance(value, cls):
             return value
         if not isinstance(value, dict):
             raise InputError(f"expected {cls.__name__} or a table of its fields, not {value!r}")
+        names = own if table_names is None else set(table_names(value))
         unknown = set(value) - names
         if unknown:
             raise InputError(f"unknown option(s) {', '.join(sorted(unknown))}; known: "
@@ -382,8 +387,6 @@ def options_field(cls: type, units: dict[str, str]):
     def write(value, handler):
         if not (is_dataclass(value) and not isinstance(value, type)):
             return handler(value)
-        return {
-            f.name: _json_value(getattr(value, f.name), units.get(f.name)) for f in fields(value)
-        }
+        return {k: _json_value(v, units.get(k)) for k, v in content_fields(value).items()}
 
     return Annotated[cls, PlainValidator(read), WrapSerializer(write, when_used="json")]

@@ -61,7 +61,7 @@ from pydantic.dataclasses import dataclass as pydantic_dataclass
 
 from .. import catalog
 from .._version import __version__
-from ..digest import canonical
+from ..digest import canonical, content_fields
 from ..dynamics.setup import PassOptions
 from ..errors import InputError
 from ..geometry.irregularity import MAX_SCALE, SPECTRA
@@ -314,12 +314,12 @@ def _table(name: str, doc: str, noun: str, entries: list, config: ConfigDict) ->
 
 
 def _option_entries(cls: type, units: dict[str, str]) -> list:
-    """One entry per field of an options dataclass: a quantity with its unit where the
-    field has one, else the value as written (the dataclass checks it)."""
-    return [
-        (f.name, Quantity(units[f.name]) | None if f.name in units else Any, _UNSET)
-        for f in fields(cls)
-    ]
+    """One entry per field of an options dataclass (of its flat table, for one that
+    describes itself so: :func:`~tracktransition.digest.content_fields`): a quantity
+    with its unit where the field has one, else the value as written (the dataclass
+    checks it)."""
+    names = content_fields(cls()) if hasattr(cls, "__content__") else [f.name for f in fields(cls)]
+    return [(n, Quantity(units[n]) | None if n in units else Any, _UNSET) for n in names]
 
 
 #: The ``[pass]`` table: options of every train run (:class:`~.PassOptions`).
