@@ -309,6 +309,7 @@ def train_run(
     progress: Callable[[int, int], None] | None = None,
     notes: dict | None = None,
     wheel_flats: Sequence[WheelFlat] = (),
+    irregularity: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> TrainRun:
     """One vehicle over a design at constant speed (Module II, §5.4).
 
@@ -325,11 +326,14 @@ def train_run(
     wheel_flats : flats on the vehicle's wheels
         (:class:`~tracktransition.geometry.defects.WheelFlat`), added to those of
         ``options``, e.g. ``[tt.WheelFlat(length=0.05, depth=1e-3, wheel=0)]``
+    irregularity : the rail irregularity (x [m], eta [m], downwards positive), e.g. of
+        :func:`rail_irregularity`; None: a smooth rail
     """
     if wheel_flats:
         options = replace(options, wheel_flats=(*options.wheel_flats, *wheel_flats))
     spec = TrainRunSpec.build(design=design, vehicle=vehicle, speed=speed, direction=direction,
-                              options=options, settlement=settlement)  # fmt: skip
+                              options=options, settlement=settlement,
+                              irregularity=irregularity)  # fmt: skip
     return TrainRunKind().run(spec, RunContext(progress=progress, notes=notes or {}))
 
 
@@ -371,6 +375,7 @@ def long_term(
     traffic_rate: float | str | None = None,
     mix: TrafficMix | str | Path | None = None,
     geometry_limits: GeometryLimits | None = None,
+    irregularity: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> LongTerm:
     """The long-term loop of Fig. 6-2 to a traffic (Modules I-IV, §6.2).
 
@@ -398,11 +403,14 @@ def long_term(
         (:func:`~tracktransition.evaluation.en13848.geometry_limits`, from a table of
         the user's: the tool ships none); the summary then names the level the
         largest D1 defect reaches at this speed
+    irregularity : the rail irregularity of every train run (x [m], eta [m], downwards
+        positive), e.g. of :func:`rail_irregularity`; None: a smooth rail
     """
     spec = LongTermSpec.build(design=design, vehicle=vehicle, speed=speed, direction=direction,
                               traffic=traffic, options=options, pass_options=pass_options,
                               law=law, traffic_rate=traffic_rate, mix=mix,
-                              geometry_limits=geometry_limits)  # fmt: skip
+                              geometry_limits=geometry_limits,
+                              irregularity=irregularity)  # fmt: skip
     context = RunContext(progress, checkpoint, resume, notes or {})
     return LongTermKind().run(spec, context)
 

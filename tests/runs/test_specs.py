@@ -58,11 +58,11 @@ def _roundtrip(spec):
 def test_every_built_in_spec_reads_back_from_its_json():
     x = np.linspace(-60.0, 260.0, 4001)
     eta = 1e-3 * np.sin(x / 7.0)
-    opts = PassOptions(time_step=2e-4, irregularity=(x, eta), monitor_seats=(25, 26))
+    opts = PassOptions(time_step=2e-4, monitor_seats=(25, 26))
     law = make_law("varandas", None, gamma_normal=4.1e-3)
     specs = [
         StaticSpec.build(design="benchmark", load="100 kN", settlement=np.full(100, 1e-3)),
-        TrainRunSpec.build(design="standard", speed=250 / 3.6, options=opts),
+        TrainRunSpec.build(design="standard", speed=250 / 3.6, options=opts, irregularity=(x, eta)),
         LongTermSpec.build(traffic="10 MGT", law=law, traffic_rate="25 MGT/year"),
         LifecycleSpec.build(years=5, maintenance="every 2 years"),
         ReceptanceSpec.build(seat=40, at="midspan"),
@@ -70,9 +70,27 @@ def test_every_built_in_spec_reads_back_from_its_json():
     backs = [_roundtrip(s) for s in specs]
     run = backs[1].options
     assert run.time_step == 2e-4 and run.monitor_seats == (25, 26)
-    assert np.array_equal(run.irregularity[1], eta)  # every value, bit for bit
+    assert np.array_equal(backs[1].irregularity[1], eta)  # every value, bit for bit
     assert backs[2].law == law and backs[2].speed == specs[2].speed
     assert backs[0].design == specs[0].design
+
+
+@pytest.mark.parametrize("cls, field", [(TrainRunSpec, "options"), (LongTermSpec, "pass_options")])
+def test_an_irregularity_in_the_options_reads_back_as_the_runs(cls, field):
+    x = np.linspace(-60.0, 260.0, 401)
+    eta = 1e-3 * np.cos(x / 3.0)
+    new = cls.build(irregularity=(x, eta))
+    old = cls.build(**{field: PassOptions(irregularity=(x, eta))})
+    assert getattr(old, field) == PassOptions() and old.irregularity[0] is x
+    # the JSON recorded before held the profile in the options table
+    recorded = new.to_json()
+    recorded[field] = dict(recorded[field], irregularity=recorded.pop("irregularity"))
+    back = cls.from_json(recorded)
+    assert getattr(back, field) == PassOptions()
+    assert all(np.array_equal(a, b) for a, b in zip(back.irregularity, (x, eta)))
+    assert back.to_json() == new.to_json()
+    with pytest.raises(InputError, match="irregularity: given twice"):
+        cls.build(irregularity=(x, eta), **{field: PassOptions(irregularity=(x, eta))})
 
 
 def test_the_api_runs_the_registered_kind(standard_design):

@@ -55,8 +55,9 @@ def test_a_study_draws_its_irregularity_per_seed():
     }
     a, b = expand(study)
     assert a.key != b.key
-    xa, ea = a.pass_options.irregularity
-    _, eb = b.pass_options.irregularity
+    assert a.pass_options == b.pass_options  # the profile is the case's, not an option
+    xa, ea = a.profile
+    _, eb = b.profile
     lay = resolve_layout(a.design)
     # the profile reaches beyond the outer seats, where the train's wheels start
     assert xa[0] <= lay.x[0] - 50 and xa[-1] >= lay.x[-1] + 50

@@ -120,7 +120,6 @@ def pass_cmd(
             rail_beam=rail_beam,
             monitor_seats=monitor_seats(monitor),
             rail_modes_hz=modes,
-            irregularity=irr,
             wheel_flats=flats_,
         )
     except PassInputError as exc:
@@ -143,6 +142,7 @@ def pass_cmd(
                 opts,
                 progress=lambda i, n: bar.update(task, completed=i, total=n),
                 notes={"irregularity_source": source},
+                irregularity=irr,
             )
             run = flat_label(labelled(run, source), flats_)
     except (PassInputError, KeyError) as exc:

@@ -12,7 +12,7 @@ from rich.text import Text
 
 from .. import api, catalog
 from .._lazy import lazy
-from ..dynamics.setup import PassInputError, PassOptions
+from ..dynamics.setup import PassInputError
 from ..errors import InputError
 from ..evaluation.en13848 import GeometryLimits, geometry_limits
 from ..inputs import format_validation_error, read_toml
@@ -198,7 +198,7 @@ def _longterm(
         path = Path(limits_file).resolve()
         notes["geometry_limits_file"] = {"file": str(path), "sha1": file_sha1(path)}
     spec = LongTermSpec.build(design=d, **run, traffic=opt.traffic_axles, options=opt,
-                              pass_options=PassOptions(irregularity=irr), law=settlement_law,
+                              irregularity=irr, law=settlement_law,
                               traffic_rate=rate, mix=traffic_mix,
                               geometry_limits=limits)  # fmt: skip
     _check_limits(limits, spec)

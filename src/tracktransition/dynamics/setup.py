@@ -44,6 +44,7 @@ __all__ = [
     "FLAT_DEFAULTS",
     "check_number",
     "with_irregularity",
+    "run_irregularity",
     "options_content",
     "DynamicsError",
     "PassInputError",
@@ -338,9 +339,15 @@ class PassScenario:
             )
 
 
-def with_irregularity(sc: PassScenario, options: PassOptions) -> tuple[PassScenario, PassOptions]:
-    """The scenario with the irregularity of the deprecated ``options.irregularity``,
-    and the options without it (both unchanged when the options hold none).
+def run_irregularity(options: PassOptions, irregularity=None) -> tuple[PassOptions, Any]:
+    """The options without the deprecated ``options.irregularity`` and the run's
+    profile: ``irregularity``, else the options' (both unchanged when the options hold
+    none).
+
+    Parameters
+    ----------
+    options : the options
+    irregularity : the run's profile (x [m], eta [m]); None: none
 
     Raises
     ------
@@ -348,13 +355,23 @@ def with_irregularity(sc: PassScenario, options: PassOptions) -> tuple[PassScena
         When both hold one.
     """
     if options.irregularity is None:
-        return sc, options
-    if sc.irregularity is not None:
+        return options, irregularity
+    if irregularity is not None:
         raise PassInputError(
             "irregularity: given twice, to the run and in its options; give it to the run "
             "only (the options' irregularity is deprecated)"
         )
-    return replace(sc, irregularity=options.irregularity), replace(options, irregularity=None)
+    return replace(options, irregularity=None), options.irregularity
+
+
+def with_irregularity(sc: PassScenario, options: PassOptions) -> tuple[PassScenario, PassOptions]:
+    """The scenario with the irregularity of the deprecated ``options.irregularity``,
+    and the options without it (both unchanged when the options hold none;
+    :func:`run_irregularity`)."""
+    if options.irregularity is None:
+        return sc, options
+    options, irr = run_irregularity(options, sc.irregularity)
+    return replace(sc, irregularity=irr), options
 
 
 def options_content(options: PassOptions, irregularity=None) -> PassOptions:

@@ -45,6 +45,8 @@ from ..dynamics.setup import (
     PassScenario,
     boundary_seats_for_full_passage,
     case_name,
+    options_content,
+    run_irregularity,
 )
 from ..errors import InputError, TrackTransitionError
 from ..evaluation.components import ComponentLoads, component_loads
@@ -818,6 +820,7 @@ def run_longterm(
     mix: TrafficMix | None = None,
     stops: tuple[float, ...] = (),
     start: LoopStart | None = None,
+    irregularity: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> LongTermResult:
     """Settlement, gaps and track quality after ``opt.traffic_axles`` axle loads.
 
@@ -847,6 +850,8 @@ def run_longterm(
         assimilation`) [axle loads]; none by default
     start : the settled state to start from (:class:`LoopStart`), its traffic the
         history's first; a trigger it exceeds tamps it at once; None: a new track
+    irregularity : the rail irregularity of every train run (x [m], eta [m], downwards
+        positive); None: ``pass_options``' (deprecated there), else a smooth rail
 
     Raises
     ------
@@ -865,7 +870,10 @@ def run_longterm(
     traffic = _traffic(vehicle, speed, direction, mix)
     line = traffic.line_member
     vehicle, speed, direction = line.vehicle, line.speed, line.direction
-    key = _input_key(design, vehicle, speed, direction, pass_options, opt, law, maintenance,
+    pass_options, irregularity = run_irregularity(pass_options, irregularity)
+    # the profile is hashed among the options, as it was when they held it
+    key = _input_key(design, vehicle, speed, direction,
+                     options_content(pass_options, irregularity), opt, law, maintenance,
                      traffic if mix is not None else None, stops, start)  # fmt: skip
     if maintenance.active and opt.stop_at is not None:
         raise MaintenanceError("stop_at: a run with a maintenance policy does not stop at SR")
@@ -881,7 +889,7 @@ def run_longterm(
         restored = _restore(store, key, law, res, bedding, factor, layout.in_design)
     loop = restored or _first_loop(start, layout, law, bedding, factor, opt)
     run = _Run.of_traffic(traffic, design, pass_options, layout, settles, store, res, loop,
-                          maintenance, law)  # fmt: skip
+                          maintenance, law, irregularity)  # fmt: skip
     trigger = run.check_maintenance()
     rule = _rule(run, law, opt, trigger)
     r = run.evaluate(res.traffic[-1] if res.traffic else start.traffic if start else 0.0)
@@ -1087,9 +1095,11 @@ class _Run:
     def of_traffic(cls, traffic: TrafficMix, design: Design, pass_options: PassOptions,
                    layout: SeatLayout, settles: np.ndarray, store, res: LongTermResult,
                    loop: _Loop, maintenance: MaintenancePolicy,
-                   law: SettlementLaw | None = None) -> _Run:  # fmt: skip
-        """The run of a traffic: one scenario per member (``scenario`` the line's)."""
-        scenarios = tuple(PassScenario(design, m.vehicle, m.speed, m.direction)
+                   law: SettlementLaw | None = None, irregularity=None) -> _Run:  # fmt: skip
+        """The run of a traffic: one scenario per member (``scenario`` the line's), each
+        over the rail ``irregularity`` (x [m], eta [m]; None: none)."""
+        scenarios = tuple(PassScenario(design, m.vehicle, m.speed, m.direction,
+                                       irregularity=irregularity)
                           for m in traffic.members)  # fmt: skip
         weights = traffic.weights([axles_of(m.vehicle) for m in traffic.members])
         line = traffic.line_index

@@ -15,12 +15,15 @@ dimensional value with its unit, so that it reads back the same from Python and 
 - :data:`TrafficRate`: a rate ("25 MGT/year"), or from Python axle loads per year;
 - :func:`options_field`: a frozen options dataclass, or its fields as a table (with
   units where a field has one);
-- :data:`LawInput`, :data:`PolicyInput`, :data:`CostsInput`, :data:`SeatArray`.
+- :data:`LawInput`, :data:`PolicyInput`, :data:`CostsInput`, :data:`SeatArray`;
+- :data:`Profile`: a rail irregularity (x, eta), the run's; :func:`moved_irregularity`
+  reads one given in the train-run options, as recorded specs and tables of before
+  give it.
 """
 
 from __future__ import annotations
 
-from dataclasses import fields, is_dataclass
+from dataclasses import fields, is_dataclass, replace
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -28,6 +31,7 @@ import numpy as np
 from pydantic import PlainSerializer, PlainValidator, TypeAdapter, ValidationError, WrapSerializer
 
 from ..digest import content_fields
+from ..dynamics.setup import PassOptions
 from ..errors import InputError
 from ..evaluation.en13848 import GeometryLimits, geometry_limits
 from ..inputs import design_from_dict, design_to_dict, load_design, load_vehicle, vehicle_from_dict
@@ -55,6 +59,8 @@ __all__ = [
     "Traffic",
     "TrafficRate",
     "SeatArray",
+    "Profile",
+    "moved_irregularity",
     "LawInput",
     "PolicyInput",
     "CostsInput",
@@ -179,6 +185,64 @@ def _seat_array(value) -> np.ndarray:
 SeatArray = Annotated[
     np.ndarray, PlainValidator(_seat_array), PlainSerializer(np.ndarray.tolist, when_used="json")
 ]
+
+
+def _profile(value) -> tuple[np.ndarray, np.ndarray] | None:
+    if value is None:
+        return None
+    try:
+        x, eta = (np.asarray(a, dtype=float) for a in value)
+    except (TypeError, ValueError):
+        raise InputError("irregularity: expected (x [m], eta [m]), two lists of numbers") from None
+    if x.ndim != 1 or x.shape != eta.shape:
+        raise InputError("irregularity: x and eta must be two lists of the same length")
+    return x, eta
+
+
+def _profile_json(value) -> list | None:
+    return None if value is None else [value[0].tolist(), value[1].tolist()]
+
+
+#: A rail irregularity profile (x [m], eta [m], downwards positive); JSON: two lists.
+Profile = Annotated[
+    tuple | None, PlainValidator(_profile), PlainSerializer(_profile_json, when_used="json")
+]
+
+
+def moved_irregularity(values: Any, options: str) -> Any:
+    """Spec values with the rail irregularity of their options ``options`` (deprecated
+    there: a recorded spec, a table or options of before) moved to the spec's own field
+    ``irregularity``; other values as they are.
+
+    Parameters
+    ----------
+    values : the values a spec is validated from
+    options : the name of the spec's train-run options field
+
+    Raises
+    ------
+    InputError
+        When the options and the spec both give a profile.
+    """
+    if not isinstance(values, dict):
+        return values
+    opts = values.get(options)
+    if isinstance(opts, dict):
+        held, rest = (
+            opts.get("irregularity"),
+            {k: v for k, v in opts.items() if k != "irregularity"},
+        )
+    elif isinstance(opts, PassOptions):
+        held, rest = opts.irregularity, replace(opts, irregularity=None)
+    else:
+        return values
+    if held is None:
+        return values
+    if values.get("irregularity") is not None:
+        raise InputError(
+            f"irregularity: given twice, as the run's and in {options}; give it to the run only"
+        )
+    return {**values, options: rest, "irregularity": held}
 
 
 def _law(value) -> SettlementLaw | str | None:

@@ -5,8 +5,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
+from pydantic import model_validator
+
 from .._lazy import lazy
-from ..dynamics.setup import PassOptions
+from ..dynamics.setup import PassOptions, options_content
 from ..evaluation.components import ComponentLoads
 from ..evaluation.en13848 import SpeedClass, judge
 from ..evaluation.summaries import LongTermSummary
@@ -21,7 +23,16 @@ from ..runkind import RunContext, RunKind
 from ..settlement.contract import SettlementLaw, make_law
 from ..track.layout import resolve_layout
 from .base import LoopSpec
-from .fields import GeometryLimitsInput, LawInput, MixInput, Traffic, TrafficRate, options_field
+from .fields import (
+    GeometryLimitsInput,
+    LawInput,
+    MixInput,
+    Profile,
+    Traffic,
+    TrafficRate,
+    moved_irregularity,
+    options_field,
+)
 from .provenance import design_items, kind_provenance, run_items
 from .train_run import PassOptionsInput
 
@@ -56,6 +67,14 @@ class LongTermSpec(LoopSpec):
     mix: MixInput = None
     #: EN 13848-5 limits of isolated D1 defects by speed class; None: the D1 figures alone
     geometry_limits: GeometryLimitsInput = None
+    #: the rail irregularity of every train run (x [m], eta [m], downwards positive);
+    #: None: a smooth rail. One in ``pass_options`` (a recorded spec of before) is read
+    #: as this.
+    irregularity: Profile = None
+
+    _moved = model_validator(mode="before")(
+        lambda values: moved_irregularity(values, "pass_options")
+    )
 
 
 @dataclass(frozen=True)
@@ -162,12 +181,13 @@ class LongTermKind(RunKind):
         res = run_longterm(d, loop_v, loop_sp, loop_di, opt, spec.pass_options, law=law,
                            store=store,
                            resume=context.resume, progress=context.progress,
-                           mix=mix)  # fmt: skip
+                           mix=mix, irregularity=spec.irregularity)  # fmt: skip
         extra: dict = {} if res.mix is None else {"traffic_mix": res.mix.describe()}
         if limits is not None:
             extra["geometry_limits"] = described(limits)
         prov = kind_provenance(self, spec, **design_items(d), **run_items(v, sp, di),
-                               longterm_options=opt, pass_options=spec.pass_options,
+                               longterm_options=opt,
+                               pass_options=options_content(spec.pass_options, spec.irregularity),
                                settlement_law=res.law if law is None else law,
                                resumed=context.resume, **extra, **context.notes)  # fmt: skip
         rate = spec.traffic_rate

@@ -5,9 +5,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from pydantic import model_validator
+
 from .._lazy import lazy
 from ..dynamics.run import PassResult, run_pass
-from ..dynamics.setup import PassOptions, PassScenario
+from ..dynamics.setup import PassOptions, PassScenario, options_content
 from ..evaluation.components import ComponentLoads, component_loads
 from ..evaluation.deck import DeckFigures, deck_figures
 from ..evaluation.summaries import PassSummary
@@ -19,7 +21,7 @@ from ..model.design import Design
 from ..runkind import RunContext, RunKind
 from ..track.layout import resolve_layout
 from .base import DirectionSpec
-from .fields import SeatArray, options_field
+from .fields import Profile, SeatArray, moved_irregularity, options_field
 from .provenance import design_items, kind_provenance, run_items
 
 # Imported on first call (see _lazy): a run of another kind does not need them.
@@ -39,6 +41,11 @@ class TrainRunSpec(DirectionSpec):
     options: PassOptionsInput = PassOptions()  # type: ignore[valid-type]
     #: ballast settlement per seat, boundary seats included [m]; None: none
     settlement: SeatArray | None = None
+    #: the rail irregularity (x [m], eta [m], downwards positive); None: a smooth rail.
+    #: One in ``options`` (a recorded spec of before) is read as this.
+    irregularity: Profile = None
+
+    _moved = model_validator(mode="before")(lambda values: moved_irregularity(values, "options"))
 
 
 @dataclass(frozen=True)
@@ -114,10 +121,13 @@ class TrainRunKind(RunKind):
         """The train run of ``spec``; ``context.progress`` is called with (steps done,
         steps)."""
         d, v = spec.design, spec.vehicle
-        sc = PassScenario(d, v, spec.speed, spec.direction, settlement=spec.settlement)
+        sc = PassScenario(d, v, spec.speed, spec.direction, settlement=spec.settlement,
+                          irregularity=spec.irregularity)  # fmt: skip
         run = run_pass(sc, spec.options, context.progress)
+        # the profile among the options, as the provenance has always recorded it
+        shown = options_content(spec.options, spec.irregularity)
         prov = kind_provenance(self, spec, **design_items(d),
                                **run_items(v, sc.speed, spec.direction),
-                               pass_options=spec.options, settlement=spec.settlement,
+                               pass_options=shown, settlement=spec.settlement,
                                **context.notes)  # fmt: skip
         return TrainRun(d, run, prov)

@@ -15,7 +15,7 @@ method on L, not read from a plot.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -171,9 +171,8 @@ def dynamic_factor_for_length(
                 "ramp: 'rail' puts the ramp into the rail irregularity, "
                 "which the pass options already set"
             )
-        x, eta = ramp_profile(layout, depth, length, shape)
-        sc = PassScenario(design, vehicle, speed, "S")
-        options = replace(options, irregularity=(x, eta))
+        sc = PassScenario(design, vehicle, speed, "S",
+                          irregularity=ramp_profile(layout, depth, length, shape))  # fmt: skip
     else:
         raise InputError(f"ramp: must be one of {', '.join(RAMPS)}, not '{ramp}'")
     r = run_pass(sc, options, cache=cache)

@@ -24,7 +24,7 @@ import numpy as np
 
 from .._atomic import atomic_write_text, strict_json
 from ..dynamics.run import run_pass
-from ..dynamics.setup import PassScenario
+from ..dynamics.setup import PassOptions, PassScenario, options_content
 from ..evaluation.limits import din_minimum_transition_length
 from ..evaluation.static import static_summary
 from ..evaluation.summaries import STUDY_COLUMNS, MinimumLengthSummary
@@ -115,6 +115,12 @@ def _loop(case: Case) -> LongTermOptions:
     return case.options
 
 
+def _folded(case: Case) -> PassOptions:
+    """The case's train-run options holding its rail irregularity (deprecated there), for
+    the runs that take it only so: the life cycle's and the minimum length's."""
+    return options_content(case.pass_options, case.profile)
+
+
 def _compute(case: Case) -> dict:
     if case.run_kind is not None:  # a registered kind: its run and what a study keeps of it
         kind = case.run_kind()
@@ -126,7 +132,7 @@ def _compute(case: Case) -> dict:
         if ramp is None:
             raise StudyError(f"{case.name}: a minimum-length case needs its ramp")
         m = minimum_length(case.design, case.vehicle, case.speed, ramp.depth,
-                           ramp.limit_percent, ramp.shape, options=case.pass_options,
+                           ramp.limit_percent, ramp.shape, options=_folded(case),
                            ramp=ramp.ramp)  # fmt: skip
         ms = MinimumLengthSummary(
             minimum_length_m=m.length,
@@ -143,7 +149,10 @@ def _compute(case: Case) -> dict:
         }
     if case.kind == "pass":
         r = run_pass(
-            PassScenario(case.design, case.vehicle, case.speed, case.direction), case.pass_options
+            PassScenario(
+                case.design, case.vehicle, case.speed, case.direction, irregularity=case.profile
+            ),
+            case.pass_options,
         )
         s = {k: _finite(v) for k, v in pass_summary(r).to_dict().items()}
         peak = r.peak_contact_force.max(axis=1)
@@ -156,7 +165,7 @@ def _compute(case: Case) -> dict:
         }
     if case.kind == "lifecycle":
         lc = run_lifecycle(case.design, case.vehicle, case.speed, case.direction, case.life,
-                           case.costs, _loop(case), case.pass_options, law=case.law)  # fmt: skip
+                           case.costs, _loop(case), _folded(case), law=case.law)  # fmt: skip
         res = lc.longterm
         figures = lc.figures().to_dict()
         extra = {
@@ -165,7 +174,8 @@ def _compute(case: Case) -> dict:
         }
     else:
         res = run_longterm(case.design, case.vehicle, case.speed, case.direction,
-                           _loop(case), case.pass_options, law=case.law)  # fmt: skip
+                           _loop(case), case.pass_options, law=case.law,
+                           irregularity=case.profile)  # fmt: skip
         figures, extra = {}, {}
     s = {k: _finite(v) for k, v in (res.summary().to_dict() | figures).items()}
     return extra | {

@@ -62,7 +62,7 @@ from pydantic.dataclasses import dataclass as pydantic_dataclass
 from .. import catalog
 from .._version import __version__
 from ..digest import canonical, content_fields
-from ..dynamics.setup import PassOptions
+from ..dynamics.setup import PassOptions, options_content, run_irregularity
 from ..errors import InputError
 from ..geometry.irregularity import MAX_SCALE, SPECTRA
 from ..inputs import (
@@ -153,6 +153,8 @@ class Case:
     law: SettlementLaw | None  #: longterm: the settlement law
     params: tuple  #: ((path, value as written), ...)
     irregularity: tuple | None = None  #: the drawn profile's (spectrum, seed, scale)
+    #: the drawn rail irregularity (x [m], eta [m], downwards positive); None: none
+    profile: tuple | None = None
     life: Any = None  #: lifecycle: the service life (LifecycleOptions)
     costs: Any = None  #: lifecycle: the cost model (CostModel)
     load: float | None = None  #: static: the point load [N]
@@ -196,7 +198,8 @@ class Case:
                 "vehicle": fingerprint(self.vehicle),
                 "speed": self.speed,
                 "direction": self.direction,
-                "pass": canonical(self.pass_options),
+                # the profile among the options, as the key hashed it when they held it
+                "pass": canonical(options_content(self.pass_options, self.profile)),
                 "options": None if self.options is None else asdict(self.options),
                 "law": None if self.law is None else fingerprint(self.law),
                 "extra": canonical(self.extra),
@@ -863,8 +866,8 @@ def _case(
     if ddict is not None:
         design = design_from_dict(ddict, origin)
     profile, source = _irregularity(design, tables.irregularity)
-    if profile is not None:
-        popt["irregularity"] = profile
+    if profile is not None and popt.get("irregularity") is not None:
+        raise StudyError(f"{origin}: irregularity: given twice, by [pass] and [irregularity]")
     vehicle = vehicle_from_dict(vdict, f"vehicle '{vn}'")
     options = law = None
     loop, settlement_law = _settlement(design, tables.settlement, origin)  # whatever the kind
@@ -872,7 +875,8 @@ def _case(
         require_settling_seats(design)
         options = _built(LongTermOptions, dict(loop, traffic_axles=common.traffic), origin)
         law = settlement_law
-    pass_options = _built(PassOptions, popt, origin)
+    # a profile in [pass] (deprecated there) is the case's as one drawn by [irregularity]
+    pass_options, profile = run_irregularity(_built(PassOptions, popt, origin), profile)
     name = f"{vn}-{speed * 3.6:.0f}-{direction}-{dn}" + (f" [{label}]" if label else "")
     if ramp is not None:
         name += f" [dH={ramp.depth * 1e3:g} mm]"
@@ -892,6 +896,7 @@ def _case(
         law=law,
         params=tuple((p, str(v)) for p, v in zip(pnames, pv)),
         irregularity=source,
+        profile=profile,
         life=life,
         costs=costs,
         load=common.load if kind == "static" else None,
