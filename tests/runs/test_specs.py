@@ -82,13 +82,14 @@ def test_an_irregularity_in_the_options_reads_back_as_the_runs(cls, field):
     new = cls.build(irregularity=(x, eta))
     old = cls.build(**{field: PassOptions(irregularity=(x, eta))})
     assert getattr(old, field) == PassOptions() and old.irregularity[0] is x
-    # the JSON recorded before held the profile in the options table
+    # the JSON holds the profile in the options table, as the JSON recorded before did
     recorded = new.to_json()
-    recorded[field] = dict(recorded[field], irregularity=recorded.pop("irregularity"))
+    assert "irregularity" not in recorded and recorded[field]["irregularity"][1] == eta.tolist()
+    assert old.to_json() == recorded
     back = cls.from_json(recorded)
     assert getattr(back, field) == PassOptions()
     assert all(np.array_equal(a, b) for a, b in zip(back.irregularity, (x, eta)))
-    assert back.to_json() == new.to_json()
+    assert back.to_json() == recorded
     with pytest.raises(InputError, match="irregularity: given twice"):
         cls.build(irregularity=(x, eta), **{field: PassOptions(irregularity=(x, eta))})
 

@@ -16,9 +16,9 @@ dimensional value with its unit, so that it reads back the same from Python and 
 - :func:`options_field`: a frozen options dataclass, or its fields as a table (with
   units where a field has one);
 - :data:`LawInput`, :data:`PolicyInput`, :data:`CostsInput`, :data:`SeatArray`;
-- :data:`Profile`: a rail irregularity (x, eta), the run's; :func:`moved_irregularity`
-  reads one given in the train-run options, as recorded specs and tables of before
-  give it.
+- :data:`Profile`: a rail irregularity (x, eta), the run's; in JSON it is written among
+  the train-run options, as before it was the options' (:func:`written_irregularity`),
+  and :func:`moved_irregularity` reads it back from there.
 """
 
 from __future__ import annotations
@@ -61,6 +61,7 @@ __all__ = [
     "SeatArray",
     "Profile",
     "moved_irregularity",
+    "written_irregularity",
     "LawInput",
     "PolicyInput",
     "CostsInput",
@@ -243,6 +244,23 @@ def moved_irregularity(values: Any, options: str) -> Any:
             f"irregularity: given twice, as the run's and in {options}; give it to the run only"
         )
     return {**values, options: rest, "irregularity": held}
+
+
+def written_irregularity(out: dict, options: str) -> dict:
+    """A spec's JSON with its rail irregularity written among its options ``options``,
+    where the JSON of before held it (so that a recorded spec stays as it was, and a
+    cache key made of it too); :func:`moved_irregularity` reads it back as the spec's.
+
+    Parameters
+    ----------
+    out : the spec's JSON, with ``irregularity`` and ``options`` (a table)
+    options : the name of the spec's train-run options field
+    """
+    out = dict(out)
+    profile = out.pop("irregularity", None)
+    if profile is not None:
+        out[options] = dict(out[options], irregularity=profile)
+    return out
 
 
 def _law(value) -> SettlementLaw | str | None:

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
-from pydantic import model_validator
+from pydantic import model_serializer, model_validator
 
 from .._lazy import lazy
 from ..dynamics.setup import PassOptions, options_content
@@ -32,6 +32,7 @@ from .fields import (
     TrafficRate,
     moved_irregularity,
     options_field,
+    written_irregularity,
 )
 from .provenance import design_items, kind_provenance, run_items
 from .train_run import PassOptionsInput
@@ -72,9 +73,15 @@ class LongTermSpec(LoopSpec):
     #: as this.
     irregularity: Profile = None
 
-    _moved = model_validator(mode="before")(
-        lambda values: moved_irregularity(values, "pass_options")
-    )
+    @model_validator(mode="before")
+    @classmethod
+    def _read_irregularity(cls, values):
+        return moved_irregularity(values, "pass_options")
+
+    @model_serializer(mode="wrap")
+    def _write_irregularity(self, handler, info):
+        out = handler(self)
+        return written_irregularity(out, "pass_options") if info.mode == "json" else out
 
 
 @dataclass(frozen=True)

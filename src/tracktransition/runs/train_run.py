@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from pydantic import model_validator
+from pydantic import model_serializer, model_validator
 
 from .._lazy import lazy
 from ..dynamics.run import PassResult, run_pass
@@ -21,7 +21,7 @@ from ..model.design import Design
 from ..runkind import RunContext, RunKind
 from ..track.layout import resolve_layout
 from .base import DirectionSpec
-from .fields import Profile, SeatArray, moved_irregularity, options_field
+from .fields import Profile, SeatArray, moved_irregularity, options_field, written_irregularity
 from .provenance import design_items, kind_provenance, run_items
 
 # Imported on first call (see _lazy): a run of another kind does not need them.
@@ -45,7 +45,15 @@ class TrainRunSpec(DirectionSpec):
     #: One in ``options`` (a recorded spec of before) is read as this.
     irregularity: Profile = None
 
-    _moved = model_validator(mode="before")(lambda values: moved_irregularity(values, "options"))
+    @model_validator(mode="before")
+    @classmethod
+    def _read_irregularity(cls, values):
+        return moved_irregularity(values, "options")
+
+    @model_serializer(mode="wrap")
+    def _write_irregularity(self, handler, info):
+        out = handler(self)
+        return written_irregularity(out, "options") if info.mode == "json" else out
 
 
 @dataclass(frozen=True)
