@@ -750,9 +750,7 @@ def geometry_rows() -> list[str]:
     x, eta = generate("german-low", lay.x[-1] + 1.0 - x0, 0.05, 1)
     lines = [GEOMETRY.rstrip("\n")]
     for scale in (0.0, 0.25, 0.5, 1.0):
-        r = run_pass(
-            PassScenario(d, v, 300 / 3.6, "B"), PassOptions(irregularity=(x + x0, scale * eta))
-        )
+        r = run_pass(PassScenario(d, v, 300 / 3.6, "B", irregularity=(x + x0, scale * eta)))
         lines.append(
             f"| {scale:g} | {1e3 * scale * float(np.std(eta)):.2f} | "
             f"{pass_summary(r).dynamic_factor_percent:.2f} |"

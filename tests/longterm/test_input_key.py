@@ -53,3 +53,15 @@ def test_a_checkpoint_of_another_long_profile_is_refused():
         _resume(held, x.copy(), a.copy())
     with pytest.raises(CheckpointError, match="other inputs"):
         _resume(held, x, b)
+
+
+def test_a_profile_given_to_the_run_keys_as_one_in_the_options_did():
+    # the key of a checkpoint written when the options held the profile
+    x, a, b = _profiles()
+    d, v = load_design("scenario-2"), load_vehicle("P")
+    key = lt._input_key(d, v, SPEED, "S", PassOptions(irregularity=(x, a)), OPT, default_law())
+    held = _Held(lt.Checkpoint(key, "", np.zeros(0), {}, 1, 1e-4, {}))
+    with pytest.raises(CheckpointError, match=r"is damaged|does not match this track"):
+        run_longterm(d, v, SPEED, "S", OPT, store=held, resume=True, irregularity=(x, a))
+    with pytest.raises(CheckpointError, match="other inputs"):
+        run_longterm(d, v, SPEED, "S", OPT, store=held, resume=True, irregularity=(x, b))

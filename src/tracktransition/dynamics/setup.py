@@ -145,7 +145,8 @@ def _method_options(algorithm: str, method, given: dict):
         method = None
     names = set() if cls is None else {f.name for f in fields(cls)}
     for name in sorted(set(given) - names):
-        if name in FLAT_DEFAULTS and _same(given[name], FLAT_DEFAULTS[name]):
+        v = given[name]
+        if name in FLAT_DEFAULTS and not isinstance(v, bool) and v == FLAT_DEFAULTS[name]:
             continue  # a built-in's option at its default: what a table of before holds
         owner = [a for a in owners(name) if a != algorithm]
         where = (
@@ -159,7 +160,7 @@ def _method_options(algorithm: str, method, given: dict):
     if cls is None or (method is None and not given):
         return None
     out = replace(method if method is not None else cls(), **given)
-    return None if not _changed(out) and type(out) is cls else out
+    return out if _changed(out) else None
 
 
 @dataclass(frozen=True, init=False)
