@@ -75,7 +75,10 @@ def test_every_built_in_spec_reads_back_from_its_json():
     assert backs[0].design == specs[0].design
 
 
-@pytest.mark.parametrize("cls, field", [(TrainRunSpec, "options"), (LongTermSpec, "pass_options")])
+@pytest.mark.parametrize(
+    "cls, field",
+    [(TrainRunSpec, "options"), (LongTermSpec, "pass_options"), (LifecycleSpec, "pass_options")],
+)
 def test_an_irregularity_in_the_options_reads_back_as_the_runs(cls, field):
     x = np.linspace(-60.0, 260.0, 401)
     eta = 1e-3 * np.cos(x / 3.0)

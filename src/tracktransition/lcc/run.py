@@ -226,6 +226,7 @@ def run_lifecycle(
     progress: Callable[[float, float], None] | None = None,
     mix: TrafficMix | None = None,
     start: LoopStart | None = None,
+    irregularity: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> LifecycleResult:
     """The long term of a design over its life, with maintenance, and what it costs.
 
@@ -247,6 +248,8 @@ def run_lifecycle(
     start : the settled state the life starts from (a measured track's at its last
         survey, :class:`~tracktransition.longterm.loop.LoopStart`), at ``life.start``;
         None: a new track
+    irregularity : the rail irregularity of every train run (x [m], eta [m], downwards
+        positive); None: ``pass_options``' (deprecated there), else a smooth rail
     """
     if start is not None and start.traffic != life.start:
         raise InputError(f"start: the state is at {start.traffic:.0f} axle loads, the life "
@@ -254,7 +257,8 @@ def run_lifecycle(
     res = run_longterm(design, vehicle, speed, direction,
                        replace(opt, traffic_axles=life.traffic_axles), pass_options, law=law,
                        store=store, resume=resume, progress=progress,
-                       maintenance=life.maintenance, mix=mix, start=start)  # fmt: skip
+                       maintenance=life.maintenance, mix=mix, start=start,
+                       irregularity=irregularity)  # fmt: skip
     return LifecycleResult(res, life, _cost(design, res, life, costs))
 
 

@@ -6,11 +6,17 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Annotated
 
-from pydantic import Field, InstanceOf, PlainSerializer
+from pydantic import (
+    Field,
+    InstanceOf,
+    PlainSerializer,
+    model_serializer,
+    model_validator,
+)
 
 from .._lazy import lazy
 from ..assimilation.calibrated import CalibratedTrack
-from ..dynamics.setup import PassOptions
+from ..dynamics.setup import PassOptions, options_content
 from ..errors import InputError
 from ..io import names
 from ..io.folders import locked
@@ -22,7 +28,17 @@ from ..longterm.maintenance import MaintenancePolicy, policy_from_text
 from ..model.design import Design
 from ..runkind import RunContext, RunKind
 from .base import LoopSpec
-from .fields import CostsInput, GeometryLimitsInput, LawInput, MixInput, PolicyInput, TrafficRate
+from .fields import (
+    CostsInput,
+    GeometryLimitsInput,
+    LawInput,
+    MixInput,
+    PolicyInput,
+    Profile,
+    TrafficRate,
+    moved_irregularity,
+    written_irregularity,
+)
 from .longterm import LoopOptionsInput, resolved_law, traffic_args
 from .provenance import design_items, kind_provenance, run_items
 from .train_run import PassOptionsInput
@@ -78,6 +94,20 @@ class LifecycleSpec(LoopSpec):
     #: EN 13848-5 limits of isolated D1 defects by speed class, for a D1 trigger of
     #: ``maintenance`` ("D1_intervention"); None: none
     geometry_limits: GeometryLimitsInput = None
+    #: the rail irregularity of every train run (x [m], eta [m], downwards positive);
+    #: None: a smooth rail. One in ``pass_options`` (a recorded spec of before) is read
+    #: as this.
+    irregularity: Profile = None
+
+    @model_validator(mode="before")
+    @classmethod
+    def _read_irregularity(cls, values):
+        return moved_irregularity(values, "pass_options")
+
+    @model_serializer(mode="wrap")
+    def _write_irregularity(self, handler, info):
+        out = handler(self)
+        return written_irregularity(out, "pass_options") if info.mode == "json" else out
 
 
 @dataclass(frozen=True)
@@ -152,7 +182,8 @@ class LifecycleKind(RunKind):
         if spec.calibration is None:
             res = run_lifecycle(d, loop_v, loop_sp, loop_di, life, cost, opt, spec.pass_options,
                                 law=law, store=store, resume=context.resume,
-                                progress=context.progress, mix=mix)  # fmt: skip
+                                progress=context.progress, mix=mix,
+                                irregularity=spec.irregularity)  # fmt: skip
         else:
             res = _calibrated(spec, v, sp, di, life, cost, opt, law, store, context)
         ran = res.longterm.mix  # the mix as run: set when a mix was given
@@ -163,9 +194,15 @@ class LifecycleKind(RunKind):
             extra["geometry_limits"] = described(spec.geometry_limits)
         prov = kind_provenance(self, spec, **design_items(d), **run_items(v, sp, di),
                                lifecycle_options=life, costs=cost, longterm_options=opt,
-                               pass_options=spec.pass_options, settlement_law=law,
+                               pass_options=_options(spec), settlement_law=law,
                                resumed=context.resume, **extra)  # fmt: skip
         return Lifecycle(d, res, prov)
+
+
+def _options(spec: LifecycleSpec) -> PassOptions:
+    """The train-run options with the run's irregularity among them (deprecated there),
+    as provenance records them and a calibration's runs took them."""
+    return options_content(spec.pass_options, spec.irregularity)
 
 
 def _calibrated(spec: LifecycleSpec, v, sp, di, life, cost, opt, law, store, context):
@@ -176,6 +213,6 @@ def _calibrated(spec: LifecycleSpec, v, sp, di, life, cost, opt, law, store, con
     cal = read_calibration(cal) if not isinstance(cal, CalibratedTrack) else cal
     if spec.law is not None:
         cal.check_law(law)
-    return calibrated_lifecycle(cal, spec.design, v, sp, di, life, cost, opt, spec.pass_options,
+    return calibrated_lifecycle(cal, spec.design, v, sp, di, life, cost, opt, _options(spec),
                                 spec.calibration_members, store, context.resume,
                                 context.progress)  # fmt: skip

@@ -117,7 +117,7 @@ def _loop(case: Case) -> LongTermOptions:
 
 def _folded(case: Case) -> PassOptions:
     """The case's train-run options holding its rail irregularity (deprecated there), for
-    the runs that take it only so: the life cycle's and the minimum length's."""
+    the run that takes it only so: the minimum length's."""
     return options_content(case.pass_options, case.profile)
 
 
@@ -165,7 +165,8 @@ def _compute(case: Case) -> dict:
         }
     if case.kind == "lifecycle":
         lc = run_lifecycle(case.design, case.vehicle, case.speed, case.direction, case.life,
-                           case.costs, _loop(case), _folded(case), law=case.law)  # fmt: skip
+                           case.costs, _loop(case), case.pass_options, law=case.law,
+                           irregularity=case.profile)  # fmt: skip
         res = lc.longterm
         figures = lc.figures().to_dict()
         extra = {
