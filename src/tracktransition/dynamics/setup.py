@@ -108,10 +108,22 @@ FLAT_DEFAULTS = {"safety": 0.7, "rest_tolerance": 1e-3, "wake_length": 20.0, "ra
 #: The options' names in the order the description of :meth:`PassOptions.__content__`
 #: gives them (the order of the fields when they were all flat).
 FLAT_ORDER = (
-    "algorithm", "time_step", "elements_per_bay", "lumped_mass", "margin", "monitor_seats",
-    "irregularity", "safety", "chunk", "rest_tolerance", "wake_length", "rail_modes_hz",
-    "full_passage", "rail_beam", "wheel_flats",
-)  # fmt: skip
+    "algorithm",
+    "time_step",
+    "elements_per_bay",
+    "lumped_mass",
+    "margin",
+    "monitor_seats",
+    "irregularity",
+    "safety",
+    "chunk",
+    "rest_tolerance",
+    "wake_length",
+    "rail_modes_hz",
+    "full_passage",
+    "rail_beam",
+    "wheel_flats",
+)
 
 
 def _changed(options) -> dict:
@@ -241,11 +253,19 @@ class PassOptions:
         method: Any = None,
         **flat: Any,
     ):
-        values = dict(algorithm=algorithm, time_step=time_step,
-                      elements_per_bay=elements_per_bay, lumped_mass=lumped_mass,
-                      margin=margin, monitor_seats=monitor_seats, irregularity=irregularity,
-                      chunk=chunk, full_passage=full_passage, rail_beam=rail_beam,
-                      wheel_flats=wheel_flats)  # fmt: skip
+        values = dict(
+            algorithm=algorithm,
+            time_step=time_step,
+            elements_per_bay=elements_per_bay,
+            lumped_mass=lumped_mass,
+            margin=margin,
+            monitor_seats=monitor_seats,
+            irregularity=irregularity,
+            chunk=chunk,
+            full_passage=full_passage,
+            rail_beam=rail_beam,
+            wheel_flats=wheel_flats,
+        )
         for name, value in values.items():
             object.__setattr__(self, name, value)
         object.__setattr__(self, "method", _method_options(algorithm, method, flat))
@@ -286,10 +306,15 @@ class PassOptions:
         """The options as one flat table, in the order of :data:`FLAT_ORDER` (then a
         plug-in integrator's own options): what tables, recorded specs, provenance and
         the cache and checkpoint keys describe, so that they read as before."""
-        own = {} if self.method is None else {f.name: getattr(self.method, f.name)
-                                              for f in fields(self.method)}  # fmt: skip
-        merged = {n: own.get(n, FLAT_DEFAULTS[n]) if n in FLAT_DEFAULTS else getattr(self, n)
-                  for n in FLAT_ORDER}  # fmt: skip
+        own = (
+            {}
+            if self.method is None
+            else {f.name: getattr(self.method, f.name) for f in fields(self.method)}
+        )
+        merged = {
+            n: own.get(n, FLAT_DEFAULTS[n]) if n in FLAT_DEFAULTS else getattr(self, n)
+            for n in FLAT_ORDER
+        }
         return merged | {k: v for k, v in own.items() if k not in merged}
 
     def _check(self) -> None:

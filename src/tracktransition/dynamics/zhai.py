@@ -80,8 +80,7 @@ class ZhaiOptions:
 
     def __post_init__(self):
         check_number(self, "safety", 0.0, 1.0)
-        check_number(self, "rail_modes_hz", MIN_RAIL_MODES_HZ, 1e5, lo_open=False,
-                     allow_none=True)  # fmt: skip
+        check_number(self, "rail_modes_hz", MIN_RAIL_MODES_HZ, 1e5, lo_open=False, allow_none=True)
 
 
 @dataclass(frozen=True)

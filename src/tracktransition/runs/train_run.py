@@ -129,8 +129,7 @@ class TrainRunKind(RunKind):
         """The train run of ``spec``; ``context.progress`` is called with (steps done,
         steps)."""
         d, v = spec.design, spec.vehicle
-        sc = PassScenario(d, v, spec.speed, spec.direction, settlement=spec.settlement,
-                          irregularity=spec.irregularity)  # fmt: skip
+        sc = PassScenario(d, v, spec.speed, spec.direction, spec.settlement, spec.irregularity)
         run = run_pass(sc, spec.options, context.progress)
         # the profile among the options, as the provenance has always recorded it
         shown = options_content(spec.options, spec.irregularity)

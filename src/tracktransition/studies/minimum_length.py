@@ -171,8 +171,9 @@ def dynamic_factor_for_length(
                 "ramp: 'rail' puts the ramp into the rail irregularity, "
                 "which the pass options already set"
             )
-        sc = PassScenario(design, vehicle, speed, "S",
-                          irregularity=ramp_profile(layout, depth, length, shape))  # fmt: skip
+        sc = PassScenario(
+            design, vehicle, speed, "S", irregularity=ramp_profile(layout, depth, length, shape)
+        )
     else:
         raise InputError(f"ramp: must be one of {', '.join(RAMPS)}, not '{ramp}'")
     r = run_pass(sc, options, cache=cache)
