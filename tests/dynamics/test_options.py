@@ -4,6 +4,7 @@ keys and files are made of, a plug-in with options of its own, and the rail
 irregularity as an input of the run."""
 
 from dataclasses import dataclass, replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -169,3 +170,14 @@ def test_an_irregularity_given_the_old_way_runs_as_the_new(scenario):
         with_irregularity(
             replace(scenario, irregularity=(x, eta)), PassOptions(irregularity=(x, eta))
         )
+
+
+def test_the_plugins_page_example_registers_an_integrator_with_its_options(registries):
+    page = (Path(__file__).parents[2] / "docs" / "plugins.md").read_text()
+    section = page.split("## Integrators", 1)[1]
+    code = section.split("```python\n", 1)[1].split("```", 1)[0]
+    ns: dict = {}
+    exec(compile(code, "docs/plugins.md", "exec"), ns)
+    opts = PassOptions(algorithm="toy", scale=0.5)
+    assert opts == PassOptions(algorithm="toy", method=ns["ToyOptions"](scale=0.5))
+    assert _integrator(opts) == Newmark(rest_tolerance=0.5e-3)
