@@ -15,18 +15,23 @@ dimensional value with its unit, so that it reads back the same from Python and 
 - :data:`TrafficRate`: a rate ("25 MGT/year"), or from Python axle loads per year;
 - :func:`options_field`: a frozen options dataclass, or its fields as a table (with
   units where a field has one);
-- :data:`LawInput`, :data:`PolicyInput`, :data:`CostsInput`, :data:`SeatArray`.
+- :data:`LawInput`, :data:`PolicyInput`, :data:`CostsInput`, :data:`SeatArray`;
+- :data:`Profile`: a rail irregularity (x, eta), the run's; in JSON it is written among
+  the train-run options, as before it was the options' (:func:`written_irregularity`),
+  and :func:`moved_irregularity` reads it back from there.
 """
 
 from __future__ import annotations
 
-from dataclasses import fields, is_dataclass
+from dataclasses import fields, is_dataclass, replace
 from pathlib import Path
 from typing import Annotated, Any
 
 import numpy as np
 from pydantic import PlainSerializer, PlainValidator, TypeAdapter, ValidationError, WrapSerializer
 
+from ..digest import content_fields
+from ..dynamics.setup import PassOptions
 from ..errors import InputError
 from ..evaluation.en13848 import GeometryLimits, geometry_limits
 from ..inputs import design_from_dict, design_to_dict, load_design, load_vehicle, vehicle_from_dict
@@ -54,6 +59,9 @@ __all__ = [
     "Traffic",
     "TrafficRate",
     "SeatArray",
+    "Profile",
+    "moved_irregularity",
+    "written_irregularity",
     "LawInput",
     "PolicyInput",
     "CostsInput",
@@ -178,6 +186,81 @@ def _seat_array(value) -> np.ndarray:
 SeatArray = Annotated[
     np.ndarray, PlainValidator(_seat_array), PlainSerializer(np.ndarray.tolist, when_used="json")
 ]
+
+
+def _profile(value) -> tuple[np.ndarray, np.ndarray] | None:
+    if value is None:
+        return None
+    try:
+        x, eta = (np.asarray(a, dtype=float) for a in value)
+    except (TypeError, ValueError):
+        raise InputError("irregularity: expected (x [m], eta [m]), two lists of numbers") from None
+    if x.ndim != 1 or x.shape != eta.shape:
+        raise InputError("irregularity: x and eta must be two lists of the same length")
+    return x, eta
+
+
+def _profile_json(value) -> list | None:
+    return None if value is None else [value[0].tolist(), value[1].tolist()]
+
+
+#: A rail irregularity profile (x [m], eta [m], downwards positive); JSON: two lists.
+Profile = Annotated[
+    tuple | None, PlainValidator(_profile), PlainSerializer(_profile_json, when_used="json")
+]
+
+
+def moved_irregularity(values: Any, options: str) -> Any:
+    """Spec values with the rail irregularity of their options ``options`` (deprecated
+    there: a recorded spec, a table or options of before) moved to the spec's own field
+    ``irregularity``; other values as they are.
+
+    Parameters
+    ----------
+    values : the values a spec is validated from
+    options : the name of the spec's train-run options field
+
+    Raises
+    ------
+    InputError
+        When the options and the spec both give a profile.
+    """
+    if not isinstance(values, dict):
+        return values
+    opts = values.get(options)
+    if isinstance(opts, dict):
+        held, rest = (
+            opts.get("irregularity"),
+            {k: v for k, v in opts.items() if k != "irregularity"},
+        )
+    elif isinstance(opts, PassOptions):
+        held, rest = opts.irregularity, replace(opts, irregularity=None)
+    else:
+        return values
+    if held is None:
+        return values
+    if values.get("irregularity") is not None:
+        raise InputError(
+            f"irregularity: given twice, as the run's and in {options}; give it to the run only"
+        )
+    return {**values, options: rest, "irregularity": held}
+
+
+def written_irregularity(out: dict, options: str) -> dict:
+    """A spec's JSON with its rail irregularity written among its options ``options``,
+    where the JSON of before held it (so that a recorded spec stays as it was, and a
+    cache key made of it too); :func:`moved_irregularity` reads it back as the spec's.
+
+    Parameters
+    ----------
+    out : the spec's JSON, with ``irregularity`` and ``options`` (a table)
+    options : the name of the spec's train-run options field
+    """
+    out = dict(out)
+    profile = out.pop("irregularity", None)
+    if profile is not None:
+        out[options] = dict(out[options], irregularity=profile)
+    return out
 
 
 def _law(value) -> SettlementLaw | str | None:
@@ -350,16 +433,20 @@ def options_field(cls: type, units: dict[str, str]):
 
     Parameters
     ----------
-    cls : the dataclass (it validates itself, naming the field)
+    cls : the dataclass (it validates itself, naming the field); one with a
+        ``table_names(table)`` class method takes those names in a table, and is written
+        as :func:`~tracktransition.digest.content_fields` describes it
     units : SI unit of each field that has one; in text, such a field carries its unit
     """
-    names = {f.name for f in fields(cls)}
+    table_names = getattr(cls, "table_names", None)  # the names a table may give
+    own = {f.name for f in fields(cls)}
 
     def read(value, info):
         if isinstance(value, cls):
             return value
         if not isinstance(value, dict):
             raise InputError(f"expected {cls.__name__} or a table of its fields, not {value!r}")
+        names = own if table_names is None else set(table_names(value))
         unknown = set(value) - names
         if unknown:
             raise InputError(f"unknown option(s) {', '.join(sorted(unknown))}; known: "
@@ -383,8 +470,6 @@ def options_field(cls: type, units: dict[str, str]):
     def write(value, handler):
         if not (is_dataclass(value) and not isinstance(value, type)):
             return handler(value)
-        return {
-            f.name: _json_value(getattr(value, f.name), units.get(f.name)) for f in fields(value)
-        }
+        return {k: _json_value(v, units.get(k)) for k, v in content_fields(value).items()}
 
     return Annotated[cls, PlainValidator(read), WrapSerializer(write, when_used="json")]

@@ -69,8 +69,8 @@ from pydantic.dataclasses import dataclass as pydantic_dataclass
 
 from .. import catalog
 from .._version import __version__
-from ..digest import canonical
-from ..dynamics.setup import PassOptions
+from ..digest import canonical, content_fields
+from ..dynamics.setup import PassOptions, options_content, run_irregularity
 from ..errors import InputError
 from ..geometry.irregularity import MAX_SCALE, SPECTRA
 from ..inputs import (
@@ -163,6 +163,8 @@ class Case:
     law: SettlementLaw | None  #: longterm: the settlement law
     params: tuple  #: ((path, value as written), ...)
     irregularity: tuple | None = None  #: the drawn profile's (spectrum, seed, scale)
+    #: the drawn rail irregularity (x [m], eta [m], downwards positive); None: none
+    profile: tuple | None = None
     life: Any = None  #: lifecycle: the service life (LifecycleOptions)
     costs: Any = None  #: lifecycle: the cost model (CostModel)
     load: float | None = None  #: static: the point load [N]
@@ -219,7 +221,8 @@ class Case:
                 "vehicle": fingerprint(self.vehicle),
                 "speed": self.speed,
                 "direction": self.direction,
-                "pass": canonical(self.pass_options),
+                # the profile among the options, as the key hashed it when they held it
+                "pass": canonical(options_content(self.pass_options, self.profile)),
                 "options": None if self.options is None else asdict(self.options),
                 "law": None if self.law is None else fingerprint(self.law),
                 "extra": canonical(self.extra),
@@ -349,12 +352,12 @@ def _table(name: str, doc: str, noun: str, entries: list, config: ConfigDict) ->
 
 
 def _option_entries(cls: type, units: dict[str, str]) -> list:
-    """One entry per field of an options dataclass: a quantity with its unit where the
-    field has one, else the value as written (the dataclass checks it)."""
-    return [
-        (f.name, Quantity(units[f.name]) | None if f.name in units else Any, _UNSET)
-        for f in fields(cls)
-    ]
+    """One entry per field of an options dataclass (of its flat table, for one that
+    describes itself so: :func:`~tracktransition.digest.content_fields`): a quantity
+    with its unit where the field has one, else the value as written (the dataclass
+    checks it)."""
+    names = content_fields(cls()) if hasattr(cls, "__content__") else [f.name for f in fields(cls)]
+    return [(n, Quantity(units[n]) | None if n in units else Any, _UNSET) for n in names]
 
 
 #: The ``[pass]`` table: options of every train run (:class:`~.PassOptions`).
@@ -957,8 +960,8 @@ def _case(
     if ddict is not None:
         design = design_from_dict(ddict, origin)
     profile, source = _irregularity(design, tables.irregularity)
-    if profile is not None:
-        popt["irregularity"] = profile
+    if profile is not None and popt.get("irregularity") is not None:
+        raise StudyError(f"{origin}: irregularity: given twice, by [pass] and [irregularity]")
     vehicle = vehicle_from_dict(vdict, f"vehicle '{vn}'")
     options = law = None
     loop, settlement_law = _settlement(design, tables.settlement, origin)  # whatever the kind
@@ -966,7 +969,8 @@ def _case(
         require_settling_seats(design)
         options = _built(LongTermOptions, dict(loop, traffic_axles=common.traffic), origin)
         law = settlement_law
-    pass_options = _built(PassOptions, popt, origin)
+    # a profile in [pass] (deprecated there) is the case's as one drawn by [irregularity]
+    pass_options, profile = run_irregularity(_built(PassOptions, popt, origin), profile)
     mix = common.mix
     if mix_tables is not common.mix_tables:  # a case of its own mix parameters
         assert mix_tables is not None
@@ -995,6 +999,7 @@ def _case(
         law=law,
         params=tuple((p, str(v)) for p, v in zip(pnames, pv)),
         irregularity=source,
+        profile=profile,
         life=life,
         costs=costs,
         load=common.load if kind == "static" else None,
