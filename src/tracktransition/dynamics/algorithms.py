@@ -46,7 +46,7 @@ def takes(options: type) -> Callable[[Callable], Callable]:
     """
 
     def mark(factory: Callable) -> Callable:
-        factory.options = options
+        setattr(factory, "options", options)  # noqa: B010 (a function's attribute)
         return factory
 
     return mark

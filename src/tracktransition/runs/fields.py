@@ -228,6 +228,7 @@ def moved_irregularity(values: Any, options: str) -> Any:
     if not isinstance(values, dict):
         return values
     opts = values.get(options)
+    rest: dict | PassOptions
     if isinstance(opts, dict):
         held, rest = (
             opts.get("irregularity"),
