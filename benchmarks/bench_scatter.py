@@ -209,7 +209,7 @@ def measure(samples: list[int], others: list[str] = (), trace: bool = False) -> 
     clock.wrap(ctl.ControlledRule, "integrate", "settlement integration", substeps)
     clock.wrap(ctl.ControlledRule, "bracket", "bracket", bracket)
     clock.wrap(lt._Run, "values", "module IV")
-    clock.wrap(lt, "_controlled_rule", "rule set-up")
+    clock.wrap(ctl, "_settling_sensitivity", "rule set-up")
     cases = _cases(samples, list(others))
     w = cases[0][1]
     short = type(w.options)(traffic_axles=2e3)

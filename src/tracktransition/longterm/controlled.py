@@ -26,19 +26,25 @@ Every state in the result is one a train run was made at, so the loads, gaps and
 dynamic factors reported are those of that run. Where an SR threshold is crossed
 within a step wider than 2 % of the traffic, the step is retried to end just before
 and just after the crossing, so that the traffic of the first exceedance
-(interpolated between the two states) is resolved to about 1 %.
+(interpolated between the two states) is resolved to about 1 %. The maintenance plan's
+triggers (:class:`~.maintenance.Triggers`) are bracketed the same way, each within the
+cycle since the last tamping. The rule meets the contract of :mod:`~.rules`.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
 
 from ..evaluation.en13848 import largest_defect, largest_sd
 from ..settlement.contract import SettlementLaw
+from ..static.sensitivity import settlement_sensitivity
+from ..track.assembly import build_track
+from .maintenance import Triggers
 
 __all__ = ["ControlledRule", "passes_until", "law_block", "law_add", "BRACKET"]
 
@@ -165,6 +171,14 @@ class ControlledRule:
     substep : settlement step of the integration between train runs [m]
     max_step : largest settlement step between train runs [m]
     min_step : smallest; a step this small is accepted whatever its error [m]
+    thresholds : the SR values whose crossings are bracketed [m]; None: the run's
+        thresholds of Table 6-3
+    origin : the traffic the bracket's relative width counts from (the last
+        tamping; :meth:`restart` moves it) [axle loads]
+    weights : cycles per block of each column of the loads (a traffic mix); None: one
+        each [-]
+    d1_trigger, d1_sd_trigger : the maintenance plan's D1 and D1 SD triggers, bracketed
+        as the SR thresholds are [m]; inf: none
     """
 
     law: SettlementLaw
@@ -175,14 +189,37 @@ class ControlledRule:
     min_step: float
     rejected: int = 0  #: train runs discarded so far [-]
     clipped: bool = False  #: the last integration left the trusted range of the loads
-    thresholds: dict | None = None  #: SR values to bracket [m]; None: the run's (Table 6-3)
-    origin: float = 0.0  #: traffic the bracket's relative width counts from [axle loads]
-    #: cycles per block of each column of the loads (a traffic mix); None: one each
+    thresholds: dict | None = None
+    origin: float = 0.0
     weights: np.ndarray | None = None
-    #: the maintenance policy's D1 trigger, bracketed as the SR thresholds are [m]
     d1_trigger: float = math.inf
-    #: the policy's D1 standard-deviation trigger, bracketed likewise [m]
     d1_sd_trigger: float = math.inf
+
+    @classmethod
+    def for_run(cls, run: Any, law: SettlementLaw, opt: Any, triggers: Triggers) -> ControlledRule:
+        """The rule of a long-term run (see :meth:`~.rules.ReevaluationRule.for_run`):
+        the load sensitivity of its track (load factors in), its options, the plan's
+        triggers to bracket (the SR trigger instead of Table 6-3's thresholds where
+        there is one: the tamping point is what must be resolved), the last tamping as
+        the origin."""
+        return cls(
+            weights=run.column_weights,
+            law=law,
+            jac=_settling_sensitivity(run),
+            tolerance=opt.tolerance,
+            substep=opt.substep,
+            max_step=opt.max_step,
+            min_step=opt.delta_s,
+            thresholds={"trigger": triggers.sr} if math.isfinite(triggers.sr) else None,
+            origin=run.loop.cycle_start,
+            d1_trigger=triggers.d1,
+            d1_sd_trigger=triggers.d1_sd,
+        )
+
+    def restart(self, traffic: float) -> None:
+        """Maintenance renewed the track at ``traffic`` [axle loads]: crossings are
+        bracketed within the new cycle (the learnt J is kept: the track is the same)."""
+        self.origin = traffic
 
     def carried(self, base: np.ndarray, s0: np.ndarray, s: np.ndarray) -> np.ndarray:
         """Loads at settlement s carried forward from ``base`` at s0 [N] (sleepers, axles).
@@ -405,3 +442,27 @@ class ControlledRule:
             loop.next_stop = math.inf
             run.record(values, n1)
             return new
+
+
+def _settling_sensitivity(run) -> sp.csr_matrix:
+    """The change of each settling sleeper's load (load factors in) per settlement of
+    each, from the load sensitivity of the run's track [N/m] (sleepers, sleepers).
+
+    Parameters
+    ----------
+    run : the long-term run (:class:`~.loop._Run`): its design, layout, settling seats
+    """
+    lay, settles = run.layout, run.settles
+    system = build_track(run.scenario.design)
+    jac = settlement_sensitivity(system)
+    # settling sleepers -> every seat: the boundary seats follow the design's end seats
+    d = np.flatnonzero(lay.in_design)
+    src = np.arange(lay.n).clip(d[0], d[-1])
+    where = {int(i): j for j, i in enumerate(settles)}
+    rows = [i for i in range(lay.n) if int(src[i]) in where]
+    spread = sp.csr_matrix(
+        (np.ones(len(rows)), (rows, [where[int(src[i])] for i in rows])),
+        shape=(lay.n, len(settles)),
+    )
+    factor = lay.settlement_load_factor[settles]
+    return (sp.diags(factor) @ jac[settles] @ spread).tocsr()

@@ -4,22 +4,30 @@ Module I with the current settlement (gaps, unloaded geometry), Module II (one t
 run over the whole design; one load cycle per axle, its load the axle's peak
 sleeper-ballast force), Module III (a settlement law, :mod:`tracktransition.settlement`),
 Module IV (the evaluation of each state: gaps, dynamic factor, SR values and when each
-SR level is first exceeded). Between two train runs the settlement grows under a
-re-evaluation rule (:class:`LongTermOptions`):
+SR level is first exceeded). The loop itself has no branch on how it steps or
+maintains; after the first train run it repeats, to the traffic:
 
-- "controlled" (the default, :mod:`~.controlled`): the loads of the last run are
-  carried forward with the track's linear response to settlement, and the step to the
-  next run follows an estimate of its error, as an ODE solver chooses its step;
-- "literal" (§6.2.1 as written): the loads are held until the largest settlement
-  increment since the last run reaches delta_s, the number of passes until then found
-  on the law's closed form (:func:`~.controlled.passes_until`).
+1. ask the maintenance plan (:class:`~.maintenance.MaintenancePlan`) whether work is
+   due at the last state, and if so have it carried out (tamping, by the built-in
+   :class:`~.maintenance.TampingPlan` of a :class:`~.maintenance.MaintenancePolicy`);
+   a new maintenance cycle starts there, and the rule is told (``restart``);
+2. cap the step at the plan's next scheduled work and at the next survey (``stops``);
+3. have the re-evaluation rule (:class:`~.rules.ReevaluationRule`, chosen by
+   ``LongTermOptions.reevaluation`` from :data:`~.rules.REEVALUATION_RULES`) make one
+   accepted step: the settlement grows under the loads of the last train run, and a
+   train run at the state reached is recorded. The built-in rules are "controlled"
+   (the default, :mod:`~.controlled`: the loads carried forward with the track's
+   linear response to settlement, the step following an estimate of its error, as an
+   ODE solver chooses its step) and "literal" (§6.2.1 as written: the loads held
+   until the largest settlement increment since the last run reaches delta_s). The
+   rule is built with the plan's triggers, whose crossings it may resolve.
 
 A traffic mix (:mod:`~.traffic`) runs one train run per member at each state, every
 member's axles entering the load histories with its share; the line member's run is
-the state recorded. A maintenance policy (:mod:`~.maintenance`) tamps the track on the way. Every
-re-evaluation can be handed to a checkpoint store, whose key hashes the inputs' content,
-and ``resume`` continues from it with the same result as an uninterrupted run; the loop
-itself writes no file. A run may also start from a settled state (:class:`LoopStart`: a
+the state recorded. Every re-evaluation can be handed to a checkpoint store, whose key
+hashes the inputs' content, and ``resume`` continues from it with the same result as an
+uninterrupted run (the rule's learnt state travels in it); the loop itself writes no
+file. A run may also start from a settled state (:class:`LoopStart`: a
 measured track's settlement and load history at its last survey) instead of a new track.
 """
 
@@ -34,7 +42,6 @@ from dataclasses import asdict, dataclass, field, replace
 from typing import Any, Protocol
 
 import numpy as np
-import scipy.sparse as sp
 
 from .._version import __version__
 from ..digest import canonical
@@ -48,13 +55,7 @@ from ..dynamics.setup import (
 )
 from ..errors import InputError, TrackTransitionError
 from ..evaluation.components import ComponentLoads, component_loads
-from ..evaluation.en13848 import (
-    D1_WAVELENGTHS,
-    MIN_WAVES,
-    d1_figures,
-    largest_defect,
-    largest_sd,
-)
+from ..evaluation.en13848 import d1_figures
 from ..evaluation.limits import SR_THRESHOLD_NAMES, sr_thresholds
 from ..evaluation.quality import (
     chord_versine,
@@ -71,19 +72,19 @@ from ..model.vehicle import Vehicle
 from ..plausibility import check_longterm
 from ..settlement.contract import SettlementLaw, default_law
 from ..static.newton import StaticConvergenceError
-from ..static.sensitivity import settlement_sensitivity
-from ..track.assembly import build_track
 from ..track.layout import SeatLayout, continue_into_boundary, resolve_layout
 from ..track.load_spread import bedding_column
 from ..units import AXLE_LOAD_TONNES
-from .controlled import ControlledRule, law_add, law_block, passes_until
 from .maintenance import (
     NEVER,
-    MaintenanceEvent,
+    MaintenanceError,
     MaintenancePolicy,
+    TampingPlan,
+    Triggers,
     events_from_arrays,
     events_to_arrays,
 )
+from .rules import REEVALUATION_RULES, ReevaluationRule
 from .traffic import MixRun, TrafficMix, axles_of
 
 __all__ = [
@@ -132,16 +133,13 @@ class CheckpointError(TrackTransitionError, ValueError):
     """A checkpoint that cannot be read or belongs to other inputs."""
 
 
-class MaintenanceError(InputError):
-    """A maintenance policy that cannot work on this track (the message says why)."""
-
-
 #: The smallest settlement steps and tolerances of the loop [m]: below them the train
 #: runs (one per step or more) grow without bound; 0.01 mm is a twentieth of §6.2.1's
 #: 0.2 mm, 0.001 mm a twentieth of the default tolerance.
 SMALLEST_STEPS = {"delta_s": 1e-5, "tolerance": 1e-6, "substep": 1e-6, "max_step": 1e-5}
 
-#: The re-evaluation rules; "settlement" is the older name of "literal".
+#: The built-in re-evaluation rules (:data:`~.rules.REEVALUATION_RULES` holds every
+#: rule); "settlement" is the older name of "literal".
 RULES = ("controlled", "literal")
 
 
@@ -161,7 +159,8 @@ class LongTermOptions:
         forward with the track's linear response to settlement, the step between
         runs follows an estimate of its error (:mod:`~.controlled`); "literal": a new
         train run whenever the largest settlement increment since the last reaches
-        delta_s (§6.2.1 read literally; "settlement" is accepted for it)
+        delta_s (§6.2.1 read literally; "settlement" is accepted for it); or another
+        rule registered in :data:`~.rules.REEVALUATION_RULES`
     tolerance : "controlled": local error of the settlement accepted per step [m]
     substep : "controlled": settlement step of the integration between train runs [m]
     max_step : "controlled": largest settlement step between train runs [m]
@@ -202,8 +201,9 @@ class LongTermOptions:
         if self.stop_at is not None and self.stop_at not in SR_THRESHOLD_NAMES:
             *rest, last = SR_THRESHOLD_NAMES
             raise ValueError(f"stop_at: must be {', '.join(rest)} or {last}")
-        if self.reevaluation not in RULES:
-            raise ValueError("reevaluation: must be 'controlled' or 'literal'")
+        if self.reevaluation not in REEVALUATION_RULES:
+            *rest, last = (repr(n) for n in REEVALUATION_RULES)
+            raise ValueError(f"reevaluation: must be {', '.join(rest)} or {last}")
         top = int(LIMITS["reevaluations"].default)
         if not (isinstance(self.max_reevaluations, int) and 1 <= self.max_reevaluations <= top):
             raise ValueError(f"max_reevaluations: must be a whole number from 1 to {top}")
@@ -881,12 +881,12 @@ def run_longterm(
         restored = _restore(store, key, law, res, bedding, factor, layout.in_design)
     loop = restored or _first_loop(start, layout, law, bedding, factor, opt)
     run = _Run.of_traffic(traffic, design, pass_options, layout, settles, store, res, loop,
-                          maintenance, law)  # fmt: skip
-    trigger = run.check_maintenance()
-    rule = _rule(run, law, opt, trigger)
+                          law)  # fmt: skip
+    plan = TampingPlan.for_run(maintenance, run)
+    rule = _rule(run, law, opt, plan.triggers)
     r = run.evaluate(res.traffic[-1] if res.traffic else start.traffic if start else 0.0)
     if start is None and not res.events and len(res.traffic) == 1:
-        run.check_start(trigger)
+        plan.check_start(run)
     n_axles = r.axles
     while True:
         if progress:
@@ -897,23 +897,19 @@ def run_longterm(
         if remaining <= 0 or res.reevaluations >= opt.max_reevaluations:
             res.completed = remaining <= 0
             break
-        due = run.tamping_due(trigger, n_axles)  # never at the end: the life is over
-        if due:
-            r = run.tamp(law, due, trigger, rule, opt)
+        reason = plan.due(run, n_axles)  # never at the end: the life is over
+        if reason is not None:
+            r = plan.carry_out(run, law, reason)
+            _new_cycle(loop, rule, res.traffic[-1], opt)
             if store is not None:
                 store.save(_checkpoint(key, law, res, loop))
-        if maintenance.interval is not None:  # end the step at the next scheduled tamping
-            due_at = loop.cycle_start + maintenance.interval
-            remaining = max(1, min(remaining, int(round((due_at - res.traffic[-1]) / n_axles))))
+        remaining = plan.passes_until_due(run, n_axles, remaining)
         remaining = _until_stop(stops, res.traffic[-1], n_axles, remaining)
-        if rule is None:
-            r = run.advance(r, law, opt, remaining)
-        else:
-            r = rule.advance(run, r, remaining)
-            loop.rule_state = rule.state()
+        r = rule.advance(run, r, remaining)
+        loop.rule_state = rule.state()
         if store is not None:
             store.save(_checkpoint(key, law, res, loop))
-    res.rejected = rule.rejected if rule is not None else 0
+    res.rejected = rule.rejected
     res.components = component_loads(r.line_run if isinstance(r, MixRun) else r, design)
     check_longterm(res.settlement[-1], res.gap[-1], res.seat_x)  # before it is kept
     if store is not None and res.completed:
@@ -1016,17 +1012,12 @@ def _for_full_passage(
     return design, pass_options
 
 
-def _rule(run: _Run, law: SettlementLaw, opt: LongTermOptions, trigger: float):
-    """The controlled rule (None for the literal one), restored from the checkpoint's
-    state, bracketing the maintenance trigger where there is one."""
-    if opt.reevaluation != "controlled":
-        return None
-    rule = _controlled_rule(run, law, opt)
-    rule.origin = run.loop.cycle_start  # the last tamping, also for a resumed run
-    if math.isfinite(trigger):
-        rule.thresholds = {"trigger": trigger}  # the tamping point is what must be resolved
-    rule.d1_trigger = run.maintenance.d1_trigger_value()
-    rule.d1_sd_trigger = run.maintenance.d1_sd_trigger_value()
+def _rule(
+    run: _Run, law: SettlementLaw, opt: LongTermOptions, triggers: Triggers
+) -> ReevaluationRule:
+    """The run's re-evaluation rule (``opt.reevaluation``), built with the maintenance
+    plan's triggers and restored from the checkpoint's state where there is one."""
+    rule = REEVALUATION_RULES.get(opt.reevaluation).for_run(run, law, opt, triggers)
     if run.loop.rule_state:
         try:
             rule.restore(run.loop.rule_state)
@@ -1037,30 +1028,11 @@ def _rule(run: _Run, law: SettlementLaw, opt: LongTermOptions, trigger: float):
     return rule
 
 
-def _controlled_rule(run: _Run, law: SettlementLaw, opt: LongTermOptions) -> ControlledRule:
-    """The controlled rule with the load sensitivity of this track (load factors in)."""
-    lay, settles = run.layout, run.settles
-    system = build_track(run.scenario.design)
-    jac = settlement_sensitivity(system)
-    # settling sleepers -> every seat: the boundary seats follow the design's end seats
-    d = np.flatnonzero(lay.in_design)
-    src = np.arange(lay.n).clip(d[0], d[-1])
-    where = {int(i): j for j, i in enumerate(settles)}
-    rows = [i for i in range(lay.n) if int(src[i]) in where]
-    spread = sp.csr_matrix(
-        (np.ones(len(rows)), (rows, [where[int(src[i])] for i in rows])),
-        shape=(lay.n, len(settles)),
-    )
-    factor = lay.settlement_load_factor[settles]
-    return ControlledRule(
-        weights=run.column_weights,
-        law=law,
-        jac=(sp.diags(factor) @ jac[settles] @ spread).tocsr(),
-        tolerance=opt.tolerance,
-        substep=opt.substep,
-        max_step=opt.max_step,
-        min_step=opt.delta_s,
-    )
+def _new_cycle(loop: _Loop, rule: ReevaluationRule, traffic: float, opt: LongTermOptions):
+    """A maintenance cycle starts at ``traffic`` [axle loads]: the step back to delta_s,
+    no stop pending, and the rule told."""
+    loop.cycle_start, loop.step, loop.next_stop = traffic, opt.delta_s, math.inf
+    rule.restart(traffic)
 
 
 @dataclass
@@ -1075,7 +1047,6 @@ class _Run:
     res: LongTermResult
     loop: _Loop
     cache: dict = field(default_factory=dict)  # the implicit matrix: unchanged by settlement
-    maintenance: MaintenancePolicy = NEVER
     #: one scenario per member of the traffic (none given: ``scenario`` alone)
     scenarios: tuple[PassScenario, ...] = ()
     weights: tuple[float, ...] = (1.0,)  #: vehicle passes of each member per block [-]
@@ -1086,16 +1057,14 @@ class _Run:
     @classmethod
     def of_traffic(cls, traffic: TrafficMix, design: Design, pass_options: PassOptions,
                    layout: SeatLayout, settles: np.ndarray, store, res: LongTermResult,
-                   loop: _Loop, maintenance: MaintenancePolicy,
-                   law: SettlementLaw | None = None) -> _Run:  # fmt: skip
+                   loop: _Loop, law: SettlementLaw | None = None) -> _Run:  # fmt: skip
         """The run of a traffic: one scenario per member (``scenario`` the line's)."""
         scenarios = tuple(PassScenario(design, m.vehicle, m.speed, m.direction)
                           for m in traffic.members)  # fmt: skip
         weights = traffic.weights([axles_of(m.vehicle) for m in traffic.members])
         line = traffic.line_index
         return cls(scenarios[line], pass_options, layout, settles, store, res, loop,
-                   maintenance=maintenance, scenarios=scenarios, weights=weights,
-                   line=line, law=law)  # fmt: skip
+                   scenarios=scenarios, weights=weights, line=line, law=law)  # fmt: skip
 
     def __post_init__(self):
         if not self.scenarios:
@@ -1124,141 +1093,6 @@ class _Run:
         for c, a, b in zip(cycles, ends[:-1], ends[1:], strict=True):
             out += (c / total) * loads[:, a:b].mean(axis=1)
         return out
-
-    def check_maintenance(self) -> float:
-        """The policy's trigger [m] (inf: none), after checking it can tamp here."""
-        pol = self.maintenance
-        if not pol.active:
-            return math.inf
-        if not pol.tamped(self.layout.x[self.settles]).any():
-            raise MaintenanceError(
-                "maintenance: no settling (ballasted, not glued) sleeper in the tamped extent"
-            )
-        x = self.res.seat_x
-        for name in ("d1_trigger", "d1_sd_trigger"):
-            if getattr(pol, name) is not None and x[-1] - x[0] < MIN_WAVES * D1_WAVELENGTHS[1]:
-                raise MaintenanceError(
-                    f"maintenance.{name}: the design's {x[-1] - x[0]:.1f} m are too short "
-                    f"for the D1 band's filter (at least {MIN_WAVES * D1_WAVELENGTHS[1]:g} m)"
-                )
-        return pol.trigger_value(self.res.thresholds)
-
-    def check_start(self, trigger: float) -> None:
-        """Refuse a policy whose trigger the track reaches at its start (SR trigger
-        ``trigger`` [m]), before any settlement."""
-        res = self.res
-        if res.max_sr[0] >= trigger:
-            raise MaintenanceError(
-                f"maintenance.trigger: the track starts at an SR of {res.max_sr[0] * 1e3:.3f} "
-                f"mm, at or above the trigger ({trigger * 1e3:.3f} mm)"
-            )
-        if self.d1_reached():
-            raise MaintenanceError(
-                f"maintenance.d1_trigger: the track starts with a D1 defect of "
-                f"{self.d1_defect() * 1e3:.3f} mm, at or above the trigger "
-                f"({self.maintenance.d1_trigger_value() * 1e3:.3f} mm)"
-            )
-        if self.d1_sd_reached():
-            raise MaintenanceError(
-                f"maintenance.d1_sd_trigger: the track starts with a D1 standard deviation "
-                f"of {self.d1_sd() * 1e3:.3f} mm, at or above the trigger "
-                f"({self.maintenance.d1_sd_trigger_value() * 1e3:.3f} mm)"
-            )
-
-    def d1_sd(self) -> float:
-        """The largest standard deviation of the D1 level of the last state's loaded
-        level over 200 m (or the whole track where shorter) [m]."""
-        d = largest_sd(self.res.seat_x, self.res.level[-1])
-        return math.nan if d is None else d
-
-    def d1_sd_reached(self) -> bool:
-        """Whether the last state's D1 standard deviation reaches the policy's D1 SD
-        trigger (a limit is reached at equality)."""
-        pol = self.maintenance
-        return pol.d1_sd_trigger is not None and self.d1_sd() >= pol.d1_sd_trigger
-
-    def d1_defect(self) -> float:
-        """The largest isolated D1 defect of the last state's loaded level [m]."""
-        d = largest_defect(self.res.seat_x, self.res.level[-1])
-        return math.nan if d is None else d
-
-    def d1_reached(self) -> bool:
-        """Whether the last state's largest D1 defect reaches the policy's D1 trigger
-        (a limit of EN 13848-5 is reached at equality)."""
-        pol = self.maintenance
-        return pol.d1_trigger is not None and self.d1_defect() >= pol.d1_trigger
-
-    def tamping_due(self, trigger: float, n_axles: float) -> str | None:
-        """Why the track is tamped now ("trigger", "D1", "D1_SD", "interval"), None when
-        it is not.
-
-        Parameters
-        ----------
-        trigger : the SR trigger [m] (inf: none)
-        n_axles : axle loads of one block of train passes (the resolution of the
-            traffic) [-]
-        """
-        res, pol = self.res, self.maintenance
-        if res.events and res.events[-1].axle_loads == res.traffic[-1]:
-            return None  # just tamped
-        if res.max_sr[-1] > trigger:
-            return "trigger"
-        if self.d1_reached():
-            return "D1"
-        if self.d1_sd_reached():
-            return "D1_SD"
-        due_at = self.loop.cycle_start + (pol.interval or math.inf)
-        if res.traffic[-1] >= due_at - 0.5 * n_axles:
-            return "interval"
-        return None
-
-    def tamp(self, law: SettlementLaw, reason: str, trigger: float, rule, opt) -> MixRun:
-        """Tamp the extent: settlement back to the design level (plus the policy's
-        extra settlement), load histories restarted; a train run at the new state."""
-        res, loop, pol, lay = self.res, self.loop, self.maintenance, self.layout
-        traffic = res.traffic[-1]
-        x = lay.x[self.settles]
-        rows = np.flatnonzero(pol.tamped(x))
-        s = loop.settlement[self.settles].copy()
-        s[rows] = pol.extra_settlement
-        before = (res.max_sr[-1], res.max_settlement[-1])
-        loop.settlement = self.spread(s)
-        law.reset(loop.law_state, rows)
-        r = self.train_run(loop.settlement, traffic)
-        self.record(self.values(r, loop.settlement), traffic)
-        spacing = np.gradient(lay.x)[self.settles][rows]
-        reached = {"trigger": trigger, "D1": pol.d1_trigger_value(),
-                   "D1_SD": pol.d1_sd_trigger_value()}  # fmt: skip
-        res.events.append(MaintenanceEvent(
-            axle_loads=traffic, reason=reason, trigger=reached.get(reason, math.nan),
-            sr_before=before[0], sr_after=res.max_sr[-1], settlement_before=before[1],
-            start=float(x[rows].min()), end=float(x[rows].max()), sleepers=len(rows),
-            length=float(spacing.sum()),
-        ))  # fmt: skip
-        if res.max_sr[-1] >= trigger:
-            raise MaintenanceError(
-                f"maintenance: right after tamping at {traffic:.0f} axle loads the SR is "
-                f"{res.max_sr[-1] * 1e3:.3f} mm, still at or above the trigger "
-                f"({trigger * 1e3:.3f} mm): widen the tamped extent or raise the trigger"
-            )
-        if self.d1_reached():
-            raise MaintenanceError(
-                f"maintenance: right after tamping at {traffic:.0f} axle loads the largest D1 "
-                f"defect is {self.d1_defect() * 1e3:.3f} mm, still at or above the D1 trigger "
-                f"({pol.d1_trigger_value() * 1e3:.3f} mm): widen the tamped extent or take a "
-                "higher level"
-            )
-        if self.d1_sd_reached():
-            raise MaintenanceError(
-                f"maintenance: right after tamping at {traffic:.0f} axle loads the D1 standard "
-                f"deviation is {self.d1_sd() * 1e3:.3f} mm, still at or above the D1 SD "
-                f"trigger ({pol.d1_sd_trigger_value() * 1e3:.3f} mm): widen the tamped extent "
-                "or take a higher level"
-            )
-        loop.cycle_start, loop.step, loop.next_stop = traffic, opt.delta_s, math.inf
-        if rule is not None:
-            rule.origin = traffic
-        return r
 
     def train_run(self, settlement: np.ndarray, traffic: float) -> MixRun:
         """The train runs of every member over the track with this settlement (boundary
@@ -1326,17 +1160,3 @@ class _Run:
         out[self.settles] = settling
         continue_into_boundary(out, self.layout)
         return out
-
-    def advance(
-        self, r: MixRun, law: SettlementLaw, opt: LongTermOptions, remaining: int
-    ) -> MixRun:
-        """The literal rule: settle under the loads of runs ``r`` until the largest
-        increment reaches delta_s, run again."""
-        loop, n_axles = self.loop, r.axles
-        loads, weights = self.loads(r), self.column_weights
-        block = law_block(law, loop.law_state, loads, weights)
-        k = passes_until(block, opt.delta_s, remaining)
-        loop.settlement = self.spread(loop.settlement[self.settles] + block.increments(k))
-        law_add(law, loop.law_state, loads, k, weights)
-        loop.passes_done += k
-        return self.evaluate(self.res.traffic[-1] + k * n_axles)

@@ -19,6 +19,13 @@ design, or a range of x):
 
 The ballastless part, the glued ballast (which does not settle) and every component
 stay as they are. Each event is recorded (:class:`MaintenanceEvent`).
+
+The long-term loop sees maintenance through one small contract, :class:`MaintenancePlan`:
+at each accepted state it asks whether work is ``due`` and, if so, has the plan
+``carry_out`` it; it caps each step at the plan's next scheduled work
+(``passes_until_due``), and hands the plan's ``triggers`` to the re-evaluation rule, which
+resolves their crossings (:mod:`~.rules`). :class:`TampingPlan` is the built-in plan: a
+:class:`MaintenancePolicy` applied to one run (``NEVER`` gives a plan that never tamps).
 """
 
 from __future__ import annotations
@@ -26,22 +33,35 @@ from __future__ import annotations
 import math
 import re
 from dataclasses import dataclass
-from typing import Annotated, Any
+from typing import Annotated, Any, Protocol
 
 import numpy as np
 from pydantic import BeforeValidator, Field, model_validator
 from pydantic.dataclasses import dataclass as pydantic_dataclass
 
 from ..errors import InputError
-from ..evaluation.en13848 import LEVELS, SpeedClass
+from ..evaluation.en13848 import (
+    D1_WAVELENGTHS,
+    LEVELS,
+    MIN_WAVES,
+    SpeedClass,
+    largest_defect,
+    largest_sd,
+)
 from ..evaluation.limits import SR_THRESHOLD_NAMES
 from ..messages import describe_problem
 from ..model.design import CONFIG
+from ..settlement.contract import SettlementLaw
 from ..units import SECONDS_PER_YEAR, Quantity, to_si, traffic_axles_from
+from .traffic import MixRun
 
 __all__ = [
     "MaintenancePolicy",
     "MaintenanceEvent",
+    "MaintenanceError",
+    "MaintenancePlan",
+    "TampingPlan",
+    "Triggers",
     "NEVER",
     "TRIGGERS",
     "D1_TRIGGERS",
@@ -56,6 +76,10 @@ D1_TRIGGERS = tuple(f"D1_{level}" for level in LEVELS)
 #: D1 standard-deviation triggers by name: the levels of the user's standard-deviation
 #: limits (``sd_alert``, ...), at the line speed.
 D1_SD_TRIGGERS = tuple(f"D1_SD_{level}" for level in LEVELS)
+
+
+class MaintenanceError(InputError):
+    """A maintenance policy that cannot work on this track (the message says why)."""
 
 
 def _trigger(value):
@@ -344,3 +368,255 @@ def _interval_or_trigger(text: str, rate: float | None) -> dict:
         f"('3 mm'), {', '.join(D1_TRIGGERS + D1_SD_TRIGGERS)}, a traffic interval ('50 MGT') "
         "or a time interval ('4 years')"
     )
+
+
+@dataclass(frozen=True)
+class Triggers:
+    """The states at which a plan maintains the track, for the re-evaluation rule to
+    resolve their crossings (:mod:`~.rules`); inf: none of that kind.
+
+    Attributes
+    ----------
+    sr : largest SR value [m]
+    d1 : largest isolated D1 defect [m]
+    d1_sd : largest standard deviation of the D1 level [m]
+    """
+
+    sr: float = math.inf
+    d1: float = math.inf
+    d1_sd: float = math.inf
+
+
+class MaintenancePlan(Protocol):
+    """How a long-term run is maintained: what the loop asks after each accepted state.
+
+    After the work of :meth:`carry_out` the loop starts a new maintenance cycle at that
+    traffic: the next step starts at delta_s and the rule is told
+    (:meth:`~.rules.ReevaluationRule.restart`).
+    """
+
+    triggers: Triggers  #: what the rule resolves the crossing of
+
+    def check_start(self, run: Any) -> None:
+        """Refuse a plan whose trigger the new track reaches at its first state.
+
+        Parameters
+        ----------
+        run : the long-term run, its first state recorded
+
+        Raises
+        ------
+        MaintenanceError
+            When a trigger is reached before any settlement.
+        """
+        ...
+
+    def due(self, run: Any, n_axles: float) -> str | None:
+        """Why the track is maintained at the last state (the event's ``reason``); None
+        when it is not.
+
+        Parameters
+        ----------
+        run : the long-term run under way
+        n_axles : axle loads of one block of train passes [-]
+        """
+        ...
+
+    def carry_out(self, run: Any, law: SettlementLaw, reason: str) -> MixRun:
+        """Maintain the track now: change its state, record the state after and the
+        event, and return the train run at that state.
+
+        Parameters
+        ----------
+        run : the long-term run under way
+        law : the settlement law (its state is the run's ``loop.law_state``)
+        reason : what :meth:`due` gave
+        """
+        ...
+
+    def passes_until_due(self, run: Any, n_axles: float, remaining: int) -> int:
+        """The passes to run before the next scheduled work (at least 1; all
+        ``remaining`` when none is scheduled before).
+
+        Parameters
+        ----------
+        run : the long-term run under way
+        n_axles : axle loads of one block of train passes [-]
+        remaining : passes of the traffic left [-]
+        """
+        ...
+
+
+@dataclass(frozen=True)
+class TampingPlan:
+    """The built-in plan: tamping by a :class:`MaintenancePolicy` (its SR, D1 and D1 SD
+    triggers and its interval) on one run.
+
+    Build it with :meth:`for_run`, which checks that the policy can work on the track.
+
+    Attributes
+    ----------
+    policy : the policy
+    triggers : its triggers on this run (the SR trigger at the run's speed) [m]
+    """
+
+    policy: MaintenancePolicy
+    triggers: Triggers
+
+    @classmethod
+    def for_run(cls, policy: MaintenancePolicy, run: Any) -> TampingPlan:
+        """The plan of ``policy`` on ``run``, after checking it can tamp there.
+
+        Parameters
+        ----------
+        policy : the policy
+        run : the long-term run (its layout, settling seats and SR thresholds)
+
+        Raises
+        ------
+        MaintenanceError
+            No settling sleeper in the tamped extent, or a D1 or D1 SD trigger on a
+            design too short for the D1 band's filter.
+        """
+        if not policy.active:
+            return cls(policy, Triggers())
+        if not policy.tamped(run.layout.x[run.settles]).any():
+            raise MaintenanceError(
+                "maintenance: no settling (ballasted, not glued) sleeper in the tamped extent"
+            )
+        x = run.res.seat_x
+        for name in ("d1_trigger", "d1_sd_trigger"):
+            if getattr(policy, name) is not None and x[-1] - x[0] < MIN_WAVES * D1_WAVELENGTHS[1]:
+                raise MaintenanceError(
+                    f"maintenance.{name}: the design's {x[-1] - x[0]:.1f} m are too short "
+                    f"for the D1 band's filter (at least {MIN_WAVES * D1_WAVELENGTHS[1]:g} m)"
+                )
+        triggers = Triggers(policy.trigger_value(run.res.thresholds),
+                            policy.d1_trigger_value(), policy.d1_sd_trigger_value())  # fmt: skip
+        return cls(policy, triggers)
+
+    def check_start(self, run: Any) -> None:
+        """Refuse a policy whose trigger the track reaches at its start (see
+        :meth:`MaintenancePlan.check_start`)."""
+        res, trigger = run.res, self.triggers.sr
+        if res.max_sr[0] >= trigger:
+            raise MaintenanceError(
+                f"maintenance.trigger: the track starts at an SR of {res.max_sr[0] * 1e3:.3f} "
+                f"mm, at or above the trigger ({trigger * 1e3:.3f} mm)"
+            )
+        if self._d1_reached(run):
+            raise MaintenanceError(
+                f"maintenance.d1_trigger: the track starts with a D1 defect of "
+                f"{_d1_defect(run) * 1e3:.3f} mm, at or above the trigger "
+                f"({self.triggers.d1 * 1e3:.3f} mm)"
+            )
+        if self._d1_sd_reached(run):
+            raise MaintenanceError(
+                f"maintenance.d1_sd_trigger: the track starts with a D1 standard deviation "
+                f"of {_d1_sd(run) * 1e3:.3f} mm, at or above the trigger "
+                f"({self.triggers.d1_sd * 1e3:.3f} mm)"
+            )
+
+    def _d1_sd_reached(self, run: Any) -> bool:
+        """Whether the last state's D1 standard deviation reaches the policy's D1 SD
+        trigger (a limit is reached at equality)."""
+        pol = self.policy
+        return pol.d1_sd_trigger is not None and _d1_sd(run) >= pol.d1_sd_trigger
+
+    def _d1_reached(self, run: Any) -> bool:
+        """Whether the last state's largest D1 defect reaches the policy's D1 trigger
+        (a limit of EN 13848-5 is reached at equality)."""
+        pol = self.policy
+        return pol.d1_trigger is not None and _d1_defect(run) >= pol.d1_trigger
+
+    def due(self, run: Any, n_axles: float) -> str | None:
+        """Why the track is tamped now ("trigger", "D1", "D1_SD", "interval"), None when
+        it is not (see :meth:`MaintenancePlan.due`)."""
+        res, pol = run.res, self.policy
+        if res.events and res.events[-1].axle_loads == res.traffic[-1]:
+            return None  # just tamped
+        if res.max_sr[-1] > self.triggers.sr:
+            return "trigger"
+        if self._d1_reached(run):
+            return "D1"
+        if self._d1_sd_reached(run):
+            return "D1_SD"
+        due_at = run.loop.cycle_start + (pol.interval or math.inf)
+        if res.traffic[-1] >= due_at - 0.5 * n_axles:
+            return "interval"
+        return None
+
+    def passes_until_due(self, run: Any, n_axles: float, remaining: int) -> int:
+        """The passes before the next tamping of the interval (see
+        :meth:`MaintenancePlan.passes_until_due`)."""
+        if self.policy.interval is None:
+            return remaining
+        due_at = run.loop.cycle_start + self.policy.interval
+        return max(1, min(remaining, int(round((due_at - run.res.traffic[-1]) / n_axles))))
+
+    def carry_out(self, run: Any, law: SettlementLaw, reason: str) -> MixRun:
+        """Tamp the extent: settlement back to the design level (plus the policy's
+        extra settlement), load histories restarted; a train run at the new state.
+
+        Raises
+        ------
+        MaintenanceError
+            When a trigger is still reached right after tamping.
+        """
+        res, loop, pol, lay, trig = run.res, run.loop, self.policy, run.layout, self.triggers
+        traffic = res.traffic[-1]
+        x = lay.x[run.settles]
+        rows = np.flatnonzero(pol.tamped(x))
+        s = loop.settlement[run.settles].copy()
+        s[rows] = pol.extra_settlement
+        before = (res.max_sr[-1], res.max_settlement[-1])
+        loop.settlement = run.spread(s)
+        law.reset(loop.law_state, rows)
+        r = run.train_run(loop.settlement, traffic)
+        run.record(run.values(r, loop.settlement), traffic)
+        spacing = np.gradient(lay.x)[run.settles][rows]
+        reached = {"trigger": trig.sr, "D1": trig.d1, "D1_SD": trig.d1_sd}
+        res.events.append(MaintenanceEvent(
+            axle_loads=traffic, reason=reason, trigger=reached.get(reason, math.nan),
+            sr_before=before[0], sr_after=res.max_sr[-1], settlement_before=before[1],
+            start=float(x[rows].min()), end=float(x[rows].max()), sleepers=len(rows),
+            length=float(spacing.sum()),
+        ))  # fmt: skip
+        self._check_after(run, traffic)
+        return r
+
+    def _check_after(self, run: Any, traffic: float) -> None:
+        """Refuse a tamping after which a trigger is still reached."""
+        res, trig = run.res, self.triggers
+        if res.max_sr[-1] >= trig.sr:
+            raise MaintenanceError(
+                f"maintenance: right after tamping at {traffic:.0f} axle loads the SR is "
+                f"{res.max_sr[-1] * 1e3:.3f} mm, still at or above the trigger "
+                f"({trig.sr * 1e3:.3f} mm): widen the tamped extent or raise the trigger"
+            )
+        if self._d1_reached(run):
+            raise MaintenanceError(
+                f"maintenance: right after tamping at {traffic:.0f} axle loads the largest D1 "
+                f"defect is {_d1_defect(run) * 1e3:.3f} mm, still at or above the D1 trigger "
+                f"({trig.d1 * 1e3:.3f} mm): widen the tamped extent or take a higher level"
+            )
+        if self._d1_sd_reached(run):
+            raise MaintenanceError(
+                f"maintenance: right after tamping at {traffic:.0f} axle loads the D1 standard "
+                f"deviation is {_d1_sd(run) * 1e3:.3f} mm, still at or above the D1 SD "
+                f"trigger ({trig.d1_sd * 1e3:.3f} mm): widen the tamped extent or take a "
+                "higher level"
+            )
+
+
+def _d1_sd(run: Any) -> float:
+    """The largest standard deviation of the D1 level of the last state's loaded level
+    over 200 m (or the whole track where shorter) [m]."""
+    d = largest_sd(run.res.seat_x, run.res.level[-1])
+    return math.nan if d is None else d
+
+
+def _d1_defect(run: Any) -> float:
+    """The largest isolated D1 defect of the last state's loaded level [m]."""
+    d = largest_defect(run.res.seat_x, run.res.level[-1])
+    return math.nan if d is None else d
