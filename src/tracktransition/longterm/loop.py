@@ -232,7 +232,7 @@ class LongTermResult:
     versine: list = field(default_factory=list)  # [m]
     thresholds: dict = field(default_factory=dict)  # [m]
     completed: bool = False
-    rejected: int = 0  # train runs the controlled rule discarded
+    rejected: int = 0  # train runs the re-evaluation rule discarded
     events: list = field(default_factory=list)  # MaintenanceEvent, in order
     settles: np.ndarray | None = None  # per design seat: True where the ballast settles
     # a run given a traffic mix (empty without one): the members and their histories
