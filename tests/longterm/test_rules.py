@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from test_maintenance_d1_sd import SHORT, SPEED  # the short transition of that test
 
-from tracktransition.inputs import design_from_dict, load_vehicle
+from tracktransition.inputs import load_design, load_vehicle
 from tracktransition.io.checkpoint import NpzCheckpoint
 from tracktransition.longterm import LongTermOptions, run_longterm
 from tracktransition.longterm.controlled import ControlledRule, law_add, law_block
@@ -77,7 +77,7 @@ def toy():
 
 @pytest.fixture(scope="module")
 def design():
-    return design_from_dict(SHORT)
+    return load_design(SHORT)
 
 
 def _run(design, rule, policy=MaintenancePolicy(), **kw):

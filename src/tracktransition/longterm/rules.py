@@ -146,6 +146,6 @@ class LiteralRule:
 
 #: The re-evaluation rules by name (``LongTermOptions.reevaluation``): classes meeting
 #: :class:`ReevaluationRule`. "settlement" is the older name of "literal".
-REEVALUATION_RULES: Registry[type] = Registry("re-evaluation rule")
+REEVALUATION_RULES: Registry[type[ReevaluationRule]] = Registry("re-evaluation rule")
 REEVALUATION_RULES.register(ControlledRule, name="controlled")
 REEVALUATION_RULES.register(LiteralRule, name="literal")
