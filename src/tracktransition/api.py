@@ -88,7 +88,7 @@ from .settlement.contract import SettlementLaw, make_law
 from .settlement.laws import N0, VarandasParameters, load_path_curves
 from .settlement.measured import SettlementTest, law_settlement
 from .studies.compare import REPRODUCIBLE
-from .studies.line import Horizon, LineSetup, Transition
+from .studies.line import RANKINGS, Horizon, LifeSetup, LineError, LineSetup, Transition
 from .track.layout import resolve_layout
 from .units import speed_si, to_si, traffic_axles_from, traffic_rate_from
 
@@ -118,6 +118,7 @@ plot_line = lazy("tracktransition.plots.line", "plot_line")
 write_line_report = lazy("tracktransition.report.line", "write_line_report")
 write_transition_page = lazy("tracktransition.report.line", "write_transition_page")
 rank_line = lazy("tracktransition.studies.line", "rank")
+line_in_order = lazy("tracktransition.studies.line", "in_order")
 run_line = lazy("tracktransition.studies.line", "run_line")
 calibrated_design = lazy("tracktransition.calibration", "calibrated_design")
 _calibrate = lazy("tracktransition.calibration", "calibrate")
@@ -1179,6 +1180,7 @@ class LineRun:
     horizon: str  #: the horizon of the risk, as text
     out: Path
     provenance: dict = field(default_factory=dict)
+    rank_by: str = "tamping"  #: the ranking ``records`` are in the order of
 
     @property
     def failed(self) -> list[dict]:
@@ -1188,7 +1190,7 @@ class LineRun:
     @property
     def summary(self) -> dict:
         """What summary.json holds: the ranking, the horizon, the failed transitions."""
-        return line_summary(self.records, self.horizon, self.provenance)
+        return line_summary(self.records, self.horizon, self.provenance, self.rank_by)
 
 
 def _line_writer(provenance: dict, plots: bool):
@@ -1209,6 +1211,33 @@ def _line_horizon(horizon: str | Horizon) -> Horizon:
     return horizon if isinstance(horizon, Horizon) else Horizon.parse(horizon)
 
 
+def _line_costs(costs: CostModel | str | Path | None) -> CostModel | None:
+    """A line's prices: a cost model, a cost file or a shipped one ("example"); None: none.
+
+    Raises
+    ------
+    LineError
+        For a cost file that is missing or bad (named ``costs``).
+    """
+    if costs is None or isinstance(costs, CostModel):
+        return costs
+    try:
+        return read_costs(costs)
+    except InputError as exc:
+        raise LineError(f"costs: {exc}") from None
+
+
+def _line_setup(prior, settings, options, pass_options, forward, costs, cost_members, rank_by):
+    if rank_by not in RANKINGS:
+        raise LineError(f"rank_by: one of {', '.join(RANKINGS)}, not {rank_by!r}")
+    if rank_by == "cost" and costs is None:
+        raise LineError("rank_by: 'cost' needs costs (the line is run without them)")
+    life = None if costs is None else LifeSetup(cost_members)
+    setup = LineSetup(prior, settings, options or LongTermOptions(tolerance=0.05e-3),
+                      pass_options, life=life)  # fmt: skip
+    return setup if forward is None else replace(setup, forward=forward)
+
+
 @locked
 def line(
     table: str | Path | Sequence[Transition],
@@ -1225,6 +1254,9 @@ def line(
     plots: bool = True,
     progress: Callable[[dict], None] | None = None,
     forward: Callable | None = None,
+    costs: CostModel | str | Path | None = "example",
+    cost_members: int = 0,
+    rank_by: str = "tamping",
 ) -> LineRun:
     """Calibrate and forecast every transition of a line table, and rank them.
 
@@ -1232,10 +1264,13 @@ def line(
     :mod:`~tracktransition.io.line_table`) is calibrated to its level surveys as
     :func:`assimilate` does and its posterior run on to the horizon; the transitions
     are ranked by the date SR_A is first exceeded (tamping due) and by P(SR_A
-    exceeded by the horizon) (:mod:`~tracktransition.studies.line`). A transition
-    finished before (its folder under ``out/transitions`` of the same inputs) is not
-    run again; one whose calibration fails is recorded with its error and the others
-    go on. Writes line.csv, summary.json, ranking.png and report.html into ``out``.
+    exceeded by the horizon) (:mod:`~tracktransition.studies.line`). With costs, each
+    calibrated transition's life from its last survey to the horizon is run as
+    ``lifecycle --calibration`` runs it, tamped at SR_A, and priced: the NPV of tamping
+    alone, its first tamping, a ranking by cost. A transition finished before (its
+    folder under ``out/transitions`` of the same inputs) is not run again (only priced
+    again); one whose calibration fails is recorded with its error and the others go
+    on. Writes line.csv, summary.json, ranking.png and report.html into ``out``.
 
     Parameters
     ----------
@@ -1254,17 +1289,26 @@ def line(
     progress : called with each transition's record as it is finished or found
     forward : the members' forward model (twins and tests: the closed form of
         :mod:`~tracktransition.assimilation.reference`); None: the long-term loop
+    costs : the prices of the transitions without a ``costs`` cell: a cost model, a
+        cost file or a shipped one ("example"); None: no life cycle and no cost
+    cost_members : posterior members whose lives run besides the median track's, for
+        the NPV's P10/P50/P90 [-]
+    rank_by : the order of the records and of line.csv: "tamping", "risk" or "cost"
 
     Raises
     ------
     LineError
-        For a bad table: the row and column named, before anything runs or is written.
+        For a bad table: the row and column named, before anything runs or is
+        written; a bad cost file or option, named.
     """
     hz = _line_horizon(horizon)
-    transitions = list(table) if isinstance(table, (list, tuple)) else read_line_table(table, hz)
-    setup = LineSetup(prior, settings, options or LongTermOptions(tolerance=0.05e-3), pass_options)
-    if forward is not None:
-        setup = replace(setup, forward=forward)
+    model = _line_costs(costs)
+    setup = _line_setup(prior, settings, options, pass_options, forward, model, cost_members,
+                        rank_by)  # fmt: skip
+    if isinstance(table, (list, tuple)):
+        transitions = [t if t.costs or model is None else replace(t, costs=model) for t in table]
+    else:
+        transitions = read_line_table(table, hz, model)
     prov = run_provenance(
         "line",
         table=None if isinstance(table, (list, tuple)) else str(table),
@@ -1274,15 +1318,18 @@ def line(
         settings=settings,
         longterm_options=setup.options,
         pass_options=pass_options,
+        costs=None if model is None else model.source or "given",
+        life=setup.life,
+        rank_by=rank_by,
     )
     out = Path(out)
     store = FolderStore(out, _line_writer(prov, plots))
     store.sweep()
     with open_cluster(scheduler, workers, serial) as client:
         records = run_line(transitions, setup, store, client=client, progress=progress)
-    ranked = rank_line(records)
-    write_line(out, ranked, str(hz), prov)
+    ranked = rank_line(records, rank_by)
+    write_line(out, ranked, str(hz), prov, rank_by)
     if plots:
-        plot_line(ranked, out)
-    write_line_report(out, ranked, str(hz))
-    return LineRun(ranked, str(hz), out, prov)
+        plot_line(line_in_order(ranked, "tamping"), out)
+    write_line_report(out, ranked, str(hz), rank_by)
+    return LineRun(ranked, str(hz), out, prov, rank_by)

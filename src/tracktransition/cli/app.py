@@ -551,11 +551,52 @@ def written(out, files) -> None:
     out_console.print(f"written: {out}/" + ", ".join(p.name for p in files))
 
 
+def say_failed(what: str, failed: list[dict]) -> None:
+    """One line on stderr per failed case of a command over many (its name and error).
+
+    Parameters
+    ----------
+    what : what a case is called ("case", "transition")
+    failed : the failed cases' records (``name``, ``error``)
+    """
+    for rec in failed:
+        err_console.print(
+            f"{what} {rec['name']} failed: {rec['error']}",
+            markup=False,
+            highlight=False,
+            soft_wrap=True,
+        )
+
+
+def tally(what: str, n: int, failed: int, reused: int, found: str, then: str,
+          table: str) -> None:  # fmt: skip
+    """The closing line of a command over many cases, and exit 3 when any failed.
+
+    Parameters
+    ----------
+    what : what a case is called, in the plural ("cases", "transitions")
+    n : the cases [-]
+    failed : how many failed [-]
+    reused : how many were found finished [-]
+    found : where, after the number ("from the cache in OUT/cases")
+    then : what follows, e.g. what was written
+    table : the file whose column ``error`` says why each failed
+    """
+    out_console.print(
+        f"{n - failed} of {n} {what} done ({reused} {found}, {n - reused} computed now); {then}",
+        markup=False,
+    )
+    if failed:
+        raise Fail(f"{failed} {what[:-1]}(s) failed (see {table}, column error)", EXIT_SOLVER)
+
+
 __all__ = [
     "app",
     "out_console",
     "err_console",
     "Fail",
+    "say_failed",
+    "tally",
     "guard_checkpoint",
     "restart_hint",
     "EXIT_INPUT",

@@ -10,8 +10,9 @@ import typer
 from .. import api
 from ..io.line_table import OPTIONAL, REQUIRED
 from ..io.names import LINE_CSV, LINE_MD, RANKING_PNG, REPORT_HTML, SUMMARY_JSON
-from ..studies.line import TAMPING_LEVEL, Horizon
-from .app import EXIT_SOLVER, Fail, app, err_console, out_console, progress, written
+from ..lcc import read_costs
+from ..studies.line import RANKINGS, TAMPING_LEVEL, Horizon, cost_value
+from .app import Fail, app, out_console, progress, say_failed, tally, written
 from .app import table as rich_table
 from .assimilate import _setup
 
@@ -20,6 +21,11 @@ _TABLE = (
     f"{', '.join(OPTIONAL)} and design.PATH overrides"
 )
 _HORIZON = "the risk's horizon: a duration after each last survey ('10 years') or a date"
+_COSTS = (
+    "prices of the tampings of the rows without a costs cell: a cost file or a shipped one "
+    "(example); 'none': no life cycle, no cost"
+)
+_RANK_BY = f"the order of line.csv and of the table printed: {', '.join(RANKINGS)}"
 #: Rows of the ranking printed (all are in line.csv).
 _SHOWN = 20
 
@@ -32,40 +38,53 @@ def _when(r: dict, q: int) -> str:
     return f"{r[f'{TAMPING_LEVEL}_P{q}_years']:.3g} y"
 
 
+def _first(r: dict) -> str:
+    if r.get("cost_error"):
+        return "failed"
+    if r.get("first_tamping_mgt") is None:
+        return "beyond horizon"
+    if r.get("opened"):
+        return str(r["first_tamping_date"])
+    return f"{r['first_tamping_years']:.3g} y"
+
+
+def _cost_cells(r: dict) -> list[str]:
+    npv = cost_value(r)
+    return ["-" if npv is None else f"{npv:,.0f} {r['currency']}", _first(r)]
+
+
 def _print(run) -> None:
     done = [r for r in run.records if r.get("status") == "done"]
+    costs = any(r.get("life") for r in done)
+    ranks = [run.rank_by, *(k for k in RANKINGS if k != run.rank_by and (costs or k != "cost"))]
     t = rich_table(
-        "rank",
-        "risk",
+        *ranks,
         "transition",
         f"{TAMPING_LEVEL} P10",
         "P50",
         "P90",
         "P(by horizon)",
+        *(["tamping NPV", "first tamping"] if costs else []),
         title=f"tamping due ({TAMPING_LEVEL} first exceeded); risk: P({TAMPING_LEVEL} "
-        f"exceeded by the horizon, {run.horizon})",
+        f"exceeded by the horizon, {run.horizon})"
+        + ("; cost: NPV of tamping alone to the horizon" if costs else "")
+        + f"; by {run.rank_by}",
     )
     for r in done[:_SHOWN]:
         p = r.get(f"{TAMPING_LEVEL}_p_by_horizon")
         t.add_row(
-            str(r["tamping_rank"]),
-            str(r["risk_rank"]),
+            *(str(r.get(f"{k}_rank") or "-") for k in ranks),
             str(r["name"]),
             _when(r, 10),
             _when(r, 50),
             _when(r, 90),
             "-" if p is None else f"{p:.2f}",
+            *(_cost_cells(r) if costs else []),
         )
     out_console.print(t)
     if len(done) > _SHOWN:
         out_console.print(f"... and {len(done) - _SHOWN} more in line.csv", markup=False)
-    for r in run.failed:
-        err_console.print(
-            f"transition {r['name']} failed: {r['error']}",
-            markup=False,
-            highlight=False,
-            soft_wrap=True,
-        )
+    say_failed("transition", run.failed)
 
 
 def _finish(run, out: Path, n: int, reused: int, plots: bool) -> None:
@@ -73,15 +92,18 @@ def _finish(run, out: Path, n: int, reused: int, plots: bool) -> None:
     _print(run)
     names = [LINE_CSV, SUMMARY_JSON, *([RANKING_PNG] if plots else []), REPORT_HTML]
     written(out, [out / f for f in [*names, LINE_MD]])
-    out_console.print(
-        f"{n - len(run.failed)} of {n} transitions done ({reused} found finished in "
-        f"{out}/transitions, {n - reused} computed now); a page each in {out}/transitions/",
-        markup=False,
-    )
-    if run.failed:
-        raise Fail(
-            f"{len(run.failed)} transition(s) failed (see line.csv, column error)", EXIT_SOLVER
-        )
+    found, then = f"found finished in {out}/transitions", f"a page each in {out}/transitions/"
+    tally("transitions", n, len(run.failed), reused, found, then, LINE_CSV)
+
+
+def _costs(text: str):
+    """The line's prices from --costs (None: 'none')."""
+    if text.strip().lower() == "none":
+        return None
+    try:
+        return read_costs(text)
+    except api.InputError as exc:
+        raise Fail(f"--costs: {exc}") from None
 
 
 @app.command()
@@ -115,6 +137,11 @@ def line(
     serial: Annotated[
         bool, typer.Option(help="run the transitions one after another in this process")
     ] = False,
+    costs: Annotated[str, typer.Option(help=_COSTS)] = "example",
+    cost_members: Annotated[
+        int, typer.Option(help="posterior members whose life cycles run, for the NPV's P10-P90")
+    ] = 0,
+    rank_by: Annotated[str, typer.Option(help=_RANK_BY)] = "tamping",
     out: Annotated[Path, typer.Option(help="output folder")] = Path("results/line"),
     plots: Annotated[bool, typer.Option(help="write the figures")] = True,
 ) -> None:
@@ -125,9 +152,16 @@ def line(
         hz = Horizon.parse(horizon)
     except api.InputError as exc:
         raise Fail(f"--{exc}") from None
+    if rank_by not in RANKINGS:
+        raise Fail(f"--rank-by: one of {', '.join(RANKINGS)}, not {rank_by!r}")
+    if not 0 <= cost_members <= 1000:
+        raise Fail(f"--cost-members: from 0 to 1000, not {cost_members}")
+    model = _costs(costs)
+    if rank_by == "cost" and model is None:
+        raise Fail("--rank-by: 'cost' needs costs, and --costs is none")
     given = (gamma_cv, sleeper_cv, correlation_length, members, iterations, seed, localisation)
     prior, settings, opt = _setup(*given, None, tolerance)
-    n = len(api.read_line_table(table, hz))  # checked, and counted for the progress
+    n = len(api.read_line_table(table, hz, model))  # checked, and counted for the progress
     reused = 0
 
     def seen(rec: dict) -> None:
@@ -148,5 +182,8 @@ def line(
             serial=serial,
             plots=plots,
             progress=seen,
+            costs=model,
+            cost_members=cost_members,
+            rank_by=rank_by,
         )
     _finish(run, out, n, reused, plots)

@@ -11,7 +11,7 @@ from .. import api
 from .._lazy import lazy
 from ..io import names
 from ..studies.spec import StudyError, expand, load_study
-from .app import EXIT_SOLVER, Fail, app, err_console, out_console, progress
+from .app import Fail, app, out_console, progress, say_failed, tally
 
 # What only some commands use, imported on its first call (see _lazy).
 write_report = lazy("tracktransition.report", "write_report")
@@ -25,10 +25,7 @@ def _run(run, name: str, total: int):
             s = run(lambda rec: bar.advance())
         except StudyError as exc:
             raise Fail(str(exc)) from None
-    for rec in s.failed:
-        err_console.print(
-            f"case {rec['name']} failed: {rec['error']}", markup=False, highlight=False
-        )
+    say_failed("case", s.failed)
     return s
 
 
@@ -66,14 +63,9 @@ def study(
         spec.get("name", "study"),
         len(cases),
     )
-    n_bad = len(s.failed)
-    out_console.print(
-        f"{len(s.records) - n_bad} of {len(s.records)} cases done ({reused} from the cache "
-        f"in {out}/cases, {len(s.records) - reused} computed now); written: "
-        f"{out}/study.nc, summary.csv, cases/"
-    )
-    if n_bad:
-        raise Fail(f"{n_bad} case(s) failed (see summary.csv, column error)", EXIT_SOLVER)
+    n = len(s.records)
+    wrote = f"written: {out}/study.nc, summary.csv, cases/"
+    tally("cases", n, len(s.failed), reused, f"from the cache in {out}/cases", wrote, "summary.csv")
 
 
 @app.command()

@@ -6,10 +6,11 @@
   calibrated one, what ``assimilate`` writes (assimilation.nc, summary.json,
   predictive.csv, the figures) and its report page. A line run again finds a finished
   transition by its ``record.json`` of the same key and does not run it again.
-- ``OUT/line.csv``: the ranking, a row per transition (:data:`LINE_COLUMNS`), by tamping
-  rank, the failed ones last;
+- ``OUT/line.csv``: the ranking, a row per transition (:data:`LINE_COLUMNS`), in the
+  order of the ranking asked for (by tamping rank unless told), the failed ones last;
 - ``OUT/summary.json`` (strict JSON): the same records, the horizon, what the ranking
-  compares, the orders by tamping and by risk, the failed transitions.
+  compares, the ranking asked for, the orders by tamping, by risk and by cost, the
+  failed transitions.
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ from .._atomic import atomic_write_text, strict_json
 from .._version import __version__
 from ..assimilation import Assimilation
 from ..evaluation.limits import SR_THRESHOLD_NAMES
-from ..studies.line import TAMPING_LEVEL, Transition, ranked_by
+from ..studies.line import COST_FIELDS, TAMPING_LEVEL, Transition, in_order, ranked_by
 from .names import LINE_CSV, RECORD_JSON, SUMMARY_JSON, TRANSITIONS_DIR
 from .results import write_csv
 
@@ -36,17 +37,15 @@ TRANSITIONS = TRANSITIONS_DIR
 #: A transition's record in its folder.
 RECORD = RECORD_JSON
 
-# HOOK (issue 22 §3, a cost forecast on a calibrated track): once `lifecycle
-# --calibration DIR` exists, a transition's record can gain its life-cycle cost (tamping
-# alone over the service life, and a remedy's pay-back) from its folder; name those
-# record fields here and line.csv, summary.json and the report's ranking table show
-# them after the forecast's columns. Empty until then.
-COST_COLUMNS: tuple[str, ...] = ()
+#: The cost columns of line.csv, after the forecast's: the life-cycle cost of tamping
+#: alone on the calibrated track (:data:`~tracktransition.studies.line.COST_FIELDS`).
+COST_COLUMNS: tuple[str, ...] = ("costs", *COST_FIELDS)
 
 #: The columns of line.csv, in order.
 LINE_COLUMNS = (
     "tamping_rank",
     "risk_rank",
+    "cost_rank",
     "name",
     "status",
     "design",
@@ -179,7 +178,9 @@ def _cell(v):
     return v
 
 
-def line_summary(ranked: list[dict], horizon: str, provenance: dict | None = None) -> dict:
+def line_summary(
+    ranked: list[dict], horizon: str, provenance: dict | None = None, rank_by: str = "tamping"
+) -> dict:
     """What summary.json holds: the ranked records and what the ranking compares.
 
     Parameters
@@ -187,8 +188,13 @@ def line_summary(ranked: list[dict], horizon: str, provenance: dict | None = Non
     ranked : the records, ranked (:func:`~tracktransition.studies.line.rank`)
     horizon : the horizon, as text
     provenance : what the run was computed from
+    rank_by : the ranking the records are in the order of
     """
     done = [r for r in ranked if r.get("status") == "done"]
+
+    def by(what: str) -> list[str]:
+        return [r["name"] for r in in_order(done, what) if r.get(f"{what}_rank") is not None]
+
     out = {
         "transitions": len(ranked),
         "done": len(done),
@@ -200,8 +206,10 @@ def line_summary(ranked: list[dict], horizon: str, provenance: dict | None = Non
         "horizon": horizon,
         "tamping_level": TAMPING_LEVEL,
         "ranked_by": ranked_by(done) if done else None,
-        "by_tamping": [r["name"] for r in done],
-        "by_risk": [r["name"] for r in sorted(done, key=lambda r: r["risk_rank"])],
+        "rank_by": rank_by,
+        "by_tamping": by("tamping"),
+        "by_risk": by("risk"),
+        "by_cost": by("cost"),
         "records": ranked,
         "tracktransition_version": __version__,
     }
@@ -211,16 +219,21 @@ def line_summary(ranked: list[dict], horizon: str, provenance: dict | None = Non
 
 
 def write_line(
-    out: str | Path, ranked: list[dict], horizon: str, provenance: dict | None = None
+    out: str | Path,
+    ranked: list[dict],
+    horizon: str,
+    provenance: dict | None = None,
+    rank_by: str = "tamping",
 ) -> list[Path]:
     """Write line.csv and summary.json into ``out``.
 
     Parameters
     ----------
     out : the line run's output folder
-    ranked : the records, ranked
+    ranked : the records, ranked, in the order of ``rank_by``
     horizon : the horizon, as text
     provenance : what the run was computed from
+    rank_by : the ranking they are in the order of
 
     Returns
     -------
@@ -230,6 +243,6 @@ def write_line(
     out.mkdir(parents=True, exist_ok=True)
     rows = [[_cell(r.get(c)) for c in LINE_COLUMNS] for r in ranked]
     write_csv(out / LINE_CSV, LINE_COLUMNS, rows)
-    text = strict_json(line_summary(ranked, horizon, provenance), indent=1)
+    text = strict_json(line_summary(ranked, horizon, provenance, rank_by), indent=1)
     atomic_write_text(out / SUMMARY_JSON, text + "\n")
     return [out / LINE_CSV, out / SUMMARY_JSON]

@@ -11,7 +11,8 @@ optional ``[defaults]`` table for every row):
 - optional: ``vehicle`` (P), ``direction`` (S), ``opened`` (the date of traffic
   zero, YYYY-MM-DD: for surveys by date and for the forecast's dates), ``reference``
   (first-survey or as-built), ``noise`` (the standard deviation of a reading
-  without its own, '0.5 mm');
+  without its own, '0.5 mm'), ``costs`` (the prices of its tampings: a cost file,
+  relative to the table, or a shipped one; empty: the line's);
 - ``design.PATH``: an override of the design at a dotted path, as in a study's
   parameters (``design.sections.subsection.length``, ``design.sections.0.subgrade.
   bedding_modulus``), with units as in design files; an empty cell: none.
@@ -19,7 +20,8 @@ optional ``[defaults]`` table for every row):
 Every row is read and checked up front, its measurements too: the first problem
 raises :class:`~tracktransition.studies.line.LineError` naming the table, the row
 (its line in a CSV, its number in a TOML file, and its name) and the column, so that a
-bad table stops the run before anything runs or is written.
+bad table stops the run before anything runs or is written. Every row's prices must be
+in one currency, so that the line's costs compare.
 """
 
 from __future__ import annotations
@@ -33,6 +35,7 @@ from pathlib import Path
 from ..assimilation.data import REFERENCES, surveys_on
 from ..errors import InputError
 from ..inputs import design_from_dict, read_source, read_toml, vehicle_from_dict
+from ..lcc.costs import CostModel, read_costs
 from ..longterm.loop import require_settling_seats
 from ..model.vehicle import Vehicle
 from ..studies.line import Horizon, LineError, Transition
@@ -50,6 +53,7 @@ OPTIONAL = {
     "opened": "",
     "reference": "first-survey",
     "noise": "0.5 mm",
+    "costs": "",
 }
 #: The start of a column that overrides the design.
 OVERRIDE = "design."
@@ -130,10 +134,11 @@ def _text(row: _Row, col: str) -> str:
 class _Reader:
     """Reads the rows of one table, with the designs and vehicles read once."""
 
-    def __init__(self, path: Path, horizon: Horizon):
-        self.path, self.base, self.horizon = path, path.parent, horizon
+    def __init__(self, path: Path, horizon: Horizon, costs: CostModel | None):
+        self.path, self.base, self.horizon, self.default = path, path.parent, horizon, costs
         self.vehicles: dict[str, Vehicle] = {}
         self.sources: dict[str, tuple[dict, str]] = {}
+        self.prices: dict[str, CostModel] = {}
 
     def fail(self, row: _Row, col: str, message: str):
         name = _text(row, "name")
@@ -189,6 +194,22 @@ class _Reader:
             except InputError as exc:
                 raise self.fail(row, "vehicle", str(exc)) from None
         return self.vehicles[text]
+
+    def costs(self, row: _Row) -> tuple[CostModel | None, str | None]:
+        """The row's prices (its file's, else the line's) and where they are from."""
+        text = _text(row, "costs")
+        if not text:
+            return self.default, None if self.default is None else self.default.source
+        if self.default is None:
+            raise self.fail(row, "costs", "the line is run without costs: leave it empty")
+        local = self.base / text
+        src = str(self.file(row, "costs")) if text.endswith(".toml") or local.exists() else text
+        if src not in self.prices:
+            try:
+                self.prices[src] = read_costs(src)
+            except InputError as exc:
+                raise self.fail(row, "costs", str(exc)) from None
+        return self.prices[src], src
 
     def quantities(self, row: _Row) -> tuple[float, str, float, float, str | None, str]:
         """Speed [m/s], direction, traffic rate [axle loads/year], noise [m], opened, reference."""
@@ -246,7 +267,9 @@ class _Reader:
         except InputError as exc:
             raise self.fail(row, "measurements", str(exc)) from None
         by = self.by(row, float(sv.traffic[-1]), rate, opened)
-        source = {"design": dsrc, "overrides": overrides, "measurements": str(mfile)}
+        costs, csrc = self.costs(row)
+        source = {"design": dsrc, "overrides": overrides, "measurements": str(mfile),
+                  "costs": csrc}  # fmt: skip
         return Transition(
             name,
             _folder(name),
@@ -260,6 +283,7 @@ class _Reader:
             opened,
             by,
             source,
+            costs,
         )
 
     def by(self, row: _Row, last: float, rate: float, opened: str | None) -> float:
@@ -302,13 +326,28 @@ def _unique(transitions: list[Transition]) -> None:
         names[t.name], folders[low] = t, t
 
 
-def read_line_table(path: str | Path, horizon: Horizon = Horizon()) -> list[Transition]:
+def _one_currency(transitions: list[Transition]) -> None:
+    first = next((t for t in transitions if t.costs is not None), None)
+    for t in transitions:
+        if first is not None and t.costs is not None and t.costs.currency != first.costs.currency:
+            raise LineError(
+                f"{t.where} ({t.name}): column 'costs': prices in {t.costs.currency}, those "
+                f"of '{first.name}' ({first.where}) in {first.costs.currency}; a line's "
+                "costs are in one currency"
+            )
+
+
+def read_line_table(
+    path: str | Path, horizon: Horizon = Horizon(), costs: CostModel | None = None
+) -> list[Transition]:
     """The transitions of a line table, every row checked (see the module text).
 
     Parameters
     ----------
     path : the table, ``.csv`` or ``.toml``
     horizon : the horizon of the risk (each transition's traffic of it is computed)
+    costs : the line's prices, a row's where its ``costs`` cell is empty; None: a line
+        without costs (a ``costs`` cell is then refused)
 
     Raises
     ------
@@ -317,7 +356,8 @@ def read_line_table(path: str | Path, horizon: Horizon = Horizon()) -> list[Tran
         unknown column, a design that is neither in the catalogue nor a file (or an
         override that names no field), a measurements file that is missing or bad (its
         own line and column named too), a speed, rate or date without its unit or
-        form, a name given twice, a horizon not after the last survey.
+        form, a name given twice, a horizon not after the last survey, a cost file
+        that is missing or bad (its own problem named too), prices in two currencies.
     """
     p = Path(path)
     if not p.is_file():
@@ -327,7 +367,8 @@ def read_line_table(path: str | Path, horizon: Horizon = Horizon()) -> list[Tran
     rows = _toml_rows(p) if p.suffix.lower() == ".toml" else _csv_rows(p)
     if not rows:
         raise LineError(f"{p}: no transitions")
-    reader = _Reader(p, horizon)
+    reader = _Reader(p, horizon, costs)
     out = [reader.transition(r) for r in rows]
     _unique(out)
+    _one_currency(out)
     return out

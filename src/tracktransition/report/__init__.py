@@ -21,6 +21,7 @@ from ..inputs import design_from_dict, read_toml
 from ..io import names
 from ..plots.captions import CAPTIONS, DESIGN_CAPTION, caption
 from ..plots.design import design_figure
+from ..studies.line import RANKINGS
 from .assumptions import assumptions, provenance_details
 from .comparison import comparison_html
 from .keyfigures import checked_table, key_figures
@@ -174,7 +175,9 @@ def write_report(folder: Path, out: Path | None = None) -> Path:
         raise InputError(f"{folder}: no such folder")
     if (folder / names.LINE_CSV).is_file() and (folder / names.SUMMARY_JSON).is_file():
         s = _read_summary(folder / names.SUMMARY_JSON)  # a line run: its own pages
-        return write_line_report(folder, list(s.get("records") or []), str(s.get("horizon")))
+        by = s.get("rank_by") if s.get("rank_by") in RANKINGS else "tamping"
+        records, horizon = list(s.get("records") or []), str(s.get("horizon"))
+        return write_line_report(folder, records, horizon, by, out)
     if not _is_result(folder):
         runs = sorted(d for d in folder.iterdir() if d.is_dir() and _is_result(d))
         if runs:

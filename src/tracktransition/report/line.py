@@ -1,20 +1,22 @@
-"""A line run's report: one page for the line (the ranking by tamping date and by risk,
-the ranking figure, the failed transitions) and one per transition (its inputs, its
-forecast, what the data cannot identify, its figures), each self-contained HTML."""
+"""A line run's report: one page for the line (the rankings by tamping date, by risk
+and by cost, the ranking figure, the failed transitions) and one per transition (its
+inputs, its forecast, its life-cycle cost, what the data cannot identify, its
+figures), each self-contained HTML."""
 
 from __future__ import annotations
 
 import html
 import json
+import os
 from pathlib import Path
 
 from .._atomic import atomic_write_text
 from .._version import __version__
 from ..evaluation.limits import SR_THRESHOLD_NAMES
-from ..io.line_files import COST_COLUMNS, TRANSITIONS
+from ..io.line_files import TRANSITIONS
 from ..io.names import GAMMA_PNG, LINE_MD, PREDICTIVE_PNG, RANKING_PNG, REPORT_HTML, SUMMARY_JSON
 from ..plots.captions import caption
-from ..studies.line import TAMPING_LEVEL, ranked_by
+from ..studies.line import TAMPING_LEVEL, cost_value, in_order, ranked_by
 from .markup import Cell, figure, page, table
 
 __all__ = ["write_transition_page", "write_line_report", "line_markdown", "PAGE", "MARKDOWN"]
@@ -89,6 +91,53 @@ def _forecast(r: dict) -> str:
     return "<h2>Forecast</h2>" + lead + table(rows, head)
 
 
+def _money(r: dict, key: str) -> str:
+    v = r.get(key)
+    return "-" if v is None else f"{v:,.0f} {r.get('currency')}"
+
+
+def _first_tamping(r: dict, dates: bool) -> str:
+    if r.get("first_tamping_mgt") is None:
+        return "none by the horizon"
+    if dates:
+        return str(r.get("first_tamping_date"))
+    return f"{_v(r.get('first_tamping_years'), '{:.3g}')} y ({_v(r.get('first_tamping_mgt'))} MGT)"
+
+
+def _has_costs(records: list[dict]) -> bool:
+    return any(r.get("life") for r in records)
+
+
+def _cost(r: dict) -> str:
+    """A transition's life-cycle cost section (none without a life)."""
+    if not r.get("life"):
+        return ""
+    if r.get("cost_error"):
+        return (
+            "<h2>Life-cycle cost</h2><div class='warn'><p>Its life cycle failed (the "
+            f"forecast stands):</p><pre>{html.escape(str(r['cost_error']))}</pre></div>"
+        )
+    dates = bool(r.get("opened"))
+    rows = [
+        ["prices", Cell(str(r.get("costs")), "wrap")],
+        ["NPV of tamping alone, posterior median track", Cell(_money(r, "tamping_npv"), "num")],
+        ["first tamping", _first_tamping(r, dates)],
+        ["tampings by the horizon", Cell(_v(r.get("tampings")), "num")],
+    ]
+    if r.get("cost_members"):
+        rows += [
+            [f"NPV {q} over {r['cost_members']} posterior members", Cell(_money(r, k), "num")]
+            for q, k in ((q, f"tamping_npv_{q}") for q in ("P10", "P50", "P90"))
+        ]
+    lead = (
+        f"<p class='note'>Its life from the last survey to the horizon, as <code>lifecycle "
+        f"--calibration</code> runs it: tamped whenever the largest SR exceeds "
+        f"{TAMPING_LEVEL}, no construction cost (the track is in service), each tamping "
+        "discounted to the last survey.</p>"
+    )
+    return "<h2>Life-cycle cost</h2>" + lead + table(rows, ["", ""])
+
+
 def _fit(folder: Path) -> str:
     try:
         s = json.loads((folder / SUMMARY_JSON).read_text(encoding="utf-8"))
@@ -141,6 +190,7 @@ def write_transition_page(folder: str | Path, record: dict) -> Path:
             _warnings(record)
             + _inputs(record)
             + _forecast(record)
+            + _cost(record)
             + _fit(folder)
             + ("<h2>Figures</h2>" + "".join(figs) if figs else "")
         )
@@ -150,86 +200,111 @@ def write_transition_page(folder: str | Path, record: dict) -> Path:
     return target
 
 
-def _link(r: dict) -> str:
-    return f"{TRANSITIONS}/{r['folder']}/{PAGE}"
+def _link(r: dict, base: str = "") -> str:
+    return f"{base}{TRANSITIONS}/{r['folder']}/{PAGE}"
 
 
-def _ranking_rows(ranked: list[dict], dates: bool, order: str) -> list[list]:
+#: The heading of each ranking's table, and its rank column.
+_TITLES = {"tamping": "By tamping date", "risk": "By risk", "cost": "By cost"}
+
+
+def _cost_cells(r: dict, dates: bool) -> list:
+    value = cost_value(r)
+    spread = "-"
+    if r.get("tamping_npv_P10") is not None:
+        spread = f"{r['tamping_npv_P10']:,.0f} - {r['tamping_npv_P90']:,.0f}"
+    return [
+        Cell("-" if value is None else f"{value:,.0f} {r.get('currency')}", "num"),
+        Cell(spread, "num"),
+        _first_tamping(r, dates) if r.get("life") and not r.get("cost_error") else "-",
+    ]
+
+
+def _ranking_rows(ranked: list[dict], dates: bool, order: str, costs: bool, base: str):
+    others = _others(order, costs)
     rows = []
     for r in ranked:
         rows.append(
             [
-                Cell(_v(r.get(order)), "num"),
-                Cell(_v(r.get("risk_rank" if order == "tamping_rank" else "tamping_rank")), "num"),
+                Cell(_v(r.get(f"{order}_rank")), "num"),
+                *(Cell(_v(r.get(f"{k}_rank")), "num") for k in others),
                 r["name"],
                 *(_when(r, TAMPING_LEVEL, q, dates) for q in (10, 50, 90)),
                 *(
                     Cell(_v(r.get(f"{n}_p_by_horizon"), "{:.2f}"), "num")
                     for n in SR_THRESHOLD_NAMES
                 ),
-                *(Cell(_v(r.get(c)), "num") for c in COST_COLUMNS),
-                _link(r),
+                *(_cost_cells(r, dates) if costs else []),
+                _link(r, base),
             ]
         )
     return rows
 
 
-def _ranking_table(ranked: list[dict], dates: bool, order: str) -> str:
-    other = "risk rank" if order == "tamping_rank" else "tamping rank"
-    first = "tamping rank" if order == "tamping_rank" else "risk rank"
+def _ranking_table(ranked: list[dict], dates: bool, order: str, costs: bool, base: str) -> str:
+    others = _others(order, costs)
     head = [
-        first,
-        other,
+        f"{order} rank",
+        *(f"{k} rank" for k in others),
         "transition",
         *(f"{TAMPING_LEVEL} {q}" for q in ("P10", "P50", "P90")),
         *(f"P({n} by horizon)" for n in SR_THRESHOLD_NAMES),
-        *COST_COLUMNS,
+        *(["tamping NPV (P50)", "NPV P10 - P90", "first tamping"] if costs else []),
         "page",
     ]
-    text = table(_ranking_rows(ranked, dates, order), head)
-    return _linked(text, ranked)
+    text = table(_ranking_rows(ranked, dates, order, costs, base), head)
+    return _linked(text, ranked, base)
 
 
-def _linked(text: str, records: list[dict]) -> str:
+def _linked(text: str, records: list[dict], base: str = "") -> str:
     """The page column of a table as links (the table escapes its cells)."""
     for r in records:
-        link = html.escape(_link(r))
+        link = html.escape(_link(r, base))
         text = text.replace(f"<td>{link}</td>", f"<td><a href='{link}'>page</a></td>", 1)
     return text
 
 
-def _failed(ranked: list[dict]) -> str:
+def _failed(ranked: list[dict], base: str = "") -> str:
     bad = [r for r in ranked if r.get("status") != "done"]
     if not bad:
         return ""
-    rows = [[r["name"], Cell(str(r.get("error")), "wrap"), _link(r)] for r in bad]
+    rows = [[r["name"], Cell(str(r.get("error")), "wrap"), _link(r, base)] for r in bad]
     return (
         f"<h2>Failed ({len(bad)})</h2><p class='note'>Recorded with their error; the "
         "others went on. A run again tries them again.</p>"
-        + _linked(table(rows, ["transition", "error", "page"]), bad)
+        + _linked(table(rows, ["transition", "error", "page"]), bad, base)
     )
 
 
-def line_markdown(ranked: list[dict], horizon: str) -> str:
-    """The line's ranking by tamping date as a Markdown document, the failed ones after.
+def _others(order: str, costs: bool) -> list[str]:
+    """The rankings other than ``order`` that a table shows."""
+    return [k for k in _TITLES if k != order and (costs or k != "cost")]
+
+
+def line_markdown(ranked: list[dict], horizon: str, rank_by: str = "tamping") -> str:
+    """The line's ranking as a Markdown document, the failed ones after.
 
     Parameters
     ----------
-    ranked : the records by tamping rank
+    ranked : the records, ranked
     horizon : the horizon, as text
+    rank_by : the ranking it lists them by
     """
-    done = [r for r in ranked if r.get("status") == "done"]
+    done = in_order([r for r in ranked if r.get("status") == "done"], rank_by)
     dates = bool(done) and ranked_by(done) == "date"
+    costs = _has_costs(done)
+    second, *rest = _others(rank_by, costs)
     head = [
         "rank",
-        "risk rank",
+        f"{second} rank",
         "transition",
         *(f"{TAMPING_LEVEL} P{q}" for q in (10, 50, 90)),
         f"P({TAMPING_LEVEL} by horizon)",
-        *COST_COLUMNS,
+        *(f"{k} rank" for k in rest),
+        *(["tamping NPV (P50)", "first tamping"] if costs else []),
     ]
     lines = [
-        f"# Line: {len(ranked)} transitions by tamping date",
+        f"# Line: {len(ranked)} transitions {_TITLES[rank_by].lower()}",
         "",
         f"Tamping due: {TAMPING_LEVEL} first exceeded (P50 ranks); horizon: {horizon}.",
         "",
@@ -238,12 +313,13 @@ def line_markdown(ranked: list[dict], horizon: str) -> str:
     ]
     for r in done:
         cells = [
-            r["tamping_rank"],
-            r["risk_rank"],
+            _v(r.get(f"{rank_by}_rank")),
+            _v(r.get(f"{second}_rank")),
             r["name"],
             *(_when(r, TAMPING_LEVEL, q, dates) for q in (10, 50, 90)),
             _v(r.get(f"{TAMPING_LEVEL}_p_by_horizon"), "{:.2f}"),
-            *(_v(r.get(c)) for c in COST_COLUMNS),
+            *(_v(r.get(f"{k}_rank")) for k in rest),
+            *(_cost_cells(r, dates)[::2] if costs else []),
         ]
         lines.append("| " + " | ".join(str(c).replace("|", "/") for c in cells) + " |")
     bad = [r for r in ranked if r.get("status") != "done"]
@@ -253,42 +329,69 @@ def line_markdown(ranked: list[dict], horizon: str) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_line_report(out: str | Path, ranked: list[dict], horizon: str) -> Path:
+def _explained(by: str, horizon: str, costs: bool) -> str:
+    text = (
+        f"<p class='note'>Tamping is due when the largest SR value first exceeds "
+        f"{TAMPING_LEVEL} (Table 6-3 at each line speed). Ranked by the P50 of that "
+        f"first exceedance ({by}), earliest first, a P50 beyond the horizon after "
+        f"those within it; risk: P({TAMPING_LEVEL} exceeded by the horizon, {horizon}),"
+        " highest first"
+    )
+    if costs:
+        text += (
+            "; cost: the net present value of tamping alone from the last survey to the "
+            "horizon on the calibrated track (the P50 over the cost members where they "
+            "ran, else the posterior median track's), highest first"
+        )
+    return text + ".</p>"
+
+
+def write_line_report(
+    out: str | Path,
+    ranked: list[dict],
+    horizon: str,
+    rank_by: str = "tamping",
+    target: str | Path | None = None,
+) -> Path:
     """report.html of the line (the rankings, the figure, the failed transitions), and
     its ranking as Markdown (line.md).
 
     Parameters
     ----------
     out : the line run's folder (its ranking.png is inlined)
-    ranked : the records by tamping rank (:func:`~tracktransition.studies.line.rank`)
+    ranked : the records, ranked (:func:`~tracktransition.studies.line.rank`)
     horizon : the horizon, as text
+    rank_by : the ranking shown first (and line.md's)
+    target : the page to write instead (its links to the transitions' pages lead
+        into ``out``), and line.md not written; None: ``out/report.html`` and
+        ``out/line.md``
 
     Returns
     -------
-    path : the file written
+    path : the page written
     """
     out = Path(out)
+    page_at = Path(target) if target is not None else out / PAGE
+    base = os.path.relpath(out, page_at.parent).replace(os.sep, "/") + "/"
+    base = "" if base == "./" else base
     done = [r for r in ranked if r.get("status") == "done"]
     by = ranked_by(done) if done else "date"
     dates = by == "date"
-    body = (
-        f"<p class='note'>Tamping is due when the largest SR value first exceeds "
-        f"{TAMPING_LEVEL} (Table 6-3 at each line speed). Ranked by the P50 of that "
-        f"first exceedance ({by}), earliest first, a P50 beyond the horizon after "
-        f"those within it; risk: P({TAMPING_LEVEL} exceeded by the horizon, {horizon}),"
-        " highest first.</p>"
-    )
-    body += "<h2>By tamping date</h2>" + _ranking_table(done, dates, "tamping_rank")
-    if (out / RANKING_PNG).is_file():
-        body += figure((out / RANKING_PNG).read_bytes(), caption(RANKING_PNG))
-    risk = sorted(done, key=lambda r: r["risk_rank"])
-    body += "<h2>By risk</h2>" + _ranking_table(risk, dates, "risk_rank")
-    body += _failed(ranked)
+    costs = _has_costs(done)
+    body = _explained(by, horizon, costs)
+    shown = [rank_by, *_others(rank_by, costs)]
+    for k, what in enumerate(shown):
+        body += f"<h2>{_TITLES[what]}</h2>"
+        body += _ranking_table(in_order(done, what), dates, what, costs, base)
+        if k == 0 and (out / RANKING_PNG).is_file():
+            body += figure((out / RANKING_PNG).read_bytes(), caption(RANKING_PNG))
+    body += _failed(ranked, base)
     lead = (
         f"{len(ranked)} transitions of a line, each calibrated to its level surveys "
         f"({len(done)} done); tracktransition {__version__}"
     )
-    target = out / PAGE
-    atomic_write_text(target, page("Line: transitions by tamping date and risk", lead, body))
-    atomic_write_text(out / MARKDOWN, line_markdown(ranked, horizon))
-    return target
+    title = "Line: transitions by tamping date, risk" + (" and cost" if costs else "")
+    atomic_write_text(page_at, page(title, lead, body))
+    if target is None:
+        atomic_write_text(out / MARKDOWN, line_markdown(ranked, horizon, rank_by))
+    return page_at

@@ -25,7 +25,23 @@ The ranking (:func:`rank`):
 - *risk*: P(SR_A exceeded by the horizon), the share of the posterior members whose
   first exceedance lies within it; highest first, ties by the tamping time.
 
-A failed transition is ranked in neither and listed last.
+- *cost*: the net present value of tamping alone from the last survey to the horizon
+  (:func:`priced`), highest first, ties by the tamping time; a transition without a
+  cost (none asked for, or its life failed) comes after those with one.
+
+A failed transition is ranked in none and listed last. :data:`RANKINGS` names the
+three; the records come in the order of one of them (:func:`rank`), by tamping unless
+asked otherwise.
+
+The cost (:class:`LifeSetup`) is that of ``lifecycle --calibration`` on the transition's
+posterior (:func:`~tracktransition.assimilation.decide.calibrated_lifecycle`): the
+posterior median track (the mean of the parameters in log space) runs from its state at
+the last survey to the horizon, tamped whenever its largest SR exceeds
+:data:`TAMPING_LEVEL`; so many posterior members as asked run the same life besides.
+The runs give the tampings (their years and lengths); their prices are applied after
+(:func:`priced`), from each transition's cost model (its row's, else the line's), so
+that a line run again with other prices reuses every finished run. No construction
+cost is counted: the track is in service.
 
 The horizon (:class:`Horizon`) is a duration after each transition's last survey
 ("10 years") or a calendar date; each transition's posterior runs on to it, so that a
@@ -48,13 +64,24 @@ import numpy as np
 
 from .._version import __version__
 from ..assimilation import Assimilation, Prior, Problem, Settings, Surveys, assimilate
+from ..assimilation.calibrated import (
+    CalibratedTrack,
+    design_sha1,
+    pass_options_sha1,
+    survey_state,
+    vehicle_sha1,
+)
+from ..assimilation.decide import quantiles
 from ..assimilation.forecast import forecast
 from ..assimilation.forward import MemberRun, run_member
 from ..digest import canonical
 from ..dynamics.setup import PassOptions
 from ..errors import InputError
 from ..evaluation.limits import SR_THRESHOLD_NAMES
+from ..lcc.costs import CostModel, life_cost
+from ..lcc.run import LifecycleOptions, LifecycleResult, run_lifecycle
 from ..longterm.loop import LongTermOptions
+from ..longterm.maintenance import MaintenancePolicy
 from ..model.design import Design, fingerprint
 from ..model.vehicle import Vehicle
 from ..settlement.contract import make_law
@@ -64,22 +91,48 @@ __all__ = [
     "LineError",
     "Horizon",
     "Transition",
+    "LifeSetup",
     "LineSetup",
     "Outcome",
     "TransitionStore",
     "calibrate_transition",
+    "transition_life",
     "transition_key",
     "transition_record",
     "run_line",
     "rank",
     "ranked_by",
+    "priced",
+    "cost_value",
+    "in_order",
     "TAMPING_LEVEL",
+    "RANKINGS",
+    "COST_FIELDS",
 ]
 
 log = logging.getLogger(__name__)
 
 #: The SR level whose first exceedance says that a transition needs tamping.
 TAMPING_LEVEL = "SR_A"
+#: The rankings of a line, each a record field ``<name>_rank``.
+RANKINGS = ("tamping", "risk", "cost")
+#: A record's cost fields (None where there is none): the currency; the NPV of tamping
+#: alone to the horizon on the posterior median track [currency] and its P10/P50/P90
+#: over the cost members; that track's first tamping (years after the last survey, MGT,
+#: date) and its number of tampings; the cost members that ran; why the life failed.
+COST_FIELDS = (
+    "currency",
+    "tamping_npv",
+    "tamping_npv_P10",
+    "tamping_npv_P50",
+    "tamping_npv_P90",
+    "first_tamping_years",
+    "first_tamping_mgt",
+    "first_tamping_date",
+    "tampings",
+    "cost_members",
+    "cost_error",
+)
 _MGT = AXLE_LOAD_TONNES / 1e6
 _DAYS_PER_YEAR = 365.25
 
@@ -176,7 +229,8 @@ class Transition:
     traffic_rate : [axle loads/year]
     opened : the date of traffic zero (ISO), or None
     by : the traffic of the horizon [axle loads]
-    source : what the row said (design, overrides, measurements file) as text
+    source : what the row said (design, overrides, measurements file, costs) as text
+    costs : the prices of its tampings (its row's, else the line's); None: no cost
     """
 
     name: str
@@ -191,11 +245,33 @@ class Transition:
     opened: str | None
     by: float
     source: dict = field(default_factory=dict)
+    costs: CostModel | None = None
 
     @property
     def last(self) -> float:
         """The last survey's traffic [axle loads]."""
         return float(self.surveys.traffic[-1])
+
+
+@dataclass(frozen=True)
+class LifeSetup:
+    """The life each calibrated transition runs, from its last survey to its horizon
+    (see the module text).
+
+    Parameters
+    ----------
+    members : posterior members whose lives run besides the median track's, for the
+        P10/P50/P90 of the cost [-]; 0: the median track's alone
+    maintenance : when and where the track is tamped; tamping alone, whenever the
+        largest SR exceeds :data:`TAMPING_LEVEL`, by default
+    """
+
+    members: int = 0
+    maintenance: MaintenancePolicy = MaintenancePolicy(trigger=TAMPING_LEVEL)
+
+    def __post_init__(self):
+        if isinstance(self.members, bool) or not 0 <= self.members <= 1000:
+            raise LineError(f"cost_members: from 0 to 1000, not {self.members!r}")
 
 
 @dataclass(frozen=True)
@@ -211,6 +287,8 @@ class LineSetup:
     pass_options : the train runs' options
     forward : the forward model of the members (a module-level function, so that Dask
         can send it); the long-term loop by default
+    life : the life each calibrated transition runs for its cost; None: none (no
+        cost)
     """
 
     prior: Prior = Prior()
@@ -218,6 +296,7 @@ class LineSetup:
     options: LongTermOptions = LongTermOptions(tolerance=0.05e-3)
     pass_options: PassOptions = PassOptions()
     forward: Callable[..., MemberRun] = run_member
+    life: LifeSetup | None = LifeSetup()
 
 
 @dataclass(frozen=True)
@@ -229,11 +308,13 @@ class Outcome:
     assimilation : the assimilation; None when it failed
     error : the failure ("" when none)
     wall_s : its wall time [s]
+    life : the tampings of its life (:func:`transition_life`); None: no life was run
     """
 
     assimilation: Assimilation | None
     error: str = ""
     wall_s: float = 0.0
+    life: dict | None = None
 
 
 def _problem(t: Transition, setup: LineSetup) -> Problem:
@@ -261,7 +342,98 @@ def calibrate_transition(t: Transition, setup: LineSetup) -> Outcome:
         a = assimilate(_problem(t, setup), t.surveys, setup.prior, settings, forward=setup.forward)
     except Exception as exc:  # a failed transition is a result, not a crash of the line
         return Outcome(None, f"{type(exc).__name__}: {exc}", time.perf_counter() - t0)
-    return Outcome(a, "", time.perf_counter() - t0)
+    life = None if setup.life is None else transition_life(t, setup, a)
+    return Outcome(a, "", time.perf_counter() - t0, life)
+
+
+def _calibrated(a: Assimilation, origin: str) -> CalibratedTrack:
+    """The posterior of ``a`` as the decisions take it: what
+    :func:`~tracktransition.io.assimilation_files.read_calibration` reads back from the
+    files of the assimilation."""
+    p = a.problem
+    lay = p.layout
+    j = p.settles - int(np.flatnonzero(lay.in_design)[0])
+    settlement = np.full((len(a.posterior), a.surveys.traffic.size, p.n_sleepers), np.nan)
+    for m, r in enumerate(a.posterior):
+        if not r.error:  # a failed member's stays NaN: it is not drawn
+            settlement[m] = r.at_surveys[:, j]
+    return CalibratedTrack(
+        origin=origin,
+        key=a.key,
+        design=p.design.name,
+        design_sha1=design_sha1(p.design),
+        law=p.law,
+        free=p.free,
+        params=a.params[-1],
+        gamma=a.gamma(-1),
+        seat=lay.number[p.settles],
+        x=lay.x[p.settles],
+        surveys=np.asarray(a.surveys.traffic, float),
+        settlement=settlement,
+        vehicle=p.vehicle.name,
+        vehicle_sha1=vehicle_sha1(p.vehicle),
+        speed=p.speed,
+        direction=p.direction,
+        options=p.options,
+        pass_options_sha1=pass_options_sha1(p.pass_options),
+    )
+
+
+def _life(problem: Problem, params: np.ndarray, t: Transition, life: LifecycleOptions,
+          setup: LineSetup) -> LifecycleResult:  # fmt: skip
+    """A member's life from its state at the last survey, without prices (as
+    :func:`~tracktransition.assimilation.decide.calibrated_lifecycle` runs it)."""
+    design, law, start = survey_state(problem, params)
+    return run_lifecycle(design, t.vehicle, t.speed, t.direction,
+                         replace(life, start=start.traffic), None, setup.options,
+                         setup.pass_options, law=law, start=start)  # fmt: skip
+
+
+def _tampings(res: LifecycleResult) -> list[list[float]]:
+    """[year of the life, tamped length [m]] of each tamping (the cost's inputs, as
+    :func:`~tracktransition.lcc.run.run_lifecycle` prices them)."""
+    life = res.options
+    return [[(e.axle_loads - life.start) / life.rate, e.length] for e in res.longterm.events]
+
+
+def transition_life(t: Transition, setup: LineSetup, a: Assimilation) -> dict:
+    """The tampings of a calibrated transition's life from its last survey to its
+    horizon, on the posterior median track and on ``setup.life.members`` members
+    (see the module text); never raises.
+
+    Parameters
+    ----------
+    t : the transition
+    setup : what the transitions share (its ``life`` set)
+    a : its assimilation
+
+    Returns
+    -------
+    life : JSON values: ``years`` (the life's), ``start_mgt`` (the state's traffic),
+        ``tampings`` ([year, length in m] of each, the median track's),
+        ``member_tampings`` (the same per member), ``first_tamping`` (the median
+        track's, as MGT, years after the last survey and date; None: none within the
+        horizon), ``error`` (None; else the life's failure and nothing else)
+    """
+    spec = setup.life
+    assert spec is not None
+    try:
+        cal = _calibrated(a, t.folder)
+        problem = cal.problem(t.design, t.vehicle, t.speed, t.direction, setup.pass_options)
+        life = LifecycleOptions(t.traffic_rate, (t.by - t.last) / t.traffic_rate, spec.maintenance)
+        picked = cal.draw(min(spec.members, cal.ran.size))
+        runs = [_life(problem, z, t, life, setup) for z in [cal.mean_params, *cal.params[picked]]]
+    except Exception as exc:  # the calibration stands without its cost
+        return {"error": f"{type(exc).__name__}: {exc}"}
+    events = runs[0].longterm.events
+    return {
+        "years": life.years,
+        "start_mgt": runs[0].options.start * _MGT,
+        "tampings": _tampings(runs[0]),
+        "member_tampings": [_tampings(r) for r in runs[1:]],
+        "first_tamping": _when(t, events[0].axle_loads) if events else None,
+        "error": None,
+    }
 
 
 def transition_key(t: Transition, setup: LineSetup) -> str:
@@ -284,6 +456,8 @@ def transition_key(t: Transition, setup: LineSetup) -> str:
         "options": canonical(setup.options),
         "pass": canonical(setup.pass_options),
         "forward": f"{fwd.__module__}.{fwd.__qualname__}",
+        # the life's runs, not its prices (:func:`priced` applies them to every record)
+        "life": None if setup.life is None else canonical(setup.life),
         "version": __version__,
     }
     blob = json.dumps(parts, sort_keys=True, default=str)
@@ -306,7 +480,7 @@ def _identity(t: Transition, key: str) -> dict:
         "name": t.name,
         "folder": t.folder,
         "key": key,
-        **{k: t.source.get(k) for k in ("design", "overrides", "measurements")},
+        **{k: t.source.get(k) for k in ("design", "overrides", "measurements", "costs")},
         "vehicle": t.vehicle.name,
         "speed_kmh": t.speed * 3.6,
         "direction": t.direction,
@@ -335,7 +509,10 @@ def transition_record(t: Transition, key: str, outcome: Outcome) -> dict:
         "failed") and ``error``; per SR level L: ``L_threshold_mm``, ``L_P10_mgt`` ..
         ``L_P90_mgt``, ``L_P50_years`` (after the last survey), ``L_P50_date``,
         ``L_p_by_horizon``; ``members`` that ran, ``not_identified`` and ``wall_s``
-        (None where there is no value: beyond the horizon, or failed)
+        (None where there is no value: beyond the horizon, or failed); with a life,
+        ``life`` (:func:`transition_life`) and the fields of :data:`COST_FIELDS` that
+        need no prices (the first tamping, the tampings, the cost members, the
+        life's error; :func:`priced` adds the rest)
     """
     rec = _identity(t, key) | {"status": "failed", "error": outcome.error or None}
     rec["wall_s"] = outcome.wall_s
@@ -362,7 +539,62 @@ def transition_record(t: Transition, key: str, outcome: Outcome) -> dict:
             rec[f"{name}_P{q}_date"] = w["date"]
         rec[f"{name}_p_by_horizon"] = row["p_exceeded_by"]
     rec["not_identified"] = list(a.diagnostics()["not_identified"])
+    if outcome.life is not None:
+        rec |= _life_fields(outcome.life)
     return rec
+
+
+def _life_fields(life: dict) -> dict:
+    """The cost fields of a record that its life gives without prices."""
+    if life.get("error"):
+        return {"life": life, "cost_error": life["error"]}
+    first = life["first_tamping"] or {}
+    return {
+        "life": life,
+        "first_tamping_years": first.get("years"),
+        "first_tamping_mgt": first.get("mgt"),
+        "first_tamping_date": first.get("date"),
+        "tampings": len(life["tampings"]),
+        "cost_members": len(life["member_tampings"]),
+        "cost_error": None,
+    }
+
+
+def priced(record: dict, costs: CostModel | None) -> dict:
+    """A record with its life's tampings priced: the currency and the NPV of tamping
+    alone to the horizon, on the median track and P10/P50/P90 over the cost members.
+
+    The NPV is :func:`~tracktransition.lcc.costs.life_cost`'s without construction (the
+    track is in service), that of ``lifecycle --calibration`` on the same track.
+
+    Parameters
+    ----------
+    record : a transition's record (:func:`transition_record`)
+    costs : its prices; None: none (the cost fields None)
+
+    Returns
+    -------
+    record : a copy, with every field of :data:`COST_FIELDS` (None where there is no
+        value: no life, no prices, a failed transition or life, no cost members)
+    """
+    out = dict.fromkeys(COST_FIELDS) | record
+    out |= dict.fromkeys(("currency", "tamping_npv", *_NPV_Q))
+    life = record.get("life")
+    if record.get("status") != "done" or not life or life.get("error") or costs is None:
+        return out
+
+    def npv(tampings) -> float:
+        return life_cost({}, [(y, length) for y, length in tampings], costs, life["years"]).npv
+
+    out["currency"] = costs.currency
+    out["tamping_npv"] = npv(life["tampings"])
+    if life["member_tampings"]:
+        q = quantiles([npv(m) for m in life["member_tampings"]])
+        out |= {f"tamping_npv_{k}": v for k, v in q.items()}
+    return out
+
+
+_NPV_Q = ("tamping_npv_P10", "tamping_npv_P50", "tamping_npv_P90")
 
 
 class TransitionStore(Protocol):
@@ -425,8 +657,8 @@ def run_line(
     for t in transitions:
         key = transition_key(t, setup)
         rec = store.load(t, key) if store is not None else None
-        if rec is not None:
-            records[t.name] = rec | {"reused": True}
+        if rec is not None:  # priced again: the prices may be others now
+            records[t.name] = priced(rec, t.costs) | {"reused": True}
             if progress:
                 progress(records[t.name])
         else:
@@ -434,9 +666,11 @@ def run_line(
     keys = {t.name: k for t, k in todo}
 
     def done(t: Transition, outcome: Outcome) -> None:
-        rec = transition_record(t, keys[t.name], outcome)
+        rec = priced(transition_record(t, keys[t.name], outcome), t.costs)
         if outcome.error:
             log.warning("%s: failed: %s", t.name, outcome.error)
+        elif rec.get("cost_error"):
+            log.warning("%s: its life cycle failed: %s", t.name, rec["cost_error"])
         if store is not None:
             rec = store.save(t, rec, outcome.assimilation)
         records[t.name] = rec | {"reused": False}
@@ -473,30 +707,70 @@ def _tamping_time(r: dict, by: str) -> float:
     return math.inf if y is None else float(y)
 
 
-def rank(records: list[dict]) -> list[dict]:
-    """The records ranked by tamping (see the module text), each with its
-    ``tamping_rank`` and ``risk_rank`` (1 first; None for a failed one).
+def cost_value(r: dict) -> float | None:
+    """What the cost ranking compares: the P50 NPV over the cost members where they
+    ran, else the median track's [currency]; None: no cost.
 
     Parameters
     ----------
-    records : the transitions' records (:func:`transition_record`)
+    r : a priced record (:func:`priced`)
+    """
+    v = r.get("tamping_npv_P50")
+    return r.get("tamping_npv") if v is None else v
+
+
+def rank(records: list[dict], by: str = "tamping") -> list[dict]:
+    """The records ranked (see the module text), each with its ``tamping_rank``,
+    ``risk_rank`` and ``cost_rank`` (1 first; None for a failed one, and the cost's
+    for one without a cost).
+
+    Parameters
+    ----------
+    records : the transitions' records (:func:`transition_record`, priced)
+    by : the order they come in, one of :data:`RANKINGS`
 
     Returns
     -------
-    ranked : copies of the records, by tamping rank, the failed ones last in the
-        table's order
+    ranked : copies of the records in that order (:func:`in_order`)
+
+    Raises
+    ------
+    LineError
+        For ``by`` not one of :data:`RANKINGS`.
     """
+    if by not in RANKINGS:
+        raise LineError(f"rank_by: one of {', '.join(RANKINGS)}, not {by!r}")
     ok = [i for i, r in enumerate(records) if r.get("status") == "done"]
-    by = ranked_by([records[i] for i in ok])
+    dated = ranked_by([records[i] for i in ok])
     risk_of = {i: float(records[i].get(f"{TAMPING_LEVEL}_p_by_horizon") or 0.0) for i in ok}
-    when = {i: _tamping_time(records[i], by) for i in ok}
+    when = {i: _tamping_time(records[i], dated) for i in ok}
     name = {i: str(records[i]["name"]) for i in ok}
-    tamping = sorted(ok, key=lambda i: (when[i], -risk_of[i], name[i]))
-    risk = sorted(ok, key=lambda i: (-risk_of[i], when[i], name[i]))
-    out = [dict(r, tamping_rank=None, risk_rank=None) for r in records]
-    for k, i in enumerate(tamping):
-        out[i]["tamping_rank"] = k + 1
-    for k, i in enumerate(risk):
-        out[i]["risk_rank"] = k + 1
-    failed = [out[i] for i in range(len(records)) if i not in risk_of]
-    return [out[i] for i in tamping] + failed
+    cost = {i: v for i in ok if (v := cost_value(records[i])) is not None}
+    orders = {
+        "tamping": sorted(ok, key=lambda i: (when[i], -risk_of[i], name[i])),
+        "risk": sorted(ok, key=lambda i: (-risk_of[i], when[i], name[i])),
+        "cost": sorted(cost, key=lambda i: (-cost[i], when[i], name[i])),
+    }
+    out = [dict(r, tamping_rank=None, risk_rank=None, cost_rank=None) for r in records]
+    for what, order in orders.items():
+        for k, i in enumerate(order):
+            out[i][f"{what}_rank"] = k + 1
+    return in_order(out, by)
+
+
+def in_order(ranked: list[dict], by: str = "tamping") -> list[dict]:
+    """Ranked records in the order of one ranking: by its rank, those without one after
+    (by tamping rank), the failed ones last (in the table's order).
+
+    Parameters
+    ----------
+    ranked : the records (:func:`rank`)
+    by : one of :data:`RANKINGS`
+    """
+    big = len(ranked) + 1
+
+    def key(r: dict) -> tuple[int, int]:
+        own, tamping = r.get(f"{by}_rank"), r.get("tamping_rank")
+        return (big if own is None else own, big if tamping is None else tamping)
+
+    return sorted(ranked, key=key)  # stable: the failed ones keep the table's order
