@@ -1227,14 +1227,19 @@ def _line_costs(costs: CostModel | str | Path | None) -> CostModel | None:
         raise LineError(f"costs: {exc}") from None
 
 
-def _line_setup(prior, settings, options, pass_options, forward, costs, cost_members, rank_by):
+def _line_setup(
+    prior, settings, options, pass_options, forward, costs, cost_members, rank_by, maintenance
+):
     if rank_by not in RANKINGS:
         raise LineError(f"rank_by: one of {', '.join(RANKINGS)}, not {rank_by!r}")
     if rank_by == "cost" and costs is None:
         raise LineError("rank_by: 'cost' needs costs (the line is run without them)")
-    life = None if costs is None else LifeSetup(cost_members)
-    setup = LineSetup(prior, settings, options or LongTermOptions(tolerance=0.05e-3),
-                      pass_options, life=life)  # fmt: skip
+    life = None
+    if costs is not None:
+        life = LifeSetup(cost_members, *([] if maintenance is None else [maintenance]))
+    setup = LineSetup(
+        prior, settings, options or LongTermOptions(tolerance=0.05e-3), pass_options, life=life
+    )
     return setup if forward is None else replace(setup, forward=forward)
 
 
@@ -1257,6 +1262,7 @@ def line(
     costs: CostModel | str | Path | None = "example",
     cost_members: int = 0,
     rank_by: str = "tamping",
+    maintenance: MaintenancePolicy | None = None,
 ) -> LineRun:
     """Calibrate and forecast every transition of a line table, and rank them.
 
@@ -1294,6 +1300,8 @@ def line(
     cost_members : posterior members whose lives run besides the median track's, for
         the NPV's P10/P50/P90 [-]
     rank_by : the order of the records and of line.csv: "tamping", "risk" or "cost"
+    maintenance : the policy of the lives; None: tamping whenever the largest SR
+        exceeds SR_A (tamping alone)
 
     Raises
     ------
@@ -1303,8 +1311,9 @@ def line(
     """
     hz = _line_horizon(horizon)
     model = _line_costs(costs)
-    setup = _line_setup(prior, settings, options, pass_options, forward, model, cost_members,
-                        rank_by)  # fmt: skip
+    setup = _line_setup(
+        prior, settings, options, pass_options, forward, model, cost_members, rank_by, maintenance
+    )
     if isinstance(table, (list, tuple)):
         transitions = [t if t.costs or model is None else replace(t, costs=model) for t in table]
     else:

@@ -4,7 +4,9 @@ own forecast, a failing transition is recorded while the others go on, a killed 
 resumes without running the finished transitions again, and Dask gives the serial
 run's result."""
 
+import csv
 import json
+import re
 
 import pytest
 
@@ -21,7 +23,8 @@ VOLATILE = ("wall_s", "reused", "measurements")
 
 
 def _line(table, out, **kw):
-    kw = {"settings": SETTINGS, "serial": True, "forward": failing_for_some} | kw
+    # no life cycles (their real long-term runs are tests/studies/test_line_costs.py's)
+    kw = {"settings": SETTINGS, "serial": True, "forward": failing_for_some, "costs": None} | kw
     return tt.line(table, out, **kw)
 
 
@@ -89,6 +92,36 @@ def test_report_writes_the_line_pages_again(run):
     (run.out / "line.md").unlink()
     assert write_report(run.out) == run.out / "report.html"
     assert (run.out / "line.md").read_text().startswith("# Line: 4 transitions")
+
+
+def test_report_out_writes_the_line_page_elsewhere_with_links_that_lead_back(run, tmp_path):
+    own = (run.out / "report.html").read_text()
+    target = tmp_path / "pages" / "line.html"
+    target.parent.mkdir()
+    assert write_report(run.out, target) == target
+    text = target.read_text()
+    links = re.findall(r"href='([^']+)'", text)
+    assert len(links) == 2 * 3 + 1  # the done ones in both rankings, the failed one
+    assert all((target.parent / link).resolve().is_file() for link in links)
+    assert all(link.startswith("../") for link in links)
+    assert (run.out / "report.html").read_text() == own  # the line's own page untouched
+    assert not (target.parent / "line.md").exists()
+
+
+def test_the_order_asked_for_orders_line_csv_and_the_summary(run, tmp_path):
+    by_risk = _line(line_table(tmp_path / "in"), tmp_path / "out", plots=False, rank_by="risk")
+    rows = list(csv.DictReader((by_risk.out / "line.csv").open()))
+    ranks = [int(r["risk_rank"]) for r in rows if r["status"] == "done"]
+    assert ranks == [1, 2, 3] and rows[-1]["status"] == "failed"
+    summary = json.loads((by_risk.out / "summary.json").read_text())
+    assert summary["rank_by"] == "risk" and summary["by_risk"] == [r["name"] for r in rows[:3]]
+    assert summary["by_tamping"] == [r["name"] for r in run.records[:3]]
+    assert summary["by_cost"] == []  # no costs asked for
+    md = (by_risk.out / "line.md").read_text()
+    assert md.startswith("# Line: 4 transitions by risk")
+    with pytest.raises(tt.InputError, match="rank_by: 'cost' needs costs"):
+        _line(line_table(tmp_path / "in"), tmp_path / "o2", rank_by="cost")
+    assert not (tmp_path / "o2" / "transitions").exists()  # refused before any ran
 
 
 def test_the_summary_is_strict_json(run):

@@ -568,8 +568,7 @@ def say_failed(what: str, failed: list[dict]) -> None:
         )
 
 
-def tally(what: str, n: int, failed: int, reused: int, found: str, then: str,
-          table: str) -> None:  # fmt: skip
+def tally(what: str, n: int, failed: int, reused: int, found: str, then: str, table: str) -> None:
     """The closing line of a command over many cases, and exit 3 when any failed.
 
     Parameters

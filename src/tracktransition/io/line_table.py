@@ -268,8 +268,7 @@ class _Reader:
             raise self.fail(row, "measurements", str(exc)) from None
         by = self.by(row, float(sv.traffic[-1]), rate, opened)
         costs, csrc = self.costs(row)
-        source = {"design": dsrc, "overrides": overrides, "measurements": str(mfile),
-                  "costs": csrc}  # fmt: skip
+        source = {"design": dsrc, "overrides": overrides, "measurements": str(mfile), "costs": csrc}
         return Transition(
             name,
             _folder(name),

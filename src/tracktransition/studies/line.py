@@ -379,14 +379,24 @@ def _calibrated(a: Assimilation, origin: str) -> CalibratedTrack:
     )
 
 
-def _life(problem: Problem, params: np.ndarray, t: Transition, life: LifecycleOptions,
-          setup: LineSetup) -> LifecycleResult:  # fmt: skip
+def _life(
+    problem: Problem, params: np.ndarray, t: Transition, life: LifecycleOptions, setup: LineSetup
+) -> LifecycleResult:
     """A member's life from its state at the last survey, without prices (as
     :func:`~tracktransition.assimilation.decide.calibrated_lifecycle` runs it)."""
     design, law, start = survey_state(problem, params)
-    return run_lifecycle(design, t.vehicle, t.speed, t.direction,
-                         replace(life, start=start.traffic), None, setup.options,
-                         setup.pass_options, law=law, start=start)  # fmt: skip
+    return run_lifecycle(
+        design,
+        t.vehicle,
+        t.speed,
+        t.direction,
+        replace(life, start=start.traffic),
+        None,
+        setup.options,
+        setup.pass_options,
+        law=law,
+        start=start,
+    )
 
 
 def _tampings(res: LifecycleResult) -> list[list[float]]:
