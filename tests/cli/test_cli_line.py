@@ -56,6 +56,65 @@ def test_a_bad_row_is_refused_naming_row_and_column_and_nothing_is_written(cli, 
     assert not out.exists()
 
 
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (("--costs", "nowhere.toml"), "--costs:"),
+        (("--costs", "no-such-prices"), "--costs:"),
+        (("--rank-by", "soonest"), "--rank-by: one of tamping, risk, cost"),
+        (("--rank-by", "cost", "--costs", "none"), "--rank-by: 'cost' needs costs"),
+        (("--cost-members", "-1"), "--cost-members:"),
+    ],
+)
+def test_bad_cost_options_are_refused_and_nothing_is_written(cli, tmp_path, args, words):
+    out = tmp_path / "out"
+    r = cli("line", _table(tmp_path, GOOD), *args, "--out", out, "--serial")
+    r.assert_input_error(words)
+    assert not out.exists()
+
+
+def test_a_bad_costs_cell_names_its_row_and_column_and_nothing_is_written(cli, tmp_path):
+    (tmp_path / "bad.toml").write_text('currency = "EUR"\ndiscount_rate = "lots"\n')
+    t = _table(
+        tmp_path,
+        f"{GOOD},",
+        f"km 2,{DESIGN},s.csv,200,20 MGT/year,2015-03-01,bad.toml",
+        header=f"{HEADER},costs",
+    )
+    out = tmp_path / "out"
+    r = cli("line", t, "--out", out)
+    r.assert_input_error("line.csv, line 3 (km 2): column 'costs':")
+    assert "discount_rate" in r.stderr
+    assert not out.exists()
+
+
+def test_report_out_writes_a_line_folders_page_where_it_is_told(cli, tmp_path):
+    import tracktransition as tt
+    from line_twins import failing_for_some, line_table
+    from tracktransition.assimilation import Settings
+
+    out = tmp_path / "out"
+    tt.line(
+        line_table(tmp_path / "in", n=2, failing=False),
+        out,
+        serial=True,
+        costs=None,
+        settings=Settings(members=8, iterations=1),
+        forward=failing_for_some,
+        plots=False,
+    )
+    own = (out / "report.html").read_text()
+    (tmp_path / "pages").mkdir()
+    r = cli("report", out, "--out", tmp_path / "pages")
+    assert r.returncode == 0, r.stderr
+    page = tmp_path / "pages" / "report.html"
+    assert str(page) in "".join(r.stdout.split())  # the terminal may wrap the path
+    text = page.read_text()
+    for folder in ("km-12.4", "km-17.9"):
+        assert f"href='../out/transitions/{folder}/report.html'" in text
+    assert (out / "report.html").read_text() == own
+
+
 def test_bad_measurements_are_named_with_their_own_line(cli, tmp_path):
     (tmp_path / "bad.csv").write_text("seat,traffic_mgt,settlement_mm\n1,0,0\n1,4,nan\n")
     t = _table(tmp_path, GOOD, f"km 2,{DESIGN},bad.csv,200,20 MGT/year,2015-03-01")
@@ -140,6 +199,9 @@ def test_a_small_real_line_writes_its_ranking_and_a_folder_per_transition(cli, t
         assert (out / f).is_file(), f
     rows = list(csv.DictReader((out / "line.csv").open()))
     assert sorted(int(x["tamping_rank"]) for x in rows) == [1, 2]
+    assert sorted(int(x["cost_rank"]) for x in rows) == [1, 2]  # the example's prices
+    assert all(x["currency"] == "EUR" and float(x["tamping_npv"]) >= 0 for x in rows)
+    assert "tamping NPV" in " ".join(r.stdout.split())
     for x in rows:
         folder = out / "transitions" / x["folder"]
         s = json.loads((folder / "summary.json").read_text())
