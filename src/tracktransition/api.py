@@ -1198,7 +1198,10 @@ def _line_writer(provenance: dict, plots: bool):
 
     def write(folder: Path, t: Transition, record: dict, a: Assimilation | None) -> None:
         if a is not None:
-            prov = provenance | {"transition": t.name, "row": t.where, **t.source}
+            # what its key leaves out (the prices, the order) is the line's, not the folder's
+            own = {k: v for k, v in provenance.items() if k not in ("costs", "rank_by")}
+            source = {k: v for k, v in t.source.items() if k != "costs"}
+            prov = own | {"transition": t.name, "row": t.where, **source}
             write_assimilation_results(folder, a, prov, t.by, t.traffic_rate, t.opened)
             if plots:
                 plot_assimilation(a, folder)

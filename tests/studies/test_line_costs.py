@@ -122,6 +122,9 @@ class _Found:
     def save(self, t, record, assimilation):
         raise AssertionError("a found transition is not saved again")
 
+    def update(self, t, record):
+        self.updated = record
+
 
 def _never(*args, **kw):
     raise AssertionError("a found transition is not run again")
@@ -136,6 +139,7 @@ def test_a_finished_transition_is_priced_again_with_the_prices_of_now(tmp_path):
     (now,) = run_line([replace(t, costs=dearer)], setup, store)
     assert now["reused"]
     assert now["tamping_npv"] == pytest.approx(_closed_form(LIFE["tampings"], dearer), rel=1e-12)
+    assert store.updated["tamping_npv"] == now["tamping_npv"]  # its record and page too
 
 
 def _costed_table(tmp_path, cells, header="name,design,measurements,speed,traffic_rate,costs"):
@@ -233,3 +237,20 @@ def test_the_lines_cost_is_that_of_lifecycle_on_the_transitions_own_calibration(
     page = (run.out / "transitions" / rec["folder"] / "report.html").read_text()
     assert "Life-cycle cost" in page and "NPV of tamping alone" in page
     assert "By cost" in (run.out / "report.html").read_text()
+    dearer = replace(EXAMPLE, tamping_fixed=3 * EXAMPLE.tamping_fixed, source="dearer")
+    again = tt.line(
+        table,
+        tmp_path / "out",
+        settings=Settings(members=16, iterations=2),
+        serial=True,
+        forward=failing_for_some,
+        plots=False,
+        horizon="2 years",
+        cost_members=1,
+        maintenance=policy,
+        costs=dearer,
+    )
+    (now,) = again.records
+    assert now["reused"] and now["tamping_npv"] > rec["tamping_npv"]
+    kept = json.loads((run.out / "transitions" / rec["folder"] / "record.json").read_text())
+    assert kept["tamping_npv"] == now["tamping_npv"] and kept["costs"] == "dearer"

@@ -155,6 +155,20 @@ class FolderStore:
             raise
         return record
 
+    def update(self, t: Transition, record: dict) -> None:
+        """Rewrite a finished transition's record and page, priced again (its other
+        files stay: they do not follow from the prices).
+
+        Parameters
+        ----------
+        t : the transition
+        record : its record, priced again
+        """
+        folder = self.folder(t)
+        if self.write is not None:
+            self.write(folder, t, record, None)  # with no assimilation: its page alone
+        atomic_write_text(folder / RECORD, strict_json(record, indent=1) + "\n")
+
 
 def _swap(new: Path, target: Path) -> None:
     """Put the folder ``new`` in the place of ``target`` (renames only)."""

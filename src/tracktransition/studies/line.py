@@ -619,6 +619,10 @@ class TransitionStore(Protocol):
         """Keep a transition's result (complete or not at all); returns its record."""
         ...
 
+    def update(self, t: Transition, record: dict) -> None:
+        """Keep a finished transition's record priced again (its runs stay as they are)."""
+        ...
+
 
 def _submitted(client, todo, setup, done) -> None:
     """Run the transitions on a Dask client, each handed to ``done`` as it finishes."""
@@ -668,7 +672,10 @@ def run_line(
         key = transition_key(t, setup)
         rec = store.load(t, key) if store is not None else None
         if rec is not None:  # priced again: the prices may be others now
-            records[t.name] = priced(rec, t.costs) | {"reused": True}
+            now = priced(rec | {"costs": t.source.get("costs")}, t.costs)
+            if store is not None and any(now.get(k) != rec.get(k) for k in ("costs", *COST_FIELDS)):
+                store.update(t, now)
+            records[t.name] = now | {"reused": True}
             if progress:
                 progress(records[t.name])
         else:
