@@ -129,11 +129,11 @@ def _cost(r: dict) -> str:
             [f"NPV {q} over {r['cost_members']} posterior members", Cell(_money(r, k), "num")]
             for q, k in ((q, f"tamping_npv_{q}") for q in ("P10", "P50", "P90"))
         ]
+    policy = html.escape(str(r["life"].get("maintenance") or f"tamping at {TAMPING_LEVEL}"))
     lead = (
         f"<p class='note'>Its life from the last survey to the horizon, as <code>lifecycle "
-        f"--calibration</code> runs it: tamped whenever the largest SR exceeds "
-        f"{TAMPING_LEVEL}, no construction cost (the track is in service), each tamping "
-        "discounted to the last survey.</p>"
+        f"--calibration</code> runs it ({policy}), no construction cost (the track is in "
+        "service), each tamping discounted to the last survey.</p>"
     )
     return "<h2>Life-cycle cost</h2>" + lead + table(rows, ["", ""])
 

@@ -419,7 +419,8 @@ def transition_life(t: Transition, setup: LineSetup, a: Assimilation) -> dict:
 
     Returns
     -------
-    life : JSON values: ``years`` (the life's), ``start_mgt`` (the state's traffic),
+    life : JSON values: ``years`` (the life's), ``maintenance`` (its policy in words),
+        ``start_mgt`` (the state's traffic),
         ``tampings`` ([year, length in m] of each, the median track's),
         ``member_tampings`` (the same per member), ``first_tamping`` (the median
         track's, as MGT, years after the last survey and date; None: none within the
@@ -438,6 +439,7 @@ def transition_life(t: Transition, setup: LineSetup, a: Assimilation) -> dict:
     events = runs[0].longterm.events
     return {
         "years": life.years,
+        "maintenance": runs[0].report().maintenance,
         "start_mgt": runs[0].options.start * _MGT,
         "tampings": _tampings(runs[0]),
         "member_tampings": [_tampings(r) for r in runs[1:]],
