@@ -201,7 +201,7 @@ def test_a_small_real_line_writes_its_ranking_and_a_folder_per_transition(cli, t
     assert sorted(int(x["tamping_rank"]) for x in rows) == [1, 2]
     assert sorted(int(x["cost_rank"]) for x in rows) == [1, 2]  # the example's prices
     assert all(x["currency"] == "EUR" and float(x["tamping_npv"]) >= 0 for x in rows)
-    assert "tamping NPV" in " ".join(r.stdout.split())
+    assert "cost: NPV of tamping alone to the horizon" in " ".join(r.stdout.split())
     for x in rows:
         folder = out / "transitions" / x["folder"]
         s = json.loads((folder / "summary.json").read_text())
