@@ -110,7 +110,7 @@ def test_report_out_writes_the_line_page_elsewhere_with_links_that_lead_back(run
 
 def test_the_order_asked_for_orders_line_csv_and_the_summary(run, tmp_path):
     by_risk = _line(line_table(tmp_path / "in"), tmp_path / "out", plots=False, rank_by="risk")
-    rows = list(csv.DictReader((by_risk.out / "line.csv").open()))
+    rows = list(csv.DictReader((by_risk.out / "line.csv").read_text().splitlines()))
     ranks = [int(r["risk_rank"]) for r in rows if r["status"] == "done"]
     assert ranks == [1, 2, 3] and rows[-1]["status"] == "failed"
     summary = json.loads((by_risk.out / "summary.json").read_text())

@@ -229,7 +229,7 @@ def test_the_lines_cost_is_that_of_lifecycle_on_the_transitions_own_calibration(
     start = res.calibration["start_mgt"] - res.calibration["last_survey_mgt"]
     first = res.calibration["first_tamping_years"] + start / t.traffic_rate * 1e6 / 19.5
     assert rec["first_tamping_years"] == pytest.approx(first, rel=1e-9)
-    row = next(csv.DictReader((run.out / "line.csv").open()))
+    row = next(csv.DictReader((run.out / "line.csv").read_text().splitlines()))
     assert float(row["tamping_npv"]) == pytest.approx(rec["tamping_npv"], rel=1e-5)  # 6 digits
     assert row["currency"] == "EUR" and row["costs"] == "example"
     summary = json.loads((run.out / "summary.json").read_text())
