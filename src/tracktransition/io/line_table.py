@@ -317,12 +317,15 @@ def _unique(transitions: list[Transition]) -> None:
 
 
 def _one_currency(transitions: list[Transition]) -> None:
-    first = next((t for t in transitions if t.costs is not None), None)
-    for t in transitions:
-        if first is not None and t.costs is not None and t.costs.currency != first.costs.currency:
+    priced = [(t, t.costs) for t in transitions if t.costs is not None]
+    if not priced:
+        return
+    first, prices = priced[0]
+    for t, costs in priced:
+        if costs.currency != prices.currency:
             raise LineError(
-                f"{t.where} ({t.name}): column 'costs': prices in {t.costs.currency}, those "
-                f"of '{first.name}' ({first.where}) in {first.costs.currency}; a line's "
+                f"{t.where} ({t.name}): column 'costs': prices in {costs.currency}, those "
+                f"of '{first.name}' ({first.where}) in {prices.currency}; a line's "
                 "costs are in one currency"
             )
 

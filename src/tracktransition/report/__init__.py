@@ -175,7 +175,7 @@ def write_report(folder: Path, out: Path | None = None) -> Path:
         raise InputError(f"{folder}: no such folder")
     if (folder / names.LINE_CSV).is_file() and (folder / names.SUMMARY_JSON).is_file():
         s = _read_summary(folder / names.SUMMARY_JSON)  # a line run: its own pages
-        by = s.get("rank_by") if s.get("rank_by") in RANKINGS else "tamping"
+        by = str(s["rank_by"]) if s.get("rank_by") in RANKINGS else "tamping"
         records, horizon = list(s.get("records") or []), str(s.get("horizon"))
         return write_line_report(folder, records, horizon, by, out)
     if not _is_result(folder):
