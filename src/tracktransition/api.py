@@ -24,6 +24,7 @@ import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from functools import cached_property
+from importlib import import_module
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -57,33 +58,8 @@ from .model.design import SETTLEMENT_LAWS, Design
 from .model.vehicle import Vehicle
 from .registry import RegistryError
 from .runkind import RunContext
-from .runs import (
-    Lifecycle,
-    LifecycleKind,
-    LifecycleSpec,
-    LongTerm,
-    LongTermKind,
-    LongTermSpec,
-    Optimisation,
-    OptimisationFile,
-    OptimiseKind,
-    RailReceptance,
-    ReceptanceKind,
-    ReceptanceSpec,
-    Sensitivity,
-    SensitivityFile,
-    SensitivityKind,
-    Static,
-    StaticAnalysis,
-    StaticSpec,
-    TrainRun,
-    TrainRunKind,
-    TrainRunSpec,
-    Uncertainty,
-    UncertaintyFile,
-    UncertaintyKind,
-)
 from .runs.provenance import design_items, run_items
+from .runs.train_run import TrainRun, TrainRunKind, TrainRunSpec
 from .settlement.contract import SettlementLaw, make_law
 from .settlement.laws import N0, VarandasParameters, load_path_curves
 from .settlement.measured import SettlementTest, law_settlement
@@ -94,6 +70,15 @@ from .units import speed_si, to_si, traffic_axles_from, traffic_rate_from
 
 if TYPE_CHECKING:
     from .calibration import CalibrationResult
+    from .runs import (
+        Lifecycle,
+        LongTerm,
+        Optimisation,
+        RailReceptance,
+        Sensitivity,
+        StaticAnalysis,
+        Uncertainty,
+    )
     from .settlement.fit import LawFit
     from .studies.spec import Case
 
@@ -143,6 +128,26 @@ run_study = lazy("tracktransition.studies.runner", "run_study")
 load_search = lazy("tracktransition.studies.search", "load_search")
 expand = lazy("tracktransition.studies.spec", "expand")
 load_study = lazy("tracktransition.studies.spec", "load_study")
+
+#: The results of the run kinds other than a train run, imported on first use.
+_RUN_RESULTS = {
+    "StaticAnalysis": "static",
+    "RailReceptance": "receptance",
+    "LongTerm": "longterm",
+    "Lifecycle": "lifecycle",
+    "Optimisation": "optimise",
+    "Sensitivity": "sensitivity",
+    "Uncertainty": "uncertainty",
+}
+
+
+def __getattr__(name: str):
+    if name in _RUN_RESULTS:
+        value = getattr(import_module(f".runs.{_RUN_RESULTS[name]}", __package__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 __all__ = [
     "designs",
@@ -295,6 +300,8 @@ def static_analysis(
     InputError
         For an unknown ``rail_beam``.
     """
+    from .runs.static import Static, StaticSpec
+
     spec = StaticSpec.build(design=design, load=load, settlement=settlement, rail_beam=rail_beam)
     return Static().run(spec)
 
@@ -351,6 +358,8 @@ def rail_receptance(
     InputError
         For an unknown point or rail beam, or a seat outside the design.
     """
+    from .runs.receptance import ReceptanceKind, ReceptanceSpec
+
     spec = ReceptanceSpec.build(design=design, seat=seat, at=at, rail_beam=rail_beam)
     return ReceptanceKind().run(spec)
 
@@ -399,6 +408,8 @@ def long_term(
         the user's: the tool ships none); the summary then names the level the
         largest D1 defect reaches at this speed
     """
+    from .runs.longterm import LongTermKind, LongTermSpec
+
     spec = LongTermSpec.build(design=design, vehicle=vehicle, speed=speed, direction=direction,
                               traffic=traffic, options=options, pass_options=pass_options,
                               law=law, traffic_rate=traffic_rate, mix=mix,
@@ -463,6 +474,8 @@ def lifecycle(
         :func:`long_term`'s), for a D1 trigger of ``maintenance`` ("D1_intervention":
         tamp when the largest D1 defect reaches that limit at the line speed)
     """
+    from .runs.lifecycle import LifecycleKind, LifecycleSpec
+
     spec = LifecycleSpec.build(design=design, vehicle=vehicle, speed=speed, direction=direction,
                                traffic_rate=traffic_rate, years=years, maintenance=maintenance,
                                costs=costs, options=options, pass_options=pass_options,
@@ -743,6 +756,8 @@ def optimise(
         the posterior members (:mod:`~tracktransition.studies.optimise`); the base's
         design and train must be the calibration's
     """
+    from .runs.optimise import OptimisationFile, OptimiseKind
+
     cal = _calibrated(calibration)
     spec = OptimisationFile.read(
         _search_table(source, "optimise"), {"trials": trials}, calibrated=cal is not None
@@ -782,6 +797,8 @@ def sensitivity(
     samples : N of the Sobol' design (N (D + 2) cases); None: the file's
     scheduler, workers, serial, progress : as for :func:`study`
     """
+    from .runs.sensitivity import SensitivityFile, SensitivityKind
+
     spec = SensitivityFile.read(_search_table(source, "sensitivity"), {"samples": samples})
     result = SensitivityKind().run(
         spec, out=out, scheduler=scheduler, workers=workers, serial=serial, on_case=progress
@@ -819,6 +836,8 @@ def uncertainty(
         and the freed law parameters of each, in place of ``[settlement]`` gamma_cv
         (:mod:`~tracktransition.studies.posterior`); the design and train must be its
     """
+    from .runs.uncertainty import UncertaintyFile, UncertaintyKind
+
     cal = _calibrated(calibration)
     spec = UncertaintyFile.read(
         _search_table(source, "uncertainty"), {"samples": samples}, calibrated=cal is not None

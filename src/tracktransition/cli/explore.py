@@ -16,7 +16,6 @@ import typer
 
 from .. import api
 from .._lazy import lazy
-from ..studies.spec import StudyError
 from .app import Fail, app, out_console, progress, table
 
 # What only some commands use, imported on its first call (see _lazy).
@@ -49,6 +48,8 @@ SerialOpt = Annotated[bool, typer.Option(help="run the cases one after another i
 
 def _read(file: str, kind: str, read, count):
     """A search file's table and its spec, read once here for the size of the work."""
+    from ..studies.spec import StudyError  # the studies' module, for these commands only
+
     try:
         t = load_search(file, kind)
         return t, read(t, count)
@@ -62,6 +63,8 @@ def _with_bar(run, name: str, unit: str, total: int, done: int = 0, counts=None)
     ``counts(record)`` says whether a case record finishes one unit (a trial's static
     companion and the reference designs do not); ``done`` units are already finished.
     """
+    from ..studies.spec import StudyError  # the studies' module, for these commands only
+
     with progress(name, total, unit) as bar:
         bar.update(done)
         tally = [done]
@@ -154,6 +157,8 @@ def optimise(
     calibration: Annotated[Path | None, typer.Option(help=_CAL_OPT)] = None,
 ) -> None:
     """Search the design space with Optuna; continues an interrupted run in --out."""
+    from ..studies.spec import StudyError  # the studies' module, for these commands only
+
     _check(workers, trials, "--trials")
     cal = None if calibration is None else api.read_calibration(calibration)
     t, spec = _read(file, "optimise", partial(read_optimisation, calibrated=cal is not None),

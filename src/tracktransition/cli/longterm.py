@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 from pydantic import ValidationError
@@ -21,7 +21,6 @@ from ..io.provenance import file_sha1
 from ..longterm.loop import CheckpointError, LongTermOptions, require_settling_seats
 from ..registry import RegistryError
 from ..runkind import RunContext
-from ..runs.longterm import LongTermKind, LongTermSpec
 from ..settlement.contract import make_law
 from ..settlement.laws import N0
 from ..units import to_si, traffic_rate_from
@@ -55,6 +54,9 @@ from .app import (
 )
 from .app import irregularity as irregularity_option
 from .outfolder import checkpoint_path, finish_run, named_in, publish
+
+if TYPE_CHECKING:
+    from ..runs.longterm import LongTermSpec
 
 # What only some commands use, imported on its first call (see _lazy).
 write_settlement_curves = lazy("tracktransition.io.tables", "write_settlement_curves")
@@ -180,6 +182,8 @@ def _longterm(
     mix: Path | None = None,
     limits_file: Path | None = None,
 ) -> None:
+    from ..runs.longterm import LongTermKind, LongTermSpec  # this command's kind only
+
     d = api.load_design(design)
     require_settling_seats(d)
     traffic_mix = None if mix is None else read_mix_option(mix)

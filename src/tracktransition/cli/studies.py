@@ -10,7 +10,6 @@ import typer
 from .. import api
 from .._lazy import lazy
 from ..io import names
-from ..studies.spec import StudyError, expand, load_study
 from .app import EXIT_SOLVER, Fail, app, err_console, out_console, progress
 
 # What only some commands use, imported on its first call (see _lazy).
@@ -20,6 +19,8 @@ cached = lazy("tracktransition.studies.runner", "cached")
 
 def _run(run, name: str, total: int):
     """Run a study with a progress display; report the failed cases."""
+    from ..studies.spec import StudyError  # the studies' module, for these commands only
+
     with progress(name, total, "cases") as bar:
         try:
             s = run(lambda rec: bar.advance())
@@ -33,6 +34,8 @@ def _run(run, name: str, total: int):
 
 
 def _cases(source: str):
+    from ..studies.spec import StudyError, expand, load_study  # this command's only
+
     try:
         spec = load_study(source)
         return spec, expand(spec)

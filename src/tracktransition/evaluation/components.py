@@ -29,7 +29,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import quad
 
 from .. import catalog
 from ..track.layout import resolve_layout
@@ -274,6 +273,8 @@ def discrete_support_seat_force(load: float, spacing: float, stiffness: float, e
             return 1.0
         ks = r * (1 + 2 * math.cos(theta / 2) ** 2) / (12 * s4)
         return ks / (1 + ks)
+
+    from scipy.integrate import quad  # here: scipy.integrate imports slowly
 
     value, _ = quad(share, -math.pi, math.pi, points=[0.0], epsabs=1e-14, epsrel=1e-13)
     return load * value / (2 * math.pi)

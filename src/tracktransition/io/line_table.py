@@ -36,7 +36,6 @@ from ..inputs import design_from_dict, read_source, read_toml, vehicle_from_dict
 from ..longterm.loop import require_settling_seats
 from ..model.vehicle import Vehicle
 from ..studies.line import Horizon, LineError, Transition
-from ..studies.spec import StudyError, set_path, split_path
 from ..units import MAX_TRAFFIC_AXLES, speed_from, to_si, traffic_rate_from
 from .surveys import read_survey_csv
 
@@ -154,6 +153,8 @@ class _Reader:
         return p
 
     def design(self, row: _Row):
+        from ..studies.spec import StudyError, set_path, split_path  # a study's, imported slowly
+
         text = _text(row, "design")
         if not text:
             raise self.fail(row, "design", "empty: give a catalogue design or a TOML file")

@@ -18,7 +18,6 @@ from ..evaluation.summaries import (
     Summary,
     label,
 )
-from ..studies.search import OUTPUTS
 
 __all__ = ["SUMMARY_CLASSES", "summary_label", "suffix_label", "field_label", "variable_label"]
 
@@ -77,6 +76,8 @@ def field_label(name: str) -> str:
     text : the summaries' label, else the output's description with its unit, else
         :func:`suffix_label`
     """
+    from ..studies.search import OUTPUTS  # here: the search's specs import slowly
+
     text = summary_label(name)
     if text is not None:
         return text

@@ -20,21 +20,9 @@ from ..errors import InputError
 from ..inputs import design_from_dict, read_toml
 from ..io import names
 from ..plots.captions import CAPTIONS, DESIGN_CAPTION, caption
-from ..plots.design import design_figure
 from .assumptions import assumptions, provenance_details
-from .comparison import comparison_html
 from .keyfigures import checked_table, key_figures
-from .lifecycle import COST_ENTRIES, cost_tables
-from .line import write_line_report
 from .markup import figure, page, png
-from .search import (
-    readable_indices,
-    search_summary,
-    sensitivity_warnings,
-    variable_names,
-    warnings_html,
-)
-from .study import study_sections
 
 __all__ = ["write_report"]
 
@@ -83,6 +71,8 @@ def _read_summary(path: Path) -> dict:
 
 
 def _tables(folder: Path) -> list[str]:
+    from .search import readable_indices, variable_names
+
     parts = []
     for name, heading in _TABLES:
         f = folder / name
@@ -101,6 +91,8 @@ def _design(folder: Path) -> str:
     dfile = folder / names.DESIGN_TOML
     if not dfile.exists():
         return ""
+    from ..plots.design import design_figure
+
     design = design_from_dict(read_toml(dfile), str(dfile))
     return (
         "<h2>Design</h2>"
@@ -169,6 +161,14 @@ def write_report(folder: Path, out: Path | None = None) -> Path:
         For a missing folder, or one with neither summary.json nor summary.csv nor
         result folders.
     """
+    # the pages of every kind of folder, imported here: a command that writes no report
+    # does not pay for them
+    from .comparison import comparison_html
+    from .lifecycle import COST_ENTRIES, cost_tables
+    from .line import write_line_report
+    from .search import search_summary, sensitivity_warnings, variable_names, warnings_html
+    from .study import study_sections
+
     folder = Path(folder)
     if not folder.is_dir():
         raise InputError(f"{folder}: no such folder")
