@@ -37,7 +37,6 @@ from ..longterm.loop import require_settling_seats
 from ..model.vehicle import Vehicle
 from ..studies.line import Horizon, LineError, Transition
 from ..units import MAX_TRAFFIC_AXLES, speed_from, to_si, traffic_rate_from
-from .surveys import read_survey_csv
 
 __all__ = ["read_line_table", "REQUIRED", "OPTIONAL", "OVERRIDE"]
 
@@ -229,6 +228,8 @@ class _Reader:
         vehicle = self.vehicle(row)
         speed, direction, rate, noise, opened, reference = self.quantities(row)
         mfile = self.file(row, "measurements")
+        from .surveys import read_survey_csv  # with the calibration's files: slowly
+
         try:
             t = read_survey_csv(mfile, rate, opened)
             sv = surveys_on(
