@@ -257,13 +257,17 @@ def _processes(trees: dict[str, Path], repeat: int = 5) -> dict[str, dict]:
     """`tracktransition pass standard --no-plots` as a whole process, for each source
     tree, taking turns (so that a change in the machine's load meets every tree): CPU
     of the whole process and of its imports alone (`import tracktransition.cli`), best
-    of ``repeat`` after a warm-up run."""
-    env = {k: dict(os.environ, PYTHONPATH=str(src)) for k, src in trees.items()}
-    imports = [sys.executable, "-c", "import tracktransition.cli"]
-    best: dict[str, dict] = {k: {"cpu": float("inf"), "imports": float("inf")} for k in trees}
+    of ``repeat`` after a warm-up run. Warm means the numba cache and the bytecode
+    cache filled, as an installed package has them: each tree's bytecode goes to a
+    folder of its own (``PYTHONPYCACHEPREFIX``), written even where the environment
+    says ``PYTHONDONTWRITEBYTECODE``; the warm-up run fills both. The import
+    breakdown (:func:`_import_breakdown`) of each tree comes with its figures."""
     with tempfile.TemporaryDirectory() as tmp:
+        env = {k: _warm_env(src, Path(tmp) / f"pyc-{k}") for k, src in trees.items()}
+        imports = [sys.executable, "-c", "import tracktransition.cli"]
+        best: dict[str, dict] = {k: {"cpu": float("inf"), "imports": float("inf")} for k in trees}
         cmd = [sys.executable, "-m", "tracktransition", "pass", "standard", "--no-plots",
-               "--out", tmp]  # fmt: skip
+               "--out", tmp + "/out"]  # fmt: skip
         for k in trees:
             _child_cpu(cmd, env[k])
         for _ in range(repeat):
@@ -271,7 +275,40 @@ def _processes(trees: dict[str, Path], repeat: int = 5) -> dict[str, dict]:
                 b = best[k]
                 b["cpu"] = min(b["cpu"], _child_cpu(cmd, env[k]))
                 b["imports"] = min(b["imports"], _child_cpu(imports, env[k]))
+        for k in trees:
+            best[k]["bytecode"] = "cached"
+            best[k]["import_breakdown"] = _import_breakdown(cmd, env[k])
     return best
+
+
+def _warm_env(src: Path, pycache: Path) -> dict:
+    """The environment of a warm process of the tree ``src``: bytecode cached in
+    ``pycache``."""
+    env = dict(os.environ, PYTHONPATH=str(src), PYTHONPYCACHEPREFIX=str(pycache))
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    return env
+
+
+def _import_breakdown(cmd: list[str], env: dict, top: int = 12) -> dict:
+    """Where the imports of ``cmd`` go (``python -X importtime``, wall microseconds of
+    each module's own execution, summed by top-level package): the ``top`` largest
+    packages [s], and how many of our modules the command imports."""
+    r = subprocess.run([cmd[0], "-X", "importtime", *cmd[1:]], env=env, capture_output=True,
+                       text=True, check=True)  # fmt: skip
+    by: dict[str, float] = {}
+    ours = 0
+    for line in r.stderr.splitlines():
+        parts = line.split("|")
+        if not line.startswith("import time:") or len(parts) != 3:
+            continue
+        self_us, name = parts[0].split(":")[1].strip(), parts[2].strip()
+        if not self_us.isdigit():
+            continue  # the header
+        package = name.split(".")[0]
+        by[package] = by.get(package, 0.0) + int(self_us) / 1e6
+        ours += package == "tracktransition"
+    largest = dict(sorted(by.items(), key=lambda kv: -kv[1])[:top])
+    return {"packages_s": largest, "total_s": sum(by.values()), "our_modules": ours}
 
 
 def _compile(src: Path) -> dict:
@@ -295,6 +332,21 @@ def ensemble(src: Path, samples=SAMPLES) -> dict:
     out["process"] = _process(src)
     out["compile"] = _compile(src)
     return out
+
+
+def _breakdown_lines(ens: dict) -> list[str]:
+    """The imports of the whole process of each tree, from its import breakdown."""
+    lines = []
+    for tree in ("baseline", "new"):
+        b = ens.get(tree, {}).get("process", {}).get("import_breakdown")
+        if b:
+            top = ", ".join(f"{k} {v:.2f}" for k, v in list(b["packages_s"].items())[:8])
+            lines.append(f"- {'this tree' if tree == 'new' else 'baseline'}: "
+                         f"{b['our_modules']} of our modules imported; their own execution "
+                         f"by package [s, wall, `-X importtime`]: {top}")  # fmt: skip
+    if lines:
+        lines = ["", "The imports of `pass standard --no-plots` (one run each, warm):", "", *lines]
+    return lines
 
 
 def _derived(e: dict) -> dict:
@@ -437,16 +489,21 @@ def render_ensemble(ens: dict) -> list[str]:
         ]
     if "startup_run" in ens:
         r = ens["startup_run"]
+        bytecode = all(ens[t].get("process", {}).get("bytecode") for t in ("baseline", "new"))
         lines += [
             "",
             f"The pass, the whole process and the compilation (rows 2-4) were measured again "
             f"on their own (`--startup`, {r['date']}), the baseline and this tree in the same "
-            "run (the processes taking turns, best of 5 after a warm-up run; the pass best of "
+            "run (the processes taking turns, best of 5 after a warm-up run"
+            + (", which fills the numba cache and the bytecode cache, as an installed "
+               "package has them" if bytecode else "")
+            + "; the pass best of "
             "7 in one process; the compilation a short long-term run with an empty numba "
             f"cache less the same run warm), with the machine's load average at "
             f"{r['load'][0]:.0f}-{r['load'][1]:.0f} on its 2 cores: CPU time, which the load "
             "inflates less than wall time but still does; compare the two columns.",
-        ]
+        ]  # fmt: skip
+        lines += _breakdown_lines(ens)
     if "scatter_run" in ens:
         r = ens["scatter_run"]
         lines += [
