@@ -38,6 +38,8 @@ a built-in's name is refused either way.
 from __future__ import annotations
 
 import logging
+import os
+import sys
 from collections.abc import Callable, Iterator
 from contextlib import ExitStack, contextmanager
 from importlib import metadata
@@ -222,7 +224,7 @@ class Registry(Generic[T]):
         table), then the plug-ins' as the metadata lists them."""
         if self.group is None:
             return []
-        eps = list(metadata.entry_points(group=self.group))
+        eps = _installed_entry_points(self.group)
         declared = {ep.name: ep for ep in eps if _dist(ep) == PACKAGE and ep.name in self.builtins}
         first = [declared.get(n) or metadata.EntryPoint(n, v, self.group)
                  for n, v in self.builtins.items()]  # fmt: skip
@@ -269,6 +271,34 @@ class Registry(Generic[T]):
 
     def __len__(self) -> int:
         return len(self._lookup())
+
+
+#: The installed entry points of every group, and what they were read for: the
+#: function that read them and the path with the folders' modification times.
+_SCANNED: dict = {}
+
+
+def _installed_entry_points(group: str) -> list[metadata.EntryPoint]:
+    """The installed entry points of ``group``, in the metadata's order.
+
+    The metadata of every installed distribution is read once for all the registries
+    (a process of the command line looks up half a dozen groups), and again when the
+    path changes or a folder on it does (a distribution installed or removed since).
+    """
+    key = (metadata.entry_points, tuple((p, _mtime(p)) for p in sys.path))
+    if _SCANNED.get("key") != key:
+        _SCANNED.update(key=key, found=metadata.entry_points())
+    found = _SCANNED["found"]
+    if hasattr(found, "select"):  # all groups (Python 3.11 groups them in a dict)
+        return list(found.select(group=group))
+    return [ep for ep in found if ep.group == group]  # a plain list (a stand-in's)
+
+
+def _mtime(path: str) -> int | None:
+    try:
+        return os.stat(path or ".").st_mtime_ns
+    except OSError:
+        return None
 
 
 def _dist(ep: metadata.EntryPoint) -> str | None:
