@@ -38,10 +38,8 @@ from ..lcc.costs import CostModel, read_costs
 from ..longterm.loop import require_settling_seats
 from ..model.vehicle import Vehicle
 from ..studies.line import Horizon, LineError, Transition
-from ..studies.spec import StudyError, set_path, split_path
 from ..units import MAX_TRAFFIC_AXLES, speed_from, to_si, traffic_rate_from
 from .csv_text import csv_file_lines
-from .surveys import read_survey_csv
 
 __all__ = ["read_line_table", "REQUIRED", "OPTIONAL", "OVERRIDE"]
 
@@ -150,6 +148,8 @@ class _Reader:
         return p
 
     def design(self, row: _Row):
+        from ..studies.spec import StudyError, set_path, split_path  # a study's, imported slowly
+
         text = _text(row, "design")
         if not text:
             raise self.fail(row, "design", "empty: give a catalogue design or a TOML file")
@@ -240,6 +240,8 @@ class _Reader:
         vehicle = self.vehicle(row)
         speed, direction, rate, noise, opened, reference = self.quantities(row)
         mfile = self.file(row, "measurements")
+        from .surveys import read_survey_csv  # with the calibration's files: slowly
+
         try:
             t = read_survey_csv(mfile, rate, opened)
             sv = surveys_on(
