@@ -20,7 +20,6 @@ from ..longterm.loop import (
 )
 from ..longterm.maintenance import D1_SD_TRIGGERS, D1_TRIGGERS
 from ..model.limits import check_limit
-from ..runs.lifecycle import LifecycleSpec
 from .app import (
     DesignArg,
     DirectionOpt,
@@ -116,6 +115,8 @@ def lifecycle(
     # with a mix, --vehicle, --speed and --direction are not used (nor read): the kind's
     # line (its line member's) is what the limits and the calibration are checked against
     run = {} if traffic_mix is not None else vehicle_run(vehicle, speed_, direction_)
+    from ..runs.lifecycle import LifecycleSpec  # this command's kind, imported on its call
+
     v, sp, di = LifecycleSpec.build(design=d, mix=traffic_mix, **run).line()
     cal = _calibration(calibration, calibration_members, d, v, sp, di, traffic_mix)
     try:
