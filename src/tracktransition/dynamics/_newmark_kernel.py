@@ -419,7 +419,8 @@ def newmark_run(i0, i1, dt, motion, mat, el, wheels, veh, tol, st, mon, out):
             chk += abs(u[k])
             if abs(du[k]) > dmax:
                 dmax = abs(du[k])
-        if not np.isfinite(chk) or chk > 1e3 * n:
+        # NaN and inf fail the comparison too: no ufunc to type and lower
+        if not chk <= 1e3 * n:
             return DIVERGED, i
         # the range follows the vehicle and leaves the wake behind
         new_lo, new_hi = rest_range(du, slo, shi, lo, hi, dmax, tol.eps_rest, mat.dof_x, xw,

@@ -144,7 +144,8 @@ def zhai_run(i0, i1, dt, psi, phi, motion, mat, el, wheels, veh, st, mon, out):
                 sm += K_d[q] * u[col] + C_d[q] * v[col]
             rhs[r] = fg[r] - sm - g[r]
             chk += abs(u[r])
-        if not np.isfinite(chk) or chk > 1e3 * n:
+        # NaN and inf fail the comparison too: no ufunc to type and lower
+        if not chk <= 1e3 * n:
             return DIVERGED, i
         for j in range(nw):
             for q in range(4):
