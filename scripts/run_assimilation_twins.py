@@ -1,6 +1,6 @@
 """Twin experiments of the assimilation (issue 22 §5); writes docs/data/assimilation.json.
 
-    python scripts/run_assimilation_twins.py [--twins 20] [--longterm] [--members 32]
+    python scripts/run_assimilation_twins.py [--twins 20] [--longterm] [--members 64]
 
 ``--twins 0 --longterm`` runs the long-term twin alone and adds it to the file.
 
@@ -10,9 +10,11 @@ chapter 6 benchmark at 0, 10, 20 and 40 MGT with 0.5 mm noise, and calibrates wi
 members and 4 assimilations. The forward model is the Varandas law under one constant
 load per sleeper (tracktransition.assimilation.reference), in closed form, so that
 many twins are cheap; ``--longterm`` adds one twin with the long-term loop itself on
-the short test transition (tests/assimilation/short.toml), ``--members`` members,
-which takes some ten minutes of CPU or more. The N0 twin frees N0 with one survey
-beyond the reference.
+the short test transition (tests/assimilation/short.toml), ``--members`` members
+(64 by default, the package's: with 32 on this twin's 26 sleepers the ensemble's
+sampling error alone leaves the intervals of the linearised problem well short of its
+exact posterior's, scripts/diagnose_longterm_twin.py), which takes some twenty minutes
+of CPU or more. The N0 twin frees N0 with one survey beyond the reference.
 """
 
 from __future__ import annotations
@@ -84,7 +86,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--twins", type=int, default=20)
     ap.add_argument("--longterm", action="store_true")
-    ap.add_argument("--members", type=int, default=32)
+    ap.add_argument("--members", type=int, default=64)
     ap.add_argument("--iterations", type=int, default=4)
     args = ap.parse_args()
     if args.twins == 0:
