@@ -14,7 +14,10 @@ surveys to 20 MGT, 0.3 mm noise), taken apart in three measurements:
    its 90 % coverage of the truth on the twin's own data; then ES-MDA with the
    package's update on that linear model over ``--twins`` twins drawn from the prior,
    for several ensemble sizes and localisation widths, beside the exact posterior's
-   coverage of the same twins: what the ensemble's sampling error costs alone;
+   coverage of the same twins and that of as many draws of the exact posterior as the
+   ensemble has members, counted as the twin counts (the 5 and 95 % quantiles of a
+   few draws hold less than 90 % of a further one): what the ensemble's sampling
+   error costs alone;
 3. nonlinearity: the linearisation's error at members of the prior ensemble (the
    first stage of the assimilation), against the noise; with ``--branch`` also the
    settlement at the prior's median as one sleeper near the ballastless side moves,
@@ -100,9 +103,19 @@ def _linearised(p, sv, truth, g0, jac, twins: int) -> dict:
     def fwd(m):
         return g0 + (m - truth) @ jac.T
 
+    chol = np.linalg.cholesky(post)
+
+    def exact_mean(d):
+        return post @ (jac.T @ ((d - g0 + jac @ truth) / sd**2))
+
     def exact_cover(d, t):
-        mean = post @ (jac.T @ ((d - g0 + jac @ truth) / sd**2))
-        return float(np.mean(np.abs(t - mean) <= Z90 * post_sd))
+        return float(np.mean(np.abs(t - exact_mean(d)) <= Z90 * post_sd))
+
+    def sampled_cover(d, t, members, seed):
+        """The exact posterior drawn ``members`` times, its bands counted as the twin's."""
+        z = np.random.default_rng(seed).standard_normal((members, n))
+        lo, hi = np.quantile(exact_mean(d) + z @ chol.T, [0.05, 0.95], axis=0)
+        return float(np.mean((t >= lo) & (t <= hi)))
 
     def esmda(d, members, loc, seed):
         m = prior_ensemble(p, Prior(), members, seed)
@@ -124,16 +137,18 @@ def _linearised(p, sv, truth, g0, jac, twins: int) -> dict:
         t = twin_truth(p, Prior(), seed=100 + k)
         draws.append((t, fwd(t[None])[0] + sd * rng.standard_normal(sd.size)))
     for members, loc in [(32, 3.0), (32, 2.0), (32, 0.0), (64, 3.0), (64, 2.0), (128, 3.0)]:
-        cover, exact = [], []
+        cover, exact, sampled = [], [], []
         for k, (t, d) in enumerate(draws):
             _, lo, hi = esmda(d, members, loc, k)
             cover.append(float(np.mean((t >= lo) & (t <= hi))))
             exact.append(exact_cover(d, t))
+            sampled.append(sampled_cover(d, t, members, k))
         _, lo, hi = esmda(sv.value[sv.observed], members, loc, 0)
         out["esmda"].append({
             "members": members, "localisation_m": loc, "twins": twins,
             "coverage": float(np.mean(cover)), "coverage_sd_over_twins": float(np.std(cover)),
             "exact_coverage": float(np.mean(exact)),
+            "exact_sampled_coverage": float(np.mean(sampled)),
             "coverage_twin_data_seed0": float(np.mean((truth >= lo) & (truth <= hi))),
         })  # fmt: skip
     return out
