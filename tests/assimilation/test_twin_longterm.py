@@ -34,21 +34,16 @@ def test_stops_put_a_reevaluation_at_every_survey(problem):
 @pytest.mark.slow
 @pytest.mark.skipif(
     not os.environ.get("TRACKTRANSITION_LONG_TWIN"),
-    reason="about 5 min of CPU for a known miss (below): run with TRACKTRANSITION_LONG_TWIN=1; "
-    "scripts/run_assimilation_twins.py --longterm measures it for the validation document",
-)
-@pytest.mark.xfail(
-    reason="a known miss: scripts/run_assimilation_twins.py --longterm measured 62 % coverage "
-    "(spread ratio 0.29) for this twin, below the 80 % issue 22 asks; the closed-form "
-    "twins reach 87.5 %",
-    strict=False,
+    reason="about 20 min of CPU: run with TRACKTRANSITION_LONG_TWIN=1; "
+    "scripts/run_assimilation_twins.py --longterm measures it for the validation document "
+    "(at 32 members it covered 62 %: scripts/diagnose_longterm_twin.py says why)",
 )
 def test_the_posterior_covers_a_hidden_gamma_field(problem, tmp_path):
-    """Four surveys to 20 MGT of every sleeper, 0.3 mm noise, 32 members: the 90 %
+    """Four surveys to 20 MGT of every sleeper, 0.3 mm noise, 64 members: the 90 %
     intervals hold the true gamma at most sleepers, and the fit is within the noise."""
     truth = twin_truth(problem, Prior(), seed=4)
     sv = twin_surveys(problem, truth, np.array([0.0, 5, 10, 20]) * MGT, noise=0.3e-3)
-    a = assimilate(problem, sv, Prior(), Settings(members=32, iterations=4, horizon=40 * MGT))
+    a = assimilate(problem, sv, Prior(), Settings(members=64, iterations=4, horizon=40 * MGT))
     n = a.n_sleepers
     lo, hi = np.quantile(a.params[-1][:, :n], [0.05, 0.95], axis=0)
     cover = np.mean((truth[:n] >= lo) & (truth[:n] <= hi))
