@@ -49,7 +49,7 @@ def test_every_error_derives_from_the_base(name):
         ("studies.spec.StudyError", ValueError),
         ("dynamics.setup.PassInputError", ValueError),
         ("longterm.loop.CheckpointError", ValueError),
-        ("longterm.loop.MaintenanceError", ValueError),
+        ("longterm.maintenance.MaintenanceError", ValueError),
         ("track.layout.LayoutError", ValueError),
         ("calibration.identify.CalibrationError", ValueError),
         ("registry.RegistryError", KeyError),

@@ -67,8 +67,9 @@ def study(
         len(cases),
     )
     n = len(s.records)
-    wrote = f"written: {out}/study.nc, summary.csv, cases/"
-    tally("cases", n, len(s.failed), reused, f"from the cache in {out}/cases", wrote, "summary.csv")
+    table = names.SUMMARY_CSV
+    wrote = f"written: {out}/{names.STUDY_NC}, {table}, cases/"
+    tally("cases", n, len(s.failed), reused, f"from the cache in {out}/cases", wrote, table)
 
 
 @app.command()
