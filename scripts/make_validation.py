@@ -1212,7 +1212,17 @@ def assimilation_rows(path: Path) -> list[str]:
         lt = d["longterm"]
         lines.append(f"| long-term loop as the forward model ({lt['design']}, {lt['members']} "
                      f"members): coverage, spread ratio | {100 * lt['coverage']:.0f} %, "
-                     f"{lt['spread_ratio']:.2f} | most sleepers |")  # fmt: skip
+                     f"{lt['spread_ratio']:.2f} | 80-98 % |")  # fmt: skip
+        lines += [
+            "",
+            "The long-term twin is one twin, so each sleeper moves its coverage by several "
+            "points. Its ensemble size is the package's default: with half as many members "
+            "the sampling error of ES-MDA, and the forward model's nonlinearity far from the "
+            "data (prior members that settle towards a runaway), left the posterior mean "
+            "off by more than its spread. `scripts/diagnose_longterm_twin.py` takes the "
+            "twin apart (the exact posterior of the linearised problem, coverage by "
+            "ensemble size and localisation, smoothness in gamma) and prints its numbers.",
+        ]
     return lines + [""]
 
 
