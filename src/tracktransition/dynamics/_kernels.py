@@ -10,12 +10,17 @@ elements come from :mod:`tracktransition.track.elements`. With
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 from numba import njit
 
 from ..track.beam import local_flexibility, rail_shape_into
+
+#: njit's options for a helper that only kernels call: cached, and without the CPython
+#: wrapper that a cold start would otherwise build for it (no Python code calls it
+#: compiled; tests reach its Python body through ``py_func``)
+KERNEL_HELPER: dict[str, Any] = {"cache": True, "no_cpython_wrapper": True}
 
 __all__ = [
     "Motion",
@@ -119,7 +124,7 @@ def band_solve(lrow, lcol, rhs, out):
         out[i] = s / lcol[i, 0]
 
 
-@njit(cache=True, no_cpython_wrapper=True)
+@njit(**KERNEL_HELPER)
 def rail_element(x, rail_x):
     """Element index and local coordinate of position x on the main rail."""
     n = rail_x.shape[0]
@@ -139,7 +144,7 @@ def rail_element(x, rail_x):
     return lo, xi, l
 
 
-@njit(cache=True, no_cpython_wrapper=True)
+@njit(**KERNEL_HELPER)
 def interp(x, xs, ys):
     """Linear interpolation, zero outside or for an empty profile."""
     n = xs.shape[0]
@@ -160,7 +165,7 @@ def interp(x, xs, ys):
     return ys[lo] * (1 - t) + ys[hi] * t
 
 
-@njit(cache=True, no_cpython_wrapper=True)
+@njit(**KERNEL_HELPER)
 def solve_contact(d0, A, G, p):
     """Hertz forces P with P = ((d0 - A P) / G)^1.5 for compression > 0, else 0.
 
@@ -196,7 +201,7 @@ def solve_contact(d0, A, G, p):
     return False
 
 
-@njit(cache=True, no_cpython_wrapper=True)
+@njit(**KERNEL_HELPER)
 def gauss_solve(J, r):
     """Solve J x = r in place (x in r, J overwritten) by Gaussian elimination with
     partial pivoting: the few wheels' Newton system, without allocating."""
@@ -225,14 +230,14 @@ def gauss_solve(J, r):
         r[c] = s / J[c, c]
 
 
-@njit(cache=True, no_cpython_wrapper=True)
+@njit(**KERNEL_HELPER)
 def wheel_positions(t1, motion, xw):
     """Positions of the wheels at time t1 [m]."""
     for j in range(xw.shape[0]):
         xw[j] = motion.x_lead0 + motion.sgn * (motion.speed * t1 - motion.offsets[j])
 
 
-@njit(cache=True, no_cpython_wrapper=True)
+@njit(**KERNEL_HELPER)
 def wheel_profile(x, j, wheels):
     """Wheel j's own profile (a flat) where it touches the rail at x, a revolution
     repeating every ``roll_s[-1]`` of rolled distance [m]."""
@@ -242,7 +247,7 @@ def wheel_profile(x, j, wheels):
     return interp(s, wheels.roll_s, wheels.roll_y[j])
 
 
-@njit(cache=True, no_cpython_wrapper=True)
+@njit(**KERNEL_HELPER)
 def wheel_geometry(xw, wheels, cols, col_lo, shape, dofs, rnum, crail, cloc, eta):
     """Shape functions, rail DoFs, rail compliance matrix and irregularity per wheel.
 
@@ -277,7 +282,7 @@ def wheel_geometry(xw, wheels, cols, col_lo, shape, dofs, rnum, crail, cloc, eta
             crail[j, k] = c
 
 
-@njit(cache=True, no_cpython_wrapper=True)
+@njit(**KERNEL_HELPER)
 def record(k, xw, P, uw, aw, u, v, wheels, mon, fc, s0, s1, out):
     """Write step k of the histories; raise the peak contact and rail-seat forces of
     seats s0..s1 and the peak deflections of the deck nodes.
@@ -334,7 +339,7 @@ def record(k, xw, P, uw, aw, u, v, wheels, mon, fc, s0, s1, out):
                 mon.pad_peak[i, jb] = f
 
 
-@njit(cache=True, no_cpython_wrapper=True)
+@njit(**KERNEL_HELPER)
 def band_solve_local(lrow, lcol, rhs, out, lo, hi, eps):
     """Solve L L^T x = rhs for a right-hand side that vanishes outside [lo, hi).
 
@@ -388,7 +393,7 @@ def band_solve_local(lrow, lcol, rhs, out, lo, hi, eps):
     return start, end
 
 
-@njit(cache=True, no_cpython_wrapper=True)
+@njit(**KERNEL_HELPER)
 def seat_range(c_s, lo, hi):
     """Seats whose sleeper DoF lies in [lo, hi) (sleeper DoFs increase with the seat)."""
     n = c_s.shape[0]
@@ -410,7 +415,7 @@ def seat_range(c_s, lo, hi):
     return s0, a
 
 
-@njit(cache=True, no_cpython_wrapper=True)
+@njit(**KERNEL_HELPER)
 def add_columns(u, cols, col_lo, shape, rnum, dp):
     """u += A^-1 sum_j N_j dp_j with the windowed columns."""
     w = cols.shape[1]

@@ -12,6 +12,7 @@ from ..track.elements import curve_force, update_element_forces
 from ._kernels import (
     CONTACT_FAILED,
     DIVERGED,
+    KERNEL_HELPER,
     NONLINEAR_FAILED,
     OK,
     add_columns,
@@ -102,7 +103,7 @@ class Tolerances(NamedTuple):
     wake: float
 
 
-@njit(cache=True, no_cpython_wrapper=True)
+@njit(**KERNEL_HELPER)
 def predict_pseudo_forces(step, s0, s1, q0, q1, el, st):
     """Extrapolate the pseudo-forces of the elements s0..s1, q0..q1 to this step.
 
@@ -154,7 +155,7 @@ def element_compliances(lrow, lcol, a, b, eps):
     return out
 
 
-@njit(cache=True, no_cpython_wrapper=True)
+@njit(**KERNEL_HELPER)
 def newton_scaling(u, el, s0, s1, q0, q1, c1, mat, st):
     """Scale each element's pseudo-force change of the iteration by 1 / (1 + g' c).
 
@@ -187,7 +188,7 @@ def newton_scaling(u, el, s0, s1, q0, q1, c1, mat, st):
         g[el.f_s[i]] -= extra
 
 
-@njit(cache=True, no_cpython_wrapper=True)
+@njit(**KERNEL_HELPER)
 def resolve_changes(lrow, lcol, el, s0, s1, q0, q1, st, rhs, du, x, slo, shi, eps):
     """du -= K^-1 dg for the change dg of the pseudo-forces of contacts s0..s1 and
     fastenings q0..q1 in the last update (against ``st.gc_prev``, ``st.gf_prev``), by a
@@ -228,7 +229,7 @@ def resolve_changes(lrow, lcol, el, s0, s1, q0, q1, st, rhs, du, x, slo, shi, ep
     return slo, shi
 
 
-@njit(cache=True, no_cpython_wrapper=True)
+@njit(**KERNEL_HELPER)
 def rest_range(du, slo, shi, lo, hi, dmax, eps_rest, dof_x, xw, wake):
     """The unknowns that keep moving after a step: where the increment exceeds
     ``eps_rest`` of its largest, and no farther than ``wake`` from the outermost
