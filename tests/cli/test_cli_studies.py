@@ -37,7 +37,8 @@ def test_study_bad_input_writes_nothing(cli, body, words, tmp_path):
     assert not out.exists()
 
 
-def test_study_unreachable_scheduler_and_unknown_reproduction(cli, tmp_path):
+def test_study_unreachable_scheduler_and_unknown_reproduction(cli, tmp_path, monkeypatch):
+    monkeypatch.setenv("TRACKTRANSITION_SCHEDULER_TIMEOUT", "1")  # not the default 10 s
     f = tmp_path / "s.toml"
     f.write_text('designs = ["standard"]\n', encoding="utf-8")
     r = cli("study", str(f), "--scheduler", "tcp://127.0.0.1:9", "--out", str(tmp_path / "o"))

@@ -75,17 +75,21 @@ def test_threshold_crossings_are_bracketed_closely():
     assert rule.bracket(thr, 1e5, 2.1e-3, 3e5, 2.5e-3) is None
 
 
-#: L123_U2's literal run at 0.05 mm is the slow suite's longest test (minutes of CPU
-#: on a loaded 2-core machine): run it with TRACKTRANSITION_LONG=1; the validation
-#: document's re-evaluation table holds both designs' comparison all the same.
-_L123_U2 = pytest.param("L123_U2", marks=pytest.mark.skipif(
+#: The literal runs at 0.05 mm to 80 MGT are the slow suite's longest (about 90 s of CPU
+#: for the benchmark, minutes for L123_U2): run them with TRACKTRANSITION_LONG=1. The
+#: validation document's re-evaluation table (scripts/run_reevaluation.py) holds both
+#: designs' comparison, and the default run's
+#: test_loop.py::test_controlled_rule_fewer_runs_close_to_a_fine_literal_run the same
+#: check on a shorter history.
+_LONG = pytest.mark.skipif(
     not os.environ.get("TRACKTRANSITION_LONG"),
     reason="minutes of CPU: run with TRACKTRANSITION_LONG=1 (docs/validation.md holds it)",
-))  # fmt: skip
+)
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("design", ["benchmark", _L123_U2])
+@_LONG
+@pytest.mark.parametrize("design", ["benchmark", "L123_U2"])
 def test_the_controlled_rule_keeps_the_bounds_of_a_converged_literal_run(design):
     """80 MGT, P-300-S, against the literal rule at 0.05 mm (converged to 0.01 % in the
     settlement, see docs/validation.md), with the bounds the rule was asked to keep."""

@@ -3,12 +3,13 @@
 import json
 import os
 import signal
+import time
 
 import numpy as np
 import pytest
 
 from tracktransition.io.study_files import gather
-from tracktransition.studies.runner import run_case, run_study
+from tracktransition.studies.runner import SCHEDULER_TIMEOUT_S, run_case, run_study
 from tracktransition.studies.spec import StudyError, expand, load_study
 
 SMALL = {
@@ -97,9 +98,21 @@ def test_finished_cases_are_reused_and_failures_recorded(tmp_path, monkeypatch):
     assert (tmp_path / "summary.csv").read_text().count("\n") == 3
 
 
-def test_unreachable_scheduler_writes_nothing(tmp_path):
+def test_unreachable_scheduler_writes_nothing(tmp_path, monkeypatch):
+    monkeypatch.setenv("TRACKTRANSITION_SCHEDULER_TIMEOUT", "1")  # not the default 10 s
     out = tmp_path / "o"
+    t0 = time.monotonic()
     with pytest.raises(StudyError, match="--scheduler: cannot reach"):
+        run_study(expand(SMALL), out, scheduler="tcp://127.0.0.1:9")
+    assert time.monotonic() - t0 < SCHEDULER_TIMEOUT_S  # the variable's timeout was used
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("value", ["soon", "0", "-1", "nan"])
+def test_a_bad_scheduler_timeout_is_refused_naming_the_variable(tmp_path, monkeypatch, value):
+    monkeypatch.setenv("TRACKTRANSITION_SCHEDULER_TIMEOUT", value)
+    out = tmp_path / "o"
+    with pytest.raises(StudyError, match="TRACKTRANSITION_SCHEDULER_TIMEOUT: expected a positive"):
         run_study(expand(SMALL), out, scheduler="tcp://127.0.0.1:9")
     assert not out.exists()
 

@@ -235,12 +235,37 @@ def _distributed():
     return distributed
 
 
+#: How long a command waits for a ``--scheduler`` to answer [s]; the environment variable
+#: ``TRACKTRANSITION_SCHEDULER_TIMEOUT`` (seconds) sets another, e.g. for a scheduler
+#: that starts while the command waits.
+SCHEDULER_TIMEOUT_S = 10.0
+
+
+def scheduler_timeout() -> float:
+    """The time to wait for a scheduler [s]: ``TRACKTRANSITION_SCHEDULER_TIMEOUT`` or
+    :data:`SCHEDULER_TIMEOUT_S`; a value that is not a positive number of seconds is
+    refused, naming the variable."""
+    raw = os.environ.get("TRACKTRANSITION_SCHEDULER_TIMEOUT", "").strip()
+    if not raw:
+        return SCHEDULER_TIMEOUT_S
+    try:
+        t = float(raw)
+    except ValueError:
+        t = math.nan
+    if not (math.isfinite(t) and t > 0):
+        raise StudyError(
+            f"TRACKTRANSITION_SCHEDULER_TIMEOUT: expected a positive number of seconds, got {raw!r}"
+        )
+    return t
+
+
 def _client(scheduler: str | None, workers: int | None):
     distributed = _distributed()
     Client, LocalCluster = distributed.Client, distributed.LocalCluster
     if scheduler:
+        timeout = scheduler_timeout()
         try:
-            return Client(scheduler, timeout="10s"), None
+            return Client(scheduler, timeout=timeout), None
         except (OSError, TimeoutError) as exc:
             raise StudyError(
                 f"--scheduler: cannot reach '{scheduler}' ({exc.__class__.__name__}: {exc})"
