@@ -1,5 +1,7 @@
-"""What a reader of a figure needs, asked of matplotlib after a draw: every text inside
-the image (no clipped title, label or legend) and no legend over the data."""
+"""What a reader of a figure needs, asked of matplotlib after a draw laid out as the
+figure is saved (:func:`tracktransition.plots.figure.lay_out`): every text inside the
+image (no clipped title, label or legend), no legend over the data, and no legend over
+a label, a tick label or a title."""
 
 from __future__ import annotations
 
@@ -9,11 +11,14 @@ from matplotlib.colors import to_rgb
 from matplotlib.patches import Rectangle
 from matplotlib.text import Text
 
+from tracktransition.plots.figure import lay_out
+
 #: Pixels a text may reach past the edge (anti-aliasing).
 _TOL = 1.0
 
 
 def _drawn(fig):
+    lay_out(fig)  # as save() writes it
     fig.canvas.draw()
     return fig.canvas.get_renderer()
 
@@ -115,6 +120,27 @@ def legends_over_data(fig) -> list[str]:
                 texts = [t.get_text() for t in leg.get_texts()]
                 out.append(f"legend '{texts[0] if texts else ''}' over {int(over.sum())} points")
                 break
+    return out
+
+
+def texts_under_legends(fig) -> list[str]:
+    """Each text (axis label, drawn tick label, title, annotation) a legend covers, as
+    'legend ... over text ...' (empty: none); the legend's own texts aside."""
+    r = _drawn(fig)
+    hidden = _ticks_out_of_view(fig)
+    out = []
+    for leg in _legends(fig):
+        box = leg.get_window_extent(r)
+        own = {id(t) for t in leg.get_texts()} | {id(leg.get_title())}
+        for t in fig.findobj(Text):
+            if id(t) in own or id(t) in hidden or not (t.get_visible() and t.get_text().strip()):
+                continue
+            e = t.get_window_extent(r)
+            overlap_x = min(e.x1, box.x1) - max(e.x0, box.x0)
+            overlap_y = min(e.y1, box.y1) - max(e.y0, box.y0)
+            if overlap_x > _TOL and overlap_y > _TOL:
+                first = leg.get_texts()[0].get_text() if leg.get_texts() else ""
+                out.append(f"legend '{first}' over text '{t.get_text()}'")
     return out
 
 

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from figure_checks import legends_over_data, texts_outside
+from figure_checks import legends_over_data, texts_outside, texts_under_legends
 
 import tracktransition.plots.longterm as plots_longterm
 from tracktransition.evaluation.limits import sr_thresholds
@@ -84,6 +84,7 @@ def test_long_term_profiles_are_drawn_against_x(layout, tmp_path, monkeypatch):
         fig.tight_layout()  # as save() lays them out
         assert texts_outside(fig) == [], name
         assert legends_over_data(fig) == [], name
+        assert texts_under_legends(fig) == [], name
         pyplot().close(fig)
 
 

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from figure_checks import legends_over_data, texts_outside
+from figure_checks import legends_over_data, texts_outside, texts_under_legends
 
 from tracktransition.assimilation import Prior, Problem, Settings, assimilate
 from tracktransition.assimilation.data import surveys_on
@@ -39,6 +39,7 @@ def test_texts_inside_and_legends_off_the_data(assimilation, make):
     fig = make(assimilation)
     assert texts_outside(fig) == []
     assert legends_over_data(fig) == []
+    assert texts_under_legends(fig) == []
 
 
 def test_one_errorbar_series_per_survey_beyond_the_reference(assimilation):

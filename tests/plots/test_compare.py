@@ -5,11 +5,12 @@ import numpy as np
 import pytest
 
 import tracktransition.plots.compare as compare
+import tracktransition.plots.figure as figure
 from tracktransition.plots.figure import pyplot
 
 
 class _Keep:
-    """pyplot, but close() keeps the figure for the test."""
+    """pyplot, but close() (which ``save`` calls) keeps the figure for the test."""
 
     def __init__(self):
         self.figures = []
@@ -39,7 +40,7 @@ def _curves(n):
 @pytest.mark.parametrize("n", [2, 12])
 def test_the_legend_lies_below_the_axes_and_colours_follow_the_folders(tmp_path, monkeypatch, n):
     keep = _Keep()
-    monkeypatch.setattr(compare, "_plt", lambda: keep)
+    monkeypatch.setattr(figure, "pyplot", lambda: keep)
     thr = {"SR_A": 5e-3, "SR_100": 7e-3, "SR_lim": 9e-3}
     assert compare.plot_comparison("longterm", _curves(n), tmp_path, thr).stat().st_size > 5000
     (fig,) = keep.figures

@@ -4,7 +4,7 @@ image, no legend over the data."""
 
 import numpy as np
 import pytest
-from figure_checks import legends_over_data, texts_outside
+from figure_checks import legends_over_data, texts_outside, texts_under_legends
 
 import tracktransition.plots.lifecycle as plots_lifecycle
 from tracktransition.evaluation.limits import sr_thresholds
@@ -70,3 +70,4 @@ def test_the_cost_starts_with_the_construction_at_year_0(drawn, tmp_path):
     for name, f in drawn.items():
         assert texts_outside(f) == [], name
         assert legends_over_data(f) == [], name
+        assert texts_under_legends(f) == [], name

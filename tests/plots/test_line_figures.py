@@ -6,7 +6,7 @@ import datetime as dt
 
 import numpy as np
 import pytest
-from figure_checks import legends_over_data, texts_outside
+from figure_checks import legends_over_data, texts_outside, texts_under_legends
 
 from tracktransition.plots.line import MAX_ROWS, plot_line, ranking_figure
 from tracktransition.studies.line import rank
@@ -51,6 +51,7 @@ def test_texts_inside_and_the_legend_off_the_data(n, dates):
     fig = ranking_figure(_records(n, dates))
     assert texts_outside(fig) == []
     assert legends_over_data(fig) == []
+    assert texts_under_legends(fig) == []
 
 
 def test_one_row_per_transition_up_to_the_most_shown():

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from figure_checks import legends_over_data, texts_outside
+from figure_checks import legends_over_data, texts_outside, texts_under_legends
 
 import tracktransition.plots.search as plots_search
 from tracktransition.plots.figure import pyplot
@@ -74,6 +74,7 @@ def test_optimisation_figures_label_each_axis_by_its_variable_and_output(drawn, 
     for name, fig in drawn.items():
         assert texts_outside(fig) == [], name
         assert legends_over_data(fig) == [], name
+        assert texts_under_legends(fig) == [], name
     par = drawn["parallel_coordinates.png"].axes[0]
     ticks = [t.get_text() for t in par.get_xticklabels()]
     assert len(set(ticks)) == len(ticks) == 4  # not three alike 'pad [20, 80] kN/mm'
@@ -107,6 +108,7 @@ def test_a_constant_output_says_why_it_has_no_indices(drawn, tmp_path):
     plots_search.plot_sensitivity(tmp_path, indices)
     fig = drawn["sobol_indices.png"]
     assert texts_outside(fig) == [] and legends_over_data(fig) == []
+    assert texts_under_legends(fig) == []
     top, bottom = fig.axes
     assert top.get_title() == "Largest SR value [mm]"
     assert "no indices: the output is the same at every point" in [

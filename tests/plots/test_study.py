@@ -4,7 +4,7 @@ cases in distinct colours; every text inside the image, no legend over the data.
 
 import numpy as np
 import pytest
-from figure_checks import colours_repeat, legends_over_data, texts_outside
+from figure_checks import colours_repeat, legends_over_data, texts_outside, texts_under_legends
 from matplotlib.colors import to_rgb
 from synthetic_study import study_records
 
@@ -38,6 +38,7 @@ def test_every_text_inside_and_no_legend_over_the_data(study):
     for fig, cap in figs:
         assert texts_outside(fig) == [], cap
         assert legends_over_data(fig) == [], cap
+        assert texts_under_legends(fig) == [], cap
 
 
 def test_bars_rank_the_cases_best_first_by_their_keys(study):
@@ -97,6 +98,7 @@ def test_a_study_of_one_speed_band_per_case_ticks_each_case_threshold(tmp_path):
     ticks = [line for line in ax.lines if line.get_marker() == "|"]
     assert len(ticks) == 3  # SR_A, SR_100, SR_lim, each at its case's speed
     assert texts_outside(fig) == [] and legends_over_data(fig) == []
+    assert texts_under_legends(fig) == []
     pyplot().close(fig)
 
 
@@ -138,6 +140,7 @@ def test_a_life_cycle_study_draws_its_cost_per_case_by_keys(tmp_path):
     assert [t.get_text() for t in ax.get_yticklabels()] == [keys[i] for i in np.argsort(npv)]
     assert "cheapest at the top" in cap
     assert texts_outside(fig) == [] and legends_over_data(fig) == []
+    assert texts_under_legends(fig) == []
     pyplot().close(fig)
 
 
@@ -166,6 +169,7 @@ def test_the_minimum_length_figure_keeps_its_legend_off_the_curves(tmp_path):
     gather(records, tmp_path)
     ((fig, _),) = study_figures(tmp_path / "study.nc")
     assert texts_outside(fig) == [] and legends_over_data(fig) == []
+    assert texts_under_legends(fig) == []
     # one colour per settlement difference: ours (solid) beside the dissertation's (dashed)
     styles = {(line.get_color(), line.get_linestyle()) for line in fig.axes[0].lines}
     assert len(styles) == len(fig.axes[0].lines)

@@ -9,6 +9,7 @@ import numpy as np
 
 from ..io.names import COMPARE_PNG
 from .figure import pyplot as _plt
+from .figure import save
 
 __all__ = ["plot_comparison"]
 
@@ -120,7 +121,4 @@ def plot_comparison(
         ax.grid(alpha=0.3)
         ax.title.set_fontsize(10)
     _legend(fig, axes, len(curves))
-    path = Path(out) / COMPARE_PNG
-    fig.savefig(path, dpi=120)  # not save(): its tight layout would undo the legend's room
-    _plt().close(fig)
-    return path
+    return save(fig, Path(out) / COMPARE_PNG)  # keeps the constrained layout

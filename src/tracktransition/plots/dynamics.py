@@ -33,7 +33,7 @@ def _pass_profiles(plt, result: PassResult, layout, out: Path) -> list[Path]:
             "vertical wheel position [mm] (down +)",
         ),
     ):
-        fig, ax = plt.subplots(figsize=(9, 4.2))
+        fig, ax = plt.subplots(figsize=(9, 4.6), layout="constrained")
         for j in range(values.shape[1]):
             m = result.evaluated[:, j]
             ax.plot(result.wheel_x[m, j], values[m, j], lw=0.9, label=f"wheelset {j + 1}")
@@ -45,7 +45,8 @@ def _pass_profiles(plt, result: PassResult, layout, out: Path) -> list[Path]:
         ax.set_ylabel(label)
         ax.set_title(f"{result.case} ({result.algorithm}, dt = {result.time_step * 1e3:.3g} ms)",
                      pad=30 if layout is not None else 6)  # fmt: skip
-        ax.legend(fontsize=8, ncol=5)
+        # below the axes, off the curves (constrained layout makes room)
+        fig.legend(loc="outside lower center", fontsize=8, ncol=5, frameon=False)
         ax.grid(alpha=0.3)
         along_track(ax, layout, sign)
         files.append(save(fig, out / name))
@@ -72,7 +73,7 @@ def plot_pass(result: PassResult, out: Path, layout: SeatLayout | None = None) -
     plt = _plt()
     out = Path(out)
     files = _pass_profiles(plt, result, layout, out)
-    fig, ax = plt.subplots(figsize=(9, 4.2))
+    fig, ax = plt.subplots(figsize=(9, 4.6), layout="constrained")
     lead = result.wheel_x[:, 0]
     at = dict(zip(result.seat_number.tolist(), result.seat_x.tolist()))
     for k, seat in enumerate(result.monitor_seats):
@@ -85,7 +86,7 @@ def plot_pass(result: PassResult, out: Path, layout: SeatLayout | None = None) -
     ax.set_ylabel("sleeper deflection [mm]")
     ax.set_title(f"{result.case}: sleeper deflection from the self-weight state",
                  pad=30 if layout is not None else 6)  # fmt: skip
-    ax.legend(fontsize=8, ncol=3)
+    fig.legend(loc="outside lower center", fontsize=8, ncol=6, frameon=False)
     ax.grid(alpha=0.3)
     along_track(ax, layout, _travel(result))
     ax.set_xlabel("x of the leading wheelset [m]")
@@ -114,7 +115,7 @@ def plot_receptance(rec, path: Path) -> Path:
     ax.axvline(rec.pinned_pinned_hz, color="0.6", ls=":", lw=0.8)
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("receptance |u / F| [m/N]")
-    ax.set_title(f"Rail receptance at seat {rec.seat} ({rec.at}); dotted: pinned-pinned, "
-                 "closed form")  # fmt: skip
+    ax.set_title(f"Rail receptance at seat {rec.seat} ({rec.at})\n"
+                 "dotted: pinned-pinned, closed form", fontsize=10)  # fmt: skip
     ax.legend(fontsize=8)
     return save(fig, path)

@@ -8,7 +8,7 @@ from pathlib import Path
 
 from .._atomic import atomic_write_bytes
 
-__all__ = ["pyplot", "save"]
+__all__ = ["lay_out", "pyplot", "save"]
 
 
 def pyplot():
@@ -25,6 +25,24 @@ def pyplot():
     import matplotlib.pyplot as plt
 
     return plt
+
+
+def lay_out(fig) -> None:
+    """Lay a figure out as :func:`save` writes it: a figure made with a layout engine
+    (``layout="constrained"``, whose ``"outside ..."`` legends take room of their own)
+    keeps it; any other gets matplotlib's tight layout.
+
+    Running the tight layout over a constrained figure would replace its engine and put
+    its legend back over the axes' labels.
+
+    Parameters
+    ----------
+    fig : the matplotlib figure
+    """
+    from matplotlib.layout_engine import ConstrainedLayoutEngine, TightLayoutEngine
+
+    if not isinstance(fig.get_layout_engine(), ConstrainedLayoutEngine | TightLayoutEngine):
+        fig.tight_layout()
 
 
 def save(fig, path, dpi: int = 120):
@@ -47,7 +65,7 @@ def save(fig, path, dpi: int = 120):
         When the file system refuses the image.
     """
     try:
-        fig.tight_layout()
+        lay_out(fig)
         buf = io.BytesIO()
         fig.savefig(buf, dpi=dpi, format=Path(path).suffix.lstrip(".") or "png")
     finally:

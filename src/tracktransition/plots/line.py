@@ -77,7 +77,12 @@ def ranking_figure(ranked: list[dict]):
     dates = ranked_by(done) == "date"
     height = 2.2 + 0.32 * max(len(done), 1)
     fig, (ax, bx) = plt.subplots(
-        1, 2, figsize=(10, height), sharey=True, gridspec_kw={"width_ratios": (3, 1)}
+        1,
+        2,
+        figsize=(10, height),
+        sharey=True,
+        gridspec_kw={"width_ratios": (3, 1)},
+        layout="constrained",
     )
     for k, r in enumerate(done):
         _draw_row(ax, k, r, dates)
@@ -98,8 +103,8 @@ def ranking_figure(ranked: list[dict]):
         a.grid(axis="x", alpha=0.3)
     shown = f"the first {len(done)} of {n_done}" if n_done > len(done) else f"{n_done}"
     fig.suptitle(f"Transitions by tamping date ({shown} calibrated)", fontsize=11)
-    fig.legend(handles=_key(plt), loc="lower center", ncol=4, fontsize=8, frameon=False)
-    fig.tight_layout(rect=(0.0, 0.45 / height, 1.0, 1.0))  # the key below, off the data
+    # the key below the axes and their labels (constrained layout makes room)
+    fig.legend(handles=_key(plt), loc="outside lower center", ncol=4, fontsize=8, frameon=False)
     return fig
 
 

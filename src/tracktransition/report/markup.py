@@ -10,7 +10,7 @@ import base64
 import html
 import io
 
-from ..plots.figure import pyplot
+from ..plots.figure import lay_out, pyplot
 
 __all__ = ["STYLE", "Cell", "png", "figure", "table", "verdict", "page"]
 
@@ -56,12 +56,14 @@ def verdict(ok: bool | None) -> Cell:
 
 
 def png(fig) -> bytes:
-    """The figure as PNG bytes; the figure is closed.
+    """The figure as PNG bytes, laid out as :func:`~tracktransition.plots.figure.save`
+    lays it out; the figure is closed.
 
     Parameters
     ----------
     fig : a matplotlib figure
     """
+    lay_out(fig)
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=100)
     pyplot().close(fig)
