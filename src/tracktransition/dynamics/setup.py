@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import logging
 import math
+import warnings
 from dataclasses import dataclass, fields, is_dataclass, replace
 from typing import Any
 
@@ -195,9 +196,10 @@ class PassOptions:
         of the leading wheel beyond the last at the end [m]
     monitor_seats : seat numbers with sleeper, ballast and rail-moment histories;
         None: the middle seat of every section
-    irregularity : deprecated: the rail irregularity is an input of the run
-        (:attr:`PassScenario.irregularity`, the specs' ``irregularity``); given here,
-        :func:`~tracktransition.dynamics.run.run_pass` takes it as the scenario's
+    irregularity : deprecated (a :class:`DeprecationWarning`): the rail irregularity
+        is an input of the run (:attr:`PassScenario.irregularity`, the specs'
+        ``irregularity``); given here, :func:`~tracktransition.dynamics.run.run_pass`
+        takes it as the scenario's
     chunk : steps per kernel call (progress granularity)
     rail_beam : the main rail's beam theory, one of
         :data:`~tracktransition.track.assembly.RAIL_BEAMS`: the dissertation's
@@ -253,6 +255,14 @@ class PassOptions:
         method: Any = None,
         **flat: Any,
     ):
+        if irregularity is not None:
+            warnings.warn(
+                "PassOptions(irregularity=...) is deprecated: give the rail irregularity to "
+                "the run (PassScenario.irregularity, a spec's or a run function's "
+                "irregularity)",
+                DeprecationWarning,
+                stacklevel=2,
+            )
         values = dict(
             algorithm=algorithm,
             time_step=time_step,
@@ -402,7 +412,9 @@ def with_irregularity(sc: PassScenario, options: PassOptions) -> tuple[PassScena
 
 def options_content(options: PassOptions, irregularity=None) -> PassOptions:
     """The options with the run's irregularity folded back in, as they were described
-    (tables, provenance, cache and checkpoint keys) when the options held it.
+    (tables, provenance, cache and checkpoint keys) when the options held it; made
+    without the options' constructor, so that the description of a run given its
+    profile as it should be warns of nothing.
 
     Parameters
     ----------
@@ -413,7 +425,9 @@ def options_content(options: PassOptions, irregularity=None) -> PassOptions:
         return options
     if options.irregularity is not None:
         raise PassInputError("irregularity: given twice, to the run and in its options")
-    return replace(options, irregularity=irregularity)
+    out = object.__new__(PassOptions)
+    out.__dict__.update(options.__dict__, irregularity=irregularity)
+    return out
 
 
 def case_name(design: Design, vehicle: Vehicle, speed: float, direction: str) -> str:

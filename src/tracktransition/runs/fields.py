@@ -18,17 +18,27 @@ dimensional value with its unit, so that it reads back the same from Python and 
 - :data:`LawInput`, :data:`PolicyInput`, :data:`CostsInput`, :data:`SeatArray`;
 - :data:`Profile`: a rail irregularity (x, eta), the run's; in JSON it is written among
   the train-run options, as before it was the options' (:func:`written_irregularity`),
-  and :func:`moved_irregularity` reads it back from there.
+  and :func:`moved_irregularity` reads it back from there; :class:`RunProfile` does both
+  for a spec (its ``irregularity`` and the name of its options field).
 """
 
 from __future__ import annotations
 
 from dataclasses import fields, is_dataclass, replace
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Annotated, Any, ClassVar
 
 import numpy as np
-from pydantic import PlainSerializer, PlainValidator, TypeAdapter, ValidationError, WrapSerializer
+from pydantic import (
+    BaseModel,
+    PlainSerializer,
+    PlainValidator,
+    TypeAdapter,
+    ValidationError,
+    WrapSerializer,
+    model_serializer,
+    model_validator,
+)
 
 from ..digest import content_fields
 from ..dynamics.setup import PassOptions
@@ -62,6 +72,7 @@ __all__ = [
     "Profile",
     "moved_irregularity",
     "written_irregularity",
+    "RunProfile",
     "LawInput",
     "PolicyInput",
     "CostsInput",
@@ -262,6 +273,28 @@ def written_irregularity(out: dict, options: str) -> dict:
     if profile is not None:
         out[options] = dict(out[options], irregularity=profile)
     return out
+
+
+class RunProfile(BaseModel):
+    """What a spec with a rail irregularity of its own (a :data:`Profile` field
+    ``irregularity``, declared by the spec where its field order puts it) does with it:
+    one held by its train-run options ``profile_options`` (deprecated there: a
+    recorded spec, a table or options of before) is read as the spec's
+    (:func:`moved_irregularity`), and its JSON holds the profile among those options
+    (:func:`written_irregularity`), as the JSON recorded before did."""
+
+    #: the name of the spec's train-run options field
+    profile_options: ClassVar[str] = "options"
+
+    @model_validator(mode="before")
+    @classmethod
+    def _read_irregularity(cls, values):
+        return moved_irregularity(values, cls.profile_options)
+
+    @model_serializer(mode="wrap")
+    def _write_irregularity(self, handler, info):
+        out = handler(self)
+        return written_irregularity(out, self.profile_options) if info.mode == "json" else out
 
 
 def _law(value) -> SettlementLaw | str | None:

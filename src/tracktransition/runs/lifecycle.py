@@ -4,15 +4,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, ClassVar
 
-from pydantic import (
-    Field,
-    InstanceOf,
-    PlainSerializer,
-    model_serializer,
-    model_validator,
-)
+from pydantic import Field, InstanceOf, PlainSerializer
 
 from .._lazy import lazy
 from ..assimilation.calibrated import CalibratedTrack
@@ -35,9 +29,8 @@ from .fields import (
     MixInput,
     PolicyInput,
     Profile,
+    RunProfile,
     TrafficRate,
-    moved_irregularity,
-    written_irregularity,
 )
 from .longterm import LoopOptionsInput, resolved_law, traffic_args
 from .provenance import design_items, kind_provenance, run_items
@@ -67,7 +60,7 @@ CalibrationInput = Annotated[
 ]
 
 
-class LifecycleSpec(LoopSpec):
+class LifecycleSpec(LoopSpec, RunProfile):
     """The inputs of a life-cycle run (design, vehicle, speed, direction: the base's)."""
 
     #: [axle loads per year] ("25 MGT/year", "3000 / day")
@@ -100,15 +93,7 @@ class LifecycleSpec(LoopSpec):
     #: as this.
     irregularity: Profile = None
 
-    @model_validator(mode="before")
-    @classmethod
-    def _read_irregularity(cls, values):
-        return moved_irregularity(values, "pass_options")
-
-    @model_serializer(mode="wrap")
-    def _write_irregularity(self, handler, info):
-        out = handler(self)
-        return written_irregularity(out, "pass_options") if info.mode == "json" else out
+    profile_options: ClassVar[str] = "pass_options"
 
 
 @dataclass(frozen=True)

@@ -4,8 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-
-from pydantic import model_serializer, model_validator
+from typing import ClassVar
 
 from .._lazy import lazy
 from ..dynamics.setup import PassOptions, options_content
@@ -28,11 +27,10 @@ from .fields import (
     LawInput,
     MixInput,
     Profile,
+    RunProfile,
     Traffic,
     TrafficRate,
-    moved_irregularity,
     options_field,
-    written_irregularity,
 )
 from .provenance import design_items, kind_provenance, run_items
 from .train_run import PassOptionsInput
@@ -51,7 +49,7 @@ LOOP_UNITS = {"delta_s": "m", "tolerance": "m", "substep": "m", "max_step": "m"}
 LoopOptionsInput = options_field(LongTermOptions, LOOP_UNITS)
 
 
-class LongTermSpec(LoopSpec):
+class LongTermSpec(LoopSpec, RunProfile):
     """The inputs of a long-term run (design, vehicle, speed, direction: the base's)."""
 
     #: [axle loads] (a mass such as "80 MGT" at 19.5 t per axle)
@@ -73,15 +71,7 @@ class LongTermSpec(LoopSpec):
     #: as this.
     irregularity: Profile = None
 
-    @model_validator(mode="before")
-    @classmethod
-    def _read_irregularity(cls, values):
-        return moved_irregularity(values, "pass_options")
-
-    @model_serializer(mode="wrap")
-    def _write_irregularity(self, handler, info):
-        out = handler(self)
-        return written_irregularity(out, "pass_options") if info.mode == "json" else out
+    profile_options: ClassVar[str] = "pass_options"
 
 
 @dataclass(frozen=True)

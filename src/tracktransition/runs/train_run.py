@@ -5,8 +5,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from pydantic import model_serializer, model_validator
-
 from .._lazy import lazy
 from ..dynamics.run import PassResult, run_pass
 from ..dynamics.setup import PassOptions, PassScenario, options_content
@@ -21,7 +19,7 @@ from ..model.design import Design
 from ..runkind import RunContext, RunKind
 from ..track.layout import resolve_layout
 from .base import DirectionSpec
-from .fields import Profile, SeatArray, moved_irregularity, options_field, written_irregularity
+from .fields import Profile, RunProfile, SeatArray, options_field
 from .provenance import design_items, kind_provenance, run_items
 
 # Imported on first call (see _lazy): a run of another kind does not need them.
@@ -35,7 +33,7 @@ PASS_UNITS = {"time_step": "s", "margin": "m", "rail_modes_hz": "Hz", "wake_leng
 PassOptionsInput = options_field(PassOptions, PASS_UNITS)
 
 
-class TrainRunSpec(DirectionSpec):
+class TrainRunSpec(DirectionSpec, RunProfile):
     """The inputs of one train run (design, vehicle, speed, direction: the base's)."""
 
     options: PassOptionsInput = PassOptions()  # type: ignore[valid-type]
@@ -44,16 +42,6 @@ class TrainRunSpec(DirectionSpec):
     #: the rail irregularity (x [m], eta [m], downwards positive); None: a smooth rail.
     #: One in ``options`` (a recorded spec of before) is read as this.
     irregularity: Profile = None
-
-    @model_validator(mode="before")
-    @classmethod
-    def _read_irregularity(cls, values):
-        return moved_irregularity(values, "options")
-
-    @model_serializer(mode="wrap")
-    def _write_irregularity(self, handler, info):
-        out = handler(self)
-        return written_irregularity(out, "options") if info.mode == "json" else out
 
 
 @dataclass(frozen=True)
