@@ -1116,6 +1116,7 @@ def assimilate(
     progress: Callable | None = None,
     level_filter: str | None = None,
     mix: TrafficMix | str | Path | None = None,
+    irregularity: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> AssimilationRun:
     """Learn gamma per sleeper (and freed law parameters) from level surveys (ES-MDA).
 
@@ -1148,6 +1149,10 @@ def assimilate(
         ``direction`` are then not used (its line member's are recorded). The
         calibration records the mix: a decision on it runs under the same mix
         (:meth:`~tracktransition.assimilation.calibrated.CalibratedTrack.check_train`)
+    irregularity : the rail irregularity of every train run (x [m], eta [m], downwards
+        positive), e.g. of :func:`rail_irregularity`; None: a smooth rail. The
+        calibration's digest of the train-run options holds it: a decision on it runs
+        over the same profile
 
     Raises
     ------
@@ -1180,7 +1185,8 @@ def assimilate(
         except ValueError as exc:
             raise InputError(f"by: {exc}") from None
     opt = options or LongTermOptions(tolerance=0.05e-3)
-    problem = Problem(d, v, sp, direction, opt, pass_options, law, tuple(free), mix=mix)
+    problem = Problem(d, v, sp, direction, opt, pass_options, law, tuple(free), mix=mix,
+                      irregularity=irregularity)  # fmt: skip
     store = NpzMemberStore(Path(cache)) if cache is not None else None
     with open_cluster(scheduler, workers, serial) as client:
         a = _assimilate(problem, sv, prior, settings, store=store, client=client,
@@ -1188,8 +1194,8 @@ def assimilate(
     prov = run_provenance("assimilate", **design_items(d), **run_items(v, sp, direction),
                           measurements=sv.origin, reference=reference, noise_m=sd,
                           free=list(free), prior=prior, settings=settings,
-                          longterm_options=opt, pass_options=pass_options, settlement_law=law,
-                          key=a.key)  # fmt: skip
+                          longterm_options=opt, pass_options=problem.pass_content,
+                          settlement_law=law, key=a.key)  # fmt: skip
     if sv.has_level:
         prov["level_filter"] = sv.level_filter
     if mix is not None:
@@ -1261,7 +1267,16 @@ def _line_costs(costs: CostModel | str | Path | None) -> CostModel | None:
 
 
 def _line_setup(
-    prior, settings, options, pass_options, forward, costs, cost_members, rank_by, maintenance
+    prior,
+    settings,
+    options,
+    pass_options,
+    forward,
+    costs,
+    cost_members,
+    rank_by,
+    maintenance,
+    irregularity=None,
 ):
     if rank_by not in RANKINGS:
         raise LineError(f"rank_by: one of {', '.join(RANKINGS)}, not {rank_by!r}")
@@ -1270,9 +1285,8 @@ def _line_setup(
     life = None
     if costs is not None:
         life = LifeSetup(cost_members, *([] if maintenance is None else [maintenance]))
-    setup = LineSetup(
-        prior, settings, options or LongTermOptions(tolerance=0.05e-3), pass_options, life=life
-    )
+    setup = LineSetup(prior, settings, options or LongTermOptions(tolerance=0.05e-3),
+                      pass_options, life=life, irregularity=irregularity)  # fmt: skip
     return setup if forward is None else replace(setup, forward=forward)
 
 
@@ -1296,6 +1310,7 @@ def line(
     cost_members: int = 0,
     rank_by: str = "tamping",
     maintenance: MaintenancePolicy | None = None,
+    irregularity: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> LineRun:
     """Calibrate and forecast every transition of a line table, and rank them.
 
@@ -1335,6 +1350,8 @@ def line(
     rank_by : the order of the records and of line.csv: "tamping", "risk" or "cost"
     maintenance : the policy of the lives; None: tamping whenever the largest SR
         exceeds SR_A (tamping alone)
+    irregularity : the rail irregularity of every train run of every transition (x [m],
+        eta [m], downwards positive); None: a smooth rail
 
     Raises
     ------
@@ -1344,9 +1361,8 @@ def line(
     """
     hz = _line_horizon(horizon)
     model = _line_costs(costs)
-    setup = _line_setup(
-        prior, settings, options, pass_options, forward, model, cost_members, rank_by, maintenance
-    )
+    setup = _line_setup(prior, settings, options, pass_options, forward, model, cost_members,
+                        rank_by, maintenance, irregularity)  # fmt: skip
     if isinstance(table, (list, tuple)):
         transitions = [t if t.costs or model is None else replace(t, costs=model) for t in table]
     else:
@@ -1359,7 +1375,7 @@ def line(
         prior=prior,
         settings=settings,
         longterm_options=setup.options,
-        pass_options=pass_options,
+        pass_options=setup.pass_content,
         costs=None if model is None else model.source or "given",
         life=setup.life,
         rank_by=rank_by,

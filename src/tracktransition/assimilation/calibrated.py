@@ -32,7 +32,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..digest import canonical
-from ..dynamics.setup import PassOptions
+from ..dynamics.setup import PassOptions, options_content, run_irregularity
 from ..errors import NumericalError
 from ..longterm.loop import LastCheckpoint, LongTermOptions, LoopStart, run_longterm
 from ..longterm.traffic import TrafficMix
@@ -288,8 +288,8 @@ class CalibratedTrack:
             )
 
     def problem(self, design: Design, vehicle: Vehicle, speed: float, direction: str,
-                pass_options: PassOptions = PassOptions(),
-                mix: TrafficMix | None = None) -> Problem:  # fmt: skip
+                pass_options: PassOptions = PassOptions(), mix: TrafficMix | None = None,
+                irregularity: tuple[np.ndarray, np.ndarray] | None = None) -> Problem:  # fmt: skip
         """The assimilation's forward model on ``design``, after checking that the design
         and the train (or the traffic mix) are the calibration's.
 
@@ -300,17 +300,21 @@ class CalibratedTrack:
         direction : start side, "B" or "S"
         pass_options : the train runs' options
         mix : the traffic mix; None: the train alone
+        irregularity : the rail irregularity of the train runs (x [m], eta [m],
+            downwards positive; checked: the calibration's, which its digest of the
+            options holds); None: a smooth rail
         """
         self.check_design(design)
         self.check_train(vehicle, speed, direction, mix)
-        if pass_options_sha1(pass_options) != self.pass_options_sha1:
+        pass_options, irregularity = run_irregularity(pass_options, irregularity)
+        if pass_options_sha1(options_content(pass_options, irregularity)) != self.pass_options_sha1:
             raise CalibratedTrackError(
                 f"pass_options: not the train-run options the calibration {self.origin} "
                 "was made with (the state at the last survey would be another's)"
             )
         p = Problem(design, vehicle, self.speed, self.direction, self.options, pass_options,
                     self.law, self.free, tuple(float(t) for t in self.surveys),
-                    mix)  # fmt: skip
+                    mix, irregularity)  # fmt: skip
         if p.n_sleepers != self.params.shape[1] - len(self.free):
             raise CalibratedTrackError(
                 f"design: {p.n_sleepers} settling sleepers, the calibration "
@@ -356,7 +360,8 @@ def survey_state(problem: Problem, params: np.ndarray) -> tuple[Design, Settleme
     store = LastCheckpoint()
     opt = replace(problem.options, traffic_axles=float(problem.stops[-1]), stop_at=None)
     run_longterm(design, *problem.loop_train, opt, problem.pass_options, law=law, store=store,
-                 stops=problem.stops, mix=problem.mix)  # fmt: skip
+                 stops=problem.stops, mix=problem.mix,
+                 irregularity=problem.irregularity)  # fmt: skip
     if store.checkpoint is None:  # a run saves at every re-evaluation
         raise NumericalError("calibration: the run to the last survey made no state")
     return design, law, LoopStart.of_checkpoint(store.checkpoint)

@@ -72,16 +72,15 @@ def _from(progress, start: float):
     return shown
 
 
-def _life(problem, params, life, costs, opt, pass_options, store=None, resume=False,
-          progress=None):  # fmt: skip
+def _life(problem, params, life, costs, opt, store=None, resume=False, progress=None):
     """A member's life from its state at the last survey: (result, that state), under
-    the problem's train or traffic mix."""
+    the problem's train or traffic mix, its train-run options and rail irregularity."""
     design, law, start = survey_state(problem, params)
     life = replace(life, start=start.traffic)
-    res = run_lifecycle(design, *problem.loop_train, life, costs, opt, pass_options,
+    res = run_lifecycle(design, *problem.loop_train, life, costs, opt, problem.pass_options,
                         law=law, store=store, resume=resume,
                         progress=_from(progress, start.traffic), start=start,
-                        mix=problem.mix)  # fmt: skip
+                        mix=problem.mix, irregularity=problem.irregularity)  # fmt: skip
     return res, start
 
 
@@ -100,6 +99,7 @@ def calibrated_lifecycle(
     resume: bool = False,
     progress: Callable[[float, float], None] | None = None,
     mix: TrafficMix | None = None,
+    irregularity: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> LifecycleResult:
     """The life of a calibrated track from its last survey (see the module text).
 
@@ -120,6 +120,8 @@ def calibrated_lifecycle(
     mix : the traffic mix (checked: the calibration's; ``vehicle``, ``speed`` and
         ``direction`` its line member's); None: the train alone (a calibration made
         with one train)
+    irregularity : the rail irregularity of the train runs (x [m], eta [m], downwards
+        positive; checked: the calibration's); None: a smooth rail
 
     Returns
     -------
@@ -130,8 +132,9 @@ def calibrated_lifecycle(
     CalibratedTrackError
         Another design, train or traffic mix than the calibration's.
     """
-    problem = calibration.problem(design, vehicle, speed, direction, pass_options, mix)
-    args = (life, costs, opt, pass_options)
+    problem = calibration.problem(design, vehicle, speed, direction, pass_options, mix,
+                                  irregularity)  # fmt: skip
+    args = (life, costs, opt)
     res, start = _life(problem, calibration.mean_params, *args, store=store, resume=resume,
                        progress=progress)  # fmt: skip
     picked = [int(j) for j in calibration.draw(min(members, calibration.ran.size))]

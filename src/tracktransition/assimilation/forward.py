@@ -12,6 +12,10 @@ Under a traffic mix (:mod:`~tracktransition.longterm.traffic`, the problem's ``m
 the run is the loop's under that mix: every member a train run at each state, its axles
 in the sleepers' load histories with its share; the problem's vehicle, speed and side
 are then the mix's line member's (they set the SR thresholds and name the case).
+
+A rail irregularity is the problem's (``irregularity``, every member's train runs over
+it); the keys and digests that describe the problem hold it among the train-run options
+(:attr:`Problem.pass_content`), as they did when the options held it.
 """
 
 from __future__ import annotations
@@ -23,7 +27,7 @@ from functools import cached_property
 
 import numpy as np
 
-from ..dynamics.setup import PassOptions
+from ..dynamics.setup import PassOptions, options_content, run_irregularity
 from ..longterm.loop import LongTermOptions, run_longterm, settling_seats
 from ..longterm.traffic import TrafficMix
 from ..model.design import Design
@@ -55,6 +59,9 @@ class Problem:
     free : the freed law parameters, of :data:`SCALARS`
     stops : the survey traffics [axle loads]
     mix : the traffic the line carries; None: ``vehicle`` alone
+    irregularity : the rail irregularity of every train run (x [m], eta [m], downwards
+        positive); None: a smooth rail. One in ``pass_options`` (deprecated there) is
+        taken as this
     """
 
     design: Design
@@ -67,6 +74,19 @@ class Problem:
     free: tuple[str, ...] = ()
     stops: tuple[float, ...] = ()
     mix: TrafficMix | None = None
+    irregularity: tuple[np.ndarray, np.ndarray] | None = None
+
+    def __post_init__(self):
+        options, profile = run_irregularity(self.pass_options, self.irregularity)
+        object.__setattr__(self, "pass_options", options)
+        object.__setattr__(self, "irregularity", profile)
+
+    @property
+    def pass_content(self) -> PassOptions:
+        """The train-run options with the rail irregularity among them, as the
+        assimilation's key and a calibration's digest describe them
+        (:func:`~tracktransition.dynamics.setup.options_content`)."""
+        return options_content(self.pass_options, self.irregularity)
 
     @property
     def loop_train(self) -> tuple[Vehicle | None, float | None, str | None]:
@@ -208,6 +228,7 @@ def run_member(
             law=law,
             stops=problem.stops,
             mix=problem.mix,
+            irregularity=problem.irregularity,
         )
     except Exception as exc:  # a member that fails is dropped from the update
         return MemberRun(

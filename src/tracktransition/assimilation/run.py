@@ -313,7 +313,7 @@ def _key(problem: Problem, surveys: Surveys, prior: Prior, settings: Settings) -
         "law": fingerprint(problem.law),
         "run": [problem.speed, problem.direction, list(problem.free), list(problem.stops)],
         "options": canonical(problem.options),
-        "pass": canonical(problem.pass_options),
+        "pass": canonical(problem.pass_content),  # the profile among the options, as before
         "data": hashlib.sha256(data.tobytes()).hexdigest()
         + surveys.reference
         + _level_key(surveys),

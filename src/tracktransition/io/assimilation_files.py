@@ -232,7 +232,7 @@ def _inputs(a: Assimilation) -> dict:
         "direction": p.direction,
         "settlement_law": fingerprint(p.law),
         "longterm_options": json.dumps(asdict(p.options), sort_keys=True),
-        "pass_options_sha1": pass_options_sha1(p.pass_options),
+        "pass_options_sha1": pass_options_sha1(p.pass_content),
     }
 
 

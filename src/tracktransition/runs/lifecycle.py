@@ -186,8 +186,8 @@ class LifecycleKind(RunKind):
 
 
 def _options(spec: LifecycleSpec) -> PassOptions:
-    """The train-run options with the run's irregularity among them (deprecated there),
-    as provenance records them and a calibration's runs took them."""
+    """The train-run options with the run's irregularity among them, as provenance
+    records them (as it did when the options held it)."""
     return options_content(spec.pass_options, spec.irregularity)
 
 
@@ -198,6 +198,6 @@ def _calibrated(spec: LifecycleSpec, v, sp, di, life, cost, opt, law, store, con
     cal = read_calibration(cal) if not isinstance(cal, CalibratedTrack) else cal
     if spec.law is not None:
         cal.check_law(law)
-    return calibrated_lifecycle(cal, spec.design, v, sp, di, life, cost, opt, _options(spec),
+    return calibrated_lifecycle(cal, spec.design, v, sp, di, life, cost, opt, spec.pass_options,
                                 spec.calibration_members, store, context.resume,
-                                context.progress, spec.mix)  # fmt: skip
+                                context.progress, spec.mix, spec.irregularity)  # fmt: skip

@@ -5,11 +5,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import ClassVar
 
 from pydantic import field_validator
 
 from .._atomic import atomic_write_text
-from ..dynamics.setup import PassOptions
+from ..dynamics.setup import PassOptions, options_content
 from ..errors import InputError
 from ..evaluation.limits import din_minimum_transition_length
 from ..evaluation.summaries import MinimumLengthSummary
@@ -21,7 +22,7 @@ from ..model.design import Design
 from ..runkind import RunContext, RunKind
 from ..studies.minimum_length import RAMPS, SHAPES, MinimumLength, minimum_length
 from .base import VehicleSpec
-from .fields import DesignInput, positive_quantity
+from .fields import DesignInput, Profile, RunProfile, positive_quantity
 from .provenance import design_items, kind_provenance, run_items
 from .train_run import PassOptionsInput
 
@@ -31,7 +32,7 @@ __all__ = ["MinimumLengthSpec", "MinimumLengthRun", "MinimumLengthKind"]
 _Depth = positive_quantity("m", "mm", "settlement_difference")
 
 
-class MinimumLengthSpec(VehicleSpec):
+class MinimumLengthSpec(VehicleSpec, RunProfile):
     """The inputs of a minimum-length search (design, vehicle, speed: the base's)."""
 
     design: DesignInput = "ideal-transition"  # type: ignore[assignment]
@@ -44,6 +45,12 @@ class MinimumLengthSpec(VehicleSpec):
     #: where the ramp lies, one of :data:`~tracktransition.studies.minimum_length.RAMPS`
     ramp: str = "ballast"
     options: PassOptionsInput = PassOptions()
+    #: the rail irregularity of the runs over settled sleepers (x [m], eta [m], downwards
+    #: positive); None: a smooth rail. One in ``options`` (a recorded spec of before) is
+    #: read as this.
+    irregularity: Profile = None
+
+    profile_options: ClassVar[str] = "options"
 
     @field_validator("limit_percent")
     @classmethod
@@ -136,7 +143,9 @@ class MinimumLengthKind(RunKind):
         """The minimum-length search of ``spec``."""
         d, v = spec.design, spec.vehicle
         m = minimum_length(d, v, spec.speed, spec.settlement_difference, spec.limit_percent,
-                           spec.shape, options=spec.options, ramp=spec.ramp)  # fmt: skip
+                           spec.shape, options=spec.options, ramp=spec.ramp,
+                           irregularity=spec.irregularity)  # fmt: skip
+        shown = options_content(spec.options, spec.irregularity)  # as recorded before
         prov = kind_provenance(self, spec, **design_items(d), **run_items(v, spec.speed, ""),
-                               pass_options=spec.options)  # fmt: skip
+                               pass_options=shown)  # fmt: skip
         return MinimumLengthRun(d, m, prov)

@@ -75,7 +75,7 @@ from ..assimilation.decide import quantiles
 from ..assimilation.forecast import forecast
 from ..assimilation.forward import MemberRun, run_member
 from ..digest import canonical
-from ..dynamics.setup import PassOptions
+from ..dynamics.setup import PassOptions, options_content, run_irregularity
 from ..errors import InputError
 from ..evaluation.limits import SR_THRESHOLD_NAMES
 from ..lcc.costs import CostModel, life_cost
@@ -289,6 +289,9 @@ class LineSetup:
         can send it); the long-term loop by default
     life : the life each calibrated transition runs for its cost; None: none (no
         cost)
+    irregularity : the rail irregularity of every train run (x [m], eta [m], downwards
+        positive); None: a smooth rail. One in ``pass_options`` (deprecated there) is
+        taken as this
     """
 
     prior: Prior = Prior()
@@ -297,6 +300,19 @@ class LineSetup:
     pass_options: PassOptions = PassOptions()
     forward: Callable[..., MemberRun] = run_member
     life: LifeSetup | None = LifeSetup()
+    irregularity: tuple[np.ndarray, np.ndarray] | None = None
+
+    def __post_init__(self):
+        options, profile = run_irregularity(self.pass_options, self.irregularity)
+        object.__setattr__(self, "pass_options", options)
+        object.__setattr__(self, "irregularity", profile)
+
+    @property
+    def pass_content(self) -> PassOptions:
+        """The train-run options with the rail irregularity among them, as the
+        transitions' keys and provenance describe them (as they did when the options
+        held it)."""
+        return options_content(self.pass_options, self.irregularity)
 
 
 @dataclass(frozen=True)
@@ -319,9 +335,8 @@ class Outcome:
 
 def _problem(t: Transition, setup: LineSetup) -> Problem:
     law = t.design.settlement or make_law()
-    return Problem(
-        t.design, t.vehicle, t.speed, t.direction, setup.options, setup.pass_options, law
-    )
+    return Problem(t.design, t.vehicle, t.speed, t.direction, setup.options, setup.pass_options,
+                   law, irregularity=setup.irregularity)  # fmt: skip
 
 
 def calibrate_transition(t: Transition, setup: LineSetup) -> Outcome:
@@ -375,7 +390,7 @@ def _calibrated(a: Assimilation, origin: str) -> CalibratedTrack:
         speed=p.speed,
         direction=p.direction,
         options=p.options,
-        pass_options_sha1=pass_options_sha1(p.pass_options),
+        pass_options_sha1=pass_options_sha1(p.pass_content),
     )
 
 
@@ -393,9 +408,10 @@ def _life(
         replace(life, start=start.traffic),
         None,
         setup.options,
-        setup.pass_options,
+        problem.pass_options,
         law=law,
         start=start,
+        irregularity=problem.irregularity,
     )
 
 
@@ -430,7 +446,8 @@ def transition_life(t: Transition, setup: LineSetup, a: Assimilation) -> dict:
     assert spec is not None
     try:
         cal = _calibrated(a, t.folder)
-        problem = cal.problem(t.design, t.vehicle, t.speed, t.direction, setup.pass_options)
+        problem = cal.problem(t.design, t.vehicle, t.speed, t.direction, setup.pass_options,
+                              irregularity=setup.irregularity)  # fmt: skip
         life = LifecycleOptions(t.traffic_rate, (t.by - t.last) / t.traffic_rate, spec.maintenance)
         picked = cal.draw(min(spec.members, cal.ran.size))
         runs = [_life(problem, z, t, life, setup) for z in [cal.mean_params, *cal.params[picked]]]
@@ -466,7 +483,7 @@ def transition_key(t: Transition, setup: LineSetup) -> str:
         "prior": asdict(setup.prior),
         "settings": asdict(setup.settings),
         "options": canonical(setup.options),
-        "pass": canonical(setup.pass_options),
+        "pass": canonical(setup.pass_content),  # the profile among the options, as before
         "forward": f"{fwd.__module__}.{fwd.__qualname__}",
         # the life's runs, not its prices (:func:`priced` applies them to every record)
         "life": None if setup.life is None else canonical(setup.life),

@@ -21,7 +21,7 @@ import numpy as np
 
 from ..dynamics.rigid_rail import rigid_rail_run
 from ..dynamics.run import run_pass
-from ..dynamics.setup import PassOptions, PassScenario
+from ..dynamics.setup import PassOptions, PassScenario, run_irregularity
 from ..errors import InputError
 from ..evaluation.wheel_rail import pass_summary
 from ..track.layout import resolve_layout
@@ -133,6 +133,7 @@ def dynamic_factor_for_length(
     options=None,
     cache=None,
     ramp: str = "ballast",
+    irregularity=None,
 ) -> float:
     """Dynamic factor [%] of one run from the ballastless side over the ramp.
 
@@ -146,30 +147,32 @@ def dynamic_factor_for_length(
     options : numerical options of the run; None: the defaults
     cache : dict reused across runs on the same track (the implicit matrix)
     ramp : ``"ballast"``, ``"rail"`` or ``"rigid"`` (:data:`RAMPS`): where the ramp lies
+    irregularity : the rail irregularity of the run over settled sleepers (x [m], eta
+        [m], downwards positive); None: a smooth rail (one in ``options``, deprecated
+        there, is taken as this). The rigid rail's run has the ramp alone
 
     Raises
     ------
     InputError
-        For an unknown ``ramp``, or ``"rail"`` with an irregularity already in
-        ``options``.
+        For an unknown ``ramp``, or ``"rail"`` with a rail irregularity of its own.
 
     Notes
     -----
     §6.8: Modules I and II on the final state of the ideal transition.
     """
-    options = options or PassOptions()
+    options, irregularity = run_irregularity(options or PassOptions(), irregularity)
     layout = resolve_layout(design)
     if ramp == "rigid":
         return _rigid_dynamic_factor(design, vehicle, speed, layout, depth, length, shape)
     if ramp == "ballast":
-        sc = PassScenario(
-            design, vehicle, speed, "S", settlement=ramp_settlement(layout, depth, length, shape)
-        )
+        sc = PassScenario(design, vehicle, speed, "S",
+                          settlement=ramp_settlement(layout, depth, length, shape),
+                          irregularity=irregularity)  # fmt: skip
     elif ramp == "rail":
-        if options.irregularity is not None:
+        if irregularity is not None:
             raise InputError(
                 "ramp: 'rail' puts the ramp into the rail irregularity, "
-                "which the pass options already set"
+                "which the run's irregularity already sets"
             )
         sc = PassScenario(
             design, vehicle, speed, "S", irregularity=ramp_profile(layout, depth, length, shape)
@@ -230,6 +233,7 @@ def minimum_length(
     xtol: float = 0.25,
     options=None,
     ramp: str = "ballast",
+    irregularity=None,
 ) -> MinimumLength:
     """The L at which the dynamic factor falls to ``limit_percent`` (Brent on L).
 
@@ -244,6 +248,8 @@ def minimum_length(
     xtol : tolerance on L [m]
     options : numerical options of the runs; None: the defaults
     ramp : ``"ballast"`` or ``"rail"`` (:data:`RAMPS`): where the ramp lies
+    irregularity : the rail irregularity of the runs (:func:`dynamic_factor_for_length`);
+        None: a smooth rail
 
     Notes
     -----
@@ -255,7 +261,7 @@ def minimum_length(
 
     def excess(length):
         df = dynamic_factor_for_length(
-            design, vehicle, speed, depth, length, shape, options, cache, ramp
+            design, vehicle, speed, depth, length, shape, options, cache, ramp, irregularity
         )
         out.evaluations.append((float(length), df))
         return df - limit_percent

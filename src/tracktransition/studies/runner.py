@@ -24,7 +24,7 @@ import numpy as np
 
 from .._atomic import atomic_write_text, strict_json
 from ..dynamics.run import run_pass
-from ..dynamics.setup import PassOptions, PassScenario, options_content
+from ..dynamics.setup import PassScenario
 from ..evaluation.limits import din_minimum_transition_length
 from ..evaluation.static import static_summary
 from ..evaluation.summaries import STUDY_COLUMNS, MinimumLengthSummary
@@ -117,12 +117,6 @@ def _loop(case: Case) -> LongTermOptions:
     return case.options
 
 
-def _folded(case: Case) -> PassOptions:
-    """The case's train-run options holding its rail irregularity (deprecated there), for
-    the run that takes it only so: the minimum length's."""
-    return options_content(case.pass_options, case.profile)
-
-
 def _compute(case: Case) -> dict:
     if case.run_kind is not None:  # a registered kind: its run and what a study keeps of it
         kind = case.run_kind()
@@ -134,8 +128,8 @@ def _compute(case: Case) -> dict:
         if ramp is None:
             raise StudyError(f"{case.name}: a minimum-length case needs its ramp")
         m = minimum_length(case.design, case.vehicle, case.speed, ramp.depth,
-                           ramp.limit_percent, ramp.shape, options=_folded(case),
-                           ramp=ramp.ramp)  # fmt: skip
+                           ramp.limit_percent, ramp.shape, options=case.pass_options,
+                           ramp=ramp.ramp, irregularity=case.profile)  # fmt: skip
         ms = MinimumLengthSummary(
             minimum_length_m=m.length,
             settlement_difference_mm=ramp.depth * 1e3,
