@@ -451,6 +451,7 @@ def lifecycle(
     calibration: str | Path | CalibratedTrack | None = None,
     calibration_members: int = 0,
     geometry_limits: GeometryLimits | None = None,
+    irregularity: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> Lifecycle:
     """A long-term run over a service life, tamping by a policy, and its cost.
 
@@ -482,6 +483,9 @@ def lifecycle(
     geometry_limits : EN 13848-5 limits of isolated D1 defects by speed class (as
         :func:`long_term`'s), for a D1 trigger of ``maintenance`` ("D1_intervention":
         tamp when the largest D1 defect reaches that limit at the line speed)
+    irregularity : the rail irregularity of every train run (x [m], eta [m], downwards
+        positive), e.g. of :func:`rail_irregularity`; None: a smooth rail (with a
+        calibration: the calibration's, checked)
     """
     from .runs.lifecycle import LifecycleKind, LifecycleSpec
 
@@ -490,7 +494,8 @@ def lifecycle(
                                costs=costs, options=options, pass_options=pass_options,
                                law=law, mix=mix, calibration=calibration,
                                calibration_members=calibration_members,
-                               geometry_limits=geometry_limits)  # fmt: skip
+                               geometry_limits=geometry_limits,
+                               irregularity=irregularity)  # fmt: skip
     return LifecycleKind().run(spec, RunContext(progress, checkpoint, resume))
 
 
