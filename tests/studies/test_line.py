@@ -7,15 +7,36 @@ run's result."""
 import csv
 import json
 import re
+import warnings
+from dataclasses import replace
+from types import SimpleNamespace
 
 import pytest
 
 import tracktransition as tt
-from line_twins import FAIL_AFTER, KILL, TWINS, failing_after, failing_for_some, line_table
+from line_twins import (
+    DESIGN,
+    FAIL_AFTER,
+    KILL,
+    TWINS,
+    failing_after,
+    failing_for_some,
+    line_table,
+)
 from tracktransition.assimilation import Settings
+from tracktransition.assimilation.calibrated import pass_options_sha1
+from tracktransition.dynamics.setup import PassOptions
+from tracktransition.io.assimilation_files import read_calibration
 from tracktransition.io.line_table import read_line_table
 from tracktransition.report import write_report
-from tracktransition.studies.line import Horizon, LineSetup, rank, run_line
+from tracktransition.studies.line import (
+    Horizon,
+    LineSetup,
+    calibrate_transition,
+    rank,
+    run_line,
+    transition_key,
+)
 
 SETTINGS = Settings(members=16, iterations=2)
 #: Fields that differ between two runs of the same inputs (in other folders).
@@ -199,3 +220,45 @@ def test_dask_gives_the_serial_result(tmp_path, run):
     par = _line(table, tmp_path / "out", serial=False, workers=2, plots=False)
     assert _same(par.records) == _same(run.records)
     assert par.records[-1]["status"] == "failed"
+
+
+def test_a_lines_profile_is_its_runs_and_keys_as_the_options_holding_it(tmp_path, monkeypatch):
+    """The rail irregularity of a line is the runs' (``irregularity=``), not the train-run
+    options': no DeprecationWarning, and the transitions' keys and calibrations' digests
+    are those of the options holding it, as they were."""
+    table = line_table(tmp_path / "in", n=1, failing=False)
+    profile = tt.rail_irregularity(DESIGN, spectrum="german-low", seed=7)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", DeprecationWarning)
+        run = _line(table, tmp_path / "out", plots=False, irregularity=profile)
+    (rec,) = run.records
+    assert rec["status"] == "done"
+    with pytest.warns(DeprecationWarning):
+        held = PassOptions(irregularity=profile)
+    (t,) = read_line_table(table, Horizon())
+    new, old = LineSetup(irregularity=profile), LineSetup(pass_options=held)
+    assert old.pass_options == PassOptions() and old.irregularity[1] is profile[1]
+    assert transition_key(t, new) == transition_key(t, old) != transition_key(t, LineSetup())
+    cal = read_calibration(run.out / "transitions" / rec["folder"])
+    assert cal.pass_options_sha1 == pass_options_sha1(held)
+    # the life of a calibrated transition runs over the profile (its real runs are
+    # tests/studies/test_line_costs.py's: here what it is given, then a stop)
+    given = {}
+
+    def state(problem, params):
+        given["problem"] = problem
+        return problem.design, problem.law, SimpleNamespace(traffic=t.last)
+
+    def life(*args, **kw):
+        given["args"], given["kw"] = args, kw
+        raise RuntimeError("stopped here")
+
+    monkeypatch.setattr("tracktransition.studies.line.survey_state", state)
+    monkeypatch.setattr("tracktransition.studies.line.run_lifecycle", life)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", DeprecationWarning)
+        out = calibrate_transition(t, replace(new, settings=SETTINGS, forward=failing_for_some))
+    assert out.life == {"error": "RuntimeError: stopped here"}
+    assert given["problem"].irregularity[1] is profile[1]
+    assert given["kw"]["irregularity"][1] is profile[1]
+    assert given["args"][7] == PassOptions()  # the options hold no profile
