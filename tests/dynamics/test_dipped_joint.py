@@ -34,8 +34,8 @@ def _forces(track, speed: float, angle: float) -> tuple[float, float]:
     """(P1, P2) of the leading wheel over a dip of total angle ``angle`` [N]."""
     d, lay, x0 = track
     irr = with_dips(None, (RailDip(x0, angle),), lay.x[0], lay.x[-1])
-    options = PassOptions(irregularity=irr, time_step=0.05e-3)
-    r = run_pass(PassScenario(d, load_vehicle("P"), speed, "B"), options)
+    options = PassOptions(time_step=0.05e-3)
+    r = run_pass(PassScenario(d, load_vehicle("P"), speed, "B", irregularity=irr), options)
     f = r.force[:, 0]
     b, a = butter(2, P2_CUT_OFF * 2 * (r.time[1] - r.time[0]))
     return float(f.max()), float(filtfilt(b, a, f).max())

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from tracktransition.dynamics.impact import kink_impedance
-from tracktransition.dynamics.run import PassOptions, PassScenario, run_pass
+from tracktransition.dynamics.run import PassScenario, run_pass
 from tracktransition.inputs import design_from_dict, load_vehicle
 from tracktransition.track.assembly import build_track
 
@@ -44,7 +44,7 @@ def _max_force(track, speed, alpha):
     lay = system.layout
     x = np.union1d(np.arange(lay.x[0] - 100, lay.x[-1] + 100, 0.02), [xk - 30, xk])
     eta = alpha * np.clip(x - (xk - 30), 0.0, 30.0)  # downwards positive
-    r = run_pass(PassScenario(d, load_vehicle("P"), speed, "B"), PassOptions(irregularity=(x, eta)))
+    r = run_pass(PassScenario(d, load_vehicle("P"), speed, "B", irregularity=(x, eta)))
     return float(r.force[r.evaluated].max())
 
 

@@ -93,7 +93,8 @@ def test_replace_keeps_or_refuses_the_integrators_options():
 
 def test_the_options_describe_themselves_flat_as_before():
     x = np.linspace(0.0, 1.0, 3)
-    opts = PassOptions(rest_tolerance=1e-4, irregularity=(x, x))
+    with pytest.warns(DeprecationWarning, match="irregularity"):  # as they held it
+        opts = PassOptions(rest_tolerance=1e-4, irregularity=(x, x))
     flat = content_fields(opts)
     assert tuple(flat) == FLAT_ORDER
     assert (flat["rest_tolerance"], flat["wake_length"], flat["safety"]) == (1e-4, 20.0, 0.7)
@@ -161,15 +162,17 @@ def test_a_factory_that_declares_no_options_gets_the_pass_options(registries):
 def test_an_irregularity_given_the_old_way_runs_as_the_new(scenario):
     x, eta = tt.rail_irregularity(scenario.design, spectrum="german-high", seed=3)
     new = run_pass(replace(scenario, irregularity=(x, eta)))
-    old = run_pass(scenario, PassOptions(irregularity=(x, eta)))
+    with pytest.warns(
+        DeprecationWarning, match=r"PassOptions\(irregularity=\.\.\.\) is deprecated"
+    ):
+        held = PassOptions(irregularity=(x, eta))
+    old = run_pass(scenario, held)
     for name in ("force", "wheel_displacement", "sleeper_displacement", "peak_contact_force"):
         assert np.array_equal(getattr(new, name), getattr(old, name)), name
     smooth = run_pass(scenario)
     assert not np.array_equal(new.force, smooth.force)  # the profile did enter the run
     with pytest.raises(PassInputError, match="irregularity: given twice"):
-        with_irregularity(
-            replace(scenario, irregularity=(x, eta)), PassOptions(irregularity=(x, eta))
-        )
+        with_irregularity(replace(scenario, irregularity=(x, eta)), held)
 
 
 def test_the_plugins_page_example_registers_an_integrator_with_its_options(registries):

@@ -41,6 +41,7 @@ def _resume(held, x, eta):
     run_longterm(d, v, SPEED, "S", OPT, pass_options=po, store=held, resume=True)
 
 
+@pytest.mark.filterwarnings("ignore:PassOptions\\(irregularity=:DeprecationWarning")  # as before
 def test_a_checkpoint_of_another_long_profile_is_refused():
     x, a, b = _profiles()
     assert repr(PassOptions(irregularity=(x, a))) == repr(PassOptions(irregularity=(x, b)))
@@ -55,6 +56,7 @@ def test_a_checkpoint_of_another_long_profile_is_refused():
         _resume(held, x, b)
 
 
+@pytest.mark.filterwarnings("ignore:PassOptions\\(irregularity=:DeprecationWarning")  # as before
 def test_a_profile_given_to_the_run_keys_as_one_in_the_options_did():
     # the key of a checkpoint written when the options held the profile
     x, a, b = _profiles()

@@ -5,11 +5,13 @@ import json
 from dataclasses import replace
 
 import numpy as np
+import pytest
 
 from tracktransition.studies.runner import cached
 from tracktransition.studies.spec import expand
 
 
+@pytest.mark.filterwarnings("ignore:PassOptions\\(irregularity=:DeprecationWarning")  # as before
 def test_a_case_with_another_long_profile_is_computed_again(tmp_path):
     (case,) = expand({"kind": "pass", "designs": ["benchmark"]})
     x = np.linspace(-80.0, 240.0, 4001)
