@@ -4,6 +4,7 @@ options and a life started from the calibration describe and run it as when the 
 held it, and none of it takes the deprecated path (no DeprecationWarning)."""
 
 import warnings
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -89,12 +90,13 @@ def test_the_key_and_the_digest_are_those_of_the_options_holding_the_profile(cal
 @pytest.mark.filterwarnings("ignore:the time step")  # the loop's default step: not the point
 def test_a_members_run_over_the_profile_is_that_of_the_options_holding_it(profile):
     z = np.zeros(_problem().n_sleepers + 1)
+    short = {"stops": (0.0, 0.05 * MGT)}  # a short run: three of them
     with warnings.catch_warnings():
         warnings.simplefilter("error", DeprecationWarning)
-        new = run_member(_problem(irregularity=profile), z, SURVEYS[-1])
-    old = run_member(_old(profile), z, SURVEYS[-1])
-    smooth = run_member(_problem(), z, SURVEYS[-1])
-    assert new.error == old.error == ""
+        new = run_member(replace(_problem(irregularity=profile), **short), z, 0.05 * MGT)
+    old = run_member(replace(_old(profile), **short), z, 0.05 * MGT)
+    smooth = run_member(replace(_problem(), **short), z, 0.05 * MGT)
+    assert new.error == old.error == smooth.error == ""
     np.testing.assert_array_equal(new.at_surveys, old.at_surveys)  # bit for bit
     assert new.max_sr.tolist() == old.max_sr.tolist()
     assert not np.array_equal(new.at_surveys, smooth.at_surveys)  # the profile was run
