@@ -4,15 +4,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, ClassVar
 
-from pydantic import (
-    Field,
-    InstanceOf,
-    PlainSerializer,
-    model_serializer,
-    model_validator,
-)
+from pydantic import Field, InstanceOf, PlainSerializer
 
 from .._lazy import lazy
 from ..assimilation.calibrated import CalibratedTrack
@@ -35,9 +29,8 @@ from .fields import (
     MixInput,
     PolicyInput,
     Profile,
+    RunProfile,
     TrafficRate,
-    moved_irregularity,
-    written_irregularity,
 )
 from .longterm import LoopOptionsInput, resolved_law, traffic_args
 from .provenance import design_items, kind_provenance, run_items
@@ -67,7 +60,7 @@ CalibrationInput = Annotated[
 ]
 
 
-class LifecycleSpec(LoopSpec):
+class LifecycleSpec(LoopSpec, RunProfile):
     """The inputs of a life-cycle run (design, vehicle, speed, direction: the base's)."""
 
     #: [axle loads per year] ("25 MGT/year", "3000 / day")
@@ -100,15 +93,7 @@ class LifecycleSpec(LoopSpec):
     #: as this.
     irregularity: Profile = None
 
-    @model_validator(mode="before")
-    @classmethod
-    def _read_irregularity(cls, values):
-        return moved_irregularity(values, "pass_options")
-
-    @model_serializer(mode="wrap")
-    def _write_irregularity(self, handler, info):
-        out = handler(self)
-        return written_irregularity(out, "pass_options") if info.mode == "json" else out
+    profile_options: ClassVar[str] = "pass_options"
 
 
 @dataclass(frozen=True)
@@ -201,8 +186,8 @@ class LifecycleKind(RunKind):
 
 
 def _options(spec: LifecycleSpec) -> PassOptions:
-    """The train-run options with the run's irregularity among them (deprecated there),
-    as provenance records them and a calibration's runs took them."""
+    """The train-run options with the run's irregularity among them, as provenance
+    records them (as it did when the options held it)."""
     return options_content(spec.pass_options, spec.irregularity)
 
 
@@ -213,6 +198,6 @@ def _calibrated(spec: LifecycleSpec, v, sp, di, life, cost, opt, law, store, con
     cal = read_calibration(cal) if not isinstance(cal, CalibratedTrack) else cal
     if spec.law is not None:
         cal.check_law(law)
-    return calibrated_lifecycle(cal, spec.design, v, sp, di, life, cost, opt, _options(spec),
+    return calibrated_lifecycle(cal, spec.design, v, sp, di, life, cost, opt, spec.pass_options,
                                 spec.calibration_members, store, context.resume,
-                                context.progress, spec.mix)  # fmt: skip
+                                context.progress, spec.mix, spec.irregularity)  # fmt: skip
