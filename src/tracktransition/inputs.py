@@ -22,7 +22,7 @@ from pydantic import TypeAdapter, ValidationError
 
 from . import catalog
 from .errors import InputError
-from .messages import format_validation_error
+from .messages import format_validation_error, format_with_hints
 from .model.bounds import check_bounds, check_fields
 from .model.design import Design
 from .model.limits import check_limit
@@ -41,6 +41,7 @@ __all__ = [
     "read_source",
     "format_validation_error",
     "validate_as_written",
+    "validate_or_refuse",
 ]
 
 
@@ -62,6 +63,47 @@ def validate_as_written(cls: type, data: dict):
         For an invalid value (format it with :func:`format_validation_error`).
     """
     return cls.__pydantic_validator__.validate_python(data, context=FROM_FILE)  # type: ignore[attr-defined]
+
+
+def validate_or_refuse(
+    cls: type,
+    data: dict,
+    origin: str,
+    *,
+    context: dict | None = None,
+    error: type[InputError] = InputError,
+) -> Any:
+    """An input class from plain data as read from a file, or ``error`` naming the field.
+
+    The one way a reader validates a table: each problem becomes one line
+    ``field.path: what is wrong; what is expected``, an unknown key followed by
+    " (did you mean 'x'?)" where a field is close to it
+    (:func:`~tracktransition.messages.format_with_hints`).
+
+    Parameters
+    ----------
+    cls : a pydantic dataclass or model (a vehicle, a traffic-mix file, a cost file)
+    data : its fields as read (catalogue references resolved)
+    origin : where the input came from, for the first line of the message (a file, a
+        catalogue entry)
+    context : the validation context; None: :data:`~tracktransition.units.FROM_FILE`
+        (a dimensional value needs its unit)
+    error : the error raised (:class:`~tracktransition.errors.InputError` or a subclass)
+
+    Returns
+    -------
+    value : the validated instance of ``cls``
+
+    Raises
+    ------
+    InputError
+        (``error``) For an invalid value, one line per problem, naming the field.
+    """
+    validator = cls.__pydantic_validator__  # type: ignore[attr-defined]
+    try:
+        return validator.validate_python(data, context=FROM_FILE if context is None else context)
+    except ValidationError as exc:
+        raise error(format_with_hints(exc, origin, cls, data)) from None
 
 
 def read_toml(path: str | Path) -> dict:
@@ -157,10 +199,7 @@ def design_from_dict(data: dict, origin: str = "design") -> Design:
     if not isinstance(data, dict):
         raise InputError(f"{origin}: expected a table of design fields")
     _check_sizes(data, origin)
-    try:
-        design = validate_as_written(Design, _resolve_references(data))
-    except ValidationError as exc:
-        raise InputError(format_validation_error(exc, origin, Design, data)) from None
+    design = validate_or_refuse(Design, _resolve_references(data), origin)
     try:
         resolve_layout(design)
     except LayoutError as exc:
@@ -184,10 +223,7 @@ def vehicle_from_dict(data: dict, origin: str = "vehicle") -> Vehicle:
     """
     if not isinstance(data, dict):
         raise InputError(f"{origin}: expected a table of vehicle fields")
-    try:
-        vehicle = validate_as_written(Vehicle, data)
-    except ValidationError as exc:
-        raise InputError(format_validation_error(exc, origin, Vehicle)) from None
+    vehicle = validate_or_refuse(Vehicle, data, origin)
     check_fields(vehicle, warn=True)  # unusual values of a vehicle from outside
     return vehicle
 

@@ -43,13 +43,12 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
 
 import numpy as np
-from pydantic import BeforeValidator, Field, ValidationError
+from pydantic import BeforeValidator, Field
 from pydantic.dataclasses import dataclass as pydantic_dataclass
 
 from .. import catalog
 from ..errors import InputError
-from ..inputs import read_toml
-from ..messages import format_with_hints
+from ..inputs import read_toml, validate_or_refuse
 from ..model.design import COMPONENTS, CONFIG, Design
 from ..track.layout import resolve_layout
 from ..units import FROM_FILE, Quantity, to_si, unit_problem
@@ -281,11 +280,7 @@ def load_costs(data: dict, source: str = "") -> CostModel:
         raise InputError(f"{origin}: expected a table of prices")
     cur = data.get("currency")
     context = {**FROM_FILE, "currency": cur if isinstance(cur, str) else None}
-    try:
-        validator = spec.__pydantic_validator__  # type: ignore[attr-defined]
-        f = validator.validate_python(data, context=context)
-    except ValidationError as exc:
-        raise InputError(format_with_hints(exc, origin, spec, data)) from None
+    f = validate_or_refuse(spec, data, origin, context=context)
     c, t = f.construction, f.tamping
     written = [n for n in data.get("construction", {}) if n != "rail_pads"]  # in the file's order
     constr = {n: getattr(c, n) for n in written if getattr(c, n) is not None}

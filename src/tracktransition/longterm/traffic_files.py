@@ -39,12 +39,11 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any, Literal
 
-from pydantic import Field, PlainValidator, ValidationError
+from pydantic import Field, PlainValidator
 from pydantic.dataclasses import dataclass
 
 from ..errors import InputError
-from ..inputs import load_vehicle, read_source, validate_as_written, vehicle_from_dict
-from ..messages import format_validation_error
+from ..inputs import load_vehicle, read_source, validate_or_refuse, vehicle_from_dict
 from ..model.design import CONFIG
 from ..units import no_unit_message, speed_from, split_quantity
 from .traffic import MAX_MEMBERS, Member, TrafficMix, Train
@@ -150,10 +149,7 @@ def mix_from_dict(data: dict, origin: str = "traffic mix", folder: Path | None =
     """
     if not isinstance(data, dict):
         raise InputError(f"{origin}: expected a table with [[member]] or [[train]] tables")
-    try:
-        f = validate_as_written(MixFile, data)
-    except ValidationError as exc:
-        raise InputError(format_validation_error(exc, origin, MixFile, data)) from None
+    f = validate_or_refuse(MixFile, data, origin)
     if (f.member is None) == (f.train is None):
         raise InputError(
             f"{origin}: give either [[member]] tables or [[train]] tables (one kind, at least one)"

@@ -80,12 +80,12 @@ from ..inputs import (
     load_design,
     read_source,
     read_toml,
+    validate_or_refuse,
     vehicle_from_dict,
 )
 from ..longterm.loop import LongTermOptions, require_settling_seats
 from ..longterm.traffic import TrafficMix
 from ..longterm.traffic_files import mix_from_dict
-from ..messages import format_with_hints
 from ..model.design import Design, fingerprint
 from ..model.limits import check_limit
 from ..model.vehicle import Vehicle
@@ -93,7 +93,6 @@ from ..registry import RegistryError
 from ..runkind import RUN_KINDS, RunKind, Spec
 from ..settlement.contract import SETTLEMENT_LAWS, SettlementLaw, default_law, make_law
 from ..units import (
-    FROM_FILE,
     Quantity,
     point_load_from,
     quantity_spec,
@@ -560,10 +559,7 @@ def read_study(study: dict) -> Any:
             hint = catalog.did_you_mean(kind, known) if isinstance(kind, str) else ""
             raise StudyError(f"kind: must be one of {', '.join(known)}, not '{kind}'{hint}")
         spec = KindStudyFile
-    try:
-        return spec.model_validate(study, context=FROM_FILE)
-    except ValidationError as exc:
-        raise StudyError(format_with_hints(exc, _origin(study), spec, study)) from None
+    return validate_or_refuse(spec, study, _origin(study), error=StudyError)
 
 
 def _resolve_segment(node, seg: str, path: str):
@@ -926,10 +922,7 @@ def _case_tables(common: _Common, values: dict, origin: str):
     data["irregularity"] = (
         None if t["irregularity"] is None else (t["irregularity"] | values["irregularity"])
     )
-    try:
-        return _CaseTables.model_validate(data, context=FROM_FILE)
-    except ValidationError as exc:
-        raise StudyError(format_with_hints(exc, origin, _CaseTables, data)) from None
+    return validate_or_refuse(_CaseTables, data, origin, error=StudyError)
 
 
 def _case(
