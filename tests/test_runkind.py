@@ -129,3 +129,13 @@ def test_a_study_value_is_refused_by_the_kinds_spec(spring, tmp_path):
 
 def test_the_kind_is_gone_after_the_test():
     assert "toy-spring" not in RUN_KINDS
+
+
+@pytest.mark.parametrize(("key", "closest"), [("stifness", "stiffness"), ("LOAD", "load")])
+def test_an_unknown_spec_field_is_named_with_the_closest_one(key, closest):
+    with pytest.raises(tt.InputError) as info:
+        SpringSpec.from_text({key: "1 kN"}, "--set")
+    header, line = str(info.value).split("\n")
+    assert header == "invalid input in --set:"
+    assert line.startswith(f"  {key}: is not a field")
+    assert line.endswith(f"(did you mean '{closest}'?)")

@@ -12,8 +12,6 @@ section types. No class names, validator names or dimensions of the unit library
 
 from __future__ import annotations
 
-import difflib
-import re
 import types
 import typing
 from collections.abc import Mapping
@@ -32,7 +30,6 @@ __all__ = [
     "format_validation_error",
     "describe_problem",
     "format_with_hints",
-    "with_closest_fields",
 ]
 
 #: What the root of an input file is called, by its class's name.
@@ -329,29 +326,3 @@ def _class_named(name: str) -> type | None:
         if cls.__name__ == name:
             return cls
     return None
-
-
-def with_closest_fields(message: str, exc: ValidationError) -> str:
-    """``message`` (:func:`format_validation_error`'s) with " (did you mean 'x'?)" after
-    each unknown key that is close to one of the fields there are.
-
-    Parameters
-    ----------
-    message : the formatted message
-    exc : the validation error it was formatted from
-    """
-    lines = message.split("\n")
-    for e in exc.errors(include_url=False):
-        if e["type"] not in ("extra_forbidden", "unexpected_keyword_argument"):
-            continue
-        key = str(e["loc"][-1])
-        for i, line in enumerate(lines):
-            m = re.search(r"; the fields are: (.*)$", line)
-            if line.strip().split(":")[0].endswith(key) and m and "(did you mean" not in line:
-                lines[i] += _closest(key, m.group(1).split(", "))
-    return "\n".join(lines)
-
-
-def _closest(name: str, known: list[str]) -> str:
-    close = difflib.get_close_matches(name, known, n=1, cutoff=0.6)
-    return f" (did you mean {close[0]!r}?)" if close else ""

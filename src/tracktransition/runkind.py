@@ -40,7 +40,7 @@ from typing import Annotated, Any, ClassVar, Protocol, Self, cast, runtime_check
 from pydantic import BaseModel, ConfigDict, TypeAdapter, ValidationError
 
 from .errors import InputError, TrackTransitionError
-from .messages import format_validation_error, with_closest_fields
+from .messages import format_with_hints
 from .registry import Registry
 from .units import FROM_FILE
 
@@ -119,8 +119,7 @@ class Spec(BaseModel):
             first = (errors[0].get("ctx") or {}).get("error") if errors else None
             if len(errors) == 1 and isinstance(first, TrackTransitionError):
                 raise first from None  # its message names the field already
-            message = format_validation_error(exc, origin, cls)
-            raise InputError(with_closest_fields(message, exc)) from None
+            raise InputError(format_with_hints(exc, origin, cls)) from None
 
 
 def _text_defaults(cls: type[Spec], given: frozenset[str]) -> dict:
