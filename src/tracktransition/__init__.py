@@ -6,10 +6,9 @@
 first use, so that importing the package stays quick.
 """
 
-from importlib import import_module
-
 # first: a Ctrl-C while the command line imports is held for cli.main to answer
 from . import _startup  # noqa: F401
+from ._lazy import lazy_names as _lazy_names
 from ._version import __version__
 from .registry import held_changes, load_plugins
 
@@ -61,18 +60,7 @@ _MODULES = {
         "CalibrationSummary",
     ),
 }  # fmt: skip
-_PUBLIC = {name: module for module, names in _MODULES.items() for name in names}
 
-__all__ = ["__version__", *_PUBLIC]  # noqa: PLE0604
+__all__ = ["__version__", *(n for names in _MODULES.values() for n in names)]  # noqa: PLE0604
 
-
-def __getattr__(name: str):
-    if name in _PUBLIC:
-        value = getattr(import_module(f".{_PUBLIC[name]}", __name__), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module 'tracktransition' has no attribute {name!r}")
-
-
-def __dir__():
-    return sorted(set(globals()) | set(_PUBLIC))
+__getattr__, __dir__ = _lazy_names(globals(), _MODULES)

@@ -8,8 +8,9 @@ The names below are imported on first use (``tracktransition.runs.Static``), so 
 command imports its own kind and not the others.
 """
 
-from importlib import import_module
 from typing import TYPE_CHECKING
+
+from .._lazy import lazy_names as _lazy_names
 
 if TYPE_CHECKING:
     from .lifecycle import Lifecycle, LifecycleKind, LifecycleSpec
@@ -34,7 +35,6 @@ _MODULES = {
     "train_run": ("TrainRun", "TrainRunKind", "TrainRunSpec"),
     "uncertainty": ("Uncertainty", "UncertaintyFile", "UncertaintyKind"),
 }
-_PUBLIC = {name: module for module, names in _MODULES.items() for name in names}
 
 __all__ = [
     "Static",
@@ -67,13 +67,4 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str):
-    if name in _PUBLIC:
-        value = getattr(import_module(f".{_PUBLIC[name]}", __name__), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__():
-    return sorted(set(globals()) | set(_PUBLIC))
+__getattr__, __dir__ = _lazy_names(globals(), _MODULES)
