@@ -17,6 +17,7 @@ from pydantic.dataclasses import dataclass
 
 import tracktransition as tt
 from tracktransition.inputs import design_from_dict, design_to_dict, load_design
+from tracktransition.longterm.rules import REEVALUATION_RULES
 from tracktransition.model.design import COMPONENTS, CONFIG, SETTLEMENT_LAWS, Component
 from tracktransition.registry import Registry, RegistryError, scoped_registrations
 
@@ -176,6 +177,53 @@ def test_the_example_plugin_is_used_from_a_design(tmp_path):
     assert got["laws"][-1] == "linear_example" and "varandas" in got["laws"]
 
 
+def test_a_plugin_reevaluation_rule_is_run_by_name(tmp_path):
+    """A package naming a rule in tracktransition.reevaluation_rules, installed: a
+    fresh interpreter's registry, LongTermOptions and reproduce --rule take it."""
+    pkg = _toy_package(
+        tmp_path,
+        """
+        from tracktransition.longterm.rules import LiteralRule
+
+        class StepRule(LiteralRule):
+            pass
+        """,
+    )
+    eps = {"tracktransition.reevaluation_rules": {"step": "toy_plugin:StepRule"}}
+    _install(tmp_path / "site", "toy-plugin", "1.0", eps, pkg)
+    script = textwrap.dedent(
+        """
+        import json
+        import tracktransition
+        from tracktransition.cli.app import Fail
+        from tracktransition.cli.studies import _check_rule
+        from tracktransition.longterm import LongTermOptions
+        from tracktransition.longterm.rules import REEVALUATION_RULES
+
+        _check_rule("step")
+        try:
+            _check_rule("stpe")
+        except Fail as exc:
+            refused = str(exc)
+        print(json.dumps({
+            "rules": REEVALUATION_RULES.names(),
+            "module": REEVALUATION_RULES.get("step").__module__,
+            "options": LongTermOptions(traffic_axles=1e6, reevaluation="step").reevaluation,
+            "refused": refused,
+        }))
+        """
+    )
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(tmp_path / "site"), str(SRC)]))
+    cmd = [sys.executable, "-c", script]
+    out = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=300, check=False)
+    assert out.returncode == 0, out.stderr
+    got = json.loads(out.stdout)
+    assert got["rules"] == ["controlled", "literal", "step"]
+    assert got["module"] == "toy_plugin" and got["options"] == "step"
+    assert got["refused"] == "--rule: must be 'controlled', 'literal' or 'step'"
+
+
 def test_plugins_are_not_loaded_here():
     """The example plug-in is not installed in this interpreter: nothing of it leaks."""
     assert "linear_example" not in SETTLEMENT_LAWS
+    assert REEVALUATION_RULES.names() == ["controlled", "literal"]

@@ -1,5 +1,5 @@
 """Registries: named choices (section and component types, integrators, settlement laws,
-the outputs of searches).
+the outputs of searches, run kinds, the long-term loop's re-evaluation rules).
 
 A registry maps a name to an object (usually a class) and answers an unknown name
 with a message that lists the known ones, so that a typo in an input file names the
@@ -70,6 +70,7 @@ GROUPS = {
     "algorithm": "tracktransition.integrators",
     "output": "tracktransition.outputs",
     "run kind": "tracktransition.run_kinds",
+    "re-evaluation rule": "tracktransition.reevaluation_rules",
 }
 
 #: The distribution whose entry points are the built-ins (:attr:`Registry.builtins`).

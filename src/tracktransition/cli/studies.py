@@ -30,6 +30,16 @@ def _run(run, name: str, total: int):
     return s
 
 
+def _check_rule(rule: str) -> None:
+    """Refuse a ``--rule`` that no registered re-evaluation rule has (plug-ins' included;
+    "settlement" is the older name of "literal")."""
+    from ..longterm.rules import REEVALUATION_RULES  # this command's only
+
+    if rule != "settlement" and rule not in REEVALUATION_RULES:
+        *rest, last = (repr(n) for n in REEVALUATION_RULES)
+        raise Fail(f"--rule: must be {', '.join(rest)} or {last}")
+
+
 def _cases(source: str):
     from ..studies.spec import StudyError, expand, load_study  # this command's only
 
@@ -100,8 +110,8 @@ def reproduce(
     ] = None,
 ) -> None:
     """Run the dissertation's studies and compare with its numbers."""
-    if rule not in (None, "controlled", "literal", "settlement"):
-        raise Fail("--rule: must be 'controlled' or 'literal'")
+    if rule is not None:
+        _check_rule(rule)
     if name is not None and name not in api.REPRODUCIBLE:
         raise Fail(f"reproduce: unknown study '{name}'; known: {', '.join(api.REPRODUCIBLE)}")
     for n in [name] if name else api.REPRODUCIBLE:

@@ -145,7 +145,9 @@ class LiteralRule:
 
 
 #: The re-evaluation rules by name (``LongTermOptions.reevaluation``): classes meeting
-#: :class:`ReevaluationRule`. "settlement" is the older name of "literal".
+#: :class:`ReevaluationRule`. "settlement" is the older name of "literal". Plug-ins name
+#: theirs in the entry-point group ``tracktransition.reevaluation_rules`` (the entry
+#: point's name is the rule's).
 REEVALUATION_RULES: Registry[type[ReevaluationRule]] = Registry("re-evaluation rule")
 REEVALUATION_RULES.register(ControlledRule, name="controlled")
 REEVALUATION_RULES.register(LiteralRule, name="literal")
