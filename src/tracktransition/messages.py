@@ -71,6 +71,16 @@ def _fields(tp) -> dict:
     return getattr(tp, "__pydantic_fields__", None) or {}
 
 
+def _keys(node: _Node | None) -> list[str]:
+    """The keys a table takes: its fields, then those its class takes beyond them
+    (``extra_fields()``: a plug-in integrator's options in a study's ``[pass]`` table)."""
+    if node is None:
+        return []
+    tp = _strip(node.tp, node.meta)[0]
+    extra = getattr(tp, "extra_fields", None)
+    return [*_fields(tp), *(extra() if callable(extra) else ())]
+
+
 def _step(node: _Node, part) -> _Node | None:
     """The node one location part below ``node``; None where the annotations end."""
     tp, meta = _strip(node.tp, node.meta)
@@ -229,7 +239,7 @@ def describe_problem(e: Mapping[str, Any], root: type | None, data: Any = None) 
     elif kind in ("missing", "missing_argument"):
         msg = f"missing; expected {want}" if want else "missing"
     elif kind in ("extra_forbidden", "unexpected_keyword_argument"):
-        known = ", ".join(_fields(_strip(parent.tp, parent.meta)[0])) if parent else ""
+        known = ", ".join(_keys(parent))
         noun = parent.noun if parent else "this table"
         msg = f"is not a field of the {noun} (check the spelling)"
         msg += f"; the fields are: {known}" if known else ""
@@ -313,8 +323,7 @@ def _formatted(exc: ValidationError, origin: str, root: type | None, data: Any, 
         unknown = e["type"] in ("extra_forbidden", "unexpected_keyword_argument")
         if hints and unknown and e["loc"]:
             _, _, parent = _walk(root, tuple(e["loc"]), data)
-            known = list(_fields(_strip(parent.tp, parent.meta)[0])) if parent else []
-            line += did_you_mean(str(e["loc"][-1]), known)
+            line += did_you_mean(str(e["loc"][-1]), _keys(parent))
         if line not in lines:
             lines.append(line)
     return "\n".join(lines)

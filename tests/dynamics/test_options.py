@@ -24,6 +24,7 @@ from tracktransition.dynamics.setup import (
 )
 from tracktransition.dynamics.zhai import Zhai, ZhaiModal, ZhaiOptions
 from tracktransition.inputs import load_design, load_vehicle
+from tracktransition.studies.spec import StudyError, expand
 
 
 def test_the_flat_keys_build_the_integrators_own_options():
@@ -142,6 +143,30 @@ def test_a_plug_in_integrator_with_its_own_options_runs(registries, scenario):
     assert got == [ToyOptions(0.1)] and r.algorithm == "newmark"
     ref = run_pass(scenario, PassOptions(rest_tolerance=1e-3 * 0.1))
     assert np.array_equal(r.force, ref.force)  # the same integrator, bit for bit
+
+
+def test_a_study_pass_table_takes_a_plug_in_integrators_options(registries):
+    study = {"name": "x", "kind": "pass", "designs": ["benchmark"], "vehicles": ["P"],
+             "speeds": [300], "directions": ["S"]}  # fmt: skip
+
+    @takes(ToyOptions)
+    def toy(options: ToyOptions) -> Newmark:
+        return Newmark(rest_tolerance=1e-3 * options.factor)
+
+    INTEGRATORS.register(toy, name="toy")
+    (case,) = expand(study | {"pass": {"algorithm": "toy", "factor": 0.5}})
+    assert case.pass_options.method == ToyOptions(0.5)
+    (case,) = expand(study | {"pass": {"algorithm": "toy"}, "parameters": {"pass.factor": [2]}})
+    assert case.pass_options.method == ToyOptions(2.0)
+    with pytest.raises(StudyError) as info:
+        expand(study | {"pass": {"algorithm": "toy", "factr": 0.5}})
+    line = str(info.value).split("\n")[1]
+    assert line.startswith("  pass.factr: is not a field of the pass options")
+    assert line.endswith(", factor (did you mean 'factor'?)")  # the plug-in's among the fields
+    with pytest.raises(StudyError, match="factor: must be positive"):
+        expand(study | {"pass": {"algorithm": "toy", "factor": 0}})
+    with pytest.raises(StudyError, match="factor: an option of algorithm 'toy', not of 'newmark'"):
+        expand(study | {"pass": {"factor": 0.5}})
 
 
 def test_a_factory_that_declares_no_options_gets_the_pass_options(registries):

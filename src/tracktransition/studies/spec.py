@@ -48,9 +48,10 @@ import itertools
 import json
 import math
 import tomllib
+from collections.abc import Iterable
 from dataclasses import asdict, dataclass, fields, replace
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any, ClassVar, Literal
+from typing import TYPE_CHECKING, Annotated, Any, ClassVar, Literal, cast
 
 import numpy as np
 from pydantic import (
@@ -64,12 +65,14 @@ from pydantic import (
     StrictInt,
     ValidationError,
     create_model,
+    model_validator,
 )
 from pydantic.dataclasses import dataclass as pydantic_dataclass
 
 from .. import catalog
 from .._version import __version__
 from ..digest import canonical, content_fields
+from ..dynamics.algorithms import INTEGRATORS, options_type
 from ..dynamics.setup import PassOptions, options_content, run_irregularity
 from ..errors import InputError
 from ..geometry.irregularity import MAX_SCALE, SPECTRA
@@ -337,13 +340,17 @@ def _spec_paths(values: dict) -> dict:
     return values
 
 
-def _table(name: str, doc: str, noun: str, entries: list, config: ConfigDict) -> Any:
-    """A frozen pydantic dataclass of ``entries`` (name, annotation, default)."""
+def _table(
+    name: str, doc: str, noun: str, entries: list, config: ConfigDict, methods: dict | None = None
+) -> Any:
+    """A frozen pydantic dataclass of ``entries`` (name, annotation, default), with
+    ``methods`` (validators among them) in its namespace."""
     ns: dict[str, Any] = {
         "__module__": __name__,
         "__doc__": doc,
         "__qualname__": name,
         "table_noun": noun,
+        **(methods or {}),
     }
     ns["__annotations__"] = {n: tp for n, tp, _ in entries}
     ns.update({n: d for n, _, d in entries})
@@ -359,13 +366,53 @@ def _option_entries(cls: type, units: dict[str, str]) -> list:
     return [(n, Quantity(units[n]) | None if n in units else Any, _UNSET) for n in names]
 
 
-#: The ``[pass]`` table: options of every train run (:class:`~.PassOptions`).
+def _plugin_options(declared: Iterable[str]) -> list[str]:
+    """The options of the registered integrators (declared by
+    :func:`~tracktransition.dynamics.algorithms.takes`) that are not in ``declared``: a
+    plug-in's, in registration order."""
+    out: list[str] = []
+    for algorithm in INTEGRATORS.names():
+        cls = options_type(algorithm)
+        out += [n for n in getattr(cls, "__dataclass_fields__", {}) if n not in (*declared, *out)]
+    return out
+
+
+def _with_plugin_options(cls: Any, data: Any, handler: Any) -> Any:
+    """Validate a ``[pass]`` table, a plug-in integrator's options taken as written.
+
+    The table declares the built-in options; a plug-in's are set aside, the rest
+    validated as the table says (an unknown key refused, as an unknown field), and the
+    plug-in's kept on the table as written (``PassOptions`` checks them against the
+    algorithm and the plug-in's own options class)."""
+    if not isinstance(data, dict):
+        return handler(data)
+    extra = set(cls.extra_fields())
+    table = handler({k: v for k, v in data.items() if k not in extra})
+    for k in data.keys() & extra:
+        object.__setattr__(table, k, data[k])
+    return table
+
+
+def _extra_fields(cls: Any) -> list[str]:
+    """The keys the table takes beyond its fields: the plug-in integrators' options."""
+    return _plugin_options(cls.__pydantic_fields__)
+
+
+#: The ``[pass]`` table: options of every train run (:class:`~.PassOptions`): the
+#: built-in integrators' as fields, a plug-in integrator's as written.
 PassTable = _table(
     "PassTable",
     "The ``[pass]`` table: the options of each train run.",
     "pass options",
     _option_entries(PassOptions, _PASS_UNITS),
     _OPTIONS,
+    {
+        "extra_fields": classmethod(_extra_fields),
+        # a classmethod, as the decorator's form makes it (its stubs take no classmethod)
+        "_plugin_options": model_validator(mode="wrap")(
+            cast(Any, classmethod(_with_plugin_options))
+        ),
+    },
 )
 #: The ``[settlement]`` table: loop options, the law's name and the law's parameters
 #: (which depend on the law, the design's by default: checked against it per case).
