@@ -190,23 +190,20 @@ def test_the_life_setup_refuses_a_bad_number_of_members():
         LifeSetup(-1)
 
 
+def _costed_line(table, out, policy, **kw):
+    """``tt.line`` of the cost test: its twins, a two-year horizon, one member's life."""
+    kw = {"settings": Settings(members=16, iterations=2), "serial": True,
+          "forward": failing_for_some, "plots": False, "horizon": "2 years",
+          "cost_members": 1, "maintenance": policy} | kw  # fmt: skip
+    return tt.line(table, out, **kw)
+
+
 @pytest.mark.slow
 def test_the_lines_cost_is_that_of_lifecycle_on_the_transitions_own_calibration(tmp_path):
     # a trigger low enough that the real loop tamps the twin within a two-year horizon
     policy = MaintenancePolicy(trigger=1.5e-3)
     table = line_table(tmp_path / "in", n=1, failing=False)
-    run = tt.line(
-        table,
-        tmp_path / "out",
-        settings=Settings(members=16, iterations=2),
-        serial=True,
-        forward=failing_for_some,
-        plots=False,
-        horizon="2 years",
-        cost_members=1,
-        maintenance=policy,
-        rank_by="cost",
-    )
+    run = _costed_line(table, tmp_path / "out", policy, rank_by="cost")
     (rec,) = run.records
     assert rec["status"] == "done" and rec["cost_error"] is None and rec["cost_rank"] == 1
     (t,) = read_line_table(table, Horizon(2.0), EXAMPLE)
@@ -238,18 +235,7 @@ def test_the_lines_cost_is_that_of_lifecycle_on_the_transitions_own_calibration(
     assert "Life-cycle cost" in page and "NPV of tamping alone" in page
     assert "By cost" in (run.out / "report.html").read_text()
     dearer = replace(EXAMPLE, tamping_fixed=3 * EXAMPLE.tamping_fixed, source="dearer")
-    again = tt.line(
-        table,
-        tmp_path / "out",
-        settings=Settings(members=16, iterations=2),
-        serial=True,
-        forward=failing_for_some,
-        plots=False,
-        horizon="2 years",
-        cost_members=1,
-        maintenance=policy,
-        costs=dearer,
-    )
+    again = _costed_line(table, tmp_path / "out", policy, costs=dearer)  # found: priced again
     (now,) = again.records
     assert now["reused"] and now["tamping_npv"] > rec["tamping_npv"]
     kept = json.loads((run.out / "transitions" / rec["folder"] / "record.json").read_text())
