@@ -139,3 +139,11 @@ def test_an_unknown_spec_field_is_named_with_the_closest_one(key, closest):
     assert header == "invalid input in --set:"
     assert line.startswith(f"  {key}: is not a field")
     assert line.endswith(f"(did you mean '{closest}'?)")
+
+
+def test_a_field_is_named_once_among_several_problems():
+    with pytest.raises(tt.InputError) as info:
+        SpringSpec.from_text({"load": "-5 kN", "stifness": "1 kN/mm"}, "--set")
+    lines = str(info.value).split("\n")
+    assert lines[1].startswith("  load: ") and not lines[1].startswith("  load: load:")
+    assert lines[2].startswith("  stifness: is not a field")

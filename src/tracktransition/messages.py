@@ -264,6 +264,9 @@ def describe_problem(e: Mapping[str, Any], root: type | None, data: Any = None) 
         msg = f"expected {want}, not {_shown(e.get('input'))}"
     elif kind != "value_error":
         msg = msg.replace("Input should be", "expected")
+    else:  # a reader's own error may name its field already: named once
+        field = next((p for p in reversed(e["loc"]) if not _is_noise(p)), None)
+        msg = msg.removeprefix(f"{field}: ") if isinstance(field, str) else msg
     return f"{where}: {msg}" if where else msg
 
 
