@@ -12,8 +12,6 @@ section types. No class names, validator names or dimensions of the unit library
 
 from __future__ import annotations
 
-import difflib
-import re
 import types
 import typing
 from collections.abc import Mapping
@@ -32,7 +30,6 @@ __all__ = [
     "format_validation_error",
     "describe_problem",
     "format_with_hints",
-    "with_closest_fields",
 ]
 
 #: What the root of an input file is called, by its class's name.
@@ -72,6 +69,16 @@ def _one_of(meta: tuple):
 
 def _fields(tp) -> dict:
     return getattr(tp, "__pydantic_fields__", None) or {}
+
+
+def _keys(node: _Node | None) -> list[str]:
+    """The keys a table takes: its fields, then those its class takes beyond them
+    (``extra_fields()``: a plug-in integrator's options in a study's ``[pass]`` table)."""
+    if node is None:
+        return []
+    tp = _strip(node.tp, node.meta)[0]
+    extra = getattr(tp, "extra_fields", None)
+    return [*_fields(tp), *(extra() if callable(extra) else ())]
 
 
 def _step(node: _Node, part) -> _Node | None:
@@ -232,7 +239,7 @@ def describe_problem(e: Mapping[str, Any], root: type | None, data: Any = None) 
     elif kind in ("missing", "missing_argument"):
         msg = f"missing; expected {want}" if want else "missing"
     elif kind in ("extra_forbidden", "unexpected_keyword_argument"):
-        known = ", ".join(_fields(_strip(parent.tp, parent.meta)[0])) if parent else ""
+        known = ", ".join(_keys(parent))
         noun = parent.noun if parent else "this table"
         msg = f"is not a field of the {noun} (check the spelling)"
         msg += f"; the fields are: {known}" if known else ""
@@ -257,6 +264,9 @@ def describe_problem(e: Mapping[str, Any], root: type | None, data: Any = None) 
         msg = f"expected {want}, not {_shown(e.get('input'))}"
     elif kind != "value_error":
         msg = msg.replace("Input should be", "expected")
+    else:  # a reader's own error may name its field already: named once
+        field = next((p for p in reversed(e["loc"]) if not _is_noise(p)), None)
+        msg = msg.removeprefix(f"{field}: ") if isinstance(field, str) else msg
     return f"{where}: {msg}" if where else msg
 
 
@@ -316,8 +326,7 @@ def _formatted(exc: ValidationError, origin: str, root: type | None, data: Any, 
         unknown = e["type"] in ("extra_forbidden", "unexpected_keyword_argument")
         if hints and unknown and e["loc"]:
             _, _, parent = _walk(root, tuple(e["loc"]), data)
-            known = list(_fields(_strip(parent.tp, parent.meta)[0])) if parent else []
-            line += did_you_mean(str(e["loc"][-1]), known)
+            line += did_you_mean(str(e["loc"][-1]), _keys(parent))
         if line not in lines:
             lines.append(line)
     return "\n".join(lines)
@@ -329,29 +338,3 @@ def _class_named(name: str) -> type | None:
         if cls.__name__ == name:
             return cls
     return None
-
-
-def with_closest_fields(message: str, exc: ValidationError) -> str:
-    """``message`` (:func:`format_validation_error`'s) with " (did you mean 'x'?)" after
-    each unknown key that is close to one of the fields there are.
-
-    Parameters
-    ----------
-    message : the formatted message
-    exc : the validation error it was formatted from
-    """
-    lines = message.split("\n")
-    for e in exc.errors(include_url=False):
-        if e["type"] not in ("extra_forbidden", "unexpected_keyword_argument"):
-            continue
-        key = str(e["loc"][-1])
-        for i, line in enumerate(lines):
-            m = re.search(r"; the fields are: (.*)$", line)
-            if line.strip().split(":")[0].endswith(key) and m and "(did you mean" not in line:
-                lines[i] += _closest(key, m.group(1).split(", "))
-    return "\n".join(lines)
-
-
-def _closest(name: str, known: list[str]) -> str:
-    close = difflib.get_close_matches(name, known, n=1, cutoff=0.6)
-    return f" (did you mean {close[0]!r}?)" if close else ""
