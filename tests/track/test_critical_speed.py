@@ -9,7 +9,12 @@ import pytest
 
 import tracktransition as tt
 from tracktransition.track.assembly import build_track
-from tracktransition.track.critical_speed import beam_critical_speed, critical_speed
+from tracktransition.track.critical_speed import (
+    beam_critical_speed,
+    critical_speed,
+    critical_speeds,
+    seat_beams,
+)
 
 
 def test_closed_form():
@@ -40,6 +45,33 @@ def test_seat_estimate_from_its_springs_and_masses():
     assert soft["subsection 1"] < base["subsection 1"]
     assert soft["ballasted track"] == pytest.approx(base["ballasted track"])
     assert math.isfinite(s.sections[-1].critical_speed_kmh)  # ballastless too
+
+
+def _scalar_seat_beam(lay, i, rail_mass):
+    # one seat's sums in Python floats, in the order the vectorised form keeps
+    pairs = [(lay.pad_k[i], lay.pad_c[i]), (lay.contact_k[i], lay.contact_c[i])]
+    if lay.has_ballast[i]:
+        pairs.append((lay.subgrade_k[i], lay.subgrade_c[i]))
+    pairs = [(float(k), float(c)) for k, c in pairs if k > 0 and math.isfinite(k)]
+    k_seat = 1.0 / sum(1.0 / k for k, _ in pairs)
+    c_seat = k_seat**2 * sum(c / k**2 for k, c in pairs)
+    spacing = float(np.mean(np.diff(lay.x[max(i - 1, 0) : i + 2])))
+    m = rail_mass + (lay.sleeper_mass[i] + lay.ballast_mass[i]) / spacing
+    return k_seat / spacing, float(m), c_seat / spacing
+
+
+@pytest.mark.parametrize("name", ["benchmark", "standard", "L123_U2", "graded", "bridge"])
+def test_every_seat_at_once_gives_each_seats_floats(name):
+    d = tt.load_design(name)
+    sys = build_track(d)
+    lay, mass = sys.layout, d.rail.mass_per_length
+    k, m, c = seat_beams(lay, mass)
+    v = critical_speeds(lay, sys.rail_ei, mass)
+    for i in range(lay.n):
+        want = _scalar_seat_beam(lay, i, mass)
+        assert (float(k[i]), float(m[i]), float(c[i])) == want  # bit for bit
+        assert float(v[i]) == beam_critical_speed(want[0], sys.rail_ei, want[1])
+        assert critical_speed(lay, i, sys.rail_ei, mass) == float(v[i])
 
 
 def test_a_run_near_the_critical_speed_warns():

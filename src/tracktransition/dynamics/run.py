@@ -21,7 +21,7 @@ from ..errors import TrackTransitionWarning
 from ..model.limits import LIMITS, limit
 from ..plausibility import check_pass
 from ..registry import RegistryError
-from ..track.critical_speed import CRITICAL_FRACTION, critical_speed
+from ..track.critical_speed import CRITICAL_FRACTION, critical_speeds
 from .contract import INTEGRATORS, Histories, deck_nodes
 from .newmark import Newmark
 from .setup import (
@@ -133,7 +133,7 @@ def _check_critical_speed(setup: PassSetup) -> None:
     lay = setup.track.layout
     rail = setup.scenario.design.rail
     seats = np.flatnonzero(lay.in_design)
-    v = min(critical_speed(lay, int(i), setup.track.rail_ei, rail.mass_per_length) for i in seats)
+    v = float(np.min(critical_speeds(lay, setup.track.rail_ei, rail.mass_per_length)[seats]))
     speed = setup.scenario.speed
     if speed > CRITICAL_FRACTION * v:
         warnings.warn(

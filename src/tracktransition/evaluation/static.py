@@ -6,7 +6,7 @@ import numpy as np
 
 from ..static.stiffness import StiffnessResult
 from ..track.assembly import TrackSystem
-from ..track.critical_speed import critical_speed
+from ..track.critical_speed import critical_speeds
 from .limits import DIN_EN_16432_2_MAX_DEFLECTION_DIFFERENCE
 from .summaries import SectionFigures, StaticSummary
 
@@ -105,7 +105,7 @@ def static_summary(
     result : the stiffness analysis (eq. 15) of it
     limit : largest adjacent-section deflection difference allowed [m]
     rail_mass : the rail's mass per length [kg/m], for the critical speed of each
-        section (:func:`~tracktransition.track.critical_speed.critical_speed`); None:
+        section (:func:`~tracktransition.track.critical_speed.critical_speeds`); None:
         not computed
 
     Notes
@@ -121,11 +121,8 @@ def static_summary(
     biggest = float(diff[j]) if diff.size else 0.0
     base = result.base
     m = lay.in_design
-    vcr = (
-        {}
-        if rail_mass is None
-        else {n: 3.6 * critical_speed(lay, i, system.rail_ei, rail_mass) for n, i, _ in mids}
-    )
+    speeds = None if rail_mass is None else critical_speeds(lay, system.rail_ei, rail_mass)
+    vcr = {} if speeds is None else {n: 3.6 * float(speeds[i]) for n, i, _ in mids}
     return StaticSummary(
         design=design_name,
         load_kN=result.load / 1e3,

@@ -36,6 +36,8 @@ __all__ = [
     "beam_critical_speed",
     "beam_decay_length",
     "seat_beam",
+    "seat_beams",
+    "critical_speeds",
     "decay_length",
     "CRITICAL_FRACTION",
 ]
@@ -76,12 +78,73 @@ def beam_decay_length(k: float, ei: float, m: float, c: float, v: float) -> floa
     return 1.0 / slowest if slowest > 1e-9 * float(np.max(np.abs(s))) else math.inf
 
 
-def seat_beam(layout, seat: int, rail_mass: float) -> tuple[float, float, float]:
-    """The beam on a foundation that a rail seat smears over its spacing (single layer).
+def _libm_power(a: np.ndarray, p: float) -> np.ndarray:
+    """``a ** p`` elementwise as a Python float computes it (the C library's ``pow``).
 
-    The pad, the sleeper support and the ballast-subgrade spring act in series; their
-    dampers are carried with them (Kelvin elements in series: c = k^2 sum c_i / k_i^2
-    at low frequency), and every mass of the seat moves with the rail.
+    numpy's power does not give the same bits: it squares by multiplying, and has
+    pow loops of its own; the scalar is taken once per distinct value.
+    """
+    values, where = np.unique(a, return_inverse=True)
+    return np.array([v**p for v in values.tolist()], float)[where].reshape(a.shape)
+
+
+def seat_beams(layout, rail_mass: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The beam on a foundation that each rail seat smears over its spacing (single
+    layer), for every seat of ``layout`` at once.
+
+    The pad, the sleeper support and the ballast-subgrade spring act in series (a
+    spring that is not positive and finite is left out); their dampers are carried
+    with them (Kelvin elements in series: c = k^2 sum c_i / k_i^2 at low frequency),
+    and every mass of the seat moves with the rail. The spacing of a seat is the mean
+    of its distances to its neighbours (the one distance at either end).
+
+    Parameters
+    ----------
+    layout : the track's :class:`~tracktransition.track.layout.SeatLayout`
+    rail_mass : mass of the rail per length [kg/m]
+
+    Returns
+    -------
+    k, m, c : foundation modulus [N/m^2], mass [kg/m] and damping [N s/m^2] per
+        length, arrays (n,) over the seats
+
+    Notes
+    -----
+    Sums run over the pad, the support and the subgrade in that order and every
+    square is the C library's, so that each value is the same float as a seat's
+    scalar sum gives.
+    """
+    springs = [
+        (np.asarray(layout.pad_k, float), np.asarray(layout.pad_c, float), True),
+        (np.asarray(layout.contact_k, float), np.asarray(layout.contact_c, float), True),
+        (np.asarray(layout.subgrade_k, float), np.asarray(layout.subgrade_c, float),
+         np.asarray(layout.has_ballast, bool)),
+    ]  # fmt: skip
+    compliance = np.zeros(len(layout.x))
+    used = []
+    for k, c, present in springs:
+        ok = present & (k > 0) & np.isfinite(k)
+        used.append((k, c, ok))
+        compliance = compliance + np.divide(1.0, k, out=np.zeros_like(k), where=ok)
+    with np.errstate(divide="ignore"):
+        k_seat = 1.0 / compliance
+    damping = np.zeros(len(layout.x))
+    for k, c, ok in used:
+        k2 = _libm_power(np.where(ok, k, 1.0), 2)
+        damping = damping + np.divide(c, k2, out=np.zeros_like(k), where=ok)
+    c_seat = _libm_power(k_seat, 2) * damping
+    d = np.diff(np.asarray(layout.x, float))
+    spacing = np.full(len(layout.x), np.nan)
+    if d.size:
+        spacing[1:-1] = (d[:-1] + d[1:]) / 2.0
+        spacing[0], spacing[-1] = d[0], d[-1]
+    m = rail_mass + (layout.sleeper_mass + layout.ballast_mass) / spacing
+    return k_seat / spacing, m, c_seat / spacing
+
+
+def seat_beam(layout, seat: int, rail_mass: float) -> tuple[float, float, float]:
+    """The beam on a foundation that one rail seat smears over its spacing (single
+    layer): :func:`seat_beams` at ``seat``.
 
     Parameters
     ----------
@@ -93,16 +156,23 @@ def seat_beam(layout, seat: int, rail_mass: float) -> tuple[float, float, float]
     -------
     k, m, c : foundation modulus [N/m^2], mass [kg/m] and damping [N s/m^2] per length
     """
+    k, m, c = seat_beams(layout, rail_mass)
     i = int(seat)
-    pairs = [(layout.pad_k[i], layout.pad_c[i]), (layout.contact_k[i], layout.contact_c[i])]
-    if layout.has_ballast[i]:
-        pairs.append((layout.subgrade_k[i], layout.subgrade_c[i]))
-    pairs = [(float(k), float(c)) for k, c in pairs if k > 0 and math.isfinite(k)]
-    k_seat = 1.0 / sum(1.0 / k for k, _ in pairs)
-    c_seat = k_seat**2 * sum(c / k**2 for k, c in pairs)
-    spacing = float(np.mean(np.diff(layout.x[max(i - 1, 0) : i + 2])))
-    m = rail_mass + (layout.sleeper_mass[i] + layout.ballast_mass[i]) / spacing
-    return k_seat / spacing, float(m), c_seat / spacing
+    return float(k[i]), float(m[i]), float(c[i])
+
+
+def critical_speeds(layout, rail_ei: float, rail_mass: float) -> np.ndarray:
+    """Critical speed of the track at every rail seat (single-layer estimate,
+    :func:`seat_beams`) [m/s], the same floats as :func:`beam_critical_speed` gives.
+
+    Parameters
+    ----------
+    layout : the track's :class:`~tracktransition.track.layout.SeatLayout`
+    rail_ei : bending stiffness of the rail [N m^2]
+    rail_mass : mass of the rail per length [kg/m]
+    """
+    k, m, _ = seat_beams(layout, rail_mass)
+    return _libm_power(4.0 * k * rail_ei / (m * m), 0.25)
 
 
 def critical_speed(layout, seat: int, rail_ei: float, rail_mass: float) -> float:
@@ -130,5 +200,7 @@ def decay_length(layout, seats, rail_ei: float, rail_mass: float, speed: float) 
     rail_mass : mass of the rail per length [kg/m]
     speed : speed of the train [m/s]
     """
-    beams = {seat_beam(layout, i, rail_mass) for i in seats}  # few distinct seats
-    return max(beam_decay_length(k, rail_ei, m, c, speed) for k, m, c in beams)
+    k, m, c = seat_beams(layout, rail_mass)
+    i = np.asarray(seats, int)
+    beams = set(zip(k[i].tolist(), m[i].tolist(), c[i].tolist()))  # few distinct seats
+    return max(beam_decay_length(kb, rail_ei, mb, cb, speed) for kb, mb, cb in beams)
