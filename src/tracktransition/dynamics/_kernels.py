@@ -435,39 +435,52 @@ def add_columns(u, cols, col_lo, shape, rnum, dp):
 @njit(cache=True)
 def rail_columns(lrow, lcol, rail_dof, rel_tol):
     """Windowed columns of A^-1 for the DoFs ``rail_dof`` (see
-    :func:`tracktransition.dynamics.system.rail_columns`), by local solves."""
+    :func:`tracktransition.dynamics.system.rail_columns`), by local solves.
+
+    One solve per column: its values over the solved range are kept until the widest
+    window, which every column's band takes, is known.
+    """
     n = lrow.shape[0]
     nr = rail_dof.shape[0]
     rhs = np.zeros(n)
     x = np.zeros(n)
     lo = np.empty(nr, np.int64)
     hi = np.empty(nr, np.int64)
-    for sweep in range(2):
-        if sweep == 1:
-            w = 1
-            for r in range(nr):
-                w = max(w, hi[r] - lo[r] + 1)
-            cols = np.zeros((nr, w))
-        for r in range(nr):
-            d = rail_dof[r]
-            rhs[d] = 1.0
-            a, b = band_solve_local(lrow, lcol, rhs, x, d, d + 1, 1e-3 * rel_tol)
-            rhs[d] = 0.0
-            big = 0.0
-            for k in range(a, b):
-                big = max(big, abs(x[k]))
-            if sweep == 0:
-                first, last = b, a
-                for k in range(a, b):
-                    if abs(x[k]) > rel_tol * big:
-                        first = min(first, k)
-                        last = max(last, k)
-                lo[r], hi[r] = first, last
-            else:
-                start = min(lo[r], max(0, n - w))
-                lo[r] = start
-                for k in range(start, min(n, start + w)):
-                    cols[r, k - start] = x[k]
-            for k in range(a, b):
-                x[k] = 0.0
+    sa = np.empty(nr, np.int64)
+    sb = np.empty(nr, np.int64)
+    off = np.zeros(nr + 1, np.int64)
+    kept = np.empty(64 * nr + 1)
+    for r in range(nr):
+        d = rail_dof[r]
+        rhs[d] = 1.0
+        a, b = band_solve_local(lrow, lcol, rhs, x, d, d + 1, 1e-3 * rel_tol)
+        rhs[d] = 0.0
+        big = 0.0
+        for k in range(a, b):
+            big = max(big, abs(x[k]))
+        first, last = b, a
+        for k in range(a, b):
+            if abs(x[k]) > rel_tol * big:
+                first = min(first, k)
+                last = max(last, k)
+        lo[r], hi[r] = first, last
+        sa[r], sb[r] = a, b
+        off[r + 1] = off[r] + (b - a)
+        if off[r + 1] > kept.shape[0]:
+            grown = np.empty(max(2 * kept.shape[0], off[r + 1]))
+            for k in range(off[r]):  # a loop, not a slice copy: less to compile
+                grown[k] = kept[k]
+            kept = grown
+        for k in range(a, b):
+            kept[off[r] + k - a] = x[k]
+            x[k] = 0.0
+    w = 1
+    for r in range(nr):
+        w = max(w, hi[r] - lo[r] + 1)
+    cols = np.zeros((nr, w))
+    for r in range(nr):
+        start = min(lo[r], max(0, n - w))
+        lo[r] = start
+        for k in range(max(start, sa[r]), min(n, start + w, sb[r])):
+            cols[r, k - start] = kept[off[r] + k - sa[r]]
     return cols, lo
