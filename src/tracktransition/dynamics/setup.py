@@ -521,6 +521,8 @@ def _static_start(
     factors=None,
     wheel_eta: np.ndarray | None = None,
 ):
+    if factors is None:  # the loaded state starts with the self-weight state's tangent
+        factors = Factorisations()
     base = self_weight_equilibrium(track, sc.settlement, cache=factors)
     w = veh.static_wheel_load
     st = loaded_equilibrium(track, base, [(x, w) for x in wheel_x], cache=factors)

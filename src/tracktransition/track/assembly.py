@@ -174,9 +174,12 @@ class TrackSystem:
                 f"position {x:g} m lies outside the modelled rail "
                 f"[{self.rail_x[0]:g}, {self.rail_x[-1]:g}] m"
             )
-        e = int(np.clip(np.searchsorted(self.rail_x, x, side="right") - 1, 0, len(self.rail_x) - 2))
-        l = self.rail_x[e + 1] - self.rail_x[e]
-        return e, float(np.clip((x - self.rail_x[e]) / l, 0.0, 1.0)), float(l)
+        e = int(np.searchsorted(self.rail_x, x, side="right")) - 1
+        e = min(max(e, 0), len(self.rail_x) - 2)  # builtins: np.clip is slow on scalars
+        l = float(self.rail_x[e + 1] - self.rail_x[e])
+        xi = (float(x) - float(self.rail_x[e])) / l
+        # np.clip's choices: 0.0 for -0.0, NaN kept
+        return e, 0.0 if xi <= 0.0 else (1.0 if xi >= 1.0 else xi), l
 
     def rail_load(self, x: float, force: float) -> np.ndarray:
         """Consistent load vector of a vertical force on the main rail at x [N].

@@ -148,10 +148,12 @@ def mesh_between(points: np.ndarray, per_interval: int | np.ndarray) -> np.ndarr
     """
     points = np.asarray(points, float)
     per = np.broadcast_to(np.asarray(per_interval, int), (len(points) - 1,))
-    parts = [points[:1]]
-    for a, b, k in zip(points[:-1], points[1:], per):
-        parts.append(a + (b - a) * np.arange(1, k + 1) / k)
-    return np.concatenate(parts)
+    # node j of k in the interval [a, b]: a + (b - a) * j / k, all intervals at once
+    a = np.repeat(points[:-1], per)
+    span = np.repeat(points[1:] - points[:-1], per)
+    k = np.repeat(per, per)
+    j = np.arange(1, len(k) + 1) - np.repeat(np.cumsum(per) - per, per)
+    return np.concatenate([points[:1], a + span * j / k])
 
 
 def assemble_beam(

@@ -313,12 +313,11 @@ def in_range(x: np.ndarray, start: float, end: float) -> np.ndarray:
 
 def _seat_positions(design: Design) -> tuple[np.ndarray, np.ndarray]:
     """Positions and section index of the design seats (no boundary)."""
-    xs, sec = [0.0], [0]
+    xs, sec = [np.zeros(1)], [np.zeros(1, int)]
     for i, ((x0, _x1), s) in enumerate(zip(design.section_bounds, design.sections)):
-        for k in range(1, s.n_seats + 1):
-            xs.append(x0 + k * s.seat_spacing)
-            sec.append(i)
-    return np.array(xs), np.array(sec)
+        xs.append(x0 + np.arange(1, s.n_seats + 1) * s.seat_spacing)
+        sec.append(np.full(s.n_seats, i))
+    return np.concatenate(xs), np.concatenate(sec)
 
 
 def resolve_layout(design: Design) -> SeatLayout:
