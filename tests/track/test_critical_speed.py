@@ -11,8 +11,10 @@ import tracktransition as tt
 from tracktransition.track.assembly import build_track
 from tracktransition.track.critical_speed import (
     beam_critical_speed,
+    beam_decay_length,
     critical_speed,
     critical_speeds,
+    decay_length,
     seat_beams,
 )
 
@@ -72,6 +74,11 @@ def test_every_seat_at_once_gives_each_seats_floats(name):
         assert (float(k[i]), float(m[i]), float(c[i])) == want  # bit for bit
         assert float(v[i]) == beam_critical_speed(want[0], sys.rail_ei, want[1])
         assert critical_speed(lay, i, sys.rail_ei, mass) == float(v[i])
+    # the decay length of all seats in one eigenvalue call: each seat's, the slowest
+    beams = [_scalar_seat_beam(lay, i, mass) for i in range(lay.n)]
+    for speed in (10.0, 83.3, 1.1 * float(np.min(v))):
+        slowest = max(beam_decay_length(kb, sys.rail_ei, mb, cb, speed) for kb, mb, cb in beams)
+        assert decay_length(lay, np.arange(lay.n), sys.rail_ei, mass, speed) == slowest
 
 
 def test_a_run_near_the_critical_speed_warns():

@@ -202,5 +202,22 @@ def decay_length(layout, seats, rail_ei: float, rail_mass: float, speed: float) 
     """
     k, m, c = seat_beams(layout, rail_mass)
     i = np.asarray(seats, int)
-    beams = set(zip(k[i].tolist(), m[i].tolist(), c[i].tolist()))  # few distinct seats
-    return max(beam_decay_length(kb, rail_ei, mb, cb, speed) for kb, mb, cb in beams)
+    beams = np.array(sorted(set(zip(k[i].tolist(), m[i].tolist(), c[i].tolist()))))
+    if not (rail_ei != 0 and np.all(beams[:, 0] != 0)):  # np.roots would strip a zero
+        return max(beam_decay_length(kb, rail_ei, mb, cb, speed) for kb, mb, cb in beams)
+    return max(_decay_lengths(beams[:, 0], rail_ei, beams[:, 1], beams[:, 2], speed))
+
+
+def _decay_lengths(k, ei, m, c, v) -> list[float]:
+    """:func:`beam_decay_length` of many beams at once, the same floats: the roots by
+    the eigenvalues of np.roots' companion matrices, all in one call."""
+    p = np.stack([np.full_like(k, ei), np.zeros_like(k), m * v * v, -c * v, k], axis=1)
+    companion = np.zeros((len(k), 4, 4))
+    companion[:, 1:, :-1] = np.eye(3)
+    companion[:, 0, :] = -p[:, 1:] / p[:, :1]
+    s = np.linalg.eigvals(companion)
+    slowest = np.min(np.abs(s.real), axis=1)
+    largest = np.max(np.abs(s), axis=1)
+    return [
+        1.0 / a if a > 1e-9 * b else math.inf for a, b in zip(slowest.tolist(), largest.tolist())
+    ]
