@@ -114,9 +114,10 @@ def seat_beams(layout, rail_mass: float) -> tuple[np.ndarray, np.ndarray, np.nda
     square is the C library's, so that each value is the same float as a seat's
     scalar sum gives.
     """
+    every = np.ones(len(layout.x), bool)
     springs = [
-        (np.asarray(layout.pad_k, float), np.asarray(layout.pad_c, float), True),
-        (np.asarray(layout.contact_k, float), np.asarray(layout.contact_c, float), True),
+        (np.asarray(layout.pad_k, float), np.asarray(layout.pad_c, float), every),
+        (np.asarray(layout.contact_k, float), np.asarray(layout.contact_c, float), every),
         (np.asarray(layout.subgrade_k, float), np.asarray(layout.subgrade_c, float),
          np.asarray(layout.has_ballast, bool)),
     ]  # fmt: skip
