@@ -26,6 +26,7 @@ __all__ = [
     "band_factor",
     "shared_pattern",
     "rail_columns",
+    "symmetric_permutation",
     "reference_slopes",
     "position_order",
     "largest_eigenvalue",
@@ -167,7 +168,7 @@ def prepare(track: TrackSystem, u0: np.ndarray, gap: np.ndarray) -> DynamicArray
     iperm[perm] = np.arange(n)
 
     def P(a):
-        return sp.csr_matrix(a)[perm][:, perm].tocsr()
+        return symmetric_permutation(a, perm, iperm)
 
     s, q = track.sleeper_dof, el.f_s
     if np.any(np.diff(iperm[s]) <= 0) or (len(q) and np.any(np.diff(iperm[q]) < 0)):
@@ -188,6 +189,29 @@ def prepare(track: TrackSystem, u0: np.ndarray, gap: np.ndarray) -> DynamicArray
         ballast_dof=new.c_b,
         dof_x=dof_positions(track)[0][perm],
     )
+
+
+def symmetric_permutation(a: sp.spmatrix, perm: np.ndarray, iperm: np.ndarray) -> sp.csr_matrix:
+    """``a[perm][:, perm]`` as CSR, without scipy's two fancy indexings.
+
+    Row ``i`` of the result holds the entries of row ``perm[i]`` of ``a`` in their
+    stored order, each column ``j`` renumbered ``iperm[j]``: the arrays that the two
+    indexings give, so that products with the result sum in the same order.
+
+    Parameters
+    ----------
+    a : square sparse matrix
+    perm : new order of the rows and columns (``perm[new] = old``)
+    iperm : its inverse (``iperm[old] = new``)
+    """
+    a = sp.csr_matrix(a)
+    lengths = np.diff(a.indptr)[perm]
+    indptr = np.zeros(len(perm) + 1, np.int64)
+    np.cumsum(lengths, out=indptr[1:])
+    # position of each entry of the result in a: its row's start in a, then its rank
+    rank = np.arange(indptr[-1]) - np.repeat(indptr[:-1], lengths)
+    take = np.repeat(a.indptr[perm].astype(np.int64), lengths) + rank
+    return sp.csr_matrix((a.data[take], iperm[a.indices[take]], indptr), shape=a.shape)
 
 
 def rail_columns(
