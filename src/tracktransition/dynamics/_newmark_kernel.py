@@ -104,27 +104,28 @@ class Tolerances(NamedTuple):
 
 
 @njit(**KERNEL_HELPER)
-def predict_pseudo_forces(step, s0, s1, q0, q1, el, st):
+def predict_pseudo_forces(step, s0, s1, q0, q1, el, g, gc, gf, gc_last, gf_last, c_step, f_step):
     """Extrapolate the pseudo-forces of the elements s0..s1, q0..q1 to this step.
 
     An element updated in the last step moves on by its last change, so that the
     first solve of the step starts near its fixed point; one not updated then keeps
-    its value. The iteration of the step corrects the guess.
+    its value. The iteration of the step corrects the guess. The arrays of the state
+    come one by one, not as the whole :class:`NewmarkState`: a tuple argument is taken
+    apart into all its arrays at each call, for LLVM to put together again.
     """
-    g, gc, gf = st.g, st.gc, st.gf
     for i in range(s0, s1):
-        d = gc[i] - st.gc_last[i] if st.c_step[i] == step - 1 else 0.0
-        st.gc_last[i] = gc[i]
-        st.c_step[i] = step
+        d = gc[i] - gc_last[i] if c_step[i] == step - 1 else 0.0
+        gc_last[i] = gc[i]
+        c_step[i] = step
         if d != 0.0:
             gc[i] += d
             g[el.c_s[i]] += d
             if el.c_b[i] >= 0:
                 g[el.c_b[i]] -= d
     for i in range(q0, q1):
-        d = gf[i] - st.gf_last[i] if st.f_step[i] == step - 1 else 0.0
-        st.gf_last[i] = gf[i]
-        st.f_step[i] = step
+        d = gf[i] - gf_last[i] if f_step[i] == step - 1 else 0.0
+        gf_last[i] = gf[i]
+        f_step[i] = step
         if d != 0.0:
             gf[i] += d
             g[el.f_r[i]] += d
@@ -156,7 +157,7 @@ def element_compliances(lrow, lcol, a, b, eps):
 
 
 @njit(**KERNEL_HELPER)
-def newton_scaling(u, el, s0, s1, q0, q1, c1, mat, st):
+def newton_scaling(u, el, s0, s1, q0, q1, c1, comp_c, comp_f, g, gc, gf, gc_prev, gf_prev, cstate):
     """Scale each element's pseudo-force change of the iteration by 1 / (1 + g' c).
 
     g' is the derivative of the element's pseudo-force by its deformation (an open
@@ -164,24 +165,24 @@ def newton_scaling(u, el, s0, s1, q0, q1, c1, mat, st):
     curve's slope less the reference slope) and c its compliance under K^: the
     Newton step of each element's own fixed point, so that a hanging sleeper or a
     fastening off its reference slope converges in a few iterations, not tens.
+    ``comp_c``, ``comp_f`` are :class:`Implicit`'s, the other arrays the state's.
     """
-    g, gc, gf = st.g, st.gc, st.gf
     for i in range(s0, s1):
-        d = gc[i] - st.gc_prev[i]
-        if d == 0.0 or st.cstate[i] == 1:
+        d = gc[i] - gc_prev[i]
+        if d == 0.0 or cstate[i] == 1:
             continue
-        den = 1.0 - (el.c_k[i] + c1 * el.c_c[i]) * mat.comp_c[i]
+        den = 1.0 - (el.c_k[i] + c1 * el.c_c[i]) * comp_c[i]
         extra = d * (1.0 / max(den, 0.05) - 1.0)
         gc[i] += extra
         g[el.c_s[i]] += extra
         if el.c_b[i] >= 0:
             g[el.c_b[i]] -= extra
     for i in range(q0, q1):
-        d = gf[i] - st.gf_prev[i]
+        d = gf[i] - gf_prev[i]
         if d == 0.0:
             continue
         _, slope, _ = curve_force(u[el.f_r[i]] - u[el.f_s[i]], el.cd, el.cf, el.f_c0[i], el.f_c1[i])
-        den = 1.0 + (slope - el.f_ref[i]) * mat.comp_f[i]
+        den = 1.0 + (slope - el.f_ref[i]) * comp_f[i]
         extra = d * (1.0 / max(den, 0.05) - 1.0)
         gf[i] += extra
         g[el.f_r[i]] += extra
@@ -189,31 +190,32 @@ def newton_scaling(u, el, s0, s1, q0, q1, c1, mat, st):
 
 
 @njit(**KERNEL_HELPER)
-def resolve_changes(lrow, lcol, el, s0, s1, q0, q1, st, rhs, du, x, slo, shi, eps):
+def resolve_changes(lrow, lcol, el, s0, s1, q0, q1, gc, gf, gc_prev, gf_prev, rhs, du, x, slo, shi,
+                    eps):  # fmt: skip
     """du -= K^-1 dg for the change dg of the pseudo-forces of contacts s0..s1 and
-    fastenings q0..q1 in the last update (against ``st.gc_prev``, ``st.gf_prev``), by a
+    fastenings q0..q1 in the last update (``gc``, ``gf`` against ``gc_prev``, ``gf_prev``), by a
     local solve around the elements that changed. Returns the range of du, widened
     where the correction reaches beyond it."""
     clo, chi = rhs.shape[0], np.int64(0)
     for i in range(s0, s1):
-        if st.gc[i] != st.gc_prev[i]:
+        if gc[i] != gc_prev[i]:
             for k in (el.c_s[i], el.c_b[i]):
                 if k >= 0:
                     clo, chi = min(clo, k), max(chi, k + 1)
     for i in range(q0, q1):
-        if st.gf[i] != st.gf_prev[i]:
+        if gf[i] != gf_prev[i]:
             clo = min(clo, el.f_r[i], el.f_s[i])
             chi = max(chi, el.f_r[i] + 1, el.f_s[i] + 1)
     if chi <= clo:
         return slo, shi
     rhs[clo:chi] = 0.0
     for i in range(s0, s1):
-        d = st.gc[i] - st.gc_prev[i]
+        d = gc[i] - gc_prev[i]
         rhs[el.c_s[i]] -= d
         if el.c_b[i] >= 0:
             rhs[el.c_b[i]] += d
     for i in range(q0, q1):
-        d = st.gf[i] - st.gf_prev[i]
+        d = gf[i] - gf_prev[i]
         rhs[el.f_r[i]] -= d
         rhs[el.f_s[i]] += d
     a, b = band_solve_local(lrow, lcol, rhs, x, clo, chi, eps)
@@ -302,6 +304,9 @@ def newmark_run(i0, i1, dt, motion, mat, el, wheels, veh, tol, st, mon, out):
     w0 = np.empty(nw)
     uvn = np.empty(nv)
     x = np.zeros(n)
+    # one return at the end: numba releases every array of the kernel at each return,
+    # a few thousand lines of IR for LLVM to take apart again per return
+    status, last = OK, i1
     for i in range(i0, i1):
         t1 = (i + 1) * dt
         wheel_positions(t1, motion, xw)
@@ -343,7 +348,8 @@ def newmark_run(i0, i1, dt, motion, mat, el, wheels, veh, tol, st, mon, out):
             A[j, j] += cloc[j]
         s0, s1 = seat_range(c_s, lo, hi)
         q0, q1 = seat_range(f_s, lo, hi)
-        predict_pseudo_forces(i, s0, s1, q0, q1, el, st)
+        predict_pseudo_forces(i, s0, s1, q0, q1, el, g, st.gc, st.gf, st.gc_last, st.gf_last,
+                              st.c_step, st.f_step)  # fmt: skip
         it = 0
         converged = False
         slo, shi = lo, hi
@@ -360,8 +366,8 @@ def newmark_run(i0, i1, dt, motion, mat, el, wheels, veh, tol, st, mon, out):
                 slo, shi = band_solve_local(lrow, lcol, rhs, du, lo, hi, tol.eps)
             else:
                 # only the pseudo-forces that moved: solve for their change alone
-                slo, shi = resolve_changes(lrow, lcol, el, s0, s1, q0, q1, st, rhs, du, x, slo, shi,
-                                           tol.eps)  # fmt: skip
+                slo, shi = resolve_changes(lrow, lcol, el, s0, s1, q0, q1, st.gc, st.gf, st.gc_prev,
+                                           st.gf_prev, rhs, du, x, slo, shi, tol.eps)  # fmt: skip
             for j in range(nw):
                 r = 0.0
                 for q in range(4):
@@ -372,7 +378,8 @@ def newmark_run(i0, i1, dt, motion, mat, el, wheels, veh, tol, st, mon, out):
                 d0[j] = d
                 pn[j] = P[j]
             if not solve_contact(d0, A, G, pn):
-                return CONTACT_FAILED, i
+                status = CONTACT_FAILED
+                break
             for j in range(nw):
                 dp[j] = pn[j] - P[j]
                 P[j] = pn[j]
@@ -402,15 +409,19 @@ def newmark_run(i0, i1, dt, motion, mat, el, wheels, veh, tol, st, mon, out):
             dg = update_element_forces(
                 u, vt, el, s0, s1, q0, q1, it > 1, st.cstate, st.gc, st.gf, g, st.fc, st.ff
             )
-            newton_scaling(u, el, s0, s1, q0, q1, c1, mat, st)
+            newton_scaling(u, el, s0, s1, q0, q1, c1, mat.comp_c, mat.comp_f, g, st.gc, st.gf,
+                           st.gc_prev, st.gf_prev, st.cstate)  # fmt: skip
             if dg <= tol.tol_g:
                 converged = True
                 break
             for k in range(slo, shi):
                 u[k] -= du[k]
                 vt[k] = 0.0  # the next iteration may cover less: no stale velocity
-        if not converged:
-            return NONLINEAR_FAILED, i
+        if status == OK and not converged:
+            status = NONLINEAR_FAILED
+        if status != OK:
+            last = i
+            break
         chk = 0.0
         dmax = 0.0
         for k in range(slo, shi):
@@ -422,7 +433,8 @@ def newmark_run(i0, i1, dt, motion, mat, el, wheels, veh, tol, st, mon, out):
                 dmax = abs(du[k])
         # NaN and inf fail the comparison too: no ufunc to type and lower
         if not chk <= 1e3 * n:
-            return DIVERGED, i
+            status, last = DIVERGED, i
+            break
         # the range follows the vehicle and leaves the wake behind
         new_lo, new_hi = rest_range(du, slo, shi, lo, hi, dmax, tol.eps_rest, mat.dof_x, xw,
                                     tol.wake)  # fmt: skip
@@ -453,4 +465,4 @@ def newmark_run(i0, i1, dt, motion, mat, el, wheels, veh, tol, st, mon, out):
         s0, s1 = seat_range(c_s, slo, shi)
         record(i - i0, xw, P, w0, eta, u, v, wheels, mon, st.fc, s0, s1, out)
         out.it[i - i0] = it
-    return OK, i1
+    return status, last
