@@ -10,17 +10,13 @@ elements come from :mod:`tracktransition.track.elements`. With
 
 from __future__ import annotations
 
-from typing import Any, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
 
+from .._jit import KERNEL_HELPER
 from ..track.beam import local_flexibility, rail_shape_into
-
-#: njit's options for a helper that only kernels call: cached, and without the CPython
-#: wrapper that a cold start would otherwise build for it (no Python code calls it
-#: compiled; tests reach its Python body through ``py_func``)
-KERNEL_HELPER: dict[str, Any] = {"cache": True, "no_cpython_wrapper": True}
 
 __all__ = [
     "Motion",

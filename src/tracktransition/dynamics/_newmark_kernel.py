@@ -8,11 +8,11 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+from .._jit import KERNEL_HELPER
 from ..track.elements import curve_force, update_element_forces
 from ._kernels import (
     CONTACT_FAILED,
     DIVERGED,
-    KERNEL_HELPER,
     NONLINEAR_FAILED,
     OK,
     add_columns,

@@ -13,10 +13,12 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from .._jit import KERNEL_HELPER
+
 __all__ = ["harmonic", "prepare_block", "evaluate_block", "add_block", "refresh"]
 
 
-@njit(cache=True)
+@njit(**KERNEL_HELPER)
 def _tail(m, beta):
     """Euler-Maclaurin expansion of sum n^-beta without its constant [-] (one power)."""
     p = m**-beta
@@ -25,7 +27,7 @@ def _tail(m, beta):
     return main + p * (0.5 - r * (beta / 12.0 - r * r * beta * (beta + 1) * (beta + 2) / 720.0))
 
 
-@njit(cache=True)
+@njit(**KERNEL_HELPER)
 def harmonic(m, beta, prefix):
     """H_beta(floor(m)) from the exact partial sums ``prefix`` and the expansion beyond.
 
@@ -42,7 +44,7 @@ def harmonic(m, beta, prefix):
     return prefix[exact] + _tail(m, beta) - _tail(float(exact), beta)
 
 
-@njit(cache=True)
+@njit(**KERNEL_HELPER)
 def _descending(loads, weights, out, wout):
     """``loads`` sorted in descending order into ``out``, their weights alongside into
     ``wout`` (insertion sort: a block holds a few axles, and numba compiles np.sort's
@@ -59,7 +61,7 @@ def _descending(loads, weights, out, wout):
     return out
 
 
-@njit(cache=True)
+@njit(**KERNEL_HELPER)
 def _merge(st, s, loads, weights, a1, lv, old, unit, pwm, hm):
     """Merge sleeper s's levels with a block's loads (> 0), descending.
 
