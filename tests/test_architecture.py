@@ -32,6 +32,7 @@ LAYERS = [
     {
         "_version",
         "_startup",
+        "_jit",
         "_atomic",
         "_lazy",
         "errors",
