@@ -46,7 +46,7 @@ from ..static.sensitivity import settlement_sensitivity
 from ..track.assembly import build_track
 from .maintenance import Triggers
 
-__all__ = ["ControlledRule", "passes_until", "law_block", "law_add", "BRACKET"]
+__all__ = ["ControlledRule", "DriftRule", "passes_until", "law_block", "law_add", "BRACKET"]
 
 #: Relative width of the traffic interval that brackets an SR threshold crossing [-].
 BRACKET = 0.02
@@ -236,6 +236,30 @@ class ControlledRule:
             change = np.clip(change, -bound, bound)
         return np.maximum(0.0, base + change[:, None])
 
+    def predict(self, base: np.ndarray, s0: np.ndarray, s: np.ndarray) -> np.ndarray:
+        """The loads the rule expects at settlement s between train runs [N] (sleepers,
+        axles): here those :meth:`carried` forward from ``base`` at s0.
+
+        Parameters
+        ----------
+        base : loads of the last train run at s0 [N]
+        s0 : settlement of the settling sleepers at that run [m]
+        s : settlement now [m]
+        """
+        return self.carried(base, s0, s)
+
+    def observe(self, base: np.ndarray, s0: np.ndarray, path: _Path, actual: np.ndarray) -> None:
+        """What a train run at the end of a step teaches beyond :meth:`learn`: nothing
+        here (a subclass may keep what the carried loads missed).
+
+        Parameters
+        ----------
+        base : loads of the train run at s0 [N]
+        s0 : settlement at the start of the step [m]
+        path : the step as integrated
+        actual : the loads of the train run at its end [N]
+        """
+
     def integrate(self, base, s0, state, step, passes, error=None, rise=1.0, substeps=None):
         """Settle from s0 under the carried-forward loads; returns the end (a _Path).
 
@@ -259,7 +283,7 @@ class ControlledRule:
         reach = step if step is not None else np.inf
 
         def loads_at(x):
-            loads = self.carried(base, s0, x)
+            loads = self.predict(base, s0, x)
             if error is None:
                 return loads
             progress = float(np.max(x - s0, initial=0.0))
@@ -334,7 +358,7 @@ class ControlledRule:
         path : the step as integrated under the carried-forward loads
         actual : the loads of the train run at the end of the step [N]
         """
-        error = actual - self.carried(base, s0, path.settlement)
+        error = actual - self.predict(base, s0, path.settlement)
         rise = float(np.max(path.settlement - s0, initial=0.0))
         if rise <= 0.0:
             return 0.0
@@ -415,6 +439,7 @@ class ControlledRule:
             self.clipped = False
             err = self.local_error(base, s0, loop.law_state, path, actual)
             self.learn(path.settlement - s0, run.mean_load(actual - base))
+            self.observe(base, s0, path, actual)
             if (err > self.tolerance or self.clipped) and loop.step > self.min_step:
                 self.rejected += 1
                 loop.step = (max(self.min_step, 0.5 * loop.step) if self.clipped
@@ -466,3 +491,42 @@ def _settling_sensitivity(run) -> sp.csr_matrix:
     )
     factor = lay.settlement_load_factor[settles]
     return (sp.diags(factor) @ jac[settles] @ spread).tocsr()
+
+
+@dataclass
+class DriftRule(ControlledRule):
+    """The controlled rule with the loads' drift between train runs kept (issue 23).
+
+    The carried-forward loads miss what the linear map J does not hold: the dynamic
+    part of the loads about an opening gap, which J (contacts closed, unsettled track)
+    and its Broyden updates (of the loads' mean over the axles) do not see. Where that
+    part changes steadily with the settlement, it changes about as much in the next
+    step: this rule keeps the last train run's load error, per axle, per settlement of
+    the step (the largest rise), and adds it in proportion to the progress of the next
+    step (:meth:`predict`). Its error estimate is then the error left beyond that
+    drift. Opt-in (``reevaluation = "controlled-drift"``); the default rule is
+    :class:`ControlledRule`.
+    """
+
+    drift: np.ndarray | None = None  #: load error per settlement of the last step [N/m]
+
+    def predict(self, base: np.ndarray, s0: np.ndarray, s: np.ndarray) -> np.ndarray:
+        """The carried-forward loads plus the drift of the last step, in proportion
+        to the progress (the largest settlement since s0) [N] (sleepers, axles)."""
+        loads = self.carried(base, s0, s)
+        if self.drift is None or self.drift.shape != loads.shape:
+            return loads
+        progress = float(np.max(s - s0, initial=0.0))
+        return np.maximum(0.0, loads + self.drift * progress)
+
+    def observe(self, base: np.ndarray, s0: np.ndarray, path: _Path, actual: np.ndarray) -> None:
+        """Keep the load error the carried loads (J as just learnt) leave at the end of
+        the step, per settlement of the step's largest rise."""
+        rise = float(np.max(path.settlement - s0, initial=0.0))
+        if rise > 0.0:
+            self.drift = (actual - self.carried(base, s0, path.settlement)) / rise
+
+    def restart(self, traffic: float) -> None:
+        """A new cycle: the drift of the old one is dropped (see :meth:`ControlledRule.restart`)."""
+        super().restart(traffic)
+        self.drift = None
