@@ -2,6 +2,7 @@
 
     python scripts/diagnose_scatter_accuracy.py run SAMPLE RULE OUT.npz [--option k=v ...]
     python scripts/diagnose_scatter_accuracy.py compare REF.npz RUN.npz [--json OUT.json]
+    python scripts/diagnose_scatter_accuracy.py accuracy REF.npz RUN.npz ... [--json OUT.json]
 
 ``run``: one long-term run of ``benchmark-sample-<SAMPLE>-S`` (the benchmark to 80 MGT
 with the scatter of the uncertainty example, as ``scripts/run_reevaluation.py
@@ -25,6 +26,13 @@ gap, the dynamic factor, the largest settlement and the settlement, gap and load
 the sleepers that end up hanging (gap at the end of the reference above 0.1 mm); and
 the first traffic where each leaves the bounds of docs/speed.md (gap 0.02 mm, DF 0.3
 points).
+
+``accuracy``: the runs' summary figures against the reference's at the end (as
+docs/speed.md tabulates them), beside the differences of the traffic means of the
+largest gap and the dynamic factor over the last half and the last tenth of the traffic
+(each state held until the next train run), and the reference's own swing (range)
+over its last 5 % of traffic: what an end value of a sawtooth may differ by with the
+phase alone.
 
 Writes nothing but its files (and a table on stdout).
 """
@@ -256,6 +264,62 @@ def compare(args) -> None:
         Path(args.json).write_text(json.dumps(summary, indent=1))
 
 
+def _held_mean(d, key: str, a: float, b: float) -> float:
+    """Mean of a history over traffic a..b [axle loads], each state held until the
+    next train run (as the loads are)."""
+    t, v = d["traffic"], d[key]
+    grid = np.linspace(a, b, 4001)
+    return float(np.mean(v[np.searchsorted(t, grid, side="right") - 1]))
+
+
+#: Summary figures compared at the end, relative (%) or absolute, as docs/speed.md does.
+_RELATIVE = ("max_settlement_mm", "max_sr_mm", "SR_A_exceeded_at_axle_loads",
+             "SR_100_exceeded_at_axle_loads", "SR_lim_exceeded_at_axle_loads")  # fmt: skip
+_ABSOLUTE = ("max_gap_mm", "dynamic_factor_percent", "cv_percent")
+
+
+def accuracy(args) -> None:
+    """End differences and those of the traffic means over the last half and tenth,
+    against the reference's own swing over its last 5 % of traffic."""
+    ref = np.load(args.ref)
+    end = float(ref["traffic"][-1])
+    last = ref["traffic"] >= 0.95 * end
+    swing = {k: float(np.ptp(ref[k][last])) * (1e3 if k == "max_gap" else 1.0)
+             for k in ("max_gap", "dynamic_factor")}  # fmt: skip
+    rs = json.loads(str(ref["summary"]))
+    out = {"reference": {"train_runs": int(ref["train_runs"]), "swing_last_5pct": swing,
+                         "summary": {k: rs.get(k) for k in _RELATIVE + _ABSOLUTE}}}  # fmt: skip
+    print(
+        f"{args.ref}: {out['reference']['train_runs']} train runs; its own swing over the "
+        f"last 5 % of traffic: gap {swing['max_gap']:.3f} mm, DF {swing['dynamic_factor']:.2f}"
+    )
+    for f in args.runs:
+        d = np.load(f)
+        s = json.loads(str(d["summary"]))
+        row: dict = {"train_runs": int(d["train_runs"]), "rejected": int(d["rejected"])}
+        for k in _RELATIVE:
+            a, b = s.get(k), rs.get(k)
+            row[k] = None if a is None or b is None else 100 * (a - b) / b
+        for k in _ABSOLUTE:
+            row[k] = s[k] - rs[k]
+        for frac in (0.5, 0.9):
+            for k, scale in (("max_gap", 1e3), ("dynamic_factor", 1.0)):
+                m = _held_mean(d, k, frac * end, end) - _held_mean(ref, k, frac * end, end)
+                row[f"{k}_mean_from_{frac:g}"] = m * scale
+        out[f] = row
+        print(
+            f"{f}: {row['train_runs']} runs; end gap {row['max_gap_mm']:+.3f} mm, DF "
+            f"{row['dynamic_factor_percent']:+.2f}, cv {row['cv_percent']:+.3f}, settlement "
+            f"{row['max_settlement_mm']:+.2f} %, SR {row['max_sr_mm']:+.2f} %; means from 0.5 / "
+            f"0.9 of the traffic: gap {row['max_gap_mean_from_0.5']:+.3f} / "
+            f"{row['max_gap_mean_from_0.9']:+.3f} mm, DF {row['dynamic_factor_mean_from_0.5']:+.2f}"
+            f" / {row['dynamic_factor_mean_from_0.9']:+.2f}; SR_A/100/lim at "
+            + " / ".join("-" if row[k] is None else f"{row[k]:+.2f} %" for k in _RELATIVE[2:])
+        )
+    if args.json:
+        Path(args.json).write_text(json.dumps(out, indent=1))
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -270,8 +334,12 @@ def main() -> None:
     c.add_argument("run")
     c.add_argument("--json", default=None)
     c.add_argument("--sleepers", type=int, nargs="*", default=None, help="settling indices")
+    a = sub.add_parser("accuracy")
+    a.add_argument("ref")
+    a.add_argument("runs", nargs="+")
+    a.add_argument("--json", default=None)
     args = ap.parse_args()
-    run(args) if args.cmd == "run" else compare(args)
+    {"run": run, "compare": compare, "accuracy": accuracy}[args.cmd](args)
 
 
 if __name__ == "__main__":
