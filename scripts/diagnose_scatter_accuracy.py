@@ -138,14 +138,40 @@ def _instrument(halve: bool):
     return rec
 
 
+def _variants() -> dict:
+    """Variants of the controlled rule that take one part of it out (experiments):
+
+    - ``controlled-flat``: the loads held as the last train run gave them between
+      runs (no J), as the literal rule holds them, the error control unchanged;
+    - ``controlled-static``: J stays the load sensitivity of the unsettled track (no
+      Broyden update).
+    """
+    from dataclasses import dataclass
+
+    from tracktransition.longterm.controlled import ControlledRule
+
+    @dataclass
+    class Flat(ControlledRule):
+        def carried(self, base, s0, s):
+            return base.copy()
+
+    @dataclass
+    class Static(ControlledRule):
+        def learn(self, ds, dp):
+            pass
+
+    return {"controlled-flat": Flat, "controlled-static": Static}
+
+
 def run(args) -> None:
     import tracktransition.longterm.loop as lt
     from run_reevaluation import RULES
     from tracktransition.longterm.controlled import DriftRule
     from tracktransition.longterm.rules import REEVALUATION_RULES
 
-    if "controlled-drift" not in REEVALUATION_RULES:
-        REEVALUATION_RULES.register(DriftRule, name="controlled-drift")
+    for name, cls in (("controlled-drift", DriftRule), *_variants().items()):
+        if name not in REEVALUATION_RULES:
+            REEVALUATION_RULES.register(cls, name=name)
     case = _case(args.sample)
     extra = {k: _parse(v) for k, v in (o.split("=", 1) for o in args.option)}
     opt = replace(case.options, **RULES.get(args.rule, {"reevaluation": args.rule}), **extra)
