@@ -144,7 +144,12 @@ def _variants() -> dict:
     - ``controlled-flat``: the loads held as the last train run gave them between
       runs (no J), as the literal rule holds them, the error control unchanged;
     - ``controlled-static``: J stays the load sensitivity of the unsettled track (no
-      Broyden update).
+      Broyden update);
+    - ``controlled-drift``: the last step's load error (per axle, per settlement of the
+      step's largest rise) added in proportion to the progress of the next step, a
+      drift the carried-forward loads miss (the dynamic part about an opening gap that
+      J, contacts closed, and its Broyden updates of the mean loads do not hold); its
+      error estimate is the error left beyond it.
     """
     from dataclasses import dataclass
 
@@ -160,16 +165,35 @@ def _variants() -> dict:
         def learn(self, ds, dp):
             pass
 
-    return {"controlled-flat": Flat, "controlled-static": Static}
+    @dataclass
+    class Drift(ControlledRule):
+        drift: np.ndarray | None = None  #: load error per settlement [N/m]
+
+        def predict(self, base, s0, s):
+            loads = self.carried(base, s0, s)
+            if self.drift is None or self.drift.shape != loads.shape:
+                return loads
+            progress = float(np.max(s - s0, initial=0.0))
+            return np.maximum(0.0, loads + self.drift * progress)
+
+        def observe(self, base, s0, path, actual):
+            rise = float(np.max(path.settlement - s0, initial=0.0))
+            if rise > 0.0:
+                self.drift = (actual - self.carried(base, s0, path.settlement)) / rise
+
+        def restart(self, traffic):
+            super().restart(traffic)
+            self.drift = None
+
+    return {"controlled-flat": Flat, "controlled-static": Static, "controlled-drift": Drift}
 
 
 def run(args) -> None:
     import tracktransition.longterm.loop as lt
     from run_reevaluation import RULES
-    from tracktransition.longterm.controlled import DriftRule
     from tracktransition.longterm.rules import REEVALUATION_RULES
 
-    for name, cls in (("controlled-drift", DriftRule), *_variants().items()):
+    for name, cls in _variants().items():
         if name not in REEVALUATION_RULES:
             REEVALUATION_RULES.register(cls, name=name)
     case = _case(args.sample)

@@ -46,7 +46,7 @@ from ..static.sensitivity import settlement_sensitivity
 from ..track.assembly import build_track
 from .maintenance import Triggers
 
-__all__ = ["ControlledRule", "DriftRule", "passes_until", "law_block", "law_add", "BRACKET"]
+__all__ = ["ControlledRule", "passes_until", "law_block", "law_add", "BRACKET"]
 
 #: Relative width of the traffic interval that brackets an SR threshold crossing [-].
 BRACKET = 0.02
@@ -491,42 +491,3 @@ def _settling_sensitivity(run) -> sp.csr_matrix:
     )
     factor = lay.settlement_load_factor[settles]
     return (sp.diags(factor) @ jac[settles] @ spread).tocsr()
-
-
-@dataclass
-class DriftRule(ControlledRule):
-    """The controlled rule with the loads' drift between train runs kept (issue 23).
-
-    The carried-forward loads miss what the linear map J does not hold: the dynamic
-    part of the loads about an opening gap, which J (contacts closed, unsettled track)
-    and its Broyden updates (of the loads' mean over the axles) do not see. Where that
-    part changes steadily with the settlement, it changes about as much in the next
-    step: this rule keeps the last train run's load error, per axle, per settlement of
-    the step (the largest rise), and adds it in proportion to the progress of the next
-    step (:meth:`predict`). Its error estimate is then the error left beyond that
-    drift. Opt-in (``reevaluation = "controlled-drift"``); the default rule is
-    :class:`ControlledRule`.
-    """
-
-    drift: np.ndarray | None = None  #: load error per settlement of the last step [N/m]
-
-    def predict(self, base: np.ndarray, s0: np.ndarray, s: np.ndarray) -> np.ndarray:
-        """The carried-forward loads plus the drift of the last step, in proportion
-        to the progress (the largest settlement since s0) [N] (sleepers, axles)."""
-        loads = self.carried(base, s0, s)
-        if self.drift is None or self.drift.shape != loads.shape:
-            return loads
-        progress = float(np.max(s - s0, initial=0.0))
-        return np.maximum(0.0, loads + self.drift * progress)
-
-    def observe(self, base: np.ndarray, s0: np.ndarray, path: _Path, actual: np.ndarray) -> None:
-        """Keep the load error the carried loads (J as just learnt) leave at the end of
-        the step, per settlement of the step's largest rise."""
-        rise = float(np.max(path.settlement - s0, initial=0.0))
-        if rise > 0.0:
-            self.drift = (actual - self.carried(base, s0, path.settlement)) / rise
-
-    def restart(self, traffic: float) -> None:
-        """A new cycle: the drift of the old one is dropped (see :meth:`ControlledRule.restart`)."""
-        super().restart(traffic)
-        self.drift = None
