@@ -244,6 +244,24 @@ def _events(ref, drop: float) -> list[dict]:
     return out
 
 
+def _estimate_check(attempts: list[dict]) -> dict:
+    """The error estimates against the two-halves runs (``run --halve``): for a
+    first-order step twice the two-halves difference is about the step's own error, so
+    the ratio 2 x difference / estimate is how far the estimate falls short (1: not)."""
+    ok = [a for a in attempts if "halved_diff" in a and a["err"] > 0]
+    if not ok:
+        return {}
+    r = [2 * a["halved_diff"] / a["err"] for a in ok]
+    worst = max(ok, key=lambda a: a["halved_diff"] / a["err"])
+    return {"steps": len(r), "median_ratio": float(np.median(r)),
+            "share_above_2": float(np.mean(np.array(r) > 2)), "max_ratio": float(max(r)),
+            "worst": {k: worst.get(k) for k in ("n0", "rise", "err", "at", "halved_diff",
+                                                 "halved_at")},
+            "estimates_above_tolerance": sum(a["err"] > a["tolerance"] for a in attempts),
+            "their_sleepers": sorted({a.get("at") for a in attempts
+                                      if a["err"] > a["tolerance"]})}  # fmt: skip
+
+
 def _focus(ref) -> list[int]:
     """The sleepers about the largest gap at the end of the reference, to the first
     supported one either side and one beyond (settling-sleeper indices)."""
@@ -282,11 +300,14 @@ def compare(args) -> None:
     for k, b in BOUNDS.items():
         out = [r["traffic"] for r in rows if abs(r[k]) > b]
         first[k] = out[0] if out else None
-    summary = {"sleepers": sl, "first_outside": first,
+    attempts = json.loads(str(new["attempts"]))
+    check = _estimate_check(attempts)
+    summary = {"sleepers": sl, "first_outside": first, "estimate_check": check,
                "train_runs": {"reference": int(ref["train_runs"]), "run": int(new["train_runs"])},
                "end": {k: rows[-1][k] for k in ("max_gap_mm", "dynamic_factor_percent")},
                "reference_events": _events(ref, EVENT), "rows": rows,
-               "attempts": json.loads(str(new["attempts"]))}  # fmt: skip
+               "attempts": attempts}  # fmt: skip
+    print(f"error estimate against two halves: {check}")
     print(
         f"train runs {summary['train_runs']}; first outside the bounds: {first}; "
         f"end: {summary['end']}"
