@@ -215,6 +215,7 @@ def render(out: dict) -> str:
     lines += render_ensemble(out.get("ensemble", {}))
     lines += render_accuracy(ROOT / "docs/data/scatter-accuracy.json")
     lines += render_trace(ROOT / "docs/data/scatter-trace.json")
+    lines += render_diagnosis(ROOT / "docs/data/scatter-diagnosis.json")
     if p:
         lines += ["", f"Throughput of one pass: {p['dof_steps_per_cpu_s'] / ROSE[1]:.0f} to "
                   f"{p['dof_steps_per_cpu_s'] / ROSE[0]:.0f} times ROSE's 0.29-0.39 M DoF-steps "
@@ -609,6 +610,71 @@ def render_trace(path: Path) -> list[str]:
         else:
             cells += ["-", "-", "-", "-"]
         lines.append("| " + " | ".join(cells) + " |")
+    return lines
+
+
+def _signed(v, digits: int) -> str:
+    return "-" if v is None else f"{v:+.{digits}f}"
+
+
+def render_diagnosis(path: Path) -> list[str]:
+    """Why the controlled rule misses its bounds on the scattered samples, from
+    ``scripts/diagnose_scatter_accuracy.py`` (its ``run``, ``compare`` and ``accuracy``)."""
+    if not path.exists():
+        return []
+    data = json.loads(path.read_text())
+    lines = [
+        "",
+        "### Why the controlled rule misses its bounds on the scattered samples",
+        "",
+        f"From `scripts/diagnose_scatter_accuracy.py` (`{path.relative_to(ROOT)}`): rule "
+        "variants against the literal rule at 0.05 mm (the reference), the difference at "
+        "the end of the run and that of the means over the last half of the traffic, and "
+        "the reference's own swing over its last 5 % of traffic. Each scattered sample has "
+        "a group of hanging sleepers; the sleeper at the group's edge carries the dynamic "
+        "factor, and its peak load jumps once the gap beside it is wide enough, settles it "
+        "(a load above its previous largest), closes the gap and falls back: a sawtooth "
+        "that the reference shows too. An end value then measures when the last tooth "
+        "fell, in either run; the means over the last half do not. The error check: the "
+        "difference of each attempted step from the same step in two halves (twice it) "
+        "over the rule's estimate.",
+        "",
+        "| sample | run | train runs | max gap at the end / mean over the last half, mm "
+        "| DF at the end / mean over the last half, points |",
+        "|---|---|---|---|---|",
+    ]
+    for sample, v in sorted(data.get("samples", {}).items()):
+        ref = v["reference"]
+        swing = ref.get("swing_last_5pct", {})
+        lines.append(
+            f"| {sample} | reference: its swing over the last 5 % | {ref['train_runs']} | "
+            f"{swing.get('max_gap', float('nan')):.3f} | "
+            f"{swing.get('dynamic_factor', float('nan')):.2f} |"
+        )
+        for name, r in v.get("runs", {}).items():
+            lines.append(
+                f"| | {name} | {r['train_runs']} | {_signed(r.get('max_gap_mm'), 3)} / "
+                f"{_signed(r.get('max_gap_mean_from_0.5'), 3)} | "
+                f"{_signed(r.get('dynamic_factor_percent'), 2)} / "
+                f"{_signed(r.get('dynamic_factor_mean_from_0.5'), 2)} |"
+            )
+    checks = [
+        (s, v["controlled_against_reference"]["estimate_check"])
+        for s, v in sorted(data.get("samples", {}).items())
+        if (v.get("controlled_against_reference") or {}).get("estimate_check")
+    ]
+    if checks:
+        lines += [
+            "",
+            "The controlled rule's error estimate against the two-halves runs (median and "
+            "largest ratio of the actual error to the estimate; above 1: underestimated): "
+            + "; ".join(
+                f"sample {s}: {c['median_ratio']:.2f} and {c['max_ratio']:.1f} over "
+                f"{c['steps']} steps"
+                for s, c in checks
+            )
+            + ".",
+        ]
     return lines
 
 
