@@ -312,6 +312,11 @@ def _import_breakdown(cmd: list[str], env: dict, top: int = 12) -> dict:
     return {"packages_s": largest, "total_s": sum(by.values()), "our_modules": ours}
 
 
+#: Cold starts per tree for the compilation row of ``--startup`` (the best is taken:
+#: one cold start's CPU drifts by a quarter with the machine's load).
+COMPILE_ROUNDS = 3
+
+
 def _compile(src: Path) -> dict:
     """Compilation of a cold start: CPU of a short long-term run (every kernel of
     `tracktransition run`) with an empty numba cache less the same with it filled."""
@@ -321,6 +326,21 @@ def _compile(src: Path) -> dict:
         cold = _child_cpu(cmd, env)
         warm = min(_child_cpu(cmd, env) for _ in range(2))
     return {"cold": cold, "warm": warm, "compile": cold - warm}
+
+
+def _compiles(trees: dict, rounds: int) -> dict:
+    """:func:`_compile` of each tree ``rounds`` times, the trees taking turns; the best
+    (least) compilation of each, with every round's."""
+    runs: dict = {name: [] for name in trees}
+    for _ in range(rounds):
+        for name, src in trees.items():
+            runs[name].append(_compile(src))
+            print(f"compile [{name}]: {json.dumps(runs[name][-1])}", flush=True)
+    out = {}
+    for name, rs in runs.items():
+        best = min(rs, key=lambda r: r["compile"])
+        out[name] = {**best, "rounds": [round(r["compile"], 2) for r in rs]}
+    return out
 
 
 def ensemble(src: Path, samples=SAMPLES) -> dict:
@@ -500,7 +520,13 @@ def render_ensemble(ens: dict) -> list[str]:
                "package has them" if bytecode else "")
             + "; the pass best of "
             "7 in one process; the compilation a short long-term run with an empty numba "
-            f"cache less the same run warm), with the machine's load average at "
+            "cache less the same run warm"
+            + (f", best of {len(ens['new']['compile']['rounds'])} such cold starts per tree "
+               "taking turns (each: "
+               + "; ".join(f"{t} " + ", ".join(f"{c:.1f}" for c in ens[t]["compile"]["rounds"])
+                           + " s" for t in ("baseline", "new"))
+               + ")" if "rounds" in ens["new"].get("compile", {}) else "")
+            + f"), with the machine's load average at "
             f"{r['load'][0]:.0f}-{r['load'][1]:.0f} on its 2 cores: CPU time, which the load "
             "inflates less than wall time but still does; compare the two columns.",
         ]  # fmt: skip
@@ -768,9 +794,8 @@ def main() -> None:
             ens[name]["pass"] = _measure(src, _code(PASS, M=1, REPEAT=7))
             print(f"pass [{name}]: {json.dumps(ens[name]['pass'])}", flush=True)
         load.append(os.getloadavg()[0])
-        for name, src in trees.items():
-            ens[name]["compile"] = _compile(src)
-            print(f"compile [{name}]: {json.dumps(ens[name]['compile'])}", flush=True)
+        for name, value in _compiles(trees, COMPILE_ROUNDS).items():
+            ens[name]["compile"] = value
         load.append(os.getloadavg()[0])
         ens.pop("process_run", None)  # its figures are replaced
         ens["startup_run"] = {"date": time.strftime("%Y-%m-%d"),
