@@ -48,7 +48,11 @@ class _Clock:
         self.t: dict[str, float] = {}
         self.n: dict[str, int] = {}
 
-    def wrap(self, owner, name: str, key: str, after=None):
+    def wrap(self, owner, name: str, key: str, after=None, optional: bool = False):
+        """Time ``owner.name`` under ``key``; ``optional``: a function an older tree
+        (the baseline) may not have, whose time then stays in its caller's part."""
+        if optional and not hasattr(owner, name):
+            return
         real = getattr(owner, name)
 
         def timed(*a, **kw):
@@ -209,7 +213,7 @@ def measure(samples: list[int], others: list[str] = (), trace: bool = False) -> 
     clock.wrap(ctl.ControlledRule, "integrate", "settlement integration", substeps)
     clock.wrap(ctl.ControlledRule, "bracket", "bracket", bracket)
     clock.wrap(lt._Run, "values", "module IV")
-    clock.wrap(ctl, "_settling_sensitivity", "rule set-up")
+    clock.wrap(ctl, "_settling_sensitivity", "rule set-up", optional=True)
     cases = _cases(samples, list(others))
     w = cases[0][1]
     short = type(w.options)(traffic_axles=2e3)
