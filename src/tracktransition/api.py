@@ -1122,6 +1122,8 @@ def assimilate(
     level_filter: str | None = None,
     mix: TrafficMix | str | Path | None = None,
     irregularity: tuple[np.ndarray, np.ndarray] | None = None,
+    prior_fit: str | Path | None = None,
+    prior_level: str = "design",
 ) -> AssimilationRun:
     """Learn gamma per sleeper (and freed law parameters) from level surveys (ES-MDA).
 
@@ -1158,6 +1160,11 @@ def assimilate(
         positive), e.g. of :func:`rail_irregularity`; None: a smooth rail. The
         calibration's digest of the train-run options holds it: a decision on it runs
         over the same profile
+    prior_fit : a ``fit-law`` result folder (or its summary.json), for ``prior_level``
+    prior_level : gamma's median in the prior: "design" (the design's law, Table 4-3)
+        or "fit" (the level of gamma fitted to ``prior_fit``'s settlement test, as the
+        prior's ``gamma_median``; its law must be ``law``'s kind with its f0 and N0).
+        The sleeper scatter stays ``prior``'s (``sleeper_cv``)
 
     Raises
     ------
@@ -1181,6 +1188,7 @@ def assimilate(
     if isinstance(law, str):
         law = make_law(law, d.settlement)
     law = law or d.settlement or make_law()
+    prior = _prior_level(prior, prior_fit, prior_level, law)
     sv = (measurements if isinstance(measurements, Surveys) else
           read_surveys(d, measurements, reference, sd, rate, opened, free,
                        level_filter=level_filter))  # fmt: skip
@@ -1206,6 +1214,19 @@ def assimilate(
     if mix is not None:
         prov["traffic_mix"] = mix.describe()
     return AssimilationRun(a, prov, by, rate, opened)
+
+
+def _prior_level(prior: Prior, fit, level: str, law: SettlementLaw) -> Prior:
+    """The prior with gamma's median of ``prior_level`` (see :func:`assimilate`)."""
+    if level not in ("design", "fit"):
+        raise InputError(f"prior_level: {level!r} is not one of design, fit")
+    if level == "design":
+        return prior
+    if fit is None:
+        raise InputError("prior_level: 'fit' takes the level from a fit-law result: give prior_fit")
+    from .io.fit_files import fitted_gamma_level, read_fit_summary
+
+    return replace(prior, gamma_median=fitted_gamma_level(read_fit_summary(fit), law))
 
 
 @dataclass(frozen=True)

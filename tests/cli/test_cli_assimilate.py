@@ -136,6 +136,46 @@ def test_prior_fit_takes_the_spread_of_a_real_fit(tmp_path):
     assert _fitted_cv(tmp_path, 0.3) == pytest.approx(fit.fit.scatter["gamma"].cv_lognormal)
 
 
+@pytest.fixture(scope="module")
+def gamma_fit(tmp_path_factory):
+    """A fit-law result of gamma alone (f0 50 kN and N0 1e5, the test's law)."""
+    from tracktransition import api
+
+    out = tmp_path_factory.mktemp("fit")
+    api.fit_law("demharter-synthetic", free=("gamma",)).save(out, plots=False)
+    return out
+
+
+@pytest.mark.parametrize(
+    ("options", "words"),
+    [
+        (("--prior-level", "fit"), "--prior-level: 'fit' takes the level from a fit-law"),
+        (("--prior-level", "lab"), "--prior-level: 'lab' is not one of design, fit"),
+        (("--prior-level", "fit", "--prior-fit", "FIT"), "--prior-level: the fit's n0 is 100000"),
+    ],
+)
+def test_a_fitted_level_of_another_law_is_refused(cli, tmp_path, gamma_fit, options, words):
+    """The design's law (the package's N0 of 1e6) is not the fit's (1e5): its gamma is
+    the settlement at another N0."""
+    out = tmp_path / "o"
+    opts = [str(gamma_fit) if o == "FIT" else o for o in options]
+    r = cli("assimilate", DESIGN, _csv(tmp_path, *_good()), *opts, "--out", out)
+    r.assert_input_error(words)
+    assert not out.exists()
+
+
+def test_a_fit_without_gamma_gives_no_level(cli, tmp_path, gamma_fit):
+    s = json.loads((gamma_fit / "summary.json").read_text())
+    fit = tmp_path / "fit"
+    fit.mkdir()
+    (fit / "summary.json").write_text(json.dumps(s | {"free": ["alpha"]}))
+    out = tmp_path / "o"
+    r = cli("assimilate", DESIGN, _csv(tmp_path, *_good()), "--prior-fit", fit,
+            "--prior-level", "fit", "--out", out)  # fmt: skip
+    r.assert_input_error("--prior-level: the fit did not fit gamma (free: alpha)")
+    assert not out.exists()
+
+
 LEVEL_CASES = {
     "no filter": (
         "x_m,traffic_mgt,level_mm\n6,0,0\n6,10,0.4\n",

@@ -21,13 +21,13 @@ import json
 import logging
 import math
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import asdict, dataclass, field, fields, replace
 from typing import Any, Protocol
 
 import numpy as np
 
 from .._version import __version__
-from ..digest import canonical
+from ..digest import canonical, content_fields
 from ..errors import NumericalError
 from ..model.design import fingerprint
 from ..track.layout import resolve_layout
@@ -45,6 +45,7 @@ __all__ = [
     "prior_ensemble",
     "NOT_IDENTIFIED",
     "DEFAULT_SCALAR_SD",
+    "prior_offset",
 ]
 
 log = logging.getLogger(__name__)
@@ -68,14 +69,30 @@ class Prior:
     sleeper_cv : of each sleeper's gamma about that level [-]
     correlation_length : of the sleepers' scatter [m]; 0: independent
     scalar_sd : standard deviation of the log of each freed law parameter [-]
+    gamma_median : the prior's median gamma of every settling sleeper (times its
+        settlement factor, glued ballast) [m], e.g. the level fitted to a settlement
+        test (:func:`~tracktransition.io.fit_files.fitted_gamma_level`); None: the
+        design's law there (Table 4-3's class of its support)
     """
 
     level_cv: float = 0.5
     sleeper_cv: float = 0.3
     correlation_length: float = 0.0
     scalar_sd: dict = field(default_factory=lambda: dict(DEFAULT_SCALAR_SD))
+    gamma_median: float | None = None
+
+    def __content__(self) -> dict:
+        """The fields that keys and provenance describe: ``gamma_median`` only when
+        given, so that a prior without it keeps its keys."""
+        out = {f.name: getattr(self, f.name) for f in fields(self)}
+        if self.gamma_median is None:
+            del out["gamma_median"]
+        return out
 
     def __post_init__(self):
+        g = self.gamma_median
+        if g is not None and not (isinstance(g, (int, float)) and math.isfinite(g) and g > 0):
+            raise AssimilationError(f"gamma_median: must be a positive gamma [m], not {g!r}")
         for name in ("level_cv", "sleeper_cv"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v >= 0):
@@ -161,9 +178,28 @@ def prior_ensemble(problem: Problem, prior: Prior, members: int, seed: int) -> n
     z = level * rng.standard_normal((members, 1)) + _draw(
         members, local, x, prior.correlation_length, rng
     )
+    if prior.gamma_median is not None:
+        z = z + prior_offset(problem, prior)[None, :]
     sd = [prior.scalar_sd.get(n, DEFAULT_SCALAR_SD[n]) for n in problem.free]
     theta = rng.standard_normal((members, len(sd))) * np.array(sd)
     return np.hstack([z, theta])
+
+
+def prior_offset(problem: Problem, prior: Prior) -> np.ndarray:
+    """The prior's median of each settling sleeper's z = ln(gamma / gamma_0) (sleepers,) [-]:
+    0 at the design's law, ln(gamma_median / the law's gamma of its support) with a
+    ``gamma_median`` (the settlement factor, as glued ballast's, kept on both).
+
+    Parameters
+    ----------
+    problem : the assimilation's inputs
+    prior : the prior
+    """
+    if prior.gamma_median is None:
+        return np.zeros(problem.n_sleepers)
+    law: Any = problem.law  # a law with a gamma per bedding (Varandas, Table 4-3)
+    bedding = problem.layout.support_bedding[problem.settles]
+    return np.log(prior.gamma_median / law.gamma(bedding, np.ones(bedding.size)))
 
 
 @dataclass(frozen=True)
@@ -205,7 +241,8 @@ class Assimilation:
 
     @property
     def gamma_base(self) -> np.ndarray:
-        """The law's gamma of each settling sleeper (the prior's median) [m]."""
+        """The law's gamma of each settling sleeper [m]: the prior's median, unless the
+        prior gives its own (``gamma_median``, :func:`prior_offset`)."""
         lay, s = self.problem.layout, self.problem.settles
         law: Any = self.problem.law  # a law with a gamma per bedding (Varandas, Table 4-3)
         return law.gamma(lay.support_bedding[s], lay.settlement_factor[s])
@@ -317,7 +354,7 @@ def _key(problem: Problem, surveys: Surveys, prior: Prior, settings: Settings) -
         "data": hashlib.sha256(data.tobytes()).hexdigest()
         + surveys.reference
         + _level_key(surveys),
-        "prior": asdict(prior),
+        "prior": content_fields(prior),
         "settings": asdict(settings),
         "version": __version__,
     }

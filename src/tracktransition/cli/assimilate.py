@@ -5,6 +5,7 @@ from __future__ import annotations
 import datetime as dt
 import json
 import math
+from dataclasses import replace
 from pathlib import Path
 from typing import Annotated
 
@@ -15,6 +16,7 @@ from ..assimilation import SCALARS, Prior, Settings
 from ..errors import InputError, NumericalError
 from ..io.names import SUMMARY_JSON
 from ..longterm.loop import LongTermOptions, require_settling_seats
+from ..settlement.contract import make_law
 from ..units import traffic_rate_from
 from .app import (
     EXIT_SOLVER,
@@ -53,6 +55,12 @@ _MIX = (
     f"{MIX_HELP}; the calibration records it, and lifecycle, uncertainty and optimise on "
     "it then need the same mix"
 )
+_LEVEL = (
+    "prior: gamma's median, design (the design's law, Table 4-3) or fit (the level fitted "
+    "to --prior-fit's settlement test: a laboratory box's gamma, not a field's by default)"
+)
+#: What --prior-level takes gamma's median from.
+PRIOR_LEVELS = ("design", "fit")
 _BY = "P(exceeded) by this traffic ('60 MGT') or date (YYYY-MM-DD); default: the horizon"
 
 
@@ -167,6 +175,23 @@ def _fitted_cv(folder: Path | None, given: float) -> float:
     return float(cv)
 
 
+def _fitted_level(folder: Path | None, level: str, law) -> float | None:
+    """The prior's median gamma of --prior-level [m]: None for the design's law, the
+    level fitted in --prior-fit's folder for 'fit'."""
+    if level not in PRIOR_LEVELS:
+        raise Fail(f"--prior-level: {level!r} is not one of {', '.join(PRIOR_LEVELS)}")
+    if level == "design":
+        return None
+    if folder is None:
+        raise Fail("--prior-level: 'fit' takes the level from a fit-law result: give --prior-fit")
+    from ..io.fit_files import fitted_gamma_level, read_fit_summary  # this option only
+
+    try:
+        return fitted_gamma_level(read_fit_summary(folder, "--prior-fit"), law, "--prior-level")
+    except InputError as exc:
+        raise Fail(str(exc)) from None
+
+
 def _rate(traffic_rate: str | None, opened: str | None) -> float | None:
     """--traffic-rate in axle loads per year, after checking --opened is a date."""
     if opened is not None:
@@ -246,6 +271,7 @@ def assimilate(
             "gamma between the repetitions), in place of --sleeper-cv"
         ),
     ] = None,
+    prior_level: Annotated[str, typer.Option(help=_LEVEL)] = "design",
     correlation_length: Annotated[
         str, typer.Option(help="prior: correlation length of the sleepers' scatter (0: none)")
     ] = "0 m",
@@ -273,9 +299,12 @@ def assimilate(
     d, (traffic_mix, (v, sp, di)) = _design(design), _traffic(mix, vehicle, speed_, direction_)
     rate = _rate(traffic_rate, opened)
     names, sd = _free(free), quantity(noise, "m", "--noise")
+    median = _fitted_level(prior_fit, prior_level, d.settlement or make_law())
     cv = _fitted_cv(prior_fit, sleeper_cv)
     prior, settings, opt = _setup(gamma_cv, cv, correlation_length, members, iterations, seed,
                                   localisation, horizon, tolerance)  # fmt: skip
+    if median is not None:
+        prior = replace(prior, gamma_median=median)
     by_t = _by(by, rate, opened)
     surveys = api.read_surveys(d, measurements, reference, sd, rate, opened, names,
                                level_filter=level_filter)  # fmt: skip

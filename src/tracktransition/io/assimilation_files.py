@@ -214,6 +214,8 @@ def assimilation_contents(a: Assimilation, provenance: dict | None = None) -> Co
     }
     if sv.has_level:
         attrs["level_filter"] = str(sv.level_filter)
+    if a.prior.gamma_median is not None:  # only then: the files without it stay theirs
+        attrs["prior_gamma_median_m"] = float(a.prior.gamma_median)
     return Contents(data, coords, attrs)
 
 
@@ -352,6 +354,22 @@ def _mix_items(a: Assimilation) -> dict:
     }  # fmt: skip
 
 
+def _prior_items(a: Assimilation) -> dict:
+    """The prior as summary.json describes it (its median of gamma said where it is not
+    the design's law)."""
+    out = {
+        "level_cv": a.prior.level_cv,
+        "sleeper_cv": a.prior.sleeper_cv,
+        "correlation_length_m": a.prior.correlation_length,
+        "gamma_source": "the design's settlement law (Table 4-3 classes)",
+        "scalar_sd": {f: a.prior.scalar_sd.get(f) for f in a.problem.free},
+    }
+    if a.prior.gamma_median is not None:
+        out["gamma_source"] = "gamma_median: the level of gamma fitted to a settlement test"
+        out["gamma_median_mm"] = a.prior.gamma_median * 1e3
+    return out
+
+
 def assimilation_summary(
     a: Assimilation, by: float | None = None, rate: float | None = None, opened: str | None = None
 ) -> dict:
@@ -381,13 +399,7 @@ def assimilation_summary(
         "sleepers": n,
         "measured_sleepers": int(np.isin(a.problem.settles, sv.seat).sum()),
         "free": ["gamma", *a.problem.free],
-        "prior": {
-            "level_cv": a.prior.level_cv,
-            "sleeper_cv": a.prior.sleeper_cv,
-            "correlation_length_m": a.prior.correlation_length,
-            "gamma_source": "the design's settlement law (Table 4-3 classes)",
-            "scalar_sd": {f: a.prior.scalar_sd.get(f) for f in a.problem.free},
-        },
+        "prior": _prior_items(a),
         "credible_level": a.settings.level,
         "gamma": _gamma_rows(a, diag),
         "law_parameters": {

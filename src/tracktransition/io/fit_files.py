@@ -21,6 +21,7 @@ import numpy as np
 
 from .._atomic import atomic_write_text
 from .._version import __version__
+from ..errors import InputError
 from ..settlement.fit import LawFit, parameter_unit
 from ..settlement.measured import SettlementTest
 from .names import FIT_NC, GAMMA_SCATTER_TOML, SUMMARY_JSON
@@ -33,6 +34,9 @@ __all__ = [
     "gamma_scatter_toml",
     "model_cycles",
     "strict_json",
+    "read_fit_summary",
+    "fitted_gamma_level",
+    "GAMMA_SCALE_PARAMETERS",
 ]
 
 
@@ -360,3 +364,99 @@ def write_fit_results(
         atomic_write_text(out / GAMMA_SCATTER_TOML, toml)
         files.append(out / GAMMA_SCATTER_TOML)
     return files
+
+
+#: The law parameters that fix what gamma means: the settlement after N0 cycles of the
+#: load f0 (eq. 12 at K = N0, F = f0, whatever alpha and beta), so that a fitted gamma
+#: is another law's unless the fit held them at the assimilation law's values.
+GAMMA_SCALE_PARAMETERS = ("f0", "n0")
+
+
+def read_fit_summary(folder: str | Path, field: str = "prior_fit") -> dict:
+    """The summary.json of a ``fit-law`` result folder.
+
+    Parameters
+    ----------
+    folder : the folder ``tracktransition fit-law --out`` wrote (or its summary.json)
+    field : the option that named it (for the messages)
+
+    Raises
+    ------
+    InputError
+        Naming ``field``: no such file, or not a fit-law run's summary.
+    """
+    f = Path(folder)
+    f = f if f.suffix == ".json" else f / SUMMARY_JSON
+    try:
+        data = json.loads(f.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        raise InputError(f"{field}: {f} is not the summary of a fit-law run") from None
+    if not isinstance(data, dict) or data.get("kind") != "fit-law":
+        raise InputError(f"{field}: {f} is not the summary of a fit-law run")
+    return data
+
+
+def fitted_gamma_level(summary: dict, law, field: str = "prior_level") -> float:
+    """gamma's level fitted to a settlement test: the geometric mean of the curves'
+    gamma (exp of the mean log, the median of the log-normal the spread describes), or
+    the one curve's [m].
+
+    Parameters
+    ----------
+    summary : a fit-law run's summary.json (:func:`read_fit_summary`)
+    law : the settlement law the level is taken into
+    field : the option the level was asked by (for the messages)
+
+    Raises
+    ------
+    InputError
+        Naming ``field``: the fit did not free gamma, or its law is not ``law``'s kind,
+        or it freed or fixed f0 or N0 other than ``law`` has (:data:`GAMMA_SCALE_PARAMETERS`).
+    """
+    name = getattr(law, "law", type(law).__name__)
+    if summary.get("law") != name:
+        raise InputError(
+            f"{field}: the fit's law is '{summary.get('law')}', not the assimilation's "
+            f"'{name}': its gamma is another law's parameter"
+        )
+    free = list(summary.get("free") or [])
+    if "gamma" not in free:
+        raise InputError(
+            f"{field}: the fit did not fit gamma (free: {', '.join(free) or 'nothing'}): "
+            "it has no level of gamma to take"
+        )
+    for p in GAMMA_SCALE_PARAMETERS:
+        if p in free:
+            raise InputError(
+                f"{field}: the fit freed {p}: its gamma is the settlement at its own {p}, "
+                f"not at the law's; fit with {p} fixed at the law's value"
+            )
+        spec = parameter_unit(type(law), p)
+        scale = 1.0 if spec is None else spec.scale()
+        row = (summary.get("fixed") or {}).get(p) or {}
+        got = row.get("value")
+        want = float(getattr(law, p))
+        if not isinstance(got, (int, float)) or not math.isclose(got * scale, want, rel_tol=1e-9):
+            unit = "" if row.get("unit") in (None, "-") else f" {row['unit']}"
+            shown = f"{got:g}" if isinstance(got, (int, float)) else repr(got)
+            raise InputError(
+                f"{field}: the fit's {p} is {shown}{unit}, the law's {want / scale:g}{unit}: "
+                f"its gamma is the settlement at another {p}"
+            )
+    return _gamma_level(summary, type(law), field)
+
+
+def _gamma_level(summary: dict, law_cls, field: str) -> float:
+    """The fitted level of gamma [m] (see :func:`fitted_gamma_level`)."""
+    s = (summary.get("scatter") or {}).get("gamma") or {}
+    level = s.get("log_mean")
+    if isinstance(level, (int, float)) and math.isfinite(level):
+        return math.exp(level)  # the log of the SI values
+    curves = summary.get("curves") or []
+    if len(curves) == 1:
+        row = (curves[0].get("parameters") or {}).get("gamma") or {}
+        spec = parameter_unit(law_cls, "gamma")
+        v = row.get("value")
+        if isinstance(v, (int, float)) and math.isfinite(v) and v > 0:
+            return float(v) * (1.0 if spec is None else spec.scale())
+    raise InputError(f"{field}: the fit holds no positive fitted gamma to take its level from")
