@@ -1138,7 +1138,10 @@ def assimilate(
     traffic_rate : axle loads per year, or "25 MGT/year": for surveys by date, and for
         years and dates in the forecast
     opened : the date of traffic zero (ISO), for surveys by date and forecast dates
-    free : law parameters freed besides gamma (``n0``, ``beta``, ``alpha``)
+    free : law parameters freed besides gamma (``n0``, ``beta``, ``alpha``), and
+        ``subgrade``: the subgrade bedding modulus of every design section that has
+        one (the ballasted ones), each its own parameter (log-normal about the design's,
+        :data:`~tracktransition.assimilation.run.DEFAULT_SUBGRADE_SD`)
     prior : the prior (:class:`~tracktransition.assimilation.Prior`)
     settings : members, iterations, seed, localisation, horizon, band level
     by : the traffic of P(exceeded) [axle loads], or "60 MGT"; None: the horizon
@@ -1198,8 +1201,9 @@ def assimilate(
         except ValueError as exc:
             raise InputError(f"by: {exc}") from None
     opt = options or LongTermOptions(tolerance=0.05e-3)
-    problem = Problem(d, v, sp, direction, opt, pass_options, law, tuple(free), mix=mix,
-                      irregularity=irregularity)  # fmt: skip
+    scalars, subgrade = _free_subgrade(d, free)
+    problem = Problem(d, v, sp, direction, opt, pass_options, law, scalars, mix=mix,
+                      irregularity=irregularity, subgrade=subgrade)  # fmt: skip
     store = NpzMemberStore(Path(cache)) if cache is not None else None
     with open_cluster(scheduler, workers, serial) as client:
         a = _assimilate(problem, sv, prior, settings, store=store, client=client,
@@ -1214,6 +1218,23 @@ def assimilate(
     if mix is not None:
         prov["traffic_mix"] = mix.describe()
     return AssimilationRun(a, prov, by, rate, opened)
+
+
+def _free_subgrade(d: Design, free: Sequence[str]) -> tuple[tuple[str, ...], tuple[int, ...]]:
+    """(the freed law parameters, the design sections whose subgrade modulus is freed:
+    every one that has one where ``free`` names "subgrade")."""
+    from .assimilation.forward import SUBGRADE, subgrade_sections
+
+    names = tuple(free)
+    if SUBGRADE not in names:
+        return names, ()
+    sections = subgrade_sections(d)
+    if not sections:
+        raise InputError(
+            f"free: subgrade: the design '{d.name}' has no section with a subgrade modulus "
+            "(only ballasted sections have one)"
+        )
+    return tuple(n for n in names if n != SUBGRADE), sections
 
 
 def _prior_level(prior: Prior, fit, level: str, law: SettlementLaw) -> Prior:

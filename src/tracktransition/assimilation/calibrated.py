@@ -40,7 +40,7 @@ from ..model.design import Design, fingerprint
 from ..model.vehicle import Vehicle
 from ..settlement.contract import SettlementLaw
 from .data import AssimilationError
-from .forward import Problem, member_design, member_law
+from .forward import Problem, member_inputs
 
 __all__ = [
     "CalibratedTrack",
@@ -137,8 +137,9 @@ class CalibratedTrack:
     design_sha1 : its digest (:func:`design_sha1`)
     law : the settlement law the parameters scale
     free : the freed law parameters besides gamma
-    params : the posterior members' parameters (m, n + len(free)) [-]: ln of each
-        sleeper's gamma over the law's, then ln of each freed parameter over the law's
+    params : the posterior members' parameters (m, n + len(free) + len(subgrade)) [-]:
+        ln of each sleeper's gamma over the law's, then ln of each freed parameter over
+        the law's, then ln of each freed section's subgrade modulus over the design's
     gamma : the posterior members' gamma of each settling sleeper (m, n) [m]
     seat : the settling sleepers' seat numbers (n,) [-]
     x : their positions (n,) [m]
@@ -152,6 +153,8 @@ class CalibratedTrack:
     mix : the traffic mix of the assimilation (its ``describe()``); None: one train,
         ``vehicle``; under a mix, ``vehicle``, ``speed`` and ``direction`` are its line
         member's
+    subgrade : the design sections whose subgrade modulus was freed (indices); empty:
+        none
     """
 
     origin: str
@@ -173,6 +176,7 @@ class CalibratedTrack:
     options: LongTermOptions
     pass_options_sha1: str
     mix: dict | None = None
+    subgrade: tuple[int, ...] = ()
 
     @property
     def members(self) -> int:
@@ -191,7 +195,7 @@ class CalibratedTrack:
 
     @property
     def mean_params(self) -> np.ndarray:
-        """The posterior mean of the parameters (n + len(free),) [-]: in log space, so
+        """The posterior mean of the parameters (as ``params``'s rows) [-]: in log space, so
         each gamma is the geometric mean of the members' (their median for a
         log-normal posterior)."""
         return self.params[self.ran].mean(axis=0)
@@ -314,11 +318,11 @@ class CalibratedTrack:
             )
         p = Problem(design, vehicle, self.speed, self.direction, self.options, pass_options,
                     self.law, self.free, tuple(float(t) for t in self.surveys),
-                    mix, irregularity)  # fmt: skip
-        if p.n_sleepers != self.params.shape[1] - len(self.free):
+                    mix, irregularity, self.subgrade)  # fmt: skip
+        n = self.params.shape[1] - len(self.free) - len(self.subgrade)
+        if p.n_sleepers != n:
             raise CalibratedTrackError(
-                f"design: {p.n_sleepers} settling sleepers, the calibration "
-                f"{self.origin} has {self.params.shape[1] - len(self.free)}"
+                f"design: {p.n_sleepers} settling sleepers, the calibration {self.origin} has {n}"
             )
         return p
 
@@ -355,8 +359,7 @@ def survey_state(problem: Problem, params: np.ndarray) -> tuple[Design, Settleme
     law : the law with its freed parameters
     start : the settlement and the law's state at the last survey
     """
-    n = problem.n_sleepers
-    design, law = member_design(problem, params[:n]), member_law(problem, params[n:])
+    design, law = member_inputs(problem, params)
     store = LastCheckpoint()
     opt = replace(problem.options, traffic_axles=float(problem.stops[-1]), stop_at=None)
     run_longterm(design, *problem.loop_train, opt, problem.pass_options, law=law, store=store,

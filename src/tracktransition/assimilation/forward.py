@@ -8,6 +8,15 @@ gamma scattered by a ``seat_scatter`` component (as the uncertainty analysis sca
 it) and the law's parameters changed, re-evaluated at the survey traffics (its
 ``stops``), so that the settlement at each survey is that of a train run there.
 
+With the subgrade freed (the problem's ``subgrade``: design sections with a subgrade
+bedding modulus, the ballasted ones), the member's vector ends with ln(k_j / k_0,j) for
+each such section j (k_0 the design's modulus): the member's design has its sections'
+modulus scaled (:func:`member_design`), which changes the track's stiffness and so the
+loads on the sleepers. gamma stays each sleeper's own parameter: the scatter factor
+makes up for the Table 4-3 class the scaled modulus would give, so that a sleeper's
+gamma is the design's law's times exp(z) whatever its member's modulus (the classes
+jump at 1e8 N/m^3, where the default subgrade lies).
+
 Under a traffic mix (:mod:`~tracktransition.longterm.traffic`, the problem's ``mix``)
 the run is the loop's under that mix: every member a train run at each state, its axles
 in the sleepers' load histories with its share; the problem's vehicle, speed and side
@@ -24,24 +33,51 @@ import math
 import time
 from dataclasses import dataclass, field, replace
 from functools import cached_property
+from typing import Any
 
 import numpy as np
 
 from ..dynamics.setup import PassOptions, options_content, run_irregularity
 from ..longterm.loop import LongTermOptions, run_longterm, settling_seats
 from ..longterm.traffic import TrafficMix
-from ..model.design import Design
+from ..model.design import Design, Subgrade
 from ..model.vehicle import Vehicle
 from ..settlement.contract import SettlementLaw, default_law, make_law
 from ..track.components import SeatScatter
 from ..track.layout import SeatLayout, resolve_layout
+from .data import AssimilationError
 
-__all__ = ["Problem", "MemberRun", "run_member", "member_design", "member_law", "SCALARS"]
+__all__ = [
+    "Problem",
+    "MemberRun",
+    "run_member",
+    "member_design",
+    "member_law",
+    "member_inputs",
+    "subgrade_sections",
+    "SCALARS",
+    "SUBGRADE",
+]
 
 #: Law parameters an assimilation may free besides gamma (each in log space).
 SCALARS = ("n0", "beta", "alpha")
 #: Range of a sleeper's gamma factor exp(z) (the seat_scatter component's bound) [-].
 FACTOR_RANGE = (1e-3, 9.9e2)
+#: The name that frees the subgrade bedding modulus of every section that has one.
+SUBGRADE = "subgrade"
+#: Bound of a section's log factor on its subgrade modulus (a factor of e^3 = 20) [-].
+SUBGRADE_LOG_RANGE = 3.0
+
+
+def subgrade_sections(design: Design) -> tuple[int, ...]:
+    """Indices of the design's sections with a subgrade bedding modulus (ballasted) [-].
+
+    Parameters
+    ----------
+    design : the design
+    """
+    has = [isinstance(getattr(s, "subgrade", None), Subgrade) for s in design.sections]
+    return tuple(i for i, h in enumerate(has) if h)
 
 
 @dataclass(frozen=True)
@@ -62,6 +98,8 @@ class Problem:
     irregularity : the rail irregularity of every train run (x [m], eta [m], downwards
         positive); None: a smooth rail. One in ``pass_options`` (deprecated there) is
         taken as this
+    subgrade : indices of the design sections whose subgrade bedding modulus is freed
+        (of :func:`subgrade_sections`); empty: none
     """
 
     design: Design
@@ -75,11 +113,22 @@ class Problem:
     stops: tuple[float, ...] = ()
     mix: TrafficMix | None = None
     irregularity: tuple[np.ndarray, np.ndarray] | None = None
+    subgrade: tuple[int, ...] = ()
 
     def __post_init__(self):
         options, profile = run_irregularity(self.pass_options, self.irregularity)
         object.__setattr__(self, "pass_options", options)
         object.__setattr__(self, "irregularity", profile)
+        if self.subgrade:
+            have = subgrade_sections(self.design)
+            bad = [i for i in self.subgrade if i not in have]
+            if bad or len(set(self.subgrade)) != len(self.subgrade):
+                raise AssimilationError(
+                    f"subgrade: section {bad[0] if bad else self.subgrade} of the design "
+                    f"'{self.design.name}' is not one with a subgrade modulus (those: "
+                    f"{', '.join(map(str, have)) or 'none'}), or is given twice"
+                )
+            object.__setattr__(self, "subgrade", tuple(int(i) for i in self.subgrade))
 
     @property
     def pass_content(self) -> PassOptions:
@@ -111,17 +160,58 @@ class Problem:
         """Number of settling sleepers [-]."""
         return int(self.settles.size)
 
+    @property
+    def subgrade_names(self) -> list[str]:
+        """The names of the freed subgrade sections (their index where names repeat)."""
+        names = [self.design.sections[i].name for i in self.subgrade]
+        if len(set(names)) < len(names):
+            return [f"{n} [{i}]" for n, i in zip(names, self.subgrade)]
+        return names
 
-def member_design(problem: Problem, z: np.ndarray) -> Design:
-    """The design with each settling sleeper's gamma scaled by exp(z_i).
+    @property
+    def subgrade_base(self) -> np.ndarray:
+        """The design's subgrade bedding modulus of each freed section [N/m^3]."""
+        return np.array([self.design.sections[i].subgrade.bedding_modulus for i in self.subgrade])
+
+    def split(self, params: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """A member's vector as (z per sleeper, log of each freed law parameter, log of
+        each freed section's subgrade modulus) [-]."""
+        n, k = self.n_sleepers, len(self.free)
+        p = np.asarray(params, float)
+        return p[:n], p[n : n + k], p[n + k : n + k + len(self.subgrade)]
+
+
+def _scaled_subgrade(problem: Problem, s: np.ndarray) -> Design:
+    """The design with each freed section's subgrade modulus times exp(s_j)."""
+    sections = list(problem.design.sections)
+    for i, t in zip(problem.subgrade, s):
+        sec = sections[i]
+        f = math.exp(min(SUBGRADE_LOG_RANGE, max(-SUBGRADE_LOG_RANGE, float(t))))
+        k = replace(sec.subgrade, bedding_modulus=sec.subgrade.bedding_modulus * f)
+        sections[i] = replace(sec, subgrade=k)
+    return replace(problem.design, sections=sections)
+
+
+def member_design(problem: Problem, z: np.ndarray, s: np.ndarray | None = None) -> Design:
+    """The design with each settling sleeper's gamma scaled by exp(z_i) and each freed
+    section's subgrade modulus by exp(s_j) (see the module text).
 
     Parameters
     ----------
     problem : the assimilation's inputs
     z : log factor of each settling sleeper's gamma [-]
+    s : log factor of each freed section's subgrade modulus [-]; None: none freed
     """
     x = problem.layout.x[problem.settles]
     f = np.clip(np.exp(np.asarray(z, float)), *FACTOR_RANGE)
+    design = problem.design
+    if problem.subgrade and s is not None and len(s):
+        design = _scaled_subgrade(problem, np.asarray(s, float))
+        law: Any = problem.law  # a law with a gamma per bedding (Varandas, Table 4-3)
+        one = np.ones(x.size)
+        bedding = resolve_layout(design).support_bedding[problem.settles]
+        old = problem.layout.support_bedding[problem.settles]
+        f = np.clip(f * law.gamma(old, one) / law.gamma(bedding, one), *FACTOR_RANGE)
     if x.size == 1:  # a component needs two positions
         x, f = np.array([x[0], x[0] + 1e-3]), np.repeat(f, 2)
     comp = SeatScatter(
@@ -131,7 +221,19 @@ def member_design(problem: Problem, z: np.ndarray) -> Design:
         settlement_factor=tuple(float(v) for v in f),
         name="assimilated gamma",
     )
-    return replace(problem.design, components=[*problem.design.components, comp])
+    return replace(design, components=[*design.components, comp])
+
+
+def member_inputs(problem: Problem, params: np.ndarray) -> tuple[Design, SettlementLaw]:
+    """A member's design and law (see the module text).
+
+    Parameters
+    ----------
+    problem : the assimilation's inputs
+    params : the member's parameters [-]
+    """
+    z, theta, s = problem.split(params)
+    return member_design(problem, z, s), member_law(problem, theta)
 
 
 def member_law(problem: Problem, theta: np.ndarray) -> SettlementLaw:
@@ -214,11 +316,9 @@ def run_member(
     stop_at : end early once this SR threshold is exceeded; None: run to ``traffic``
     """
     t0 = time.perf_counter()
-    n = problem.n_sleepers
     k = len(problem.stops)
     try:
-        design = member_design(problem, params[:n])
-        law = member_law(problem, params[n:])
+        design, law = member_inputs(problem, params)
         opt = replace(problem.options, traffic_axles=float(traffic), stop_at=stop_at)
         res = run_longterm(
             design,

@@ -6,12 +6,13 @@ Under K cycles of one amplitude F, eqs. (12)-(13) give
     u = gamma (F / f0)^(alpha+1) H_beta(K) / H_beta(N0),
 
 so that gamma and N0 enter only as gamma / H_beta(N0): no history of surveys, however
-long, tells them apart. The largest SR stands in as the largest settlement difference
-of neighbouring seats, and the loaded level as the settlement itself (the deflection
-under a constant load does not change with traffic, so that it drops out of every
-level measured from the first survey). The assimilation's tests and the validation's twins check
-ES-MDA's coverage on it; the long-term loop (:func:`~.forward.run_member`) is the
-forward model of every real calibration.
+long, tells them apart. The load does not depend on the track's stiffness here: a freed
+subgrade modulus (:mod:`.forward`) has no effect on this model. The largest SR stands
+in as the largest settlement difference of neighbouring seats, and the loaded level as
+the settlement itself (the deflection under a constant load does not change with
+traffic, so that it drops out of every level measured from the first survey). The
+assimilation's tests and the validation's twins check ES-MDA's coverage on it; the
+long-term loop (:func:`~.forward.run_member`) is the forward model of every real calibration.
 """
 
 from __future__ import annotations
@@ -49,7 +50,7 @@ def closed_form(
     run : as :func:`~.forward.run_member`'s, on a geometric grid of traffic
     """
     n = problem.n_sleepers
-    law: Any = member_law(problem, params[n:])  # a Varandas law (the closed form is its)
+    law: Any = member_law(problem, problem.split(params)[1])  # a Varandas law (its closed form)
     lay = problem.layout
     first = int(np.flatnonzero(lay.in_design)[0])
     s = problem.settles

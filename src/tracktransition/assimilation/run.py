@@ -33,7 +33,7 @@ from ..model.design import fingerprint
 from ..track.layout import resolve_layout
 from .data import AssimilationError, Surveys
 from .esmda import esmda_update, gaspari_cohn, inflation
-from .forward import SCALARS, MemberRun, Problem, run_member
+from .forward import SCALARS, SUBGRADE, SUBGRADE_LOG_RANGE, MemberRun, Problem, run_member
 from .level import LEVEL_FILTERS, filtered_at, footprint_distance
 
 __all__ = [
@@ -45,6 +45,7 @@ __all__ = [
     "prior_ensemble",
     "NOT_IDENTIFIED",
     "DEFAULT_SCALAR_SD",
+    "DEFAULT_SUBGRADE_SD",
     "prior_offset",
 ]
 
@@ -54,6 +55,10 @@ log = logging.getLogger(__name__)
 #: within a factor 10 at two sigma (Table 4-3's 1e5 and the package's 1e6 both
 #: inside), beta and alpha within some 20 and 30 % (choices, stated).
 DEFAULT_SCALAR_SD = {"n0": math.log(10.0) / 2, "beta": 0.1, "alpha": 0.15}
+#: Standard deviation of the log of a freed section's subgrade modulus by default [-]:
+#: within a factor 2 of the design's at two sigma (a choice, stated; ``scalar_sd``'s
+#: "subgrade" entry sets another). Not in DEFAULT_SCALAR_SD, whose content the keys hash.
+DEFAULT_SUBGRADE_SD = math.log(2.0) / 2
 #: A parameter whose posterior spread is above this share of its prior spread, or whose
 #: posterior correlation with another is above it, is reported not identified [-].
 NOT_IDENTIFIED = 0.9
@@ -68,7 +73,9 @@ class Prior:
     level_cv : coefficient of variation of gamma's level common to the track [-]
     sleeper_cv : of each sleeper's gamma about that level [-]
     correlation_length : of the sleepers' scatter [m]; 0: independent
-    scalar_sd : standard deviation of the log of each freed law parameter [-]
+    scalar_sd : standard deviation of the log of each freed law parameter [-] (and,
+        as "subgrade", of each freed section's subgrade modulus:
+        :data:`DEFAULT_SUBGRADE_SD` without)
     gamma_median : the prior's median gamma of every settling sleeper (times its
         settlement factor, glued ballast) [m], e.g. the level fitted to a settlement
         test (:func:`~tracktransition.io.fit_files.fitted_gamma_level`); None: the
@@ -182,7 +189,10 @@ def prior_ensemble(problem: Problem, prior: Prior, members: int, seed: int) -> n
         z = z + prior_offset(problem, prior)[None, :]
     sd = [prior.scalar_sd.get(n, DEFAULT_SCALAR_SD[n]) for n in problem.free]
     theta = rng.standard_normal((members, len(sd))) * np.array(sd)
-    return np.hstack([z, theta])
+    if not problem.subgrade:
+        return np.hstack([z, theta])
+    sg = prior.scalar_sd.get(SUBGRADE, DEFAULT_SUBGRADE_SD)  # drawn last: the rest as before
+    return np.hstack([z, theta, sg * rng.standard_normal((members, len(problem.subgrade)))])
 
 
 def prior_offset(problem: Problem, prior: Prior) -> np.ndarray:
@@ -235,6 +245,13 @@ class Assimilation:
         """Number of settling sleepers (parameters before the law's) [-]."""
         return self.problem.n_sleepers
 
+    def subgrade_modulus(self, stage: int = -1) -> np.ndarray:
+        """The subgrade bedding modulus of each freed section in each member of a stage
+        (members, sections) [N/m^3] (bounded as the member's design has it)."""
+        n, k = self.n_sleepers, len(self.problem.free)
+        s = np.clip(self.params[stage][:, n + k :], -SUBGRADE_LOG_RANGE, SUBGRADE_LOG_RANGE)
+        return self.problem.subgrade_base[None, :] * np.exp(s)
+
     def gamma(self, stage: int = -1) -> np.ndarray:
         """gamma of every settling sleeper in each member of a stage (members, sleepers) [m]."""
         return self.gamma_base[None, :] * np.exp(self.params[stage][:, : self.n_sleepers])
@@ -280,7 +297,8 @@ class Assimilation:
             common = self._common_level()
             if not common["identified"]:
                 lines.append(common["why"])
-        for k, name in enumerate(self.problem.free):
+        names = [*self.problem.free, *(f"subgrade:{s}" for s in self.problem.subgrade_names)]
+        for k, name in enumerate(names):
             t = post[:, n + k]
             corr = float(np.corrcoef(t, level)[0, 1]) if t.std() > 0 and level.std() > 0 else 0.0
             r = float(ratio[n + k])
@@ -292,7 +310,7 @@ class Assimilation:
                     if r > NOT_IDENTIFIED
                     else f"only its combination with gamma: posterior correlation {corr:.2f}"
                 )
-                lines.append(f"{name}: {why}")
+                lines.append(f"{_said(name)}: {why}")
         out = {
             "spread_ratio": ratio[:n],
             "not_identified_seats": bad,
@@ -321,6 +339,14 @@ class Assimilation:
             "sleepers, not its level, and the posterior's mean gamma is its prior's"
         )
         return {"spread_ratio": r, "identified": ok, "why": why}
+
+
+def _said(name: str) -> str:
+    """A diagnostic's name as a line says it ("subgrade:a": the subgrade modulus of
+    section 'a')."""
+    if name.startswith("subgrade:"):
+        return f"the subgrade modulus of section '{name.partition(':')[2]}'"
+    return name
 
 
 def _ranges(seats: np.ndarray) -> str:
@@ -360,6 +386,8 @@ def _key(problem: Problem, surveys: Surveys, prior: Prior, settings: Settings) -
     }
     if problem.mix is not None:  # added only under a mix: the keys of one train stay theirs
         parts["mix"] = problem.mix.describe()
+    if problem.subgrade:  # added only with the subgrade freed, likewise
+        parts["subgrade"] = list(problem.subgrade)
     return hashlib.sha256(json.dumps(parts, sort_keys=True, default=str).encode()).hexdigest()[:20]
 
 
@@ -435,13 +463,33 @@ def _tapers(problem: Problem, surveys: Surveys, half_width: float):
         lo, hi = _footprints(surveys)
         c, w = (lo + hi) / 2, half_width + (hi - lo) / 2
         md = gaspari_cohn((xp[:, None] - c[None, :]) / w[None, :])
-        md = np.vstack([md, np.ones((len(problem.free), c.size))])
+        md = np.vstack([md, np.ones((_globals(problem), c.size))])
         return md, gaspari_cohn((c[:, None] - c[None, :]) / w.max())
     xd = x[surveys.seat[surveys.observed]]
     md = gaspari_cohn((xp[:, None] - xd[None, :]) / half_width)
-    md = np.vstack([md, np.ones((len(problem.free), xd.size))])
+    md = np.vstack([md, np.ones((_globals(problem), xd.size))])
     dd = gaspari_cohn((xd[:, None] - xd[None, :]) / half_width)
     return md, dd
+
+
+def _globals(problem: Problem) -> int:
+    """Number of the parameters beyond the sleepers': freed law parameters, subgrade
+    sections [-]."""
+    return len(problem.free) + len(problem.subgrade)
+
+
+def _groups(problem: Problem, surveys: Surveys) -> np.ndarray:
+    """The group of each observation that the global parameters learn from (see
+    :func:`~.esmda.esmda_update`): its survey; with the subgrade freed, its survey and
+    the design section it lies in, so that the sections' moduli see their own data."""
+    obs = surveys.observed
+    groups = surveys.survey[obs]
+    if not problem.subgrade:
+        return groups
+    x = problem.layout.x[surveys.seat] if surveys.x is None else surveys.x
+    ends = np.array([b for _, b in problem.design.section_bounds])
+    sec = np.minimum(np.searchsorted(ends, x[obs] - 1e-9), ends.size - 1)
+    return groups * ends.size + sec
 
 
 def _run_stage(problem, params, traffic, stop_at, key, stage, store, client, progress, forward):
@@ -524,7 +572,7 @@ def assimilate(
     d_obs = surveys.value[surveys.observed]
     sd = surveys.sigma[surveys.observed]
     md, dd = _tapers(problem, surveys, settings.localisation)
-    groups = surveys.survey[surveys.observed]  # a law parameter learns from survey means
+    groups = _groups(problem, surveys)  # a law parameter learns from survey means
     m = prior_ensemble(problem, prior, settings.members, settings.seed)
     stages, predicted, failed = [], [], []
     for i, alpha in enumerate(inflation(settings.iterations)):

@@ -13,6 +13,7 @@ import typer
 
 from .. import api
 from ..assimilation import SCALARS, Prior, Settings
+from ..assimilation.forward import SUBGRADE, subgrade_sections
 from ..errors import InputError, NumericalError
 from ..io.names import SUMMARY_JSON
 from ..longterm.loop import LongTermOptions, require_settling_seats
@@ -50,7 +51,10 @@ _FILTER = (
     "chord (Ril 821.2001) or d1 (EN 13848 D1 band)"
 )
 _REF = "what settlement_mm is measured from: first-survey (its rows read 0) or as-built"
-_FREE = f"law parameters freed besides gamma, comma-separated ({', '.join(SCALARS)})"
+_FREE = (
+    f"parameters freed besides gamma, comma-separated: law parameters ({', '.join(SCALARS)}) "
+    "and subgrade (the subgrade modulus of each ballasted section)"
+)
 _MIX = (
     f"{MIX_HELP}; the calibration records it, and lifecycle, uncertainty and optimise on "
     "it then need the same mix"
@@ -72,9 +76,11 @@ def _ensemble() -> str:
 
 def _free(text: str) -> tuple[str, ...]:
     names = tuple(n.strip() for n in text.split(",") if n.strip() and n.strip() != "gamma")
-    bad = [n for n in names if n not in SCALARS]
+    bad = [n for n in names if n not in (*SCALARS, SUBGRADE)]
     if bad:
-        raise Fail(f"--free: unknown '{bad[0]}'; gamma and any of {', '.join(SCALARS)}")
+        raise Fail(
+            f"--free: unknown '{bad[0]}'; gamma and any of {', '.join((*SCALARS, SUBGRADE))}"
+        )
     return names
 
 
@@ -113,6 +119,14 @@ def _print(s: dict) -> None:
         state = "identified" if p["identified"] else "NOT identified"
         out_console.print(
             f"{name}: posterior median {p['P50']:.4g} (prior {p['prior_value']:.4g}), {state}",
+            markup=False,
+            highlight=False,
+        )
+    for name, p in s.get("subgrade_modulus", {}).items():
+        state = "identified" if p["identified"] else "NOT identified"
+        out_console.print(
+            f"subgrade modulus of section '{name}': posterior median "
+            f"{p['P50_N_per_mm3']:.3g} N/mm^3 (design {p['design_N_per_mm3']:.3g}), {state}",
             markup=False,
             highlight=False,
         )
@@ -299,6 +313,11 @@ def assimilate(
     d, (traffic_mix, (v, sp, di)) = _design(design), _traffic(mix, vehicle, speed_, direction_)
     rate = _rate(traffic_rate, opened)
     names, sd = _free(free), quantity(noise, "m", "--noise")
+    if SUBGRADE in names and not subgrade_sections(d):
+        raise Fail(
+            f"--free: subgrade: the design '{d.name}' has no section with a subgrade modulus "
+            "(only ballasted sections have one)"
+        )
     median = _fitted_level(prior_fit, prior_level, d.settlement or make_law())
     cv = _fitted_cv(prior_fit, sleeper_cv)
     prior, settings, opt = _setup(gamma_cv, cv, correlation_length, members, iterations, seed,

@@ -29,6 +29,7 @@ from ..assimilation.calibrated import (
     vehicle_sha1,
 )
 from ..assimilation.forecast import forecast, sr_band
+from ..assimilation.run import DEFAULT_SUBGRADE_SD
 from ..evaluation.limits import SR_THRESHOLD_NAMES
 from ..longterm.loop import LongTermOptions
 from ..model.design import fingerprint
@@ -184,6 +185,12 @@ def assimilation_contents(a: Assimilation, provenance: dict | None = None) -> Co
         base = getattr(a.problem.law, name)
         data[f"{name}_posterior"] = ("member", base * np.exp(a.params[-1][:, n + j]))
         data[f"{name}_prior"] = ("member", base * np.exp(a.params[0][:, n + j]))
+    sub = a.problem.subgrade
+    if sub:  # only with the subgrade freed: the files without it stay theirs
+        for stage, tag in ((0, "prior"), (-1, "posterior")):
+            data[f"subgrade_{tag}"] = (("member", "section"), a.subgrade_modulus(stage),
+                                       {"units": "N/m^3"})  # fmt: skip
+        data["subgrade_design"] = ("section", a.problem.subgrade_base, {"units": "N/m^3"})
     coords = {
         "seat": ("sleeper", lay.number[s]),
         "x": ("sleeper", lay.x[s], {"units": "m"}),
@@ -192,6 +199,8 @@ def assimilation_contents(a: Assimilation, provenance: dict | None = None) -> Co
         "grid": ("grid", band["traffic"], {"units": "axle loads"}),
         "survey_traffic": ("survey", sv.traffic, {"units": "axle loads"}),
     }
+    if sub:
+        coords["section"] = ("section", np.array(sub, np.int64))  # the design's index
     if sv.has_level:  # a recording car's level: where each observation was, and what
         assert sv.is_level is not None and sv.x is not None
         coords["observation_x"] = ("observation", sv.x[obs], {"units": "m"})
@@ -206,7 +215,8 @@ def assimilation_contents(a: Assimilation, provenance: dict | None = None) -> Co
         "free_law_parameters": ",".join(a.problem.free) or "none",
         "thresholds": ",".join(SR_THRESHOLD_NAMES),
         "parameters": "z per sleeper (log gamma over Table 4-3's), then "
-        + (", ".join(f"ln {f}" for f in a.problem.free) or "nothing else"),
+        + (", ".join(f"ln {f}" for f in a.problem.free) or "nothing else")
+        + (", then ln k_subgrade over the design's per freed section" if sub else ""),
         "provenance": provenance_json(provenance),
         "key": a.key,
         "scalars": k,
@@ -216,6 +226,9 @@ def assimilation_contents(a: Assimilation, provenance: dict | None = None) -> Co
         attrs["level_filter"] = str(sv.level_filter)
     if a.prior.gamma_median is not None:  # only then: the files without it stay theirs
         attrs["prior_gamma_median_m"] = float(a.prior.gamma_median)
+    if sub:
+        attrs["free_subgrade_sections"] = ",".join(map(str, sub))
+        attrs["subgrade_section_names"] = json.dumps(a.problem.subgrade_names)
     return Contents(data, coords, attrs)
 
 
@@ -354,6 +367,29 @@ def _mix_items(a: Assimilation) -> dict:
     }  # fmt: skip
 
 
+def _subgrade_items(a: Assimilation, diag: dict) -> dict:
+    """Each freed section's subgrade modulus: the design's, the posterior's median and
+    band, the prior's band, identified or not [N/mm^3] (nothing when none is freed)."""
+    p = a.problem
+    if not p.subgrade:
+        return {}
+    lo, med, hi = _q(a.subgrade_modulus(-1), a.settings.level)
+    plo, _, phi = _q(a.subgrade_modulus(0), a.settings.level)
+    rows = {}
+    for j, name in enumerate(p.subgrade_names):
+        rows[name] = {
+            "section_index": int(p.subgrade[j]),
+            "design_N_per_mm3": float(p.subgrade_base[j]) / 1e9,
+            "P50_N_per_mm3": float(med[j]) / 1e9,
+            "low_N_per_mm3": float(lo[j]) / 1e9,
+            "high_N_per_mm3": float(hi[j]) / 1e9,
+            "prior_low_N_per_mm3": float(plo[j]) / 1e9,
+            "prior_high_N_per_mm3": float(phi[j]) / 1e9,
+            **diag["scalars"][f"subgrade:{name}"],
+        }
+    return {"subgrade_modulus": rows}
+
+
 def _prior_items(a: Assimilation) -> dict:
     """The prior as summary.json describes it (its median of gamma said where it is not
     the design's law)."""
@@ -364,6 +400,8 @@ def _prior_items(a: Assimilation) -> dict:
         "gamma_source": "the design's settlement law (Table 4-3 classes)",
         "scalar_sd": {f: a.prior.scalar_sd.get(f) for f in a.problem.free},
     }
+    if a.problem.subgrade:
+        out["scalar_sd"]["subgrade"] = a.prior.scalar_sd.get("subgrade", DEFAULT_SUBGRADE_SD)
     if a.prior.gamma_median is not None:
         out["gamma_source"] = "gamma_median: the level of gamma fitted to a settlement test"
         out["gamma_median_mm"] = a.prior.gamma_median * 1e3
@@ -398,7 +436,7 @@ def assimilation_summary(
         "observations": int(sv.observed.sum()),
         "sleepers": n,
         "measured_sleepers": int(np.isin(a.problem.settles, sv.seat).sum()),
-        "free": ["gamma", *a.problem.free],
+        "free": ["gamma", *a.problem.free, *(["subgrade"] if a.problem.subgrade else [])],
         "prior": _prior_items(a),
         "credible_level": a.settings.level,
         "gamma": _gamma_rows(a, diag),
@@ -410,6 +448,7 @@ def assimilation_summary(
             }
             for j, name in enumerate(a.problem.free)
         },
+        **_subgrade_items(a, diag),
         "fit": _fit_rows(a),
         "forecast": _forecast_rows(a, by, rate, opened),
         "not_identified": diag["not_identified"],
@@ -550,6 +589,12 @@ def _mix_attr(attrs: dict, folder: Path) -> dict | None:
         raise CalibratedTrackError(f"calibration: {folder}: its traffic mix ({exc})") from None
 
 
+def _subgrade_attr(attrs) -> tuple[int, ...]:
+    """The freed subgrade sections of a calibration (none in a file without them)."""
+    text = attrs.get("free_subgrade_sections")
+    return () if not text else tuple(int(v) for v in _text(text).split(","))
+
+
 def read_calibration(folder: str | Path) -> CalibratedTrack:
     """The posterior of an assimilation's output folder, for the decisions on it.
 
@@ -597,6 +642,7 @@ def read_calibration(folder: str | Path) -> CalibratedTrack:
         options=LongTermOptions(**json.loads(text["longterm_options"])),
         pass_options_sha1=text["pass_options_sha1"],
         mix=_mix_attr(attrs, folder),
+        subgrade=_subgrade_attr(attrs),
     )
     if cal.ran.size == 0:
         raise CalibratedTrackError(f"calibration: {folder}: no posterior member's run finished")

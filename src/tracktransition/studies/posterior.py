@@ -75,12 +75,24 @@ def posterior_inputs(cal: CalibratedTrack, sample: int | None) -> tuple[tuple, d
     cal : the calibrated track
     sample : the sample's number (it takes member ``cal.draw``'s i-th); None: the mean
     """
+    _check_subgrade(cal)
     if sample is None:
         p, name = cal.mean_params, "posterior mean"
     else:
         j = int(cal.draw(sample + 1)[sample])
         p, name = cal.params[j], f"posterior member {j}"
     return (posterior_component(cal, p, name),), posterior_values(cal, p)
+
+
+def _check_subgrade(cal: CalibratedTrack) -> None:
+    """Refuse a calibration with a freed subgrade modulus: a sample here is a
+    ``seat_scatter`` component and law values, which do not carry it yet."""
+    if cal.subgrade:
+        raise StudyError(
+            f"posterior: the calibration {cal.origin} freed the subgrade modulus, which "
+            "the posterior samples of a study (uncertainty, optimise) do not carry yet; "
+            "lifecycle decides on it"
+        )
 
 
 def check_base(cal: CalibratedTrack, case, what: str = "base") -> None:
@@ -98,6 +110,7 @@ def check_base(cal: CalibratedTrack, case, what: str = "base") -> None:
     StudyError
         Naming the field and both values.
     """
+    _check_subgrade(cal)
     try:
         cal.check_design(case.design, f"{what}.designs")
         cal.check_train(case.vehicle, case.speed, case.direction, case.mix)
