@@ -393,15 +393,16 @@ def _subgrade_items(a: Assimilation, diag: dict) -> dict:
 def _prior_items(a: Assimilation) -> dict:
     """The prior as summary.json describes it (its median of gamma said where it is not
     the design's law)."""
-    out = {
+    sd = {f: a.prior.scalar_sd.get(f) for f in a.problem.free}
+    if a.problem.subgrade:
+        sd["subgrade"] = a.prior.scalar_sd.get("subgrade", DEFAULT_SUBGRADE_SD)
+    out: dict = {
         "level_cv": a.prior.level_cv,
         "sleeper_cv": a.prior.sleeper_cv,
         "correlation_length_m": a.prior.correlation_length,
         "gamma_source": "the design's settlement law (Table 4-3 classes)",
-        "scalar_sd": {f: a.prior.scalar_sd.get(f) for f in a.problem.free},
+        "scalar_sd": sd,
     }
-    if a.problem.subgrade:
-        out["scalar_sd"]["subgrade"] = a.prior.scalar_sd.get("subgrade", DEFAULT_SUBGRADE_SD)
     if a.prior.gamma_median is not None:
         out["gamma_source"] = "gamma_median: the level of gamma fitted to a settlement test"
         out["gamma_median_mm"] = a.prior.gamma_median * 1e3
