@@ -104,6 +104,11 @@ def test_a_small_assimilation_writes_its_files(cli, tmp_path):
         ("--localisation", "-3 m", "--localisation"),
         ("--opened", "2020-02-30", "--opened: '2020-02-30' is not a date"),
         ("--by", "2030-01-01", "--by: a date needs --traffic-rate and --opened"),
+        (
+            "--free",
+            "subgrade,ground",
+            "--free: unknown 'ground'; gamma and any of n0, beta, alpha, subgrade",
+        ),
     ],
 )
 def test_bad_options_are_named(cli, tmp_path, option, value, words):
