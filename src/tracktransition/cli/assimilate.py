@@ -5,7 +5,6 @@ from __future__ import annotations
 import datetime as dt
 import json
 import math
-from dataclasses import replace
 from pathlib import Path
 from typing import Annotated
 
@@ -74,12 +73,19 @@ def _ensemble() -> str:
     return ENSEMBLE
 
 
-def _free(text: str) -> tuple[str, ...]:
+def _free(text: str, design) -> tuple[str, ...]:
+    """The names of --free besides gamma, refused unknown (or subgrade on a design
+    without a section that has one)."""
     names = tuple(n.strip() for n in text.split(",") if n.strip() and n.strip() != "gamma")
     bad = [n for n in names if n not in (*SCALARS, SUBGRADE)]
     if bad:
         raise Fail(
             f"--free: unknown '{bad[0]}'; gamma and any of {', '.join((*SCALARS, SUBGRADE))}"
+        )
+    if SUBGRADE in names and not subgrade_sections(design):
+        raise Fail(
+            f"--free: subgrade: the design '{design.name}' has no section with a subgrade "
+            "modulus (only ballasted sections have one)"
         )
     return names
 
@@ -219,11 +225,12 @@ def _rate(traffic_rate: str | None, opened: str | None) -> float | None:
 
 
 def _setup(gamma_cv, sleeper_cv, correlation_length, members, iterations, seed, localisation,
-           horizon, tolerance):  # fmt: skip
-    """The prior, the settings and the loop's options from the command line's."""
+           horizon, tolerance, median=None):  # fmt: skip
+    """The prior (its median gamma ``median`` [m], None: the design's law), the settings
+    and the loop's options from the command line's."""
     try:
         length = quantity(correlation_length, "m", "--correlation-length", positive=False)
-        prior = Prior(gamma_cv, sleeper_cv, length)
+        prior = Prior(gamma_cv, sleeper_cv, length, gamma_median=median)
         half = quantity(localisation, "m", "--localisation", positive=False)
         h = None if horizon is None else parsed(traffic, horizon, "--horizon")
         settings = Settings(members, iterations, seed, half, h)
@@ -311,19 +318,11 @@ def assimilate(
 ) -> None:
     """Learn gamma per sleeper from repeated level surveys (ES-MDA), and forecast SR."""
     d, (traffic_mix, (v, sp, di)) = _design(design), _traffic(mix, vehicle, speed_, direction_)
-    rate = _rate(traffic_rate, opened)
-    names, sd = _free(free), quantity(noise, "m", "--noise")
-    if SUBGRADE in names and not subgrade_sections(d):
-        raise Fail(
-            f"--free: subgrade: the design '{d.name}' has no section with a subgrade modulus "
-            "(only ballasted sections have one)"
-        )
+    rate, names, sd = _rate(traffic_rate, opened), _free(free, d), quantity(noise, "m", "--noise")
     median = _fitted_level(prior_fit, prior_level, d.settlement or make_law())
     cv = _fitted_cv(prior_fit, sleeper_cv)
     prior, settings, opt = _setup(gamma_cv, cv, correlation_length, members, iterations, seed,
-                                  localisation, horizon, tolerance)  # fmt: skip
-    if median is not None:
-        prior = replace(prior, gamma_median=median)
+                                  localisation, horizon, tolerance, median)  # fmt: skip
     by_t = _by(by, rate, opened)
     surveys = api.read_surveys(d, measurements, reference, sd, rate, opened, names,
                                level_filter=level_filter)  # fmt: skip

@@ -151,7 +151,7 @@ def assimilation_contents(a: Assimilation, provenance: dict | None = None) -> Co
     provenance : what it was computed from (a JSON attribute)
     """
     lay = resolve_layout(a.problem.design)
-    s, n = a.problem.settles, a.n_sleepers
+    s, n, sub = a.problem.settles, a.n_sleepers, a.problem.subgrade
     sv = a.surveys
     obs = sv.observed
     k = len(a.problem.free)
@@ -185,12 +185,6 @@ def assimilation_contents(a: Assimilation, provenance: dict | None = None) -> Co
         base = getattr(a.problem.law, name)
         data[f"{name}_posterior"] = ("member", base * np.exp(a.params[-1][:, n + j]))
         data[f"{name}_prior"] = ("member", base * np.exp(a.params[0][:, n + j]))
-    sub = a.problem.subgrade
-    if sub:  # only with the subgrade freed: the files without it stay theirs
-        for stage, tag in ((0, "prior"), (-1, "posterior")):
-            data[f"subgrade_{tag}"] = (("member", "section"), a.subgrade_modulus(stage),
-                                       {"units": "N/m^3"})  # fmt: skip
-        data["subgrade_design"] = ("section", a.problem.subgrade_base, {"units": "N/m^3"})
     coords = {
         "seat": ("sleeper", lay.number[s]),
         "x": ("sleeper", lay.x[s], {"units": "m"}),
@@ -199,8 +193,6 @@ def assimilation_contents(a: Assimilation, provenance: dict | None = None) -> Co
         "grid": ("grid", band["traffic"], {"units": "axle loads"}),
         "survey_traffic": ("survey", sv.traffic, {"units": "axle loads"}),
     }
-    if sub:
-        coords["section"] = ("section", np.array(sub, np.int64))  # the design's index
     if sv.has_level:  # a recording car's level: where each observation was, and what
         assert sv.is_level is not None and sv.x is not None
         coords["observation_x"] = ("observation", sv.x[obs], {"units": "m"})
@@ -226,10 +218,24 @@ def assimilation_contents(a: Assimilation, provenance: dict | None = None) -> Co
         attrs["level_filter"] = str(sv.level_filter)
     if a.prior.gamma_median is not None:  # only then: the files without it stay theirs
         attrs["prior_gamma_median_m"] = float(a.prior.gamma_median)
-    if sub:
-        attrs["free_subgrade_sections"] = ",".join(map(str, sub))
-        attrs["subgrade_section_names"] = json.dumps(a.problem.subgrade_names)
+    _subgrade_contents(a, data, coords, attrs)
     return Contents(data, coords, attrs)
+
+
+def _subgrade_contents(a: Assimilation, data: dict, coords: dict, attrs: dict) -> None:
+    """Add the freed sections' subgrade moduli (prior and posterior members, the
+    design's) over ``section`` (the design's index); nothing when none is freed, so
+    that the files without them stay theirs."""
+    sub = a.problem.subgrade
+    if not sub:
+        return
+    for stage, tag in ((0, "prior"), (-1, "posterior")):
+        data[f"subgrade_{tag}"] = (("member", "section"), a.subgrade_modulus(stage),
+                                   {"units": "N/m^3"})  # fmt: skip
+    data["subgrade_design"] = ("section", a.problem.subgrade_base, {"units": "N/m^3"})
+    coords["section"] = ("section", np.array(sub, np.int64))
+    attrs["free_subgrade_sections"] = ",".join(map(str, sub))
+    attrs["subgrade_section_names"] = json.dumps(a.problem.subgrade_names)
 
 
 def _inputs(a: Assimilation) -> dict:
