@@ -1122,6 +1122,8 @@ def assimilate(
     level_filter: str | None = None,
     mix: TrafficMix | str | Path | None = None,
     irregularity: tuple[np.ndarray, np.ndarray] | None = None,
+    prior_fit: str | Path | None = None,
+    prior_level: str = "design",
 ) -> AssimilationRun:
     """Learn gamma per sleeper (and freed law parameters) from level surveys (ES-MDA).
 
@@ -1136,7 +1138,10 @@ def assimilate(
     traffic_rate : axle loads per year, or "25 MGT/year": for surveys by date, and for
         years and dates in the forecast
     opened : the date of traffic zero (ISO), for surveys by date and forecast dates
-    free : law parameters freed besides gamma (``n0``, ``beta``, ``alpha``)
+    free : law parameters freed besides gamma (``n0``, ``beta``, ``alpha``), and
+        ``subgrade``: the subgrade bedding modulus of every design section that has
+        one (the ballasted ones), each its own parameter (log-normal about the design's,
+        :data:`~tracktransition.assimilation.run.DEFAULT_SUBGRADE_SD`)
     prior : the prior (:class:`~tracktransition.assimilation.Prior`)
     settings : members, iterations, seed, localisation, horizon, band level
     by : the traffic of P(exceeded) [axle loads], or "60 MGT"; None: the horizon
@@ -1158,6 +1163,11 @@ def assimilate(
         positive), e.g. of :func:`rail_irregularity`; None: a smooth rail. The
         calibration's digest of the train-run options holds it: a decision on it runs
         over the same profile
+    prior_fit : a ``fit-law`` result folder (or its summary.json), for ``prior_level``
+    prior_level : gamma's median in the prior: "design" (the design's law, Table 4-3)
+        or "fit" (the level of gamma fitted to ``prior_fit``'s settlement test, as the
+        prior's ``gamma_median``; its law must be ``law``'s kind with its f0 and N0).
+        The sleeper scatter stays ``prior``'s (``sleeper_cv``)
 
     Raises
     ------
@@ -1181,6 +1191,7 @@ def assimilate(
     if isinstance(law, str):
         law = make_law(law, d.settlement)
     law = law or d.settlement or make_law()
+    prior = _prior_level(prior, prior_fit, prior_level, law)
     sv = (measurements if isinstance(measurements, Surveys) else
           read_surveys(d, measurements, reference, sd, rate, opened, free,
                        level_filter=level_filter))  # fmt: skip
@@ -1190,8 +1201,9 @@ def assimilate(
         except ValueError as exc:
             raise InputError(f"by: {exc}") from None
     opt = options or LongTermOptions(tolerance=0.05e-3)
-    problem = Problem(d, v, sp, direction, opt, pass_options, law, tuple(free), mix=mix,
-                      irregularity=irregularity)  # fmt: skip
+    scalars, subgrade = _free_subgrade(d, free)
+    problem = Problem(d, v, sp, direction, opt, pass_options, law, scalars, mix=mix,
+                      irregularity=irregularity, subgrade=subgrade)  # fmt: skip
     store = NpzMemberStore(Path(cache)) if cache is not None else None
     with open_cluster(scheduler, workers, serial) as client:
         a = _assimilate(problem, sv, prior, settings, store=store, client=client,
@@ -1206,6 +1218,36 @@ def assimilate(
     if mix is not None:
         prov["traffic_mix"] = mix.describe()
     return AssimilationRun(a, prov, by, rate, opened)
+
+
+def _free_subgrade(d: Design, free: Sequence[str]) -> tuple[tuple[str, ...], tuple[int, ...]]:
+    """(the freed law parameters, the design sections whose subgrade modulus is freed:
+    every one that has one where ``free`` names "subgrade")."""
+    from .assimilation.forward import SUBGRADE, subgrade_sections
+
+    names = tuple(free)
+    if SUBGRADE not in names:
+        return names, ()
+    sections = subgrade_sections(d)
+    if not sections:
+        raise InputError(
+            f"free: subgrade: the design '{d.name}' has no section with a subgrade modulus "
+            "(only ballasted sections have one)"
+        )
+    return tuple(n for n in names if n != SUBGRADE), sections
+
+
+def _prior_level(prior: Prior, fit, level: str, law: SettlementLaw) -> Prior:
+    """The prior with gamma's median of ``prior_level`` (see :func:`assimilate`)."""
+    if level not in ("design", "fit"):
+        raise InputError(f"prior_level: {level!r} is not one of design, fit")
+    if level == "design":
+        return prior
+    if fit is None:
+        raise InputError("prior_level: 'fit' takes the level from a fit-law result: give prior_fit")
+    from .io.fit_files import fitted_gamma_level, read_fit_summary
+
+    return replace(prior, gamma_median=fitted_gamma_level(read_fit_summary(fit), law))
 
 
 @dataclass(frozen=True)

@@ -104,6 +104,11 @@ def test_a_small_assimilation_writes_its_files(cli, tmp_path):
         ("--localisation", "-3 m", "--localisation"),
         ("--opened", "2020-02-30", "--opened: '2020-02-30' is not a date"),
         ("--by", "2030-01-01", "--by: a date needs --traffic-rate and --opened"),
+        (
+            "--free",
+            "subgrade,ground",
+            "--free: unknown 'ground'; gamma and any of n0, beta, alpha, subgrade",
+        ),
     ],
 )
 def test_bad_options_are_named(cli, tmp_path, option, value, words):
@@ -134,6 +139,46 @@ def test_prior_fit_takes_the_spread_of_a_real_fit(tmp_path):
     )
     fit.save(tmp_path, plots=False)
     assert _fitted_cv(tmp_path, 0.3) == pytest.approx(fit.fit.scatter["gamma"].cv_lognormal)
+
+
+@pytest.fixture(scope="module")
+def gamma_fit(tmp_path_factory):
+    """A fit-law result of gamma alone (f0 50 kN and N0 1e5, the test's law)."""
+    from tracktransition import api
+
+    out = tmp_path_factory.mktemp("fit")
+    api.fit_law("demharter-synthetic", free=("gamma",)).save(out, plots=False)
+    return out
+
+
+@pytest.mark.parametrize(
+    ("options", "words"),
+    [
+        (("--prior-level", "fit"), "--prior-level: 'fit' takes the level from a fit-law"),
+        (("--prior-level", "lab"), "--prior-level: 'lab' is not one of design, fit"),
+        (("--prior-level", "fit", "--prior-fit", "FIT"), "--prior-level: the fit's n0 is 100000"),
+    ],
+)
+def test_a_fitted_level_of_another_law_is_refused(cli, tmp_path, gamma_fit, options, words):
+    """The design's law (the package's N0 of 1e6) is not the fit's (1e5): its gamma is
+    the settlement at another N0."""
+    out = tmp_path / "o"
+    opts = [str(gamma_fit) if o == "FIT" else o for o in options]
+    r = cli("assimilate", DESIGN, _csv(tmp_path, *_good()), *opts, "--out", out)
+    r.assert_input_error(words)
+    assert not out.exists()
+
+
+def test_a_fit_without_gamma_gives_no_level(cli, tmp_path, gamma_fit):
+    s = json.loads((gamma_fit / "summary.json").read_text())
+    fit = tmp_path / "fit"
+    fit.mkdir()
+    (fit / "summary.json").write_text(json.dumps(s | {"free": ["alpha"]}))
+    out = tmp_path / "o"
+    r = cli("assimilate", DESIGN, _csv(tmp_path, *_good()), "--prior-fit", fit,
+            "--prior-level", "fit", "--out", out)  # fmt: skip
+    r.assert_input_error("--prior-level: the fit did not fit gamma (free: alpha)")
+    assert not out.exists()
 
 
 LEVEL_CASES = {

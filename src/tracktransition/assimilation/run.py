@@ -21,19 +21,19 @@ import json
 import logging
 import math
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import asdict, dataclass, field, fields, replace
 from typing import Any, Protocol
 
 import numpy as np
 
 from .._version import __version__
-from ..digest import canonical
+from ..digest import canonical, content_fields
 from ..errors import NumericalError
 from ..model.design import fingerprint
 from ..track.layout import resolve_layout
 from .data import AssimilationError, Surveys
 from .esmda import esmda_update, gaspari_cohn, inflation
-from .forward import SCALARS, MemberRun, Problem, run_member
+from .forward import SCALARS, SUBGRADE, SUBGRADE_LOG_RANGE, MemberRun, Problem, run_member
 from .level import LEVEL_FILTERS, filtered_at, footprint_distance
 
 __all__ = [
@@ -45,6 +45,8 @@ __all__ = [
     "prior_ensemble",
     "NOT_IDENTIFIED",
     "DEFAULT_SCALAR_SD",
+    "DEFAULT_SUBGRADE_SD",
+    "prior_offset",
 ]
 
 log = logging.getLogger(__name__)
@@ -53,6 +55,10 @@ log = logging.getLogger(__name__)
 #: within a factor 10 at two sigma (Table 4-3's 1e5 and the package's 1e6 both
 #: inside), beta and alpha within some 20 and 30 % (choices, stated).
 DEFAULT_SCALAR_SD = {"n0": math.log(10.0) / 2, "beta": 0.1, "alpha": 0.15}
+#: Standard deviation of the log of a freed section's subgrade modulus by default [-]:
+#: within a factor 2 of the design's at two sigma (a choice, stated; ``scalar_sd``'s
+#: "subgrade" entry sets another). Not in DEFAULT_SCALAR_SD, whose content the keys hash.
+DEFAULT_SUBGRADE_SD = math.log(2.0) / 2
 #: A parameter whose posterior spread is above this share of its prior spread, or whose
 #: posterior correlation with another is above it, is reported not identified [-].
 NOT_IDENTIFIED = 0.9
@@ -67,15 +73,33 @@ class Prior:
     level_cv : coefficient of variation of gamma's level common to the track [-]
     sleeper_cv : of each sleeper's gamma about that level [-]
     correlation_length : of the sleepers' scatter [m]; 0: independent
-    scalar_sd : standard deviation of the log of each freed law parameter [-]
+    scalar_sd : standard deviation of the log of each freed law parameter [-] (and,
+        as "subgrade", of each freed section's subgrade modulus:
+        :data:`DEFAULT_SUBGRADE_SD` without)
+    gamma_median : the prior's median gamma of every settling sleeper (times its
+        settlement factor, glued ballast) [m], e.g. the level fitted to a settlement
+        test (:func:`~tracktransition.io.fit_files.fitted_gamma_level`); None: the
+        design's law there (Table 4-3's class of its support)
     """
 
     level_cv: float = 0.5
     sleeper_cv: float = 0.3
     correlation_length: float = 0.0
     scalar_sd: dict = field(default_factory=lambda: dict(DEFAULT_SCALAR_SD))
+    gamma_median: float | None = None
+
+    def __content__(self) -> dict:
+        """The fields that keys and provenance describe: ``gamma_median`` only when
+        given, so that a prior without it keeps its keys."""
+        out = {f.name: getattr(self, f.name) for f in fields(self)}
+        if self.gamma_median is None:
+            del out["gamma_median"]
+        return out
 
     def __post_init__(self):
+        g = self.gamma_median
+        if g is not None and not (isinstance(g, (int, float)) and math.isfinite(g) and g > 0):
+            raise AssimilationError(f"gamma_median: must be a positive gamma [m], not {g!r}")
         for name in ("level_cv", "sleeper_cv"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v >= 0):
@@ -161,9 +185,31 @@ def prior_ensemble(problem: Problem, prior: Prior, members: int, seed: int) -> n
     z = level * rng.standard_normal((members, 1)) + _draw(
         members, local, x, prior.correlation_length, rng
     )
+    if prior.gamma_median is not None:
+        z = z + prior_offset(problem, prior)[None, :]
     sd = [prior.scalar_sd.get(n, DEFAULT_SCALAR_SD[n]) for n in problem.free]
     theta = rng.standard_normal((members, len(sd))) * np.array(sd)
-    return np.hstack([z, theta])
+    if not problem.subgrade:
+        return np.hstack([z, theta])
+    sg = prior.scalar_sd.get(SUBGRADE, DEFAULT_SUBGRADE_SD)  # drawn last: the rest as before
+    return np.hstack([z, theta, sg * rng.standard_normal((members, len(problem.subgrade)))])
+
+
+def prior_offset(problem: Problem, prior: Prior) -> np.ndarray:
+    """The prior's median of each settling sleeper's z = ln(gamma / gamma_0) (sleepers,) [-]:
+    0 at the design's law, ln(gamma_median / the law's gamma of its support) with a
+    ``gamma_median`` (the settlement factor, as glued ballast's, kept on both).
+
+    Parameters
+    ----------
+    problem : the assimilation's inputs
+    prior : the prior
+    """
+    if prior.gamma_median is None:
+        return np.zeros(problem.n_sleepers)
+    law: Any = problem.law  # a law with a gamma per bedding (Varandas, Table 4-3)
+    bedding = problem.layout.support_bedding[problem.settles]
+    return np.log(prior.gamma_median / law.gamma(bedding, np.ones(bedding.size)))
 
 
 @dataclass(frozen=True)
@@ -199,13 +245,21 @@ class Assimilation:
         """Number of settling sleepers (parameters before the law's) [-]."""
         return self.problem.n_sleepers
 
+    def subgrade_modulus(self, stage: int = -1) -> np.ndarray:
+        """The subgrade bedding modulus of each freed section in each member of a stage
+        (members, sections) [N/m^3] (bounded as the member's design has it)."""
+        n, k = self.n_sleepers, len(self.problem.free)
+        s = np.clip(self.params[stage][:, n + k :], -SUBGRADE_LOG_RANGE, SUBGRADE_LOG_RANGE)
+        return self.problem.subgrade_base[None, :] * np.exp(s)
+
     def gamma(self, stage: int = -1) -> np.ndarray:
         """gamma of every settling sleeper in each member of a stage (members, sleepers) [m]."""
         return self.gamma_base[None, :] * np.exp(self.params[stage][:, : self.n_sleepers])
 
     @property
     def gamma_base(self) -> np.ndarray:
-        """The law's gamma of each settling sleeper (the prior's median) [m]."""
+        """The law's gamma of each settling sleeper [m]: the prior's median, unless the
+        prior gives its own (``gamma_median``, :func:`prior_offset`)."""
         lay, s = self.problem.layout, self.problem.settles
         law: Any = self.problem.law  # a law with a gamma per bedding (Varandas, Table 4-3)
         return law.gamma(lay.support_bedding[s], lay.settlement_factor[s])
@@ -243,7 +297,8 @@ class Assimilation:
             common = self._common_level()
             if not common["identified"]:
                 lines.append(common["why"])
-        for k, name in enumerate(self.problem.free):
+        names = [*self.problem.free, *(f"subgrade:{s}" for s in self.problem.subgrade_names)]
+        for k, name in enumerate(names):
             t = post[:, n + k]
             corr = float(np.corrcoef(t, level)[0, 1]) if t.std() > 0 and level.std() > 0 else 0.0
             r = float(ratio[n + k])
@@ -255,7 +310,7 @@ class Assimilation:
                     if r > NOT_IDENTIFIED
                     else f"only its combination with gamma: posterior correlation {corr:.2f}"
                 )
-                lines.append(f"{name}: {why}")
+                lines.append(f"{_said(name)}: {why}")
         out = {
             "spread_ratio": ratio[:n],
             "not_identified_seats": bad,
@@ -284,6 +339,14 @@ class Assimilation:
             "sleepers, not its level, and the posterior's mean gamma is its prior's"
         )
         return {"spread_ratio": r, "identified": ok, "why": why}
+
+
+def _said(name: str) -> str:
+    """A diagnostic's name as a line says it ("subgrade:a": the subgrade modulus of
+    section 'a')."""
+    if name.startswith("subgrade:"):
+        return f"the subgrade modulus of section '{name.partition(':')[2]}'"
+    return name
 
 
 def _ranges(seats: np.ndarray) -> str:
@@ -317,12 +380,14 @@ def _key(problem: Problem, surveys: Surveys, prior: Prior, settings: Settings) -
         "data": hashlib.sha256(data.tobytes()).hexdigest()
         + surveys.reference
         + _level_key(surveys),
-        "prior": asdict(prior),
+        "prior": content_fields(prior),
         "settings": asdict(settings),
         "version": __version__,
     }
     if problem.mix is not None:  # added only under a mix: the keys of one train stay theirs
         parts["mix"] = problem.mix.describe()
+    if problem.subgrade:  # added only with the subgrade freed, likewise
+        parts["subgrade"] = list(problem.subgrade)
     return hashlib.sha256(json.dumps(parts, sort_keys=True, default=str).encode()).hexdigest()[:20]
 
 
@@ -398,13 +463,33 @@ def _tapers(problem: Problem, surveys: Surveys, half_width: float):
         lo, hi = _footprints(surveys)
         c, w = (lo + hi) / 2, half_width + (hi - lo) / 2
         md = gaspari_cohn((xp[:, None] - c[None, :]) / w[None, :])
-        md = np.vstack([md, np.ones((len(problem.free), c.size))])
+        md = np.vstack([md, np.ones((_globals(problem), c.size))])
         return md, gaspari_cohn((c[:, None] - c[None, :]) / w.max())
     xd = x[surveys.seat[surveys.observed]]
     md = gaspari_cohn((xp[:, None] - xd[None, :]) / half_width)
-    md = np.vstack([md, np.ones((len(problem.free), xd.size))])
+    md = np.vstack([md, np.ones((_globals(problem), xd.size))])
     dd = gaspari_cohn((xd[:, None] - xd[None, :]) / half_width)
     return md, dd
+
+
+def _globals(problem: Problem) -> int:
+    """Number of the parameters beyond the sleepers': freed law parameters, subgrade
+    sections [-]."""
+    return len(problem.free) + len(problem.subgrade)
+
+
+def _groups(problem: Problem, surveys: Surveys) -> np.ndarray:
+    """The group of each observation that the global parameters learn from (see
+    :func:`~.esmda.esmda_update`): its survey; with the subgrade freed, its survey and
+    the design section it lies in, so that the sections' moduli see their own data."""
+    obs = surveys.observed
+    groups = surveys.survey[obs]
+    if not problem.subgrade:
+        return groups
+    x = problem.layout.x[surveys.seat] if surveys.x is None else surveys.x
+    ends = np.array([b for _, b in problem.design.section_bounds])
+    sec = np.minimum(np.searchsorted(ends, x[obs] - 1e-9), ends.size - 1)
+    return groups * ends.size + sec
 
 
 def _run_stage(problem, params, traffic, stop_at, key, stage, store, client, progress, forward):
@@ -487,7 +572,7 @@ def assimilate(
     d_obs = surveys.value[surveys.observed]
     sd = surveys.sigma[surveys.observed]
     md, dd = _tapers(problem, surveys, settings.localisation)
-    groups = surveys.survey[surveys.observed]  # a law parameter learns from survey means
+    groups = _groups(problem, surveys)  # a law parameter learns from survey means
     m = prior_ensemble(problem, prior, settings.members, settings.seed)
     stages, predicted, failed = [], [], []
     for i, alpha in enumerate(inflation(settings.iterations)):

@@ -12,9 +12,11 @@ import typer
 
 from .. import api
 from ..assimilation import SCALARS, Prior, Settings
+from ..assimilation.forward import SUBGRADE, subgrade_sections
 from ..errors import InputError, NumericalError
 from ..io.names import SUMMARY_JSON
 from ..longterm.loop import LongTermOptions, require_settling_seats
+from ..settlement.contract import make_law
 from ..units import traffic_rate_from
 from .app import (
     EXIT_SOLVER,
@@ -48,11 +50,20 @@ _FILTER = (
     "chord (Ril 821.2001) or d1 (EN 13848 D1 band)"
 )
 _REF = "what settlement_mm is measured from: first-survey (its rows read 0) or as-built"
-_FREE = f"law parameters freed besides gamma, comma-separated ({', '.join(SCALARS)})"
+_FREE = (
+    f"parameters freed besides gamma, comma-separated: law parameters ({', '.join(SCALARS)}) "
+    "and subgrade (the subgrade modulus of each ballasted section)"
+)
 _MIX = (
     f"{MIX_HELP}; the calibration records it, and lifecycle, uncertainty and optimise on "
     "it then need the same mix"
 )
+_LEVEL = (
+    "prior: gamma's median, design (the design's law, Table 4-3) or fit (the level fitted "
+    "to --prior-fit's settlement test: a laboratory box's gamma, not a field's by default)"
+)
+#: What --prior-level takes gamma's median from.
+PRIOR_LEVELS = ("design", "fit")
 _BY = "P(exceeded) by this traffic ('60 MGT') or date (YYYY-MM-DD); default: the horizon"
 
 
@@ -62,11 +73,20 @@ def _ensemble() -> str:
     return ENSEMBLE
 
 
-def _free(text: str) -> tuple[str, ...]:
+def _free(text: str, design) -> tuple[str, ...]:
+    """The names of --free besides gamma, refused unknown (or subgrade on a design
+    without a section that has one)."""
     names = tuple(n.strip() for n in text.split(",") if n.strip() and n.strip() != "gamma")
-    bad = [n for n in names if n not in SCALARS]
+    bad = [n for n in names if n not in (*SCALARS, SUBGRADE)]
     if bad:
-        raise Fail(f"--free: unknown '{bad[0]}'; gamma and any of {', '.join(SCALARS)}")
+        raise Fail(
+            f"--free: unknown '{bad[0]}'; gamma and any of {', '.join((*SCALARS, SUBGRADE))}"
+        )
+    if SUBGRADE in names and not subgrade_sections(design):
+        raise Fail(
+            f"--free: subgrade: the design '{design.name}' has no section with a subgrade "
+            "modulus (only ballasted sections have one)"
+        )
     return names
 
 
@@ -105,6 +125,14 @@ def _print(s: dict) -> None:
         state = "identified" if p["identified"] else "NOT identified"
         out_console.print(
             f"{name}: posterior median {p['P50']:.4g} (prior {p['prior_value']:.4g}), {state}",
+            markup=False,
+            highlight=False,
+        )
+    for name, p in s.get("subgrade_modulus", {}).items():
+        state = "identified" if p["identified"] else "NOT identified"
+        out_console.print(
+            f"subgrade modulus of section '{name}': posterior median "
+            f"{p['P50_N_per_mm3']:.3g} N/mm^3 (design {p['design_N_per_mm3']:.3g}), {state}",
             markup=False,
             highlight=False,
         )
@@ -167,6 +195,23 @@ def _fitted_cv(folder: Path | None, given: float) -> float:
     return float(cv)
 
 
+def _fitted_level(folder: Path | None, level: str, law) -> float | None:
+    """The prior's median gamma of --prior-level [m]: None for the design's law, the
+    level fitted in --prior-fit's folder for 'fit'."""
+    if level not in PRIOR_LEVELS:
+        raise Fail(f"--prior-level: {level!r} is not one of {', '.join(PRIOR_LEVELS)}")
+    if level == "design":
+        return None
+    if folder is None:
+        raise Fail("--prior-level: 'fit' takes the level from a fit-law result: give --prior-fit")
+    from ..io.fit_files import fitted_gamma_level, read_fit_summary  # this option only
+
+    try:
+        return fitted_gamma_level(read_fit_summary(folder, "--prior-fit"), law, "--prior-level")
+    except InputError as exc:
+        raise Fail(str(exc)) from None
+
+
 def _rate(traffic_rate: str | None, opened: str | None) -> float | None:
     """--traffic-rate in axle loads per year, after checking --opened is a date."""
     if opened is not None:
@@ -180,11 +225,12 @@ def _rate(traffic_rate: str | None, opened: str | None) -> float | None:
 
 
 def _setup(gamma_cv, sleeper_cv, correlation_length, members, iterations, seed, localisation,
-           horizon, tolerance):  # fmt: skip
-    """The prior, the settings and the loop's options from the command line's."""
+           horizon, tolerance, median=None):  # fmt: skip
+    """The prior (its median gamma ``median`` [m], None: the design's law), the settings
+    and the loop's options from the command line's."""
     try:
         length = quantity(correlation_length, "m", "--correlation-length", positive=False)
-        prior = Prior(gamma_cv, sleeper_cv, length)
+        prior = Prior(gamma_cv, sleeper_cv, length, gamma_median=median)
         half = quantity(localisation, "m", "--localisation", positive=False)
         h = None if horizon is None else parsed(traffic, horizon, "--horizon")
         settings = Settings(members, iterations, seed, half, h)
@@ -246,6 +292,7 @@ def assimilate(
             "gamma between the repetitions), in place of --sleeper-cv"
         ),
     ] = None,
+    prior_level: Annotated[str, typer.Option(help=_LEVEL)] = "design",
     correlation_length: Annotated[
         str, typer.Option(help="prior: correlation length of the sleepers' scatter (0: none)")
     ] = "0 m",
@@ -271,11 +318,11 @@ def assimilate(
 ) -> None:
     """Learn gamma per sleeper from repeated level surveys (ES-MDA), and forecast SR."""
     d, (traffic_mix, (v, sp, di)) = _design(design), _traffic(mix, vehicle, speed_, direction_)
-    rate = _rate(traffic_rate, opened)
-    names, sd = _free(free), quantity(noise, "m", "--noise")
+    rate, names, sd = _rate(traffic_rate, opened), _free(free, d), quantity(noise, "m", "--noise")
+    median = _fitted_level(prior_fit, prior_level, d.settlement or make_law())
     cv = _fitted_cv(prior_fit, sleeper_cv)
     prior, settings, opt = _setup(gamma_cv, cv, correlation_length, members, iterations, seed,
-                                  localisation, horizon, tolerance)  # fmt: skip
+                                  localisation, horizon, tolerance, median)  # fmt: skip
     by_t = _by(by, rate, opened)
     surveys = api.read_surveys(d, measurements, reference, sd, rate, opened, names,
                                level_filter=level_filter)  # fmt: skip

@@ -29,6 +29,7 @@ from ..assimilation.calibrated import (
     vehicle_sha1,
 )
 from ..assimilation.forecast import forecast, sr_band
+from ..assimilation.run import DEFAULT_SUBGRADE_SD
 from ..evaluation.limits import SR_THRESHOLD_NAMES
 from ..longterm.loop import LongTermOptions
 from ..model.design import fingerprint
@@ -150,7 +151,7 @@ def assimilation_contents(a: Assimilation, provenance: dict | None = None) -> Co
     provenance : what it was computed from (a JSON attribute)
     """
     lay = resolve_layout(a.problem.design)
-    s, n = a.problem.settles, a.n_sleepers
+    s, n, sub = a.problem.settles, a.n_sleepers, a.problem.subgrade
     sv = a.surveys
     obs = sv.observed
     k = len(a.problem.free)
@@ -206,7 +207,8 @@ def assimilation_contents(a: Assimilation, provenance: dict | None = None) -> Co
         "free_law_parameters": ",".join(a.problem.free) or "none",
         "thresholds": ",".join(SR_THRESHOLD_NAMES),
         "parameters": "z per sleeper (log gamma over Table 4-3's), then "
-        + (", ".join(f"ln {f}" for f in a.problem.free) or "nothing else"),
+        + (", ".join(f"ln {f}" for f in a.problem.free) or "nothing else")
+        + (", then ln k_subgrade over the design's per freed section" if sub else ""),
         "provenance": provenance_json(provenance),
         "key": a.key,
         "scalars": k,
@@ -214,7 +216,26 @@ def assimilation_contents(a: Assimilation, provenance: dict | None = None) -> Co
     }
     if sv.has_level:
         attrs["level_filter"] = str(sv.level_filter)
+    if a.prior.gamma_median is not None:  # only then: the files without it stay theirs
+        attrs["prior_gamma_median_m"] = float(a.prior.gamma_median)
+    _subgrade_contents(a, data, coords, attrs)
     return Contents(data, coords, attrs)
+
+
+def _subgrade_contents(a: Assimilation, data: dict, coords: dict, attrs: dict) -> None:
+    """Add the freed sections' subgrade moduli (prior and posterior members, the
+    design's) over ``section`` (the design's index); nothing when none is freed, so
+    that the files without them stay theirs."""
+    sub = a.problem.subgrade
+    if not sub:
+        return
+    for stage, tag in ((0, "prior"), (-1, "posterior")):
+        data[f"subgrade_{tag}"] = (("member", "section"), a.subgrade_modulus(stage),
+                                   {"units": "N/m^3"})  # fmt: skip
+    data["subgrade_design"] = ("section", a.problem.subgrade_base, {"units": "N/m^3"})
+    coords["section"] = ("section", np.array(sub, np.int64))
+    attrs["free_subgrade_sections"] = ",".join(map(str, sub))
+    attrs["subgrade_section_names"] = json.dumps(a.problem.subgrade_names)
 
 
 def _inputs(a: Assimilation) -> dict:
@@ -352,6 +373,48 @@ def _mix_items(a: Assimilation) -> dict:
     }  # fmt: skip
 
 
+def _subgrade_items(a: Assimilation, diag: dict) -> dict:
+    """Each freed section's subgrade modulus: the design's, the posterior's median and
+    band, the prior's band, identified or not [N/mm^3] (nothing when none is freed)."""
+    p = a.problem
+    if not p.subgrade:
+        return {}
+    lo, med, hi = _q(a.subgrade_modulus(-1), a.settings.level)
+    plo, _, phi = _q(a.subgrade_modulus(0), a.settings.level)
+    rows = {}
+    for j, name in enumerate(p.subgrade_names):
+        rows[name] = {
+            "section_index": int(p.subgrade[j]),
+            "design_N_per_mm3": float(p.subgrade_base[j]) / 1e9,
+            "P50_N_per_mm3": float(med[j]) / 1e9,
+            "low_N_per_mm3": float(lo[j]) / 1e9,
+            "high_N_per_mm3": float(hi[j]) / 1e9,
+            "prior_low_N_per_mm3": float(plo[j]) / 1e9,
+            "prior_high_N_per_mm3": float(phi[j]) / 1e9,
+            **diag["scalars"][f"subgrade:{name}"],
+        }
+    return {"subgrade_modulus": rows}
+
+
+def _prior_items(a: Assimilation) -> dict:
+    """The prior as summary.json describes it (its median of gamma said where it is not
+    the design's law)."""
+    sd = {f: a.prior.scalar_sd.get(f) for f in a.problem.free}
+    if a.problem.subgrade:
+        sd["subgrade"] = a.prior.scalar_sd.get("subgrade", DEFAULT_SUBGRADE_SD)
+    out: dict = {
+        "level_cv": a.prior.level_cv,
+        "sleeper_cv": a.prior.sleeper_cv,
+        "correlation_length_m": a.prior.correlation_length,
+        "gamma_source": "the design's settlement law (Table 4-3 classes)",
+        "scalar_sd": sd,
+    }
+    if a.prior.gamma_median is not None:
+        out["gamma_source"] = "gamma_median: the level of gamma fitted to a settlement test"
+        out["gamma_median_mm"] = a.prior.gamma_median * 1e3
+    return out
+
+
 def assimilation_summary(
     a: Assimilation, by: float | None = None, rate: float | None = None, opened: str | None = None
 ) -> dict:
@@ -380,14 +443,8 @@ def assimilation_summary(
         "observations": int(sv.observed.sum()),
         "sleepers": n,
         "measured_sleepers": int(np.isin(a.problem.settles, sv.seat).sum()),
-        "free": ["gamma", *a.problem.free],
-        "prior": {
-            "level_cv": a.prior.level_cv,
-            "sleeper_cv": a.prior.sleeper_cv,
-            "correlation_length_m": a.prior.correlation_length,
-            "gamma_source": "the design's settlement law (Table 4-3 classes)",
-            "scalar_sd": {f: a.prior.scalar_sd.get(f) for f in a.problem.free},
-        },
+        "free": ["gamma", *a.problem.free, *(["subgrade"] if a.problem.subgrade else [])],
+        "prior": _prior_items(a),
         "credible_level": a.settings.level,
         "gamma": _gamma_rows(a, diag),
         "law_parameters": {
@@ -398,6 +455,7 @@ def assimilation_summary(
             }
             for j, name in enumerate(a.problem.free)
         },
+        **_subgrade_items(a, diag),
         "fit": _fit_rows(a),
         "forecast": _forecast_rows(a, by, rate, opened),
         "not_identified": diag["not_identified"],
@@ -538,6 +596,12 @@ def _mix_attr(attrs: dict, folder: Path) -> dict | None:
         raise CalibratedTrackError(f"calibration: {folder}: its traffic mix ({exc})") from None
 
 
+def _subgrade_attr(attrs) -> tuple[int, ...]:
+    """The freed subgrade sections of a calibration (none in a file without them)."""
+    text = attrs.get("free_subgrade_sections")
+    return () if not text else tuple(int(v) for v in _text(text).split(","))
+
+
 def read_calibration(folder: str | Path) -> CalibratedTrack:
     """The posterior of an assimilation's output folder, for the decisions on it.
 
@@ -585,6 +649,7 @@ def read_calibration(folder: str | Path) -> CalibratedTrack:
         options=LongTermOptions(**json.loads(text["longterm_options"])),
         pass_options_sha1=text["pass_options_sha1"],
         mix=_mix_attr(attrs, folder),
+        subgrade=_subgrade_attr(attrs),
     )
     if cal.ran.size == 0:
         raise CalibratedTrackError(f"calibration: {folder}: no posterior member's run finished")
