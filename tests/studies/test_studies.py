@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from tracktransition.io.study_files import gather
-from tracktransition.studies.runner import SCHEDULER_TIMEOUT_S, run_case, run_study
+from tracktransition.model.limits import LIMITS
+from tracktransition.studies.runner import run_case, run_study
 from tracktransition.studies.spec import StudyError, expand, load_study
 
 SMALL = {
@@ -104,7 +105,7 @@ def test_unreachable_scheduler_writes_nothing(tmp_path, monkeypatch):
     t0 = time.monotonic()
     with pytest.raises(StudyError, match="--scheduler: cannot reach"):
         run_study(expand(SMALL), out, scheduler="tcp://127.0.0.1:9")
-    assert time.monotonic() - t0 < SCHEDULER_TIMEOUT_S  # the variable's timeout was used
+    assert time.monotonic() - t0 < LIMITS["scheduler_wait"].default  # the variable's was used
     assert not out.exists()
 
 
@@ -112,7 +113,7 @@ def test_unreachable_scheduler_writes_nothing(tmp_path, monkeypatch):
 def test_a_bad_scheduler_timeout_is_refused_naming_the_variable(tmp_path, monkeypatch, value):
     monkeypatch.setenv("TRACKTRANSITION_SCHEDULER_TIMEOUT", value)
     out = tmp_path / "o"
-    with pytest.raises(StudyError, match="TRACKTRANSITION_SCHEDULER_TIMEOUT: expected a positive"):
+    with pytest.raises(StudyError, match=r"TRACKTRANSITION_SCHEDULER_TIMEOUT: .* give a positive"):
         run_study(expand(SMALL), out, scheduler="tcp://127.0.0.1:9")
     assert not out.exists()
 

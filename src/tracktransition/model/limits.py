@@ -60,6 +60,10 @@ LIMITS: dict[str, Limit] = {
                          why="the dissertation's studies have up to 100"),
     "subsections": Limit("transition subsections of a pad design (design-pads)", 100, None,
                          why="§6.5.2 uses 3"),
+    "scheduler_wait": Limit("seconds a command waits for its --scheduler to answer", 10.0,
+                            "TRACKTRANSITION_SCHEDULER_TIMEOUT", "s",
+                            why="a running scheduler answers within a second; longer for one "
+                                "a batch system is still starting"),
 }  # fmt: skip
 
 

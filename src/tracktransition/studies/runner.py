@@ -25,6 +25,7 @@ import numpy as np
 from .._atomic import atomic_write_text, strict_json
 from ..dynamics.run import run_pass
 from ..dynamics.setup import PassScenario
+from ..errors import InputError
 from ..evaluation.limits import din_minimum_transition_length
 from ..evaluation.static import static_summary
 from ..evaluation.summaries import STUDY_COLUMNS, MinimumLengthSummary
@@ -32,6 +33,7 @@ from ..evaluation.wheel_rail import pass_summary
 from ..filenames import CASES_DIR
 from ..lcc.run import run_lifecycle
 from ..longterm.loop import LongTermOptions, run_longterm
+from ..model.limits import limit
 from ..plausibility import check_static
 from ..static.stiffness import track_stiffness
 from ..track.assembly import build_track
@@ -229,35 +231,14 @@ def _distributed():
     return distributed
 
 
-#: How long a command waits for a ``--scheduler`` to answer [s]; the environment variable
-#: ``TRACKTRANSITION_SCHEDULER_TIMEOUT`` (seconds) sets another, e.g. for a scheduler
-#: that starts while the command waits.
-SCHEDULER_TIMEOUT_S = 10.0
-
-
-def scheduler_timeout() -> float:
-    """The time to wait for a scheduler [s]: ``TRACKTRANSITION_SCHEDULER_TIMEOUT`` or
-    :data:`SCHEDULER_TIMEOUT_S`; a value that is not a positive number of seconds is
-    refused, naming the variable."""
-    raw = os.environ.get("TRACKTRANSITION_SCHEDULER_TIMEOUT", "").strip()
-    if not raw:
-        return SCHEDULER_TIMEOUT_S
-    try:
-        t = float(raw)
-    except ValueError:
-        t = math.nan
-    if not (math.isfinite(t) and t > 0):
-        raise StudyError(
-            f"TRACKTRANSITION_SCHEDULER_TIMEOUT: expected a positive number of seconds, got {raw!r}"
-        )
-    return t
-
-
 def _client(scheduler: str | None, workers: int | None):
     distributed = _distributed()
     Client, LocalCluster = distributed.Client, distributed.LocalCluster
     if scheduler:
-        timeout = scheduler_timeout()
+        try:  # TRACKTRANSITION_SCHEDULER_TIMEOUT, else 10 s
+            timeout = limit("scheduler_wait")
+        except InputError as exc:
+            raise StudyError(str(exc)) from None
         try:
             return Client(scheduler, timeout=timeout), None
         except (OSError, TimeoutError) as exc:
