@@ -107,7 +107,7 @@ def _instrument(halve: bool):
         clipped = self.clipped
         err = real_error(self, base, s0, state, path, actual)
         after = self.clipped
-        again_err = actual - self.predict(base, s0, path.settlement)
+        again_err = actual - self.carried(base, s0, path.settlement)
         rise = float(np.max(path.settlement - s0, initial=0.0))
         row = {"n0": float(rec["run"].res.traffic[-1]), "passes": path.passes, "rise": rise,
                "err": err, "s_max": float(path.settlement.max()), "tolerance": self.tolerance,
@@ -169,17 +169,19 @@ def _variants() -> dict:
     class Drift(ControlledRule):
         drift: np.ndarray | None = None  #: load error per settlement [N/m]
 
-        def predict(self, base, s0, s):
-            loads = self.carried(base, s0, s)
+        def carried(self, base, s0, s):  # the loads between train runs, with the drift
+            loads = super().carried(base, s0, s)
             if self.drift is None or self.drift.shape != loads.shape:
                 return loads
             progress = float(np.max(s - s0, initial=0.0))
             return np.maximum(0.0, loads + self.drift * progress)
 
-        def observe(self, base, s0, path, actual):
+        def local_error(self, base, s0, state, path, actual):
+            err = super().local_error(base, s0, state, path, actual)
             rise = float(np.max(path.settlement - s0, initial=0.0))
-            if rise > 0.0:
-                self.drift = (actual - self.carried(base, s0, path.settlement)) / rise
+            if rise > 0.0:  # what the train run teaches: the error the drift-free loads left
+                self.drift = (actual - super().carried(base, s0, path.settlement)) / rise
+            return err
 
         def restart(self, traffic):
             super().restart(traffic)

@@ -236,30 +236,6 @@ class ControlledRule:
             change = np.clip(change, -bound, bound)
         return np.maximum(0.0, base + change[:, None])
 
-    def predict(self, base: np.ndarray, s0: np.ndarray, s: np.ndarray) -> np.ndarray:
-        """The loads the rule expects at settlement s between train runs [N] (sleepers,
-        axles): here those :meth:`carried` forward from ``base`` at s0.
-
-        Parameters
-        ----------
-        base : loads of the last train run at s0 [N]
-        s0 : settlement of the settling sleepers at that run [m]
-        s : settlement now [m]
-        """
-        return self.carried(base, s0, s)
-
-    def observe(self, base: np.ndarray, s0: np.ndarray, path: _Path, actual: np.ndarray) -> None:
-        """What a train run at the end of a step teaches beyond :meth:`learn`: nothing
-        here (a subclass may keep what the carried loads missed).
-
-        Parameters
-        ----------
-        base : loads of the train run at s0 [N]
-        s0 : settlement at the start of the step [m]
-        path : the step as integrated
-        actual : the loads of the train run at its end [N]
-        """
-
     def integrate(self, base, s0, state, step, passes, error=None, rise=1.0, substeps=None):
         """Settle from s0 under the carried-forward loads; returns the end (a _Path).
 
@@ -283,7 +259,7 @@ class ControlledRule:
         reach = step if step is not None else np.inf
 
         def loads_at(x):
-            loads = self.predict(base, s0, x)
+            loads = self.carried(base, s0, x)
             if error is None:
                 return loads
             progress = float(np.max(x - s0, initial=0.0))
@@ -358,7 +334,7 @@ class ControlledRule:
         path : the step as integrated under the carried-forward loads
         actual : the loads of the train run at the end of the step [N]
         """
-        error = actual - self.predict(base, s0, path.settlement)
+        error = actual - self.carried(base, s0, path.settlement)
         rise = float(np.max(path.settlement - s0, initial=0.0))
         if rise <= 0.0:
             return 0.0
@@ -439,7 +415,6 @@ class ControlledRule:
             self.clipped = False
             err = self.local_error(base, s0, loop.law_state, path, actual)
             self.learn(path.settlement - s0, run.mean_load(actual - base))
-            self.observe(base, s0, path, actual)
             if (err > self.tolerance or self.clipped) and loop.step > self.min_step:
                 self.rejected += 1
                 loop.step = (max(self.min_step, 0.5 * loop.step) if self.clipped
