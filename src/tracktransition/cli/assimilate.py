@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import datetime as dt
-import json
 import math
 from pathlib import Path
 from typing import Annotated
@@ -182,10 +181,12 @@ def _fitted_cv(folder: Path | None, given: float) -> float:
     ``fit-law`` result (its summary.json), else the given one."""
     if folder is None:
         return given
+    from ..io.fit_files import read_fit_summary  # this option only
+
     f = Path(folder) / SUMMARY_JSON
     try:
-        cv = json.loads(f.read_text(encoding="utf-8"))["scatter"]["gamma"]["cv_lognormal"]
-    except (OSError, ValueError, KeyError, TypeError):
+        cv = read_fit_summary(f, "--prior-fit")["scatter"]["gamma"]["cv_lognormal"]
+    except (InputError, KeyError, TypeError):
         raise Fail(
             f"--prior-fit: {f} is not the summary of a fit-law run with a spread of gamma "
             "between several curves (fit gamma to two or more repetitions)"
