@@ -1089,10 +1089,11 @@ def read_surveys(
     """
     d = _design(design)
     rate = traffic_rate_from(traffic_rate) if isinstance(traffic_rate, str) else traffic_rate
+    scalars, subgrade = _free_subgrade(d, free)  # "subgrade": one parameter per section
     t = read_survey_csv(path, rate, opened, level_filter=level_filter)
     return surveys_on(d, t.by, t.position, t.traffic, t.settlement, t.sigma,
                       reference=reference, noise=_quantity(noise, "m", "noise"), line=t.line,
-                      dates=t.date, origin=str(t.path), free_scalars=len(tuple(free)),
+                      dates=t.date, origin=str(t.path), free_scalars=len(scalars) + len(subgrade),
                       level=t.level, level_filter=t.level_filter)  # fmt: skip
 
 

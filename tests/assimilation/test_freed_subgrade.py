@@ -96,16 +96,23 @@ def test_bad_subgrade_input_is_refused(plain):
     assert api._free_subgrade(plain.design, ("n0", "subgrade")) == (("n0",), (0, 1))
 
 
-def test_the_closed_form_sees_no_stiffness_the_subgrade_is_not_identified(plain, freed, tmp_path):
-    """The closed form's load does not depend on the track: the data say nothing of the
-    moduli, whose spread stays near the prior's, and the report says so; the records
-    (summary.json, assimilation.nc, the calibration) carry them, a run without keeps
-    its key."""
+@pytest.fixture(scope="module")
+def closed(freed):
+    """A closed-form assimilation with the moduli freed: (problem, surveys, result)."""
     p = replace(freed, free=())
     truth = twin_truth(p, Prior(), seed=8)
     sv = twin_surveys(p, truth, np.array([1, 10, 20, 40]) * MGT, noise=0.3e-3,
                       forward=closed_form)  # fmt: skip
     a = assimilate(p, sv, Prior(), Settings(members=64, seed=1), forward=closed_form)
+    return p, sv, a
+
+
+def test_the_closed_form_sees_no_stiffness_the_subgrade_is_not_identified(closed, tmp_path):
+    """The closed form's load does not depend on the track: the data say nothing of the
+    moduli, whose spread stays near the prior's, and the report says so; the records
+    (summary.json, assimilation.nc, the calibration) carry them, a run without keeps
+    its key."""
+    p, sv, a = closed
     n = a.n_sleepers
     assert a.params.shape[-1] == n + 2
     ratio = a.spread_ratio[n:]
@@ -133,4 +140,39 @@ def test_the_closed_form_sees_no_stiffness_the_subgrade_is_not_identified(plain,
     plain_p = replace(p, subgrade=(), stops=tuple(sv.traffic))
     assert _key(plain_p, sv, Prior(), Settings()) != _key(
         replace(plain_p, subgrade=(0, 1)), sv, Prior(), Settings()
+    )
+
+
+@pytest.mark.parametrize("sample", [None, 0, 5])
+def test_a_study_sample_carries_the_members_moduli_and_gamma(closed, tmp_path, sample):
+    """A sample of a study on the calibration (uncertainty, optimise) is the member's own
+    track: its sections' moduli the member's, its gamma the law's times exp(z) (the
+    Table 4-3 class of the new modulus made up for), as the assimilation's runs had it."""
+    from tracktransition.studies.posterior import posterior_inputs
+    from tracktransition.studies.spec import single_case
+
+    p, _, a = closed
+    write_assimilation_results(tmp_path, a)
+    cal = read_calibration(tmp_path)
+    q = cal.problem(p.design, p.vehicle, p.speed, p.direction)
+    base = {"kind": "longterm", "designs": [str(DATA / "short-transition.toml")],
+            "vehicles": ["P"], "speeds": [300], "directions": ["S"],
+            "traffic": "50 MGT"}  # fmt: skip
+    plain_design = single_case(base, {}, ()).design
+    comps, values = posterior_inputs(cal, sample, plain_design)
+    got = single_case(base, values, comps).design
+    params = cal.mean_params if sample is None else cal.params[cal.draw(sample + 1)[sample]]
+    z, _, s = q.split(params)
+    assert np.ptp(s) > 0.01  # the two sections' moduli differ: a real check of which is which
+    want = member_design(q, z, s)
+    for i in (0, 1):
+        assert got.sections[i].subgrade.bedding_modulus == pytest.approx(
+            want.sections[i].subgrade.bedding_modulus, rel=1e-12
+        )
+    lg, lw, st = resolve_layout(got), resolve_layout(want), q.settles
+    np.testing.assert_allclose(lg.subgrade_k, lw.subgrade_k, rtol=1e-12)
+    np.testing.assert_allclose(
+        q.law.gamma(lg.support_bedding[st], lg.settlement_factor[st]),
+        q.law.gamma(q.layout.support_bedding[st], q.layout.settlement_factor[st]) * np.exp(z),
+        rtol=1e-9,
     )

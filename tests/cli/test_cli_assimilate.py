@@ -72,6 +72,20 @@ def test_too_few_points_for_what_is_freed(cli, tmp_path):
     r.assert_input_error("1 measured point(s) beyond the reference, too few for what is freed")
 
 
+def test_a_freed_subgrade_counts_one_parameter_per_section(cli, tmp_path):
+    # two-sections.toml has two ballasted sections: gamma and two moduli need three
+    # points; two are refused, naming what is freed
+    design = Path(__file__).parents[1] / "data" / "two-sections.toml"
+    p = _csv(tmp_path, "1,0,0", "2,0,0", "1,10,1.0", "2,10,1.1")
+    out = tmp_path / "o"
+    r = cli("assimilate", design, p, "--free", "gamma,subgrade", "--out", out)
+    r.assert_input_error(
+        "2 measured point(s) beyond the reference, too few for what is freed (gamma and "
+        "2 further parameter(s)"
+    )
+    assert not out.exists()
+
+
 def test_dates_need_a_rate_and_an_opening_date(cli, tmp_path):
     p = _csv(tmp_path, "1,2020-01-01,0", "1,2021-01-01,1.0", header="seat,date,settlement_mm")
     r = cli("assimilate", DESIGN, p, "--out", tmp_path / "o")

@@ -18,8 +18,8 @@ MGT = 1e6 / 19.5
 DESIGN = Path(__file__).parents[1] / "assimilation" / "short.toml"
 
 
-def _assimilation(forward=closed_form, members=8):
-    p = Problem(load_design(DESIGN), load_vehicle("P"), 300 / 3.6, "S")
+def _assimilation(forward=closed_form, members=8, subgrade=()):
+    p = Problem(load_design(DESIGN), load_vehicle("P"), 300 / 3.6, "S", subgrade=subgrade)
     truth = twin_truth(p, Prior(), seed=4)
     sv = twin_surveys(p, truth, np.array([0.0, 0.5, 1.0]) * MGT, noise=0.3e-3, forward=forward)
     return assimilate(p, sv, Prior(), Settings(members=members, iterations=1), forward=forward)
@@ -135,3 +135,37 @@ def test_a_calibrated_life_writes_its_files(cli, tmp_path):
     assert "starts at (last survey)" in r.stdout
     for f in ("lifecycle.nc", "summary.json", "design.toml"):
         assert (out / f).is_file(), f
+
+
+@pytest.mark.slow
+def test_a_calibration_with_a_freed_subgrade_decides_end_to_end(cli, tmp_path):
+    """The moduli by section learnt too (the long-term loop, 4 members to 1 MGT): the
+    life starts from the members' state, and an uncertainty analysis's samples carry
+    each member's moduli (recorded in each case's parameters)."""
+    import json
+
+    cal = tmp_path / "cal"
+    a = _assimilation(forward=run_member, members=4, subgrade=(0, 1))
+    write_assimilation_results(cal, a)
+    out = tmp_path / "life"
+    r = cli("lifecycle", DESIGN, "--calibration", cal, "--traffic-rate", "1 MGT/year",
+            "--years", "0.5", "--maintenance", "never", "--out", out, "--no-plots")  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    assert "starts at (last survey)" in r.stdout
+    assert json.loads((out / "summary.json").read_text())
+    f = tmp_path / "u.toml"
+    f.write_text(
+        f'search = "uncertainty"\nsamples = 2\ndesigns = ["{DESIGN.as_posix()}"]\n[base]\n'
+        'kind = "longterm"\nvehicle = "P"\nspeed = 300\ndirection = "S"\ntraffic = "2 MGT"\n'
+    )
+    out = tmp_path / "unc"
+    r = cli("uncertainty", f, "--calibration", cal, "--out", out, "--serial")
+    assert r.returncode == 0, r.stderr
+    moduli = a.subgrade_modulus(-1)
+    records = [json.loads(c.read_text()) for c in sorted((out / "cases").glob("*.json"))]
+    assert len(records) == 2
+    for rec in records:
+        assert rec["error"] is None
+        k = [float(rec["params"][f"design.sections.{j}.subgrade.bedding_modulus"].split()[0])
+             for j in (0, 1)]  # fmt: skip
+        assert any(np.allclose(k, m, rtol=1e-12) for m in moduli), (k, moduli)

@@ -157,7 +157,8 @@ def surveys_on(
     line : the file's line of each row, for messages
     dates : the date of each row (ISO text), or None
     origin : the file, for messages
-    free_scalars : law parameters freed besides gamma (for the count of data)
+    free_scalars : parameters freed besides gamma, for the count of data: the law's,
+        and one per section whose subgrade modulus is freed
     level : a recording car's loaded level of each row [m], positive down, relative to
         the reference as ``settlement`` is, NaN in the rows of a level survey (whose
         ``settlement`` is then NaN in the level's rows); None: level surveys only
@@ -385,5 +386,6 @@ def _check_count(s: Surveys, free_scalars: int) -> None:
     if n < need:
         raise AssimilationError(
             f"{s.origin or 'surveys'}: {n} measured point(s) beyond the reference, too few "
-            f"for what is freed (gamma and {free_scalars} law parameter(s): at least {need})"
+            f"for what is freed (gamma and {free_scalars} further parameter(s): the freed "
+            f"law parameters and one subgrade modulus per freed section; at least {need})"
         )

@@ -55,6 +55,9 @@ __all__ = [
     "member_law",
     "member_inputs",
     "subgrade_sections",
+    "subgrade_factor",
+    "scaled_subgrade",
+    "class_correction",
     "SCALARS",
     "SUBGRADE",
 ]
@@ -181,15 +184,52 @@ class Problem:
         return p[:n], p[n : n + k], p[n + k : n + k + len(self.subgrade)]
 
 
-def _scaled_subgrade(problem: Problem, s: np.ndarray) -> Design:
-    """The design with each freed section's subgrade modulus times exp(s_j)."""
-    sections = list(problem.design.sections)
-    for i, t in zip(problem.subgrade, s):
-        sec = sections[i]
-        f = math.exp(min(SUBGRADE_LOG_RANGE, max(-SUBGRADE_LOG_RANGE, float(t))))
-        k = replace(sec.subgrade, bedding_modulus=sec.subgrade.bedding_modulus * f)
-        sections[i] = replace(sec, subgrade=k)
-    return replace(problem.design, sections=sections)
+def subgrade_factor(s: float) -> float:
+    """A section's factor on its subgrade modulus, exp(s) within e^+-3 [-].
+
+    Parameters
+    ----------
+    s : the section's log factor [-]
+    """
+    return math.exp(min(SUBGRADE_LOG_RANGE, max(-SUBGRADE_LOG_RANGE, float(s))))
+
+
+def scaled_subgrade(design: Design, sections: tuple[int, ...], s: np.ndarray) -> Design:
+    """The design with each freed section's subgrade modulus times exp(s_j).
+
+    Parameters
+    ----------
+    design : the design
+    sections : indices of the freed sections (each with a subgrade)
+    s : log factor of each [-]
+    """
+    secs = list(design.sections)
+    for i, t in zip(sections, s):
+        sec = secs[i]
+        k = replace(sec.subgrade, bedding_modulus=sec.subgrade.bedding_modulus * subgrade_factor(t))
+        secs[i] = replace(sec, subgrade=k)
+    return replace(design, sections=secs)
+
+
+def class_correction(law: Any, design: Design, scaled: Design, x: np.ndarray) -> np.ndarray:
+    """The factor on gamma at the sleepers at ``x`` that keeps each sleeper's gamma the
+    design's law's (its Table 4-3 class) under the scaled subgrade: gamma(old bedding) /
+    gamma(new bedding) [-].
+
+    Parameters
+    ----------
+    law : a law with a gamma per bedding (:meth:`~tracktransition.settlement.varandas.
+        VarandasLaw.gamma`)
+    design, scaled : the design and the design with its subgrade scaled (same seats)
+    x : positions of the settling sleepers [m]
+    """
+    one = np.ones(x.size)
+    beds = []
+    for d in (design, scaled):
+        lay = resolve_layout(d)
+        j = np.clip(np.searchsorted(lay.x, x - 1e-6), 0, lay.x.size - 1)
+        beds.append(lay.support_bedding[j])
+    return law.gamma(beds[0], one) / law.gamma(beds[1], one)
 
 
 def member_design(problem: Problem, z: np.ndarray, s: np.ndarray | None = None) -> Design:
@@ -206,12 +246,8 @@ def member_design(problem: Problem, z: np.ndarray, s: np.ndarray | None = None) 
     f = np.clip(np.exp(np.asarray(z, float)), *FACTOR_RANGE)
     design = problem.design
     if problem.subgrade and s is not None and len(s):
-        design = _scaled_subgrade(problem, np.asarray(s, float))
-        law: Any = problem.law  # a law with a gamma per bedding (Varandas, Table 4-3)
-        one = np.ones(x.size)
-        bedding = resolve_layout(design).support_bedding[problem.settles]
-        old = problem.layout.support_bedding[problem.settles]
-        f = np.clip(f * law.gamma(old, one) / law.gamma(bedding, one), *FACTOR_RANGE)
+        design = scaled_subgrade(design, problem.subgrade, np.asarray(s, float))
+        f = np.clip(f * class_correction(problem.law, problem.design, design, x), *FACTOR_RANGE)
     if x.size == 1:  # a component needs two positions
         x, f = np.array([x[0], x[0] + 1e-3]), np.repeat(f, 2)
     comp = SeatScatter(

@@ -121,20 +121,24 @@ class Scatter:
     #: a calibrated track whose posterior the samples draw (:mod:`~.posterior`)
     posterior: CalibratedTrack | None = None
 
-    def nominal(self) -> tuple[tuple, dict]:
+    def nominal(self, design=None) -> tuple[tuple, dict]:
         """The components and values of a trial's nominal case: the posterior mean's
-        gamma and law parameters on a calibrated track, else none."""
-        return ((), {}) if self.posterior is None else posterior_inputs(self.posterior, None)
+        gamma and law parameters (and subgrade moduli, on ``design``, the trial's design
+        without the posterior) on a calibrated track, else none."""
+        if self.posterior is None:
+            return (), {}
+        return posterior_inputs(self.posterior, None, design)
 
-    def values(self, i: int) -> dict:
-        """Sample ``i``'s values (a posterior member's law parameters; else none)."""
-        return {} if self.posterior is None else posterior_inputs(self.posterior, i)[1]
+    def values(self, i: int, design=None) -> dict:
+        """Sample ``i``'s values (a posterior member's law parameters and subgrade
+        moduli, on ``design`` as :meth:`nominal`; else none)."""
+        return {} if self.posterior is None else posterior_inputs(self.posterior, i, design)[1]
 
     def components(self, design, i: int) -> tuple:
         """Sample ``i``'s ``seat_scatter`` component over ``design`` (its seeds from
         ``seed`` and ``i`` alone: the same in every trial); on a calibrated track,
         posterior member i's gamma besides."""
-        own = () if self.posterior is None else posterior_inputs(self.posterior, i)[0]
+        own = () if self.posterior is None else posterior_inputs(self.posterior, i, design)[0]
         u = UncertaintySpec(
             name="scatter",
             base={},
@@ -388,20 +392,23 @@ def _groups(spec: OptimisationSpec, x: dict, name: str) -> list[list]:
     if spec.scatter is None:
         return [_cases(spec, x, name)]
     sc = spec.scatter
-    nominal = _cases(spec, x, name, *_nominal(sc))
-    design = _cases(spec, x, name, static=False)[0].design if sc.posterior else nominal[0].design
+    plain = _cases(spec, x, name, static=False)[0].design if sc.posterior else None
+    nominal = _cases(spec, x, name, *_nominal(sc, plain))
+    design = plain if plain is not None else nominal[0].design
     static = spec.base.get("kind") != "static" and any(
         o.output in _STATIC_ONLY for o in spec.objectives if o.percentile is not None
     )
-    return [nominal] + [
-        _cases(spec, x, f"{name} sample {i}", sc.components(design, i), static, sc.values(i))
+    samples = [
+        (f"{name} sample {i}", sc.components(design, i), sc.values(i, design))
         for i in range(sc.samples)
     ]
+    return [nominal] + [_cases(spec, x, n, comps, static, v) for n, comps, v in samples]
 
 
-def _nominal(sc: Scatter) -> tuple:
-    """The ``_cases`` arguments (extra, static, values) of a trial's nominal case."""
-    comps, values = sc.nominal()
+def _nominal(sc: Scatter, design=None) -> tuple:
+    """The ``_cases`` arguments (extra, static, values) of a trial's nominal case
+    (``design``: the trial's design without the posterior, on a calibrated track)."""
+    comps, values = sc.nominal(design)
     return comps, None, values
 
 

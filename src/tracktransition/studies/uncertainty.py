@@ -221,15 +221,16 @@ def _case(spec: UncertaintySpec, design: str, i: int, plain=None, posterior=None
     base = dict(spec.base, designs=[design])
     values: dict = {}
     extra: tuple = ()
-    if posterior is not None:
-        extra, values = posterior_inputs(posterior, i)
     if spec.irregularity is not None:
         base["irregularity"] = {
             "spectrum": spec.irregularity.get("spectrum", "german-low"),
             "scale": spec.irregularity.get("scale", 1.0),
         }
-        values["irregularity.seed"] = _seeds(spec.seed, i)[2] % (2**31)
     plain = plain or single_case(base, {}, ()).design
+    if posterior is not None:
+        extra, values = posterior_inputs(posterior, i, plain)
+    if spec.irregularity is not None:
+        values["irregularity.seed"] = _seeds(spec.seed, i)[2] % (2**31)
     comps = sample_components(spec, plain, i) + extra
     return single_case(base, values, comps, f"{design} sample {i}")
 
