@@ -170,6 +170,26 @@ def test_a_study_pass_table_takes_a_plug_in_integrators_options(registries):
         expand(study | {"pass": {"factor": 0.5}})
 
 
+def test_a_plug_in_option_of_the_wrong_type_is_refused_naming_it(registries):
+    """A value the plug-in's class cannot even compare (a text for a number) raises a
+    TypeError inside the plug-in; it comes back as bad input naming the field."""
+
+    @takes(ToyOptions)
+    def toy(options: ToyOptions) -> Newmark:
+        return Newmark(rest_tolerance=1e-3 * options.factor)
+
+    INTEGRATORS.register(toy, name="toy")
+    with pytest.raises(PassInputError) as info:
+        PassOptions(algorithm="toy", factor="fast")
+    text = str(info.value)
+    assert text.startswith("factor: not taken by the options of algorithm 'toy' (ToyOptions")
+    assert "factor = 'fast'" in text and "'>' not supported" in text
+    study = {"name": "x", "kind": "pass", "designs": ["benchmark"], "vehicles": ["P"],
+             "speeds": [300], "directions": ["S"]}  # fmt: skip
+    with pytest.raises(StudyError, match="factor: not taken by the options of algorithm 'toy'"):
+        expand(study | {"pass": {"algorithm": "toy", "factor": "fast"}})
+
+
 def test_a_factory_that_declares_no_options_gets_the_pass_options(registries):
     seen = []
 

@@ -172,7 +172,16 @@ def _method_options(algorithm: str, method, given: dict):
     given = {k: v for k, v in given.items() if k in names}
     if cls is None or (method is None and not given):
         return None
-    out = replace(method if method is not None else cls(), **given)
+    try:
+        out = replace(method if method is not None else cls(), **given)
+    except InputError:
+        raise  # the plug-in named the field itself
+    except (TypeError, ValueError) as exc:  # a value its class cannot take, e.g. a text
+        shown = ", ".join(f"{k} = {v!r}" for k, v in sorted(given.items()))
+        raise PassInputError(
+            f"{', '.join(sorted(given))}: not taken by the options of algorithm "
+            f"'{algorithm}' ({cls.__name__}; given {shown}): {exc}"
+        ) from None
     return out if _changed(out) else None
 
 
