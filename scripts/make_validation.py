@@ -1202,6 +1202,7 @@ def assimilation_rows(path: Path) -> list[str]:
         "| --- | --- | --- |",
         f"| 90 % intervals holding the true gamma, mean over {cov['twins']} twins | "
         f"{100 * cov['mean']:.1f} % | 80-98 % |",
+        *_sr_forecast_row(d),
         f"| posterior / prior spread, median: 2 surveys / 4 surveys | "
         f"{d['spread_ratio']['two']:.2f} / {d['spread_ratio']['four']:.2f} | narrower with more |",
         f"| N0 freed, one survey: spread ratio, correlation with gamma | "
@@ -1224,6 +1225,22 @@ def assimilation_rows(path: Path) -> list[str]:
             "ensemble size and localisation, smoothness in gamma) and prints its numbers.",
         ]
     return lines + [""]
+
+
+def _sr_forecast_row(d: dict) -> list[str]:
+    """The forecast check's row: the truth's largest SR within the posterior's 90 %
+    interval, in how many twins (none where the twins were computed before it)."""
+    if "sr_forecast" not in d:
+        return []
+    f = d["sr_forecast"]
+    below = sum(r["truth"] < r["p5"] for r in f["per_twin_mm"])
+    missed = f["twins"] - f["covered"]
+    return [
+        f"| largest SR at {f['at_mgt']:g} MGT (the forecast) within its 90 % interval | "
+        f"{f['covered']} of {f['twins']} twins ({missed} missed: the truth below the "
+        f"interval in {below}, above in {missed - below}) | within its interval (90 % "
+        "of twins) |"
+    ]
 
 
 def _md(text: str) -> str:

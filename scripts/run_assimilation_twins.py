@@ -7,11 +7,12 @@
 Each twin draws a hidden gamma field from the prior (Table 4-3's classes times a common
 level of CV 0.5 and a sleeper scatter of CV 0.3), surveys every settling sleeper of the
 chapter 6 benchmark at 0, 10, 20 and 40 MGT with 0.5 mm noise, and calibrates with 64
-members and 4 assimilations. The forward model is the Varandas law under one constant
-load per sleeper (tracktransition.assimilation.reference), in closed form, so that
-many twins are cheap; ``--longterm`` adds one twin with the long-term loop itself on
-the short test transition (tests/assimilation/short.toml), ``--members`` members
-(64 by default, the package's: with 32 on this twin's 26 sleepers the ensemble's
+members and 4 assimilations; the forecast check holds the truth's largest SR at 80 MGT
+against the posterior's 90 % interval of it. The forward model is the Varandas law under
+one constant load per sleeper (tracktransition.assimilation.reference), in closed form,
+so that many twins are cheap; ``--longterm`` adds one twin with the long-term loop
+itself on the short test transition (tests/assimilation/short.toml), ``--members``
+members (64 by default, the package's: with 32 on this twin's 26 sleepers the ensemble's
 sampling error alone leaves the intervals of the linearised problem well short of its
 exact posterior's, scripts/diagnose_longterm_twin.py), which takes some twenty minutes
 of CPU or more. The N0 twin frees N0 with one survey beyond the reference.
@@ -39,6 +40,8 @@ ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs" / "data" / "assimilation.json"
 MGT = 1e6 / 19.5
 NOISE = 0.5e-3
+#: The traffic of the forecast check: the largest SR there against its 90 % interval [MGT].
+SR_AT = 80.0
 
 
 def _surveys(p: Problem, truth, mgt, seed):
@@ -59,6 +62,16 @@ def _cover(a, truth) -> float:
     n = a.n_sleepers
     lo, hi = np.quantile(a.params[-1][:, :n], [0.05, 0.95], axis=0)
     return float(np.mean((truth[:n] >= lo) & (truth[:n] <= hi)))
+
+
+def _sr_covered(p: Problem, a, truth, sv, at: float) -> tuple[bool, float, float, float]:
+    """Whether the posterior's 90 % interval of the largest SR at traffic ``at`` holds the
+    truth's: (covered, truth, P5, P95) [m]. Each posterior member's run reaches the
+    forecast's horizon; its largest SR at ``at`` is interpolated in traffic."""
+    true = float(closed_form(replace(p, stops=tuple(sv.traffic)), truth, at).max_sr[-1])
+    got = [float(np.interp(at, r.traffic, r.max_sr)) for r in a.posterior if not r.error]
+    lo, hi = np.quantile(got, [0.05, 0.95])
+    return bool(lo <= true <= hi), true, float(lo), float(hi)
 
 
 def _longterm(args) -> dict:
@@ -89,10 +102,13 @@ def main() -> None:
     ap.add_argument("--members", type=int, default=64)
     ap.add_argument("--iterations", type=int, default=4)
     args = ap.parse_args()
+    old = json.loads(DOCS.read_text()) if DOCS.exists() else {}
     if args.twins == 0:
-        out = json.loads(DOCS.read_text())
+        out = old
     else:
         out = _closed_form_twins(args.twins)
+        if "longterm" in old:  # the long-term twin is kept unless run again
+            out["longterm"] = old["longterm"]
     if args.longterm:
         out["longterm"] = _longterm(args)
     DOCS.write_text(strict_json(out, indent=1) + "\n")
@@ -110,17 +126,26 @@ def _closed_form_twins(twins: int) -> dict:
         "surveys_mgt": [0, 10, 20, 40],
         "sleepers": p.n_sleepers,
     }
-    cover, ratio = [], {"two": [], "four": []}
+    cover, ratio, sr = [], {"two": [], "four": []}, []
     for k in range(twins):
         truth = twin_truth(p, Prior(), seed=1000 + k)
         sv = _surveys(p, truth, [0, 10, 20, 40], k)
         a = assimilate(p, sv, Prior(), Settings(seed=k), forward=closed_form)
         cover.append(_cover(a, truth))
+        sr.append(_sr_covered(p, a, truth, sv, SR_AT * MGT))
         ratio["four"].append(float(np.median(a.spread_ratio)))
         sv = _surveys(p, truth, [0, 40], k)
         b = assimilate(p, sv, Prior(), Settings(seed=k), forward=closed_form)
         ratio["two"].append(float(np.median(b.spread_ratio)))
     out["coverage"] = {"per_twin": cover, "mean": float(np.mean(cover)), "twins": twins}
+    out["sr_forecast"] = {
+        "at_mgt": SR_AT,
+        "covered": int(sum(c for c, *_ in sr)),
+        "twins": twins,
+        "per_twin_mm": [
+            {"covered": c, "truth": 1e3 * t, "p5": 1e3 * lo, "p95": 1e3 * hi} for c, t, lo, hi in sr
+        ],
+    }
     out["spread_ratio"] = {k: float(np.median(v)) for k, v in ratio.items()}
     pn = replace(p, free=("n0",))
     truth = twin_truth(pn, Prior(), seed=77)
