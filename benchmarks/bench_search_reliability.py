@@ -3,7 +3,7 @@
 Run: python benchmarks/bench_search_reliability.py [--file optimise-transition]
          [--seeds 1 2 3 4 5] [--trials N] [--chunk 10] [--set sampler=tpe ...]
          [--workers 2 | --serial] [--work DIR] [--no-stop]
-         [--out docs/data/search-reliability.json]
+         [--out docs/data/search-reliability.json] [--markdown docs/search.md] [--render]
 
 For each seed the file's search (its sampler, start, startup and budget; ``--trials``
 and ``--set key=value`` override them, the value read as TOML) runs from the file's
@@ -18,7 +18,10 @@ and when a seed gets there).
 
 The seeds run in turns of ``--chunk`` trials, so that an interrupted benchmark has
 taken every seed equally far; run it again with the same ``--work`` and it continues
-where it stopped (each seed's Optuna journal). The JSON is rewritten after every turn.
+where it stopped (each seed's Optuna journal). The JSON is rewritten after every turn,
+and with it the generated section of ``--markdown`` (between its
+``<!-- search-reliability:begin -->`` and ``<!-- search-reliability:end -->`` lines);
+``--render`` only writes that section from an existing ``--out``.
 """
 
 from __future__ import annotations
@@ -109,6 +112,81 @@ def _write(args, table, spec, results: dict, reference: dict, wall: float) -> No
         "stopped_at_first_success": not args.no_stop,
     }
     atomic_write_text(Path(args.out), json.dumps(data, indent=1, default=str) + "\n")
+    if args.markdown:
+        write_markdown(Path(args.markdown), render(data))
+
+
+BEGIN, END = "<!-- search-reliability:begin -->", "<!-- search-reliability:end -->"
+
+
+def _percent(x) -> str:
+    return "-" if x is None else f"{x:.2f}"
+
+
+def render(data: dict) -> str:
+    """The generated section of docs/search.md from the benchmark's JSON."""
+    ref = data["reference_outputs"]
+    seeds = data["per_seed"]
+    won = data["seeds_beating_reference"]
+    runs = [r["trials_run"] for r in seeds.values()]
+    over = ", ".join(data["overrides"]) or "none"
+    short = not all(
+        r["trials_run"] >= data["budget"] or r["first_trial_beating_reference"] is not None
+        for r in seeds.values()
+    )
+    lines = [
+        f"Written by `benchmarks/bench_search_reliability.py` from "
+        f"`docs/data/search-reliability.json` ({data['machine']}): the file "
+        f"`{data['file']}` with the overrides {over} (sampler {data['sampler']}, start "
+        f"{data['startup']} with {data['startup_trials']} trials, budget "
+        f"{data['budget']} trials); the reference {data['reference']} at "
+        f"{ref['dynamic_factor_percent']:.2f} % / {ref['max_sr_mm']:.2f} mm (dynamic factor / "
+        "largest SR after 80 MGT). A seed stops at its first feasible trial better than "
+        "the reference in both objectives"
+        + ("" if data.get("stopped_at_first_success", True) else " (not here: --no-stop)")
+        + f". The benchmark ran {data['wall_s'] / 60:.0f} min of wall time; each seed "
+        f"ran {min(runs)}-{max(runs)} trials.",
+        "",
+        f"**{won} of {len(seeds)} seeds** reached a design better than {data['reference']} "
+        f"within the trials they ran"
+        + (
+            f" (a seed without one stopped short of the {data['budget']}-trial budget "
+            "when the run was ended)"
+            if short
+            else ""
+        )
+        + ".",
+        "",
+        "| seed | trials run | first trial better than the reference | trials better | "
+        "best: DF % / SR mm (ratio to the reference) | feasible trials | mean case wall / s |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for seed, r in seeds.items():
+        b = r["best_outputs"] or {}
+        best = (
+            "-"
+            if not b
+            else f"{b['dynamic_factor_percent']:.2f} / {b['max_sr_mm']:.2f} "
+            f"({r['best_achievement']:.3f})"
+        )
+        first = r["first_trial_beating_reference"]
+        wall = r["case_wall_s_mean"]
+        lines.append(
+            f"| {seed} | {r['trials_run']} | {'-' if first is None else first} | "
+            f"{r['trials_beating_reference']} | {best} | {r['feasible']} | "
+            f"{'-' if wall is None else f'{wall:.0f}'} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def write_markdown(path: Path, text: str) -> None:
+    """Replace the generated section of ``path`` (between :data:`BEGIN` and :data:`END`)."""
+    doc = path.read_text()
+    head, sep, rest = doc.partition(BEGIN + "\n")
+    _, sep2, tail = rest.partition(END)
+    if not sep or not sep2:
+        raise SystemExit(f"{path}: no {BEGIN} ... {END} section")
+    atomic_write_text(path, head + BEGIN + "\n" + text + END + tail)
 
 
 def main() -> None:
@@ -123,7 +201,12 @@ def main() -> None:
     ap.add_argument("--work", default=str(ROOT / "results" / "bench-search-reliability"))
     ap.add_argument("--no-stop", action="store_true")
     ap.add_argument("--out", default=str(ROOT / "docs" / "data" / "search-reliability.json"))
+    ap.add_argument("--markdown", default=str(ROOT / "docs" / "search.md"))
+    ap.add_argument("--render", action="store_true", help="only write --markdown from --out")
     args = ap.parse_args()
+    if args.render:
+        write_markdown(Path(args.markdown), render(json.loads(Path(args.out).read_text())))
+        return
     table = _table(args)
     spec0 = read_optimisation(table, args.trials)
     if not spec0.references:
