@@ -4,7 +4,8 @@ The layers, lowest first (a module may import its own layer and those below, nev
 one above; the stages of the pipeline, then the edges):
 
 0. foundation: version, units, errors, registries, catalogue, atomic writes, result checks,
-   content digests, the result files' names, imports on first call (a
+   content digests, the result files' names, the names a user chooses among (for the
+   command line's help), imports on first call (a
    ``lazy("tracktransition.x", ...)`` counts as an import of ``x``)
 1. model: input dataclasses; messages (their validation errors in engineers' words); the
    run-kind contract and its registry
@@ -42,6 +43,7 @@ LAYERS = [
         "plausibility",
         "digest",
         "filenames",
+        "choices",
     },
     {"model", "messages", "runkind"},
     {"track", "vehicle", "geometry", "inputs"},

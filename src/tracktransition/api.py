@@ -35,8 +35,7 @@ from . import catalog
 from ._atomic import atomic_write_text, strict_json
 from ._lazy import lazy
 from ._version import __version__
-from .assimilation import Assimilation, Prior, Problem, Settings, Surveys, surveys_on
-from .assimilation.calibrated import CalibratedTrack
+from .choices import RANKINGS, REPRODUCIBLE
 from .design_rules import PadDesign, design_pads, pad_deflection_curves
 from .dynamics.setup import PassOptions
 from .errors import InputError
@@ -51,7 +50,6 @@ from .io.folders import locked
 from .io.provenance import file_sha1, run_provenance
 from .io.results import read_profile_csv, write_summary_json
 from .lcc import CostModel, read_costs
-from .longterm.loop import LongTermOptions
 from .longterm.maintenance import MaintenancePolicy
 from .longterm.traffic import TrafficMix
 from .model.design import SETTLEMENT_LAWS, Design
@@ -62,14 +60,14 @@ from .runs.provenance import design_items, run_items
 from .runs.train_run import TrainRun, TrainRunKind, TrainRunSpec
 from .settlement.contract import SettlementLaw, make_law
 from .settlement.laws import N0, VarandasParameters, load_path_curves
-from .settlement.measured import SettlementTest, law_settlement
-from .studies.compare import REPRODUCIBLE
-from .studies.line import RANKINGS, Horizon, LifeSetup, LineError, LineSetup, Transition
 from .track.layout import resolve_layout
 from .units import speed_si, to_si, traffic_axles_from, traffic_rate_from
 
 if TYPE_CHECKING:
+    from .assimilation import Assimilation, Prior, Settings, Surveys
+    from .assimilation.calibrated import CalibratedTrack
     from .calibration import CalibrationResult
+    from .longterm.loop import LongTermOptions
     from .runs import (
         Lifecycle,
         LongTerm,
@@ -80,6 +78,8 @@ if TYPE_CHECKING:
         Uncertainty,
     )
     from .settlement.fit import LawFit
+    from .settlement.measured import SettlementTest
+    from .studies.line import Horizon, Transition
     from .studies.spec import Case
 
 # The functions of the commands that a run of another does not need (see _lazy).
@@ -142,9 +142,16 @@ _RUN_RESULTS = {
 }
 
 
+#: Public names of modules that a train run does not import, imported on first use.
+_LAZY_NAMES = {
+    "CalibratedTrack": "assimilation.calibrated",
+}
+
+
 def __getattr__(name: str):
-    if name in _RUN_RESULTS:
-        value = getattr(import_module(f".runs.{_RUN_RESULTS[name]}", __package__), name)
+    if name in _RUN_RESULTS or name in _LAZY_NAMES:
+        module = _LAZY_NAMES.get(name) or f"runs.{_RUN_RESULTS[name]}"
+        value = getattr(import_module(f".{module}", __package__), name)
         globals()[name] = value
         return value
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
@@ -860,6 +867,8 @@ def uncertainty(
 
 def _calibrated(calibration) -> CalibratedTrack | None:
     """The calibrated track of a ``calibration`` argument (read from its folder)."""
+    from .assimilation.calibrated import CalibratedTrack
+
     if calibration is None or isinstance(calibration, CalibratedTrack):
         return calibration
     return read_calibration(calibration)
@@ -889,6 +898,8 @@ class SettlementFit:
     @cached_property
     def model(self) -> tuple[np.ndarray, np.ndarray]:
         """The fitted law of every curve on a fine grid: cycles [-], (curves, grid) [m]."""
+        from .settlement.measured import law_settlement
+
         t = self.fit.test
         grid = model_cycles(t)
         runs = [law_settlement(c.law, t.phases, grid, t.bedding) for c in self.fit.curves]
@@ -993,6 +1004,8 @@ def fit_law(
         A bad test or file (naming the field, or the line and column), an unknown law
         or parameter, too few points for what is freed.
     """
+    from .settlement.measured import SettlementTest
+
     if isinstance(test, SettlementTest):
         tf = TestFile(test, {}, test.name)
     else:
@@ -1087,6 +1100,8 @@ def read_surveys(
     InputError
         Naming the file, line and column of the first problem.
     """
+    from .assimilation import surveys_on
+
     d = _design(design)
     rate = traffic_rate_from(traffic_rate) if isinstance(traffic_rate, str) else traffic_rate
     scalars, subgrade = _free_subgrade(d, free)  # "subgrade": one parameter per section
@@ -1109,8 +1124,8 @@ def assimilate(
     traffic_rate: float | str | None = None,
     opened: str | None = None,
     free: Sequence[str] = (),
-    prior: Prior = Prior(),
-    settings: Settings = Settings(),
+    prior: Prior | None = None,
+    settings: Settings | None = None,
     by: float | str | None = None,
     options: LongTermOptions | None = None,
     pass_options: PassOptions = PassOptions(),
@@ -1143,8 +1158,9 @@ def assimilate(
         ``subgrade``: the subgrade bedding modulus of every design section that has
         one (the ballasted ones), each its own parameter (log-normal about the design's,
         :data:`~tracktransition.assimilation.run.DEFAULT_SUBGRADE_SD`)
-    prior : the prior (:class:`~tracktransition.assimilation.Prior`)
-    settings : members, iterations, seed, localisation, horizon, band level
+    prior : the prior (:class:`~tracktransition.assimilation.Prior`); None: its defaults
+    settings : members, iterations, seed, localisation, horizon, band level; None: the
+        defaults of :class:`~tracktransition.assimilation.Settings`
     by : the traffic of P(exceeded) [axle loads], or "60 MGT"; None: the horizon
     options : the long-term loop's options (default: the controlled rule at a
         tolerance of 0.05 mm, a tenth of the default noise)
@@ -1175,6 +1191,11 @@ def assimilate(
     InputError
         Bad measurements (the row and column named) or options.
     """
+    from .assimilation import Prior, Problem, Settings, Surveys
+    from .longterm.loop import LongTermOptions
+
+    prior = Prior() if prior is None else prior
+    settings = Settings() if settings is None else settings
     d = _design(design)
     rate = traffic_rate_from(traffic_rate) if isinstance(traffic_rate, str) else traffic_rate
     sd = _quantity(noise, "m", "noise")
@@ -1295,6 +1316,8 @@ def _line_writer(provenance: dict, plots: bool):
 
 
 def _line_horizon(horizon: str | Horizon) -> Horizon:
+    from .studies.line import Horizon
+
     return horizon if isinstance(horizon, Horizon) else Horizon.parse(horizon)
 
 
@@ -1306,6 +1329,8 @@ def _line_costs(costs: CostModel | str | Path | None) -> CostModel | None:
     LineError
         For a cost file that is missing or bad (named ``costs``).
     """
+    from .studies.line import LineError
+
     if costs is None or isinstance(costs, CostModel):
         return costs
     try:
@@ -1326,6 +1351,9 @@ def _line_setup(
     maintenance,
     irregularity=None,
 ):
+    from .longterm.loop import LongTermOptions
+    from .studies.line import LifeSetup, LineError, LineSetup
+
     if rank_by not in RANKINGS:
         raise LineError(f"rank_by: one of {', '.join(RANKINGS)}, not {rank_by!r}")
     if rank_by == "cost" and costs is None:
@@ -1344,8 +1372,8 @@ def line(
     out: str | Path,
     *,
     horizon: str | Horizon = "10 years",
-    prior: Prior = Prior(),
-    settings: Settings = Settings(),
+    prior: Prior | None = None,
+    settings: Settings | None = None,
     options: LongTermOptions | None = None,
     pass_options: PassOptions = PassOptions(),
     scheduler: str | None = None,
@@ -1380,9 +1408,10 @@ def line(
     out : output folder
     horizon : the risk's horizon: a duration after each last survey ("10 years") or a
         date ("2035-12-31")
-    prior : the prior of every transition (:class:`~tracktransition.assimilation.Prior`)
+    prior : the prior of every transition (:class:`~tracktransition.assimilation.Prior`);
+        None: its defaults
     settings : members, iterations, seed, localisation, band level (the horizon is
-        each transition's own)
+        each transition's own); None: the defaults
     options : the long-term loop's options (default: the controlled rule at 0.05 mm)
     pass_options : the train runs' options
     scheduler, workers, serial : where the transitions run (as for :func:`study`):
@@ -1407,6 +1436,10 @@ def line(
         For a bad table: the row and column named, before anything runs or is
         written; a bad cost file or option, named.
     """
+    from .assimilation import Prior, Settings
+
+    prior = Prior() if prior is None else prior
+    settings = Settings() if settings is None else settings
     hz = _line_horizon(horizon)
     model = _line_costs(costs)
     setup = _line_setup(prior, settings, options, pass_options, forward, model, cost_members,

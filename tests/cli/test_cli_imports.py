@@ -1,6 +1,6 @@
 """A command imports what it runs: the command line starts without the plotting, the
-NetCDF-to-xarray, the cluster and the search stacks, and a train run loads its own run
-kind only (the start-up time of issue 23; its CPU is measured in
+NetCDF-to-xarray, the cluster, the search, the assimilation and the long-term stacks,
+and a train run loads its own run kind only (the start-up time of issue 23; its CPU is measured in
 benchmarks/bench_speed.py --startup, never here)."""
 
 import json
@@ -45,6 +45,15 @@ OTHER_COMMANDS = (
     "tracktransition.plots.static",
     "tracktransition.plots.dynamics",
     "tracktransition.calibration",
+    # the assimilation, the line, the life-cycle run and the long-term loop: a train run
+    # and the help of every command name their choices from tracktransition.choices
+    "tracktransition.assimilation",
+    "tracktransition.studies.line",
+    "tracktransition.studies.compare",
+    "tracktransition.io.line_table",
+    "tracktransition.lcc.run",
+    "tracktransition.longterm.loop",
+    "tracktransition.settlement.measured",
 )
 
 

@@ -37,6 +37,7 @@ from typing import Any
 
 import numpy as np
 
+from ..choices import SCALARS, SUBGRADE
 from ..dynamics.setup import PassOptions, options_content, run_irregularity
 from ..longterm.loop import LongTermOptions, run_longterm, settling_seats
 from ..longterm.traffic import TrafficMix
@@ -62,12 +63,8 @@ __all__ = [
     "SUBGRADE",
 ]
 
-#: Law parameters an assimilation may free besides gamma (each in log space).
-SCALARS = ("n0", "beta", "alpha")
 #: Range of a sleeper's gamma factor exp(z) (the seat_scatter component's bound) [-].
 FACTOR_RANGE = (1e-3, 9.9e2)
-#: The name that frees the subgrade bedding modulus of every section that has one.
-SUBGRADE = "subgrade"
 #: Bound of a section's log factor on its subgrade modulus (a factor of e^3 = 20) [-].
 SUBGRADE_LOG_RANGE = 3.0
 

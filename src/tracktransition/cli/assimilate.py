@@ -10,11 +10,9 @@ from typing import Annotated
 import typer
 
 from .. import api
-from ..assimilation import SCALARS, Prior, Settings
-from ..assimilation.forward import SUBGRADE, subgrade_sections
+from ..choices import SCALARS, SUBGRADE
 from ..errors import InputError, NumericalError
 from ..io.names import SUMMARY_JSON
-from ..longterm.loop import LongTermOptions, require_settling_seats
 from ..settlement.contract import make_law
 from ..units import traffic_rate_from
 from .app import (
@@ -81,6 +79,8 @@ def _free(text: str, design) -> tuple[str, ...]:
         raise Fail(
             f"--free: unknown '{bad[0]}'; gamma and any of {', '.join((*SCALARS, SUBGRADE))}"
         )
+    from ..assimilation.forward import subgrade_sections
+
     if SUBGRADE in names and not subgrade_sections(design):
         raise Fail(
             f"--free: subgrade: the design '{design.name}' has no section with a subgrade "
@@ -229,6 +229,9 @@ def _setup(gamma_cv, sleeper_cv, correlation_length, members, iterations, seed, 
            horizon, tolerance, median=None):  # fmt: skip
     """The prior (its median gamma ``median`` [m], None: the design's law), the settings
     and the loop's options from the command line's."""
+    from ..assimilation import Prior, Settings
+    from ..longterm.loop import LongTermOptions
+
     try:
         length = quantity(correlation_length, "m", "--correlation-length", positive=False)
         prior = Prior(gamma_cv, sleeper_cv, length, gamma_median=median)
@@ -246,6 +249,8 @@ def _setup(gamma_cv, sleeper_cv, correlation_length, members, iterations, seed, 
 
 def _design(design: str):
     """The design of DESIGN, refused before anything runs without a settling sleeper."""
+    from ..longterm.loop import require_settling_seats
+
     d = api.load_design(design)
     require_settling_seats(d)
     return d

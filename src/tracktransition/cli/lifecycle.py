@@ -12,12 +12,6 @@ from ..dynamics.setup import PassInputError, PassOptions
 from ..errors import InputError
 from ..evaluation.en13848 import SpeedClass
 from ..evaluation.limits import SR_THRESHOLD_NAMES
-from ..longterm.loop import (
-    CheckpointError,
-    LongTermOptions,
-    MaintenanceError,
-    require_settling_seats,
-)
 from ..longterm.maintenance import D1_SD_TRIGGERS, D1_TRIGGERS
 from ..model.limits import check_limit
 from .app import (
@@ -109,6 +103,13 @@ def lifecycle(
     ] = None,
 ) -> None:
     """Life-cycle cost: the long term over a service life, tamping by a policy."""
+    from ..longterm.loop import (
+        CheckpointError,
+        LongTermOptions,
+        MaintenanceError,
+        require_settling_seats,
+    )
+
     d = api.load_design(design)
     require_settling_seats(d)
     traffic_mix = None if mix is None else read_mix_option(mix)

@@ -8,17 +8,16 @@ from typing import Annotated
 import typer
 
 from .. import api
-from ..io.line_table import OPTIONAL, REQUIRED
+from ..choices import LINE_OPTIONAL, LINE_REQUIRED, RANKINGS, TAMPING_LEVEL
 from ..io.names import LINE_CSV, LINE_MD, RANKING_PNG, REPORT_HTML, SUMMARY_JSON
 from ..lcc import read_costs
-from ..studies.line import RANKINGS, TAMPING_LEVEL, Horizon, cost_value
 from .app import Fail, app, out_console, progress, say_failed, tally, written
 from .app import table as rich_table
 from .assimilate import _setup
 
 _TABLE = (
-    f"the line's transitions, .csv or .toml: {', '.join(REQUIRED)}; optional "
-    f"{', '.join(OPTIONAL)} and design.PATH overrides"
+    f"the line's transitions, .csv or .toml: {', '.join(LINE_REQUIRED)}; optional "
+    f"{', '.join(LINE_OPTIONAL)} and design.PATH overrides"
 )
 _HORIZON = "the risk's horizon: a duration after each last survey ('10 years') or a date"
 _COSTS = (
@@ -49,6 +48,8 @@ def _first(r: dict) -> str:
 
 
 def _cost_cells(r: dict) -> list[str]:
+    from ..studies.line import cost_value
+
     npv = cost_value(r)
     return ["-" if npv is None else f"{npv:,.0f} {r['currency']}", _first(r)]
 
@@ -106,6 +107,16 @@ def _costs(text: str):
         raise Fail(f"--costs: {exc}") from None
 
 
+def _horizon(text: str):
+    """The forecast's horizon of ``--horizon``, a bad one refused naming the option."""
+    from ..studies.line import Horizon
+
+    try:
+        return Horizon.parse(text)
+    except api.InputError as exc:
+        raise Fail(f"--{exc}") from None
+
+
 @app.command()
 def line(
     table: Annotated[Path, typer.Argument(help=_TABLE)],
@@ -148,10 +159,7 @@ def line(
     """Calibrate every transition of a line to its surveys, forecast, and rank them."""
     if workers is not None and workers < 1:
         raise Fail("--workers: must be at least 1")
-    try:
-        hz = Horizon.parse(horizon)
-    except api.InputError as exc:
-        raise Fail(f"--{exc}") from None
+    hz = _horizon(horizon)
     if rank_by not in RANKINGS:
         raise Fail(f"--rank-by: one of {', '.join(RANKINGS)}, not {rank_by!r}")
     if not 0 <= cost_members <= 1000:

@@ -18,7 +18,6 @@ from ..evaluation.en13848 import GeometryLimits, geometry_limits
 from ..inputs import format_validation_error, read_toml
 from ..io.names import SETTLEMENT_LAWS_CSV, SETTLEMENT_LAWS_PNG
 from ..io.provenance import file_sha1
-from ..longterm.loop import CheckpointError, LongTermOptions, require_settling_seats
 from ..registry import RegistryError
 from ..runkind import RunContext
 from ..settlement.contract import make_law
@@ -69,7 +68,8 @@ _RESUME = "continue from the checkpoint in --out"
 _RESTART = "start afresh over an unfinished run's checkpoint (replaced once this run saves)"
 _RULE = (
     "re-evaluation rule: controlled (steps by an error estimate, --tolerance) or literal "
-    "(a train run whenever the largest increment reaches --delta-s, 6.2.1)"
+    "(a train run whenever the largest increment reaches --delta-s, 6.2.1), or an "
+    "installed plug-in's (entry points tracktransition.reevaluation_rules)"
 )
 _TOL = "controlled rule: settlement error accepted per step between train runs"
 _DS = "literal rule: settlement step between train runs (controlled: the first step)"
@@ -105,6 +105,8 @@ def _law(design, name: str | None, n0: float | None):
 
 def _options(traffic_: str, delta_s: str, rule: str, tolerance: str, stop_at: str | None):
     """The loop's options from the command line's, a bad one named as its option."""
+    from ..longterm.loop import LongTermOptions
+
     ds = quantity(delta_s, "m", "--delta-s")
     tol = quantity(tolerance, "m", "--tolerance")
     try:
@@ -182,6 +184,7 @@ def _longterm(
     mix: Path | None = None,
     limits_file: Path | None = None,
 ) -> None:
+    from ..longterm.loop import CheckpointError, require_settling_seats
     from ..runs.longterm import LongTermKind, LongTermSpec  # this command's kind only
 
     d = api.load_design(design)

@@ -75,7 +75,6 @@ from ..io.names import (
     UNCERTAINTY_CSV,
     VEHICLE_TOML,
 )
-from ..longterm.loop import CheckpointError
 from .app import Fail, err_console, for_command
 
 # What only some commands use, imported on its first call (see _lazy).
@@ -482,6 +481,8 @@ def run_work_folder(out: Path) -> Path:
 def _finished(ckpt: Path) -> bool:
     """Whether a checkpoint file is that of a finished run (False: unfinished, or
     unreadable)."""
+    from ..longterm.loop import CheckpointError
+
     try:
         cp = NpzCheckpoint(ckpt).load()
     except CheckpointError:

@@ -106,7 +106,10 @@ def reproduce(
     ] = None,
     rule: Annotated[
         str | None,
-        typer.Option(help="long-term re-evaluation rule: controlled or literal (default: study's)"),
+        typer.Option(
+            help="long-term re-evaluation rule: controlled, literal or an installed "
+            "plug-in's (default: the study's)"
+        ),
     ] = None,
 ) -> None:
     """Run the dissertation's studies and compare with its numbers."""

@@ -32,6 +32,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..assimilation.data import REFERENCES, surveys_on
+from ..choices import LINE_OPTIONAL, LINE_OVERRIDE, LINE_REQUIRED
 from ..errors import InputError
 from ..inputs import design_from_dict, read_source, read_toml, vehicle_from_dict
 from ..lcc.costs import CostModel, read_costs
@@ -43,18 +44,9 @@ from .csv_text import csv_file_lines
 
 __all__ = ["read_line_table", "REQUIRED", "OPTIONAL", "OVERRIDE"]
 
-REQUIRED = ("name", "design", "measurements", "speed", "traffic_rate")
-#: The optional columns with their defaults.
-OPTIONAL = {
-    "vehicle": "P",
-    "direction": "S",
-    "opened": "",
-    "reference": "first-survey",
-    "noise": "0.5 mm",
-    "costs": "",
-}
-#: The start of a column that overrides the design.
-OVERRIDE = "design."
+#: The columns every row has, the optional ones with their defaults, and the start of
+#: a column that overrides the design (:mod:`tracktransition.choices`).
+REQUIRED, OPTIONAL, OVERRIDE = LINE_REQUIRED, LINE_OPTIONAL, LINE_OVERRIDE
 
 
 @dataclass(frozen=True)

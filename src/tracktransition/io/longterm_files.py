@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -11,7 +12,6 @@ from .._version import __version__
 from ..evaluation.components import ComponentLoads
 from ..evaluation.summaries import Summary
 from ..evaluation.transition import differential_settlement_history
-from ..longterm.loop import LongTermResult
 from ..model.design import Design
 from ..units import AXLE_LOAD_TONNES
 from .files import design_to_toml
@@ -19,6 +19,9 @@ from .names import DESIGN_TOML, LONGTERM_NC, SETTLEMENT_CSV, SUMMARY_JSON, VEHIC
 from .netcdf import Contents, to_xarray
 from .provenance import provenance_json
 from .results import atomic_write_text, write_netcdf, write_summary_json
+
+if TYPE_CHECKING:  # a pass's files do not import the long-term loop
+    from ..longterm.loop import LongTermResult
 
 __all__ = [
     "longterm_contents",

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+from ..choices import REPRODUCIBLE as _REPRODUCIBLE
 from ..evaluation.summaries import LONG_TERM_COMPARED as _LONG_KEYS
 from ..evaluation.summaries import PASS_COMPARED as _PASS_KEYS
 from ..filenames import MINIMUM_LENGTH_CSV
@@ -11,8 +12,9 @@ from . import reference as ref
 
 __all__ = ["compare", "reference_for", "REPRODUCIBLE"]
 
-#: The dissertation's studies shipped as study files, compared by :func:`compare`.
-REPRODUCIBLE = ("chapter-5", "chapter-6", "scenarios", "transition-length", "minimum-length")
+#: The dissertation's studies shipped as study files, compared by :func:`compare`
+#: (:mod:`tracktransition.choices`).
+REPRODUCIBLE = _REPRODUCIBLE
 
 
 def reference_for(study: str, rec: dict) -> dict:

@@ -74,6 +74,7 @@ from ..assimilation.calibrated import (
 from ..assimilation.decide import quantiles
 from ..assimilation.forecast import forecast
 from ..assimilation.forward import MemberRun, run_member
+from ..choices import RANKINGS, TAMPING_LEVEL
 from ..digest import canonical
 from ..dynamics.setup import PassOptions, options_content, run_irregularity
 from ..errors import InputError
@@ -112,10 +113,6 @@ __all__ = [
 
 log = logging.getLogger(__name__)
 
-#: The SR level whose first exceedance says that a transition needs tamping.
-TAMPING_LEVEL = "SR_A"
-#: The rankings of a line, each a record field ``<name>_rank``.
-RANKINGS = ("tamping", "risk", "cost")
 #: A record's cost fields (None where there is none): the currency; the NPV of tamping
 #: alone to the horizon on the posterior median track [currency] and its P10/P50/P90
 #: over the cost members; that track's first tamping (years after the last survey, MGT,
