@@ -6,17 +6,23 @@ reference); ES-MDA then learns gamma per sleeper with 64 members and 4 assimilat
 (5 ensemble runs: four to the last survey, the posterior's to the horizon).
 
 Run: python benchmarks/bench_assimilate.py [--members 64] [--workers 2] [--estimate 3]
+         [--out docs/data/assimilate-speed.json] [--markdown docs/assimilate.md] [--render]
 
 ``--estimate K`` runs only K members of a data stage and K of the posterior stage, one
 after another, and extrapolates the whole calibration from their CPU time (for a
-shared machine where the full run would starve the others); without it the whole
-calibration runs on a local Dask cluster of ``--workers`` processes and its wall time,
-its coverage of the truth and where the time went are printed.
+shared machine where the full run would starve the others); it writes its figures to
+``--out`` and the generated section of ``--markdown`` (between its
+``<!-- assimilate-speed:begin -->`` and ``<!-- assimilate-speed:end -->`` lines;
+``--render`` only writes that section from ``--out``). Without it the whole calibration
+runs on a local Dask cluster of ``--workers`` processes and its wall time, its coverage
+of the truth and where the time went are printed.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
+import os
 import time
 from dataclasses import replace
 from pathlib import Path
@@ -24,6 +30,8 @@ from pathlib import Path
 import numpy as np
 
 import tracktransition.api as tt
+from _doc_section import write_section
+from tracktransition._atomic import atomic_write_text
 from tracktransition.assimilation import Prior, Problem, Settings, run_member
 from tracktransition.assimilation.run import prior_ensemble
 from tracktransition.assimilation.twin import twin_surveys, twin_truth
@@ -32,6 +40,9 @@ from tracktransition.longterm.loop import LongTermOptions
 
 MGT = 1e6 / 19.5
 SURVEYS = [0.0, 10.0, 20.0, 30.0, 40.0]
+ROOT = Path(__file__).resolve().parents[1]
+#: The issue's target for the whole calibration on 2 cores [min].
+TARGET_MIN = 10.0
 
 
 def _problem(tolerance: float) -> Problem:
@@ -55,17 +66,64 @@ def _estimate(p: Problem, sv, args) -> None:
                   f"{r.wall_s:.1f} s wall {r.error}", flush=True)  # fmt: skip
     per = {k: float(np.mean(v)) for k, v in cpu.items()}
     total = args.members * (args.iterations * per["data"] + per["posterior"])
-    print(
-        f"one member's run: {per['data']:.1f} s CPU to 40 MGT "
-        f"({np.mean(runs['data']):.0f} train runs), {per['posterior']:.1f} s CPU to the "
-        f"{5 * SURVEYS[-1]:.0f} MGT horizon ({np.mean(runs['posterior']):.0f} train runs)"
+    data = {
+        "machine": f"{os.cpu_count()} cores (shared)",
+        "members": args.members,
+        "iterations": args.iterations,
+        "workers": args.workers,
+        "measured_members": args.estimate,
+        "surveys_mgt": SURVEYS,
+        "horizon_mgt": 5 * SURVEYS[-1],
+        "tolerance_mm": args.tolerance,
+        "cpu_s": cpu,
+        "train_runs": runs,
+        "total_cpu_s": total,
+        "estimate_min": total / args.workers / 60,
+        "target_min": TARGET_MIN,
+    }
+    atomic_write_text(Path(args.out), json.dumps(data, indent=1) + "\n")
+    write_section(Path(args.markdown), "assimilate-speed", render(data))
+    print(render(data))
+
+
+def render(d: dict) -> str:
+    """The generated section of docs/assimilate.md from the benchmark's JSON."""
+    cpu = {k: float(np.mean(v)) for k, v in d["cpu_s"].items()}
+    runs = {k: float(np.mean(v)) for k, v in d["train_runs"].items()}
+    share = d["iterations"] * cpu["data"] / (d["iterations"] * cpu["data"] + cpu["posterior"])
+    met = "met" if d["estimate_min"] <= d["target_min"] else "not met"
+    surveys = ", ".join(f"{v:g}" for v in d["surveys_mgt"])
+    return (
+        f"Written by `benchmarks/bench_assimilate.py --estimate {d['measured_members']}` "
+        f"({d['machine']}): the twin of the chapter 6 benchmark surveyed at {surveys} MGT, "
+        f"{d['members']} members, {d['iterations']} assimilations, the loop's tolerance "
+        f"{d['tolerance_mm']:g} mm. {d['measured_members']} members' runs of a data stage "
+        f"(to the last survey) and of the posterior stage (to the {d['horizon_mgt']:g} MGT "
+        "horizon, or SR_lim) were timed one after another (CPU); the whole calibration is "
+        "their mean times the members and stages, over the workers, with perfect parallel "
+        "use (the ES-MDA update itself takes milliseconds). The timed members are draws of "
+        "the prior, as the first data stage runs them; the later stages run members "
+        "updated towards the data, so that the estimate holds for the first stage and "
+        "bounds the others from above where the prior's members cost more than the "
+        "posterior's.\n\n"
+        "| figure | value |\n|---|---|\n"
+        f"| a member's run to the last survey, mean | {cpu['data']:.1f} s CPU, "
+        f"{runs['data']:.0f} train runs ({cpu['data'] / runs['data']:.2f} s each) |\n"
+        f"| ... its members, CPU / s (train runs) | {_each(d, 'data')} |\n"
+        f"| a member's run to the horizon, mean | {cpu['posterior']:.1f} s CPU, "
+        f"{runs['posterior']:.0f} train runs "
+        f"({cpu['posterior'] / runs['posterior']:.2f} s each) |\n"
+        f"| ... its members, CPU / s (train runs) | {_each(d, 'posterior')} |\n"
+        f"| the whole calibration: {d['members']} x ({d['iterations']} data stages + the "
+        f"posterior) | {d['total_cpu_s']:.0f} s CPU, **{d['estimate_min']:.1f} min on "
+        f"{d['workers']} cores** (target {d['target_min']:g} min: {met}) |\n"
+        f"| share of the data stages | {100 * share:.0f} % |\n"
     )
-    print(
-        f"estimate: {args.members} members x ({args.iterations} data stages + the "
-        f"posterior) = {total:.0f} s CPU, {total / args.workers / 60:.1f} min on "
-        f"{args.workers} cores with perfect parallel use (the ES-MDA update itself: "
-        "milliseconds)"
-    )
+
+
+def _each(d: dict, stage: str) -> str:
+    """Each timed member's CPU and train runs of a stage, in order."""
+    return ", ".join(f"{c:.0f} ({r})" for c, r in zip(d["cpu_s"][stage], d["train_runs"][stage]))
 
 
 def main() -> None:
@@ -76,7 +134,15 @@ def main() -> None:
     ap.add_argument("--estimate", type=int, default=0)
     ap.add_argument("--cache", default="results/bench-assimilate")
     ap.add_argument("--tolerance", type=float, default=0.05, help="controlled rule [mm]")
+    ap.add_argument("--out", default=str(ROOT / "docs" / "data" / "assimilate-speed.json"))
+    ap.add_argument("--markdown", default=str(ROOT / "docs" / "assimilate.md"))
+    ap.add_argument("--render", action="store_true", help="only write --markdown from --out")
     args = ap.parse_args()
+    if args.render:
+        write_section(
+            Path(args.markdown), "assimilate-speed", render(json.loads(Path(args.out).read_text()))
+        )
+        return
     p = _problem(args.tolerance * 1e-3)
     truth = twin_truth(p, Prior(), seed=2026)
     t0 = time.perf_counter()
@@ -86,11 +152,21 @@ def main() -> None:
         _estimate(p, sv, args)
         return
     t0, c0 = time.perf_counter(), time.process_time()
+    stages: dict[int, list] = {}
+
+    def seen(stage, member, run) -> None:  # each member's run as it is done
+        stages.setdefault(stage, []).append((run.wall_s, run.train_runs))
+
     res = tt.assimilate(p.design, sv, p.vehicle, p.speed, p.direction, options=p.options,
                         settings=Settings(members=args.members, iterations=args.iterations),
                         cache=Path(args.cache) / "ensemble", workers=args.workers,
-                        serial=args.workers <= 1)  # fmt: skip
+                        serial=args.workers <= 1, progress=seen)  # fmt: skip
     wall = time.perf_counter() - t0
+    for stage, got in sorted(stages.items()):
+        w, n = np.array(got, float).T
+        print(f"  stage {stage}: {len(got)} runs, wall per run {w.mean():.1f} s (median "
+              f"{np.median(w):.1f}, largest {w.max():.1f}), train runs {n.mean():.0f} "
+              f"(median {np.median(n):.0f}, largest {n.max():.0f})")  # fmt: skip
     a = res.assimilation
     walls = [r.wall_s for r in a.posterior]
     lo, hi = np.quantile(a.params[-1][:, : a.n_sleepers], [0.05, 0.95], axis=0)

@@ -33,6 +33,7 @@ import time
 import tomllib
 from pathlib import Path
 
+from _doc_section import write_section
 from tracktransition._atomic import atomic_write_text
 from tracktransition.studies.optimise import (
     achievement,
@@ -113,10 +114,7 @@ def _write(args, table, spec, results: dict, reference: dict, wall: float) -> No
     }
     atomic_write_text(Path(args.out), json.dumps(data, indent=1, default=str) + "\n")
     if args.markdown:
-        write_markdown(Path(args.markdown), render(data))
-
-
-BEGIN, END = "<!-- search-reliability:begin -->", "<!-- search-reliability:end -->"
+        write_section(Path(args.markdown), "search-reliability", render(data))
 
 
 def _percent(x) -> str:
@@ -179,16 +177,6 @@ def render(data: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_markdown(path: Path, text: str) -> None:
-    """Replace the generated section of ``path`` (between :data:`BEGIN` and :data:`END`)."""
-    doc = path.read_text()
-    head, sep, rest = doc.partition(BEGIN + "\n")
-    _, sep2, tail = rest.partition(END)
-    if not sep or not sep2:
-        raise SystemExit(f"{path}: no {BEGIN} ... {END} section")
-    atomic_write_text(path, head + BEGIN + "\n" + text + END + tail)
-
-
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--file", default="optimise-transition")
@@ -205,7 +193,11 @@ def main() -> None:
     ap.add_argument("--render", action="store_true", help="only write --markdown from --out")
     args = ap.parse_args()
     if args.render:
-        write_markdown(Path(args.markdown), render(json.loads(Path(args.out).read_text())))
+        write_section(
+            Path(args.markdown),
+            "search-reliability",
+            render(json.loads(Path(args.out).read_text())),
+        )
         return
     table = _table(args)
     spec0 = read_optimisation(table, args.trials)
