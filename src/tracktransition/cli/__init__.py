@@ -51,9 +51,9 @@ from .app import (
     EXIT_WRITE,
     Fail,
     app,
-    err_console,
     for_command,
     out_console,
+    plain,
 )
 from .outfolder import resolve, results_folder
 
@@ -86,7 +86,7 @@ def _is_interrupt(exc: BaseException | None) -> bool:
 
 def _exit(message: str, code: int):
     # one line, not wrapped by rich: a path in it stays whole, to be copied
-    err_console.print(f"error: {message}", markup=False, highlight=False, soft_wrap=True)
+    plain(f"error: {message}", err=True, soft_wrap=True)
     sys.exit(code)
 
 
@@ -96,7 +96,7 @@ def _warning(message, category, filename, lineno, file=None, line=None) -> None:
     if issubclass(category, RuntimeWarning):
         logging.getLogger("tracktransition").debug("%s:%s: %s", filename, lineno, message)
         return
-    err_console.print(f"warning: {message}", markup=False, highlight=False)
+    plain(f"warning: {message}", err=True)
 
 
 #: Exit code of a command interrupted by Ctrl-C (128 + SIGINT, as shells report it).
@@ -119,8 +119,7 @@ def _interrupted(argv: list[str]) -> None:
         hint = f"finished transitions are kept; run again to continue: {again}"
     else:
         hint = "nothing was written"
-    err_console.print(f"interrupted (Ctrl-C); {hint}", markup=False, highlight=False,
-                      soft_wrap=True)  # fmt: skip
+    plain(f"interrupted (Ctrl-C); {hint}", err=True, soft_wrap=True)
     sys.exit(EXIT_INTERRUPTED)
 
 

@@ -142,6 +142,13 @@ out_console = Console(markup=False)
 err_console = Console(stderr=True, markup=False)
 
 
+def plain(text: str, *, err: bool = False, **kwargs) -> None:
+    """Print ``text`` as written on the output (``err``: the error stream): no markup
+    and none of rich's colouring of numbers and paths, for messages and figures whose
+    words a user reads as they are. ``kwargs`` go to :meth:`rich.console.Console.print`."""
+    (err_console if err else out_console).print(text, markup=False, highlight=False, **kwargs)
+
+
 def status(text: str):
     """A spinner with ``text`` as written (rich reads a status string as markup)."""
     return out_console.status(Text(text))
@@ -434,7 +441,7 @@ def guard_checkpoint(ckpt: Path, resume: bool, restart: bool) -> None:
 
 def _note(description: str, text: str) -> None:
     """A line of a progress display on stderr, never wrapped (a log is read by lines)."""
-    err_console.print(f"{description}: {text}", markup=False, highlight=False, soft_wrap=True)
+    plain(f"{description}: {text}", err=True, soft_wrap=True)
 
 
 def restart_hint(exc: Exception) -> str:
@@ -561,12 +568,7 @@ def say_failed(what: str, failed: list[dict]) -> None:
     failed : the failed cases' records (``name``, ``error``)
     """
     for rec in failed:
-        err_console.print(
-            f"{what} {rec['name']} failed: {rec['error']}",
-            markup=False,
-            highlight=False,
-            soft_wrap=True,
-        )
+        plain(f"{what} {rec['name']} failed: {rec['error']}", err=True, soft_wrap=True)
 
 
 def tally(what: str, n: int, failed: int, reused: int, found: str, then: str, table: str) -> None:

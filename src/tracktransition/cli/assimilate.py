@@ -24,9 +24,9 @@ from .app import (
     app,
     as_option,
     direction,
-    err_console,
     out_console,
     parsed,
+    plain,
     progress,
     quantity,
     speed,
@@ -111,29 +111,21 @@ def _by(value: str | None, rate: float | None, opened: str | None) -> float | No
 
 def _print(s: dict) -> None:
     g = s["gamma"]
-    out_console.print(
+    plain(
         f"gamma: posterior median {g['mean_P50_mm']:.3g} mm on average over {s['sleepers']} "
         f"sleepers ({s['measured_sleepers']} measured), from {len(s['surveys_mgt'])} surveys "
         f"and {s['observations']} points; fit: rms {s['fit']['rms_residual_mm']:.3g} mm, "
         f"{100 * s['fit']['predictive_coverage']:.0f} % of the points inside the "
-        f"{100 * s['credible_level']:.0f} % predictive band",
-        markup=False,
-        highlight=False,
+        f"{100 * s['credible_level']:.0f} % predictive band"
     )
     for name, p in s["law_parameters"].items():
         state = "identified" if p["identified"] else "NOT identified"
-        out_console.print(
-            f"{name}: posterior median {p['P50']:.4g} (prior {p['prior_value']:.4g}), {state}",
-            markup=False,
-            highlight=False,
-        )
+        plain(f"{name}: posterior median {p['P50']:.4g} (prior {p['prior_value']:.4g}), {state}")
     for name, p in s.get("subgrade_modulus", {}).items():
         state = "identified" if p["identified"] else "NOT identified"
-        out_console.print(
+        plain(
             f"subgrade modulus of section '{name}': posterior median "
-            f"{p['P50_N_per_mm3']:.3g} N/mm^3 (design {p['design_N_per_mm3']:.3g}), {state}",
-            markup=False,
-            highlight=False,
+            f"{p['P50_N_per_mm3']:.3g} N/mm^3 (design {p['design_N_per_mm3']:.3g}), {state}"
         )
     fc = s["forecast"]
     dates = s.get("opened") and s.get("traffic_rate_mgt_per_year")
@@ -166,14 +158,12 @@ def _print(s: dict) -> None:
         )
     out_console.print(t)
     if s["gamma"].get("common_level_identified") is False:
-        out_console.print(
+        plain(
             "gamma's level common to the track is NOT identified by the filtered level: "
-            "its mean above is the prior's; the differences between sleepers are learnt",
-            markup=False,
-            highlight=False,
+            "its mean above is the prior's; the differences between sleepers are learnt"
         )
     for line in s["not_identified"]:
-        err_console.print(f"warning: not identified: {line}", markup=False, highlight=False)
+        plain(f"warning: not identified: {line}", err=True)
 
 
 def _fitted_cv(folder: Path | None, given: float) -> float:

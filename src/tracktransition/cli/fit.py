@@ -9,7 +9,7 @@ import typer
 
 from .. import api
 from .._lazy import lazy
-from .app import Fail, app, err_console, out_console, table, written
+from .app import Fail, app, out_console, plain, table, written
 
 # What only some commands use, imported on its first call (see _lazy).
 fit_summary = lazy("tracktransition.io.fit_files", "fit_summary")
@@ -57,27 +57,22 @@ def _print(summary: dict) -> None:
     out_console.print(t)
     for n, s in summary["scatter"].items():
         lo, hi = s["cv_interval_90"]
-        out_console.print(
+        plain(
             f"{n} between the {s['n']} curves: mean {s['mean']:.4g} {s['unit']}, log-normal CV "
-            f"{s['cv_lognormal']:.3g} (90 % interval {lo:.3g} to {hi:.3g})",
-            markup=False,
-            highlight=False,
+            f"{s['cv_lognormal']:.3g} (90 % interval {lo:.3g} to {hi:.3g})"
         )
     for p in summary["posterior"]:
         worst = max(p["autocorrelation_steps"].values())
         state = "converged" if p["converged"] else "NOT converged (run more --steps)"
-        out_console.print(
+        plain(
             f"posterior of {', '.join(p['curves'])}: {state}; acceptance {p['acceptance']:.2f}, "
-            f"autocorrelation up to {worst:.0f} steps",
-            markup=False,
-            highlight=False,
+            f"autocorrelation up to {worst:.0f} steps"
         )
     for line in summary["not_identified"]:
-        err_console.print(
+        plain(
             f"warning: {line}: not identified by this test (the data determine only a "
             "combination): fix all but one of them with --set",
-            markup=False,
-            highlight=False,
+            err=True,
         )
 
 

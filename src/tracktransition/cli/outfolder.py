@@ -75,7 +75,7 @@ from ..io.names import (
     UNCERTAINTY_CSV,
     VEHICLE_TOML,
 )
-from .app import Fail, err_console, for_command
+from .app import Fail, for_command, plain
 
 # What only some commands use, imported on its first call (see _lazy).
 NpzCheckpoint = lazy("tracktransition.io.checkpoint", "NpzCheckpoint")
@@ -294,9 +294,8 @@ def _discard(run: RunFolder) -> None:
     if not any(work.iterdir()):
         work.rmdir()
     elif _holds_results(run.out):
-        err_console.print(f"note: the results in {run.out} are still those of the run "
-                          "before; this run's checkpoint is kept apart until it finishes",
-                          markup=False, highlight=False)  # fmt: skip
+        plain(f"note: the results in {run.out} are still those of the run before; this "
+              "run's checkpoint is kept apart until it finishes", err=True)  # fmt: skip
 
 
 def _finish(run: RunFolder) -> None:
@@ -335,7 +334,7 @@ def _say_what_happens(out: Path, command: str) -> None:
     else:
         msg = (f"{out} already holds {len(names)} file(s): those of the same name as "
                "this run's are replaced, others stay")  # fmt: skip
-    err_console.print(f"note: {msg}", markup=False, highlight=False)
+    plain(f"note: {msg}", err=True)
 
 
 def _prune(out: Path, d: Path) -> None:
@@ -363,8 +362,8 @@ def _prepare(out: Path, command: str, params: dict, argv: list[str], overwrite: 
         raise WriteError(out / LOCK, exc) from None
     try:
         if stale is not None:
-            err_console.print(f"note: {out}: took over the lock of a run that no longer runs "
-                              f"({stale})", markup=False, highlight=False)  # fmt: skip
+            plain(f"note: {out}: took over the lock of a run that no longer runs ({stale})",
+                  err=True)  # fmt: skip
         _sweep(out)
         ident = identity(command, params)
         previous = _check_previous(out, ident, overwrite or command in GATHERING)

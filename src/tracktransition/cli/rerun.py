@@ -14,7 +14,7 @@ from .._version import __version__
 from ..io.names import DESIGN_TOML, STUDY_TOML, SUMMARY_CSV, SUMMARY_JSON, VEHICLE_TOML
 from ..io.provenance import file_sha1, recording_command_line
 from ..runkind import RUN_KINDS
-from .app import Fail, app, err_console, out_console, table
+from .app import Fail, app, err_console, out_console, plain, table
 from .outfolder import overwrite_given, resolve, results_folder
 
 #: Exit code of a rerun whose key figures differ from the recorded ones.
@@ -161,8 +161,7 @@ def rerun(
         err_console.print(f"note: recorded with version {prov.get('tracktransition_version')}, "
                           f"rerun with {__version__}")  # fmt: skip
     # one line, not wrapped, so that it can be pasted into a shell
-    out_console.print("rerun: " + shlex.join(["tracktransition", *args]), markup=False,
-                      highlight=False, soft_wrap=True)  # fmt: skip
+    plain("rerun: " + shlex.join(["tracktransition", *args]), soft_wrap=True)  # fmt: skip
     found = resolve(args) or (args[0], {})
     with recording_command_line(args), results_folder(*found, args, overwrite_given()):
         app(args=args, standalone_mode=False)
