@@ -290,6 +290,15 @@ class PassOptions:
         object.__setattr__(self, "method", _method_options(algorithm, method, flat))
         self._check()
 
+    @classmethod
+    def _with(cls, options: PassOptions, **changes: Any) -> PassOptions:
+        """A copy of checked ``options`` with ``changes`` to its fields, made without the
+        constructor: no check again and no warning (the description of a run's
+        irregularity, :func:`options_content`)."""
+        out = object.__new__(cls)
+        out.__dict__.update(options.__dict__, **changes)
+        return out
+
     def __getattr__(self, name: str):
         # the flat names of before (options.rest_tolerance): only reached for a name
         # that is not a field
@@ -434,9 +443,7 @@ def options_content(options: PassOptions, irregularity=None) -> PassOptions:
         return options
     if options.irregularity is not None:
         raise PassInputError("irregularity: given twice, to the run and in its options")
-    out = object.__new__(PassOptions)
-    out.__dict__.update(options.__dict__, irregularity=irregularity)
-    return out
+    return PassOptions._with(options, irregularity=irregularity)
 
 
 def case_name(design: Design, vehicle: Vehicle, speed: float, direction: str) -> str:
