@@ -81,13 +81,60 @@ def _estimate(p: Problem, sv, args) -> None:
         "estimate_min": total / args.workers / 60,
         "target_min": TARGET_MIN,
     }
-    atomic_write_text(Path(args.out), json.dumps(data, indent=1) + "\n")
-    write_section(Path(args.markdown), "assimilate-speed", render(data))
-    print(render(data))
+    print(_save(args, data))
+
+
+def _save(args, update: dict) -> str:
+    """Merge ``update`` into ``--out`` (an estimate and a full run keep each other's
+    figures), write the section of ``--markdown``, and return it."""
+    path = Path(args.out)
+    data = json.loads(path.read_text()) if path.exists() else {}
+    data.update(update)
+    atomic_write_text(path, json.dumps(data, indent=1) + "\n")
+    text = render(data)
+    write_section(Path(args.markdown), "assimilate-speed", text)
+    return text
 
 
 def render(d: dict) -> str:
     """The generated section of docs/assimilate.md from the benchmark's JSON."""
+    return (_render_estimate(d) if "cpu_s" in d else "") + (
+        _render_full(d["full"], d.get("target_min", TARGET_MIN)) if "full" in d else ""
+    )
+
+
+def _render_full(f: dict, target: float) -> str:
+    """A whole calibration's figures: each stage's runs as the members' runs record them."""
+    last = len(f["stages"]) - 1
+    names = [f"data stage {k + 1}" for k in range(last)] + ["the posterior, to the horizon"]
+    rows = "".join(
+        f"| {name} | {s['wall_mean']:.1f} s ({s['wall_median']:.1f}, {s['wall_max']:.1f}) | "
+        f"{s['runs_mean']:.0f} ({s['runs_median']:.0f}, {s['runs_max']:.0f}) |\n"
+        for name, s in zip(names, f["stages"])
+    )
+    per = sum(s["wall_mean"] for s in f["stages"])
+    scaled = f["scale_to"] * per / f["workers"] / 60
+    took = (
+        "its runs came from the cache of an earlier run"
+        if f["wall_min"] is None
+        else f"it took **{f['wall_min']:.1f} min** of wall time"
+    )
+    return (
+        f"\nA whole calibration with {f['members']} members on {f['workers']} local workers "
+        f"({f['machine']}{', beside another benchmark' if f.get('shared') else ''}): "
+        f"{took}; its 90 % intervals held the true gamma at {100 * f['coverage']:.0f} % of "
+        "the sleepers (a small ensemble). Each stage's runs, as the members' runs record "
+        "their wall time:\n\n"
+        "| stage | wall per member's run: mean (median, largest) | train runs: mean "
+        "(median, largest) |\n|---|---|---|\n" + rows + "\n"
+        f"The stages' mean runs scaled to {f['scale_to']} members on {f['workers']} workers: "
+        f"{scaled:.0f} min (target {target:g} min). The first data stage runs the prior's "
+        "members, the later ones members updated towards the data, which cost less.\n"
+    )
+
+
+def _render_estimate(d: dict) -> str:
+    """The estimate from members timed one by one."""
     cpu = {k: float(np.mean(v)) for k, v in d["cpu_s"].items()}
     runs = {k: float(np.mean(v)) for k, v in d["train_runs"].items()}
     share = d["iterations"] * cpu["data"] / (d["iterations"] * cpu["data"] + cpu["posterior"])
@@ -137,6 +184,8 @@ def main() -> None:
     ap.add_argument("--out", default=str(ROOT / "docs" / "data" / "assimilate-speed.json"))
     ap.add_argument("--markdown", default=str(ROOT / "docs" / "assimilate.md"))
     ap.add_argument("--render", action="store_true", help="only write --markdown from --out")
+    ap.add_argument("--shared", action="store_true",
+                    help="the machine ran other work beside the full run (recorded)")  # fmt: skip
     args = ap.parse_args()
     if args.render:
         write_section(
@@ -153,6 +202,8 @@ def main() -> None:
         return
     t0, c0 = time.perf_counter(), time.process_time()
     stages: dict[int, list] = {}
+    uptime = os.getloadavg()[0]
+    fresh = not (Path(args.cache) / "ensemble").exists()  # else runs come from the cache
 
     def seen(stage, member, run) -> None:  # each member's run as it is done
         stages.setdefault(stage, []).append((run.wall_s, run.train_runs))
@@ -179,10 +230,22 @@ def main() -> None:
         f"  posterior members' runs: {np.mean(walls):.1f} s wall on average; "
         f"failed per stage: {a.failed.tolist()}"
     )
+    cover = float(np.mean((t >= lo) & (t <= hi)))
     print(
-        f"  90 % intervals hold the true gamma at {np.mean((t >= lo) & (t <= hi)):.0%} of "
+        f"  90 % intervals hold the true gamma at {cover:.0%} of "
         f"{a.n_sleepers} sleepers; median spread ratio {np.median(a.spread_ratio):.2f}"
     )
+    stats = []
+    for _, got in sorted(stages.items()):
+        w, n = np.array(got, float).T
+        stats.append({"wall_mean": w.mean(), "wall_median": float(np.median(w)),
+                      "wall_max": w.max(), "runs_mean": n.mean(),
+                      "runs_median": float(np.median(n)), "runs_max": n.max()})  # fmt: skip
+    full = {"machine": f"{os.cpu_count()} cores", "members": args.members,
+            "workers": args.workers, "wall_min": wall / 60 if fresh else None, "coverage": cover,
+            "stages": stats, "scale_to": 64, "shared": args.shared,
+            "load_at_start": uptime}  # fmt: skip
+    print(_save(args, {"full": full}))
 
 
 if __name__ == "__main__":
