@@ -499,6 +499,12 @@ def render_ensemble(ens: dict) -> list[str]:
             f"{_ensemble_value(early[t], key)[0]:.3g}" for t in ("baseline", "new") if t in early
         )
         lines.append(f"| {name} | <= {limit:g}{unit} | {bt} | {nt} | {met} | {again or '-'} |")
+    lines += [
+        "",
+        "The calibration of issue 22 §6 (64 members, five surveys to 40 MGT, within 10 min "
+        "on 2 cores) is timed by `benchmarks/bench_assimilate.py`: "
+        "[What a calibration costs](assimilate.md#what-a-calibration-costs).",
+    ]
     if "process_run" in ens:
         r = ens["process_run"]
         lines += [
