@@ -55,6 +55,7 @@ def _estimate(p: Problem, sv, args) -> None:
     m = prior_ensemble(p, Prior(), args.members, 0)
     horizon = 5 * SURVEYS[-1] * MGT
     cpu, runs = {"data": [], "posterior": []}, {"data": [], "posterior": []}
+    load = [os.getloadavg()[0]]
     for j in range(args.estimate):
         for stage, traffic, stop in (("data", SURVEYS[-1] * MGT, None),
                                      ("posterior", horizon, "SR_lim")):  # fmt: skip
@@ -67,7 +68,9 @@ def _estimate(p: Problem, sv, args) -> None:
     per = {k: float(np.mean(v)) for k, v in cpu.items()}
     total = args.members * (args.iterations * per["data"] + per["posterior"])
     data = {
-        "machine": f"{os.cpu_count()} cores (shared)",
+        "machine": f"{os.cpu_count()} cores",
+        "load": [*load, os.getloadavg()[0]],
+        "shared": args.shared,
         "members": args.members,
         "iterations": args.iterations,
         "workers": args.workers,
@@ -121,7 +124,9 @@ def _render_full(f: dict, target: float) -> str:
     )
     return (
         f"\nA whole calibration with {f['members']} members on {f['workers']} local workers "
-        f"({f['machine']}{', beside another benchmark' if f.get('shared') else ''}): "
+        f"({f['machine']}{', beside another benchmark' if f.get('shared') else ''}"
+        + (f", load average {f['load'][0]:.1f} at the start" if "load" in f else "")
+        + "): "
         f"{took}; its 90 % intervals held the true gamma at {100 * f['coverage']:.0f} % of "
         "the sleepers (a small ensemble). Each stage's runs, as the members' runs record "
         "their wall time:\n\n"
@@ -140,9 +145,16 @@ def _render_estimate(d: dict) -> str:
     share = d["iterations"] * cpu["data"] / (d["iterations"] * cpu["data"] + cpu["posterior"])
     met = "met" if d["estimate_min"] <= d["target_min"] else "not met"
     surveys = ", ".join(f"{v:g}" for v in d["surveys_mgt"])
+    beside = ", beside another benchmark" if d.get("shared") else ""
+    load = (
+        f", load average {d['load'][0]:.1f} at the start and {d['load'][1]:.1f} at the end"
+        if "load" in d
+        else ""
+    )
     return (
         f"Written by `benchmarks/bench_assimilate.py --estimate {d['measured_members']}` "
-        f"({d['machine']}): the twin of the chapter 6 benchmark surveyed at {surveys} MGT, "
+        f"({d['machine']}{beside}{load}): the twin of the chapter 6 benchmark surveyed at "
+        f"{surveys} MGT, "
         f"{d['members']} members, {d['iterations']} assimilations, the loop's tolerance "
         f"{d['tolerance_mm']:g} mm. {d['measured_members']} members' runs of a data stage "
         f"(to the last survey) and of the posterior stage (to the {d['horizon_mgt']:g} MGT "
@@ -244,7 +256,7 @@ def main() -> None:
     full = {"machine": f"{os.cpu_count()} cores", "members": args.members,
             "workers": args.workers, "wall_min": wall / 60 if fresh else None, "coverage": cover,
             "stages": stats, "scale_to": 64, "shared": args.shared,
-            "load_at_start": uptime}  # fmt: skip
+            "load": [uptime, os.getloadavg()[0]]}  # fmt: skip
     print(_save(args, {"full": full}))
 
 
