@@ -5,8 +5,9 @@ a KeyboardInterrupt raised inside them ends in a raw traceback (or, inside numpy
 C extensions, in an ImportError). When this process is the command line, the package
 holds SIGINT from its first line (:func:`hold_interrupts`) and the command line
 releases it when it starts (:func:`release_interrupts`), answering a Ctrl-C pressed in
-between with its usual message and exit code 130. A Python session that imports the
-package is left alone.
+between with its usual message and exit code 130; once the command is done it ignores
+SIGINT (:func:`ignore_interrupts`), so that a Ctrl-C pressed as the process ends does
+not break its teardown. A Python session that imports the package is left alone.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ import os
 import signal
 import sys
 
-__all__ = ["hold_interrupts", "release_interrupts", "is_command_line"]
+__all__ = ["hold_interrupts", "release_interrupts", "ignore_interrupts", "is_command_line"]
 
 _pressed: list[int] = []
 
@@ -48,6 +49,20 @@ def release_interrupts() -> bool:
     if signal.getsignal(signal.SIGINT) is _remember:
         signal.signal(signal.SIGINT, signal.default_int_handler)
     return bool(_pressed)
+
+
+def ignore_interrupts() -> None:
+    """Ignore SIGINT from here on, in the command-line process only: called as the
+    command line ends, its work done (results written, or a refusal said). A Ctrl-C
+    then would only interrupt the interpreter's teardown: a KeyboardInterrupt inside
+    llvmlite's finalizers prints "Exception ignored ... KeyboardInterrupt", or one
+    raised after the command's return ends the process by the signal (exit -2), after
+    a command that finished."""
+    if is_command_line():
+        try:
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+        except ValueError:  # not the main thread
+            pass
 
 
 hold_interrupts()

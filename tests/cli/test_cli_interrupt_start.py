@@ -44,6 +44,24 @@ def test_a_ctrl_c_during_the_imports_is_answered_when_the_command_line_starts(tm
     assert not (tmp_path / "out").exists()
 
 
+def test_a_finished_command_ignores_a_ctrl_c_while_the_process_ends():
+    """Pressed as the process ends, a Ctrl-C would land in the interpreter's teardown
+    (llvmlite's finalizers: "Exception ignored ... KeyboardInterrupt", or exit -2 after
+    a command that finished); the command line ignores it once its command is done."""
+    code = ("import signal, sys\n"
+            "sys.argv[0] = 'tracktransition'\n"
+            "from tracktransition.cli import main\n"
+            "try:\n"
+            "    main(['version'])\n"
+            "except SystemExit:\n"
+            "    pass\n"
+            "print(signal.getsignal(signal.SIGINT) is signal.SIG_IGN)\n")  # fmt: skip
+    r = subprocess.run(_default_sigint([sys.executable, "-c", code]), check=False, env=_env(),
+                       capture_output=True, text=True, timeout=300)  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.splitlines()[-1] == "True", r.stdout
+
+
 def test_a_python_session_keeps_its_ctrl_c():
     code = ("import signal, tracktransition\n"
             "assert signal.getsignal(signal.SIGINT) is signal.default_int_handler\n")  # fmt: skip

@@ -21,7 +21,7 @@ import numpy as np
 import typer
 
 from .._atomic import WriteError
-from .._startup import release_interrupts
+from .._startup import ignore_interrupts, release_interrupts
 from .._version import __version__
 from ..dynamics.setup import DynamicsError, PassInputError
 from ..errors import InputError
@@ -132,7 +132,16 @@ def _overwrite(args: list[str]) -> tuple[list[str], bool]:
 
 def main(argv: list[str] | None = None) -> None:
     """Entry point: run the app on ``argv`` (default: the command line), turning known
-    errors into messages and exit codes."""
+    errors into messages and exit codes; the command done, a Ctrl-C is ignored while
+    the process ends (:func:`~tracktransition._startup.ignore_interrupts`)."""
+    try:
+        _main(argv)
+    finally:
+        ignore_interrupts()
+
+
+def _main(argv: list[str] | None) -> None:
+    """The command line's run (see :func:`main`)."""
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
     if release_interrupts():  # Ctrl-C while the command line was starting
         _interrupted(sys.argv[1:] if argv is None else argv)
