@@ -214,7 +214,7 @@ def main() -> None:
         return
     t0, c0 = time.perf_counter(), time.process_time()
     stages: dict[int, list] = {}
-    uptime = os.getloadavg()[0]
+    load0 = os.getloadavg()[0]
     fresh = not (Path(args.cache) / "ensemble").exists()  # else runs come from the cache
 
     def seen(stage, member, run) -> None:  # each member's run as it is done
@@ -256,7 +256,7 @@ def main() -> None:
     full = {"machine": f"{os.cpu_count()} cores", "members": args.members,
             "workers": args.workers, "wall_min": wall / 60 if fresh else None, "coverage": cover,
             "stages": stats, "scale_to": 64, "shared": args.shared,
-            "load": [uptime, os.getloadavg()[0]]}  # fmt: skip
+            "load": [load0, os.getloadavg()[0]]}  # fmt: skip
     print(_save(args, {"full": full}))
 
 

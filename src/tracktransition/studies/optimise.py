@@ -129,16 +129,18 @@ class Scatter:
             return (), {}
         return posterior_inputs(self.posterior, None, design)
 
-    def values(self, i: int, design=None) -> dict:
-        """Sample ``i``'s values (a posterior member's law parameters and subgrade
-        moduli, on ``design`` as :meth:`nominal`; else none)."""
-        return {} if self.posterior is None else posterior_inputs(self.posterior, i, design)[1]
-
     def components(self, design, i: int) -> tuple:
-        """Sample ``i``'s ``seat_scatter`` component over ``design`` (its seeds from
-        ``seed`` and ``i`` alone: the same in every trial); on a calibrated track,
-        posterior member i's gamma besides."""
-        own = () if self.posterior is None else posterior_inputs(self.posterior, i, design)[0]
+        """Sample ``i``'s components over ``design`` (:meth:`sample`'s first)."""
+        return self.sample(design, i)[0]
+
+    def sample(self, design, i: int) -> tuple[tuple, dict]:
+        """Sample ``i``'s components and values over ``design`` (the trial's design
+        without the posterior): its ``seat_scatter`` component (its seeds from ``seed``
+        and ``i`` alone: the same in every trial); on a calibrated track, posterior
+        member i's gamma besides and its law parameters and subgrade moduli as values."""
+        own, values = (
+            ((), {}) if self.posterior is None else posterior_inputs(self.posterior, i, design)
+        )
         u = UncertaintySpec(
             name="scatter",
             base={},
@@ -151,7 +153,7 @@ class Scatter:
             mean=self.mean,
             gamma_cv=self.gamma_cv,
         )
-        return sample_components(u, design, i) + own
+        return sample_components(u, design, i) + own, values
 
 
 def percentile(values, p: float) -> float | None:
@@ -398,11 +400,10 @@ def _groups(spec: OptimisationSpec, x: dict, name: str) -> list[list]:
     static = spec.base.get("kind") != "static" and any(
         o.output in _STATIC_ONLY for o in spec.objectives if o.percentile is not None
     )
-    samples = [
-        (f"{name} sample {i}", sc.components(design, i), sc.values(i, design))
-        for i in range(sc.samples)
+    samples = [(i, *sc.sample(design, i)) for i in range(sc.samples)]
+    return [nominal] + [
+        _cases(spec, x, f"{name} sample {i}", comps, static, values) for i, comps, values in samples
     ]
-    return [nominal] + [_cases(spec, x, n, comps, static, v) for n, comps, v in samples]
 
 
 def _nominal(sc: Scatter, design=None) -> tuple:
