@@ -4,6 +4,7 @@ Run: python benchmarks/bench_search_reliability.py [--file optimise-transition]
          [--seeds 1 2 3 4 5] [--trials N] [--chunk 10] [--set sampler=tpe ...]
          [--workers 2 | --serial] [--work DIR] [--no-stop]
          [--out docs/data/search-reliability.json] [--markdown docs/search.md] [--render]
+         [--note TEXT]
 
 For each seed the file's search (its sampler, start, startup and budget; ``--trials``
 and ``--set key=value`` override them, the value read as TOML) runs from the file's
@@ -104,6 +105,10 @@ def _write(args, table, spec, results: dict, reference: dict, wall: float) -> No
         "startup": spec.startup,
         "startup_trials": spec.startup_trials,
         "budget": spec.trials,
+        "restart_after": spec.restart_after,
+        "chunk": args.chunk,
+        "work": str(Path(args.work).resolve()),
+        "note": args.note,
         "reference": spec.references[0],
         "reference_outputs": reference,
         "seeds": list(results),
@@ -115,6 +120,23 @@ def _write(args, table, spec, results: dict, reference: dict, wall: float) -> No
     atomic_write_text(Path(args.out), json.dumps(data, indent=1, default=str) + "\n")
     if args.markdown:
         write_section(Path(args.markdown), "search-reliability", render(data))
+
+
+def _earlier_wall(args) -> float:
+    """The wall time of the earlier runs of this benchmark that this one continues (the
+    same file, overrides, seeds and ``--work``, into ``--out``; a JSON that does not
+    name its work folder, written before it did, counts as the same folder), so that a
+    resumed run reports the whole; 0 for a first run."""
+    try:
+        old = json.loads(Path(args.out).read_text())
+    except (OSError, ValueError):
+        return 0.0
+    same = (old.get("file"), old.get("overrides"), old.get("seeds")) == (
+        args.file,
+        args.set,
+        list(args.seeds),
+    ) and old.get("work") in (None, str(Path(args.work).resolve()))
+    return float(old.get("wall_s") or 0.0) if same else 0.0
 
 
 def _percent(x) -> str:
@@ -137,13 +159,27 @@ def render(data: dict) -> str:
         f"`docs/data/search-reliability.json` ({data['machine']}): the file "
         f"`{data['file']}` with the overrides {over} (sampler {data['sampler']}, start "
         f"{data['startup']} with {data['startup_trials']} trials, budget "
-        f"{data['budget']} trials); the reference {data['reference']} at "
+        f"{data['budget']} trials"
+        + (
+            f" in independent searches of {data['restart_after']} trials"
+            if data.get("restart_after")
+            else ""
+        )
+        + f"); the reference {data['reference']} at "
         f"{ref['dynamic_factor_percent']:.2f} % / {ref['max_sr_mm']:.2f} mm (dynamic factor / "
         "largest SR after 80 MGT). A seed stops at its first feasible trial better than "
         "the reference in both objectives"
         + ("" if data.get("stopped_at_first_success", True) else " (not here: --no-stop)")
         + f". The benchmark ran {data['wall_s'] / 60:.0f} min of wall time; each seed "
-        f"ran {min(runs)}-{max(runs)} trials.",
+        f"ran {min(runs)}-{max(runs)} trials"
+        + (
+            f", in turns of {data['chunk']} (each turn starts the seed's samplers again "
+            "from their seeds, as a resumed search does)"
+            if data.get("chunk")
+            else ""
+        )
+        + "."
+        + (f" {data['note']}" if data.get("note") else ""),
         "",
         f"**{won} of {len(seeds)} seeds** reached a design better than {data['reference']} "
         f"within the trials they ran"
@@ -191,6 +227,7 @@ def main() -> None:
     ap.add_argument("--out", default=str(ROOT / "docs" / "data" / "search-reliability.json"))
     ap.add_argument("--markdown", default=str(ROOT / "docs" / "search.md"))
     ap.add_argument("--render", action="store_true", help="only write --markdown from --out")
+    ap.add_argument("--note", default=None, help="a sentence for the section (how it was run)")
     args = ap.parse_args()
     if args.render:
         write_section(
@@ -204,7 +241,7 @@ def main() -> None:
     if not spec0.references:
         raise SystemExit("the file names no reference design to beat")
     work = Path(args.work)
-    t0 = time.perf_counter()
+    t0 = time.perf_counter() - _earlier_wall(args)
     from tracktransition.studies.runner import open_cluster
 
     with open_cluster(None, args.workers, args.serial) as client:

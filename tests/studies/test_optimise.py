@@ -300,3 +300,70 @@ def test_a_penalised_search_still_reports_feasibility(design_file, tmp_path):
         with pytest.raises(StudyError, match=None) as e:
             read_optimisation({k: v for k, v in (t | change).items() if v is not None})
         assert words in str(e.value)
+
+
+def test_restarts_spend_the_budget_in_independent_searches(design_file, tmp_path):
+    from tracktransition.studies.optimise import finished_trials, restart_seed
+
+    t = _table(design_file, trials=10, startup_trials=2, startup="qmc")
+    one = tt.optimise(t | {"trials": 4}, tmp_path / "one", serial=True)
+    r = tt.optimise(t | {"restart_after": 4}, tmp_path / "r", serial=True)
+    spec = read_optimisation(t | {"restart_after": 4})
+    assert spec.searches() == [4, 4, 2]
+    assert [x.number for x in r.trials] == list(range(10))
+    # the first search is the search without restarts, trial for trial
+    assert [x.values for x in r.trials[:4]] == [x.values for x in one.trials]
+    k = [x.values["design.sections.b.pad.stiffness"] for x in r.trials]
+    # a later search starts afresh: not from the base design (20 kN/mm), and its start
+    # trials are not the first search's
+    assert k[0] == pytest.approx(20.0) and k[4] != pytest.approx(20.0)
+    assert len({round(v, 9) for v in k[1:3] + k[4:6] + k[8:10]}) == 6
+    assert finished_trials(spec, tmp_path / "r") == 10
+    assert json.loads((tmp_path / "r" / "summary.json").read_text())["searches"] == [4, 4, 2]
+    assert "searches" not in json.loads((tmp_path / "one" / "summary.json").read_text())
+    assert r.best.outputs["max_adjacent_deflection_difference_mm"] == min(
+        x.outputs["max_adjacent_deflection_difference_mm"] for x in r.trials
+    )
+    # a search's seed: the file's for the first, independent ones after it (not seed + 1,
+    # which is the next seed's first search)
+    seeds = [restart_seed(3, i) for i in range(4)]
+    assert seeds[0] == 3 and len(set(seeds)) == 4 and 4 not in seeds
+    assert seeds == [restart_seed(3, i) for i in range(4)]
+
+
+def test_an_interrupted_restarted_search_resumes(design_file, tmp_path, monkeypatch):
+    computed = []
+    real = runner.run_case
+
+    def counting(case):
+        computed.append(case.key)
+        return real(case)
+
+    monkeypatch.setattr(runner, "run_case", counting)
+    t = _table(design_file, trials=7, startup_trials=2, restart_after=3)
+    whole = tt.optimise(t, tmp_path / "whole", serial=True)
+    computed.clear()
+
+    def interrupt(rec):
+        if len(computed) == 5:
+            raise KeyboardInterrupt  # in the second search
+
+    out = tmp_path / "o"
+    with pytest.raises(KeyboardInterrupt):
+        tt.optimise(t, out, serial=True, progress=interrupt)
+    r = tt.optimise(t, out, serial=True)
+    assert [x.number for x in r.trials] == list(range(7))
+    assert len(computed) == len(set(computed))  # nothing computed twice
+    # the trials finished before the interruption (and the one it caught running) are
+    # the uninterrupted run's; after it, the samplers start again from their seeds
+    assert [x.values for x in r.trials[:5]] == [x.values for x in whole.trials[:5]]
+
+
+def test_restarts_need_more_trials_than_the_start(design_file):
+    with pytest.raises(StudyError) as e:
+        read_optimisation(_table(design_file, restart_after=5))
+    assert "restart_after: 5 trials per search" in str(e.value)
+    assert "startup_trials" in str(e.value)
+    with pytest.raises(StudyError) as e:
+        read_optimisation(_table(design_file, restart_after=1))
+    assert "restart_after: expected a whole number from 2" in str(e.value)

@@ -220,6 +220,15 @@ class OptimisationSpec:
     #: with ``scalarise = "reference"``: the weight of the constraint violations added
     #: to the achievement (see :func:`penalised`); None: constraints as constraints
     penalty: float | None = None
+    #: the trials of one search; the budget is then spent in independent searches of
+    #: this many trials, one after the other, each with a seed of its own (see
+    #: :func:`restart_seed`); None: one search of every trial
+    restart_after: int | None = None
+
+    def searches(self) -> list[int]:
+        """How many trials each of the searches takes, in order (their sum: ``trials``)."""
+        n = self.restart_after or self.trials
+        return [min(n, self.trials - k) for k in range(0, self.trials, n)]
 
 
 @dataclass(frozen=True)
@@ -324,6 +333,7 @@ def optimisation_spec(file: OptimisationFile) -> OptimisationSpec:
         scatter=_scatter(file, objectives),
         screen=file.screen,
         penalty=file.penalty,
+        restart_after=file.restart_after,
     )
     _check_cases(spec, file.calibrated)
     return spec
@@ -449,18 +459,31 @@ def _optuna():
     return optuna
 
 
-def _sampler(spec: OptimisationSpec, optuna):
+def restart_seed(seed: int, search: int) -> int:
+    """The seed of search ``search`` (0, 1, ...) of an optimisation seeded ``seed``.
+
+    The first search has the file's seed (a file without restarts searches as before);
+    each later one a seed drawn from numpy's ``SeedSequence([seed, search])``, so that
+    the searches of one seed are independent of each other and of every other seed's
+    first search (``seed + search`` would make seed 1's second search seed 2's first).
+    """
+    if search == 0:
+        return seed
+    return int(np.random.SeedSequence([seed, search]).generate_state(1)[0] % 2**31)
+
+
+def _sampler(spec: OptimisationSpec, optuna, seed: int):
     """The sampler; constraints reach it through each trial (``Trial.set_constraint``)."""
     s = optuna.samplers
     if spec.sampler == "tpe":
         return s.TPESampler(
-            seed=spec.seed,
+            seed=seed,
             multivariate=True,
             constant_liar=True,
             n_startup_trials=spec.startup_trials,
         )
     if spec.sampler == "nsga2":
-        return s.NSGAIISampler(seed=spec.seed)
+        return s.NSGAIISampler(seed=seed)
     if spec.sampler == "gp":
         try:
             import torch  # noqa: F401
@@ -468,8 +491,8 @@ def _sampler(spec: OptimisationSpec, optuna):
             raise StudyError(
                 "sampler: 'gp' needs PyTorch (pip install torch); use 'tpe' without it"
             ) from None
-        return s.GPSampler(seed=spec.seed)
-    return s.RandomSampler(seed=spec.seed)
+        return s.GPSampler(seed=seed)
+    return s.RandomSampler(seed=seed)
 
 
 def _distributions(spec: OptimisationSpec, optuna):
@@ -485,20 +508,23 @@ def _distributions(spec: OptimisationSpec, optuna):
     return out
 
 
-def _study(spec: OptimisationSpec, out: Path, optuna):
+def _study(spec: OptimisationSpec, out: Path, optuna, search: int = 0):
+    """The Optuna study of search ``search`` (the first keeps the file's name, so that
+    a journal written before restarts existed continues)."""
     from optuna.storages import JournalStorage
     from optuna.storages.journal import JournalFileBackend
 
     out.mkdir(parents=True, exist_ok=True)
     storage = JournalStorage(JournalFileBackend(str(out / "optuna.journal")))
     study = optuna.create_study(
-        study_name=spec.name,
+        study_name=spec.name if search == 0 else f"{spec.name} (search {search + 1})",
         storage=storage,
         directions=_directions(spec),
-        sampler=_sampler(spec, optuna),
+        sampler=_sampler(spec, optuna, restart_seed(spec.seed, search)),
         load_if_exists=True,
     )
-    if spec.start_from_base and not study.trials:
+    # the base design is the first search's first trial; a later search starts afresh
+    if spec.start_from_base and search == 0 and not study.trials:
         start = base_values(spec.base, spec.components, spec.variables)
         if start:
             study.enqueue_trial(start, skip_if_exists=True)
@@ -517,8 +543,14 @@ def finished_trials(spec: OptimisationSpec, out: Path) -> int:
         return 0
     optuna = _optuna()
     state = optuna.trial.TrialState
-    trials = _study(spec, Path(out), optuna).get_trials(deepcopy=False)
-    return sum(t.state in (state.COMPLETE, state.FAIL) for t in trials)
+    done = 0
+    for k in range(len(spec.searches())):
+        study = _study(spec, Path(out), optuna, k)
+        trials = study.get_trials(deepcopy=False)
+        done += sum(t.state in (state.COMPLETE, state.FAIL) for t in trials)
+        if not trials:  # the later searches have not begun
+            break
+    return done
 
 
 def _finish(spec: OptimisationSpec, study, trial, recs: list, optuna, reference=None) -> None:
@@ -616,37 +648,50 @@ def run_optimisation(
     """
     optuna = _optuna()
     out = Path(out)
-    study = _study(spec, out, optuna)
-    dists = _distributions(spec, optuna)
-    state = optuna.trial.TrialState
-    main, first = study.sampler, _startup_sampler(spec, optuna)
     with open_cluster(scheduler, workers, serial) as client:
         batch = spec.batch or workers_of(client)
         refs = reference_outputs(spec, out, client, serial, progress)
         reference = refs[spec.references[0]] if spec.scalarise else None
-        while True:
-            trials = study.get_trials(deepcopy=False)
-            done = sum(t.state in (state.COMPLETE, state.FAIL) for t in trials)
-            study.sampler = first if first is not None and done < spec.startup_trials else main
-            running = [
-                optuna.trial.Trial(study, t._trial_id) for t in trials if t.state == state.RUNNING
-            ]  # left by an interruption
-            if done >= spec.trials and not running:
-                break
-            asked = [study.ask(dists) for _ in range(max(0, min(batch, spec.trials - done)))]
-            todo = running + asked
-            if spec.screen:
-                todo = _screened(spec, study, todo, out, client, serial, progress, optuna)
-            groups = [_groups(spec, t.params, f"trial {t.number}") for t in todo]
-            flat = [c for g in groups for u in g for c in u]
-            records = iter(run_study(flat, out, progress=progress, client=client, serial=serial))
-            for t, g in zip(todo, groups):
-                recs = [_merged([next(records) for _ in u]) for u in g]
-                _finish(spec, study, t, recs, optuna, reference)
-    return trials_of(spec, study, optuna), refs
+        studies, first = [], 0
+        for k, size in enumerate(spec.searches()):
+            study = _study(spec, out, optuna, k)
+            _search(spec, study, k, size, first, out, batch, client, serial, progress, optuna,
+                    reference)  # fmt: skip
+            studies.append((first, study))
+            first += size
+    return [t for first, study in studies for t in trials_of(spec, study, optuna, first)], refs
 
 
-def _screened(spec: OptimisationSpec, study, todo, out, client, serial, progress, optuna):
+def _search(spec: OptimisationSpec, study, search: int, size: int, first: int, out: Path,
+            batch: int, client, serial, progress, optuna, reference) -> None:  # fmt: skip
+    """Run (or continue) search ``search`` (its ``study``) until it has ``size``
+    finished trials; its trial numbers start at ``first`` of the whole optimisation."""
+    dists = _distributions(spec, optuna)
+    state = optuna.trial.TrialState
+    main, start = study.sampler, _startup_sampler(spec, optuna, restart_seed(spec.seed, search))
+    while True:
+        trials = study.get_trials(deepcopy=False)
+        done = sum(t.state in (state.COMPLETE, state.FAIL) for t in trials)
+        study.sampler = start if start is not None and done < spec.startup_trials else main
+        running = [
+            optuna.trial.Trial(study, t._trial_id) for t in trials if t.state == state.RUNNING
+        ]  # left by an interruption
+        if done >= size and not running:
+            return
+        asked = [study.ask(dists) for _ in range(max(0, min(batch, size - done)))]
+        todo = running + asked
+        if spec.screen:
+            todo = _screened(spec, study, todo, out, client, serial, progress, optuna, first)
+        groups = [_groups(spec, t.params, f"trial {first + t.number}") for t in todo]
+        flat = [c for g in groups for u in g for c in u]
+        records = iter(run_study(flat, out, progress=progress, client=client, serial=serial))
+        for t, g in zip(todo, groups):
+            recs = [_merged([next(records) for _ in u]) for u in g]
+            _finish(spec, study, t, recs, optuna, reference)
+
+
+def _screened(spec: OptimisationSpec, study, todo, out, client, serial, progress, optuna,
+               first: int = 0):  # fmt: skip
     """The trials of ``todo`` that meet the constraints on their static companion; the
     others are told now, without their other cases.
 
@@ -655,7 +700,7 @@ def _screened(spec: OptimisationSpec, study, todo, out, client, serial, progress
     propose the same trials as without the screen, and the long-term case of a design
     that the 0.5 mm rule rules out is never run. Its objectives are left blank.
     """
-    statics = [_cases(spec, t.params, f"trial {t.number}", static=True)[-1] for t in todo]
+    statics = [_cases(spec, t.params, f"trial {first + t.number}", static=True)[-1] for t in todo]
     records = run_study(statics, out, progress=progress, client=client, serial=serial)
     keep = []
     for t, rec in zip(todo, records):
@@ -678,12 +723,12 @@ def _directions(spec: OptimisationSpec) -> list[str]:
     return ["minimize"] if spec.scalarise else [o.direction for o in spec.objectives]
 
 
-def _startup_sampler(spec: OptimisationSpec, optuna):
+def _startup_sampler(spec: OptimisationSpec, optuna, seed: int):
     """A scrambled Sobol' sampler for the first trials (None: the main sampler's own)."""
     if spec.startup != "qmc" or spec.sampler != "tpe":
         return None
     return optuna.samplers.QMCSampler(
-        qmc_type="sobol", scramble=True, seed=spec.seed, warn_independent_sampling=False
+        qmc_type="sobol", scramble=True, seed=seed, warn_independent_sampling=False
     )
 
 
@@ -711,8 +756,9 @@ def reference_outputs(
     return refs
 
 
-def trials_of(spec: OptimisationSpec, study, optuna) -> list[Trial]:
-    """The finished trials of an Optuna study as :class:`Trial` records."""
+def trials_of(spec: OptimisationSpec, study, optuna, first: int = 0) -> list[Trial]:
+    """The finished trials of an Optuna study as :class:`Trial` records, numbered from
+    ``first`` (the study's first trial's number in the whole optimisation)."""
     state = optuna.trial.TrialState
     out = []
     for t in study.get_trials(deepcopy=False, states=(state.COMPLETE, state.FAIL)):
@@ -721,7 +767,7 @@ def trials_of(spec: OptimisationSpec, study, optuna) -> list[Trial]:
         viol = float(sum(t.user_attrs.get("constraints", [0.0])))
         out.append(
             Trial(
-                t.number,
+                first + t.number,
                 dict(t.params),
                 outs,
                 viol,

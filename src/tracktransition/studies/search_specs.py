@@ -492,6 +492,7 @@ class OptimisationFile(SearchFile):
     scatter: ScatterTable | None = None
     screen: Annotated[bool, Field(strict=True)] = False
     penalty: Weight | None = None
+    restart_after: _count(2, _cases_limit) | None = None  # type: ignore[valid-type]
 
     @model_validator(mode="after")
     def _together(self, info: ValidationInfo) -> Self:
@@ -505,6 +506,12 @@ class OptimisationFile(SearchFile):
             self._check_scatter()
         self._check_screen()
         self._check_penalty()
+        if self.restart_after is not None and self.restart_after <= self.startup_trials:
+            raise ValueError(
+                f"restart_after: {self.restart_after} trials per search leave the sampler "
+                f"none after the {self.startup_trials} start trials (startup_trials); "
+                "give more than that"
+            )
         return self
 
     def _check_scatter(self) -> None:

@@ -38,6 +38,9 @@ class OptimisationSummary:
     failed: int = figure("", "failed trials")
     feasible: int = figure("", "trials within every constraint")
     sampler: str = figure("", "Optuna's sampler")
+    searches: list[int] | None = figure(
+        "", "the trials of each independent search (restart_after)", optional=True
+    )
     objectives: list[str] = figure("", "each objective's direction and output")
     scatter: dict | None = figure("", "the scatter of the robust objectives", optional=True)
     best_trial: int | None = figure("", "the best trial (None: no feasible trial)")
@@ -54,6 +57,7 @@ class OptimisationSummary:
             "failed": self.failed,
             "feasible": self.feasible,
             "sampler": self.sampler,
+            **({} if self.searches is None else {"searches": list(self.searches)}),
             "objectives": list(self.objectives),
             **({} if self.scatter is None else {"scatter": self.scatter}),
             "best_trial": self.best_trial,
@@ -80,6 +84,7 @@ def optimisation_summary(spec, trials, front, references: dict) -> OptimisationS
         failed=sum(t.state == "FAIL" for t in trials),
         feasible=sum(t.feasible for t in trials),
         sampler=spec.sampler,
+        searches=None if spec.restart_after is None else spec.searches(),
         objectives=[f"{o.direction} {o.key}" for o in spec.objectives],
         scatter=None if spec.scatter is None else _scatter(spec.scatter),
         best_trial=None if best is None else best.number,
