@@ -4,7 +4,7 @@ Run: python benchmarks/bench_search_reliability.py [--file optimise-transition]
          [--seeds 1 2 3 4 5] [--trials N] [--chunk 10] [--set sampler=tpe ...]
          [--workers 2 | --serial] [--work DIR] [--no-stop]
          [--out docs/data/search-reliability.json] [--markdown docs/search.md] [--render]
-         [--note TEXT]
+         [--section search-reliability] [--note TEXT]
 
 For each seed the file's search (its sampler, start, startup and budget; ``--trials``
 and ``--set key=value`` override them, the value read as TOML) runs from the file's
@@ -119,7 +119,7 @@ def _write(args, table, spec, results: dict, reference: dict, wall: float) -> No
     }
     atomic_write_text(Path(args.out), json.dumps(data, indent=1, default=str) + "\n")
     if args.markdown:
-        write_section(Path(args.markdown), "search-reliability", render(data))
+        write_section(Path(args.markdown), args.section, render(data, _source(args.out)))
 
 
 def _earlier_wall(args) -> float:
@@ -143,8 +143,14 @@ def _percent(x) -> str:
     return "-" if x is None else f"{x:.2f}"
 
 
-def render(data: dict) -> str:
-    """The generated section of docs/search.md from the benchmark's JSON."""
+def _source(out: str) -> str:
+    """``--out`` as the page names it (relative to the checkout where it lies in it)."""
+    path = Path(out).resolve()
+    return str(path.relative_to(ROOT)) if path.is_relative_to(ROOT) else str(path)
+
+
+def render(data: dict, source: str = "docs/data/search-reliability.json") -> str:
+    """The generated section of docs/search.md from the benchmark's JSON (``source``)."""
     ref = data["reference_outputs"]
     seeds = data["per_seed"]
     won = data["seeds_beating_reference"]
@@ -156,7 +162,7 @@ def render(data: dict) -> str:
     )
     lines = [
         f"Written by `benchmarks/bench_search_reliability.py` from "
-        f"`docs/data/search-reliability.json` ({data['machine']}): the file "
+        f"`{source}` ({data['machine']}): the file "
         f"`{data['file']}` with the overrides {over} (sampler {data['sampler']}, start "
         f"{data['startup']} with {data['startup_trials']} trials, budget "
         f"{data['budget']} trials"
@@ -227,13 +233,14 @@ def main() -> None:
     ap.add_argument("--out", default=str(ROOT / "docs" / "data" / "search-reliability.json"))
     ap.add_argument("--markdown", default=str(ROOT / "docs" / "search.md"))
     ap.add_argument("--render", action="store_true", help="only write --markdown from --out")
+    ap.add_argument("--section", default="search-reliability", help="the page's section")
     ap.add_argument("--note", default=None, help="a sentence for the section (how it was run)")
     args = ap.parse_args()
     if args.render:
         write_section(
             Path(args.markdown),
-            "search-reliability",
-            render(json.loads(Path(args.out).read_text())),
+            args.section,
+            render(json.loads(Path(args.out).read_text()), _source(args.out)),
         )
         return
     table = _table(args)

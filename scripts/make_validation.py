@@ -256,6 +256,23 @@ def _short(path: str) -> str:
     return ".".join(parts)
 
 
+def _search_settings(st: dict) -> str:
+    """An optimisation's search settings (its record's ``settings``) in words."""
+    kind = "Sobol'" if st["startup"] == "qmc" else "random"
+    start = f"{st['startup_trials']} {kind}"
+    if st.get("restart_after"):
+        words = (f"independent searches of {st['restart_after']} trials, each with a seed and "
+                 f"{start} start trials of its own")  # fmt: skip
+    else:
+        words = f"one search with {start} start trials"
+    if st.get("screen"):
+        words += ", a trial outside the 0.5 mm rule screened out by its static companion"
+    if st.get("penalty") is not None:
+        words += (f", the rule's relative violation added to the objective (penalty "
+                  f"{st['penalty']:g})")  # fmt: skip
+    return f"{st['sampler'].upper()}, {words}"
+
+
 def search_rows(path: Path) -> list[str]:
     """The shipped optimisation and uncertainty examples: what they found, how long."""
     if not path.exists():
@@ -288,7 +305,9 @@ def search_rows(path: Path) -> list[str]:
         lines += [f"### Optimisation: {title}", "",
                   f"{opt['trials']} trials ({opt['feasible']} within the DIN EN 16432-2 rule, "
                   f"{opt['failed']} failed) in {opt['wall_s'] / 60:.1f} min. The first trial is "
-                  f"{start.split()[0]} itself.", "",
+                  f"{start.split()[0]} itself."
+                  + (f" The search: {_search_settings(opt['settings'])}." if opt.get("settings")
+                     else ""), "",
                   "| design | trial | dynamic factor / % | largest SR at 80 MGT / mm |",
                   "|---|---|---|---|",
                   f"| L123_U2 (reference, Table 6-8) | - | {_fmt(ref['dynamic_factor_percent'])} | "
@@ -305,6 +324,17 @@ def search_rows(path: Path) -> list[str]:
         lines += ["", (f"{len(better)} trials are better than L123_U2 in both; the first is "
                        f"trial {opt['first_trial_better_than_L123_U2']}." if better else
                        "No trial is better than L123_U2 in both.")]  # fmt: skip
+        before = data.get("optimise_before") if key == "optimise" else None
+        if before and before.get("best"):
+            b, n = before["best"], len(before["better_than_L123_U2"])
+            lines += ["", f"The file's earlier search ({_search_settings(before['settings'])}; "
+                      f"{before['trials']} trials in {before['wall_s'] / 60:.1f} min) ended at "
+                      f"best trial {b['trial']}, {_fmt(b['outputs']['dynamic_factor_percent'])} % "
+                      f"/ {_fmt(b['outputs']['max_sr_mm'])} mm, with "
+                      + (f"{n} trials better than L123_U2 in both." if n else
+                         "no trial better than L123_U2 in both.")
+                      + " How often each setting gets there over seeds: docs/search.md, "
+                      "\"Why the standard-start search misses L123_U2\"."]  # fmt: skip
         if best:
             from tracktransition.studies.search import load_search
             from tracktransition.studies.search_specs import OptimisationFile

@@ -23,6 +23,11 @@ import numpy as np
 import tracktransition as tt
 
 DOCS = Path(__file__).resolve().parents[1] / "docs" / "data" / "search.json"
+#: the search settings an optimisation's record keeps (its spec's fields)
+SETTINGS = ("trials", "sampler", "startup", "startup_trials", "screen", "penalty", "restart_after")
+#: the settings of optimise-transition before a record kept them (the file at b852862)
+EARLIER = {"trials": 150, "sampler": "tpe", "startup": "qmc", "startup_trials": 32,
+           "screen": True, "penalty": None, "restart_after": None}  # fmt: skip
 
 
 def _clean(x):
@@ -39,17 +44,22 @@ def _clean(x):
     return x
 
 
-def _trials_wall(out: Path, name: str) -> float | None:
-    """Seconds from the first trial's start to the last one's end (over resumed calls,
-    minus nothing: a pause between calls counts, so resume at once)."""
+def _trials_wall(out: Path) -> float | None:
+    """Seconds from the first trial's start to the last one's end, over every search of
+    the journal (its restarts) and resumed calls (minus nothing: a pause between calls
+    counts, so resume at once)."""
     import optuna
     from optuna.storages import JournalStorage
     from optuna.storages.journal import JournalFileBackend
 
     optuna.logging.set_verbosity(optuna.logging.ERROR)
     storage = JournalStorage(JournalFileBackend(str(out / "optuna.journal")))
-    study = optuna.load_study(study_name=name, storage=storage)
-    ts = [t for t in study.trials if t.datetime_complete is not None]
+    ts = [
+        t
+        for name in optuna.get_all_study_names(storage)
+        for t in optuna.load_study(study_name=name, storage=storage).trials
+        if t.datetime_complete is not None
+    ]
     if not ts:
         return None
     first = min(t.datetime_start for t in ts)
@@ -65,7 +75,8 @@ def optimise(out: Path, workers: int, name: str = "optimise-transition") -> dict
     better = [t for t in r.trials if t.feasible and all(t.outputs[k] < ref[k] for k in keys)]
     best = r.best
     return {
-        "wall_s": _trials_wall(out, name) or wall,
+        "settings": {k: getattr(r.spec, k) for k in SETTINGS},
+        "wall_s": _trials_wall(out) or wall,
         "wall_s_last_call": wall,
         "workers": workers,
         "trials": len(r.trials),
@@ -125,7 +136,11 @@ def main() -> None:
 
     for name, run in (("optimise", optimise), ("refine", refine), ("uncertainty", uncertainty)):
         if a.only in (None, name):
-            data[name] = _clean(run(a.out / name, a.workers))
+            old, data[name] = data.get(name), _clean(run(a.out / name, a.workers))
+            changed = old and old.get("settings", EARLIER) != data[name]["settings"]
+            if name == "optimise" and changed:
+                # the file's search changed: the validation document shows what it found before
+                data["optimise_before"] = {"settings": EARLIER} | old
             DOCS.write_text(json.dumps(data, indent=1) + "\n")
             print(name, "done:", json.dumps(data[name])[:400])
 

@@ -14,11 +14,15 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 BENCH = ROOT / "benchmarks"
 
-#: (benchmark module, its JSON, the page, the section's name)
+#: (benchmark module, its JSON, the page, the section's name, what render needs beside it)
 SECTIONS = [
-    ("bench_search_reliability", "search-reliability.json", "search.md", "search-reliability"),
-    ("bench_assimilate", "assimilate-speed.json", "assimilate.md", "assimilate-speed"),
-]
+    ("bench_search_reliability", "search-reliability.json", "search.md", "search-reliability",
+     {}),
+    ("bench_search_reliability", "search-reliability-one-search.json", "search.md",
+     "search-reliability-one-search",
+     {"source": "docs/data/search-reliability-one-search.json"}),
+    ("bench_assimilate", "assimilate-speed.json", "assimilate.md", "assimilate-speed", {}),
+]  # fmt: skip
 
 
 def _module(name: str):
@@ -32,14 +36,14 @@ def _module(name: str):
     return module
 
 
-@pytest.mark.parametrize(("bench", "data", "page", "name"), SECTIONS)
-def test_a_pages_measured_section_is_its_benchmarks_rendering(bench, data, page, name):
+@pytest.mark.parametrize(("bench", "data", "page", "name", "more"), SECTIONS)
+def test_a_pages_measured_section_is_its_benchmarks_rendering(bench, data, page, name, more):
     module = _module(bench)
     sections = _module("_doc_section")
     begin, end = sections.markers(name)
     text = (ROOT / "docs" / page).read_text()
     assert text.count(begin) == 1 and text.count(end) == 1
     shown = text.split(begin + "\n", 1)[1].split(end, 1)[0]
-    want = module.render(json.loads((ROOT / "docs" / "data" / data).read_text()))
+    want = module.render(json.loads((ROOT / "docs" / "data" / data).read_text()), **more)
     assert shown == want
     assert shown.strip(), "an empty section: run the benchmark"
