@@ -422,6 +422,30 @@ def _ensemble_value(e: dict, key: str) -> tuple[float, str]:
     return d[key], f"{d[key]:.1f} min"
 
 
+def _search_line() -> list[str]:
+    """The search target of the issue on ensembles (4 of 5 seeds from the standard start
+    better than L123_U2 within the file's budget), from bench_search_reliability's JSONs."""
+    figures = []
+    for name, what in (
+        ("search-reliability", "the shipped settings"),
+        ("search-reliability-one-search", "one search of the whole budget"),
+    ):
+        f = ROOT / "docs" / "data" / f"{name}.json"
+        if f.exists():
+            d = json.loads(f.read_text())
+            figures.append(f"{d['seeds_beating_reference']} of {len(d['seeds'])} with {what}")
+    if not figures:
+        return []
+    return [
+        "",
+        "The search from the standard start (at least 4 of 5 seeds reaching a design better "
+        "than L123_U2 in both objectives within the file's budget) is measured by "
+        "`benchmarks/bench_search_reliability.py`: " + ", ".join(figures) + " ([Why the "
+        "standard-start search misses L123_U2](search.md#why-the-standard-start-search-misses-"
+        "l123_u2)).",
+    ]
+
+
 def _breakdown(rows: list[dict]) -> list[str]:
     """Table rows: where each run's CPU time goes."""
     out = []
@@ -505,6 +529,7 @@ def render_ensemble(ens: dict) -> list[str]:
         "on 2 cores) is timed by `benchmarks/bench_assimilate.py`: "
         "[What a calibration costs](assimilate.md#what-a-calibration-costs).",
     ]
+    lines += _search_line()
     if "process_run" in ens:
         r = ens["process_run"]
         lines += [
