@@ -168,7 +168,7 @@ def test_cli_runs_and_continues(design_file, tmp_path, cli):
     assert r.returncode == 0, r.stderr
     assert "3 trials (0 failed, 3 feasible)" in " ".join(r.stdout.split())
     r = cli("optimise", f, "--out", tmp_path / "o", "--serial", "--trials", "4")
-    assert "4 trials" in r.stdout
+    assert "4 trials" in r.stdout and "searches" not in r.stdout
     assert cli("report", tmp_path / "o").returncode == 0
     html = Path(tmp_path / "o" / "report.html").read_text()
     assert "Trials" in html and "convergence" in html
@@ -367,3 +367,11 @@ def test_restarts_need_more_trials_than_the_start(design_file):
     with pytest.raises(StudyError) as e:
         read_optimisation(_table(design_file, restart_after=1))
     assert "restart_after: expected a whole number from 2" in str(e.value)
+
+
+def test_cli_says_the_searches(design_file, tmp_path, cli):
+    f = tmp_path / "o.toml"
+    f.write_text(tomli_w.dumps(_table(design_file, trials=5, startup_trials=1, restart_after=2)))
+    r = cli("optimise", f, "--out", tmp_path / "o", "--serial")
+    assert r.returncode == 0, r.stderr
+    assert "5 trials (0 failed, 5 feasible) in 3 searches of 2" in " ".join(r.stdout.split())

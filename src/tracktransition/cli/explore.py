@@ -188,9 +188,12 @@ def optimise(
     for t in _front_tables(r, out_console.width):
         out_console.print(t)
     n_bad = sum(tr.state == "FAIL" for tr in r.trials)
+    searches = r.spec.searches()
     out_console.print(
         f"{len(r.trials)} trials ({n_bad} failed, "
-        f"{sum(tr.feasible for tr in r.trials)} feasible); written: {out}/"
+        f"{sum(tr.feasible for tr in r.trials)} feasible)"
+        + (f" in {len(searches)} searches of {r.spec.restart_after}" if len(searches) > 1 else "")
+        + f"; written: {out}/"
         "trials.csv, trials.nc, summary.json, best/design.toml, figures"
     )
     if not r.front:
