@@ -55,17 +55,23 @@ def test_finds_the_known_optimum(design_file, tmp_path):
     assert s["best_trial"] == r.best.number
 
 
-def test_an_interrupted_optimisation_resumes_without_repeating_trials(
-    design_file, tmp_path, monkeypatch
-):
-    computed = []
+@pytest.fixture
+def computed(monkeypatch):
+    """The keys of the cases computed (not found in the cache), in order."""
+    keys = []
     real = runner.run_case
 
     def counting(case):
-        computed.append(case.key)
+        keys.append(case.key)
         return real(case)
 
     monkeypatch.setattr(runner, "run_case", counting)
+    return keys
+
+
+def test_an_interrupted_optimisation_resumes_without_repeating_trials(
+    design_file, tmp_path, computed
+):
     out = tmp_path / "o"
 
     def interrupt(rec):
@@ -331,15 +337,7 @@ def test_restarts_spend_the_budget_in_independent_searches(design_file, tmp_path
     assert seeds == [restart_seed(3, i) for i in range(4)]
 
 
-def test_an_interrupted_restarted_search_resumes(design_file, tmp_path, monkeypatch):
-    computed = []
-    real = runner.run_case
-
-    def counting(case):
-        computed.append(case.key)
-        return real(case)
-
-    monkeypatch.setattr(runner, "run_case", counting)
+def test_an_interrupted_restarted_search_resumes(design_file, tmp_path, computed):
     t = _table(design_file, trials=7, startup_trials=2, restart_after=3)
     whole = tt.optimise(t, tmp_path / "whole", serial=True)
     computed.clear()
