@@ -169,7 +169,7 @@ def render(data: dict, source: str = "docs/data/search-reliability.json") -> str
         + (
             f" in independent searches of {data['restart_after']} trials"
             if data.get("restart_after")
-            else ""
+            else " in one search"
         )
         + f"); the reference {data['reference']} at "
         f"{ref['dynamic_factor_percent']:.2f} % / {ref['max_sr_mm']:.2f} mm (dynamic factor / "
