@@ -325,6 +325,12 @@ def test_restarts_spend_the_budget_in_independent_searches(design_file, tmp_path
     assert k[0] == pytest.approx(20.0) and k[4] != pytest.approx(20.0)
     assert len({round(v, 9) for v in k[1:3] + k[4:6] + k[8:10]}) == 6
     assert finished_trials(spec, tmp_path / "r") == 10
+    # run again with a smaller budget: the later searches' trials are kept, not hidden
+    again = tt.optimise(t | {"restart_after": 4, "trials": 5}, tmp_path / "r", serial=True)
+    assert [x.number for x in again.trials] == list(range(10))
+    assert [x.values for x in again.trials] == [x.values for x in r.trials]
+    assert finished_trials(read_optimisation(t | {"restart_after": 4, "trials": 5}),
+                           tmp_path / "r") == 10  # fmt: skip
     assert json.loads((tmp_path / "r" / "summary.json").read_text())["searches"] == [4, 4, 2]
     assert "searches" not in json.loads((tmp_path / "one" / "summary.json").read_text())
     assert r.best.outputs["max_adjacent_deflection_difference_mm"] == min(

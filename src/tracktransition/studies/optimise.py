@@ -508,20 +508,41 @@ def _distributions(spec: OptimisationSpec, optuna):
     return out
 
 
-def _study(spec: OptimisationSpec, out: Path, optuna, search: int = 0):
-    """The Optuna study of search ``search`` (the first keeps the file's name, so that
-    a journal written before restarts existed continues)."""
+def _storage(out: Path):
     from optuna.storages import JournalStorage
     from optuna.storages.journal import JournalFileBackend
 
     out.mkdir(parents=True, exist_ok=True)
-    storage = JournalStorage(JournalFileBackend(str(out / "optuna.journal")))
+    return JournalStorage(JournalFileBackend(str(out / "optuna.journal")))
+
+
+def _study_name(spec: OptimisationSpec, search: int) -> str:
+    """Search ``search``'s study (the first keeps the file's name, so that a journal
+    written before restarts existed continues)."""
+    return spec.name if search == 0 else f"{spec.name} (search {search + 1})"
+
+
+def _searches(spec: OptimisationSpec, out: Path, optuna) -> list[int]:
+    """The searches to run or read: those of the budget, and any later ones that a run
+    with a larger budget began into ``out`` (their trials are kept, not hidden)."""
+    planned = len(spec.searches())
+    if spec.restart_after is None:
+        return list(range(planned))
+    names = set(optuna.get_all_study_names(_storage(out)))
+    k = planned
+    while _study_name(spec, k) in names:
+        k += 1
+    return list(range(k))
+
+
+def _study(spec: OptimisationSpec, out: Path, optuna, search: int = 0):
+    """The Optuna study of search ``search`` (0, 1, ...)."""
     study = optuna.create_study(
-        study_name=spec.name if search == 0 else f"{spec.name} (search {search + 1})",
-        storage=storage,
+        study_name=_study_name(spec, search),
         directions=_directions(spec),
         sampler=_sampler(spec, optuna, restart_seed(spec.seed, search)),
         load_if_exists=True,
+        storage=_storage(out),
     )
     # the base design is the first search's first trial; a later search starts afresh
     if spec.start_from_base and search == 0 and not study.trials:
@@ -544,9 +565,8 @@ def finished_trials(spec: OptimisationSpec, out: Path) -> int:
     optuna = _optuna()
     state = optuna.trial.TrialState
     done = 0
-    for k in range(len(spec.searches())):
-        study = _study(spec, Path(out), optuna, k)
-        trials = study.get_trials(deepcopy=False)
+    for k in _searches(spec, Path(out), optuna):
+        trials = _study(spec, Path(out), optuna, k).get_trials(deepcopy=False)
         done += sum(t.state in (state.COMPLETE, state.FAIL) for t in trials)
         if not trials:  # the later searches have not begun
             break
@@ -652,13 +672,15 @@ def run_optimisation(
         batch = spec.batch or workers_of(client)
         refs = reference_outputs(spec, out, client, serial, progress)
         reference = refs[spec.references[0]] if spec.scalarise else None
-        studies, first = [], 0
-        for k, size in enumerate(spec.searches()):
+        sizes, studies = spec.searches(), []
+        for k in _searches(spec, out, optuna):
+            # every search before the last is full: search k's first trial is k * n
+            first = k * (spec.restart_after or spec.trials)
             study = _study(spec, out, optuna, k)
-            _search(spec, study, k, size, first, out, batch, client, serial, progress, optuna,
-                    reference)  # fmt: skip
+            if k < len(sizes):
+                _search(spec, study, k, sizes[k], first, out, batch, client, serial, progress,
+                        optuna, reference)  # fmt: skip
             studies.append((first, study))
-            first += size
     return [t for first, study in studies for t in trials_of(spec, study, optuna, first)], refs
 
 

@@ -39,7 +39,7 @@ class OptimisationSummary:
     feasible: int = figure("", "trials within every constraint")
     sampler: str = figure("", "Optuna's sampler")
     searches: list[int] | None = figure(
-        "", "the trials of each independent search (restart_after)", optional=True
+        "", "the finished trials of each independent search (restart_after)", optional=True
     )
     objectives: list[str] = figure("", "each objective's direction and output")
     scatter: dict | None = figure("", "the scatter of the robust objectives", optional=True)
@@ -84,7 +84,7 @@ def optimisation_summary(spec, trials, front, references: dict) -> OptimisationS
         failed=sum(t.state == "FAIL" for t in trials),
         feasible=sum(t.feasible for t in trials),
         sampler=spec.sampler,
-        searches=None if spec.restart_after is None else spec.searches(),
+        searches=None if spec.restart_after is None else _per_search(trials, spec.restart_after),
         objectives=[f"{o.direction} {o.key}" for o in spec.objectives],
         scatter=None if spec.scatter is None else _scatter(spec.scatter),
         best_trial=None if best is None else best.number,
@@ -92,6 +92,14 @@ def optimisation_summary(spec, trials, front, references: dict) -> OptimisationS
         pareto_trials=[t.number for t in front],
         references=references,
     )
+
+
+def _per_search(trials, n: int) -> list[int]:
+    """How many of ``trials`` each search holds (search k numbers its from k * n)."""
+    counts = [0] * (1 + max((t.number // n for t in trials), default=0))
+    for t in trials:
+        counts[t.number // n] += 1
+    return counts
 
 
 def _scatter(scatter) -> dict:
