@@ -32,7 +32,11 @@ sample fails the trial.
 Optuna's study lives in a journal file (``OUT/optuna.journal``). Run again with the same
 ``--out``, an optimisation continues where it stopped: finished trials are kept, a
 trial that was running when it was interrupted is finished from the case cache (or
-computed), and only the trials still missing are asked for.
+computed), and only the trials still missing are asked for. With ``restart_after`` the
+budget is spent in independent searches of that many trials, one after the other, each
+a study of its own in the same journal with a seed of its own (:func:`restart_seed`):
+one search can settle in a poor region and stay there, and a fresh start is the cheap
+way out of it (docs/search.md measures it on the shipped example).
 
 The file is read by its typed spec
 (:class:`~tracktransition.studies.search_specs.OptimisationFile`), which is also the
