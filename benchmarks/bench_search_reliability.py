@@ -17,8 +17,12 @@ reference, below 1: better in every objective), the trials run and their case wa
 times. A seed stops at its first success unless ``--no-stop`` (the question is whether
 and when a seed gets there).
 
-The seeds run in turns of ``--chunk`` trials, so that an interrupted benchmark has
-taken every seed equally far; run it again with the same ``--work`` and it continues
+The seeds run in turns of ``--chunk`` trials (by default the file's ``restart_after``,
+else 10), so that an interrupted benchmark has taken every seed equally far. A turn
+starts the seed's samplers again from their seeds, as a resumed search does; turns of
+whole searches therefore give each seed the trials of one uninterrupted run of the
+file, and shorter turns do not (the same kind of search, other trials after the
+first turn's TPE trials). Run it again with the same ``--work`` and it continues
 where it stopped (each seed's Optuna journal). The JSON is rewritten after every turn,
 and with it the generated section of ``--markdown`` (between its
 ``<!-- search-reliability:begin -->`` and ``<!-- search-reliability:end -->`` lines);
@@ -155,7 +159,8 @@ def render(data: dict, source: str = "docs/data/search-reliability.json") -> str
     seeds = data["per_seed"]
     won = data["seeds_beating_reference"]
     runs = [r["trials_run"] for r in seeds.values()]
-    over = ", ".join(data["overrides"]) or "none"
+    over = ", ".join(data["overrides"])
+    n, chunk = data.get("restart_after"), data.get("chunk")
     short = not all(
         r["trials_run"] >= data["budget"] or r["first_trial_beating_reference"] is not None
         for r in seeds.values()
@@ -163,7 +168,8 @@ def render(data: dict, source: str = "docs/data/search-reliability.json") -> str
     lines = [
         f"Written by `benchmarks/bench_search_reliability.py` from "
         f"`{source}` ({data['machine']}): the file "
-        f"`{data['file']}` with the overrides {over} (sampler {data['sampler']}, start "
+        f"`{data['file']}` {f'with the overrides {over}' if over else 'as shipped'} "
+        f"(sampler {data['sampler']}, start "
         f"{data['startup']} with {data['startup_trials']} trials, budget "
         f"{data['budget']} trials"
         + (
@@ -179,9 +185,11 @@ def render(data: dict, source: str = "docs/data/search-reliability.json") -> str
         + f". The benchmark ran {data['wall_s'] / 60:.0f} min of wall time; each seed "
         f"ran {min(runs)}-{max(runs)} trials"
         + (
-            f", in turns of {data['chunk']} (each turn starts the seed's samplers again "
+            ", in turns of whole searches (each search's samplers running uninterrupted)"
+            if chunk and n and chunk % n == 0
+            else f", in turns of {chunk} (each turn starts the seed's samplers again "
             "from their seeds, as a resumed search does)"
-            if data.get("chunk")
+            if chunk
             else ""
         )
         + "."
@@ -224,7 +232,9 @@ def main() -> None:
     ap.add_argument("--file", default="optimise-transition")
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3, 4, 5])
     ap.add_argument("--trials", type=int, default=None, help="budget (default: the file's)")
-    ap.add_argument("--chunk", type=int, default=10)
+    ap.add_argument(
+        "--chunk", type=int, default=None, help="trials per turn (default: restart_after, or 10)"
+    )
     ap.add_argument("--set", action="append", default=[], help="key=value (TOML) override")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--serial", action="store_true")
@@ -245,6 +255,7 @@ def main() -> None:
         return
     table = _table(args)
     spec0 = read_optimisation(table, args.trials)
+    args.chunk = args.chunk or spec0.restart_after or 10
     if not spec0.references:
         raise SystemExit("the file names no reference design to beat")
     work = Path(args.work)
