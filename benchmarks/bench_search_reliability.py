@@ -128,9 +128,8 @@ def _write(args, table, spec, results: dict, reference: dict, wall: float) -> No
 
 def _earlier_wall(args) -> float:
     """The wall time of the earlier runs of this benchmark that this one continues (the
-    same file, overrides, seeds and ``--work``, into ``--out``; a JSON that does not
-    name its work folder, written before it did, counts as the same folder), so that a
-    resumed run reports the whole; 0 for a first run."""
+    same file, overrides, seeds and ``--work``, into ``--out``), so that a resumed run
+    reports the whole; 0 for a first run."""
     try:
         old = json.loads(Path(args.out).read_text())
     except (OSError, ValueError):
@@ -139,7 +138,7 @@ def _earlier_wall(args) -> float:
         args.file,
         args.set,
         list(args.seeds),
-    ) and old.get("work") in (None, str(Path(args.work).resolve()))
+    ) and old.get("work") == str(Path(args.work).resolve())
     return float(old.get("wall_s") or 0.0) if same else 0.0
 
 

@@ -234,6 +234,15 @@ class OptimisationSpec:
         n = self.restart_after or self.trials
         return [min(n, self.trials - k) for k in range(0, self.trials, n)]
 
+    def search_of(self, number: int) -> int:
+        """The search that trial ``number`` belongs to: every search before the last is
+        full, so search k numbers its trials from k * ``restart_after``."""
+        return number // self.restart_after if self.restart_after else 0
+
+    def first_trial(self, search: int) -> int:
+        """The number of search ``search``'s first trial (see :meth:`search_of`)."""
+        return search * (self.restart_after or 0)
+
 
 @dataclass(frozen=True)
 class Trial:
@@ -526,15 +535,17 @@ def _study_name(spec: OptimisationSpec, search: int) -> str:
     return spec.name if search == 0 else f"{spec.name} (search {search + 1})"
 
 
-def _searches(spec: OptimisationSpec, out: Path, optuna) -> list[int]:
+def _study_names(out: Path, optuna) -> set[str]:
+    """The studies of ``out``'s journal."""
+    return set(optuna.get_all_study_names(_storage(out)))
+
+
+def _searches(spec: OptimisationSpec, names: set[str]) -> list[int]:
     """The searches to run or read: those of the budget, and any later ones that a run
-    with a larger budget began into ``out`` (their trials are kept, not hidden)."""
-    planned = len(spec.searches())
-    if spec.restart_after is None:
-        return list(range(planned))
-    names = set(optuna.get_all_study_names(_storage(out)))
-    k = planned
-    while _study_name(spec, k) in names:
+    with a larger budget began (in the journal's ``names``: their trials are kept, not
+    hidden)."""
+    k = len(spec.searches())
+    while spec.restart_after and _study_name(spec, k) in names:
         k += 1
     return list(range(k))
 
@@ -568,12 +579,13 @@ def finished_trials(spec: OptimisationSpec, out: Path) -> int:
         return 0
     optuna = _optuna()
     state = optuna.trial.TrialState
+    names = _study_names(Path(out), optuna)
     done = 0
-    for k in _searches(spec, Path(out), optuna):
+    for k in _searches(spec, names):
+        if _study_name(spec, k) not in names:  # the later searches have not begun
+            break
         trials = _study(spec, Path(out), optuna, k).get_trials(deepcopy=False)
         done += sum(t.state in (state.COMPLETE, state.FAIL) for t in trials)
-        if not trials:  # the later searches have not begun
-            break
     return done
 
 
@@ -677,9 +689,8 @@ def run_optimisation(
         refs = reference_outputs(spec, out, client, serial, progress)
         reference = refs[spec.references[0]] if spec.scalarise else None
         sizes, studies = spec.searches(), []
-        for k in _searches(spec, out, optuna):
-            # every search before the last is full: search k's first trial is k * n
-            first = k * (spec.restart_after or spec.trials)
+        for k in _searches(spec, _study_names(out, optuna)):
+            first = spec.first_trial(k)
             study = _study(spec, out, optuna, k)
             if k < len(sizes):
                 _search(spec, study, k, sizes[k], first, out, batch, client, serial, progress,

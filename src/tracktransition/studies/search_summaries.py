@@ -84,7 +84,7 @@ def optimisation_summary(spec, trials, front, references: dict) -> OptimisationS
         failed=sum(t.state == "FAIL" for t in trials),
         feasible=sum(t.feasible for t in trials),
         sampler=spec.sampler,
-        searches=None if spec.restart_after is None else _per_search(trials, spec.restart_after),
+        searches=None if spec.restart_after is None else _per_search(spec, trials),
         objectives=[f"{o.direction} {o.key}" for o in spec.objectives],
         scatter=None if spec.scatter is None else _scatter(spec.scatter),
         best_trial=None if best is None else best.number,
@@ -94,11 +94,11 @@ def optimisation_summary(spec, trials, front, references: dict) -> OptimisationS
     )
 
 
-def _per_search(trials, n: int) -> list[int]:
-    """How many of ``trials`` each search holds (search k numbers its from k * n)."""
-    counts = [0] * (1 + max((t.number // n for t in trials), default=0))
+def _per_search(spec, trials) -> list[int]:
+    """How many of ``trials`` each search holds (``spec.search_of``)."""
+    counts = [0] * (1 + max((spec.search_of(t.number) for t in trials), default=0))
     for t in trials:
-        counts[t.number // n] += 1
+        counts[spec.search_of(t.number)] += 1
     return counts
 
 
