@@ -13,9 +13,8 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
-from .._jit import KERNEL_HELPER
+from .._jit import KERNEL_HELPER, njit
 from ..track.beam import local_flexibility, rail_shape_into
 
 __all__ = [

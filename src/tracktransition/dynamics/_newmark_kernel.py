@@ -6,9 +6,8 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
-from .._jit import KERNEL_HELPER
+from .._jit import KERNEL_HELPER, njit
 from ..track.elements import curve_force, update_element_forces
 from ._kernels import (
     CONTACT_FAILED,

@@ -6,8 +6,8 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
+from .._jit import njit
 from ..track.elements import element_forces
 from ._kernels import (
     CONTACT_FAILED,

@@ -11,9 +11,8 @@ order of operations as the array version there.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
-from .._jit import KERNEL_HELPER
+from .._jit import KERNEL_HELPER, njit
 
 __all__ = ["harmonic", "prepare_block", "evaluate_block", "add_block", "refresh"]
 

@@ -13,7 +13,8 @@ s = 0 is the Euler-Bernoulli rail.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from .._jit import njit
 
 __all__ = [
     "element_stiffness",
