@@ -92,6 +92,31 @@ def test_optimisation_figures_label_each_axis_by_its_variable_and_output(drawn, 
     assert conv.get_ylabel().replace("\n", " ") == want
 
 
+def test_a_search_of_one_variable_draws_a_dot_per_trial(drawn, tmp_path):
+    """A line through a single point draws nothing: the figure was an empty frame."""
+    one = SPEC.replace(
+        '"design.sections.subsection 2.pad.stiffness" = { low = "20 kN/mm", high = "80 kN/mm" }\n'
+        '"design.sections.subsection 1.pad.stiffness" = { low = "20 kN/mm", high = "80 kN/mm" }\n'
+        '"design.components.auxiliary rail.start" = { low = "51 m", high = "81 m" }\n',
+        "",
+    )
+    spec = read_optimisation(tomllib.loads(one))
+    assert len(spec.variables) == 1
+    trials = _trials(spec)
+    plots_search.plot_optimisation(tmp_path, spec, trials, pareto(trials, spec.objectives), {})
+    fig = drawn["parallel_coordinates.png"]
+    assert texts_outside(fig) == [] and legends_over_data(fig) == []
+    ax = fig.axes[0]
+    assert len(ax.lines) == len(trials)
+    for line in ax.lines:  # each trial visible: a marker of some size at its position
+        assert line.get_marker() not in ("None", "", None) and line.get_markersize() >= 3
+        (x,), (y,) = line.get_data()
+        assert x == 0 and 0.0 <= y <= 1.0
+    positions = sorted(line.get_ydata()[0] for line in ax.lines)
+    lo, hi = ax.get_ylim()
+    assert lo <= positions[0] and positions[-1] <= hi  # none outside the frame
+
+
 def test_a_constant_output_says_why_it_has_no_indices(drawn, tmp_path):
     nan = np.full(2, np.nan)
     indices = [

@@ -85,7 +85,8 @@ CAPTIONS = {
     " (red) and the reference designs (stars).",
     names.PARALLEL_COORDINATES_PNG: "Each feasible trial as a line through the position of each"
     " numeric variable in its range (0: low, 1: high; each axis names its variable and"
-    " range), coloured by the first objective (colour bar).",
+    " range; a single variable: a dot per trial), coloured by the first objective (colour"
+    " bar).",
     names.SOBOL_INDICES_PNG: "Sobol indices of each input, first order S1 and total ST with"
     " their confidence intervals, one panel per output.",
     names.FAN_CHART_PNG: "Percentile bands over the Monte Carlo samples (P10 to P90, line: P50)"

@@ -108,9 +108,11 @@ def _parallel(plt, spec, trials):
     score = np.array([t.outputs[o.key] for t in ok])
     cmap = pyplot().get_cmap("viridis_r" if o.direction == "minimize" else "viridis")
     norm = (score - score.min()) / (np.ptp(score) or 1.0)
+    # one variable: a line through one point draws nothing, so a dot per trial
+    style = {"marker": "o", "ms": 5, "ls": "none"} if len(nums) == 1 else {"lw": 1}
     for t, c in zip(ok, norm):
         y = [(t.values[v.label] - v.low) / (v.high - v.low) for v in nums]
-        ax.plot(range(len(nums)), y, color=cmap(c), alpha=0.7, lw=1)
+        ax.plot(range(len(nums)), y, color=cmap(c), alpha=0.7, **style)
     ax.set_xticks(range(len(nums)))
     ax.set_xticklabels(
         [
