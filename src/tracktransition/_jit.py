@@ -42,7 +42,7 @@ def _cache_class() -> type | None:
     ):  # pragma: no cover - another numba
         return None
 
-    class LoadWithoutRefresh(FunctionCache):  # type: ignore[misc, valid-type]
+    class LoadWithoutRefresh(FunctionCache):
         """A kernel's cache whose loads initialise numba's runtime, not its whole
         target context (see the module's docstring)."""
 
