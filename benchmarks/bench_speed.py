@@ -216,6 +216,7 @@ def render(out: dict) -> str:
     lines += render_accuracy(ROOT / "docs/data/scatter-accuracy.json")
     lines += render_trace(ROOT / "docs/data/scatter-trace.json")
     lines += render_diagnosis(ROOT / "docs/data/scatter-diagnosis.json")
+    lines += render_profile(ROOT / "docs/data/pass-profile.json")
     if p:
         lines += ["", f"Throughput of one pass: {p['dof_steps_per_cpu_s'] / ROSE[1]:.0f} to "
                   f"{p['dof_steps_per_cpu_s'] / ROSE[0]:.0f} times ROSE's 0.29-0.39 M DoF-steps "
@@ -667,6 +668,43 @@ def render_trace(path: Path) -> list[str]:
         else:
             cells += ["-", "-", "-", "-"]
         lines.append("| " + " | ".join(cells) + " |")
+    return lines
+
+
+def render_profile(path: Path) -> list[str]:
+    """Where a warm pass's time goes inside the kernels, from
+    ``benchmarks/bench_pass_profile.py``."""
+    if not path.exists():
+        return []
+    d = json.loads(path.read_text())
+    lines = [
+        "",
+        "### Where a warm pass's time goes",
+        "",
+        f"From `benchmarks/bench_pass_profile.py` (`{path.relative_to(ROOT)}`, {d['date']}, "
+        f"load average {d['load']:.1f}): {d['passes']} P-300 passes over `standard` under "
+        f"`perf record` at {d['frequency']} Hz, {d['samples_compiled']} samples in compiled "
+        f"code ({1e3 * d['wall_per_pass_s']:.0f} ms a pass with its set-up, sampled and with "
+        "numba's debug information). Each sample is given to the function it fell in "
+        "(numba compiles each helper of the Newmark kernel as a function of its own), and "
+        "those in `newmark_run`'s own code to its source lines; shares of the samples in "
+        "compiled code.",
+        "",
+        "| function | share |",
+        "|---|---|",
+    ]
+    for name, share in d["functions"]:
+        if share >= 0.005:
+            lines.append(f"| `{name}` | {100 * share:.1f} % |")
+    lines += ["", "`newmark_run`'s own code, its busiest lines:", "",
+              "| line | share | source |", "|---|---|---|"]  # fmt: skip
+    for line, share, text in d["kernel_lines"][:6]:
+        lines.append(f"| {line} | {100 * share:.1f} % | `{text}` |")
+    lines += ["", "The band solve's two sweeps are recurrences: each row's value needs the row "
+              "before it through a multiplication, a subtraction and a division, taken in the "
+              "order that keeps the validated numbers bit for bit; the busiest lines of "
+              "`newmark_run` are the effective-force sum over the rows that move, which "
+              "gathers u, v and a through the shared CSR pattern of K, M and C."]  # fmt: skip
     return lines
 
 

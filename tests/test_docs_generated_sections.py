@@ -47,3 +47,12 @@ def test_a_pages_measured_section_is_its_benchmarks_rendering(bench, data, page,
     want = module.render(json.loads((ROOT / "docs" / "data" / data).read_text()), **more)
     assert shown == want
     assert shown.strip(), "an empty section: run the benchmark"
+
+
+def test_the_speed_page_is_its_benchmarks_rendering():
+    """docs/speed.md whole: bench_speed's rendering of docs/data/speed.json and the JSON
+    files beside it (scatter accuracy, trace, diagnosis, the pass's profile)."""
+    module = _module("bench_speed")
+    want = module.render(json.loads((ROOT / "docs/data/speed.json").read_text()))
+    assert (ROOT / "docs/speed.md").read_text() == want
+    assert "### Where a warm pass's time goes" in want
