@@ -69,14 +69,12 @@ json.dump({"pid": os.getpid(), "libs": libs, "passes": passes,
 
 def _name(symbol: str) -> str:
     """``module.function`` of a numba-mangled symbol (``_ZN15tracktransition8dynamics...``)."""
-    parts, s = [], symbol
-    s = s.removeprefix("_ZN")
-    while s and s[0].isdigit():
-        m = re.match(r"(\d+)", s)
-        n = int(m.group(1))
-        parts.append(s[len(m.group(1)) : len(m.group(1)) + n])
-        s = s[len(m.group(1)) + n :]
-    return ".".join(p for p in parts[-2:]) if parts else symbol
+    parts, s = [], symbol.removeprefix("_ZN")
+    while m := re.match(r"(\d+)", s):  # length-prefixed names, up to numba's suffix
+        start, n = m.end(), int(m.group(1))
+        parts.append(s[start : start + n])
+        s = s[start + n :]
+    return ".".join(parts[-2:]) if parts else symbol
 
 
 def _symbols(obj: str) -> list[tuple[int, int, str]]:

@@ -535,9 +535,9 @@ def _study_name(spec: OptimisationSpec, search: int) -> str:
     return spec.name if search == 0 else f"{spec.name} (search {search + 1})"
 
 
-def _study_names(out: Path, optuna) -> set[str]:
-    """The studies of ``out``'s journal."""
-    return set(optuna.get_all_study_names(_storage(out)))
+def _study_names(storage, optuna) -> set[str]:
+    """The studies of the journal ``storage`` (:func:`_storage`)."""
+    return set(optuna.get_all_study_names(storage))
 
 
 def _searches(spec: OptimisationSpec, names: set[str]) -> list[int]:
@@ -550,14 +550,15 @@ def _searches(spec: OptimisationSpec, names: set[str]) -> list[int]:
     return list(range(k))
 
 
-def _study(spec: OptimisationSpec, out: Path, optuna, search: int = 0):
-    """The Optuna study of search ``search`` (0, 1, ...)."""
+def _study(spec: OptimisationSpec, storage, optuna, search: int = 0):
+    """The Optuna study of search ``search`` (0, 1, ...) in the journal ``storage`` (one
+    :func:`_storage` for all the searches: each opening reads the whole journal)."""
     study = optuna.create_study(
         study_name=_study_name(spec, search),
         directions=_directions(spec),
         sampler=_sampler(spec, optuna, restart_seed(spec.seed, search)),
         load_if_exists=True,
-        storage=_storage(out),
+        storage=storage,
     )
     # the base design is the first search's first trial; a later search starts afresh
     if spec.start_from_base and search == 0 and not study.trials:
@@ -579,12 +580,13 @@ def finished_trials(spec: OptimisationSpec, out: Path) -> int:
         return 0
     optuna = _optuna()
     state = optuna.trial.TrialState
-    names = _study_names(Path(out), optuna)
+    storage = _storage(Path(out))
+    names = _study_names(storage, optuna)
     done = 0
     for k in _searches(spec, names):
         if _study_name(spec, k) not in names:  # the later searches have not begun
             break
-        trials = _study(spec, Path(out), optuna, k).get_trials(deepcopy=False)
+        trials = _study(spec, storage, optuna, k).get_trials(deepcopy=False)
         done += sum(t.state in (state.COMPLETE, state.FAIL) for t in trials)
     return done
 
@@ -689,9 +691,10 @@ def run_optimisation(
         refs = reference_outputs(spec, out, client, serial, progress)
         reference = refs[spec.references[0]] if spec.scalarise else None
         sizes, studies = spec.searches(), []
-        for k in _searches(spec, _study_names(out, optuna)):
+        storage = _storage(out)
+        for k in _searches(spec, _study_names(storage, optuna)):
             first = spec.first_trial(k)
-            study = _study(spec, out, optuna, k)
+            study = _study(spec, storage, optuna, k)
             if k < len(sizes):
                 _search(spec, study, k, sizes[k], first, out, batch, client, serial, progress,
                         optuna, reference)  # fmt: skip
