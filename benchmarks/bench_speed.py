@@ -216,6 +216,7 @@ def render(out: dict) -> str:
     lines += render_accuracy(ROOT / "docs/data/scatter-accuracy.json")
     lines += render_trace(ROOT / "docs/data/scatter-trace.json")
     lines += render_diagnosis(ROOT / "docs/data/scatter-diagnosis.json")
+    lines += render_ensemble_accuracy(ROOT / "docs/data/scatter-ensemble.json")
     lines += render_profile(ROOT / "docs/data/pass-profile.json")
     if p:
         lines += ["", f"Throughput of one pass: {p['dof_steps_per_cpu_s'] / ROSE[1]:.0f} to "
@@ -770,6 +771,87 @@ def render_diagnosis(path: Path) -> list[str]:
             )
             + ".",
         ]
+    return lines
+
+
+#: The rules of docs/data/scatter-ensemble.json, as its table names them.
+ENSEMBLE_RULES = {
+    "controlled": "controlled",
+    "controlled-0.04": "tolerance 0.04 mm",
+    "controlled-floor-0.4": "floor 0.4 mm",
+    "controlled-0.04-floor-0.4": "both",
+}
+
+
+def render_ensemble_accuracy(path: Path) -> list[str]:
+    """The rules on the statistics of an ensemble of scattered samples, from
+    ``scripts/ensemble_accuracy.py``."""
+    if not path.exists():
+        return []
+    st = json.loads(path.read_text()).get("stats", {})
+    rules = {k: v for k, v in ENSEMBLE_RULES.items() if k in st.get("rules", {})}
+    if not rules:
+        return []
+    rows = st["rules"]
+    first = rows[next(iter(rules))]
+    n, n_target = len(first["samples"]), st["n_target"]
+    lines = [
+        "",
+        "### The rules on the ensemble",
+        "",
+        f"From `scripts/ensemble_accuracy.py` (`{path.relative_to(ROOT)}`): samples "
+        f"{first['samples'][0]}-{first['samples'][-1]} of the scattered benchmark under each "
+        "rule and under the literal rule at 0.05 mm (the reference). What an uncertainty "
+        "study reports, the mean, P50 and P90 of a final figure over the samples, is "
+        "taken from each rule's runs and from the reference's; beside the difference "
+        f"stands the reference's own Monte Carlo standard error at the shipped example's "
+        f"{n_target} samples (the study's bootstrap over these {n}, scaled by "
+        f"sqrt({n} / {n_target})). A rule's error adds to it in quadrature: one of half "
+        "the standard error makes the total 12 % larger; bold: more than that. The "
+        "mean's difference is that of the samples' differences, with its standard error; "
+        "below it the samples' differences themselves: their standard deviation and the "
+        "largest, beside the reference's spread over the samples. Train runs and CPU: "
+        "totals over the samples, and their ratio to the reference's; a member's mean CPU "
+        "against the case without scatter under the same rule (run the same hour).",
+        "",
+        "| figure | statistic | reference | its standard error at "
+        f"{n_target} | " + " | ".join(rules.values()) + " |",
+        "|---|---|---|---|" + "---|" * len(rules),
+    ]
+    for key, unit in (("train_runs", ""), ("cpu_s", " s")):
+        ref = sum(first[key]["reference"])
+        cells = [f"{sum(rows[r][key][r]):.0f}{unit} ({sum(rows[r][key][r]) / ref:.2f})"
+                 for r in rules]  # fmt: skip
+        name = "train runs" if key == "train_runs" else "CPU"
+        lines.append(f"| {name} | total | {ref:.0f}{unit} | | " + " | ".join(cells) + " |")
+    if all("smooth" in rows[r] for r in rules):
+        cells = [f"{sum(rows[r]['cpu_s'][r]) / n / rows[r]['smooth']['cpu_s']:.1f} (smooth "
+                 f"{rows[r]['smooth']['cpu_s']:.1f} s, {rows[r]['smooth']['train_runs']} runs)"
+                 for r in rules]  # fmt: skip
+        lines.append("| a member's CPU / the smooth run's | mean | - | | " + " | ".join(cells)
+                     + " |")  # fmt: skip
+    for q, v in first["quantities"].items():
+        for i, stat in enumerate(("mean", "P50", "P90")):
+            cells = []
+            for r in rules:
+                c = rows[r]["quantities"][q][stat]
+                text = f"{c['difference']:+.3f}"
+                if stat == "mean":
+                    text += f" ± {rows[r]['quantities'][q]['paired']['se']:.3f}"
+                cells.append(f"**{text}**" if c["ratio"] > 0.5 else text)
+            lines.append(f"| {q if i == 0 else ''} | {stat} | {v[stat]['reference']:.3f} | "
+                         f"{v[stat]['se']:.3f} | " + " | ".join(cells) + " |")  # fmt: skip
+        paired = [rows[r]["quantities"][q]["paired"] for r in rules]
+        cells = [f"{d['sd']:.3f} / {d['largest']:+.3f}" for d in paired]
+        lines.append(f"| | samples' differences: deviation / largest | spread "
+                     f"{v['paired']['spread']:.3f} | | " + " | ".join(cells) + " |")  # fmt: skip
+    worst = []
+    for r, label in rules.items():
+        ratio, q, stat = max((c[st]["ratio"], q, st) for q, c in rows[r]["quantities"].items()
+                             for st in ("mean", "P50", "P90"))  # fmt: skip
+        worst.append(f"{label} {ratio:.2f} ({q}, {stat})")
+    lines += ["", "The largest difference of a statistic in standard errors at "
+              f"{n_target} samples: " + "; ".join(worst) + "."]  # fmt: skip
     return lines
 
 

@@ -48,6 +48,11 @@ RULES = {
     # does a tighter tolerance help? (run with --only on those cases)
     "reference-0.025": {"reevaluation": "literal", "delta_s": 0.025e-3},
     "controlled-0.01": {"tolerance": 0.01e-3},
+    # cheaper variants of the controlled rule, for an ensemble of scattered samples
+    # (scripts/ensemble_accuracy.py): a looser tolerance, a higher step floor, both
+    "controlled-0.04": {"tolerance": 0.04e-3},
+    "controlled-floor-0.4": {"delta_s": 0.4e-3},
+    "controlled-0.04-floor-0.4": {"tolerance": 0.04e-3, "delta_s": 0.4e-3},
 }
 #: The rules run on every case; the others with --only.
 DEFAULT_RULES = ["literal", "controlled", "reference"]
