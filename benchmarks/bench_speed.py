@@ -852,7 +852,39 @@ def render_ensemble_accuracy(path: Path) -> list[str]:
         worst.append(f"{label} {ratio:.2f} ({q}, {stat})")
     lines += ["", "The largest difference of a statistic in standard errors at "
               f"{n_target} samples: " + "; ".join(worst) + "."]  # fmt: skip
-    return lines
+    return lines + _smooth_tally(ROOT / "docs/data/reevaluation.json", "controlled-0.04")
+
+
+def _within(value, ref, kind: str, bound: float) -> bool:
+    if value is None or ref is None:
+        return value is ref
+    d = (value - ref) / ref if kind == "rel" else value - ref
+    return abs(d) <= bound
+
+
+def _smooth_tally(path: Path, rule: str) -> list[str]:
+    """A rule on the smooth chapter 6 cases of ``scripts/run_reevaluation.py``: the
+    bounds it keeps against the reference and its train runs, beside the default's."""
+    if not path.exists():
+        return []
+    cases = {n: d for n, d in json.loads(path.read_text()).items()
+             if {"reference", "controlled", rule} <= set(d)}  # fmt: skip
+    if not cases:
+        return []
+    kept, runs = {}, {}
+    for r in ("controlled", rule):
+        kept[r] = sum(_within(d[r]["summary"].get(k), d["reference"]["summary"].get(k), kind, b)
+                      for d in cases.values() for k, kind, b in BOUNDS)  # fmt: skip
+        runs[r] = sum(d[r]["train_runs"] for d in cases.values())
+    total = len(cases) * len(BOUNDS)
+    label = ENSEMBLE_RULES.get(rule, rule)
+    text = (
+        f"On the {len(cases)} smooth cases of the validation document's re-evaluation "
+        f"table (`{path.relative_to(ROOT)}`, `--rules {rule}`), {label} keeps "
+        f"{kept[rule]} of its {total} bounds against the reference with {runs[rule]} "
+        f"train runs; the controlled rule {kept['controlled']} with {runs['controlled']}."
+    )
+    return ["", text]
 
 
 def render_accuracy(path: Path) -> list[str]:
