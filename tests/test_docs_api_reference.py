@@ -2,18 +2,15 @@
 (the type from the signature), Sphinx roles become code, ``::`` a colon
 (scripts/griffe_numpydoc_prose.py, the griffe extension mkdocs.yml loads)."""
 
-import importlib.util
 from pathlib import Path
 
 import pytest
 
+from scripts_loader import load_script
+
 griffe = pytest.importorskip("griffe")
 ROOT = Path(__file__).resolve().parents[1]
-_spec = importlib.util.spec_from_file_location(
-    "griffe_numpydoc_prose", ROOT / "scripts" / "griffe_numpydoc_prose.py"
-)
-prose = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(prose)
+prose = load_script("griffe_numpydoc_prose")
 
 
 def test_the_extension_is_the_one_mkdocs_loads():

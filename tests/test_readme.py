@@ -59,14 +59,9 @@ def test_the_readme_links_into_the_documentation():
 
 
 def _times_script():
-    import importlib.util
+    from scripts_loader import load_script
 
-    spec = importlib.util.spec_from_file_location(
-        "measure_times", ROOT / "scripts" / "measure_times.py"
-    )
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return load_script("measure_times")
 
 
 def test_the_stated_times_are_the_measured_ones():

@@ -1,24 +1,17 @@
 """scripts/ensemble_accuracy.py: a rule's error in an ensemble's statistics, beside the
 ensemble's own Monte Carlo error."""
 
-import importlib.util
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+from scripts_loader import load_script
 
 
 @pytest.fixture(scope="module")
 def script():
-    spec = importlib.util.spec_from_file_location(
-        "ensemble_accuracy", ROOT / "scripts" / "ensemble_accuracy.py"
-    )
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_script("ensemble_accuracy")
 
 
 def test_a_shift_of_every_sample_shifts_every_statistic_by_it(script):

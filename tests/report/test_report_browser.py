@@ -2,19 +2,14 @@
 loads, no table runs off the page without its scrolling wrapper, a screenshot is written.
 Skipped where playwright or a Chromium is missing."""
 
-import importlib.util
-from pathlib import Path
-
 import pytest
 
+from scripts_loader import load_script
 from tracktransition.plots.figure import pyplot, save
 from tracktransition.report import write_report
 
 pytest.importorskip("playwright.sync_api")
-SCRIPT = Path(__file__).resolve().parents[2] / "scripts" / "check_report_browser.py"
-_spec = importlib.util.spec_from_file_location("check_report_browser", SCRIPT)
-browser = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(browser)
+browser = load_script("check_report_browser")
 if browser.find_chromium() is None:
     pytest.skip("no chromium on the PATH", allow_module_level=True)
 
