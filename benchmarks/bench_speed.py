@@ -847,8 +847,8 @@ def render_ensemble_accuracy(path: Path) -> list[str]:
                      f"{v['paired']['spread']:.3f} | | " + " | ".join(cells) + " |")  # fmt: skip
     worst = []
     for r, label in rules.items():
-        ratio, q, stat = max((c[st]["ratio"], q, st) for q, c in rows[r]["quantities"].items()
-                             for st in ("mean", "P50", "P90"))  # fmt: skip
+        ratio, q, stat = max((c[s]["ratio"], q, s) for q, c in rows[r]["quantities"].items()
+                             for s in ("mean", "P50", "P90"))  # fmt: skip
         worst.append(f"{label} {ratio:.2f} ({q}, {stat})")
     lines += ["", "The largest difference of a statistic in standard errors at "
               f"{n_target} samples: " + "; ".join(worst) + "."]  # fmt: skip
