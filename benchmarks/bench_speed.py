@@ -618,12 +618,24 @@ ACCURACY_RULES = {
 }
 
 
+def _deviation(value, ref, kind: str) -> float:
+    """value's deviation from ref, relative (``kind`` "rel") or absolute."""
+    return (value - ref) / ref if kind == "rel" else value - ref
+
+
+def _within(value, ref, kind: str, bound: float) -> bool:
+    """Within the bound (or neither value exists: a threshold both never reach)."""
+    if value is None or ref is None:
+        return value is ref
+    return abs(_deviation(value, ref, kind)) <= bound
+
+
 def _difference(value, ref, kind: str, bound: float) -> str:
     if value is None or ref is None:
         return "-" if value == ref else "**reached by one only**"
-    d = (value - ref) / ref if kind == "rel" else value - ref
+    d = _deviation(value, ref, kind)
     text = f"{100 * d:+.2f} %" if kind == "rel" else f"{d:+.3f}"
-    return text if abs(d) <= bound else f"**{text}**"
+    return text if _within(value, ref, kind, bound) else f"**{text}**"
 
 
 def render_trace(path: Path) -> list[str]:
@@ -853,13 +865,6 @@ def render_ensemble_accuracy(path: Path) -> list[str]:
     lines += ["", "The largest difference of a statistic in standard errors at "
               f"{n_target} samples: " + "; ".join(worst) + "."]  # fmt: skip
     return lines + _smooth_tally(ROOT / "docs/data/reevaluation.json", "controlled-0.04")
-
-
-def _within(value, ref, kind: str, bound: float) -> bool:
-    if value is None or ref is None:
-        return value is ref
-    d = (value - ref) / ref if kind == "rel" else value - ref
-    return abs(d) <= bound
 
 
 def _smooth_tally(path: Path, rule: str) -> list[str]:

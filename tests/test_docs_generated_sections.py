@@ -51,7 +51,8 @@ def test_a_pages_measured_section_is_its_benchmarks_rendering(bench, data, page,
 
 def test_the_speed_page_is_its_benchmarks_rendering():
     """docs/speed.md whole: bench_speed's rendering of docs/data/speed.json and the JSON
-    files beside it (scatter accuracy, trace, diagnosis, the pass's profile)."""
+    files beside it (scatter accuracy, trace, diagnosis, the ensemble, the pass's
+    profile)."""
     module = _module("bench_speed")
     want = module.render(json.loads((ROOT / "docs/data/speed.json").read_text()))
     assert (ROOT / "docs/speed.md").read_text() == want
